@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.21)
+project(droidlet VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "C++20 SDK for modular, heterogeneous, multi-modal agents")
+
+# Options default to "on" only when droidlet is the top-level project, so a parent project
+# that add_subdirectory()s it does not build our tests.
+option(DROIDLET_BUILD_TESTS "Build droidlet's tests" ${PROJECT_IS_TOP_LEVEL})
+option(DROIDLET_BUILD_EXAMPLES "Build the example agents and tutorials" ${PROJECT_IS_TOP_LEVEL})
+option(DROIDLET_BUILD_CLI "Build the droidlet command-line program" ${PROJECT_IS_TOP_LEVEL})
+option(DROIDLET_INSTALL "Generate install rules" ON)
+option(BUILD_SHARED_LIBS "Build droidlet as a shared library" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(DroidletDependencies)
+include(DroidletWarnings)
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/droidlet/core/version.hpp @ONLY)
+
+# ---------------------------------------------------------------------------------------------
+# The library: every module's sources under src/<module>/ (src/cli is the command-line program,
+# src/testing the installed test kit).
+file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing)/")
+add_library(droidlet ${DROIDLET_LIB_SOURCES})
+add_library(droidlet::droidlet ALIAS droidlet)
+target_include_directories(droidlet
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_features(droidlet PUBLIC cxx_std_20)
+target_link_libraries(droidlet
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS} ${CMAKE_DL_LIBS})
+target_compile_definitions(droidlet PRIVATE DROIDLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(droidlet PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+droidlet_set_warnings(droidlet)
+droidlet_precompile(droidlet)
+
+# The installed test kit: fakes and contract checks for users' own tests.
+file(GLOB_RECURSE DROIDLET_TESTING_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/testing/*.cpp)
+add_library(droidlet_testing ${DROIDLET_TESTING_SOURCES})
+add_library(droidlet::testing ALIAS droidlet_testing)
+set_target_properties(droidlet_testing PROPERTIES EXPORT_NAME testing VERSION ${PROJECT_VERSION})
+target_link_libraries(droidlet_testing PUBLIC droidlet PRIVATE SQLite::SQLite3)
+target_include_directories(droidlet_testing PRIVATE ${PROJECT_SOURCE_DIR}/src)
+droidlet_set_warnings(droidlet_testing)
+droidlet_precompile(droidlet_testing)
+
+if(DROIDLET_BUILD_CLI)
+  file(GLOB DROIDLET_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+  add_executable(droidlet_cli ${DROIDLET_CLI_SOURCES})
+  set_target_properties(droidlet_cli PROPERTIES OUTPUT_NAME droidlet)
+  target_include_directories(droidlet_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(droidlet_cli PRIVATE droidlet droidlet_testing SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS})
+  target_compile_definitions(droidlet_cli PRIVATE DROIDLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  droidlet_set_warnings(droidlet_cli)
+  droidlet_precompile(droidlet_cli)
+endif()
+
+if(DROIDLET_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(DROIDLET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(DROIDLET_INSTALL)
+  include(DroidletInstall)
+endif()

@@ -1,0 +1,19 @@
+# Every dependency comes from Debian packages; nothing is downloaded during a build.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(SQLite3 REQUIRED)
+
+# Optional heavy dependencies stay PRIVATE to the library (pimpl), so a user's build never
+# includes their headers. Modules that need them add their libraries to DROIDLET_PRIVATE_LIBS.
+set(DROIDLET_PRIVATE_LIBS "")
+find_package(fcl QUIET)
+find_package(ccd QUIET)
+if(fcl_FOUND)
+  list(APPEND DROIDLET_PRIVATE_LIBS fcl)
+endif()
+find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs dnn video)
+if(OpenCV_FOUND)
+  list(APPEND DROIDLET_PRIVATE_LIBS ${OpenCV_LIBS})
+endif()

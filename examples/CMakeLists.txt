@@ -1,0 +1,18 @@
+# Numbered tutorials: one concept per file, each run by a CTest case that checks its output.
+set(DROIDLET_TUTORIALS
+  "t01_hello_agent|hello agent: 3 steps"
+  "t02_custom_task|countdown finished after 3 steps"
+  "t03_custom_perception|memory-free agent saw 2 red things"
+  "t04_agent_from_json|built from JSON: fake mover \\+ 1 perception module.*unknown key rejected at perception\\[0\\]\\.config\\.colr")
+foreach(entry ${DROIDLET_TUTORIALS})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 expect)
+  add_executable(${name} tutorials/${name}.cpp)
+  target_link_libraries(${name} PRIVATE droidlet::droidlet droidlet::testing)
+  droidlet_set_warnings(${name})
+  if(DROIDLET_BUILD_TESTS)
+    add_test(NAME "tutorial: ${name}" COMMAND ${name})
+    set_tests_properties("tutorial: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
+  endif()
+endforeach()

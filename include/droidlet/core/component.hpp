@@ -1,0 +1,34 @@
+#pragma once
+/// @file What every component gets at construction, and how it describes itself.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "droidlet/core/logging.hpp"
+
+namespace droidlet {
+
+/// Construction arguments shared by every component; one struct so adding a field never
+/// breaks a user's constructor.
+struct ComponentArgs {
+  std::string type;      ///< registered type id, e.g. "voxel/heuristic_block_perception"
+  std::string name;      ///< instance name (defaults to the type id)
+  Logger logger;         ///< a logger named after the instance
+  std::uint64_t seed = 0;  ///< seed for the component's own random numbers
+  std::filesystem::path base_dir;  ///< directory relative paths in the config refer to
+  std::string json_path;  ///< where the component's config sits in the agent JSON
+};
+
+/// A registered component type, as listed by `registry.describe()`.
+struct ComponentInfo {
+  std::string type;     ///< type id
+  std::string summary;  ///< one line on what it is
+  std::vector<std::string> tags;  ///< "heuristic", "learned", "fake", ...
+  nlohmann::json default_config = nlohmann::json::object();  ///< defaults of its Config
+};
+
+}  // namespace droidlet

@@ -1,0 +1,21 @@
+#pragma once
+/// @file Umbrella header: the core and the interfaces users extend.
+
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/agent_context.hpp"
+#include "droidlet/core/clock.hpp"
+#include "droidlet/core/config.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/logging.hpp"
+#include "droidlet/core/observation.hpp"
+#include "droidlet/core/observer.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/core/result.hpp"
+#include "droidlet/core/types.hpp"
+#include "droidlet/core/version.hpp"
+#include "droidlet/dialogue/dialogue_object.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/perception/perception_module.hpp"
+#include "droidlet/task/task.hpp"
+#include "droidlet/task/task_scheduler.hpp"

@@ -1,0 +1,28 @@
+#pragma once
+// The droidlet command-line program: one table of subcommands; each lives in cmd_<name>.cpp.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace droidlet::cli {
+
+/// A subcommand: `droidlet NAME ARGS...`.
+struct Command {
+  const char* name;     ///< what the user types
+  const char* summary;  ///< one line for `droidlet help`
+  int (*run)(const std::vector<std::string>& args);  ///< returns the exit status
+};
+
+/// Every subcommand, in the order `help` lists them.
+const std::vector<Command>& commands();
+/// Prints `message` and the usage to stderr; returns 2 (the exit status for bad usage).
+int usage_error(const std::string& message);
+/// Prints the usage to `out`.
+void print_usage(std::FILE* out);
+
+int cmd_help(const std::vector<std::string>& args);
+int cmd_version(const std::vector<std::string>& args);
+int cmd_demo(const std::vector<std::string>& args);
+int cmd_components(const std::vector<std::string>& args);
+
+}  // namespace droidlet::cli

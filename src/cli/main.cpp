@@ -1,0 +1,69 @@
+// Entry point of the droidlet command-line program.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/version.hpp"
+
+namespace droidlet::cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> kCommands = {
+      {"help", "show this help", cmd_help},
+      {"version", "print the library version", cmd_version},
+      {"demo", "run the demo agent and say what it did", cmd_demo},
+      {"components", "list registered component types as JSON", cmd_components},
+  };
+  return kCommands;
+}
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out, "usage: droidlet COMMAND [ARGS...]\n\ncommands:\n");
+  std::fprintf(out, "  %-12s %s\n", "test", "build and run every test (launcher only)");
+  for (const auto& c : commands()) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
+}
+
+int usage_error(const std::string& message) {
+  std::fprintf(stderr, "droidlet: %s\n", message.c_str());
+  print_usage(stderr);
+  return 2;
+}
+
+int cmd_help(const std::vector<std::string>& args) {
+  if (!args.empty()) return usage_error("help takes no arguments");
+  print_usage(stdout);
+  return 0;
+}
+
+int cmd_version(const std::vector<std::string>& args) {
+  if (!args.empty()) return usage_error("version takes no arguments");
+  std::printf("droidlet %s\n", kVersion);
+  return 0;
+}
+
+}  // namespace droidlet::cli
+
+int main(int argc, char** argv) {
+  using namespace droidlet::cli;
+  if (argc < 2) return usage_error("no command given");
+  std::string name = argv[1];
+  if (name == "-h" || name == "--help") name = "help";
+  if (name == "--version") name = "version";
+  std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& c : commands()) {
+    if (name != c.name) continue;
+    try {
+      return c.run(args);
+    } catch (const droidlet::ConfigError& e) {
+      std::fprintf(stderr, "droidlet %s: %s\n", c.name, e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "droidlet %s: error: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  return usage_error("unknown command '" + name + "'");
+}

@@ -1,0 +1,15 @@
+#pragma once
+// The registry the command-line program uses: the library's built-ins plus the testing kit.
+#include "droidlet/core/registry.hpp"
+#include "droidlet/testing/scripted_perception.hpp"
+
+namespace droidlet::cli {
+
+/// Built-in components and the testing kit's fakes.
+inline ComponentRegistry full_registry() {
+  ComponentRegistry r = ComponentRegistry::with_builtins();
+  testing::register_components(r);
+  return r;
+}
+
+}  // namespace droidlet::cli

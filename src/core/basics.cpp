@@ -1,0 +1,158 @@
+// Small out-of-line pieces of the core value types.
+#include <cstdlib>
+#include <cstdio>
+#include <mutex>
+
+#include "droidlet/core/config.hpp"
+#include "droidlet/core/logging.hpp"
+#include "droidlet/core/observation.hpp"
+#include "droidlet/core/observer.hpp"
+#include "droidlet/core/result.hpp"
+
+namespace droidlet {
+
+const char* to_string(ErrorCode code) noexcept {
+  switch (code) {
+    case ErrorCode::kNotFound: return "not_found";
+    case ErrorCode::kAmbiguous: return "ambiguous";
+    case ErrorCode::kOutOfReach: return "out_of_reach";
+    case ErrorCode::kInvalidArgument: return "invalid_argument";
+    case ErrorCode::kUnsupported: return "unsupported";
+    case ErrorCode::kBusy: return "busy";
+    case ErrorCode::kTimeout: return "timeout";
+    case ErrorCode::kCancelled: return "cancelled";
+    case ErrorCode::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+const char* to_string(EventKind kind) noexcept {
+  switch (kind) {
+    case EventKind::kStep: return "step";
+    case EventKind::kChatIn: return "chat_in";
+    case EventKind::kChatOut: return "chat_out";
+    case EventKind::kLogicalForm: return "logical_form";
+    case EventKind::kTaskAdded: return "task_added";
+    case EventKind::kTaskStatus: return "task_status";
+    case EventKind::kDialogue: return "dialogue";
+    case EventKind::kPerception: return "perception";
+    case EventKind::kMemory: return "memory";
+    case EventKind::kComponentError: return "component_error";
+    case EventKind::kCustom: return "custom";
+  }
+  return "custom";
+}
+
+std::size_t pixel_type_size(PixelType type) noexcept {
+  switch (type) {
+    case PixelType::kU8: return 1;
+    case PixelType::kU16: return 2;
+    case PixelType::kI32: return 4;
+    case PixelType::kF32: return 4;
+  }
+  return 1;
+}
+
+Image Image::make(int width, int height, int channels, PixelType type) {
+  if (width < 0 || height < 0 || channels <= 0) throw LogicError("Image::make: bad size");
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.channels = channels;
+  img.type = type;
+  img.data = std::make_shared<std::vector<std::uint8_t>>(
+      static_cast<std::size_t>(width) * height * channels * pixel_type_size(type), 0);
+  return img;
+}
+
+// ---------------------------------------------------------------------------------------------
+// EventBus
+
+void EventBus::add(std::shared_ptr<AgentObserver> observer) {
+  if (!observer) throw LogicError("EventBus::add: null observer");
+  std::lock_guard lock(mutex_);
+  observers_.push_back(std::move(observer));
+}
+
+void EventBus::remove(const std::shared_ptr<AgentObserver>& observer) {
+  std::lock_guard lock(mutex_);
+  std::erase(observers_, observer);
+}
+
+void EventBus::publish(const AgentEvent& event) const {
+  std::vector<std::shared_ptr<AgentObserver>> copy;
+  {
+    std::lock_guard lock(mutex_);
+    copy = observers_;
+  }
+  for (const auto& o : copy) {
+    try {
+      o->on_event(event);
+    } catch (const std::exception& e) {
+      Logger("events").error("observer threw on {} event: {}", to_string(event.kind), e.what());
+    }
+  }
+}
+
+std::size_t EventBus::size() const {
+  std::lock_guard lock(mutex_);
+  return observers_.size();
+}
+
+// ---------------------------------------------------------------------------------------------
+// JSON paths and strict config reading
+
+std::string json_path(const std::string& base, const std::string& key) {
+  return base.empty() ? key : base + "." + key;
+}
+
+std::string json_path(const std::string& base, std::size_t index) {
+  return base + "[" + std::to_string(index) + "]";
+}
+
+std::string json_type_name(const nlohmann::json& v) {
+  if (v.is_number_integer()) return "integer";
+  if (v.is_number()) return "number";
+  return v.type_name();
+}
+
+ConfigReader::ConfigReader(const nlohmann::json& object, std::string path)
+    : object_(&object), path_(std::move(path)) {
+  if (!object.is_null() && !object.is_object())
+    throw ConfigError(path_, "expected object, got " + json_type_name(object));
+}
+
+ConfigReader ConfigReader::describing() {
+  ConfigReader r;
+  r.describe_ = true;
+  return r;
+}
+
+const nlohmann::json* ConfigReader::take(const std::string& key) {
+  read_.insert(key);
+  if (!object_ || object_->is_null()) return nullptr;
+  auto it = object_->find(key);
+  return it == object_->end() ? nullptr : &*it;
+}
+
+const nlohmann::json* ConfigReader::raw(const std::string& key) {
+  if (describe_) return nullptr;
+  return take(key);
+}
+
+bool ConfigReader::has(const std::string& key) const {
+  return object_ && object_->is_object() && object_->contains(key);
+}
+
+void ConfigReader::finish() const {
+  if (describe_ || !object_ || object_->is_null()) return;
+  for (const auto& [k, _] : object_->items()) {
+    if (read_.count(k)) continue;
+    std::string known;
+    for (const auto& r : read_) known += (known.empty() ? "" : ", ") + r;
+    throw ConfigError(json_path(path_, k),
+                      "unknown key; known keys: " + (known.empty() ? std::string("(none)") : known));
+  }
+}
+
+}  // namespace droidlet

@@ -1,0 +1,44 @@
+// Registry helpers and the list of built-in components.
+#include "droidlet/core/registry.hpp"
+
+#include "droidlet/core/agent.hpp"
+#include "core/builtins.hpp"
+
+namespace droidlet {
+
+bool glob_match(const std::string& pattern, const std::string& text) {
+  // Iterative matcher with single-star backtracking: linear in practice.
+  std::size_t p = 0, t = 0, star = std::string::npos, mark = 0;
+  while (t < text.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) {
+      ++p;
+      ++t;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = t;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      t = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+std::string substitute_type(const nlohmann::json& substitutions, const std::string& type) {
+  if (!substitutions.is_object()) return type;
+  for (const auto& [pattern, replacement] : substitutions.items()) {
+    if (glob_match(pattern, type) && replacement.is_string()) return replacement.get<std::string>();
+  }
+  return type;
+}
+
+ComponentRegistry ComponentRegistry::with_builtins() {
+  ComponentRegistry r;
+  detail::register_all_builtins(r);
+  return r;
+}
+
+}  // namespace droidlet

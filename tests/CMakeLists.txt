@@ -1,0 +1,41 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One test executable per module: tests/<module>/test_*.cpp.
+file(GLOB DROIDLET_TEST_MODULES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(module ${DROIDLET_TEST_MODULES})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module} OR module STREQUAL "cmake_consumer" OR module STREQUAL "scenarios")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(droidlet_test_${module} ${sources})
+  target_link_libraries(droidlet_test_${module} PRIVATE droidlet droidlet_testing Catch2::Catch2WithMain
+                        SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
+  target_include_directories(droidlet_test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(droidlet_test_${module} PRIVATE DROIDLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  droidlet_set_warnings(droidlet_test_${module})
+  droidlet_precompile(droidlet_test_${module})
+  catch_discover_tests(droidlet_test_${module} TEST_PREFIX "${module}: "
+                       PROPERTIES ENVIRONMENT "DROIDLET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
+
+# The command-line program: exit statuses of bad usage.
+add_test(NAME "cli: unknown command exits 2" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -DARGS=nonsense -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
+add_test(NAME "cli: help exits 0" COMMAND $<TARGET_FILE:droidlet_cli> help)
+add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)
+set_tests_properties("cli: demo runs" PROPERTIES PASS_REGULAR_EXPRESSION "idle at the end")
+add_test(NAME "cli: components lists the fake mover" COMMAND $<TARGET_FILE:droidlet_cli> components)
+set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGULAR_EXPRESSION "testing/fake_mover")
+
+# A consumer project built against the installed package, then run.
+add_test(NAME "install: consumer project builds and runs against the install tree"
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
+set_tests_properties("install: consumer project builds and runs against the install tree"
+                     PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
