@@ -24,5 +24,6 @@ int cmd_help(const std::vector<std::string>& args);
 int cmd_version(const std::vector<std::string>& args);
 int cmd_demo(const std::vector<std::string>& args);
 int cmd_components(const std::vector<std::string>& args);
+int cmd_bench(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

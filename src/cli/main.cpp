@@ -16,6 +16,7 @@ const std::vector<Command>& commands() {
       {"version", "print the library version", cmd_version},
       {"demo", "run the demo agent and say what it did", cmd_demo},
       {"components", "list registered component types as JSON", cmd_components},
+      {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
   };
   return kCommands;
 }

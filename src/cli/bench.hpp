@@ -1,0 +1,21 @@
+#pragma once
+// `droidlet bench NAME`: benchmark programs. Each prints its figures side by side with a
+// baseline measured in the same run, and with --json the same figures as one JSON object.
+#include <string>
+#include <vector>
+
+namespace droidlet::cli {
+
+/// One benchmark: `droidlet bench NAME ARGS...`.
+struct Bench {
+  const char* name;     ///< what the user types
+  const char* summary;  ///< one line for `droidlet bench --list`
+  int (*run)(const std::vector<std::string>& args);  ///< exit status
+};
+
+/// Every benchmark (the table is in cmd_bench.cpp; each benchmark is a bench_<name>.cpp).
+const std::vector<Bench>& benches();
+
+int bench_agent(const std::vector<std::string>& args);
+
+}  // namespace droidlet::cli

@@ -1,0 +1,28 @@
+// `droidlet bench NAME [ARGS]`: dispatches to the benchmark programs.
+#include <cstdio>
+
+#include "cli/bench.hpp"
+#include "cli/commands.hpp"
+
+namespace droidlet::cli {
+
+const std::vector<Bench>& benches() {
+  static const std::vector<Bench> kBenches = {
+      {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+  };
+  return kBenches;
+}
+
+int cmd_bench(const std::vector<std::string>& args) {
+  if (args.empty() || args[0] == "--list") {
+    std::FILE* out = args.empty() ? stderr : stdout;
+    std::fprintf(out, "usage: droidlet bench NAME [ARGS...] [--json]\n\nbenchmarks:\n");
+    for (const auto& b : benches()) std::fprintf(out, "  %-12s %s\n", b.name, b.summary);
+    return args.empty() ? 2 : 0;
+  }
+  for (const auto& b : benches())
+    if (args[0] == b.name) return b.run(std::vector<std::string>(args.begin() + 1, args.end()));
+  return usage_error("unknown benchmark '" + args[0] + "' (droidlet bench --list)");
+}
+
+}  // namespace droidlet::cli
