@@ -17,6 +17,7 @@ const std::vector<Command>& commands() {
       {"demo", "run the demo agent and say what it did", cmd_demo},
       {"components", "list registered component types as JSON", cmd_components},
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
+      {"run", "run a scenario file and print its report", cmd_run},
   };
   return kCommands;
 }

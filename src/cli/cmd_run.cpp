@@ -1,0 +1,55 @@
+// `droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]`.
+#include <cstdio>
+#include <fstream>
+
+#include "cli/commands.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/scenario/scenario.hpp"
+#include "scenario/backends.hpp"
+
+namespace droidlet::cli {
+
+int cmd_run(const std::vector<std::string>& args) {
+  std::string file, report_path;
+  scenario::RunOptions opt;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= args.size()) throw ConfigError("", std::string(flag) + " needs a value");
+      return args[++i];
+    };
+    try {
+      if (a == "--report") report_path = value("--report");
+      else if (a == "--seed") opt.seed = std::stoull(value("--seed"));
+      else if (a == "--max-steps") opt.max_steps = std::stoull(value("--max-steps"));
+      else if (!a.empty() && a[0] == '-') return usage_error("run: unknown flag '" + a + "'");
+      else if (file.empty()) file = a;
+      else return usage_error("run: one scenario file at a time");
+    } catch (const std::logic_error&) {
+      return usage_error("run: " + a + " needs a number");
+    }
+  }
+  if (file.empty()) return usage_error("run: no scenario file given (droidlet run SCENARIO.json)");
+  scenario::register_builtin_backends();
+  nlohmann::json report;
+  try {
+    auto scn = scenario::load_scenario(file);
+    report = scenario::run_scenario(scn, opt);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "droidlet run: %s\n", e.what());
+    return 2;
+  }
+  std::string text = report.dump(2) + "\n";
+  if (report_path.empty()) {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  } else {
+    std::ofstream out(report_path);
+    if (!out || !(out << text)) {
+      std::fprintf(stderr, "droidlet run: cannot write %s\n", report_path.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace droidlet::cli
