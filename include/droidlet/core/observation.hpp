@@ -106,6 +106,28 @@ struct SelfState {
   std::string holding;  ///< held item/object name, "" for nothing
 };
 
+/// Read-only block lookup into a voxel world, shared (not copied) with perception and tasks.
+/// Implemented by the world itself; valid while the observation that carries it is alive.
+class VoxelView {
+ public:
+  virtual ~VoxelView() = default;
+  /// The canonical block name at `cell` ("air" when empty or outside the bounds).
+  virtual std::string block_at(const Eigen::Vector3i& cell) const = 0;
+  /// True when `cell` holds a non-air block; override for an O(1) check without strings.
+  virtual bool solid(const Eigen::Vector3i& cell) const { return block_at(cell) != "air"; }
+  /// Lowest corner of the world, inclusive.
+  virtual Eigen::Vector3i bounds_min() const = 0;
+  /// Highest corner of the world, inclusive.
+  virtual Eigen::Vector3i bounds_max() const = 0;
+  /// The y of the ground's top layer (cells with y <= this were filled at the start).
+  virtual int ground_top() const = 0;
+  /// True when `cell` lies inside the bounds.
+  bool in_bounds(const Eigen::Vector3i& cell) const {
+    const Eigen::Vector3i lo = bounds_min(), hi = bounds_max();
+    return (cell.array() >= lo.array()).all() && (cell.array() <= hi.array()).all();
+  }
+};
+
 /// Everything sensed in one step. Fields a body does not have stay empty.
 struct Observation {
   std::uint64_t frame_id = 0;  ///< increases with every observation
@@ -114,6 +136,7 @@ struct Observation {
   std::vector<VoxelChange> voxel_changes;  ///< block changes (voxel worlds)
   std::vector<EntityState> entities;       ///< visible movers and people
   std::optional<SelfState> self;           ///< own pose
+  std::shared_ptr<const VoxelView> voxels;  ///< the voxel world's blocks (voxel bodies)
   nlohmann::json extra = nlohmann::json::object();  ///< backend-specific data
 };
 
