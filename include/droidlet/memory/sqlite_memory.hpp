@@ -26,8 +26,10 @@ class SqliteMemory : public Memory {
     void load(ConfigReader& r);
   };
 
+  /// An in-memory database.
+  SqliteMemory();
   /// Opens (or creates) the database at `config.path`.
-  explicit SqliteMemory(Config config = {});
+  explicit SqliteMemory(Config config);
   /// Component constructor (registry).
   SqliteMemory(const ComponentArgs& args, Config config);
   ~SqliteMemory() override;
@@ -80,11 +82,13 @@ class SqliteMemory : public Memory {
   /// The database path this memory was opened with.
   const std::string& path() const noexcept;
 
+ /// Opaque state (defined in src/memory; public only so the engine's helpers can name it).
+  struct Impl;
+
  protected:
   void on_housekeeping(AgentContext& ctx) override;
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
