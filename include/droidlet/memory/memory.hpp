@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/core/types.hpp"
 #include "droidlet/memory/nodes.hpp"
 
 namespace droidlet {

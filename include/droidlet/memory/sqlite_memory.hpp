@@ -65,7 +65,7 @@ class SqliteMemory : public Memory {
   NodeId task_node(std::int64_t task_id) const override;
   NodeId player_by_name(const std::string& name) const override;
   NodeId player_by_eid(std::int64_t eid) const override;
-  NodeId set_attention(NodeId attender, const Eigen::Vector3d& target, const std::string& how) override;
+  NodeId set_attention(NodeId attender, const Eigen::Vector3d& target, const std::string& how = "look") override;
   NodeId attention_of(NodeId attender) const override;
   std::vector<NodeId> nearest(const Eigen::Vector3d& p, std::size_t k,
                               const std::vector<NodeKind>& kinds = {}) const override;

@@ -1,0 +1,389 @@
+#include <catch2/catch.hpp>
+
+#include <fmt/ranges.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <random>
+
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/memory/query.hpp"
+#include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/testing/memory_contract.hpp"
+
+using namespace droidlet;
+using namespace droidlet::memory;
+
+namespace {
+std::string temp_db(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("droidlet_memory_test_" + name + "_" + std::to_string(::getpid()) + ".db");
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + suffix);
+  return p.string();
+}
+SqliteMemory::Config file_config(const std::string& path) {
+  SqliteMemory::Config c;
+  c.path = path;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("contract holds in memory") {
+  SqliteMemory m;
+  auto failures = droidlet::testing::check_memory_contract(m);
+  INFO(fmt::format("{}", fmt::join(failures, "\n")));
+  CHECK(failures.empty());
+}
+
+TEST_CASE("contract holds on a file") {
+  auto path = temp_db("contract");
+  {
+    SqliteMemory m(file_config(path));
+    auto failures = droidlet::testing::check_memory_contract(m);
+    INFO(fmt::format("{}", fmt::join(failures, "\n")));
+    CHECK(failures.empty());
+  }
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("every node kind round-trips through the typed classes") {
+  SqliteMemory m;
+  m.set_time(3);
+  PlayerNode p;
+  p.name = "alice";
+  p.eid = 42;
+  p.position = {1, 0, 2};
+  p.yaw = 1.0;
+  p.ref_type = "human";
+  NodeId pid = m.add(p);
+  auto pb = m.get<PlayerNode>(pid);
+  REQUIRE(pb);
+  CHECK(pb->name == "alice");
+  CHECK(pb->eid == 42);
+  CHECK(pb->ref_type == "human");
+  CHECK(m.player_by_name("alice") == pid);
+  CHECK(m.player_by_eid(42) == pid);
+  CHECK(m.has_tag(pid, "_player"));
+
+  auto self = m.get<SelfNode>(m.self_id());
+  REQUIRE(self);
+  CHECK(self->name == "agent");
+
+  LocationNode loc;
+  loc.position = {4, 5, 6};
+  CHECK(m.get<LocationNode>(m.add(loc))->position == Eigen::Vector3d(4, 5, 6));
+
+  NodeId att = m.set_attention(pid, {7, 0, 7}, "point");
+  auto ab = m.get<AttentionNode>(att);
+  REQUIRE(ab);
+  CHECK(ab->attender == pid);
+  CHECK(ab->target == Eigen::Vector3d(7, 0, 7));
+  CHECK(ab->how == "point");
+  CHECK(m.set_attention(pid, {8, 0, 8}) == att);
+  CHECK(m.get<AttentionNode>(att)->target == Eigen::Vector3d(8, 0, 8));
+  CHECK(m.attention_of(pid) == att);
+
+  HumanPoseNode hp;
+  hp.keypoints.resize(17, 3);
+  hp.keypoints.setRandom();
+  hp.track_id = 5;
+  auto hb = m.get<HumanPoseNode>(m.add(hp));
+  REQUIRE(hb);
+  CHECK(hb->keypoints.isApprox(hp.keypoints));
+  CHECK(hb->track_id == 5);
+
+  VoxelObjectNode v;
+  v.blocks = {{{0, 0, 0}, "stone"}, {{1, 0, 0}, "red wool"}};
+  v.agent_placed = true;
+  NodeId vid = m.add(v);
+  auto vb = m.get<VoxelObjectNode>(vid);
+  REQUIRE(vb);
+  CHECK(vb->blocks == v.blocks);
+  CHECK(vb->agent_placed);
+  CHECK(m.get_node(vid)->position->isApprox(Eigen::Vector3d(0.5, 0, 0)));
+  CHECK(m.has_tag(vid, "VOXEL_OBJECT"));
+
+  InstSegNode is;
+  is.cells = {{1, 2, 3}};
+  is.labels = {"hole"};
+  NodeId isid = m.add(is);
+  CHECK(m.get<InstSegNode>(isid)->cells == is.cells);
+  CHECK(m.has_tag(isid, "hole"));
+
+  MobNode mob;
+  mob.mob_type = "pig";
+  mob.eid = 9;
+  NodeId mid = m.add(mob);
+  CHECK(m.get<MobNode>(mid)->mob_type == "pig");
+  CHECK(m.has_name(mid, "pig"));
+
+  ItemStackNode it;
+  it.type_name = "apple";
+  it.count = 3;
+  CHECK(m.get<ItemStackNode>(m.add(it))->count == 3);
+
+  ProgramNode prog;
+  prog.logical_form = {{"dialogue_type", "NOOP"}};
+  CHECK(m.get<ProgramNode>(m.add(prog))->logical_form == prog.logical_form);
+
+  TimeNode tn;
+  tn.time = 12.5;
+  CHECK(m.get<TimeNode>(m.add(tn))->time == 12.5);
+
+  NodeId na = m.named_abstraction("furniture");
+  CHECK(m.named_abstraction("furniture") == na);
+  CHECK(m.get<NamedAbstractionNode>(na)->name == "furniture");
+
+  SetNode set;
+  set.name = "my things";
+  NodeId sid = m.add(set);
+  m.add_triple({0, TripleTerm::of(mid), "set_member_", TripleTerm::of(sid), 1});
+  CHECK(m.get_triples({std::nullopt, std::string("set_member_"), TripleTerm::of(sid)}).size() == 1);
+
+  DanceNode d;
+  d.name = "wiggle";
+  d.steps = {"left", "right"};
+  CHECK(m.get<DanceNode>(m.add(d))->steps == d.steps);
+
+  SchematicNode sch;
+  sch.name = "cube";
+  sch.blocks = {{{0, 0, 0}, "dirt"}};
+  CHECK(m.get<SchematicNode>(m.add(sch))->blocks == sch.blocks);
+
+  BlockTypeNode bt;
+  bt.type_name = "red wool";
+  bt.block_id = 35;
+  bt.meta = 14;
+  auto btb = m.get<BlockTypeNode>(m.add(bt));
+  CHECK(btb->block_id == 35);
+  CHECK(btb->meta == 14);
+
+  MobTypeNode mt;
+  mt.type_name = "cow";
+  mt.mob_id = 92;
+  CHECK(m.get<MobTypeNode>(m.add(mt))->mob_id == 92);
+
+  RewardNode rw;
+  rw.value = "NEGATIVE";
+  rw.time = 4;
+  NodeId rid = m.add(rw);
+  CHECK(m.get<RewardNode>(rid)->value == "NEGATIVE");
+  CHECK(m.has_tag(rid, "neg_reward"));
+
+  for (NodeKind k : all_node_kinds()) CHECK(node_kind_from_string(to_string(k)) == k);
+  CHECK(m.nodes_of_kind(NodeKind::kPlayer) == std::vector<NodeId>{pid});
+}
+
+TEST_CASE("tasks mirror status, parent and name") {
+  SqliteMemory m;
+  TaskNode parent;
+  parent.task_id = 1;
+  parent.name = "build";
+  parent.status = "running";
+  NodeId pn = m.upsert_task(parent);
+  TaskNode child;
+  child.task_id = 2;
+  child.name = "move";
+  child.status = "paused";
+  child.parent = pn;
+  child.run_count = 4;
+  NodeId cn = m.upsert_task(child);
+  CHECK(m.has_tag(cn, "PAUSED"));
+  CHECK(m.has_name(pn, "BUILD"));
+  CHECK(m.get_triples({TripleTerm::of(cn), std::string("_has_parent_task"), TripleTerm::of(pn)}).size() == 1);
+  CHECK(m.task_node(2) == cn);
+  CHECK(m.task_node(99) == 0);
+  auto back = m.get<TaskNode>(cn);
+  REQUIRE(back);
+  CHECK(back->run_count == 4);
+  CHECK(back->status == "paused");
+  CHECK(back->parent == pn);
+  m.set_time(50);
+  child.status = "failed";
+  m.upsert_task(child);
+  CHECK(m.has_tag(cn, "FINISHED"));
+  CHECK_FALSE(m.has_tag(cn, "PAUSED"));
+  CHECK(m.get_node(cn)->data["finished_time"] == 50.0);
+}
+
+TEST_CASE("triples with text subjects and node objects") {
+  SqliteMemory m;
+  ReferenceObjectNode a;
+  NodeId id = m.add(a);
+  m.add_triple({0, TripleTerm::of(std::string("alice")), "likes", TripleTerm::of(id), 0.9});
+  auto ts = m.get_triples({TripleTerm::of(std::string("alice")), std::nullopt, std::nullopt});
+  REQUIRE(ts.size() == 1);
+  CHECK(ts[0].object.node == id);
+  CHECK(ts[0].confidence == Approx(0.9));
+  // A duplicate replaces the confidence instead of adding a row.
+  m.add_triple({0, TripleTerm::of(std::string("alice")), "likes", TripleTerm::of(id), 0.4});
+  ts = m.get_triples({TripleTerm::of(std::string("alice")), std::nullopt, std::nullopt});
+  REQUIRE(ts.size() == 1);
+  CHECK(ts[0].confidence == Approx(0.4));
+  CHECK(m.remove_triples({std::nullopt, std::string("likes"), std::nullopt}) == 1);
+  CHECK_THROWS_WITH(m.add_triple({0, TripleTerm::of(NodeId{999999}), "x", TripleTerm::of(std::string("y")), 1}),
+                    Catch::Contains("subject 999999 does not exist"));
+  CHECK_THROWS_WITH(m.add_triple({0, TripleTerm::of(id), "", TripleTerm::of(std::string("y")), 1}),
+                    Catch::Contains("needs a predicate"));
+}
+
+TEST_CASE("hostile tag text is data") {
+  SqliteMemory m;
+  ReferenceObjectNode a;
+  NodeId id = m.add(a);
+  const std::string evil = "'); DROP TABLE triples; --";
+  const std::string quote = "it's \"quoted\" % _ \\";
+  m.tag(id, evil);
+  m.tag(id, quote);
+  CHECK(m.nodes_with_tag(evil) == std::vector<NodeId>{id});
+  CHECK(m.nodes_with_tag(quote) == std::vector<NodeId>{id});
+  CHECK(m.nodes_with_tag("%").empty());
+  auto q = parse_filters({{"triples", {{{"pred_text", "has_tag"}, {"obj_text", evil}}}}});
+  CHECK(m.execute(q, {}).ids == std::vector<NodeId>{id});
+  CHECK(m.tags_of(id) == std::vector<std::string>{evil, quote});
+}
+
+TEST_CASE("reopening a file restores nodes, triples and archives") {
+  auto path = temp_db("reopen");
+  NodeId id = 0, arch = 0, chat = 0, self = 0;
+  {
+    SqliteMemory m(file_config(path));
+    self = m.self_id();
+    m.set_time(5);
+    DetectedObjectNode d;
+    d.label = "cup";
+    d.position = {1, 1, 1};
+    d.feature = Eigen::VectorXf::Constant(4, 0.25f);
+    id = m.add(d);
+    m.tag(id, "mine");
+    arch = m.archive(id);
+    m.set_position(id, {2, 2, 2});
+    chat = m.add_chat("bob", "where is my cup", 4);
+  }
+  {
+    SqliteMemory m(file_config(path));
+    CHECK(m.self_id() == self);
+    CHECK(m.nodes_of_kind(NodeKind::kSelf).size() == 1);
+    auto d = m.get<DetectedObjectNode>(id);
+    REQUIRE(d);
+    CHECK(d->label == "cup");
+    CHECK(d->position == Eigen::Vector3d(2, 2, 2));
+    CHECK(d->feature.isApprox(Eigen::VectorXf::Constant(4, 0.25f)));
+    CHECK(m.has_tag(id, "mine"));
+    CHECK(m.archives_of(id) == std::vector<NodeId>{arch});
+    CHECK(m.get<DetectedObjectNode>(arch)->position == Eigen::Vector3d(1, 1, 1));
+    CHECK(m.most_recent_incoming_chat()->id == chat);
+    CHECK(m.nearest({2, 2, 2}, 1) == std::vector<NodeId>{id});
+  }
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+}
+
+TEST_CASE("update events carry what changed") {
+  SqliteMemory m;
+  std::vector<MemoryEvent> events;
+  m.subscribe([&](const MemoryEvent& e) { events.push_back(e); });
+  ReferenceObjectNode a;
+  NodeId id = m.add(a);
+  m.tag(id, "red");
+  m.untag(id, "red");
+  m.set_position(id, {1, 1, 1});
+  NodeId ar = m.archive(id);
+  m.remove_node(id);
+  std::vector<std::string> kinds;
+  for (const auto& e : events) kinds.push_back(to_string(e.kind));
+  CHECK(kinds == std::vector<std::string>{"insert", "tag", "untag", "update", "archive", "delete"});
+  CHECK(events[1].triple->object.text == "red");
+  CHECK(events[2].triple->predicate == "has_tag");
+  CHECK(events[4].archive == ar);
+  CHECK(events[5].node == id);
+}
+
+TEST_CASE("forgetting drops stale objects and bounds archives") {
+  SqliteMemory m;
+  ForgetPolicy policy;
+  policy.forget_after = 10;
+  policy.max_archives_per_node = 2;
+  m.set_forget_policy(policy);
+  m.set_time(0);
+  ReferenceObjectNode a;
+  NodeId stale = m.add(a);
+  NodeId kept = m.add(a);
+  m.tag(kept, "_keep");
+  NodeId fresh = m.add(a);
+  PlayerNode p;
+  p.name = "alice";
+  NodeId player = m.add(p);
+  for (int i = 0; i < 4; ++i) m.archive(fresh);
+  CHECK(m.archives_of(fresh).size() == 2);
+  m.set_time(15);
+  m.attend(fresh);
+  m.apply_forget_policy();
+  CHECK_FALSE(m.exists(stale));
+  CHECK(m.exists(kept));
+  CHECK(m.exists(fresh));
+  CHECK(m.exists(player));
+  CHECK(m.exists(m.self_id()));
+}
+
+TEST_CASE("housekeeping runs the forget policy from the agent loop") {
+  Agent agent;
+  SqliteMemory::Config c;
+  c.forget_after = 1.0;
+  auto mem = std::make_shared<SqliteMemory>(c);
+  ReferenceObjectNode a;
+  NodeId id = mem->add(a);
+  agent.set_memory(mem);
+  agent.run(30);  // 3 s of simulated time
+  CHECK(mem->time() == Approx(agent.now() - 0.1).margin(0.11));
+  CHECK_FALSE(mem->exists(id));
+}
+
+TEST_CASE("transactions roll back on exceptions") {
+  SqliteMemory m;
+  std::size_t before = m.node_count();
+  CHECK_THROWS_WITH(m.transaction([&] {
+    ReferenceObjectNode a;
+    m.add(a);
+    throw std::runtime_error("boom");
+  }), "boom");
+  CHECK(m.node_count() == before);
+  CHECK(m.nodes_of_kind(NodeKind::kReferenceObject).empty());
+}
+
+TEST_CASE("spatial index: nearest, radius, box") {
+  SqliteMemory m;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-50, 50);
+  std::vector<std::pair<NodeId, Eigen::Vector3d>> pts;
+  m.transaction([&] {
+    for (int i = 0; i < 300; ++i) {
+      ReferenceObjectNode a;
+      a.position = {u(rng), u(rng), u(rng)};
+      pts.emplace_back(m.add(a), a.position);
+    }
+  });
+  Eigen::Vector3d q(3, -4, 5);
+  std::vector<std::pair<double, NodeId>> brute;
+  for (auto& [id, p] : pts) brute.emplace_back((p - q).norm(), id);
+  std::sort(brute.begin(), brute.end());
+  auto near = m.nearest(q, 5, {NodeKind::kReferenceObject});
+  REQUIRE(near.size() == 5);
+  for (int i = 0; i < 5; ++i) CHECK(near[i] == brute[i].second);
+  auto within = m.within_radius(q, 15, {NodeKind::kReferenceObject});
+  std::size_t expect = std::count_if(brute.begin(), brute.end(), [](auto& b) { return b.first <= 15; });
+  CHECK(within.size() == expect);
+  auto box = m.within_box({0, 0, 0}, {50, 50, 50}, {NodeKind::kReferenceObject});
+  std::size_t in_box = std::count_if(pts.begin(), pts.end(), [](auto& e) { return (e.second.array() >= 0).all(); });
+  CHECK(box.size() == in_box);
+}
+
+TEST_CASE("memory/sqlite is registered with a strict config") {
+  auto reg = ComponentRegistry::with_builtins();
+  auto& r = reg.of<Memory>();
+  CHECK(r.contains("memory/sqlite"));
+  auto mem = r.create("memory/sqlite", {}, {{"path", ":memory:"}}, "memory");
+  CHECK(mem->self_id() != 0);
+  ComponentArgs args;
+  args.json_path = "memory.config";
+  CHECK_THROWS_WITH(r.create("memory/sqlite", args, {{"pth", "x"}}, "memory"), Catch::Contains("memory.config.pth"));
+}
