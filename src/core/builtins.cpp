@@ -4,6 +4,7 @@
 #include "core/builtins.hpp"
 #include "droidlet/lowlevel/voxel_sim_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
+#include "droidlet/memory/memory.hpp"
 
 namespace droidlet::detail {
 
@@ -12,6 +13,7 @@ void register_all_builtins(ComponentRegistry& registry) {
   dialogue::register_components(registry);
   lowlevel::register_components(registry);
   perception::register_components(registry);
+  droidlet::memory::register_components(registry);
 }
 
 }  // namespace droidlet::detail

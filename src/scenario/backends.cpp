@@ -1,8 +1,10 @@
 // Registration of the built-in scenario backends; each agent kind adds one line.
 #include "scenario/backends.hpp"
 
+#include "droidlet/agents/voxel_agent.hpp"
+
 namespace droidlet::scenario {
 
-void register_builtin_backends() {}
+void register_builtin_backends() { agents::register_voxel_backend(); }
 
 }  // namespace droidlet::scenario

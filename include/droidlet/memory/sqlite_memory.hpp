@@ -26,8 +26,10 @@ class SqliteMemory : public Memory {
     void load(ConfigReader& r);
   };
 
+  /// An in-memory database.
+  SqliteMemory();
   /// Opens (or creates) the database at `config.path`.
-  explicit SqliteMemory(Config config = {});
+  explicit SqliteMemory(Config config);
   /// Component constructor (registry).
   SqliteMemory(const ComponentArgs& args, Config config);
   ~SqliteMemory() override;
@@ -63,7 +65,7 @@ class SqliteMemory : public Memory {
   NodeId task_node(std::int64_t task_id) const override;
   NodeId player_by_name(const std::string& name) const override;
   NodeId player_by_eid(std::int64_t eid) const override;
-  NodeId set_attention(NodeId attender, const Eigen::Vector3d& target, const std::string& how) override;
+  NodeId set_attention(NodeId attender, const Eigen::Vector3d& target, const std::string& how = "look") override;
   NodeId attention_of(NodeId attender) const override;
   std::vector<NodeId> nearest(const Eigen::Vector3d& p, std::size_t k,
                               const std::vector<NodeKind>& kinds = {}) const override;
@@ -80,11 +82,13 @@ class SqliteMemory : public Memory {
   /// The database path this memory was opened with.
   const std::string& path() const noexcept;
 
+ /// Opaque state (defined in src/memory; public only so the engine's helpers can name it).
+  struct Impl;
+
  protected:
   void on_housekeeping(AgentContext& ctx) override;
 
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

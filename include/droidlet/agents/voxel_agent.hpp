@@ -1,0 +1,72 @@
+#pragma once
+/// @file The voxel-world (CraftAssist-like) example agent, assembled from the library's parts:
+/// SqliteMemory, the voxel body and heuristic perception, a memory writer that keeps block
+/// objects as connected components, the dialogue manager, the interpreter with the voxel action
+/// handlers, and the voxel tasks.
+
+#include <memory>
+#include <string>
+
+#include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/interpreter/interpreter.hpp"
+
+namespace droidlet {
+class Agent;
+namespace sim {
+class VoxelWorld;
+}
+namespace memory {
+class Memory;
+}
+}  // namespace droidlet
+
+namespace droidlet::agents {
+
+/// Options of the voxel agent.
+struct VoxelAgentConfig {
+  std::string name = "voxel";  ///< agent name
+  std::uint64_t seed = 0;      ///< seeds the agent's random choices
+  double dt = 0.1;             ///< simulated seconds per step
+  std::string memory_path = ":memory:";  ///< SqliteMemory file
+  dialogue::DialogueManager::Config dialogue;  ///< safety list, greetings, ...
+  /// Reads `name`, `seed`, `dt`, `memory_path`, `dialogue`.
+  void load(ConfigReader& r);
+};
+
+/// A voxel agent living in a shared VoxelWorld.
+class VoxelAgent {
+ public:
+  /// Builds the agent in `world` (the world's known objects go into memory as block objects).
+  VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config = {});
+  ~VoxelAgent();
+  VoxelAgent(const VoxelAgent&) = delete;
+  VoxelAgent& operator=(const VoxelAgent&) = delete;
+
+  /// The agent.
+  Agent& agent();
+  /// The world.
+  sim::VoxelWorld& world();
+  /// The memory.
+  memory::Memory& memory();
+  /// The dialogue manager.
+  dialogue::DialogueManager& dialogue();
+  /// The action handlers (add your own here).
+  interpreter::ActionRegistry& actions();
+  /// Sets the parser for chats without a logical form.
+  void set_parser(dialogue::ParseFn parser);
+  /// Reference objects in memory, as the scenario report lists them.
+  nlohmann::json memory_report() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Adds BUILD (incl. copy), DESTROY, DIG, FILL, SPAWN and the voxel hooks (move, turn, look,
+/// point, dances) to `registry`.
+void add_voxel_handlers(interpreter::ActionRegistry& registry);
+
+/// Registers the "voxel" scenario backend.
+void register_voxel_backend();
+
+}  // namespace droidlet::agents

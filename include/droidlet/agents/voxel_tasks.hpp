@@ -1,0 +1,116 @@
+#pragma once
+/// @file The voxel agent's tasks: move (3-D paths), turn/look/point, build, destroy, dig, fill,
+/// spawn, dance. Each drives the VoxelActuator facet with non-blocking commands and polls them.
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "droidlet/core/observation.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/task/task.hpp"
+
+namespace droidlet::agents {
+
+/// A block to place: cell → block name.
+using BlockList = std::vector<std::pair<Eigen::Vector3i, std::string>>;
+
+/// World-side abilities a voxel body lacks (the simulator provides them; a game server would too).
+struct VoxelWorldAccess {
+  /// Spawns a mob of `type` at `cell`; returns false when it cannot.
+  std::function<bool(const std::string& type, const Eigen::Vector3i& cell)> spawn_mob;
+  /// Mob types that exist ("cow", "sheep", ...).
+  std::vector<std::string> mob_types;
+};
+
+/// Walks to `target` along a 3-D path, one neighbouring cell per step, replanning when blocked.
+/// Ends on the target cell (or within `tolerance` cells when it is occupied).
+class VoxelMoveTask : public task::Task {
+ public:
+  /// Moves to `target`; `tolerance` is how close is close enough (cells).
+  VoxelMoveTask(Eigen::Vector3d target, double tolerance = 1.0);
+  /// The goal.
+  const Eigen::Vector3d& target() const noexcept { return target_; }
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+  void on_pause(AgentContext& ctx) override;
+  void on_cancel(AgentContext& ctx) override;
+
+ private:
+  Eigen::Vector3d target_;
+  double tolerance_;
+  std::vector<Eigen::Vector3i> path_;
+  std::size_t next_ = 0;
+  lowlevel::MoveHandle pending_;
+  int failures_ = 0;
+};
+
+/// One body command (turn, look, point, hold) issued once and polled until done.
+class VoxelCommandTask : public task::Task {
+ public:
+  /// A task called `name` that issues `command` once.
+  VoxelCommandTask(std::string name, std::function<lowlevel::MoveHandle(lowlevel::VoxelActuator&)> command);
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+
+ private:
+  std::function<lowlevel::MoveHandle(lowlevel::VoxelActuator&)> command_;
+  lowlevel::MoveHandle pending_;
+};
+
+/// Changes blocks one per step (place or remove), stepping aside when the agent stands in the
+/// way; undoable: undo schedules an edit that puts back what was there, block for block, and
+/// re-applies the tags of the objects this edit removed.
+class VoxelEditTask : public task::Task {
+ public:
+  /// A task called `name` ("build", "destroy", "dig", "fill") that makes each listed cell hold
+  /// its block ("air" removes). `restore_tags` are re-applied to the object rebuilt by undo.
+  VoxelEditTask(std::string name, BlockList edits);
+  bool can_undo() const override { return !done_.empty(); }
+  /// Cells changed so far with their previous blocks.
+  const BlockList& previous() const noexcept { return done_; }
+  /// Tags (and name) to give back to the rebuilt object on undo (destroy).
+  void set_restore(std::vector<std::pair<std::string, std::string>> triples) { restore_ = std::move(triples); }
+  /// Tags to put on the object the edit creates (build: the schematic's name and tags).
+  void set_result_tags(std::vector<std::pair<std::string, std::string>> triples) { result_ = std::move(triples); }
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+  Result<void> on_undo(AgentContext& ctx) override;
+  void on_pause(AgentContext& ctx) override;
+  void on_cancel(AgentContext& ctx) override;
+
+ private:
+  BlockList edits_;
+  std::size_t next_ = 0;
+  int tries_ = 0;
+  lowlevel::MoveHandle pending_;
+  std::string pending_before_;
+  BlockList done_;
+  std::vector<std::pair<std::string, std::string>> restore_, result_;
+};
+
+/// Spawns `count` mobs of a type around a cell, one per step.
+class VoxelSpawnTask : public task::Task {
+ public:
+  /// Spawns `count` × `type` near `at`.
+  VoxelSpawnTask(std::string type, int count, Eigen::Vector3i at);
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+
+ private:
+  std::string type_;
+  int count_;
+  int spawned_ = 0;
+  Eigen::Vector3i at_;
+};
+
+}  // namespace droidlet::agents

@@ -1,0 +1,211 @@
+#pragma once
+/// @file The interpreter: logical forms (droidlet HEAD DSL, text leaves) → memory queries →
+/// tasks, answers or clarifications. Agent-agnostic; agents register action handlers and hooks.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "droidlet/core/result.hpp"
+#include "droidlet/core/types.hpp"
+#include "droidlet/dialogue/dialogue_object.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/task/task.hpp"
+
+namespace droidlet::dialogue {
+class DialogueManager;
+}
+
+namespace droidlet::interpreter {
+
+class InterpretContext;
+
+/// What an action handler produced.
+struct HandlerResult {
+  std::vector<std::shared_ptr<task::Task>> tasks;  ///< run in order (chained in a sequence)
+  std::string reply;             ///< said when the tasks are scheduled ("" = say nothing)
+  std::string confirm;           ///< when set: ask this first; the tasks run only after yes
+  std::shared_ptr<dialogue::DialogueObject> dialogue;  ///< a dialogue object to push instead
+};
+
+/// Handles one action dict (`{"action_type": "BUILD", ...}`). Expected failures (nothing found,
+/// out of reach) are failed Results whose message the agent says.
+using ActionHandler = std::function<Result<HandlerResult>(InterpretContext& ic, const nlohmann::json& action)>;
+
+/// Builds a condition of an agent-specific type (e.g. ADJACENT_TO_BLOCK_TYPE).
+using ConditionFactory = std::function<std::shared_ptr<task::Condition>(InterpretContext& ic,
+                                                                       const nlohmann::json& cond,
+                                                                       const std::string& path)>;
+
+/// Agent-specific behaviour the generic handlers need.
+struct AgentHooks {
+  double default_steps = 5.0;  ///< a relative move without a distance (5 cells / 1 m)
+  double metres_per_unit = 1.0;  ///< world units per metre (voxel cells are 1 m)
+  bool integer_cells = false;  ///< round locations to cells (voxel worlds)
+  /// A task that moves the agent to `target` (ending next to it when `near` is true).
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, const Eigen::Vector3d& target, bool near)> move_to;
+  /// A task that turns the body by `dyaw` radians (positive = left).
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, double dyaw)> turn;
+  /// A task that turns the head/camera by yaw and pitch deltas (radians).
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, double dyaw, double dpitch)> look_turn;
+  /// A task that looks at a point.
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, const Eigen::Vector3d&)> look_at;
+  /// A task that points at a point.
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, const Eigen::Vector3d&)> point_at;
+  /// A named dance ("wave", "jump"); nullptr when unknown.
+  std::function<std::shared_ptr<task::Task>(InterpretContext&, const std::string& name)> dance;
+  /// Condition types beyond the generic ones.
+  std::map<std::string, ConditionFactory> conditions;
+};
+
+/// Action handlers by action type, plus the hooks; shared by every interpreter of an agent.
+class ActionRegistry {
+ public:
+  /// Registers `handler` for `action_type` (replacing an earlier one).
+  void add(const std::string& action_type, ActionHandler handler);
+  /// The handler for `action_type`, or nullptr.
+  const ActionHandler* find(const std::string& action_type) const;
+  /// Lower-case names of the actions with handlers, sorted ("build", "move", ...).
+  std::vector<std::string> names() const;
+  /// Agent hooks.
+  AgentHooks hooks;
+
+ private:
+  std::map<std::string, ActionHandler> handlers_;
+};
+
+/// Adds the handlers every agent shares: MOVE (incl. follow), STOP, RESUME, UNDO, DANCE,
+/// OTHERACTION.
+void add_common_handlers(ActionRegistry& registry);
+
+/// Options of reference-object resolution.
+struct ResolveOptions {
+  std::vector<std::string> extra_tags;  ///< candidates must also carry these tags
+  bool allow_locations = true;  ///< special references may yield location nodes
+  bool ignore_selector = false;  ///< return every candidate
+};
+
+/// Everything a handler needs: the agent, memory, who spoke, and resolution helpers.
+class InterpretContext {
+ public:
+  /// A context for a chat of `speaker`.
+  InterpretContext(AgentContext& ctx, const ActionRegistry& registry, std::string speaker, std::string chat);
+
+  /// The agent context.
+  AgentContext& agent() const { return ctx_; }
+  /// The memory.
+  memory::Memory& memory() const;
+  /// The handlers and hooks.
+  const ActionRegistry& registry() const { return registry_; }
+  /// Who spoke.
+  const std::string& speaker() const { return speaker_; }
+  /// What they said.
+  const std::string& chat() const { return chat_; }
+
+  /// The speaker's node (0 when unknown).
+  memory::NodeId speaker_node() const;
+  /// The speaker's position (the agent's when unknown).
+  Eigen::Vector3d speaker_position() const;
+  /// The speaker's yaw (0 when unknown).
+  double speaker_yaw() const;
+  /// Where the speaker looks, or a failure when unknown.
+  Result<Eigen::Vector3d> speaker_look() const;
+  /// The agent's position and yaw.
+  Eigen::Vector3d agent_position() const;
+  /// The agent's yaw.
+  double agent_yaw() const;
+  /// Position of a node (centroid for voxel objects).
+  Result<Eigen::Vector3d> position_of(memory::NodeId id) const;
+
+  /// Nodes a reference_object dict refers to (not found → failed Result saying so).
+  Result<std::vector<memory::NodeId>> resolve_reference_objects(const nlohmann::json& ref,
+                                                                const ResolveOptions& options = {});
+  /// The point a location dict refers to. `fallback` is used when the dict has no
+  /// reference object ("SPEAKER_LOOK", "SPEAKER", "AGENT").
+  Result<Eigen::Vector3d> resolve_location(const nlohmann::json& location,
+                                           const std::string& fallback = "SPEAKER_LOOK");
+  /// A stop/remove/init condition; throws ParseError naming `path` when malformed.
+  std::shared_ptr<task::Condition> resolve_condition(const nlohmann::json& condition, const std::string& path);
+  /// Runs a FILTERS dict (text leaves) with this speaker.
+  memory::QueryResult query(const nlohmann::json& filters, const std::vector<std::string>& extra_tags = {});
+
+  /// The node most recently referred to in dialogue (for "it"), or 0.
+  memory::NodeId last_referent() const;
+  /// Records a referent.
+  void remember_referent(memory::NodeId id);
+
+ private:
+  AgentContext& ctx_;
+  const ActionRegistry& registry_;
+  std::string speaker_;
+  std::string chat_;
+};
+
+/// Metres per unit name ("m", "meters", "cm", "feet", "inches", "yards", "steps", "blocks").
+std::optional<double> unit_in_metres(const std::string& unit);
+/// A number in text ("3", "-2.5", "three", "a dozen"), or nullopt.
+std::optional<double> parse_number(const std::string& text);
+/// The unit vector of a relative direction in a frame of yaw `yaw` (LEFT, RIGHT, FRONT, BACK,
+/// UP, DOWN); nullopt for others.
+std::optional<Eigen::Vector3d> direction_vector(const std::string& direction, double yaw);
+
+/// The HUMAN_GIVE_COMMAND dialogue object: runs each action of the sequence through its handler.
+class Interpreter : public dialogue::DialogueObject {
+ public:
+  /// Interprets `logical_form` (text leaves) said by `speaker` as `chat`.
+  Interpreter(std::string speaker, nlohmann::json logical_form, std::string chat,
+              std::shared_ptr<const ActionRegistry> registry);
+
+ protected:
+  dialogue::DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
+
+ private:
+  nlohmann::json lf_;
+  std::string chat_;
+  std::shared_ptr<const ActionRegistry> registry_;
+};
+
+/// Answers a GET_MEMORY question from memory (counts, names, colours, locations, sizes, tags,
+/// what the agent is doing).
+class GetMemoryHandler : public dialogue::DialogueObject {
+ public:
+  /// Answers `logical_form` for `speaker`.
+  GetMemoryHandler(std::string speaker, nlohmann::json logical_form, std::string chat,
+                   std::shared_ptr<const ActionRegistry> registry);
+
+ protected:
+  dialogue::DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
+
+ private:
+  nlohmann::json lf_;
+  std::string chat_;
+  std::shared_ptr<const ActionRegistry> registry_;
+};
+
+/// PUT_MEMORY: tags what the speaker refers to, or records a reward.
+class PutMemoryHandler : public dialogue::DialogueObject {
+ public:
+  /// Writes `logical_form` for `speaker`.
+  PutMemoryHandler(std::string speaker, nlohmann::json logical_form, std::string chat,
+                   std::shared_ptr<const ActionRegistry> registry);
+
+ protected:
+  dialogue::DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
+
+ private:
+  nlohmann::json lf_;
+  std::string chat_;
+  std::shared_ptr<const ActionRegistry> registry_;
+};
+
+/// Connects HUMAN_GIVE_COMMAND, GET_MEMORY, PUT_MEMORY and GET_CAPABILITIES of a dialogue
+/// manager to these objects.
+void install_handlers(dialogue::DialogueManager& manager, std::shared_ptr<const ActionRegistry> registry);
+
+}  // namespace droidlet::interpreter

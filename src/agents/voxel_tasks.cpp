@@ -1,0 +1,217 @@
+// The voxel agent's tasks.
+#include "droidlet/agents/voxel_tasks.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "droidlet/core/agent_context.hpp"
+#include "droidlet/geometry/voxel_path.hpp"
+#include "droidlet/memory/nodes.hpp"
+#include "droidlet/task/task_scheduler.hpp"
+
+namespace droidlet::agents {
+
+using lowlevel::CommandStatus;
+using task::StepStatus;
+
+namespace {
+lowlevel::VoxelActuator& body(AgentContext& ctx) {
+  auto* v = ctx.mover().voxel();
+  if (!v) throw LogicError("this body has no voxel actuator");
+  return *v;
+}
+
+const VoxelView& view(AgentContext& ctx) {
+  auto* v = ctx.service<VoxelView>();
+  if (!v) throw LogicError("the voxel agent has no VoxelView service");
+  return *v;
+}
+
+Eigen::Vector3i round_cell(const Eigen::Vector3d& p) {
+  return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())),
+          static_cast<int>(std::lround(p.z()))};
+}
+
+std::string cell_text(const Eigen::Vector3i& c) { return fmt::format("({}, {}, {})", c.x(), c.y(), c.z()); }
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelMoveTask::VoxelMoveTask(Eigen::Vector3d target, double tolerance)
+    : Task("move"), target_(std::move(target)), tolerance_(tolerance) {}
+
+void VoxelMoveTask::on_pause(AgentContext& ctx) {
+  ctx.mover().stop();
+  pending_ = {};
+  path_.clear();
+}
+
+void VoxelMoveTask::on_cancel(AgentContext& ctx) { on_pause(ctx); }
+
+StepStatus VoxelMoveTask::on_step(AgentContext& ctx) {
+  auto& b = body(ctx);
+  if (pending_.valid()) {
+    auto s = ctx.mover().poll(pending_);
+    if (!s.done()) return StepStatus::kRunning;
+    pending_ = {};
+    if (s.status == CommandStatus::kSucceeded) {
+      ++next_;
+    } else {
+      path_.clear();  // blocked: replan
+      if (++failures_ > 5) return fail("I can't get there: " + s.message);
+    }
+  }
+  const Eigen::Vector3i here = b.cell();
+  const Eigen::Vector3i goal = round_cell(target_);
+  const VoxelView& v = view(ctx);
+  const bool goal_blocked = !v.in_bounds(goal) || v.solid(goal);
+  const double dist = (here.cast<double>() - target_).norm();
+  if (here == goal) return StepStatus::kFinished;
+  if (dist <= tolerance_ + 1e-9 && (goal_blocked || tolerance_ > 1.0)) return StepStatus::kFinished;
+  if (path_.empty() || next_ >= path_.size() || path_[next_ - 1] != here) {
+    geometry::VoxelPathOptions opt;
+    opt.goal_tolerance = tolerance_ > 1.0 ? tolerance_ : goal_blocked ? std::max(tolerance_, 1.0) : 0.0;
+    Eigen::Vector3i g = goal;
+    if (!v.in_bounds(g)) g = g.cwiseMax(v.bounds_min()).cwiseMin(v.bounds_max());
+    auto p = geometry::find_voxel_path(v, here, g, opt);
+    if (!p) return fail("I can't find a way to " + cell_text(goal) + ": " + p.error().message);
+    path_ = p->cells;
+    next_ = 1;
+    if (path_.size() <= 1) return StepStatus::kFinished;
+  }
+  // Face where we go, then step.
+  pending_ = b.step_to(path_[next_]);
+  return StepStatus::kRunning;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelCommandTask::VoxelCommandTask(std::string name, std::function<lowlevel::MoveHandle(lowlevel::VoxelActuator&)> command)
+    : Task(std::move(name)), command_(std::move(command)) {}
+
+StepStatus VoxelCommandTask::on_step(AgentContext& ctx) {
+  if (!pending_.valid()) {
+    pending_ = command_(body(ctx));
+    if (!pending_.valid()) return fail("the body refused the command");
+    return StepStatus::kRunning;
+  }
+  auto s = ctx.mover().poll(pending_);
+  if (!s.done()) return StepStatus::kRunning;
+  if (s.status != CommandStatus::kSucceeded) return fail(s.message);
+  return StepStatus::kFinished;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelEditTask::VoxelEditTask(std::string name, BlockList edits) : Task(std::move(name)), edits_(std::move(edits)) {
+  // Build bottom-up, remove top-down, so nothing floats half-way and diggers are not buried.
+  std::stable_sort(edits_.begin(), edits_.end(), [](const auto& a, const auto& b) {
+    bool ra = a.second == "air", rb = b.second == "air";
+    if (ra != rb) return !ra;
+    return ra ? a.first.y() > b.first.y() : a.first.y() < b.first.y();
+  });
+}
+
+void VoxelEditTask::on_pause(AgentContext& ctx) {
+  ctx.mover().stop();
+  pending_ = {};
+}
+
+void VoxelEditTask::on_cancel(AgentContext& ctx) { on_pause(ctx); }
+
+namespace {
+// The voxel object holding `cell`, or 0.
+memory::NodeId object_at(memory::Memory& m, const Eigen::Vector3i& cell) {
+  const memory::Cell c{cell.x(), cell.y(), cell.z()};
+  for (memory::NodeId id : m.within_radius(cell.cast<double>(), 8.0, {memory::NodeKind::kVoxelObject})) {
+    auto v = m.get<memory::VoxelObjectNode>(id);
+    if (v && v->blocks.count(c)) return id;
+  }
+  for (memory::NodeId id : m.nodes_of_kind(memory::NodeKind::kVoxelObject)) {
+    auto v = m.get<memory::VoxelObjectNode>(id);
+    if (v && v->blocks.count(c)) return id;
+  }
+  return 0;
+}
+}  // namespace
+
+StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
+  auto& b = body(ctx);
+  const VoxelView& v = view(ctx);
+  if (pending_.valid()) {
+    auto s = ctx.mover().poll(pending_);
+    if (!s.done()) return StepStatus::kRunning;
+    pending_ = {};
+    if (s.status == CommandStatus::kSucceeded) {
+      done_.push_back({edits_[next_].first, pending_before_});
+      ++next_;
+      tries_ = 0;
+    } else if (++tries_ >= 3) {
+      ctx.logger().info("skipping {}: {}", cell_text(edits_[next_].first), s.message);
+      ++next_;
+      tries_ = 0;
+    }
+  }
+  while (next_ < edits_.size() && v.block_at(edits_[next_].first) == edits_[next_].second) ++next_;
+  if (next_ >= edits_.size()) {
+    if (!result_.empty() && ctx.has_memory() && !edits_.empty()) {
+      for (const auto& [cell, block] : edits_) {
+        if (block == "air") continue;
+        if (memory::NodeId id = object_at(ctx.memory(), cell)) {
+          for (const auto& [pred, obj] : result_)
+            ctx.memory().add_triple({0, memory::TripleTerm::of(id), pred, memory::TripleTerm::of(obj), 1.0});
+          ctx.memory().attend(id);
+          break;
+        }
+      }
+    }
+    return StepStatus::kFinished;
+  }
+  const auto& [cell, block] = edits_[next_];
+  if (block != "air" && b.cell() == cell) {
+    // We stand where the block goes: step up out of the way first.
+    Eigen::Vector3i up = cell + Eigen::Vector3i(0, 1, 0);
+    if (!v.solid(up)) {
+      pending_ = {};
+      auto h = b.step_to(up);
+      (void)h;
+      return StepStatus::kRunning;
+    }
+  }
+  pending_before_ = v.block_at(cell);
+  pending_ = block == "air" ? b.remove_block(cell) : b.place_block(cell, block);
+  return StepStatus::kRunning;
+}
+
+Result<void> VoxelEditTask::on_undo(AgentContext& ctx) {
+  BlockList back;
+  for (auto it = done_.rbegin(); it != done_.rend(); ++it) back.push_back(*it);
+  auto restore = std::make_shared<VoxelEditTask>("undo " + name(), std::move(back));
+  restore->set_result_tags(restore_);
+  ctx.tasks().add(ctx, restore);
+  done_.clear();
+  return ok();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelSpawnTask::VoxelSpawnTask(std::string type, int count, Eigen::Vector3i at)
+    : Task("spawn"), type_(std::move(type)), count_(count), at_(std::move(at)) {}
+
+StepStatus VoxelSpawnTask::on_step(AgentContext& ctx) {
+  auto* access = ctx.service<VoxelWorldAccess>();
+  if (!access || !access->spawn_mob) return fail("I can't spawn anything here");
+  const VoxelView& v = view(ctx);
+  // Spread them on free cells around the point.
+  static const int kOffsets[][2] = {{0, 0}, {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1},
+                                    {2, 0}, {0, 2}, {-2, 0}, {0, -2}};
+  int k = spawned_ % 13;
+  Eigen::Vector3i c = at_ + Eigen::Vector3i(kOffsets[k][0], 0, kOffsets[k][1]);
+  for (int dy = 0; dy < 4 && v.solid(c); ++dy) c.y() += 1;
+  if (!v.in_bounds(c)) c = at_;
+  if (!access->spawn_mob(type_, c)) return fail("I couldn't spawn a " + type_);
+  return ++spawned_ >= count_ ? StepStatus::kFinished : StepStatus::kRunning;
+}
+
+}  // namespace droidlet::agents

@@ -1,0 +1,47 @@
+#pragma once
+// Commits voxel perception to memory: block changes become connected block objects (tags merge
+// when objects join; an object goes when its last block goes), players/mobs/attention/self.
+#include <unordered_map>
+
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/perception/perception_module.hpp"
+
+namespace droidlet::agents {
+
+/// The voxel agent's one memory writer.
+class VoxelMemoryWriter : public perception::OutputWriter {
+ public:
+  /// `ground_top`: blocks at or below it that are plain ground do not make objects.
+  explicit VoxelMemoryWriter(int ground_top) : ground_top_(ground_top) {}
+  /// Indexes the cells of an existing voxel object (scenario objects).
+  void adopt(memory::Memory& m, memory::NodeId object);
+  /// Applies one block change (also used to seed plain blocks at the start).
+  void apply_change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before,
+                    const std::string& after, bool agent_placed);
+  /// The object owning `cell`, or 0.
+  memory::NodeId owner(const Eigen::Vector3i& cell) const;
+
+ protected:
+  void on_commit(AgentContext& ctx, const perception::PerceptionOutput& out) override;
+
+ private:
+  struct CellHash {
+    std::size_t operator()(const Eigen::Vector3i& c) const noexcept {
+      return (static_cast<std::size_t>(c.x() + 1024) * 73856093u) ^ (static_cast<std::size_t>(c.y() + 1024) * 19349663u) ^
+             (static_cast<std::size_t>(c.z() + 1024) * 83492791u);
+    }
+  };
+  struct Seen {
+    memory::NodeId id = 0;
+    Eigen::Vector3d position = Eigen::Vector3d::Constant(1e300);
+    double yaw = 1e300, pitch = 1e300;
+  };
+  int ground_top_;
+  std::unordered_map<Eigen::Vector3i, memory::NodeId, CellHash> owner_;
+  std::unordered_map<std::string, Seen> players_;
+  std::unordered_map<std::int64_t, Seen> mobs_;
+  std::unordered_map<std::string, Eigen::Vector3d> attention_;
+  Seen self_;
+};
+
+}  // namespace droidlet::agents

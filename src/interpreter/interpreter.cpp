@@ -1,0 +1,493 @@
+// The interpreter dialogue objects (commands, questions, statements) and the handlers every
+// agent shares.
+#include "droidlet/interpreter/interpreter.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/dialogue/dialogue_objects.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
+#include "droidlet/memory/query.hpp"
+#include "droidlet/task/conditions.hpp"
+#include "droidlet/task/control.hpp"
+#include "droidlet/task/task_scheduler.hpp"
+
+namespace droidlet::interpreter {
+
+using memory::NodeId;
+using nlohmann::json;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+std::string leaf(const json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_number()) return j.dump();
+  if (j.is_object() && j.contains("fixed_value")) return leaf(j["fixed_value"]);
+  return "";
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string fmt_number(double v) {
+  if (std::abs(v - std::round(v)) < 1e-6) return fmt::format("{}", static_cast<long long>(std::llround(v)));
+  return fmt::format("{:.2f}", v);
+}
+
+std::string fmt_point(const Eigen::Vector3d& p) {
+  return "(" + fmt_number(p.x()) + ", " + fmt_number(p.y()) + ", " + fmt_number(p.z()) + ")";
+}
+
+// Runs `target`'s undo once confirmed.
+class UndoTask : public task::Task {
+ public:
+  explicit UndoTask(task::TaskId target) : Task("undo"), target_(target) {}
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override {
+    task::Task* t = ctx.tasks().find(target_);
+    if (!t) return fail("the task to undo is gone");
+    auto r = t->undo(ctx);
+    if (!r.ok()) return fail(r.error().message);
+    return task::StepStatus::kFinished;
+  }
+
+ private:
+  task::TaskId target_;
+};
+
+// Re-resolves a moving target and walks to it until the stop condition holds ("follow").
+std::shared_ptr<task::Task> follow_task(InterpretContext& ic, const json& location,
+                                        std::shared_ptr<task::Condition> stop) {
+  const ActionRegistry* reg = &ic.registry();
+  std::string speaker = ic.speaker();
+  auto rep = std::make_shared<task::Repeat>(
+      "move",
+      [reg, speaker, location](AgentContext& ctx, int) -> std::shared_ptr<task::Task> {
+        InterpretContext inner(ctx, *reg, speaker, "");
+        auto p = inner.resolve_location(location);
+        if (!p) return nullptr;
+        return reg->hooks.move_to(inner, *p, true);
+      },
+      -1);
+  rep->set_stop_condition(std::move(stop));
+  return rep;
+}
+
+bool refers_to_object(const json& loc) {
+  if (!loc.is_object() || !loc.contains("reference_object")) return false;
+  if (loc.contains("relative_direction")) return false;
+  const json& ro = loc["reference_object"];
+  return ro.is_object() && ro.contains("filters");
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Common handlers
+
+void add_common_handlers(ActionRegistry& reg) {
+  reg.add("MOVE", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    const auto& hooks = ic.registry().hooks;
+    if (!hooks.move_to) return fail(ErrorCode::kUnsupported, "I can't move");
+    json loc = a.value("location", json::object());
+    if (a.contains("stop_condition")) {
+      auto stop = ic.resolve_condition(a["stop_condition"], "stop_condition");
+      HandlerResult r;
+      r.tasks.push_back(follow_task(ic, loc, stop));
+      return r;
+    }
+    auto p = ic.resolve_location(loc, "SPEAKER_LOOK");
+    if (!p) return p.error();
+    HandlerResult r;
+    r.tasks.push_back(hooks.move_to(ic, *p, refers_to_object(loc)));
+    return r;
+  });
+  reg.add("STOP", [](InterpretContext& ic, const json&) -> Result<HandlerResult> {
+    std::size_t n = ic.agent().tasks().pause_all(ic.agent());
+    if (ic.agent().has_mover()) ic.agent().mover().stop();
+    HandlerResult r;
+    r.reply = n > 0 ? "ok, I stopped." : "I'm not doing anything.";
+    return r;
+  });
+  reg.add("RESUME", [](InterpretContext& ic, const json&) -> Result<HandlerResult> {
+    std::size_t n = ic.agent().tasks().resume_all(ic.agent());
+    HandlerResult r;
+    r.reply = n > 0 ? "ok, going on." : "there is nothing to resume.";
+    return r;
+  });
+  reg.add("UNDO", [](InterpretContext& ic, const json&) -> Result<HandlerResult> {
+    task::Task* t = ic.agent().tasks().last_undoable();
+    if (!t) return fail(ErrorCode::kNotFound, "there is nothing I can undo.");
+    HandlerResult r;
+    r.tasks.push_back(std::make_shared<UndoTask>(t->id()));
+    r.confirm = "do you want me to undo the last " + t->name() + "?";
+    return r;
+  });
+  reg.add("OTHERACTION", [](InterpretContext&, const json&) -> Result<HandlerResult> {
+    return fail(ErrorCode::kUnsupported, "I don't know how to do that yet.");
+  });
+  reg.add("DANCE", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    const auto& hooks = ic.registry().hooks;
+    HandlerResult r;
+    json dt = a.value("dance_type", json::object());
+    auto facing_tasks = [&](const json& f, bool body) -> Result<std::shared_ptr<task::Task>> {
+      if (f.contains("relative_yaw")) {
+        auto deg = parse_number(leaf(f["relative_yaw"]));
+        if (!deg) return fail(ErrorCode::kInvalidArgument, "how far should I turn?");
+        double rad = *deg * kPi / 180.0;
+        if (body) {
+          if (!hooks.turn) return fail(ErrorCode::kUnsupported, "I can't turn");
+          return hooks.turn(ic, rad);
+        }
+        if (!hooks.look_turn) return fail(ErrorCode::kUnsupported, "I can't turn my head");
+        return hooks.look_turn(ic, rad, 0.0);
+      }
+      if (f.contains("relative_pitch")) {
+        auto deg = parse_number(leaf(f["relative_pitch"]));
+        if (!deg || !hooks.look_turn) return fail(ErrorCode::kInvalidArgument, "I can't look that way");
+        return hooks.look_turn(ic, 0.0, *deg * kPi / 180.0);
+      }
+      if (f.contains("location")) {
+        auto p = ic.resolve_location(f["location"], "SPEAKER_LOOK");
+        if (!p) return p.error();
+        if (!hooks.look_at) return fail(ErrorCode::kUnsupported, "I can't look at things");
+        return hooks.look_at(ic, *p);
+      }
+      return fail(ErrorCode::kInvalidArgument, "which way should I face?");
+    };
+    if (dt.contains("body_turn")) {
+      auto t = facing_tasks(dt["body_turn"], true);
+      if (!t) return t.error();
+      r.tasks.push_back(*t);
+    } else if (dt.contains("look_turn")) {
+      auto t = facing_tasks(dt["look_turn"], false);
+      if (!t) return t.error();
+      r.tasks.push_back(*t);
+    } else if (dt.contains("point")) {
+      const json& pf = dt["point"];
+      Result<Eigen::Vector3d> p = pf.contains("location") ? ic.resolve_location(pf["location"]) : ic.speaker_look();
+      if (!p) return p.error();
+      if (!hooks.point_at) return fail(ErrorCode::kUnsupported, "I can't point");
+      r.tasks.push_back(hooks.point_at(ic, *p));
+    } else {
+      std::string name = "dance";
+      if (dt.contains("filters")) {
+        for (const auto& t : dt["filters"].value("triples", json::array()))
+          if (t.contains("obj_text")) name = lower(leaf(t["obj_text"]));
+      }
+      if (!hooks.dance) return fail(ErrorCode::kUnsupported, "I can't dance");
+      auto d = hooks.dance(ic, name);
+      if (!d) return fail(ErrorCode::kNotFound, "I don't know the dance '" + name + "'");
+      r.tasks.push_back(d);
+    }
+    if (a.contains("stop_condition") && !r.tasks.empty())
+      r.tasks.back()->set_stop_condition(ic.resolve_condition(a["stop_condition"], "stop_condition"));
+    return r;
+  });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Interpreter
+
+Interpreter::Interpreter(std::string speaker, json lf, std::string chat, std::shared_ptr<const ActionRegistry> registry)
+    : DialogueObject("interpreter", std::move(speaker)), lf_(std::move(lf)), chat_(std::move(chat)),
+      registry_(std::move(registry)) {}
+
+namespace {
+// Runs every action's handler; returns the results or the first failure message.
+Result<std::vector<HandlerResult>> run_handlers(InterpretContext& ic, const json& actions) {
+  std::vector<HandlerResult> out;
+  for (std::size_t i = 0; i < actions.size(); ++i) {
+    const json& a = actions[i];
+    std::string type = leaf(a.value("action_type", json()));
+    const ActionHandler* h = ic.registry().find(type);
+    if (!h) return fail(ErrorCode::kUnsupported, "I don't know how to " + lower(type) + " yet.");
+    Result<HandlerResult> r = fail(ErrorCode::kFailed, "");
+    try {
+      r = (*h)(ic, a);
+    } catch (const ParseError& e) {
+      return fail(ErrorCode::kInvalidArgument, std::string("I didn't understand that: ") + e.what());
+    }
+    if (!r) return r.error();
+    out.push_back(std::move(*r));
+  }
+  return out;
+}
+
+std::optional<int> repeat_count(const json& lf) {
+  // remove_condition "N times": RUN_COUNT EQUAL N, at the top level or on the single action.
+  const json* rc = nullptr;
+  if (lf.contains("remove_condition")) rc = &lf["remove_condition"];
+  else if (lf.contains("action_sequence") && lf["action_sequence"].size() == 1 && lf["action_sequence"][0].contains("remove_condition"))
+    rc = &lf["action_sequence"][0]["remove_condition"];
+  if (!rc || !rc->is_object()) return std::nullopt;
+  const json cond = rc->value("condition", json::object());
+  const json left = cond.value("input_left", json::object()).value("value_extractor", json::object());
+  if (left.dump().find("RUN_COUNT") == std::string::npos) return std::nullopt;
+  auto n = parse_number(leaf(cond.value("input_right", json::object()).value("value_extractor", json())));
+  if (!n || *n < 1) return std::nullopt;
+  return static_cast<int>(*n);
+}
+}  // namespace
+
+dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::optional<Chat>&) {
+  dialogue::DialogueStep s;
+  s.finished = true;
+  json actions = lf_.contains("action_sequence") ? lf_["action_sequence"]
+                 : lf_.contains("action")        ? json::array({lf_["action"]})
+                                                 : json::array();
+  if (!actions.is_array() || actions.empty()) {
+    s.say.push_back("I thought you wanted me to do something, but now I don't know what.");
+    return s;
+  }
+  InterpretContext ic(ctx, *registry_, speaker(), chat_);
+  auto results = run_handlers(ic, actions);
+  if (!results) {
+    s.say.push_back(results.error().message);
+    return s;
+  }
+  std::vector<std::shared_ptr<task::Task>> tasks;
+  std::string reply, confirm;
+  for (auto& r : *results) {
+    for (auto& t : r.tasks) tasks.push_back(std::move(t));
+    if (!r.reply.empty()) reply = r.reply;
+    if (!r.confirm.empty()) confirm = r.confirm;
+    if (r.dialogue) s.push.push_back(r.dialogue);
+  }
+  if (auto n = repeat_count(lf_); n && *n > 1 && !tasks.empty()) {
+    // Each iteration interprets the actions afresh, so targets are re-resolved.
+    auto reg = registry_;
+    std::string who = speaker(), chat = chat_;
+    json acts = actions;
+    std::string name = tasks.front()->name();
+    auto first = std::make_shared<std::vector<std::shared_ptr<task::Task>>>(tasks);
+    tasks = {std::make_shared<task::Repeat>(
+        name,
+        [reg, who, chat, acts, first](AgentContext& c, int i) -> std::shared_ptr<task::Task> {
+          std::vector<std::shared_ptr<task::Task>> ts;
+          if (i == 0) {
+            ts = *first;
+          } else {
+            InterpretContext inner(c, *reg, who, chat);
+            auto rs = run_handlers(inner, acts);
+            if (!rs) return nullptr;
+            for (auto& r : *rs)
+              for (auto& t : r.tasks) ts.push_back(t);
+          }
+          if (ts.empty()) return nullptr;
+          return ts.size() == 1 ? ts.front() : std::make_shared<task::Sequence>(ts);
+        },
+        *n)};
+  }
+  if (tasks.size() > 1) tasks = {std::make_shared<task::Sequence>(tasks)};
+  if (!confirm.empty() && !tasks.empty()) {
+    s.push.push_back(std::make_shared<dialogue::ConfirmTask>(speaker(), confirm, std::move(tasks)));
+    return s;
+  }
+  s.tasks = std::move(tasks);
+  if (!reply.empty()) s.say.push_back(reply);
+  else if (!s.tasks.empty()) s.say.push_back("ok");
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// GET_MEMORY
+
+GetMemoryHandler::GetMemoryHandler(std::string speaker, json lf, std::string chat, std::shared_ptr<const ActionRegistry> registry)
+    : DialogueObject("get_memory", std::move(speaker)), lf_(std::move(lf)), chat_(std::move(chat)),
+      registry_(std::move(registry)) {}
+
+namespace {
+std::string describe_value(const json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return fmt_number(v.get<double>());
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_array() && v.size() == 3 && v[0].is_number())
+    return fmt_point({v[0].get<double>(), v[1].get<double>(), v[2].get<double>()});
+  if (v.is_array()) {
+    std::string s;
+    for (const auto& e : v) s += (s.empty() ? "" : ", ") + describe_value(e);
+    return s;
+  }
+  if (v.is_null()) return "";
+  return v.dump();
+}
+
+std::string ing(const std::string& verb) {
+  static const std::map<std::string, std::string> kIng = {
+      {"move", "moving"}, {"build", "building"}, {"destroy", "destroying"}, {"dig", "digging"},
+      {"fill", "filling"}, {"spawn", "spawning"}, {"dance", "dancing"}, {"get", "getting"},
+      {"drop", "dropping"}, {"undo", "undoing"}, {"point", "pointing"}, {"turn", "turning"},
+      {"look", "looking"}, {"copy", "copying"}, {"scout", "scouting"}, {"freebuild", "building"}};
+  auto it = kIng.find(verb);
+  return it == kIng.end() ? verb : it->second;
+}
+}  // namespace
+
+dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::optional<Chat>&) {
+  dialogue::DialogueStep s;
+  s.finished = true;
+  InterpretContext ic(ctx, *registry_, speaker(), chat_);
+  json filters = lf_.value("filters", json::object());
+  std::string mtype = leaf(filters.value("memory_type", json("REFERENCE_OBJECT")));
+  memory::QueryResult r;
+  try {
+    if (mtype == "TASKS") {
+      json f = filters;
+      // A question about tasks asks about root tasks the agent is (or was) doing.
+      r = ic.query(f);
+      std::vector<std::string> names;
+      for (NodeId id : r.ids)
+        if (auto t = ic.memory().get<memory::TaskNode>(id); t && t->parent == 0) names.push_back(t->name);
+      bool running = filters.dump().find("CURRENTLY_RUNNING") != std::string::npos;
+      if (names.empty()) {
+        s.say.push_back(running ? "I am not doing anything right now." : "I haven't done anything like that.");
+        return s;
+      }
+      std::string what = ing(lower(names.back()));
+      if (filters.contains("output") && filters["output"].is_object()) {
+        const json& attr = filters["output"].value("attribute", json());
+        if (attr.is_object() && attr.contains("task_info") && !r.values.empty() && !describe_value(r.values.back()).empty()) {
+          s.say.push_back("I am " + what + " " + describe_value(r.values.back()) + ".");
+          return s;
+        }
+        if (attr.is_string() && lower(attr.get<std::string>()) == "location" && !r.values.empty()) {
+          s.say.push_back("I am going to " + describe_value(r.values.back()) + ".");
+          return s;
+        }
+      }
+      s.say.push_back(running ? "I am " + what + "." : "I was " + what + ".");
+      return s;
+    }
+    r = ic.query(filters, {});
+  } catch (const ParseError& e) {
+    s.say.push_back(std::string("I didn't understand the question: ") + e.what());
+    return s;
+  }
+  const json output = filters.value("output", json("MEMORY"));
+  std::string out_kind = output.is_string() ? output.get<std::string>() : "ATTRIBUTE";
+  for (NodeId id : r.ids) ic.remember_referent(id);
+  if (out_kind == "COUNT") {
+    std::size_t n = r.count;
+    s.say.push_back(n == 0 ? "there are none (0)." : n == 1 ? "there is 1." : fmt::format("there are {}.", n));
+    return s;
+  }
+  if (out_kind == "ATTRIBUTE") {
+    std::vector<std::string> answers;
+    for (const auto& v : r.values) {
+      std::string d = describe_value(v);
+      if (!d.empty() && std::find(answers.begin(), answers.end(), d) == answers.end()) answers.push_back(d);
+    }
+    if (answers.empty()) {
+      s.say.push_back(r.ids.empty() ? "I don't know what you're referring to." : "I don't know.");
+      return s;
+    }
+    std::string joined;
+    for (const auto& a : answers) joined += (joined.empty() ? "" : ", ") + a;
+    s.say.push_back(joined);
+    return s;
+  }
+  if (r.ids.empty()) {
+    s.say.push_back("No, I don't see anything like that.");
+    return s;
+  }
+  std::vector<std::string> names;
+  for (NodeId id : r.ids) {
+    auto n = ic.memory().get_node(id);
+    if (!n) continue;
+    std::string name = n->name.empty() ? "" : n->name;
+    if (name.empty())
+      for (const auto& t : ic.memory().tags_of(id))
+        if (!t.empty() && t[0] != '_' && t != "VOXEL_OBJECT") {
+          name = t;
+          break;
+        }
+    if (!name.empty()) names.push_back(name);
+  }
+  s.say.push_back(names.empty() ? "Yes." : "Yes: " + names.front() + ".");
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// PUT_MEMORY
+
+PutMemoryHandler::PutMemoryHandler(std::string speaker, json lf, std::string chat, std::shared_ptr<const ActionRegistry> registry)
+    : DialogueObject("put_memory", std::move(speaker)), lf_(std::move(lf)), chat_(std::move(chat)),
+      registry_(std::move(registry)) {}
+
+dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::optional<Chat>&) {
+  dialogue::DialogueStep s;
+  s.finished = true;
+  InterpretContext ic(ctx, *registry_, speaker(), chat_);
+  json data = lf_.value("upsert", json::object()).value("memory_data", json::object());
+  std::string type = leaf(data.value("memory_type", json()));
+  if (type == "REWARD") {
+    std::string value = leaf(data.value("reward_value", json("POSITIVE")));
+    memory::Node n;
+    n.kind = memory::NodeKind::kReward;
+    n.data = {{"value", value}, {"speaker", speaker()}};
+    ic.memory().add_node(n);
+    s.say.push_back(value == "NEGATIVE" ? "I'll try to do better in the future." : "Thank you!");
+    return s;
+  }
+  if (type != "TRIPLE") {
+    s.say.push_back("I don't know how to remember that.");
+    return s;
+  }
+  json ref = {{"filters", lf_.value("filters", json::object())}};
+  auto targets = ic.resolve_reference_objects(ref, {{}, false, false});
+  if (!targets) {
+    s.say.push_back(targets.error().message);
+    return s;
+  }
+  NodeId target = targets->front();
+  auto kind = ic.memory().kind_of(target);
+  if (kind == memory::NodeKind::kLocation || kind == memory::NodeKind::kSelf) {
+    s.say.push_back("I don't know what you're referring to.");
+    return s;
+  }
+  std::string what;
+  for (const auto& t : data.value("triples", json::array())) {
+    std::string pred = leaf(t.value("pred_text", json("has_tag")));
+    std::string obj = leaf(t.value("obj_text", json()));
+    if (obj.empty()) continue;
+    ic.memory().add_triple({0, memory::TripleTerm::of(target), pred, memory::TripleTerm::of(obj), 1.0});
+    if (pred != "has_tag") ic.memory().tag(target, obj);
+    what += (what.empty() ? "" : ", ") + obj;
+  }
+  if (what.empty()) {
+    s.say.push_back("What should I remember about it?");
+    return s;
+  }
+  ic.remember_referent(target);
+  s.say.push_back("OK, I'm tagging this as '" + what + "'.");
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void install_handlers(dialogue::DialogueManager& dm, std::shared_ptr<const ActionRegistry> reg) {
+  dm.set_handler("HUMAN_GIVE_COMMAND", [reg](AgentContext&, const Chat& c, const json& lf) {
+    return std::make_shared<Interpreter>(c.speaker, lf, c.text, reg);
+  });
+  dm.set_handler("GET_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
+    return std::make_shared<GetMemoryHandler>(c.speaker, lf, c.text, reg);
+  });
+  dm.set_handler("PUT_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
+    return std::make_shared<PutMemoryHandler>(c.speaker, lf, c.text, reg);
+  });
+  dm.set_handler("GET_CAPABILITIES", [reg](AgentContext&, const Chat& c, const json&) {
+    return std::make_shared<dialogue::Capabilities>(c.speaker, reg->names());
+  });
+}
+
+}  // namespace droidlet::interpreter
