@@ -547,6 +547,9 @@ class VoxelBackend : public scenario::Backend {
   void step_world() override {}  // the body steps the world in each observe()
   json world_report() const override { return world_->report_json(); }
   json memory_report() const override { return agent_->memory_report(); }
+  json report_logical_form(const json& lf, const std::string& chat) const override {
+    return interpreter::text_leaves(lf, chat);
+  }
 
  private:
   std::shared_ptr<sim::VoxelWorld> world_;

@@ -444,7 +444,7 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
     return s;
   }
   json ref = {{"filters", lf_.value("filters", json::object())}};
-  auto targets = ic.resolve_reference_objects(ref, {{}, false, false});
+  auto targets = ic.resolve_reference_objects(ref, {{"_physical_object"}, false, false});
   if (!targets) {
     s.say.push_back(targets.error().message);
     return s;
@@ -475,15 +475,61 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
 
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+bool is_span(const json& j) {
+  return j.is_array() && j.size() == 2 && j[0].is_number_integer() && j[1].is_array() && j[1].size() == 2 &&
+         j[1][0].is_number_integer() && j[1][1].is_number_integer();
+}
+
+json leaves(const json& j, const std::vector<std::string>& words) {
+  if (is_span(j)) {
+    if (words.empty()) return "";
+    long n = static_cast<long>(words.size());
+    long l = std::clamp<long>(j[1][0].get<long>(), 0, n - 1), r = std::clamp<long>(j[1][1].get<long>(), 0, n - 1);
+    if (r < l) r = l;
+    std::string out;
+    for (long i = l; i <= r; ++i) out += (out.empty() ? "" : " ") + words[static_cast<std::size_t>(i)];
+    return out;
+  }
+  if (j.is_object()) {
+    if (j.size() == 1 && j.contains("fixed_value")) return leaves(j["fixed_value"], words);
+    json out = json::object();
+    for (const auto& [k, v] : j.items()) out[k] = leaves(v, words);
+    return out;
+  }
+  if (j.is_array()) {
+    json out = json::array();
+    for (const auto& v : j) out.push_back(leaves(v, words));
+    return out;
+  }
+  return j;
+}
+}  // namespace
+
+json text_leaves(const json& lf, const std::string& chat) {
+  std::vector<std::string> words;
+  std::string w;
+  for (char c : chat) {
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      if (!w.empty()) words.push_back(std::move(w));
+      w.clear();
+    } else {
+      w.push_back(c);
+    }
+  }
+  if (!w.empty()) words.push_back(std::move(w));
+  return leaves(lf, words);
+}
+
 void install_handlers(dialogue::DialogueManager& dm, std::shared_ptr<const ActionRegistry> reg) {
   dm.set_handler("HUMAN_GIVE_COMMAND", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<Interpreter>(c.speaker, lf, c.text, reg);
+    return std::make_shared<Interpreter>(c.speaker, text_leaves(lf, c.text), c.text, reg);
   });
   dm.set_handler("GET_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<GetMemoryHandler>(c.speaker, lf, c.text, reg);
+    return std::make_shared<GetMemoryHandler>(c.speaker, text_leaves(lf, c.text), c.text, reg);
   });
   dm.set_handler("PUT_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<PutMemoryHandler>(c.speaker, lf, c.text, reg);
+    return std::make_shared<PutMemoryHandler>(c.speaker, text_leaves(lf, c.text), c.text, reg);
   });
   dm.set_handler("GET_CAPABILITIES", [reg](AgentContext&, const Chat& c, const json&) {
     return std::make_shared<dialogue::Capabilities>(c.speaker, reg->names());

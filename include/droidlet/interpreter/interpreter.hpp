@@ -155,6 +155,10 @@ std::optional<double> parse_number(const std::string& text);
 /// UP, DOWN); nullopt for others.
 std::optional<Eigen::Vector3d> direction_vector(const std::string& direction, double yaw);
 
+/// The logical form with text leaves: spans `[sentence, [start, end]]` replaced by the words of
+/// the chat (whitespace tokens, indices clamped as droidlet does), `{"fixed_value": v}` by v.
+nlohmann::json text_leaves(const nlohmann::json& logical_form, const std::string& chat);
+
 /// The HUMAN_GIVE_COMMAND dialogue object: runs each action of the sequence through its handler.
 class Interpreter : public dialogue::DialogueObject {
  public:
