@@ -39,3 +39,12 @@ add_test(NAME "install: consumer project builds and runs against the install tre
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
 set_tests_properties("install: consumer project builds and runs against the install tree"
                      PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# The dsl module's logical forms against droidlet's JSON schema (DROIDLET_DSL_SCHEMA_DIR, read in
+# place, never copied); prints a skip line and passes when the variable is unset.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND TARGET droidlet_test_dsl)
+  add_test(NAME "dsl: logical forms validate against droidlet's schema"
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dsl/test_schema.py
+                   $<TARGET_FILE:droidlet_test_dsl> ${CMAKE_CURRENT_BINARY_DIR}/dsl_logical_forms.jsonl)
+endif()

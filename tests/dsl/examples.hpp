@@ -13,7 +13,7 @@ struct Example {
   const char* chat;          // pre-processed chat (current turn)
   const char* json;          // canonical kSpans JSON
   bool schema_valid_spans;   // droidlet's schema accepts the span form
-  bool schema_valid_text;    // ... and the text form (the schema's oneOf rejects some bare fixed values)
+  bool schema_valid_text;    // ... and the text form (the schema's oneOf rejects a bare fixed author)
 };
 
 inline const std::vector<Example>& examples() {
@@ -89,7 +89,7 @@ inline const std::vector<Example>& examples() {
        true, true},
       {"turn (body_turn with a fixed angle)", "turn right",
        R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DANCE","dance_type":{"body_turn":{"relative_yaw":{"fixed_value":"-90"}}}}]})",
-       true, false},
+       true, true},
       {"look at a location", "look at the cube",
        R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DANCE","dance_type":{"look_turn":{"location":{"reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":[0,[3,3]]}]}}}}}}]})",
        true, true},
@@ -160,7 +160,7 @@ inline const std::vector<Example>& examples() {
        true, true},
       {"get_memory: nested subject query", "what is on the table",
        R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"NAME"},"triples":[{"pred_text":"on","obj":{"triples":[{"pred_text":"has_name","obj_text":[0,[4,4]]}]}}]}})",
-       true, true},
+       false, false},  // the schema requires obj_text/subj_text on every triple
       {"put_memory: reward", "good job",
        R"({"dialogue_type":"PUT_MEMORY","upsert":{"memory_data":{"memory_type":"REWARD","reward_value":"POSITIVE"}}})",
        true, true},
