@@ -877,6 +877,10 @@ Action read_action(json j, const std::string& path) {
   return a;
 }
 
+bool is_composite(const json& j) {
+  return j.is_object() && j.contains("action_type") && j["action_type"] == "COMPOSITE_ACTION";
+}
+
 MemoryData read_memory_data(const json& j, const std::string& path) {
   expect_object(j, path);
   check_keys(j, path, {"memory_type", "reward_value", "triples"});
@@ -908,13 +912,13 @@ LogicalForm parse_logical_form(const nlohmann::json& j) {
       if (seq.empty()) fail("action_sequence", "expected at least one action");
       for (std::size_t i = 0; i < seq.size(); ++i) {
         const std::string p = at_index("action_sequence", i);
-        if (seq[i].is_object() && seq[i].value("action_type", "") == "COMPOSITE_ACTION") fail(at_key(p, "action_type"), "COMPOSITE_ACTION cannot nest");
+        if (is_composite(seq[i])) fail(at_key(p, "action_type"), "COMPOSITE_ACTION cannot nest");
         lf.action_sequence.push_back(read_action(seq[i], p));
       }
     } else if (j.contains("action")) {
       // legacy single action (or COMPOSITE_ACTION holding a sequence)
       const json& a = j["action"];
-      if (a.is_object() && a.value("action_type", "") == "COMPOSITE_ACTION") {
+      if (is_composite(a)) {
         if (!a.contains("action_sequence") || !a["action_sequence"].is_array())
           fail("action.action_sequence", "COMPOSITE_ACTION needs a list of actions");
         for (std::size_t i = 0; i < a["action_sequence"].size(); ++i)
