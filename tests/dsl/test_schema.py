@@ -43,9 +43,13 @@ def main():
         warnings.simplefilter("ignore", DeprecationWarning)
         resolver = jsonschema.RefResolver.from_schema(root, store=store)
         validator = jsonschema.Draft7Validator(root, resolver=resolver)
+        if validator.is_valid({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "MODIFY"}]}):
+            failures_setup = "the schema accepts an unknown action type; it was not loaded correctly"
+            print("FAIL:", failures_setup)
+            return 1
 
         failures = []
-        counts = {"valid": 0, "invalid as expected": 0}
+        counts = {"valid": 0, "invalid as expected": 0, "data kept valid": 0, "data invalid before and after": 0}
         with open(forms_path) as f:
             records = [json.loads(line) for line in f if line.strip()]
         for r in records:
@@ -54,6 +58,15 @@ def main():
             except jsonschema.exceptions.RefResolutionError as e:  # the schema's own dangling refs
                 errors = [e]
             valid = not errors
+            if "original" in r:  # a record of droidlet's data: canonicalising must keep it valid
+                if validator.is_valid(r["original"]):
+                    if valid:
+                        counts["data kept valid"] += 1
+                    else:
+                        failures.append(f'{r["name"]}: valid as given but not canonicalised: {errors[0].message[:200]}')
+                else:
+                    counts["data invalid before and after" if not valid else "data kept valid"] += 1
+                continue
             if valid != r["expect_valid"]:
                 detail = "; ".join(getattr(e, "message", str(e))[:200] for e in errors[:2]) or "schema accepts it"
                 failures.append(f'{r["name"]} ({r["style"]}): expected {"valid" if r["expect_valid"] else "invalid"}: {detail}')
@@ -61,7 +74,9 @@ def main():
                 counts["valid" if valid else "invalid as expected"] += 1
 
     print(f"{len(records)} logical forms: {counts['valid']} valid, {counts['invalid as expected']} invalid as expected "
-          f"(MODIFY/DROP, conditions the schema types too narrowly, bare fixed values its oneOf rejects)")
+          f"(MODIFY/DROP, conditions the schema types too narrowly, bare fixed values its oneOf rejects); "
+          f"droidlet data: {counts['data kept valid']} valid after canonicalising, "
+          f"{counts['data invalid before and after']} invalid as given and after")
     if len(records) < 50:
         failures.append(f"only {len(records)} forms were exported")
     for failure in failures:

@@ -3,7 +3,10 @@
 // DROIDLET_DSL_FORMS_OUT (set by that script); without it this test only checks the forms.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <vector>
 #include <fstream>
 #include <string>
 
@@ -32,6 +35,30 @@ TEST_CASE("canonical forms of every example, both styles, for the schema check",
                      {"logical_form", dsl::to_json(lf, dsl::JsonStyle::kSpans)}});
   }
   CHECK(lines.size() == 2 * dsl_test::examples().size() + dsl_test::legacy_examples().size());
+  // A sample of droidlet's own HEAD records: canonicalising must never make a valid form invalid.
+  if (const char* dir = std::getenv("DROIDLET_NSP_DATA_DIR")) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(fs::path(dir) / "templated"))
+      if (entry.path().extension() == ".jsonl") files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    files.push_back(fs::path(dir) / "annotated.jsonl");
+    std::size_t index = 0;
+    for (const auto& path : files) {
+      std::ifstream in(path);
+      std::string line;
+      while (std::getline(in, line)) {
+        const json r = json::parse(line);
+        if (r.contains("kind") && r["kind"] != "command") continue;
+        if (r.contains("format") && r["format"] != "head_spans" && r["format"] != "head_resolved_text") continue;
+        if (index++ % 20 != 0 && !r.contains("format")) continue;  // every human record, 1 in 20 templated
+        const auto lf = dsl::parse_logical_form(r["logical_form"]);
+        lines.push_back({{"name", path.filename().string() + ": " + r["utterance"].get<std::string>()},
+                         {"style", "spans"}, {"original", r["logical_form"]},
+                         {"logical_form", dsl::to_json(lf, dsl::JsonStyle::kSpans)}});
+      }
+    }
+  }
   const char* out = std::getenv("DROIDLET_DSL_FORMS_OUT");
   if (!out) {
     SUCCEED("DROIDLET_DSL_FORMS_OUT is not set; the forms are not written");
