@@ -893,6 +893,16 @@ MemoryData read_memory_data(const json& j, const std::string& path) {
 
 }  // namespace
 
+LogicalForm read_logical_form(std::string_view json_text) {
+  json j;
+  try {
+    j = json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    throw ParseError("invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
+  }
+  return parse_logical_form(j);
+}
+
 Filters parse_filters(const nlohmann::json& json, const std::string& path) { return read_filters(json, path, "DISALLOWED"); }
 
 LogicalForm parse_logical_form(const nlohmann::json& j) {

@@ -85,3 +85,17 @@ TEST_CASE("JSON that is not a logical form is rejected with a message") {
   CHECK_THROWS_WITH(dsl::parse_logical_form(json::parse(R"({"dialogue_type":5})")),
                     "dialogue_type: expected a string, got a number");
 }
+
+TEST_CASE("logical forms read from text: syntax errors name the byte") {
+  CHECK(dsl::read_logical_form(R"({"dialogue_type":"NOOP"})").dialogue_type == dsl::DialogueType::kNoop);
+  try {
+    dsl::read_logical_form(R"({"dialogue_type":"NOOP")");
+    FAIL("no error");
+  } catch (const droidlet::ParseError& e) {
+    CHECK(std::string(e.what()).rfind("invalid JSON at byte 24: ", 0) == 0);
+  }
+  CHECK_THROWS_AS(dsl::read_logical_form(""), droidlet::ParseError);
+  CHECK_THROWS_AS(dsl::read_logical_form("\xff\xfe"), droidlet::ParseError);
+  CHECK_THROWS_WITH(dsl::read_logical_form(R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"MOVE","location":{"relative_direction":"LEFTT"}}]})"),
+                    R"(action_sequence[0].location.relative_direction: unknown value "LEFTT")");
+}

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -307,6 +308,10 @@ enum class JsonStyle {
 /// Reads a logical form (HEAD, or the legacy forms of docs/dsl.md). Throws droidlet::ParseError
 /// whose message starts with the JSON path of the offending value.
 LogicalForm parse_logical_form(const nlohmann::json& json);
+
+/// Reads a logical form from JSON text (one line of a `utterance|json` table, a JSONL record);
+/// a JSON syntax error is a droidlet::ParseError naming the byte offset.
+LogicalForm read_logical_form(std::string_view json_text);
 
 /// Reads a FILTERS dict alone (memory queries); errors name paths under `path`.
 Filters parse_filters(const nlohmann::json& json, const std::string& path = "filters");
