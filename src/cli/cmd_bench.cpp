@@ -9,6 +9,7 @@ namespace droidlet::cli {
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+      {"parser", "semantic parser exact match and latency on a JSONL file", bench_parser},
   };
   return kBenches;
 }

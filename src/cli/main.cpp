@@ -17,6 +17,8 @@ const std::vector<Command>& commands() {
       {"demo", "run the demo agent and say what it did", cmd_demo},
       {"components", "list registered component types as JSON", cmd_components},
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
+      {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
+      {"nlu", "language tools: nlu generate --n N --seed S", cmd_nlu},
   };
   return kCommands;
 }

@@ -1,0 +1,44 @@
+#pragma once
+/// @file The project's own template generator: (utterance, HEAD logical form) pairs for every
+/// action and dialogue type, composites, counts, conditions and multi-turn dialogues.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace droidlet::nlu {
+
+/// One generated pair. Spans in `logical_form` index the whitespace tokens of the turns
+/// (sentence 0 = `utterance`, sentence 1 = the last entry of `history`, ...).
+struct GeneratedExample {
+  std::string utterance;                ///< the current turn, pre-tokenised (single spaces)
+  std::vector<std::string> history;     ///< earlier turns, oldest first (empty for one turn)
+  nlohmann::json logical_form;          ///< span form, fixed values wrapped
+  std::string kind;                     ///< template family: "build", "composite", "multi_turn", ...
+};
+
+/// Deterministic for a seed: the same seed gives the same sequence on every platform (own
+/// integer sampling, no std distributions).
+class TemplateGenerator {
+ public:
+  /// Starts the pseudo-random sequence at `seed`.
+  explicit TemplateGenerator(std::uint64_t seed);
+  /// The next pair, cycling through every template family so small n covers all of them.
+  GeneratedExample next();
+  /// `n` pairs.
+  std::vector<GeneratedExample> generate(std::size_t n);
+  /// Every template family name, in the order next() visits them.
+  static const std::vector<std::string>& kinds();
+
+ private:
+  std::mt19937_64 rng_;
+  std::size_t counter_ = 0;
+};
+
+/// The JSON Lines record `nlu generate` prints: {"utterance", "logical_form"} (+ "history").
+nlohmann::json to_record(const GeneratedExample& example);
+
+}  // namespace droidlet::nlu

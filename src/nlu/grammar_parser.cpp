@@ -1,0 +1,856 @@
+// "nlu/grammar": a rule parser over the pre-processed tokens. Clause = optional politeness
+// prefix, a verb from the action lexicon, then noun phrases and location phrases whose words
+// are classified by small vocabularies (colours, sizes, materials, generic nouns). It is the
+// strong, predictable parser for the commands the agents need; anything it cannot read is NOOP.
+#include <algorithm>
+#include <cctype>
+#include <optional>
+#include <set>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "droidlet/nlu/semantic_parser.hpp"
+#include "nlu/grammar.hpp"
+#include "nlu/text.hpp"
+
+namespace droidlet::nlu {
+namespace {
+
+using nlohmann::json;
+using Words = std::unordered_set<std::string>;
+
+const Words kColours = {"red", "blue", "green", "yellow", "orange", "purple", "pink", "black", "white", "grey",
+                        "gray", "brown", "cyan", "magenta", "silver", "violet", "golden", "turquoise", "beige"};
+const Words kSizes = {"tiny", "small", "little", "big", "large", "huge", "gigantic", "giant", "enormous", "medium",
+                      "massive", "short", "tall", "long", "wide", "thin", "thick", "narrow", "mini", "colossal",
+                      "humongous", "biggest", "smallest", "largest", "tallest", "miniature", "sized", "microscopic"};
+const Words kIntensifiers = {"very", "really", "super", "extremely", "quite", "so", "fairly", "pretty"};
+const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "glass", "sand", "cobblestone", "brick",
+                          "bricks", "diamond", "emerald", "wool", "plank", "planks", "oak", "spruce", "birch",
+                          "granite", "obsidian", "clay", "ice", "snow", "concrete", "quartz", "lapis", "redstone",
+                          "coal", "gravel", "netherrack", "marble", "cobble", "sandstone", "terracotta", "lava",
+                          "water", "bedrock", "mud", "copper", "steel", "golden"};
+const Words kGeneric = {"thing", "things", "object", "objects", "structure", "structures", "shape", "shapes", "one",
+                        "ones", "stuff", "building", "buildings", "item", "items", "block", "blocks"};
+const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens", "horse", "horses", "zombie",
+                     "zombies", "skeleton", "skeletons", "creeper", "creepers", "spider", "spiders", "wolf", "wolves",
+                     "cat", "cats", "rabbit", "rabbits", "llama", "llamas", "villager", "villagers", "bee", "bees",
+                     "fox", "foxes", "enderman", "endermen", "mooshroom", "mooshrooms", "ocelot", "ocelots",
+                     "parrot", "parrots", "squid", "bat", "bats", "dog", "dogs", "goat", "goats", "mob", "mobs",
+                     "animal", "animals", "slime", "slimes", "witch", "witches", "donkey", "donkeys", "mule"};
+const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+                            "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+                            "eighteen", "nineteen", "twenty", "thirty", "forty", "fifty", "sixty", "seventy",
+                            "eighty", "ninety", "hundred", "dozen"};
+const Words kVagueCounts = {"few", "several", "many", "some", "couple"};
+const Words kUnits = {"steps", "step", "blocks", "block", "meters", "meter", "metres", "metre", "spaces", "space",
+                      "feet", "foot", "squares", "square", "units", "unit", "m"};
+const Words kDemonstratives = {"that", "this", "those", "these", "it", "them"};
+
+bool is_int(const std::string& w) {
+  std::size_t i = (w.size() > 1 && (w[0] == '-' || w[0] == '+')) ? 1 : 0;
+  if (i >= w.size()) return false;
+  for (; i < w.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(w[i]))) return false;
+  return true;
+}
+bool is_count_word(const std::string& w) { return is_int(w) || kNumberWords.count(w) > 0; }
+
+json sp(int s, int e) { return json::array({0, json::array({s, e})}); }
+json fixed(const std::string& v) { return {{"fixed_value", v}}; }
+json special(const std::string& v) { return {{"special_reference", fixed(v)}}; }
+json triple(const std::string& pred, int s, int e) { return {{"pred_text", pred}, {"obj_text", sp(s, e)}}; }
+
+// One direction cue: the words, the relative_direction, and whether a landmark follows.
+struct Cue {
+  std::vector<std::string> words;
+  const char* direction;  // nullptr: plain "to/at"
+};
+const std::vector<Cue>& cues() {
+  static const std::vector<Cue> k = {
+      {{"to", "the", "left", "of"}, "LEFT"},   {{"on", "the", "left", "of"}, "LEFT"},
+      {{"to", "the", "right", "of"}, "RIGHT"}, {{"on", "the", "right", "of"}, "RIGHT"},
+      {{"towards", "the", "left", "of"}, "LEFT"}, {{"towards", "the", "right", "of"}, "RIGHT"},
+      {{"in", "front", "of"}, "FRONT"},        {{"in", "the", "front", "of"}, "FRONT"},
+      {{"on", "top", "of"}, "UP"},             {{"in", "back", "of"}, "BACK"},
+      {{"at", "the", "back", "of"}, "BACK"},   {{"in", "the", "middle", "of"}, "BETWEEN"},
+      {{"in", "between"}, "BETWEEN"},          {{"between"}, "BETWEEN"},
+      {{"away", "from"}, "AWAY"},              {{"next", "to"}, "NEAR"},
+      {{"close", "to"}, "NEAR"},               {{"near"}, "NEAR"},
+      {{"nearby"}, "NEAR"},                    {{"beside"}, "NEAR"},
+      {{"left", "of"}, "LEFT"},                {{"right", "of"}, "RIGHT"},
+      {{"to", "the", "left"}, "LEFT"},         {{"to", "the", "right"}, "RIGHT"},
+      {{"to", "your", "left"}, "LEFT"},        {{"to", "your", "right"}, "RIGHT"},
+      {{"to", "my", "left"}, "LEFT"},          {{"to", "my", "right"}, "RIGHT"},
+      {{"behind"}, "BACK"},                    {{"above"}, "UP"},
+      {{"over"}, "UP"},                        {{"below"}, "DOWN"},
+      {{"under"}, "DOWN"},                     {{"underneath"}, "DOWN"},
+      {{"beneath"}, "DOWN"},                   {{"inside", "of"}, "INSIDE"},
+      {{"inside"}, "INSIDE"},                  {{"within"}, "INSIDE"},
+      {{"outside", "of"}, "OUTSIDE"},          {{"outside"}, "OUTSIDE"},
+      {{"around"}, "AROUND"},                  {{"left"}, "LEFT"},
+      {{"right"}, "RIGHT"},                    {{"forward"}, "FRONT"},
+      {{"forwards"}, "FRONT"},                 {{"ahead"}, "FRONT"},
+      {{"backward"}, "BACK"},                  {{"backwards"}, "BACK"},
+      {{"back"}, "BACK"},                      {{"up"}, "UP"},
+      {{"upwards"}, "UP"},                     {{"down"}, "DOWN"},
+      {{"downwards"}, "DOWN"},                 {{"towards"}, nullptr},
+      {{"toward"}, nullptr},                   {{"to"}, nullptr},
+      {{"at"}, nullptr},                       {{"in"}, "INSIDE"},
+      {{"on"}, "UP"},                          {{"by"}, "NEAR"},
+  };
+  return k;
+}
+
+class Parser {
+ public:
+  explicit Parser(std::vector<std::string> tokens) : t_(std::move(tokens)) {}
+
+  json run() {
+    int b = 0, e = static_cast<int>(t_.size());
+    while (e > b && is_punct(t_[e - 1])) --e;
+    while (b < e && is_punct(t_[b])) ++b;
+    if (b >= e || e - b > 60) return noop();
+    if (auto r = reward(b, e)) return *r;
+    if (auto q = question(b, e)) return *q;
+    if (auto p = put_memory(b, e)) return *p;
+    return command(b, e);
+  }
+
+ private:
+  std::vector<std::string> t_;
+
+  static bool is_punct(const std::string& w) {
+    return w.size() == 1 && std::ispunct(static_cast<unsigned char>(w[0])) && w != "-";
+  }
+  bool at(int i, int e, const char* w) const { return i < e && t_[i] == w; }
+  bool in(int i, int e, const Words& ws) const { return i < e && ws.count(t_[i]) > 0; }
+  bool seq(int i, int e, const std::vector<std::string>& ws) const {
+    if (i + static_cast<int>(ws.size()) > e) return false;
+    for (std::size_t k = 0; k < ws.size(); ++k)
+      if (t_[i + k] != ws[k]) return false;
+    return true;
+  }
+  // The whole range [b, e) equals `ws`.
+  bool exactly(int b, int e, const std::vector<std::string>& ws) const {
+    return e - b == static_cast<int>(ws.size()) && seq(b, e, ws);
+  }
+  static json hgc(json actions) {
+    return {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", std::move(actions)}};
+  }
+
+  // ---- rewards, questions, statements ------------------------------------------------------
+  std::optional<json> reward(int b, int e) const {
+    static const std::vector<std::vector<std::string>> kPos = {
+        {"good", "job"}, {"great", "job"}, {"nice", "job"}, {"well", "done"}, {"good", "work"},
+        {"great", "work"}, {"nice", "work"}, {"good", "bot"}, {"good", "boy"}, {"awesome"}, {"excellent"},
+        {"perfect"}, {"nicely", "done"}, {"that", "is", "good"}, {"that", "was", "good"}, {"good", "job", "bot"}};
+    static const std::vector<std::vector<std::string>> kNeg = {
+        {"bad", "job"}, {"bad", "bot"}, {"wrong"}, {"that", "is", "wrong"}, {"that", "'s", "wrong"},
+        {"that", "was", "wrong"}, {"terrible"}, {"not", "good"}, {"poor", "job"}, {"bad", "work"}};
+    for (const auto& p : kPos)
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
+                                        {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
+    for (const auto& p : kNeg)
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
+                                        {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "NEGATIVE"}}}}}};
+    return std::nullopt;
+  }
+
+  std::optional<json> question(int b, int e) {
+    if (seq(b, e, {"what", "can", "you", "do"}) || seq(b, e, {"what", "are", "your", "capabilities"}))
+      return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
+    if (seq(b, e, {"how", "many"})) {
+      int s = b + 2, x = e;
+      for (const auto& tail : std::vector<std::vector<std::string>>{
+               {"are", "there"}, {"do", "you", "see"}, {"can", "you", "see"}, {"are", "here"}, {"exist"}, {"there", "are"}}) {
+        int n = static_cast<int>(tail.size());
+        if (x - n > s && seq(x - n, x, tail)) { x -= n; break; }
+      }
+      auto f = noun_phrase(s, x, Kind::kRef);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = "COUNT";
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    static const std::unordered_map<std::string, std::string> kAttr = {
+        {"color", "COLOUR"}, {"colour", "COLOUR"}, {"size", "SIZE"}, {"name", "NAME"}};
+    if (at(b, e, "what") && b + 2 < e && kAttr.count(t_[b + 1]) && (t_[b + 2] == "is" || t_[b + 2] == "are")) {
+      auto f = ref_filters(b + 3, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    if (seq(b, e, {"what", "are", "you", "doing"}) || seq(b, e, {"what", "are", "you", "building"})) {
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "TASKS"},
+                               {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
+                               {"output", {{"attribute", "NAME"}}}}}};
+    }
+    if (at(b, e, "what") && b + 1 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
+      auto f = ref_filters(b + 2, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", "NAME"}};
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    return std::nullopt;
+  }
+
+  std::optional<json> put_memory(int b, int e) {
+    // "that is fluffy", "this is a tower"
+    if (in(b, e, {"that", "this", "it"}) && b + 2 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
+      int s = b + 2;
+      if (at(s, e, "a") || at(s, e, "an") || at(s, e, "the")) ++s;
+      if (s >= e) return std::nullopt;
+      for (int i = s; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
+      return json{{"dialogue_type", "PUT_MEMORY"},
+                  {"filters", {{"contains_coreference", "yes"}}},
+                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
+    }
+    // "tag that as fluffy", "label the cube with red"
+    if (in(b, e, {"tag", "label", "call", "name"})) {
+      for (int k = b + 2; k < e; ++k) {
+        if (t_[k] == "as" || t_[k] == "with") {
+          auto f = ref_filters(b + 1, k);
+          if (!f || k + 1 >= e) return std::nullopt;
+          int s = k + 1;
+          if (at(s, e, "a") || at(s, e, "an")) ++s;
+          if (s >= e) return std::nullopt;
+          return json{{"dialogue_type", "PUT_MEMORY"},
+                      {"filters", *f},
+                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
+        }
+      }
+    }
+    return std::nullopt;
+  }
+
+  // ---- commands ----------------------------------------------------------------------------
+  int strip_prefix(int b, int e) const {
+    static const std::vector<std::vector<std::string>> kPrefixes = {
+        {"can", "you"}, {"could", "you"}, {"would", "you"}, {"will", "you"}, {"please"}, {"help", "me"},
+        {"let", "'s"}, {"lets"}, {"i", "want", "you", "to"}, {"i", "need", "you", "to"}, {"i", "would", "like", "you", "to"},
+        {"you", "should"}, {"go", "ahead", "and"}, {"try", "to"}, {"now"}, {"just"}, {"bot"}, {"hey"}, {"okay"}, {"ok"},
+        {"you", "need", "to"}, {"you", "have", "to"}, {"you", "must"}};
+    bool changed = true;
+    while (changed) {
+      changed = false;
+      for (const auto& p : kPrefixes) {
+        int n = static_cast<int>(p.size());
+        if (e - b > n && seq(b, e, p)) { b += n; changed = true; }
+        if (b < e && t_[b] == ",") ++b;
+      }
+    }
+    return b;
+  }
+  int strip_suffix(int b, int e) const {
+    bool changed = true;
+    while (changed && e > b + 1) {
+      changed = false;
+      if (t_[e - 1] == "please" || t_[e - 1] == "now" || t_[e - 1] == ",") { --e; changed = true; }
+      else if (e - 2 > b && t_[e - 2] == "for" && t_[e - 1] == "me") { e -= 2; changed = true; }
+    }
+    return e;
+  }
+
+  json command(int b, int e) {
+    std::vector<std::pair<int, int>> clauses;
+    int start = b;
+    for (int i = b + 1; i < e; ++i) {
+      int skip = 0;
+      if (seq(i, e, {"and", "then"})) skip = 2;
+      else if (seq(i, e, {",", "then"})) skip = 2;
+      else if (seq(i, e, {"then"})) skip = 1;
+      else if (seq(i, e, {"and"}) && i + 1 < e && starts_clause(i + 1, e)) skip = 1;
+      else if (seq(i, e, {",", "and"}) && i + 2 < e) skip = 2;
+      if (skip && i + skip < e && starts_clause(i + skip, e)) {
+        clauses.emplace_back(start, i);
+        start = i + skip;
+        i = start;
+      }
+    }
+    clauses.emplace_back(start, e);
+    json actions = json::array();
+    json top_remove;
+    for (auto [cb, ce] : clauses) {
+      cb = strip_prefix(cb, ce);
+      ce = strip_suffix(cb, ce);
+      json removal;
+      auto a = action(cb, ce, removal);
+      if (!a) return noop();
+      if (!removal.is_null()) {
+        if (clauses.size() == 1) top_remove = removal;
+        else (*a)["remove_condition"] = removal;
+      }
+      actions.push_back(*a);
+    }
+    json out = hgc(actions);
+    if (!top_remove.is_null()) out["remove_condition"] = top_remove;
+    return out;
+  }
+
+  bool starts_clause(int i, int e) const {
+    int s = strip_prefix(i, e);
+    return verb_of(s, e).has_value();
+  }
+
+  struct Verb {
+    std::string type;  // action type, or COPY
+    int length;
+  };
+  std::optional<Verb> verb_of(int i, int e) const {
+    static const std::vector<std::pair<std::vector<std::string>, std::string>> kVerbs = {
+        {{"make", "a", "copy", "of"}, "COPY"}, {{"make", "copies", "of"}, "COPY"}, {{"make", "another", "one", "of"}, "COPY"},
+        {{"make", "another", "of"}, "COPY"}, {{"build", "another", "one", "of"}, "COPY"}, {{"copy"}, "COPY"},
+        {{"replicate"}, "COPY"}, {{"duplicate"}, "COPY"}, {{"clone"}, "COPY"}, {{"reproduce"}, "COPY"},
+        {{"pick", "up"}, "GET"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
+        {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
+        {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
+        {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
+        {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"},
+        {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
+        {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
+        {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
+        {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
+        {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
+        {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
+        {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
+        {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
+        {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
+        {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
+        {{"look"}, "LOOK"}, {{"point"}, "POINT"}, {{"face"}, "LOOK"}, {{"wave"}, "DANCE"}, {{"dance"}, "DANCE"},
+        {{"jump"}, "DANCE"}, {{"hop"}, "DANCE"}, {{"fly"}, "DANCE"}, {{"spin"}, "DANCE"}, {{"nod"}, "DANCE"},
+        {{"shake"}, "DANCE"}, {{"bounce"}, "DANCE"}, {{"wiggle"}, "DANCE"}, {{"wobble"}, "DANCE"}};
+    for (const auto& [ws, type] : kVerbs)
+      if (seq(i, e, ws)) return Verb{type, static_cast<int>(ws.size())};
+    return std::nullopt;
+  }
+
+  // Pulls "N times" off the end of [b, e) into a RUN_COUNT remove condition.
+  int take_times(int b, int e, json& removal) const {
+    if (e - b >= 3 && t_[e - 1] == "times") {
+      int k = e - 2;
+      while (k > b && is_count_word(t_[k - 1])) --k;
+      if (is_count_word(t_[k]) && k > b) {
+        removal = {{"condition_type", "COMPARATOR"},
+                   {"condition", {{"comparison_type", "EQUAL"},
+                                  {"input_left", {{"filters", {{"output", {{"attribute", "RUN_COUNT"}}}, {"special", fixed("THIS")}}}}},
+                                  {"input_right", {{"value", sp(k, e - 2)}}}}}};
+        return k;
+      }
+    }
+    return e;
+  }
+  // "until you find dirt" at the end of [b, e).
+  int take_until(int b, int e, json& stop) const {
+    for (int k = b; k + 3 < e; ++k) {
+      if (t_[k] == "until" && t_[k + 1] == "you" && in(k + 2, e, {"find", "see", "reach", "hit", "get"})) {
+        int s = k + 3;
+        if (at(s, e, "some") || at(s, e, "a") || at(s, e, "the")) ++s;
+        if (s >= e) return e;
+        stop = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", sp(s, e - 1)}};
+        return k;
+      }
+    }
+    return e;
+  }
+
+  std::optional<json> action(int b, int e, json& removal) {
+    auto v = verb_of(b, e);
+    if (!v) return std::nullopt;
+    int a = b + v->length;
+    const std::string& type = v->type;
+    if (type == "STOP" || type == "RESUME" || type == "UNDO") {
+      json out = {{"action_type", type}};
+      int s = a;
+      if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
+        if (s + 1 == e) return out;
+        if (seq(s, e, {"what", "you", "did"}) || seq(s, e, {"what", "you", "just", "did"})) return out;
+      }
+      if (at(s, e, "the") && s + 1 < e) ++s;
+      if (s < e) {
+        for (int i = s; i < e; ++i)
+          if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
+        if (e - s > 4) return std::nullopt;
+        out["target_action_type"] = sp(s, e - 1);
+      }
+      return out;
+    }
+    if (type == "TURN") return turn(a, e);
+    if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
+    json stop;
+    e = take_until(a, e, stop);
+    if (type == "MOVE" || type == "DANCE" || type == "FOLLOW") e = take_times(a, e, removal);
+    json out;
+    if (type == "MOVE") {
+      out = {{"action_type", "MOVE"}};
+      if (at(a, e, "back") && a + 1 < e) ++a;  // "come back here"
+      if (a < e) {
+        auto loc = location(a, e, "MOVE");
+        if (!loc) return std::nullopt;
+        out["location"] = *loc;
+      }
+    } else if (type == "FOLLOW") {
+      auto ref = reference(a, e, "MOVE");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
+    } else if (type == "DANCE") {
+      out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
+      if (a < e) {
+        int x = e;
+        const char* rot = nullptr;
+        if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
+        else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) { rot = "ANTICLOCKWISE"; --x; }
+        if (x > a) {
+          auto loc = location(a, x, "DANCE");
+          if (!loc) return std::nullopt;
+          if (rot) (*loc)["relative_direction"] = rot;
+          out["location"] = *loc;
+        } else if (rot) {
+          return std::nullopt;
+        }
+      }
+    } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
+      if (type == "BUILD" && a < e && kMobs.count(t_[e - 1]) && !in(a, e, {"a", "an"})) {
+        // "create 3 pigs": a mob is spawned, not built
+        return spawn(a, e);
+      }
+      if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
+        // "build another one of that" handled as copy below
+      }
+      int k = split_location(a, e);
+      out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
+      if (type == "COPY") {
+        if (k > a) {
+          auto ref = reference(a, k, "COPY");
+          if (!ref) return std::nullopt;
+          out["reference_object"] = *ref;
+        } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
+          // "copy where I am looking to here"
+          int w = a + 4;
+          out["reference_object"] = {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
+          k = w;
+        } else {
+          return std::nullopt;
+        }
+      } else if (k > a) {
+        auto sch = noun_phrase(a, k, type == "DIG" ? Kind::kDig : Kind::kSchematic);
+        if (!sch) return std::nullopt;
+        out["schematic"] = {{"filters", *sch}};
+      } else if (type == "DIG") {
+        // bare "dig": nothing to add
+      } else {
+        return std::nullopt;
+      }
+      if (k < e) {
+        auto loc = location(k, e, type == "COPY" ? "COPY" : type);
+        if (!loc) return std::nullopt;
+        out["location"] = *loc;
+      }
+    } else if (type == "SPAWN") {
+      return spawn(a, e);
+    } else if (type == "DESTROY" || type == "FREEBUILD" || type == "SCOUT" || type == "GET") {
+      int x = e;
+      json receiver;
+      if (type == "GET") {
+        if (at(a, e, "me") && a + 1 < e) { receiver = {{"reference_object", special("SPEAKER")}}; ++a; }
+        else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
+        else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
+      }
+      if (type == "FREEBUILD" && at(a, e, "building")) ++a;
+      auto ref = reference(a, x, type);
+      if (!ref) return std::nullopt;
+      out = {{"action_type", type}, {"reference_object", *ref}};
+      if (!receiver.is_null()) out["receiver"] = receiver;
+    } else if (type == "FILL") {
+      int x = e;
+      int with = -1;
+      for (int k = a; k < e; ++k)
+        if (t_[k] == "with" || t_[k] == "using") { with = k; break; }
+      json schematic;
+      if (with >= 0) {
+        if (with + 1 >= e) return std::nullopt;
+        int s = with + 1;
+        if (at(s, e, "some")) ++s;
+        if (s >= e) return std::nullopt;
+        schematic = {{"filters", {{"triples", json::array({triple("has_block_type", s, e - 1)})}}}};
+        x = with;
+      }
+      json ref;
+      if (x > a) {
+        auto r = reference(a, x, "FILL");
+        if (!r) return std::nullopt;
+        ref = *r;
+      } else {
+        return std::nullopt;
+      }
+      out = {{"action_type", "FILL"}, {"reference_object", ref}};
+      if (!schematic.is_null()) out["schematic"] = schematic;
+    } else {
+      return std::nullopt;
+    }
+    if (!stop.is_null()) out["stop_condition"] = stop;
+    return out;
+  }
+
+  std::optional<json> spawn(int a, int e) {
+    auto f = noun_phrase(a, e, Kind::kMob);
+    if (!f) return std::nullopt;
+    return json{{"action_type", "SPAWN"}, {"reference_object", {{"filters", *f}}}};
+  }
+
+  std::optional<json> turn(int a, int e) {
+    int s = a;
+    if (at(s, e, "to") && s + 1 < e && (t_[s + 1] == "the" || t_[s + 1] == "your")) s += 2;
+    int sign = 0;
+    if (at(s, e, "left")) sign = 1;
+    else if (at(s, e, "right")) sign = -1;
+    else if (at(s, e, "around")) {
+      if (s + 1 == e) return json{{"action_type", "DANCE"}, {"dance_type", {{"body_turn", {{"relative_yaw", fixed("180")}}}}}};
+      return std::nullopt;
+    } else {
+      return std::nullopt;
+    }
+    ++s;
+    std::string angle = "90";
+    if (s < e) {
+      static const std::set<std::string> kAngles = {"45", "90", "135", "180", "360"};
+      if (!kAngles.count(t_[s])) return std::nullopt;
+      angle = t_[s];
+      ++s;
+      if (at(s, e, "degrees") || at(s, e, "degree")) ++s;
+      if (s != e) return std::nullopt;
+    }
+    std::string yaw = sign > 0 ? angle : "-" + angle;
+    return json{{"action_type", "DANCE"}, {"dance_type", {{"body_turn", {{"relative_yaw", fixed(yaw)}}}}}};
+  }
+
+  std::optional<json> look_point(const std::string& type, int a, int e) {
+    if (type == "LOOK" && a < e && a + 1 == e) {
+      static const std::unordered_map<std::string, std::pair<const char*, const char*>> kDir = {
+          {"left", {"relative_yaw", "90"}}, {"right", {"relative_yaw", "-90"}},
+          {"up", {"relative_pitch", "90"}}, {"down", {"relative_pitch", "-90"}}};
+      auto it = kDir.find(t_[a]);
+      if (it != kDir.end())
+        return json{{"action_type", "DANCE"},
+                    {"dance_type", {{"look_turn", {{it->second.first, fixed(it->second.second)}}}}}};
+    }
+    if (at(a, e, "at") || at(a, e, "to") || at(a, e, "towards")) {
+      auto loc = location(a, e, "DANCE");
+      if (!loc) return std::nullopt;
+      const char* key = type == "POINT" ? "point" : "look_turn";
+      return json{{"action_type", "DANCE"}, {"dance_type", {{key, {{"location", *loc}}}}}};
+    }
+    return std::nullopt;
+  }
+
+  // ---- locations and references ------------------------------------------------------------
+  // Index where a location phrase starts in [a, e) (e when none); never at a itself unless the
+  // whole range is a location.
+  int split_location(int a, int e) const {
+    for (int k = a; k < e; ++k) {
+      if (seq(k, e, {"where", "i"})) return k;
+      if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
+      if (k > a && is_count_word(t_[k]) && k + 1 < e && kUnits.count(t_[k + 1])) return k;
+      if (k > a && cue_at(k, e)) {
+        // "made of", "in a row" are schematic words, not locations
+        if (seq(k, e, {"in", "a", "row"})) continue;
+        return k;
+      }
+    }
+    return e;
+  }
+  const Cue* cue_at(int k, int e) const {
+    for (const auto& c : cues())
+      if (seq(k, e, c.words)) return &c;
+    return nullptr;
+  }
+
+  std::optional<json> location(int a, int e, const std::string& action) {
+    if (a >= e) return std::nullopt;
+    if (in(a, e, {"over"}) && a + 1 < e && in(a + 1, e, {"here", "there"}) && a + 2 == e) ++a;
+    if (a + 1 == e && (t_[a] == "here" || t_[a] == "there")) {
+      if (t_[a] == "here" && action == "COPY") return json{{"reference_object", special("AGENT")}};
+      return json{{"contains_coreference", "yes"}};
+    }
+    if (seq(a, e, {"to", "here"}) && a + 2 == e && action == "COPY") return json{{"reference_object", special("AGENT")}};
+    if (seq(a, e, {"to", "here"}) && a + 2 == e) return json{{"contains_coreference", "yes"}};
+    // N steps DIRECTION [of X]
+    json loc = json::object();
+    int s = a;
+    if (is_count_word(t_[s])) {
+      int k = s;
+      while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+      if (k + 1 < e && kUnits.count(t_[k + 1])) {
+        loc["steps"] = sp(s, k);
+        loc["has_measure"] = sp(k + 1, k + 1);
+        s = k + 2;
+        if (t_[k + 1] == "steps" || t_[k + 1] == "step") loc.erase("has_measure");
+      }
+    }
+    const Cue* c = cue_at(s, e);
+    if (!c) {
+      if (loc.contains("steps")) return std::nullopt;
+      auto ref = reference(s, e, action);
+      if (!ref) return std::nullopt;
+      return json{{"reference_object", *ref}};
+    }
+    int r = s + static_cast<int>(c->words.size());
+    std::string dir = c->direction ? c->direction : "";
+    // "left 3 meters"
+    if (!dir.empty() && r < e && is_count_word(t_[r]) && r + 1 < e && kUnits.count(t_[r + 1]) && !loc.contains("steps")) {
+      loc["steps"] = sp(r, r);
+      if (t_[r + 1] != "steps" && t_[r + 1] != "step") loc["has_measure"] = sp(r + 1, r + 1);
+      r += 2;
+    }
+    if (!dir.empty()) loc["relative_direction"] = dir;
+    bool my = c->words.size() >= 2 && c->words[c->words.size() - 2] == "my";
+    bool your = c->words.size() >= 2 && c->words[c->words.size() - 2] == "your";
+    if (r >= e) {
+      if (dir.empty()) return std::nullopt;
+      loc["reference_object"] = special(my ? "SPEAKER" : "AGENT");
+      (void)your;
+      return loc;
+    }
+    if (at(r, e, "of") || at(r, e, "from")) ++r;
+    if (dir == "BETWEEN") {
+      for (int k = r + 1; k < e; ++k) {
+        if (t_[k] == "and") {
+          auto r1 = reference(r, k, action);
+          auto r2 = reference(k + 1, e, action);
+          if (!r1 || !r2) return std::nullopt;
+          loc["reference_object_1"] = *r1;
+          loc["reference_object_2"] = *r2;
+          return loc;
+        }
+      }
+    }
+    if (r + 1 == e && (t_[r] == "here" || t_[r] == "there")) {
+      loc["contains_coreference"] = "yes";
+      return loc;
+    }
+    auto ref = reference(r, e, action);
+    if (!ref) return std::nullopt;
+    loc["reference_object"] = *ref;
+    return loc;
+  }
+
+  bool coordinates(int a, int e) const {
+    std::vector<int> nums;
+    for (int k = a; k < e; ++k) {
+      if (is_int(t_[k])) nums.push_back(k);
+      else if (t_[k] != "," && t_[k] != "(" && t_[k] != ")" && t_[k] != "[" && t_[k] != "]") return false;
+    }
+    return nums.size() == 3;
+  }
+
+  std::optional<json> reference(int a, int e, const std::string& action) {
+    if (a >= e) return std::nullopt;
+    if (a + 1 == e && (t_[a] == "me" || t_[a] == "us")) return special("SPEAKER");
+    if (a + 1 == e && (t_[a] == "you" || t_[a] == "yourself")) return special("AGENT");
+    if (seq(a, e, {"where", "i", "am", "looking"}) || seq(a, e, {"where", "i", "'m", "looking"}) ||
+        seq(a, e, {"where", "i", "am", "pointing"}) || seq(a, e, {"where", "i", "'m", "pointing"}))
+      if (a + 4 == e) return special("SPEAKER_LOOK");
+    if (in(a, e, {"location", "position", "coordinates"}) && a + 1 < e) {
+      ++a;
+      if (at(a, e, ":")) ++a;
+    }
+    if (coordinates(a, e)) {
+      int s = a, x = e - 1;
+      while (!is_int(t_[s])) ++s;
+      while (!is_int(t_[x])) --x;
+      return json{{"special_reference", {{"coordinates_span", sp(s, x)}}}};
+    }
+    auto f = ref_filters(a, e, action);
+    if (!f) return std::nullopt;
+    return json{{"filters", *f}};
+  }
+
+  // Filters of a reference phrase, with a trailing location as selector location.
+  std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
+    int k = e;
+    for (int i = a + 1; i < e; ++i) {
+      if (cue_at(i, e) && !seq(i, e, {"in", "a", "row"})) {
+        const Cue* c = cue_at(i, e);
+        if (c->direction == nullptr && !(t_[i] == "to" || t_[i] == "at")) continue;
+        if (!c->direction) continue;
+        k = i;
+        break;
+      }
+      if (seq(i, e, {"over", "there"}) || (t_[i] == "there" && i + 1 == e)) { k = i; break; }
+    }
+    auto f = noun_phrase(a, k, action == "SPAWN" ? Kind::kMob : Kind::kRef, action);
+    if (!f) return std::nullopt;
+    if (k < e) {
+      auto loc = location(k, e, action);
+      if (!loc) return std::nullopt;
+      (*f)["selector"]["location"] = *loc;
+    }
+    return f;
+  }
+
+  enum class Kind { kRef, kSchematic, kDig, kMob };
+
+  // A noun phrase → FILTERS (triples, selector, contains_coreference).
+  std::optional<json> noun_phrase(int a, int e, Kind kind, const std::string& action = "") {
+    if (a >= e) return std::nullopt;
+    json f = json::object();
+    json triples = json::array();
+    int i = a;
+    bool coref = false;
+    // quantity
+    auto set_all = [&] { f["selector"]["return_quantity"] = "ALL"; };
+    auto set_count = [&](int s, int x) {
+      f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
+      f["selector"]["same"] = (kind == Kind::kRef) ? "DISALLOWED" : "ALLOWED";
+    };
+    if (seq(i, e, {"all", "of", "the"}) || seq(i, e, {"each", "of", "the"}) || seq(i, e, {"every", "one", "of", "the"})) {
+      set_all();
+      i += t_[i] == "every" ? 4 : 3;
+    } else if (seq(i, e, {"all", "the"})) {
+      set_all();
+      i += 2;
+    } else if (in(i, e, {"all", "every", "each"})) {
+      set_all();
+      ++i;
+      if (seq(i, e, {"of", "those"}) || seq(i, e, {"of", "these"}) || seq(i, e, {"of", "them"})) { coref = true; i += 2; }
+    } else if (seq(i, e, {"a", "few"}) || seq(i, e, {"a", "couple", "of"})) {
+      int n = t_[i + 1] == "few" ? 2 : 3;
+      set_count(i, i + 1);
+      i += n;
+    } else if (in(i, e, kVagueCounts) && i + 1 < e) {
+      set_count(i, i);
+      ++i;
+    } else if (is_count_word(t_[i]) && !(t_[i] == "one" && i + 1 == e) && i + 1 < e) {
+      int s = i;
+      while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
+      set_count(s, i);
+      ++i;
+    } else if (in(i, e, {"the", "a", "an", "my", "your", "any"})) {
+      ++i;
+    }
+    if (in(i, e, kDemonstratives)) {
+      coref = true;
+      ++i;
+      if (i < e && is_count_word(t_[i]) && i + 1 < e) {  // "these 40 structures"
+        int s = i;
+        while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
+        set_count(s, i);
+        ++i;
+      }
+    } else if (in(i, e, {"the", "a", "an"})) {
+      ++i;
+    }
+    // dimensions "3 x 3 (x 3)", "5 by 5"
+    std::vector<int> dims;
+    int j = i;
+    while (j < e && is_int(t_[j])) {
+      dims.push_back(j);
+      if (j + 2 < e && (t_[j + 1] == "x" || t_[j + 1] == "by") && is_int(t_[j + 2])) j += 2;
+      else { ++j; break; }
+    }
+    if (dims.size() >= 2 || (dims.size() == 1 && (kind == Kind::kDig) && j < e)) {
+      static const char* kBuild[] = {"has_length", "has_width", "has_height"};
+      static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
+      for (std::size_t d = 0; d < dims.size() && d < 3; ++d)
+        triples.push_back(triple(kind == Kind::kDig ? kDigDims[d] : kBuild[d], dims[d], dims[d]));
+      i = j;
+    }
+    // modifiers and head
+    std::vector<std::pair<int, int>> unknown_runs;
+    int run_start = -1;
+    auto close_run = [&](int x) {
+      if (run_start >= 0) unknown_runs.emplace_back(run_start, x - 1);
+      run_start = -1;
+    };
+    int material_from = -1;
+    for (; i < e; ++i) {
+      const std::string& w = t_[i];
+      if (!std::isalpha(static_cast<unsigned char>(w[0])) && w != "'s" && !is_int(w)) return std::nullopt;
+      if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
+        close_run(i);
+        material_from = i + 2;
+        break;
+      }
+      if ((kind == Kind::kSchematic) && w == "of" && i + 1 < e && run_start < 0 && unknown_runs.empty() && triples.empty()) {
+        return std::nullopt;
+      }
+      if (kIntensifiers.count(w) && i + 1 < e && (kSizes.count(t_[i + 1]) || kColours.count(t_[i + 1]))) {
+        close_run(i);
+        int s = i;
+        while (i + 1 < e && kIntensifiers.count(t_[i + 1])) ++i;
+        ++i;
+        triples.push_back(triple(kColours.count(t_[i]) ? "has_colour" : "has_size", s, i));
+        continue;
+      }
+      if (kSizes.count(w) && i + 1 < e) {
+        close_run(i);
+        triples.push_back(triple("has_size", i, i));
+        continue;
+      }
+      if (kColours.count(w) && i + 1 < e) {
+        close_run(i);
+        triples.push_back(triple("has_colour", i, i));
+        continue;
+      }
+      if (kMaterials.count(w) && i + 1 < e && kind != Kind::kMob && run_start < 0) {
+        close_run(i);
+        triples.push_back(triple("has_block_type", i, i));
+        continue;
+      }
+      if (run_start < 0) run_start = i;
+    }
+    close_run(i);
+    if (material_from >= 0) triples.push_back(triple("has_block_type", material_from, e - 1));
+    // last run is the head name unless generic; earlier runs are tags
+    for (std::size_t r = 0; r < unknown_runs.size(); ++r) {
+      auto [s, x] = unknown_runs[r];
+      bool last = r + 1 == unknown_runs.size();
+      if (last) {
+        if (kGeneric.count(t_[x])) {
+          if (x > s) triples.push_back(triple("has_tag", s, x - 1));
+          continue;
+        }
+        if (action == "FILL" && coref && (t_[x] == "hole" || t_[x] == "holes") && s == x) continue;
+        triples.push_back(triple("has_name", s, x));
+      } else {
+        triples.push_back(triple("has_tag", s, x));
+      }
+    }
+    if (!triples.empty()) f["triples"] = triples;
+    if (coref) f["contains_coreference"] = "yes";
+    if (f.empty()) {
+      if (kind == Kind::kRef && i > a) return f;  // "the thing"
+      return std::nullopt;
+    }
+    if (kind == Kind::kMob && !f.contains("triples")) return std::nullopt;
+    if ((kind == Kind::kSchematic || kind == Kind::kDig) && !f.contains("triples")) return std::nullopt;
+    return f;
+  }
+};
+
+class GrammarParser final : public SemanticParser {
+ protected:
+  json on_parse(const std::string& text, const std::vector<std::string>&) override {
+    return detail::grammar_parse(detail::prepare(text));
+  }
+};
+
+}  // namespace
+
+namespace detail {
+nlohmann::json grammar_parse(const std::vector<std::string>& tokens) { return Parser(tokens).run(); }
+}  // namespace detail
+
+std::unique_ptr<SemanticParser> make_grammar_parser() { return std::make_unique<GrammarParser>(); }
+
+}  // namespace droidlet::nlu

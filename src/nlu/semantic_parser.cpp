@@ -1,0 +1,295 @@
+// The SemanticParser contract, text-form conversion and scoring, the structural check, and the
+// registered parsers ("nlu/ground_truth", "nlu/grammar", "nlu/default").
+#include "droidlet/nlu/semantic_parser.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <unordered_map>
+
+#include "droidlet/core/config.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/registry.hpp"
+#include "nlu/grammar.hpp"
+#include "nlu/text.hpp"
+
+namespace droidlet::nlu {
+
+using nlohmann::json;
+
+json noop() { return {{"dialogue_type", "NOOP"}}; }
+
+json SemanticParser::parse(const std::string& text, const std::vector<std::string>& history) {
+  try {
+    json lf = on_parse(text, history);
+    if (!check_logical_form(lf).empty()) return noop();
+    return lf;
+  } catch (...) {
+    // A parser must answer every chat; a failure inside one is a NOOP, not an agent crash.
+    return noop();
+  }
+}
+
+std::vector<std::string> tokens_of(const std::string& text) { return detail::prepare(text); }
+
+namespace {
+
+bool is_span(const json& v) {
+  return v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_array() && v[1].size() == 2 &&
+         v[1][0].is_number_integer() && v[1][1].is_number_integer();
+}
+
+json text_form(const json& v, const std::vector<std::vector<std::string>>& toks) {
+  if (is_span(v)) {
+    long s = v[0].get<long>();
+    long idx = static_cast<long>(toks.size()) - 1 - s;
+    if (idx < 0 || idx >= static_cast<long>(toks.size())) return "";
+    return detail::span_text(toks[static_cast<std::size_t>(idx)], v[1][0].get<long>(), v[1][1].get<long>());
+  }
+  if (v.is_object()) {
+    if (v.size() == 1 && v.contains("fixed_value")) return v["fixed_value"];
+    json out = json::object();
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (it.key() == "text_span") continue;
+      out[it.key()] = text_form(it.value(), toks);
+    }
+    return out;
+  }
+  if (v.is_array()) {
+    json out = json::array();
+    for (const auto& x : v) out.push_back(text_form(x, toks));
+    return out;
+  }
+  return v;
+}
+
+bool chat_has(const std::vector<std::string>& toks, std::initializer_list<const char*> ws) {
+  for (const auto& t : toks)
+    for (const char* w : ws)
+      if (t == w) return true;
+  return false;
+}
+
+void resolve_deictic(json& v, bool deictic) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) resolve_deictic(it.value(), deictic);
+    if (v.contains("filters") && v["filters"].is_object()) {
+      json& f = v["filters"];
+      if (f.value("contains_coreference", "") == "yes" && deictic) {
+        f.erase("contains_coreference");
+        f["selector"]["location"] = {{"reference_object", {{"special_reference", {{"fixed_value", "SPEAKER_LOOK"}}}}}};
+      }
+    }
+  } else if (v.is_array()) {
+    for (auto& x : v) resolve_deictic(x, deictic);
+  }
+}
+
+void sort_triples(json& v) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) sort_triples(it.value());
+    if (v.contains("triples") && v["triples"].is_array()) {
+      auto& arr = v["triples"];
+      std::vector<json> items(arr.begin(), arr.end());
+      std::sort(items.begin(), items.end(), [](const json& a, const json& b) { return a.dump() < b.dump(); });
+      arr = json(items);
+    }
+  } else if (v.is_array()) {
+    for (auto& x : v) sort_triples(x);
+  }
+}
+
+const std::set<std::string> kDialogueTypes = {"HUMAN_GIVE_COMMAND", "GET_MEMORY", "PUT_MEMORY", "NOOP",
+                                              "GET_CAPABILITIES"};
+const std::unordered_map<std::string, std::set<std::string>> kActionKeys = {
+    {"BUILD", {"location", "schematic", "reference_object", "replace", "repeat", "remove_condition"}},
+    {"SPAWN", {"reference_object", "location", "replace", "repeat"}},
+    {"FILL", {"schematic", "reference_object", "replace"}},
+    {"DESTROY", {"reference_object", "replace"}},
+    {"MOVE", {"location", "stop_condition", "remove_condition", "replace"}},
+    {"DIG", {"location", "schematic", "stop_condition", "replace", "remove_condition"}},
+    {"FREEBUILD", {"reference_object", "location", "replace"}},
+    {"DANCE", {"location", "dance_type", "stop_condition", "remove_condition", "replace", "dance_pattern"}},
+    {"GET", {"reference_object", "receiver", "replace"}},
+    {"SCOUT", {"reference_object", "replace"}},
+    {"STOP", {"target_action_type"}},
+    {"RESUME", {"target_action_type"}},
+    {"UNDO", {"target_action_type"}},
+    {"OTHERACTION", {"reference_object", "location", "repeat", "replace"}}};
+
+std::string check_leaves(const json& v, const std::string& path) {
+  if (v.is_array()) {
+    if (v.size() == 2 && v[0].is_number_integer() && v[1].is_array()) {
+      if (!is_span(v)) return path + ": malformed span";
+      if (v[1][0].get<long>() < 0 || v[1][1].get<long>() < v[1][0].get<long>()) return path + ": span out of order";
+      return "";
+    }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      auto r = check_leaves(v[i], path + "[" + std::to_string(i) + "]");
+      if (!r.empty()) return r;
+    }
+  } else if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      auto r = check_leaves(it.value(), json_path(path, it.key()));
+      if (!r.empty()) return r;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+json to_text_form(const json& lf, const std::vector<std::string>& sentences) {
+  std::vector<std::vector<std::string>> toks;
+  for (const auto& s : sentences) toks.push_back(detail::prepare(s));
+  return text_form(lf, toks);
+}
+
+json resolve_deictic_coreference(const json& lf, const std::string& chat) {
+  json out = lf;
+  resolve_deictic(out, chat_has(detail::prepare(chat), {"this", "that"}));
+  return out;
+}
+
+json scoring_key(const json& text_form_lf) {
+  json out = text_form_lf;
+  sort_triples(out);
+  return out;
+}
+
+std::string check_logical_form(const json& lf) {
+  if (!lf.is_object()) return "logical form: expected an object";
+  if (!lf.contains("dialogue_type") || !lf["dialogue_type"].is_string()) return "dialogue_type: missing";
+  std::string dt = lf["dialogue_type"];
+  if (!kDialogueTypes.count(dt)) return "dialogue_type: unknown value \"" + dt + "\"";
+  if (dt == "HUMAN_GIVE_COMMAND") {
+    if (!lf.contains("action_sequence") || !lf["action_sequence"].is_array() || lf["action_sequence"].empty())
+      return "action_sequence: expected a non-empty array";
+    for (std::size_t i = 0; i < lf["action_sequence"].size(); ++i) {
+      const json& a = lf["action_sequence"][i];
+      std::string p = "action_sequence[" + std::to_string(i) + "]";
+      if (!a.is_object() || !a.contains("action_type") || !a["action_type"].is_string())
+        return p + ".action_type: missing";
+      auto it = kActionKeys.find(a["action_type"].get<std::string>());
+      if (it == kActionKeys.end()) return p + ".action_type: unknown value \"" + a["action_type"].get<std::string>() + "\"";
+      for (auto k = a.begin(); k != a.end(); ++k)
+        if (k.key() != "action_type" && !it->second.count(k.key())) return p + "." + k.key() + ": unknown key";
+    }
+  } else if (dt == "GET_MEMORY") {
+    if (!lf.contains("filters") || !lf["filters"].is_object()) return "filters: missing";
+  } else if (dt == "PUT_MEMORY") {
+    if (!lf.contains("upsert") || !lf["upsert"].is_object()) return "upsert: missing";
+  }
+  return check_leaves(lf, "");
+}
+
+namespace {
+
+std::string table_key(const std::string& text) {
+  std::string key;
+  for (const auto& t : detail::prepare(text)) key += (key.empty() ? "" : " ") + t;
+  return key;
+}
+
+// Reads `utterance|json` lines; a bad line is an error naming the file and line.
+std::unordered_map<std::string, json> load_table(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw NotFoundError("ground-truth table '" + file.string() + "' cannot be opened");
+  std::unordered_map<std::string, json> table;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    auto bar = line.find('|');
+    if (bar == std::string::npos) throw ParseError(file.string() + ":" + std::to_string(n) + ": expected 'utterance|json'");
+    json lf = json::parse(line.substr(bar + 1), nullptr, false);
+    if (lf.is_discarded()) throw ParseError(file.string() + ":" + std::to_string(n) + ": invalid JSON");
+    auto bad = check_logical_form(lf);
+    if (!bad.empty()) throw ParseError(file.string() + ":" + std::to_string(n) + ": " + bad);
+    table[table_key(line.substr(0, bar))] = lf;
+  }
+  return table;
+}
+
+std::filesystem::path resolve(const ComponentArgs& args, const std::string& p) {
+  std::filesystem::path path(p);
+  return path.is_absolute() || args.base_dir.empty() ? path : args.base_dir / path;
+}
+
+/// Exact match after pre-processing against a table of known commands.
+class GroundTruthParser final : public SemanticParser {
+ public:
+  struct Config {
+    std::string path;  ///< `utterance|json` lines, relative to the agent's base directory
+    void load(ConfigReader& r) {
+      r.require("path", path);
+      r.finish();
+    }
+  };
+  GroundTruthParser(const ComponentArgs& args, Config c) : table_(load_table(resolve(args, c.path))) {}
+
+ protected:
+  json on_parse(const std::string& text, const std::vector<std::string>&) override {
+    auto it = table_.find(table_key(text));
+    return it == table_.end() ? noop() : it->second;
+  }
+
+ private:
+  std::unordered_map<std::string, json> table_;
+};
+
+/// The rule parser as a component.
+class GrammarComponent final : public SemanticParser {
+ public:
+  struct Config {
+    void load(ConfigReader& r) { r.finish(); }
+  };
+  GrammarComponent(const ComponentArgs&, Config) {}
+
+ protected:
+  json on_parse(const std::string& text, const std::vector<std::string>&) override {
+    return detail::grammar_parse(detail::prepare(text));
+  }
+};
+
+/// Table (when configured) → grammar parser → structural check → NOOP.
+class DefaultParser final : public SemanticParser {
+ public:
+  struct Config {
+    std::string ground_truth;  ///< optional `utterance|json` table checked first
+    void load(ConfigReader& r) {
+      r.get("ground_truth", ground_truth);
+      r.finish();
+    }
+  };
+  DefaultParser(const ComponentArgs& args, Config c) {
+    if (!c.ground_truth.empty()) table_ = load_table(resolve(args, c.ground_truth));
+  }
+
+ protected:
+  json on_parse(const std::string& text, const std::vector<std::string>&) override {
+    if (!table_.empty()) {
+      auto it = table_.find(table_key(text));
+      if (it != table_.end()) return it->second;
+    }
+    json lf = detail::grammar_parse(detail::prepare(text));
+    return check_logical_form(lf).empty() ? lf : noop();
+  }
+
+ private:
+  std::unordered_map<std::string, json> table_;
+};
+
+}  // namespace
+
+void register_components(ComponentRegistry& registry) {
+  auto& r = registry.of<SemanticParser>("semantic parser");
+  r.add<GroundTruthParser>("nlu/ground_truth", "exact match of pre-processed chat against a table of utterance|json lines",
+                           {"table"});
+  r.add<GrammarComponent>("nlu/grammar", "rule parser for the commands the agents need", {"heuristic"});
+  r.add<DefaultParser>("nlu/default", "ground-truth table, then the rule parser, checked; NOOP otherwise",
+                       {"heuristic"});
+}
+
+}  // namespace droidlet::nlu
