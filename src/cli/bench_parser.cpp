@@ -73,7 +73,12 @@ int bench_parser(const std::vector<std::string>& args) {
     auto rec = nlohmann::json::parse(line, nullptr, false);
     if (rec.is_discarded() || !rec.contains("utterance") || !rec.contains("logical_form"))
       throw ParseError(data + ":" + std::to_string(lineno) + ": expected a JSON object with utterance and logical_form");
-    if (!formats.empty() && !formats.count(rec.value("format", ""))) continue;
+    if (!formats.empty()) {
+      const std::string fmt = rec.value("format", "");
+      bool keep = false;
+      for (const auto& f : formats) keep = keep || fmt.rfind(f, 0) == 0;  // prefix: head_resolved matches head_resolved_text
+      if (!keep) continue;
+    }
     if (rec.value("kind", "command") != "command") continue;
     const auto& gold = rec["logical_form"];
     if (!gold.is_object()) continue;

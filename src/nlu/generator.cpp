@@ -67,6 +67,12 @@ struct Sentence {
   }
 };
 
+// Adds words and returns their span; one statement so the span never precedes the words.
+json add_span(Sentence& s, const std::string& words, int sentence = 0) {
+  auto r = s.add(words);
+  return sp(r.first, r.second, sentence);
+}
+
 class Gen {
  public:
   explicit Gen(std::mt19937_64& rng) : rng_(rng) {}
@@ -98,7 +104,7 @@ class Gen {
       plural = s.tokens.back() != "every" && s.tokens.back() != "each";
       f["selector"]["return_quantity"] = "ALL";
     } else if (form == 3) {
-      f["selector"]["return_quantity"] = {{"random", sp(s.add(pick(kNumbers)).first, static_cast<int>(s.tokens.size()) - 1, sentence)}};
+      f["selector"]["return_quantity"] = {{"random", add_span(s, pick(kNumbers), sentence)}};
       f["selector"]["same"] = "DISALLOWED";
       plural = true;
     } else {
@@ -241,7 +247,8 @@ class Gen {
     if (chance(40)) a["location"] = location(s, false);
     else if (chance(25)) {
       s.add("until you find");
-      a["stop_condition"] = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", sp(s.add(pick(kMaterials)).first, static_cast<int>(s.tokens.size()) - 1)}};
+      json block = add_span(s, pick(kMaterials));
+      a["stop_condition"] = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", block}};
     }
     return a;
   }
@@ -296,7 +303,7 @@ class Gen {
         s.add(w);
         json loc = {{"relative_direction", dir}, {"reference_object", special("AGENT")}};
         if (chance(60)) {
-          loc["steps"] = sp(s.add(pick(kNumbers)).first, static_cast<int>(s.tokens.size()) - 1);
+          loc["steps"] = add_span(s, pick(kNumbers));
           auto unit = s.add(pick(Strings{"steps", "meters", "blocks"}));
           if (s.tokens.back() != "steps") loc["has_measure"] = sp(unit.first, unit.second);
         }
@@ -383,7 +390,7 @@ class Gen {
     else if (type == "RESUME") s.add(pick(Strings{"resume", "continue", "keep going", "carry on"}));
     else s.add(pick(Strings{"undo", "undo that", "revert that"}));
     if (type != "UNDO" && s.tokens.size() == 1 && chance(40)) {
-      a["target_action_type"] = sp(s.add(pick(kTargets).first).first, static_cast<int>(s.tokens.size()) - 1);
+      a["target_action_type"] = add_span(s, pick(kTargets).first);
     }
     return a;
   }

@@ -204,12 +204,16 @@ class Parser {
 
   std::optional<json> put_memory(int b, int e) {
     // "that is fluffy", "this is a tower"
-    if (in(b, e, {"that", "this", "it"}) && b + 2 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
+    if (in(b, e, {"that", "this"}) && b + 2 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
       int s = b + 2;
       if (at(s, e, "a") || at(s, e, "an") || at(s, e, "the")) ++s;
-      if (s >= e) return std::nullopt;
-      for (int i = s; i < e; ++i)
-        if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
+      if (s >= e || e - s > 2) return std::nullopt;
+      for (int i = s; i < e; ++i) {
+        const std::string& w = t_[i];
+        if (!std::isalpha(static_cast<unsigned char>(w[0]))) return std::nullopt;
+        if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;
+        if (w == "wrong" || w == "good" || w == "not" || w == "what" || w == "why") return std::nullopt;
+      }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
                   {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
@@ -337,10 +341,10 @@ class Parser {
 
   // Pulls "N times" off the end of [b, e) into a RUN_COUNT remove condition.
   int take_times(int b, int e, json& removal) const {
-    if (e - b >= 3 && t_[e - 1] == "times") {
+    if (e - b >= 2 && t_[e - 1] == "times") {
       int k = e - 2;
       while (k > b && is_count_word(t_[k - 1])) --k;
-      if (is_count_word(t_[k]) && k > b) {
+      if (is_count_word(t_[k]) && k >= b) {
         removal = {{"condition_type", "COMPARATOR"},
                    {"condition", {{"comparison_type", "EQUAL"},
                                   {"input_left", {{"filters", {{"output", {{"attribute", "RUN_COUNT"}}}, {"special", fixed("THIS")}}}}},
@@ -730,9 +734,10 @@ class Parser {
     } else if (in(i, e, kVagueCounts) && i + 1 < e) {
       set_count(i, i);
       ++i;
-    } else if (is_count_word(t_[i]) && !(t_[i] == "one" && i + 1 == e) && i + 1 < e) {
+    } else if (is_count_word(t_[i]) && !(t_[i] == "one" && i + 1 == e) && i + 1 < e &&
+               !(i + 2 < e && (t_[i + 1] == "x" || t_[i + 1] == "by"))) {
       int s = i;
-      while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
+      while (i + 1 < e && is_count_word(t_[i + 1]) && !(i + 2 < e && (t_[i + 2] == "x" || t_[i + 2] == "by"))) ++i;
       set_count(s, i);
       ++i;
     } else if (in(i, e, {"the", "a", "an", "my", "your", "any"})) {
@@ -829,7 +834,8 @@ class Parser {
     if (!triples.empty()) f["triples"] = triples;
     if (coref) f["contains_coreference"] = "yes";
     if (f.empty()) {
-      if (kind == Kind::kRef && i > a) return f;  // "the thing"
+      // "the thing": a reference with no constraint, but only when a generic noun was said
+      if (kind == Kind::kRef && !unknown_runs.empty() && kGeneric.count(t_[unknown_runs.back().second])) return f;
       return std::nullopt;
     }
     if (kind == Kind::kMob && !f.contains("triples")) return std::nullopt;

@@ -20,6 +20,12 @@ bool is_suffix_punct(char c) {
 // Splits one whitespace-free chunk into prefix punctuation, the word, contractions and suffixes.
 void split_chunk(std::string w, std::vector<std::string>& out) {
   std::vector<std::string> suffixes;
+  static const char* kAlone[] = {"'s", "'m", "'re", "'ve", "'ll", "'d", "n't"};
+  for (const char* c : kAlone)
+    if (w == c) {
+      out.push_back(w);
+      return;
+    }
   while (!w.empty() && is_prefix_punct(w.front()) && w.size() > 1) {
     out.emplace_back(1, w.front());
     w.erase(0, 1);

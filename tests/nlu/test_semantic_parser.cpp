@@ -1,0 +1,182 @@
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "droidlet/core/component.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/nlu/semantic_parser.hpp"
+
+using namespace droidlet;
+using nlohmann::json;
+
+namespace {
+
+// The parse of `text` in text form with triples as sets, as droidlet scores parses.
+json parsed_key(const std::string& text) {
+  auto parser = nlu::make_grammar_parser();
+  return nlu::scoring_key(nlu::to_text_form(parser->parse(text), {text}));
+}
+json key_of(const std::string& lf_json) { return nlu::scoring_key(json::parse(lf_json)); }
+
+}  // namespace
+
+TEST_CASE("the rule parser reads a fixed set of commands per action type", "[nlu][parser]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const Case cases[] = {
+      {"build a red cube",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"pred_text":"has_colour","obj_text":"red"},{"pred_text":"has_name","obj_text":"cube"}]}}}]})"},
+      {"please make 3 big towers",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"pred_text":"has_size","obj_text":"big"},{"pred_text":"has_name","obj_text":"tower"}],"selector":{"return_quantity":{"random":"3"},"same":"ALLOWED"}}}}]})"},
+      {"copy the house",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"house"}]}}}]})"},
+      {"destroy all the blue walls",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"pred_text":"has_colour","obj_text":"blue"},{"pred_text":"has_name","obj_text":"wall"}],"selector":{"return_quantity":"ALL"}}}}]})"},
+      {"dig a 2 x 4 x 5 pit",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DIG","schematic":{"filters":{"triples":[{"pred_text":"has_length","obj_text":"2"},{"pred_text":"has_width","obj_text":"4"},{"pred_text":"has_depth","obj_text":"5"},{"pred_text":"has_name","obj_text":"pit"}]}}}]})"},
+      {"fill the hole with sand",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"hole"}]}},"schematic":{"filters":{"triples":[{"pred_text":"has_block_type","obj_text":"sand"}]}}}]})"},
+      {"spawn a pig",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"SPAWN","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"pig"}]}}}]})"},
+      {"finish the tower",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"FREEBUILD","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"tower"}]}}}]})"},
+      {"go to the chair",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"chair"}]}}}}]})"},
+      {"follow me",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":"SPEAKER"}},"stop_condition":{"condition_type":"NEVER"}}]})"},
+      {"walk behind the tree",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"MOVE","location":{"relative_direction":"BACK","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"tree"}]}}}}]})"},
+      {"turn right",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DANCE","dance_type":{"body_turn":{"relative_yaw":"-90"}}}]})"},
+      {"look at the cube",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DANCE","dance_type":{"look_turn":{"location":{"reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"cube"}]}}}}}}]})"},
+      {"bring me the ball",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"GET","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"ball"}]}},"receiver":{"reference_object":{"special_reference":"SPEAKER"}}}]})"},
+      {"find the sword",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"sword"}]}}}]})"},
+      {"stop building",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"STOP","target_action_type":"building"}]})"},
+      {"keep going", R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"RESUME"}]})"},
+      {"undo that", R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"UNDO"}]})"},
+      {"build a wall and then destroy it",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"wall"}]}}},{"action_type":"DESTROY","reference_object":{"filters":{"contains_coreference":"yes"}}}]})"},
+      {"jump 3 times",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"jump"}]}}}],"remove_condition":{"condition_type":"COMPARATOR","condition":{"comparison_type":"EQUAL","input_left":{"filters":{"output":{"attribute":"RUN_COUNT"},"special":"THIS"}},"input_right":{"value":"3"}}}})"},
+      {"dig a mine until you find iron",
+       R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"DIG","schematic":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"mine"}]}},"stop_condition":{"condition_type":"ADJACENT_TO_BLOCK_TYPE","block_type":"iron"}}]})"},
+      {"what is that",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","output":{"attribute":"NAME"},"memory_type":"REFERENCE_OBJECT"}})"},
+      {"tag the cube as mine",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"pred_text":"has_name","obj_text":"cube"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"pred_text":"has_tag","obj_text":"mine"}]}}})"},
+      {"what can you do", R"({"dialogue_type":"GET_CAPABILITIES","action_type":"ANY"})"},
+      {"i like pizza", R"({"dialogue_type":"NOOP"})"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == key_of(c.lf));
+  }
+}
+
+TEST_CASE("spans index droidlet's pre-processed tokens", "[nlu][parser]") {
+  auto parser = nlu::make_grammar_parser();
+  auto lf = parser->parse("build a gold cube");
+  auto triples = lf["action_sequence"][0]["schematic"]["filters"]["triples"];
+  REQUIRE(triples.size() == 2);
+  CHECK(triples[0]["obj_text"] == json::parse("[0, [2, 2]]"));
+  CHECK(triples[1]["obj_text"] == json::parse("[0, [3, 3]]"));
+  // digits are split from "x", so "3x3" is three tokens
+  CHECK(nlu::tokens_of("dig a 3x3 hole") == std::vector<std::string>{"dig", "a", "3", "x", "3", "hole"});
+  CHECK(nlu::tokens_of("I don't know.") == std::vector<std::string>{"i", "do", "n't", "know", "."});
+}
+
+TEST_CASE("bad input is NOOP, never a crash", "[nlu][parser]") {
+  auto parser = nlu::make_grammar_parser();
+  const json noop = nlu::noop();
+  CHECK(parser->parse("") == noop);
+  CHECK(parser->parse(std::string(10000, 'a')) == noop);
+  std::string words;
+  for (int i = 0; i < 2000; ++i) words += "build a cube and ";
+  CHECK(parser->parse(words) == noop);
+  CHECK(parser->parse("\xff\xfe\x80 build \xc3") == noop);
+  CHECK(parser->parse("\xF0\x9F\x98\x80\xF0\x9F\x8E\x89") == noop);
+  CHECK(parser->parse("?!?! ... ,,, ;") == noop);
+  CHECK(parser->parse("build") == noop);
+  CHECK(parser->parse("destroy the") == noop);
+}
+
+TEST_CASE("the scenario commands parse to the scenario logical forms", "[nlu][parser][scenarios]") {
+  const char* shared = std::getenv("DROIDLET_SHARED_DIR");
+  if (!shared) {
+    SUCCEED("DROIDLET_SHARED_DIR is not set; scenario commands not checked");
+    return;
+  }
+  auto parser = nlu::make_grammar_parser();
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::filesystem::path(shared) / "scenarios")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() < 8 || name.compare(name.size() - 8, 8, "-lf.json") != 0) continue;
+    std::ifstream in(entry.path());
+    json scenario = json::parse(in);
+    for (const auto& ev : scenario["events"]) {
+      if (!ev.contains("chat") || !ev.contains("logical_form") || ev["logical_form"].is_null()) continue;
+      const std::string chat = ev["chat"];
+      INFO(name << ": " << chat);
+      json got = nlu::resolve_deictic_coreference(parser->parse(chat), chat);
+      CHECK(nlu::scoring_key(nlu::to_text_form(got, {chat})) ==
+            nlu::scoring_key(nlu::to_text_form(ev["logical_form"], {chat})));
+      ++checked;
+    }
+  }
+  CHECK(checked >= 20);
+}
+
+TEST_CASE("the structural check names the JSON path of what is wrong", "[nlu][check]") {
+  CHECK(nlu::check_logical_form(json::parse(R"({"dialogue_type":"NOOP"})")).empty());
+  CHECK(nlu::check_logical_form(json::parse(R"({"dialogue_type":"CHAT"})")) == "dialogue_type: unknown value \"CHAT\"");
+  CHECK(nlu::check_logical_form(json::parse(
+            R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"JUMP"}]})")) ==
+        "action_sequence[0].action_type: unknown value \"JUMP\"");
+  CHECK(nlu::check_logical_form(json::parse(
+            R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"STOP","colour":"red"}]})")) ==
+        "action_sequence[0].colour: unknown key");
+  CHECK(nlu::check_logical_form(json::parse(
+            R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"STOP","target_action_type":[0,[3,1]]}]})")) ==
+        "action_sequence[0].target_action_type: span out of order");
+}
+
+TEST_CASE("registered parsers: ground-truth table first, then the rule parser", "[nlu][registry]") {
+  auto reg = ComponentRegistry::with_builtins();
+  auto& parsers = reg.of<nlu::SemanticParser>();
+  CHECK(parsers.contains("nlu/grammar"));
+  auto dir = std::filesystem::temp_directory_path() / "droidlet_nlu_table_test";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir / "table.txt");
+    out << "# known commands\n";
+    out << "Do the thing!|{\"dialogue_type\":\"HUMAN_GIVE_COMMAND\",\"action_sequence\":[{\"action_type\":\"DANCE\"}]}\n";
+  }
+  ComponentArgs args;
+  args.base_dir = dir;
+  args.json_path = "parser";
+  auto table = parsers.create("nlu/ground_truth", args, json{{"path", "table.txt"}}, "parser");
+  CHECK(table->parse("do the thing !")["action_sequence"][0]["action_type"] == "DANCE");
+  CHECK(table->parse("build a cube") == nlu::noop());
+  auto def = parsers.create("nlu/default", args, json{{"ground_truth", "table.txt"}}, "parser");
+  CHECK(def->parse("do the thing!")["action_sequence"][0]["action_type"] == "DANCE");
+  CHECK(def->parse("build a cube")["action_sequence"][0]["action_type"] == "BUILD");
+  REQUIRE_THROWS_WITH(parsers.create("nlu/grammar", args, json{{"model", "x"}}, "parser"), Catch::Contains("parser.model"));
+  {
+    std::ofstream out(dir / "bad.txt");
+    out << "hello world\n";
+  }
+  REQUIRE_THROWS_WITH(parsers.create("nlu/ground_truth", args, json{{"path", "bad.txt"}}, "parser"),
+                      Catch::Contains("bad.txt:1: expected 'utterance|json'"));
+  REQUIRE_THROWS_WITH(parsers.create("nlu/ground_truth", args, json{{"path", "missing.txt"}}, "parser"),
+                      Catch::Contains("cannot be opened"));
+  std::filesystem::remove_all(dir);
+}
