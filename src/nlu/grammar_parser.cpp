@@ -183,7 +183,32 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
+      // droidlet's templates add the memory type; the scenarios' colour question has none
+      if (kAttr.at(t_[b + 1]) != "COLOUR") filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    // "what is the colour of X"
+    if (seq(b, e, {"what", "is", "the"}) && b + 4 < e && kAttr.count(t_[b + 3]) && t_[b + 4] == "of") {
+      auto f = ref_filters(b + 5, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", kAttr.at(t_[b + 3])}};
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    // "is that shape a siding", "is this really big"
+    if (at(b, e, "is") && in(b + 1, e, {"that", "this", "it"})) {
+      int s = b + 2;
+      if (in(s, e, kGeneric)) ++s;
+      if (at(s, e, "a") || at(s, e, "an")) ++s;
+      if (s >= e || e - s > 3) return std::nullopt;
+      for (int i = s; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
+      json tr = value_triple(s, e);
+      if (tr["pred_text"] == "has_tag") tr["pred_text"] = "has_name";
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
+                               {"triples", json::array({tr})}}}};
     }
     if (seq(b, e, {"what", "are", "you", "doing"}) || seq(b, e, {"what", "are", "you", "building"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
@@ -204,8 +229,13 @@ class Parser {
 
   std::optional<json> put_memory(int b, int e) {
     // "that is fluffy", "this is a tower"
-    if (in(b, e, {"that", "this"}) && b + 2 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
-      int s = b + 2;
+    int subj = b + 1;
+    if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
+    int verb_len = 0;
+    if (at(subj, e, "is") || at(subj, e, "'s")) verb_len = 1;
+    else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
+    if (in(b, e, {"that", "this"}) && verb_len && subj + verb_len < e) {
+      int s = subj + verb_len;
       if (at(s, e, "a") || at(s, e, "an") || at(s, e, "the")) ++s;
       if (s >= e || e - s > 2) return std::nullopt;
       for (int i = s; i < e; ++i) {
@@ -216,7 +246,7 @@ class Parser {
       }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
-                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
+                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
     }
     // "tag that as fluffy", "label the cube with red"
     if (in(b, e, {"tag", "label", "call", "name"})) {
@@ -229,11 +259,20 @@ class Parser {
           if (s >= e) return std::nullopt;
           return json{{"dialogue_type", "PUT_MEMORY"},
                       {"filters", *f},
-                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
+                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
         }
       }
     }
     return std::nullopt;
+  }
+
+  // What a statement says of an object: a colour, a size, or else a tag.
+  json value_triple(int s, int e) const {
+    int k = s;
+    while (k < e - 1 && kIntensifiers.count(t_[k])) ++k;
+    if (k == e - 1 && kColours.count(t_[k])) return triple("has_colour", s, e - 1);
+    if (k == e - 1 && kSizes.count(t_[k])) return triple("has_size", s, e - 1);
+    return triple("has_tag", s, e - 1);
   }
 
   // ---- commands ----------------------------------------------------------------------------
@@ -314,7 +353,10 @@ class Parser {
         {{"make", "a", "copy", "of"}, "COPY"}, {{"make", "copies", "of"}, "COPY"}, {{"make", "another", "one", "of"}, "COPY"},
         {{"make", "another", "of"}, "COPY"}, {{"build", "another", "one", "of"}, "COPY"}, {{"copy"}, "COPY"},
         {{"replicate"}, "COPY"}, {{"duplicate"}, "COPY"}, {{"clone"}, "COPY"}, {{"reproduce"}, "COPY"},
-        {{"pick", "up"}, "GET"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"pick", "up"}, "GET"}, {{"keep", "following"}, "FOLLOW"}, {{"i", "do", "n't", "want"}, "DESTROY"},
+        {{"cut", "down"}, "DESTROY"}, {{"move", "around"}, "AROUND"}, {{"go", "around"}, "AROUND"},
+        {{"walk", "around"}, "AROUND"}, {{"put", "up"}, "BUILD"}, {{"set", "up"}, "BUILD"}, {{"stack"}, "BUILD"},
+        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
@@ -393,7 +435,8 @@ class Parser {
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
     e = take_until(a, e, stop);
-    if (type == "MOVE" || type == "DANCE" || type == "FOLLOW") e = take_times(a, e, removal);
+    if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
+      e = take_times(a, e, removal);
     json out;
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
@@ -407,6 +450,18 @@ class Parser {
       auto ref = reference(a, e, "MOVE");
       if (!ref) return std::nullopt;
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
+    } else if (type == "AROUND") {
+      int x = e;
+      std::string rot = "ANTICLOCKWISE";
+      if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
+      else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) --x;
+      auto ref = reference(a, x, "DANCE");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "DANCE"}, {"dance_pattern", "MOVE_AROUND"},
+             {"location", {{"reference_object", *ref}, {"relative_direction", rot}}}};
+    } else if (type == "SHOWDANCE") {
+      if (!(a + 1 == e && t_[a] == "dance")) return std::nullopt;
+      out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", a, a)})}}}}}};
     } else if (type == "DANCE") {
       out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
       if (a < e) {
@@ -424,7 +479,7 @@ class Parser {
         }
       }
     } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
-      if (type == "BUILD" && a < e && kMobs.count(t_[e - 1]) && !in(a, e, {"a", "an"})) {
+      if (type == "BUILD" && a < e && kMobs.count(t_[e - 1])) {
         // "create 3 pigs": a mob is spawned, not built
         return spawn(a, e);
       }
@@ -471,6 +526,7 @@ class Parser {
         else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
+      if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
       auto ref = reference(a, x, type);
       if (!ref) return std::nullopt;
       out = {{"action_type", type}, {"reference_object", *ref}};
@@ -507,8 +563,22 @@ class Parser {
   }
 
   std::optional<json> spawn(int a, int e) {
+    if (e - a > 3 && seq(e - 3, e, {"on", "the", "ground"})) e -= 3;
+    json count;
+    if (e - a >= 3 && t_[e - 1] == "times") {
+      int k = e - 2;
+      while (k > a && is_count_word(t_[k - 1])) --k;
+      if (is_count_word(t_[k]) && k > a) {
+        count = sp(k, e - 2);
+        e = k;
+      }
+    }
     auto f = noun_phrase(a, e, Kind::kMob);
     if (!f) return std::nullopt;
+    if (!count.is_null()) {
+      if ((*f).contains("selector")) return std::nullopt;
+      (*f)["selector"] = {{"return_quantity", {{"random", count}}}, {"same", "ALLOWED"}};
+    }
     return json{{"action_type", "SPAWN"}, {"reference_object", {{"filters", *f}}}};
   }
 
@@ -564,7 +634,8 @@ class Parser {
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
-      if (k > a && is_count_word(t_[k]) && k + 1 < e && kUnits.count(t_[k + 1])) return k;
+      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1])) return k;
+      if (k > a && (seq(k, e, {"a", "little"}) || seq(k, e, {"a", "bit"})) && k + 2 < e && cue_at(k + 2, e)) return k;
       if (k > a && cue_at(k, e)) {
         // "made of", "in a row" are schematic words, not locations
         if (seq(k, e, {"in", "a", "row"})) continue;
@@ -591,7 +662,11 @@ class Parser {
     // N steps DIRECTION [of X]
     json loc = json::object();
     int s = a;
-    if (is_count_word(t_[s])) {
+    if (seq(s, e, {"a", "little", "bit"})) s += 3;
+    else if (seq(s, e, {"a", "little"}) || seq(s, e, {"a", "bit"})) s += 2;
+    else if (at(s, e, "slightly")) s += 1;
+    if (s >= e) return std::nullopt;
+    if (is_count_word(t_[s]) || at(s, e, "few") || at(s, e, "several")) {
       int k = s;
       while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
       if (k + 1 < e && kUnits.count(t_[k + 1])) {
@@ -603,7 +678,10 @@ class Parser {
     }
     const Cue* c = cue_at(s, e);
     if (!c) {
-      if (loc.contains("steps")) return std::nullopt;
+      if (loc.contains("steps")) {
+        if (s == e) return loc;  // "move 17 steps"
+        return std::nullopt;
+      }
       auto ref = reference(s, e, action);
       if (!ref) return std::nullopt;
       return json{{"reference_object", *ref}};
@@ -664,6 +742,8 @@ class Parser {
     if (seq(a, e, {"where", "i", "am", "looking"}) || seq(a, e, {"where", "i", "'m", "looking"}) ||
         seq(a, e, {"where", "i", "am", "pointing"}) || seq(a, e, {"where", "i", "'m", "pointing"}))
       if (a + 4 == e) return special("SPEAKER_LOOK");
+    if (a + 3 == e && (seq(a, e, {"where", "you", "are"}))) return special("AGENT");
+    if (a + 3 == e && (seq(a, e, {"where", "i", "am"}) || seq(a, e, {"where", "i", "'m"}))) return special("SPEAKER");
     if (in(a, e, {"location", "position", "coordinates"}) && a + 1 < e) {
       ++a;
       if (at(a, e, ":")) ++a;
@@ -691,6 +771,11 @@ class Parser {
         break;
       }
       if (seq(i, e, {"over", "there"}) || (t_[i] == "there" && i + 1 == e)) { k = i; break; }
+      if ((seq(i, e, {"a", "little"}) || seq(i, e, {"a", "bit"})) && i + 2 < e && cue_at(i + 2, e) && cue_at(i + 2, e)->direction) {
+        k = i;
+        break;
+      }
+      if (seq(i, e, {"at", "coordinates"}) || seq(i, e, {"at", "location"})) { k = i; break; }
     }
     auto f = noun_phrase(a, k, action == "SPAWN" ? Kind::kMob : Kind::kRef, action);
     if (!f) return std::nullopt;
