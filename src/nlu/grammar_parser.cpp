@@ -39,7 +39,13 @@ const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens
                      "cat", "cats", "rabbit", "rabbits", "llama", "llamas", "villager", "villagers", "bee", "bees",
                      "fox", "foxes", "enderman", "endermen", "mooshroom", "mooshrooms", "ocelot", "ocelots",
                      "parrot", "parrots", "squid", "bat", "bats", "dog", "dogs", "goat", "goats", "mob", "mobs",
-                     "animal", "animals", "slime", "slimes", "witch", "witches", "donkey", "donkeys", "mule"};
+                     "animal", "animals", "slime", "slimes", "witch", "witches", "donkey", "donkeys", "mule",
+                     "mules", "guardian", "guardians", "silverfish", "parrot", "vex", "stray", "strays", "endermite",
+                     "endermites", "shulker", "shulkers", "ghast", "ghasts", "blaze", "blazes", "pillager",
+                     "pillagers", "husk", "husks", "phantom", "phantoms", "golem", "golems", "dolphin", "dolphins",
+                     "turtle", "turtles", "panda", "pandas", "evoker", "evokers", "vindicator", "vindicators"};
+const Words kHoles = {"hole", "holes", "tunnel", "tunnels", "cave", "caves", "pit", "pits", "mine", "mines",
+                      "trench", "trenches", "ditch", "ditches", "pond", "ponds", "well", "wells"};
 const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
                             "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
                             "eighteen", "nineteen", "twenty", "thirty", "forty", "fifty", "sixty", "seventy",
@@ -368,7 +374,7 @@ class Parser {
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
         {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
-        {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
+        {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
         {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
@@ -479,9 +485,15 @@ class Parser {
         }
       }
     } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
-      if (type == "BUILD" && a < e && kMobs.count(t_[e - 1])) {
-        // "create 3 pigs": a mob is spawned, not built
-        return spawn(a, e);
+      if (type == "BUILD" && a < e) {
+        // "create 3 pigs", "create a parrot on the ground 5 times": a mob is spawned, not built
+        int x = e;
+        if (x - a >= 3 && t_[x - 1] == "times") {
+          x -= 2;
+          while (x > a && is_count_word(t_[x - 1])) --x;
+        }
+        if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
+        if (x > a && kMobs.count(t_[x - 1])) return spawn(a, e);
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
@@ -502,7 +514,9 @@ class Parser {
           return std::nullopt;
         }
       } else if (k > a) {
-        auto sch = noun_phrase(a, k, type == "DIG" ? Kind::kDig : Kind::kSchematic);
+        bool holey = type == "BUILD" && kHoles.count(t_[k - 1]) > 0;
+        if (holey) out["action_type"] = "DIG";
+        auto sch = noun_phrase(a, k, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
         if (!sch) return std::nullopt;
         out["schematic"] = {{"filters", *sch}};
       } else if (type == "DIG") {
@@ -743,8 +757,10 @@ class Parser {
         seq(a, e, {"where", "i", "am", "pointing"}) || seq(a, e, {"where", "i", "'m", "pointing"}))
       if (a + 4 == e) return special("SPEAKER_LOOK");
     if (a + 3 == e && (seq(a, e, {"where", "you", "are"}))) return special("AGENT");
+    if (a + 4 == e && (seq(a, e, {"where", "you", "are", "standing"}))) return special("AGENT");
+    if (a + 4 == e && (seq(a, e, {"where", "i", "am", "standing"}))) return special("SPEAKER");
     if (a + 3 == e && (seq(a, e, {"where", "i", "am"}) || seq(a, e, {"where", "i", "'m"}))) return special("SPEAKER");
-    if (in(a, e, {"location", "position", "coordinates"}) && a + 1 < e) {
+    if (in(a, e, {"location", "position", "coordinates", "loc"}) && a + 1 < e) {
       ++a;
       if (at(a, e, ":")) ++a;
     }
@@ -775,7 +791,9 @@ class Parser {
         k = i;
         break;
       }
-      if (seq(i, e, {"at", "coordinates"}) || seq(i, e, {"at", "location"})) { k = i; break; }
+      if (seq(i, e, {"at", "coordinates"}) || seq(i, e, {"at", "location"}) || seq(i, e, {"at", "loc"}) ||
+          (in(i, e, {"at", "to"}) && coordinates(i + 1, e))) { k = i; break; }
+      if (seq(i, e, {"over", "here"}) || (t_[i] == "here" && i + 1 == e)) { k = i; break; }
     }
     auto f = noun_phrase(a, k, action == "SPAWN" ? Kind::kMob : Kind::kRef, action);
     if (!f) return std::nullopt;
