@@ -356,6 +356,10 @@ class Parser {
   };
   std::optional<Verb> verb_of(int i, int e) const {
     static const std::vector<std::pair<std::vector<std::string>, std::string>> kVerbs = {
+        {{"make", "me", "a", "copy", "of"}, "COPY"}, {{"make", "me", "copies", "of"}, "COPY"},
+        {{"create", "copies", "of"}, "COPY"}, {{"create", "a", "copy", "of"}, "COPY"}, {{"build", "a", "copy", "of"}, "COPY"},
+        {{"build", "copies", "of"}, "COPY"}, {{"emulate"}, "COPY"}, {{"we", "need"}, "BUILD"}, {{"build", "me"}, "BUILD"},
+        {{"make", "me"}, "BUILD"},
         {{"make", "a", "copy", "of"}, "COPY"}, {{"make", "copies", "of"}, "COPY"}, {{"make", "another", "one", "of"}, "COPY"},
         {{"make", "another", "of"}, "COPY"}, {{"build", "another", "one", "of"}, "COPY"}, {{"copy"}, "COPY"},
         {{"replicate"}, "COPY"}, {{"duplicate"}, "COPY"}, {{"clone"}, "COPY"}, {{"reproduce"}, "COPY"},
@@ -418,9 +422,53 @@ class Parser {
 
   std::optional<json> action(int b, int e, json& removal) {
     auto v = verb_of(b, e);
-    if (!v) return std::nullopt;
+    if (!v) return fronted(b, e, removal);
     int a = b + v->length;
-    const std::string& type = v->type;
+    std::string type = v->type;
+    json copies;
+    if (type == "BUILD" && a < e && is_count_word(t_[a])) {
+      // "make 73 copies of this lighthouse"
+      int k = a;
+      while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+      if (seq(k + 1, e, {"copies", "of"})) {
+        copies = sp(a, k);
+        a = k + 3;
+        type = "COPY";
+      }
+    }
+    auto r = action_body(type, b, a, e, removal);
+    if (r && !copies.is_null() && r->contains("reference_object") && (*r)["reference_object"].contains("filters")) {
+      json& f = (*r)["reference_object"]["filters"];
+      if (f.contains("selector") && f["selector"].contains("return_quantity")) return std::nullopt;
+      f["selector"]["return_quantity"] = {{"random", copies}};
+      f["selector"]["same"] = "DISALLOWED";
+    }
+    return r;
+  }
+
+  // "under the yellow mall build me a tower": a location before the verb.
+  std::optional<json> fronted(int b, int e, json& removal) {
+    if (!cue_at(b, e) && !seq(b, e, {"with"}) && !seq(b, e, {"of"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
+    for (int k = b + 2; k < e; ++k) {
+      auto v = verb_of(k, e);
+      if (!v || (v->type != "BUILD" && v->type != "DIG")) continue;
+      auto act = action(k, e, removal);
+      if (!act || act->contains("location")) return std::nullopt;
+      if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"})) {
+        int s = b + (t_[b] == "out" ? 2 : 1);
+        if (!act->contains("schematic") || s >= k) return std::nullopt;
+        (*act)["schematic"]["filters"]["triples"].push_back(triple("has_block_type", s, k - 1));
+        return act;
+      }
+      auto loc = location(b, k, (*act)["action_type"].get<std::string>());
+      if (!loc) return std::nullopt;
+      (*act)["location"] = *loc;
+      return act;
+    }
+    return std::nullopt;
+  }
+
+  std::optional<json> action_body(const std::string& type, int b, int a, int e, json& removal) {
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       json out = {{"action_type", type}};
       int s = a;
@@ -846,9 +894,26 @@ class Parser {
     } else if (in(i, e, {"the", "a", "an", "my", "your", "any"})) {
       ++i;
     }
+    if (i + 2 == e && is_count_word(t_[i]) && in(i + 1, e, {"of"}) ) return std::nullopt;
+    if (i + 3 == e && (is_count_word(t_[i]) || in(i, e, kVagueCounts)) && t_[i + 1] == "of" && in(i + 2, e, kDemonstratives)) {
+      // "88 of those"
+      f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
+      f["selector"]["same"] = "DISALLOWED";
+      f["contains_coreference"] = "yes";
+      return f;
+    }
+    if (seq(i, e, {"of", "that"}) || seq(i, e, {"of", "those"}) || seq(i, e, {"of", "these"}) || seq(i, e, {"of", "this"})) {
+      coref = true;  // "each of that"
+      i += 2;
+    }
     if (in(i, e, kDemonstratives)) {
       coref = true;
       ++i;
+      if (i + 1 == e && is_count_word(t_[i])) {  // "these 76"
+        f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
+        f["selector"]["same"] = kind == Kind::kRef ? "DISALLOWED" : "ALLOWED";
+        ++i;
+      }
       if (i < e && is_count_word(t_[i]) && i + 1 < e) {  // "these 40 structures"
         int s = i;
         while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
