@@ -166,6 +166,10 @@ class Parser {
   }
 
   std::optional<json> question(int b, int e) {
+    // "what size do you think is X" reads as "what size is X" (spans keep the real positions)
+    int think = 0;
+    if (at(b, e, "what") && seq(b + 1, e, {"do", "you", "think"})) think = 1;
+    else if (at(b, e, "what") && seq(b + 2, e, {"do", "you", "think"})) think = 2;
     if (seq(b, e, {"what", "can", "you", "do"}) || seq(b, e, {"what", "are", "your", "capabilities"}))
       return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
     if (seq(b, e, {"how", "many"})) {
@@ -184,13 +188,14 @@ class Parser {
     }
     static const std::unordered_map<std::string, std::string> kAttr = {
         {"color", "COLOUR"}, {"colour", "COLOUR"}, {"size", "SIZE"}, {"name", "NAME"}};
-    if (at(b, e, "what") && b + 2 < e && kAttr.count(t_[b + 1]) && (t_[b + 2] == "is" || t_[b + 2] == "are")) {
-      auto f = ref_filters(b + 3, e);
+    int attr_is = think == 2 ? b + 5 : b + 2;
+    if (at(b, e, "what") && attr_is < e && kAttr.count(t_[b + 1]) && (t_[attr_is] == "is" || t_[attr_is] == "are")) {
+      auto f = ref_filters(attr_is + 1, e);
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
       // droidlet's templates add the memory type; the scenarios' colour question has none
-      if (kAttr.at(t_[b + 1]) != "COLOUR") filters["memory_type"] = "REFERENCE_OBJECT";
+      if (kAttr.at(t_[b + 1]) != "COLOUR" || filters.contains("contains_coreference")) filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "what is the colour of X"
@@ -202,19 +207,49 @@ class Parser {
       filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
+    // "is the pond to the left of the cow orange", "is the structure ... a station"
+    if (at(b, e, "is") && !in(b + 1, e, {"that", "this", "it"}) && e - b >= 4) {
+      int ys = e - 1;
+      bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]);
+      if (adjective) {
+        while (ys - 1 > b + 1 && kIntensifiers.count(t_[ys - 1])) --ys;
+      } else {
+        int art = -1;
+        for (int k = e - 2; k > b + 1; --k)
+          if (t_[k] == "a" || t_[k] == "an") { art = k; break; }
+        if (art < 0) return std::nullopt;
+        ys = art + 1;
+      }
+      int np_end = adjective ? ys : ys - 1;
+      auto f = ref_filters(b + 1, np_end);
+      if (!f) return std::nullopt;
+      json tr = value_triple(ys, e);
+      if (tr["pred_text"] == "has_tag") tr["pred_text"] = "has_name";
+      json filters = *f;
+      filters["triples"].push_back(tr);
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      filters["output"] = "MEMORY";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
     // "is that shape a siding", "is this really big"
     if (at(b, e, "is") && in(b + 1, e, {"that", "this", "it"})) {
       int s = b + 2;
+      json extra = json::array();
       if (in(s, e, kGeneric)) ++s;
+      else if (s + 2 == e && (kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]))) {
+        extra.push_back(triple("has_name", s, s));  // "is this cemetery large"
+        ++s;
+      }
       if (at(s, e, "a") || at(s, e, "an")) ++s;
       if (s >= e || e - s > 3) return std::nullopt;
       for (int i = s; i < e; ++i)
         if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
       json tr = value_triple(s, e);
       if (tr["pred_text"] == "has_tag") tr["pred_text"] = "has_name";
+      extra.push_back(tr);
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
-                               {"triples", json::array({tr})}}}};
+                               {"triples", extra}}}};
     }
     if (seq(b, e, {"what", "are", "you", "doing"}) || seq(b, e, {"what", "are", "you", "building"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
@@ -222,8 +257,17 @@ class Parser {
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
-    if (at(b, e, "what") && b + 1 < e && (t_[b + 1] == "is" || t_[b + 1] == "'s")) {
-      auto f = ref_filters(b + 2, e);
+    const int what_is = think == 1 ? b + 4 : b + 1;
+    if (at(b, e, "what") && what_is + 1 < e && (t_[what_is] == "is" || t_[what_is] == "'s") && cue_at(what_is + 1, e) &&
+        cue_at(what_is + 1, e)->direction) {
+      // "what is under the bedroom"
+      auto loc = location(what_is + 1, e, "");
+      if (!loc) return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
+    }
+    if (at(b, e, "what") && what_is < e && (t_[what_is] == "is" || t_[what_is] == "'s")) {
+      auto f = ref_filters(what_is + 1, e);
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", "NAME"}};
@@ -253,6 +297,23 @@ class Parser {
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
                   {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
+    }
+    // "the shape to the left of the mule is very gigantic", "the red thing looks like a ladder"
+    if (at(b, e, "the")) {
+      for (int v = b + 2; v < e - 1; ++v) {
+        int len = t_[v] == "is" ? 1 : seq(v, e, {"looks", "like"}) ? 2 : 0;
+        if (!len) continue;
+        int s = v + len;
+        if (at(s, e, "a") || at(s, e, "an")) ++s;
+        if (s >= e || e - s > 3) return std::nullopt;
+        json tr = value_triple(s, e);
+        if (len == 1 && tr["pred_text"] == "has_tag") return std::nullopt;
+        auto f = ref_filters(b, v);
+        if (!f) return std::nullopt;
+        return json{{"dialogue_type", "PUT_MEMORY"},
+                    {"filters", *f},
+                    {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({tr})}}}}}};
+      }
     }
     // "tag that as fluffy", "label the cube with red"
     if (in(b, e, {"tag", "label", "call", "name"})) {
@@ -372,7 +433,7 @@ class Parser {
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
@@ -541,7 +602,8 @@ class Parser {
           while (x > a && is_count_word(t_[x - 1])) --x;
         }
         if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
-        if (x > a && kMobs.count(t_[x - 1])) return spawn(a, e);
+        int head = split_location(a, x);
+        if (head == x && x > a && kMobs.count(t_[x - 1])) return spawn(a, e);
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
@@ -953,6 +1015,27 @@ class Parser {
         close_run(i);
         material_from = i + 2;
         break;
+      }
+      if ((kind == Kind::kSchematic || kind == Kind::kDig) && (w == "with" || w == "from" || w == "of") && i + 1 < e) {
+        static const std::unordered_map<std::string, std::string> kAttrs = {
+            {"height", "has_height"}, {"radius", "has_radius"}, {"base", "has_base"}, {"thickness", "has_thickness"},
+            {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
+            {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
+        auto at_attr = kAttrs.find(t_[i + 1]);
+        if (w == "with" && at_attr != kAttrs.end() && i + 2 < e) {
+          close_run(i);
+          int s = i + 2, x = s;
+          while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from" && t_[x + 1] != "of") ++x;
+          triples.push_back(triple(at_attr->second, s, x));
+          i = x;
+          continue;
+        }
+        close_run(i);
+        int s = i + 1, x = s;
+        while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from") ++x;
+        triples.push_back(triple("has_block_type", s, x));
+        i = x;
+        continue;
       }
       if ((kind == Kind::kSchematic) && w == "of" && i + 1 < e && run_start < 0 && unknown_runs.empty() && triples.empty()) {
         return std::nullopt;
