@@ -18,6 +18,8 @@ const std::vector<Command>& commands() {
       {"components", "list registered component types as JSON", cmd_components},
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
       {"run", "run a scenario file and print its report", cmd_run},
+      {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
+      {"nlu", "language tools: nlu generate --n N --seed S", cmd_nlu},
   };
   return kCommands;
 }

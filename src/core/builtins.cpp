@@ -5,6 +5,7 @@
 #include "droidlet/lowlevel/voxel_sim_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 #include "droidlet/memory/memory.hpp"
+#include "droidlet/nlu/semantic_parser.hpp"
 
 namespace droidlet::detail {
 
@@ -14,6 +15,7 @@ void register_all_builtins(ComponentRegistry& registry) {
   lowlevel::register_components(registry);
   perception::register_components(registry);
   droidlet::memory::register_components(registry);
+  droidlet::nlu::register_components(registry);
 }
 
 }  // namespace droidlet::detail
