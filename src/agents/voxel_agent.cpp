@@ -11,7 +11,9 @@
 #include "droidlet/agents/voxel_tasks.hpp"
 #include "droidlet/core/agent.hpp"
 #include "droidlet/core/config.hpp"
+#include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/geometry/shapes.hpp"
+#include "droidlet/nlu/semantic_parser.hpp"
 #include "droidlet/lowlevel/voxel_sim_mover.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/query.hpp"
@@ -471,6 +473,10 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
     if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
   });
   interpreter::install_handlers(*I.dialogue, I.actions);
+  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
+  I.dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
+    return parser->parse(text, history);
+  });
   I.agent->set_controller(I.dialogue);
   // Every task is mirrored in memory, so "what are you doing" is a memory query.
   I.agent->tasks().add_listener([mem](AgentContext& ctx, const task::Task& t) {
@@ -547,8 +553,15 @@ class VoxelBackend : public scenario::Backend {
   void step_world() override {}  // the body steps the world in each observe()
   json world_report() const override { return world_->report_json(); }
   json memory_report() const override { return agent_->memory_report(); }
-  json report_logical_form(const json& lf, const std::string& chat) const override {
-    return interpreter::text_leaves(lf, chat);
+  json report_logical_form(const json& lf, const Chat& chat) const override {
+    return interpreter::text_leaves(lf, chat, false);
+  }
+  void validate_logical_form(const json& lf, const std::string& path) const override {
+    try {
+      dsl::parse_logical_form(lf);
+    } catch (const ParseError& e) {
+      throw ConfigError(path, e.what());
+    }
   }
 
  private:

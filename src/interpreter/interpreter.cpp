@@ -12,6 +12,8 @@
 #include "droidlet/core/error.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"
+#include "droidlet/dsl/logical_form.hpp"
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/task/conditions.hpp"
@@ -506,30 +508,40 @@ json leaves(const json& j, const std::vector<std::string>& words) {
 }
 }  // namespace
 
-json text_leaves(const json& lf, const std::string& chat) {
+json text_leaves(const json& lf, const Chat& chat, bool lemmas) {
   std::vector<std::string> words;
-  std::string w;
-  for (char c : chat) {
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      if (!w.empty()) words.push_back(std::move(w));
-      w.clear();
-    } else {
-      w.push_back(c);
+  if (chat.logical_form) {
+    std::string w;
+    for (char c : chat.text) {
+      if (std::isspace(static_cast<unsigned char>(c))) {
+        if (!w.empty()) words.push_back(std::move(w));
+        w.clear();
+      } else {
+        w.push_back(c);
+      }
     }
+    if (!w.empty()) words.push_back(std::move(w));
+  } else {
+    words = dsl::tokenize(chat.text);
   }
-  if (!w.empty()) words.push_back(std::move(w));
-  return leaves(lf, words);
+  try {
+    dsl::LogicalForm form = dsl::parse_logical_form(lf);
+    dsl::resolve_spans(form, {words}, lemmas ? dsl::SpanText::kLemmas : dsl::SpanText::kWords);
+    return dsl::to_json(form, dsl::JsonStyle::kText);
+  } catch (const ParseError&) {
+    return leaves(lf, words);  // not a valid form: read it as leniently as droidlet does
+  }
 }
 
 void install_handlers(dialogue::DialogueManager& dm, std::shared_ptr<const ActionRegistry> reg) {
   dm.set_handler("HUMAN_GIVE_COMMAND", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<Interpreter>(c.speaker, text_leaves(lf, c.text), c.text, reg);
+    return std::make_shared<Interpreter>(c.speaker, text_leaves(lf, c), c.text, reg);
   });
   dm.set_handler("GET_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<GetMemoryHandler>(c.speaker, text_leaves(lf, c.text), c.text, reg);
+    return std::make_shared<GetMemoryHandler>(c.speaker, text_leaves(lf, c), c.text, reg);
   });
   dm.set_handler("PUT_MEMORY", [reg](AgentContext&, const Chat& c, const json& lf) {
-    return std::make_shared<PutMemoryHandler>(c.speaker, text_leaves(lf, c.text), c.text, reg);
+    return std::make_shared<PutMemoryHandler>(c.speaker, text_leaves(lf, c), c.text, reg);
   });
   dm.set_handler("GET_CAPABILITIES", [reg](AgentContext&, const Chat& c, const json&) {
     return std::make_shared<dialogue::Capabilities>(c.speaker, reg->names());

@@ -219,7 +219,7 @@ nlohmann::json run_scenario(const Scenario& scn_in, const RunOptions& opt) {
   if (auto* dm = dynamic_cast<dialogue::DialogueManager*>(agent.controller())) {
     for (const auto& p : dm->parsed())
       lfs.push_back({{"step", p.chat.step}, {"chat", p.chat.text},
-                     {"logical_form", be->report_logical_form(p.logical_form, p.chat.text)}});
+                     {"logical_form", be->report_logical_form(p.logical_form, p.chat)}});
   }
   report["logical_forms"] = lfs;
   nlohmann::json tasks = nlohmann::json::array();

@@ -155,9 +155,11 @@ std::optional<double> parse_number(const std::string& text);
 /// UP, DOWN); nullopt for others.
 std::optional<Eigen::Vector3d> direction_vector(const std::string& direction, double yaw);
 
-/// The logical form with text leaves: spans `[sentence, [start, end]]` replaced by the words of
-/// the chat (whitespace tokens, indices clamped as droidlet does), `{"fixed_value": v}` by v.
-nlohmann::json text_leaves(const nlohmann::json& logical_form, const std::string& chat);
+/// The logical form of `chat` with text leaves, as the interpreter reads it: spans replaced by
+/// the words they cover (lemmatised when `lemmas`, as droidlet does at run time; the chat's own
+/// words for reports), fixed values unwrapped. Spans of a logical form given with the chat
+/// index its whitespace tokens; those of a parsed chat index the pre-processed tokens.
+nlohmann::json text_leaves(const nlohmann::json& logical_form, const Chat& chat, bool lemmas = true);
 
 /// The HUMAN_GIVE_COMMAND dialogue object: runs each action of the sequence through its handler.
 class Interpreter : public dialogue::DialogueObject {

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/core/types.hpp"
+
 namespace droidlet {
 class Agent;
 }
@@ -75,7 +77,7 @@ class Backend {
   virtual void validate_logical_form(const nlohmann::json& lf, const std::string& path) const {}
   /// A logical form as the report shows it: spans resolved to the chat's words, fixed values
   /// unwrapped.
-  virtual nlohmann::json report_logical_form(const nlohmann::json& lf, const std::string& chat) const {
+  virtual nlohmann::json report_logical_form(const nlohmann::json& lf, const Chat& chat) const {
     return lf;
   }
 };
