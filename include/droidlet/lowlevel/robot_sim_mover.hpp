@@ -1,0 +1,129 @@
+#pragma once
+/// @file The simulated robot body (locobot / habitat-like): base, pan/tilt camera and arm facets
+/// over a shared sim::RobotWorld. Commands are non-blocking; each observe() advances every
+/// running command by one world step, so the spec's per-step speed limits hold.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "droidlet/core/component.hpp"
+#include "droidlet/core/config.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/geometry/occupancy_grid.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
+#include "droidlet/sim/renderer.hpp"
+#include "droidlet/sim/robot_world.hpp"
+
+namespace droidlet::lowlevel {
+
+/// A LowLevelMover that drives a RobotWorld.
+class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet, public ArmFacet {
+ public:
+  /// Options.
+  struct Config {
+    bool step_world = true;       ///< observe() also calls world.step() (false: the caller does)
+    bool always_render = false;   ///< render a frame every step even in ground-truth mode
+    double map_resolution = 0.05; ///< occupancy map cell size, metres
+    int render_threads = 2;       ///< renderer threads
+    int explore_max_steps = 2000; ///< explore() fails after this many steps
+    int max_replans = 20;         ///< a planned move fails after this many blocked replans
+    double goal_tolerance = 1.0;  ///< a blocked move_absolute goal may end this close to it
+    /// Reads the keys above.
+    void load(ConfigReader& r);
+  };
+
+  /// A body for `world` (shared with whoever owns the scenario).
+  explicit RobotSimMover(std::shared_ptr<sim::RobotWorld> world);
+  /// A body for `world` with options.
+  RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config config);
+  ~RobotSimMover() override;
+
+  BaseFacet* base() override { return this; }
+  CameraFacet* camera() override { return this; }
+  ArmFacet* arm() override { return this; }
+
+  // BaseFacet
+  /// Plans on the occupancy map (ground truth: the known world) and drives there; fails at once
+  /// with a message when the target is unreachable. A NaN yaw keeps the arrival heading.
+  MoveHandle move_absolute(const Pose2& target) override;
+  /// Straight-line relative move (no planning); fails when blocked.
+  MoveHandle move_relative(double forward, double left, double dyaw) override;
+  /// Turns in place.
+  MoveHandle turn(double dyaw) override;
+  /// Current base pose.
+  Pose2 base_state() const override;
+  /// Frontier exploration: spin to look around, drive to the nearest frontier, repeat until no
+  /// reachable unknown space is left.
+  MoveHandle explore();
+
+  // CameraFacet
+  /// Pans and tilts towards a point, turning the base when the pan range is not enough.
+  MoveHandle look_at(const Eigen::Vector3d& target) override;
+  /// Sets pan and tilt.
+  MoveHandle set_pan_tilt(double pan, double tilt) override;
+  /// Current pan.
+  double pan() const override;
+  /// Current tilt.
+  double tilt() const override;
+  /// Renders the camera now.
+  std::optional<RgbdFrame> get_rgb_depth() override;
+
+  // ArmFacet
+  /// Points the arm at a point.
+  MoveHandle point_at(const Eigen::Vector3d& target) override;
+  /// Grasps the object at a point; fails when too far or not graspable.
+  MoveHandle grasp(const Eigen::Vector3d& target) override;
+  /// Puts the held object down in front of the base.
+  MoveHandle drop() override;
+  /// Name of the held object, "" for nothing.
+  std::string holding() const override;
+
+  /// Advances every running command by one world step (observe() calls this).
+  void advance();
+  /// The shared world.
+  sim::RobotWorld& world() noexcept { return *world_; }
+  /// The occupancy map built from the depth images seen so far.
+  const geometry::OccupancyGrid& map() const noexcept { return map_; }
+  /// The grid planned on (the known world in ground-truth mode, else map()).
+  const geometry::OccupancyGrid& planning_map() const noexcept;
+  /// Steps advanced.
+  std::uint64_t steps() const noexcept { return steps_; }
+
+ protected:
+  CommandState on_poll(MoveHandle handle) const override;
+  void on_stop() override;
+  Observation on_observe(AgentContext& ctx) override;
+
+ private:
+  struct Command;
+  MoveHandle issue(std::unique_ptr<Command> command, int slot);
+  bool drive_towards(Command& c, const Eigen::Vector2d& target, double tolerance);
+  void step_base_command(Command& c);
+  void step_camera_command(Command& c);
+  void step_arm_command(Command& c);
+  void finish(Command& c, CommandStatus status, std::string message = "");
+  void integrate_frame(const RgbdFrame& frame);
+  bool replan(Command& c);
+
+  std::shared_ptr<sim::RobotWorld> world_;
+  Config config_;
+  sim::Renderer renderer_;
+  geometry::OccupancyGrid map_;
+  std::optional<geometry::OccupancyGrid> known_;
+  std::map<std::uint64_t, CommandState> states_;
+  std::unique_ptr<Command> slots_[3];  // base, camera, arm
+  std::uint64_t next_id_ = 1;
+  std::uint64_t steps_ = 0;
+  std::uint64_t frame_id_ = 0;
+};
+
+/// Registers "robot/sim_mover" (config: `world` = a robot world object, plus Config's keys).
+void register_components(ComponentRegistry& registry);
+
+}  // namespace droidlet::lowlevel
