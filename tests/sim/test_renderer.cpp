@@ -1,0 +1,104 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "droidlet/geometry/mesh.hpp"
+#include "droidlet/sim/renderer.hpp"
+
+using namespace droidlet::sim;
+using droidlet::geometry::CameraModel;
+
+namespace {
+std::filesystem::path data_dir() { return std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data"; }
+}  // namespace
+
+TEST_CASE("renderer: depth of a box face matches the analytic depth") {
+  RobotWorld w;
+  w.add_obstacle({-1, 2}, {1, 3}, 1.5);  // its near face is the plane z = 2
+  Renderer r(RenderOptions{640, 480, 1.2, 2, 20});
+  const auto frame = r.render(w);
+  const CameraModel cam = r.agent_camera(w);
+  const std::int32_t id = w.obstacles()[0].id;
+  int checked = 0;
+  for (int v = 0; v < 480; v += 7)
+    for (int u = 0; u < 640; u += 7) {
+      const Eigen::Vector3d d = cam.ray_direction(u + 0.5, v + 0.5);
+      // Analytic: the ray hits z = 2 at depth 2 / d.z (camera looks along +z, so depth = t).
+      const double t = 2.0 / d.z();
+      const Eigen::Vector3d p = cam.position() + t * d;
+      const bool on_face = std::abs(p.x()) < 0.99 && p.y() > 0.01 && p.y() < 1.49;
+      if (!on_face) continue;
+      ++checked;
+      CHECK(frame.depth.at<float>(u, v) == Approx(t).epsilon(1e-4));
+      CHECK(frame.segmentation.at<std::int32_t>(u, v) == id);
+    }
+  CHECK(checked > 500);
+  // Floor below the horizon: depth from the camera height; sky above has no reading.
+  const Eigen::Vector3d d = cam.ray_direction(320.5, 470.5);
+  CHECK(frame.depth.at<float>(320, 470) == Approx(-0.6 / d.y()).epsilon(1e-4));
+  CHECK(frame.segmentation.at<std::int32_t>(320, 470) == 0);
+  w.step_base(0, 0, 3.14159);  // turn round: only floor and sky
+  const auto back = r.render(w);
+  CHECK(back.depth.at<float>(320, 5) == 0.0f);
+}
+
+TEST_CASE("renderer: objects get their colour and instance id; fast and naive renders agree") {
+  RobotWorld w;
+  RobotObject cube;
+  cube.name = "cube";
+  cube.at = {0, 0.3, 2};
+  cube.size = {0.4, 0.4, 0.4};
+  cube.colour = "red";
+  const auto id = w.add_object(cube);
+  RobotHuman h;
+  h.name = "bob";
+  h.at = {-1.5, 0, 4};
+  const auto hid = w.add_human(h);
+  Renderer r(RenderOptions{160, 120, 1.2, 2, 20});
+  const auto frame = r.render(w);
+  auto px = r.agent_camera(w).world_to_pixel({0, 0.5, 1.8});
+  REQUIRE(px);
+  const int u = static_cast<int>(px->u), v = static_cast<int>(px->v);
+  CHECK(frame.segmentation.at<std::int32_t>(u, v) == id);
+  const auto* rgb = &frame.rgb.at<std::uint8_t>(u, v, 0);
+  CHECK(rgb[0] > 2 * rgb[1]);  // red dominates
+  CHECK(frame.depth.at<float>(u, v) == Approx(1.8).epsilon(1e-4));
+  bool saw_human = false;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x) saw_human |= frame.segmentation.at<std::int32_t>(x, y) == hid;
+  CHECK(saw_human);
+  const auto naive = r.render_naive(w, r.agent_camera(w));
+  int differ = 0;
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 160; ++x)
+      differ += naive.segmentation.at<std::int32_t>(x, y) != frame.segmentation.at<std::int32_t>(x, y);
+  CHECK(differ == 0);
+}
+
+TEST_CASE("renderer: the apartment scene loads from OBJ and glTF, renders and blocks motion") {
+  for (const char* file : {"apartment.obj", "apartment.gltf"}) {
+    INFO(file);
+    const auto mesh = droidlet::geometry::load_mesh(data_dir() / file);
+    CHECK(mesh.part_names.size() == 9);
+    CHECK(mesh.size() == 9 * 12);
+    RobotWorld w;
+    w.set_scene(mesh, file);
+    RobotAgent a;
+    a.base = {2.0, 0.0, 0.0};  // east room, facing the north wall at z = 2.9
+    w.set_agent(a);
+    Renderer r(RenderOptions{160, 120, 1.2, 1, 20});
+    const auto f = r.render(w);
+    const auto id = f.segmentation.at<std::int32_t>(80, 60);
+    CHECK(w.kind_of(id) == "scene");
+    CHECK(w.name_of(id) == "wall_north");
+    CHECK(f.depth.at<float>(80, 60) == Approx(2.9).epsilon(1e-3));
+    const auto naive = r.render_naive(w, r.agent_camera(w));
+    CHECK(naive.depth.at<float>(80, 60) == Approx(2.9).epsilon(1e-3));
+    // Drive into the wall: the base stops short of it.
+    for (int i = 0; i < 20; ++i) w.step_base(0.25, 0, 0);
+    CHECK(w.agent().base.z == Approx(2.9 - kBaseRadius).margin(0.011));
+    CHECK(w.blocker_at(2.0, 2.8) == "a wall of the scene");
+  }
+  CHECK_THROWS_WITH(droidlet::geometry::load_mesh(data_dir() / "missing.obj"), Catch::StartsWith("scene mesh not found"));
+}

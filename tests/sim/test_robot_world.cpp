@@ -1,0 +1,162 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "droidlet/core/error.hpp"
+#include "droidlet/sim/robot_world.hpp"
+
+using namespace droidlet::sim;
+using nlohmann::json;
+
+namespace {
+std::string load_error(const json& world, bool allow_scene = true) {
+  try {
+    RobotWorld::from_json(world, "world", {}, allow_scene);
+  } catch (const droidlet::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("robot_world: from_json reads the spec's world with defaults") {
+  const json j = json::parse(R"({
+    "bounds": [[-5, -4], [6, 7]],
+    "obstacles": [{"from": [1, 1], "to": [2, 3], "height": 0.5}],
+    "objects": [{"name": "toy", "at": [2, 0, 4], "size": [0.2, 0.2, 0.2], "colour": "yellow",
+                 "tags": ["toy"], "graspable": true},
+                {"name": "chair", "at": [-2, 0, 2]}],
+    "humans": [{"name": "speaker", "at": [-3, 0, 2], "yaw": 1.0, "look_at": [0, 0, 0]}],
+    "agent": {"at": [0.5, 0, -1], "yaw": 0.3, "pan": 0.2, "tilt": -0.1},
+    "perception": "camera"})");
+  RobotWorld w = RobotWorld::from_json(j);
+  CHECK(w.bounds_min() == Eigen::Vector2d(-5, -4));
+  CHECK(w.obstacles().size() == 1);
+  CHECK(w.obstacles()[0].height == 0.5);
+  REQUIRE(w.object("toy"));
+  CHECK(w.object("toy")->graspable);
+  CHECK(w.object("chair")->size == Eigen::Vector3d(0.3, 0.3, 0.3));
+  CHECK_FALSE(w.object("chair")->graspable);
+  REQUIRE(w.human("speaker"));
+  CHECK(w.human("speaker")->look_at->isApprox(Eigen::Vector3d::Zero()));
+  CHECK(w.agent().base.x == 0.5);
+  CHECK(w.agent().base.yaw == Approx(0.3));
+  CHECK(w.agent().pan == Approx(0.2));
+  CHECK(w.perception() == PerceptionMode::kCamera);
+  CHECK(RobotWorld::from_json(json::object()).perception() == PerceptionMode::kGroundTruth);
+  CHECK(w.kind_of(w.object("toy")->id) == "object");
+  CHECK(w.name_of(w.human("speaker")->id) == "speaker");
+}
+
+TEST_CASE("robot_world: from_json errors name the JSON path") {
+  CHECK_THAT(load_error({{"colour", "red"}}), Catch::StartsWith("world.colour: unknown key"));
+  CHECK_THAT(load_error({{"objects", {{{"name", "a"}, {"at", {1, 0, 1}}, {"sise", {1, 1, 1}}}}}}),
+             Catch::StartsWith("world.objects[0].sise: unknown key"));
+  CHECK_THAT(load_error({{"objects", {{{"name", "a"}, {"at", {1, 0}}}}}}),
+             Catch::StartsWith("world.objects[0].at: expected 3 numbers"));
+  CHECK_THAT(load_error({{"objects", {{{"name", "a"}, {"at", {1, "x", 0}}}}}}),
+             Catch::StartsWith("world.objects[0].at[1]: expected a number"));
+  CHECK_THAT(load_error({{"objects", {{{"name", "a"}, {"at", {11, 0, 0}}}}}}),
+             Catch::StartsWith("world.objects[0].at: (11, 0) is outside the bounds"));
+  CHECK_THAT(load_error({{"objects", {{{"at", {1, 0, 0}}}}}}),
+             Catch::StartsWith("world.objects[0].name: required key is missing"));
+  CHECK_THAT(load_error({{"objects", {{{"name", "a"}, {"at", {1, 0, 1}}, {"graspable", "yes"}}}}}),
+             Catch::StartsWith("world.objects[0].graspable: expected boolean"));
+  CHECK_THAT(load_error({{"obstacles", {{{"from", {1, 1}}, {"to", {2, 20}}}}}}),
+             Catch::StartsWith("world.obstacles[0].to: (2, 20) is outside the bounds"));
+  CHECK_THAT(load_error({{"humans", {{{"name", "h"}, {"at", {0, 0, 0}}}, {{"name", "h"}}}}}),
+             Catch::StartsWith("world.humans[1].name: duplicate human name 'h'"));
+  CHECK_THAT(load_error({{"perception", "lidar"}}), Catch::StartsWith("world.perception: expected \"ground_truth\" or \"camera\""));
+  CHECK_THAT(load_error({{"agent", {{"at", {0, 0, 30}}}}}), Catch::StartsWith("world.agent.at: (0, 30) is outside"));
+  CHECK_THAT(load_error({{"bounds", {{0, 0}, {-1, 1}}}}), Catch::StartsWith("world.bounds: the upper corner"));
+  CHECK_THAT(load_error({{"scene", "x.obj"}}, false), Catch::StartsWith("world.scene: unknown key"));
+  CHECK_THAT(load_error({{"scene", "no/such/file.obj"}}), Catch::StartsWith("world.scene: scene mesh not found"));
+}
+
+TEST_CASE("robot_world: the base moves at most 0.25 m and 0.5 rad per step") {
+  RobotWorld w;
+  auto r = w.step_base(1.0, 0, 2.0);
+  CHECK(r.turned == Approx(0.5));
+  CHECK(r.moved == Approx(0.25));
+  CHECK(w.agent().base.yaw == Approx(0.5));
+  CHECK(w.agent().base.x == Approx(0.25 * std::sin(0.5)));
+  CHECK(w.agent().base.z == Approx(0.25 * std::cos(0.5)));
+}
+
+TEST_CASE("robot_world: moving into a wall stops the base at the wall") {
+  RobotWorld w;
+  w.add_obstacle({-2, 1}, {2, 1.2}, 1.0);
+  BaseStepResult last;
+  for (int i = 0; i < 10; ++i) last = w.step_base(0.25, 0, 0);
+  CHECK(last.blocked);
+  CHECK(last.blocker == "an obstacle");
+  CHECK(w.agent().base.z == Approx(0.8).margin(0.011));
+  CHECK(w.agent().base.z <= 0.8);
+  CHECK(w.base_free(w.agent().base.x, w.agent().base.z));
+  // The world's edge also stops it.
+  RobotWorld edge;
+  edge.set_bounds({-1, -1}, {1, 1});
+  for (int i = 0; i < 10; ++i) last = edge.step_base(0.25, 0, 0);
+  CHECK(last.blocker == "the world's edge");
+  CHECK(edge.agent().base.z == Approx(0.8).margin(0.011));
+}
+
+TEST_CASE("robot_world: grasp respects the reach and graspability; the object follows; drop puts it down") {
+  RobotWorld w;
+  RobotObject toy;
+  toy.name = "toy";
+  toy.at = {0, 0, 0.9};
+  toy.size = {0.2, 0.2, 0.2};
+  toy.graspable = true;
+  w.add_object(toy);
+  RobotObject chair;
+  chair.name = "chair";
+  chair.at = {-0.7, 0, 0};
+  chair.size = {0.4, 0.8, 0.4};
+  w.add_object(chair);
+
+  auto far = w.grasp({0, 0.1, 0.9});  // nearest point 0.8 m away
+  REQUIRE_FALSE(far.ok());
+  CHECK(far.error().code == droidlet::ErrorCode::kOutOfReach);
+  CHECK_THAT(far.error().message, Catch::Contains("out of reach"));
+  auto heavy = w.grasp({-0.7, 0.4, 0});
+  REQUIRE_FALSE(heavy.ok());
+  CHECK(heavy.error().message == "the chair cannot be picked up");
+  auto nothing = w.grasp({5, 0, 5});
+  CHECK(nothing.error().code == droidlet::ErrorCode::kNotFound);
+
+  w.step_base(0.25, 0, 0);  // now 0.55 m from the toy's near face: within 0.6 m
+  CHECK(w.reach_distance(*w.object("toy")) == Approx(0.55));
+  auto got = w.grasp({0, 0.1, 0.9});
+  REQUIRE(got.ok());
+  CHECK(*got == "toy");
+  CHECK(w.report_json()["agent"]["holding"] == "toy");
+  // Carried: it moves with the base and no longer blocks it.
+  for (int i = 0; i < 8; ++i) w.step_base(0.25, 0, 0);
+  w.step();
+  CHECK(w.agent().base.z == Approx(2.25));
+  CHECK(w.object("toy")->at.z() == Approx(2.25 + 0.3));
+  auto dropped = w.drop();
+  REQUIRE(dropped.ok());
+  CHECK(w.object("toy")->at.y() == 0);
+  CHECK(w.object("toy")->at.z() > 2.25 + 0.2);
+  CHECK(w.report_json()["agent"]["holding"].is_null());
+  CHECK(w.drop().error().message == "I am not holding anything");
+  // Dropped objects block again.
+  CHECK_FALSE(w.base_free(w.object("toy")->at.x(), w.object("toy")->at.z()));
+}
+
+TEST_CASE("robot_world: report_json lists agent, humans and objects") {
+  RobotWorld w;
+  RobotHuman h;
+  h.name = "speaker";
+  h.at = {1, 0, 2};
+  w.add_human(h);
+  w.move_human("speaker", Eigen::Vector3d(2, 0, 2), Eigen::Vector3d(2, 1, 5));
+  const json r = w.report_json();
+  CHECK(r["agent"]["at"] == json({0.0, 0.0, 0.0}));
+  CHECK(r["humans"][0]["name"] == "speaker");
+  CHECK(r["humans"][0]["at"] == json({2.0, 0.0, 2.0}));
+  CHECK(w.human("speaker")->yaw == Approx(0.0));
+  CHECK_THROWS_WITH(w.move_human("nobody", std::nullopt, std::nullopt), "no human called 'nobody'");
+}
