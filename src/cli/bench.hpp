@@ -17,5 +17,7 @@ struct Bench {
 const std::vector<Bench>& benches();
 
 int bench_agent(const std::vector<std::string>& args);
+/// `droidlet bench render`: RGB-D + segmentation frames per second (robot worlds).
+int bench_render(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

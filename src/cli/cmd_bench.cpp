@@ -9,6 +9,7 @@ namespace droidlet::cli {
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+      {"render", "RGB-D + segmentation frames per second at 640x480 (floor world, mesh scene)", bench_render},
   };
   return kBenches;
 }

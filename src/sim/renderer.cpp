@@ -1,6 +1,7 @@
-// Ray-casting renderer. Per frame: one ray per pixel (camera-z component 1, so the hit
-// parameter is the metric depth); the floor analytically, boxes inside their screen rectangles,
-// the scene mesh through a median-split BVH; rows are shared between threads.
+// Renderer. Per frame: one ray per pixel (camera-z component 1, so the hit parameter is the
+// metric depth) for the floor (analytically) and the boxes (only inside their screen
+// rectangles); then the scene mesh is rasterised into the same depth buffer, which on 2 cores
+// beats ray casting thousands of small triangles. Each thread owns one band of rows.
 #include "droidlet/sim/renderer.hpp"
 
 #include <algorithm>
@@ -25,13 +26,6 @@ struct BoxPrim {
   std::int32_t id = 0;
 };
 
-// BVH over triangles: leaves hold [first, first + count) of the reordered triangle list.
-struct BvhNode {
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  int left = -1;  // inner: index of the left child (right = left + 1)
-  int first = 0, count = 0;
-};
-
 struct Tri {
   Vec3 a, e1, e2;  // vertex and edges, for Moller-Trumbore
   Vec3 normal;
@@ -39,8 +33,8 @@ struct Tri {
   std::int32_t id = 0;
 };
 
-struct Bvh {
-  std::vector<BvhNode> nodes;
+// The scene mesh in render form, cached while the world keeps the same mesh.
+struct SceneCache {
   std::vector<Tri> tris;
   const geometry::TriangleMesh* source = nullptr;
   std::size_t source_size = 0;
@@ -78,18 +72,6 @@ bool slab(const Vec3& o, const Vec3& inv, const Vec3& lo, const Vec3& hi, float 
   return true;
 }
 
-bool hit_aabb(const Vec3& o, const Vec3& inv, const Vec3& lo, const Vec3& hi, float tmax) {
-  float t0 = 0, t1 = tmax;
-  for (int a = 0; a < 3; ++a) {
-    float ta = (lo[a] - o[a]) * inv[a], tb = (hi[a] - o[a]) * inv[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
 bool hit_tri(const Tri& t, const Vec3& o, const Vec3& d, float tmax, float& out) {
   const Vec3 p = d.cross(t.e2);
   const float det = t.e1.dot(p);
@@ -107,89 +89,18 @@ bool hit_tri(const Tri& t, const Vec3& o, const Vec3& d, float tmax, float& out)
   return true;
 }
 
-void build_node(Bvh& bvh, int node, std::vector<Vec3>& centroids) {
-  BvhNode& n = bvh.nodes[static_cast<std::size_t>(node)];
-  n.lo = Vec3::Constant(std::numeric_limits<float>::max());
-  n.hi = Vec3::Constant(-std::numeric_limits<float>::max());
-  for (int i = n.first; i < n.first + n.count; ++i) {
-    const Tri& t = bvh.tris[static_cast<std::size_t>(i)];
-    for (const Vec3& v : {t.a, Vec3(t.a + t.e1), Vec3(t.a + t.e2)}) {
-      n.lo = n.lo.cwiseMin(v);
-      n.hi = n.hi.cwiseMax(v);
-    }
-  }
-  if (n.count <= 4) return;
-  Vec3 clo = Vec3::Constant(std::numeric_limits<float>::max()), chi = -clo;
-  for (int i = n.first; i < n.first + n.count; ++i) {
-    clo = clo.cwiseMin(centroids[static_cast<std::size_t>(i)]);
-    chi = chi.cwiseMax(centroids[static_cast<std::size_t>(i)]);
-  }
-  int axis = 0;
-  (chi - clo).maxCoeff(&axis);
-  const int first = n.first, count = n.count, mid = first + count / 2;
-  // Sort a permutation by centroid, then apply it to triangles and centroids together.
-  std::vector<int> idx(static_cast<std::size_t>(count));
-  for (int i = 0; i < count; ++i) idx[static_cast<std::size_t>(i)] = first + i;
-  std::nth_element(idx.begin(), idx.begin() + (mid - first), idx.end(),
-                   [&](int a, int b) { return centroids[static_cast<std::size_t>(a)][axis] < centroids[static_cast<std::size_t>(b)][axis]; });
-  std::vector<Tri> tris;
-  std::vector<Vec3> cs;
-  for (int i : idx) {
-    tris.push_back(bvh.tris[static_cast<std::size_t>(i)]);
-    cs.push_back(centroids[static_cast<std::size_t>(i)]);
-  }
-  std::copy(tris.begin(), tris.end(), bvh.tris.begin() + first);
-  std::copy(cs.begin(), cs.end(), centroids.begin() + first);
-  const int left = static_cast<int>(bvh.nodes.size());
-  bvh.nodes[static_cast<std::size_t>(node)].left = left;
-  bvh.nodes.push_back({Vec3::Zero(), Vec3::Zero(), -1, first, mid - first});
-  bvh.nodes.push_back({Vec3::Zero(), Vec3::Zero(), -1, mid, first + count - mid});
-  build_node(bvh, left, centroids);
-  build_node(bvh, left + 1, centroids);
-}
-
-void build_bvh(Bvh& bvh, const RobotWorld& world) {
+void build_cache(SceneCache& bvh, const RobotWorld& world) {
   const geometry::TriangleMesh& m = *world.scene();
   bvh.tris.clear();
-  bvh.nodes.clear();
-  std::vector<Vec3> centroids;
   for (std::size_t i = 0; i < m.triangles.size(); ++i) {
     const auto& t = m.triangles[i];
     const Vec3 a = m.vertices[static_cast<std::size_t>(t[0])], b = m.vertices[static_cast<std::size_t>(t[1])],
                c = m.vertices[static_cast<std::size_t>(t[2])];
     Tri tri{a, b - a, c - a, (b - a).cross(c - a).normalized(), m.colours[i] * 255.0f, world.scene_part_id(m.parts[i])};
     bvh.tris.push_back(tri);
-    centroids.push_back((a + b + c) / 3.0f);
   }
-  bvh.nodes.push_back({Vec3::Zero(), Vec3::Zero(), -1, 0, static_cast<int>(bvh.tris.size())});
-  build_node(bvh, 0, centroids);
   bvh.source = &m;
   bvh.source_size = m.triangles.size();
-}
-
-// Nearest triangle hit closer than tmax; returns its index or -1.
-int trace_bvh(const Bvh& bvh, const Vec3& o, const Vec3& d, const Vec3& inv, float& tmax) {
-  int best = -1;
-  std::array<int, 64> stack;
-  int sp = 0;
-  stack[static_cast<std::size_t>(sp++)] = 0;
-  while (sp > 0) {
-    const BvhNode& n = bvh.nodes[static_cast<std::size_t>(stack[static_cast<std::size_t>(--sp)])];
-    if (!hit_aabb(o, inv, n.lo, n.hi, tmax)) continue;
-    if (n.left < 0) {
-      for (int i = n.first; i < n.first + n.count; ++i) {
-        float t;
-        if (hit_tri(bvh.tris[static_cast<std::size_t>(i)], o, d, tmax, t)) {
-          tmax = t;
-          best = i;
-        }
-      }
-    } else if (sp + 2 <= static_cast<int>(stack.size())) {
-      stack[static_cast<std::size_t>(sp++)] = n.left;
-      stack[static_cast<std::size_t>(sp++)] = n.left + 1;
-    }
-  }
-  return best;
 }
 
 const Vec3 kLight = Vec3(0.3f, 0.85f, 0.45f).normalized();
@@ -199,6 +110,81 @@ float shade(const Vec3& normal, const Vec3& dir) {
   const float n_dot_l = std::abs(normal.dot(kLight));
   (void)dir;
   return 0.45f + 0.55f * n_dot_l;
+}
+
+// Rasterises the scene triangles into rows [v0, v1) of a frame whose depth buffer already holds
+// the floor and boxes (0 = nothing): near-plane clipping, perspective-correct depth (1/z is
+// linear on screen), flat shading per triangle.
+// The scene wins near-ties with the floor plane and boxes (its own floor lies in the plane y = 0).
+constexpr float kSceneTie = 1.0f + 1e-4f;
+
+void rasterise(const std::vector<Tri>& tris, const geometry::CameraModel& cam, int v0, int v1, float* depth,
+               std::int32_t* seg, std::uint8_t* rgb, std::int32_t first_scene_id, std::int32_t end_scene_id) {
+  const auto& K = cam.intrinsics();
+  const int W = K.width;
+  const Eigen::Matrix3f Rt = cam.world_from_camera().linear().transpose().cast<float>();
+  const Vec3 o = cam.position().cast<float>();
+  const Vec3 view = cam.forward().cast<float>();
+  constexpr float kNear = 0.05f;
+  const float fx = static_cast<float>(K.fx), fy = static_cast<float>(K.fy), cx = static_cast<float>(K.cx),
+              cy = static_cast<float>(K.cy);
+  for (const Tri& t : tris) {
+    const Vec3 w[3] = {t.a, Vec3(t.a + t.e1), Vec3(t.a + t.e2)};
+    Vec3 c[3];
+    int behind = 0;
+    for (int k = 0; k < 3; ++k) {
+      c[k] = Rt * (w[k] - o);
+      behind += c[k].z() < kNear;
+    }
+    if (behind == 3) continue;
+    // Clip against z = kNear: at most 4 vertices.
+    Vec3 poly[4];
+    int n = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& a = c[k];
+      const Vec3& b = c[(k + 1) % 3];
+      const bool ina = a.z() >= kNear, inb = b.z() >= kNear;
+      if (ina) poly[n++] = a;
+      if (ina != inb && n < 4) poly[n++] = a + (b - a) * ((kNear - a.z()) / (b.z() - a.z()));
+    }
+    if (n < 3) continue;
+    const Vec3 colour = t.colour * shade(t.normal, view);
+    float su[4], sv[4], iz[4];
+    for (int k = 0; k < n; ++k) {
+      iz[k] = 1.0f / poly[k].z();
+      su[k] = fx * poly[k].x() * iz[k] + cx;
+      sv[k] = fy * poly[k].y() * iz[k] + cy;
+    }
+    for (int f = 1; f + 1 < n; ++f) {
+      const int i0 = 0, i1 = f, i2 = f + 1;
+      const float area = (su[i1] - su[i0]) * (sv[i2] - sv[i0]) - (sv[i1] - sv[i0]) * (su[i2] - su[i0]);
+      if (std::abs(area) < 1e-12f) continue;
+      const int x0 = std::max(0, static_cast<int>(std::floor(std::min({su[i0], su[i1], su[i2]}))));
+      const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({su[i0], su[i1], su[i2]}))));
+      const int y0 = std::max(v0, static_cast<int>(std::floor(std::min({sv[i0], sv[i1], sv[i2]}))));
+      const int y1 = std::min(v1 - 1, static_cast<int>(std::ceil(std::max({sv[i0], sv[i1], sv[i2]}))));
+      const float inv_area = 1.0f / area;
+      for (int y = y0; y <= y1; ++y) {
+        const float py = y + 0.5f;
+        for (int x = x0; x <= x1; ++x) {
+          const float px = x + 0.5f;
+          const float b0 = ((su[i1] - px) * (sv[i2] - py) - (sv[i1] - py) * (su[i2] - px)) * inv_area;
+          const float b1 = ((su[i2] - px) * (sv[i0] - py) - (sv[i2] - py) * (su[i0] - px)) * inv_area;
+          const float b2 = 1.0f - b0 - b1;
+          if (b0 < 0 || b1 < 0 || b2 < 0) continue;
+          const float z = 1.0f / (b0 * iz[i0] + b1 * iz[i1] + b2 * iz[i2]);
+          const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
+          const bool scene = seg[i] >= first_scene_id && seg[i] < end_scene_id;
+          const float limit = scene ? depth[i] : depth[i] * kSceneTie;
+          if (depth[i] != 0.0f && z >= limit) continue;
+          depth[i] = z;
+          seg[i] = t.id;
+          for (int k = 0; k < 3; ++k)
+            rgb[3 * i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(std::clamp(colour[k], 0.0f, 255.0f));
+        }
+      }
+    }
+  }
 }
 
 struct Frame {
@@ -228,7 +214,7 @@ Eigen::Vector3f colour_rgb(const std::string& name) {
 struct Renderer::Impl {
   RenderOptions options;
   CameraIntrinsics intrinsics;
-  Bvh bvh;
+  SceneCache bvh;
 
   std::vector<BoxPrim> boxes(const RobotWorld& world) const {
     std::vector<BoxPrim> out;
@@ -264,10 +250,10 @@ struct Renderer::Impl {
     return f;
   }
 
-  void ensure_bvh(const RobotWorld& world) {
+  void ensure_scene(const RobotWorld& world) {
     const auto* scene = world.scene();
     if (!scene) return;
-    if (bvh.source != scene || bvh.source_size != scene->triangles.size()) build_bvh(bvh, world);
+    if (bvh.source != scene || bvh.source_size != scene->triangles.size()) build_cache(bvh, world);
   }
 
   // Floor colour (a 1 m checkerboard) and the background, for a ray.
@@ -311,7 +297,7 @@ RgbdFrame Renderer::render(const RobotWorld& world) { return render(world, agent
 RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel& camera) {
   Impl& I = *impl_;
   Frame f = I.make_frame(camera);
-  I.ensure_bvh(world);
+  I.ensure_scene(world);
   const auto boxes = I.boxes(world);
   const int W = I.options.width, H = I.options.height;
   const Vec3 o = camera.position().cast<float>();
@@ -366,25 +352,18 @@ RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel&
             c = boxes[b].colour * shade(Vec3::Unit(axis), d);
           }
         }
-        if (!I.bvh.tris.empty() && world.scene()) {
-          const int tri = trace_bvh(I.bvh, o, d, inv, t);
-          if (tri >= 0) {
-            const Tri& tr = I.bvh.tris[static_cast<std::size_t>(tri)];
-            id = tr.id;
-            c = tr.colour * shade(tr.normal, d);
-          }
-        }
         f.put(u, v, (id == 0 && t >= max_depth) ? 0.0f : t, id, c);
       }
     }
+    if (world.scene()) rasterise(I.bvh.tris, camera, v_begin, v_end, f.depth, f.seg, f.rgb, world.scene_part_id(0),
+                                    world.scene_part_id(static_cast<std::int32_t>(world.scene()->part_names.size())));
   };
   const int n = std::min(I.options.threads, H);
   if (n <= 1) {
     rows(0, H);
   } else {
     std::vector<std::thread> pool;
-    // Interleaved bands balance the work: the floor is cheap, boxes cluster mid-image.
-    const int band = 8;
+    const int band = (H + n - 1) / n;  // one band per thread: each rasterises every triangle once
     for (int k = 0; k < n; ++k)
       pool.emplace_back([&, k] {
         for (int v = k * band; v < H; v += n * band) rows(v, std::min(H, v + band));
@@ -397,7 +376,7 @@ RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel&
 RgbdFrame Renderer::render_naive(const RobotWorld& world, const geometry::CameraModel& camera) {
   Impl& I = *impl_;
   Frame f = I.make_frame(camera);
-  I.ensure_bvh(world);
+  I.ensure_scene(world);
   const auto boxes = I.boxes(world);
   const Vec3 o = camera.position().cast<float>();
   const float max_depth = static_cast<float>(I.options.max_depth);
@@ -418,9 +397,11 @@ RgbdFrame Renderer::render_naive(const RobotWorld& world, const geometry::Camera
           c = b.colour * shade(Vec3::Unit(axis), d);
         }
       }
+      bool scene_hit = false;
       for (const Tri& tr : I.bvh.tris) {
         float tt;
-        if (world.scene() && hit_tri(tr, o, d, t, tt)) {
+        if (world.scene() && hit_tri(tr, o, d, scene_hit ? t : t * kSceneTie, tt)) {
+          scene_hit = true;
           t = tt;
           id = tr.id;
           c = tr.colour * shade(tr.normal, d);

@@ -30,14 +30,30 @@ PARTS = [
 ]
 
 
+CELL = 0.25  # faces are tessellated into quads of at most this size, like scanned meshes
+
+
 def box(lo, hi):
-    """Vertices and outward-facing triangles of an axis-aligned box."""
-    x0, y0, z0 = lo
-    x1, y1, z1 = hi
-    v = [(x0, y0, z0), (x1, y0, z0), (x1, y1, z0), (x0, y1, z0),
-         (x0, y0, z1), (x1, y0, z1), (x1, y1, z1), (x0, y1, z1)]
-    f = [(0, 2, 1), (0, 3, 2), (4, 5, 6), (4, 6, 7), (0, 1, 5), (0, 5, 4),
-         (3, 6, 2), (3, 7, 6), (0, 4, 7), (0, 7, 3), (1, 2, 6), (1, 6, 5)]
+    """Vertices and triangles of an axis-aligned box, each face split into a grid of quads."""
+    v, f = [], []
+    for axis in range(3):
+        a, b = [k for k in range(3) if k != axis]
+        na = max(1, round((hi[a] - lo[a]) / CELL))
+        nb = max(1, round((hi[b] - lo[b]) / CELL))
+        for side in (lo[axis], hi[axis]):
+            base = len(v)
+            for i in range(na + 1):
+                for j in range(nb + 1):
+                    p = [0.0, 0.0, 0.0]
+                    p[axis] = side
+                    p[a] = lo[a] + (hi[a] - lo[a]) * i / na
+                    p[b] = lo[b] + (hi[b] - lo[b]) * j / nb
+                    v.append(tuple(p))
+            for i in range(na):
+                for j in range(nb):
+                    q = base + i * (nb + 1) + j
+                    f.append((q, q + nb + 1, q + nb + 2))
+                    f.append((q, q + nb + 2, q + 1))
     return v, f
 
 

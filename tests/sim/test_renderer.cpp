@@ -81,7 +81,7 @@ TEST_CASE("renderer: the apartment scene loads from OBJ and glTF, renders and bl
     INFO(file);
     const auto mesh = droidlet::geometry::load_mesh(data_dir() / file);
     CHECK(mesh.part_names.size() == 9);
-    CHECK(mesh.size() == 9 * 12);
+    CHECK(mesh.size() == 9704);  // faces tessellated into 0.25 m quads
     RobotWorld w;
     w.set_scene(mesh, file);
     RobotAgent a;
@@ -93,8 +93,16 @@ TEST_CASE("renderer: the apartment scene loads from OBJ and glTF, renders and bl
     CHECK(w.kind_of(id) == "scene");
     CHECK(w.name_of(id) == "wall_north");
     CHECK(f.depth.at<float>(80, 60) == Approx(2.9).epsilon(1e-3));
-    const auto naive = r.render_naive(w, r.agent_camera(w));
-    CHECK(naive.depth.at<float>(80, 60) == Approx(2.9).epsilon(1e-3));
+    Renderer small(RenderOptions{40, 30, 1.2, 1, 20});  // brute force over ~10k triangles is slow
+    const auto naive = small.render_naive(w, small.agent_camera(w));
+    const auto fast = small.render(w);
+    CHECK(naive.depth.at<float>(20, 15) == Approx(2.9).epsilon(1e-3));
+    // Ray casting and rasterising agree except on a few pixels along triangle edges.
+    int differ = 0;
+    for (int y = 0; y < 30; ++y)
+      for (int x = 0; x < 40; ++x) differ += naive.segmentation.at<std::int32_t>(x, y) != fast.segmentation.at<std::int32_t>(x, y);
+    CHECK(differ <= 24);
+    CHECK(w.name_of(fast.segmentation.at<std::int32_t>(20, 29)) == "floor");
     // Drive into the wall: the base stops short of it.
     for (int i = 0; i < 20; ++i) w.step_base(0.25, 0, 0);
     CHECK(w.agent().base.z == Approx(2.9 - kBaseRadius).margin(0.011));

@@ -1,8 +1,8 @@
 #pragma once
 /// @file Renders what the agent's camera sees in a RobotWorld: RGB, metric depth and an
-/// instance-segmentation channel (as Habitat's semantic sensor), by ray casting: boxes are
-/// tested only inside their projected screen rectangle, scene meshes through a BVH, rows split
-/// across threads.
+/// instance-segmentation channel (as Habitat's semantic sensor). Floor and boxes are ray cast
+/// (boxes only inside their projected screen rectangle); scene meshes are rasterised into the
+/// same depth buffer; rows are split across threads.
 
 #include <Eigen/Core>
 
@@ -26,7 +26,7 @@ struct RenderOptions {
 /// RGB colour in [0, 255] of a colour name ("red", "light blue"); grey for unknown names.
 Eigen::Vector3f colour_rgb(const std::string& name);
 
-/// Ray-casting renderer; keeps the BVH of the last scene mesh it saw.
+/// The renderer; keeps the prepared triangles of the last scene mesh it saw.
 class Renderer {
  public:
   /// A renderer; throws ConfigError for a non-positive size or thread count.
