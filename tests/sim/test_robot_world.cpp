@@ -1,6 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -159,4 +162,26 @@ TEST_CASE("robot_world: report_json lists agent, humans and objects") {
   CHECK(r["humans"][0]["at"] == json({2.0, 0.0, 2.0}));
   CHECK(w.human("speaker")->yaw == Approx(0.0));
   CHECK_THROWS_WITH(w.move_human("nobody", std::nullopt, std::nullopt), "no human called 'nobody'");
+}
+
+TEST_CASE("robot_world: every shared locobot scenario world loads") {
+  const char* shared = std::getenv("DROIDLET_SHARED_DIR");
+  if (!shared) {
+    SUCCEED("DROIDLET_SHARED_DIR is not set; skipped");
+    return;
+  }
+  const std::filesystem::path dir = std::filesystem::path(shared) / "scenarios" / "locobot";
+  int loaded = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() != ".json" || name.find(".expect.") != std::string::npos) continue;
+    std::ifstream in(e.path());
+    const json scenario = json::parse(in);
+    INFO(name);
+    const RobotWorld w = RobotWorld::from_json(scenario.value("world", json::object()), "world",
+                                               e.path().parent_path(), scenario.value("agent", "") == "habitat");
+    CHECK(w.base_free(w.agent().base.x, w.agent().base.z));
+    ++loaded;
+  }
+  CHECK(loaded > 0);
 }
