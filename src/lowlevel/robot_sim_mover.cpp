@@ -21,8 +21,9 @@ constexpr double kWaypointTolerance = 0.05;
 
 enum class Kind { kRelative, kAbsolute, kTurn, kExplore, kLookAt, kPanTilt, kPointAt, kGrasp, kDrop };
 
-geometry::OccupancyGridConfig grid_config(const sim::RobotWorld& w, double resolution) {
+geometry::OccupancyGridConfig grid_config(const sim::RobotWorld& w, double resolution, int image_width = 640) {
   geometry::OccupancyGridConfig c;
+  c.pixel_stride = std::max(1, image_width / 160);  // ~19k depth points per frame at any size
   c.min = w.bounds_min();
   c.max = w.bounds_max();
   c.resolution = resolution;
@@ -92,11 +93,16 @@ void RobotSimMover::Config::load(ConfigReader& r) {
       .get("always_render", always_render)
       .get("map_resolution", map_resolution)
       .get("render_threads", render_threads)
+      .get("image_width", image_width)
+      .get("image_height", image_height)
       .get("explore_max_steps", explore_max_steps)
       .get("max_replans", max_replans)
       .get("goal_tolerance", goal_tolerance);
   if (!(map_resolution >= 0.01 && map_resolution <= 1))
     throw ConfigError(json_path(r.path(), "map_resolution"), "must be in [0.01, 1] metres");
+  if (image_width < 8 || image_height < 8 || image_width > 4096 || image_height > 4096)
+    throw ConfigError(json_path(r.path(), image_width < 8 || image_width > 4096 ? "image_width" : "image_height"),
+                      "must be in [8, 4096] pixels");
   if (render_threads < 1) throw ConfigError(json_path(r.path(), "render_threads"), "must be >= 1");
   if (explore_max_steps < 1) throw ConfigError(json_path(r.path(), "explore_max_steps"), "must be >= 1");
 }
@@ -106,8 +112,8 @@ RobotSimMover::RobotSimMover(std::shared_ptr<sim::RobotWorld> world) : RobotSimM
 RobotSimMover::RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config config)
     : world_(world ? std::move(world) : throw LogicError("RobotSimMover: no world")),
       config_(config),
-      renderer_(sim::RenderOptions{640, 480, 1.2, config.render_threads, 20}),
-      map_(grid_config(*world_, config.map_resolution)) {
+      renderer_(sim::RenderOptions{config.image_width, config.image_height, 1.2, config.render_threads, 20}),
+      map_(grid_config(*world_, config.map_resolution, config.image_width)) {
   if (world_->perception() == sim::PerceptionMode::kGroundTruth)
     known_ = rasterise(*world_, config_.map_resolution, world_->agent().holding);
   // Where the robot stands is floor.
@@ -317,6 +323,9 @@ void RobotSimMover::step_base_command(Command& c) {
     }
     return;
   }
+  // In camera mode the map grows as the robot drives: replan now and then so that newly seen
+  // obstacles are avoided before the base bumps into them.
+  if (c.kind == Kind::kAbsolute && !known_ && c.steps % 10 == 0 && !c.path.empty() && !replan(c)) return;
   // Relative, absolute and turns: waypoints, then the final yaw.
   if (!c.path.empty()) {
     const bool last = c.path.size() == 1;

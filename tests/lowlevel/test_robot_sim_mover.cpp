@@ -136,12 +136,15 @@ TEST_CASE("robot_sim_mover: camera mode renders frames and explore maps unseen s
                         "obstacles": [{"from": [1, -1], "to": [1.5, 1], "height": 0.5}]})");
   RobotSimMover::Config c;
   c.map_resolution = 0.1;
+  c.image_width = 160;
+  c.image_height = 120;
   RobotSimMover m(w, c);
   CHECK(m.map().explored_fraction() < 0.05);
   auto f = m.get_rgb_depth();
   REQUIRE(f);
-  CHECK(f->rgb.width == 640);
-  CHECK(f->segmentation.height == 480);
+  CHECK(f->rgb.width == 160);
+  CHECK(f->segmentation.height == 120);
+  CHECK(RobotSimMover(w).get_rgb_depth()->rgb.width == 640);  // the default size
   auto e = m.explore();
   for (int i = 0; i < 600 && !m.poll(e).done(); ++i) {
     m.advance();
@@ -150,4 +153,25 @@ TEST_CASE("robot_sim_mover: camera mode renders frames and explore maps unseen s
   CHECK(m.poll(e).status == CommandStatus::kSucceeded);
   CHECK(m.map().explored_fraction() > 0.6);
   CHECK(m.map().state_at(1.05, 0) == geometry::CellState::kObstacle);
+}
+
+TEST_CASE("robot_sim_mover: in camera mode move_absolute maps the wall it sees and gets round it") {
+  auto w = world_from(R"({"bounds": [[-4, -4], [4, 6]], "perception": "camera",
+                          "obstacles": [{"from": [-2, 1.5], "to": [2, 1.8], "height": 1.0}]})");
+  RobotSimMover::Config c;
+  c.image_width = 160;  // small images keep the test quick; the geometry is the same
+  c.image_height = 120;
+  auto mover = std::make_shared<RobotSimMover>(w, c);
+  Agent agent;
+  agent.set_mover(mover);
+  auto h = mover->move_absolute({0, 4, 0});
+  int steps = 0;
+  for (; steps < 600 && !mover->poll(h).done(); ++steps) {
+    const Observation obs = mover->observe(agent.context());
+    REQUIRE(obs.rgbd);
+    REQUIRE(w->base_free(w->agent().base.x, w->agent().base.z));
+  }
+  CHECK(mover->poll(h).status == CommandStatus::kSucceeded);
+  CHECK(std::hypot(mover->base_state().x, mover->base_state().z - 4) < 0.01);
+  CHECK(mover->map().state_at(0, 1.6) == geometry::CellState::kObstacle);
 }

@@ -23,7 +23,7 @@ struct OccupancyGridConfig {
   double obstacle_max_height = 0.7;   ///< points above are ignored (overhangs the base fits under)
   double robot_radius = 0.2;      ///< dilation of obstacles for planning
   double max_depth = 6.0;         ///< depth readings beyond this are ignored
-  int pixel_stride = 4;           ///< integrate every n-th pixel of a row and column
+  int pixel_stride = 4;           ///< integrate every n-th pixel of a row and column (640x480)
   bool unknown_is_free = true;    ///< plan through unexplored cells (optimistic)
 };
 

@@ -31,6 +31,8 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
     bool always_render = false;   ///< render a frame every step even in ground-truth mode
     double map_resolution = 0.05; ///< occupancy map cell size, metres
     int render_threads = 2;       ///< renderer threads
+    int image_width = 640;        ///< camera image columns
+    int image_height = 480;       ///< camera image rows
     int explore_max_steps = 2000; ///< explore() fails after this many steps
     int max_replans = 20;         ///< a planned move fails after this many blocked replans
     double goal_tolerance = 1.0;  ///< a blocked move_absolute goal may end this close to it
