@@ -67,7 +67,10 @@ Figures measure(sim::RobotWorld& world, int frames, int baseline_frames, int thr
   f.fps = time_frames(frames, [&] { return fast.render(world); });
   f.cpu_ms_per_frame = 1e3 * static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC / frames;
   f.fps_one_thread = time_frames(std::max(1, frames / 2), [&] { return one.render(world); });
-  f.baseline_fps = time_frames(baseline_frames, [&] { return one.render_naive(world, one.agent_camera(world)); });
+  // Brute force costs the same per pixel at any size: time it at 160x120 and scale to 640x480,
+  // so the baseline of the mesh scene takes seconds rather than minutes.
+  sim::Renderer small(sim::RenderOptions{160, 120, 1.2, 1, 20});
+  f.baseline_fps = time_frames(baseline_frames, [&] { return small.render_naive(world, small.agent_camera(world)); }) / 16.0;
   return f;
 }
 
@@ -85,7 +88,7 @@ int bench_render(const std::vector<std::string>& args) {
     else return usage_error("bench render: unknown argument '" + args[i] + "'");
   }
   sim::RobotWorld floor = floor_world();
-  const Figures ff = measure(floor, frames, 3, threads);
+  const Figures ff = measure(floor, frames, 8, threads);
   sim::RobotWorld mesh_world = floor_world();
   geometry::TriangleMesh mesh;
   try {
@@ -96,7 +99,7 @@ int bench_render(const std::vector<std::string>& args) {
   }
   const std::size_t tris = mesh.size();
   mesh_world.set_scene(std::move(mesh), scene.string());
-  const Figures fm = measure(mesh_world, frames, 1, threads);
+  const Figures fm = measure(mesh_world, frames, 2, threads);
   nlohmann::json out = {
       {"resolution", {640, 480}},
       {"threads", threads},
@@ -113,7 +116,8 @@ int bench_render(const std::vector<std::string>& args) {
                 ff.baseline_fps, ff.cpu_ms_per_frame);
     std::printf("  %-34s %9.1f %10.1f %10.2f %14.1f\n", ("mesh scene (" + std::to_string(tris) + " triangles)").c_str(),
                 fm.fps, fm.fps_one_thread, fm.baseline_fps, fm.cpu_ms_per_frame);
-    std::printf("  baseline: brute force, every primitive and triangle per pixel, one thread\n");
+    std::printf("  baseline: brute force, every primitive and triangle per pixel, one thread (timed at\n"
+                "  160x120 and scaled by the pixel count)\n");
   }
   return 0;
 }

@@ -333,17 +333,29 @@ RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel&
   const Eigen::Matrix3f R = camera.world_from_camera().linear().cast<float>();
   const auto& K = camera.intrinsics();
   auto rows = [&](int v_begin, int v_end) {
+    std::vector<std::size_t> row_boxes;
+    row_boxes.reserve(boxes.size());
+    const Vec3 du = R.col(0) / static_cast<float>(K.fx);
     for (int v = v_begin; v < v_end; ++v) {
+      row_boxes.clear();  // boxes whose screen rectangle covers this row
+      for (std::size_t b = 0; b < boxes.size(); ++b)
+        if (v >= rects[b].v0 && v <= rects[b].v1) row_boxes.push_back(b);
+      const Vec3 d0 = R * Vec3(static_cast<float>((0.5 - K.cx) / K.fx), static_cast<float>((v + 0.5 - K.cy) / K.fy), 1.0f);
       for (int u = 0; u < W; ++u) {
-        const Vec3 d = R * Vec3(static_cast<float>((u + 0.5 - K.cx) / K.fx), static_cast<float>((v + 0.5 - K.cy) / K.fy), 1.0f);
+        const Vec3 d = d0 + static_cast<float>(u) * du;
         float t;
         Vec3 c;
         Impl::floor_or_background(world, o, d, max_depth, t, c);
         std::int32_t id = 0;
-        const Vec3 inv = d.cwiseInverse();
-        for (std::size_t b = 0; b < boxes.size(); ++b) {
+        bool have_inv = false;
+        Vec3 inv;
+        for (std::size_t b : row_boxes) {
           const Rect& r = rects[b];
-          if (u < r.u0 || u > r.u1 || v < r.v0 || v > r.v1) continue;
+          if (u < r.u0 || u > r.u1) continue;
+          if (!have_inv) {
+            inv = d.cwiseInverse();
+            have_inv = true;
+          }
           float tb;
           int axis;
           if (slab(o, inv, boxes[b].lo, boxes[b].hi, t, tb, axis)) {
