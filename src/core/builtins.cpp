@@ -6,6 +6,7 @@
 #include "droidlet/perception/voxel_perception.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
+#include "droidlet/lowlevel/robot_sim_mover.hpp"
 
 namespace droidlet::detail {
 
