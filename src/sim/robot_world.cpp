@@ -426,4 +426,24 @@ RobotWorld RobotWorld::from_json(const nlohmann::json& world, const std::string&
   return w;
 }
 
+void RobotWorld::move_human(const std::string& name, const Eigen::Vector3d& at) {
+  for (auto& h : humans_)
+    if (h.name == name) {
+      h.at = Eigen::Vector3d(at.x(), 0.0, at.z());
+      return;
+    }
+  throw NotFoundError("no human called '" + name + "'");
+}
+
+void RobotWorld::set_human_look(const std::string& name, const Eigen::Vector3d& target) {
+  for (auto& h : humans_)
+    if (h.name == name) {
+      h.look_at = target;
+      Eigen::Vector3d d = target - h.at;
+      if (d.x() * d.x() + d.z() * d.z() > 1e-12) h.yaw = yaw_towards(d.x(), d.z());
+      return;
+    }
+  throw NotFoundError("no human called '" + name + "'");
+}
+
 }  // namespace droidlet::sim

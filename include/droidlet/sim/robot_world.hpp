@@ -145,6 +145,10 @@ class RobotWorld {
   const RobotObject* object(const std::string& name) const;
   /// The human called `name`, or nullptr.
   const RobotHuman* human(const std::string& name) const;
+  /// Moves a human (scenario `move_to`, feet on the floor); throws NotFoundError for an unknown name.
+  void move_human(const std::string& name, const Eigen::Vector3d& at);
+  /// Turns a human to look at a point (scenario `look_at`); throws NotFoundError.
+  void set_human_look(const std::string& name, const Eigen::Vector3d& target);
   /// What an instance id is: "obstacle", "object", "human", "scene" or "" for none.
   std::string kind_of(std::int32_t id) const;
   /// Name of an instance id (object/human name, "obstacle N", scene part name).

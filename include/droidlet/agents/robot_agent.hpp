@@ -1,0 +1,87 @@
+#pragma once
+/// @file The Locobot and Habitat-like example agents, assembled from the library's parts:
+/// SqliteMemory, the simulated robot body (base, camera, arm), ground-truth or camera perception,
+/// the dialogue manager and the interpreter with the robot action handlers and tasks.
+
+#include <memory>
+#include <string>
+
+#include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/interpreter/interpreter.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
+#include "droidlet/task/task.hpp"
+
+namespace droidlet {
+class Agent;
+namespace sim {
+class RobotWorld;
+}
+namespace memory {
+class Memory;
+}
+}  // namespace droidlet
+
+namespace droidlet::agents {
+
+/// Options of the robot agents.
+struct RobotAgentConfig {
+  std::string name = "locobot";  ///< agent name
+  std::uint64_t seed = 0;        ///< seeds random choices
+  double dt = 0.1;               ///< simulated seconds per step
+  std::string memory_path = ":memory:";  ///< SqliteMemory file
+  dialogue::DialogueManager::Config dialogue;  ///< safety list, greetings, ...
+  /// Reads `name`, `seed`, `dt`, `memory_path`, `dialogue`.
+  void load(ConfigReader& r);
+};
+
+/// A robot agent in a shared RobotWorld (floor world, optionally with a mesh scene).
+class RobotAgent {
+ public:
+  /// Builds the agent; in ground-truth mode every object and human is in memory from the start.
+  RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig config = {});
+  ~RobotAgent();
+  RobotAgent(const RobotAgent&) = delete;
+  RobotAgent& operator=(const RobotAgent&) = delete;
+
+  /// The agent.
+  Agent& agent();
+  /// The world.
+  sim::RobotWorld& world();
+  /// The memory.
+  memory::Memory& memory();
+  /// The dialogue manager.
+  dialogue::DialogueManager& dialogue();
+  /// The action handlers.
+  interpreter::ActionRegistry& actions();
+  /// Reference objects in memory, as the scenario report lists them.
+  nlohmann::json memory_report() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Adds MOVE, GET (and bring), DROP, SCOUT and the robot hooks (turn, look, point, dances).
+void add_robot_handlers(interpreter::ActionRegistry& registry);
+
+/// A task that issues one body command once and polls its handle until it is done.
+class BodyCommandTask : public task::Task {
+ public:
+  /// A task called `name` issuing `command`.
+  BodyCommandTask(std::string name, std::function<lowlevel::MoveHandle(lowlevel::LowLevelMover&)> command);
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+  void on_pause(AgentContext& ctx) override;
+  void on_resume(AgentContext& ctx) override;
+  void on_cancel(AgentContext& ctx) override;
+
+ private:
+  std::function<lowlevel::MoveHandle(lowlevel::LowLevelMover&)> command_;
+  lowlevel::MoveHandle pending_;
+};
+
+/// Registers the "locobot" and "habitat" scenario backends.
+void register_robot_backends();
+
+}  // namespace droidlet::agents
