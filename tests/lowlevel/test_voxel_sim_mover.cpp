@@ -1,0 +1,190 @@
+#include <catch2/catch.hpp>
+
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_world.hpp"
+
+using namespace droidlet;
+using namespace droidlet::lowlevel;
+using V = Eigen::Vector3i;
+
+namespace {
+struct Rig {
+  std::shared_ptr<sim::VoxelWorld> world = std::make_shared<sim::VoxelWorld>();
+  Agent agent;
+  std::shared_ptr<VoxelSimMover> mover = std::make_shared<VoxelSimMover>(world);
+  Observation observe() { return mover->observe(agent.context()); }
+  CommandState poll(MoveHandle h) const { return mover->poll(h); }
+};
+}  // namespace
+
+TEST_CASE("a move completes at the next world step", "[lowlevel][voxel_mover]") {
+  Rig r;
+  REQUIRE(r.mover->capabilities().voxel);
+  REQUIRE_FALSE(r.mover->capabilities().base);
+  auto h = r.mover->step_to({1, 63, 1});
+  REQUIRE(r.poll(h).status == CommandStatus::kRunning);
+  REQUIRE(r.mover->cell() == V(0, 63, 0));
+  r.observe();
+  REQUIRE(r.poll(h).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->cell() == V(1, 63, 1));
+  REQUIRE(r.world->steps() == 1);
+}
+
+TEST_CASE("moves: one per step, up and down one block, never into a block", "[lowlevel][voxel_mover]") {
+  Rig r;
+  r.world->set_block({1, 63, 0}, "stone");
+  auto into = r.mover->step_to({1, 63, 0});
+  auto up = r.mover->step_to({1, 64, 0});
+  auto far = r.mover->step_to({3, 64, 0});
+  r.observe();
+  REQUIRE(r.poll(into).status == CommandStatus::kFailed);
+  REQUIRE_THAT(r.poll(into).message, Catch::Contains("the cell holds stone"));
+  REQUIRE(r.poll(up).status == CommandStatus::kRunning);  // one move per step
+  r.observe();
+  REQUIRE(r.poll(up).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->cell() == V(1, 64, 0));
+  r.observe();
+  REQUIRE(r.poll(far).status == CommandStatus::kFailed);
+  REQUIRE_THAT(r.poll(far).message, Catch::Contains("not a neighbour"));
+  auto out = r.mover->step_to({1, 100, 0});
+  REQUIRE(r.poll(out).status == CommandStatus::kFailed);
+  REQUIRE_THAT(r.poll(out).message, Catch::Contains("outside the world"));
+  auto same = r.mover->step_to({1, 64, 0});
+  r.observe();
+  REQUIRE_THAT(r.poll(same).message, Catch::Contains("not a neighbour"));
+  auto down = r.mover->step_to({2, 63, 1});
+  r.observe();
+  REQUIRE(r.poll(down).status == CommandStatus::kSucceeded);
+}
+
+TEST_CASE("place and remove: one block change per step, queued, with legality", "[lowlevel][voxel_mover]") {
+  Rig r;
+  auto a = r.mover->place_block({2, 63, 2}, "Red Wool");
+  auto b = r.mover->place_block({3, 63, 2}, "gold");
+  auto c = r.mover->remove_block({2, 62, 5});
+  r.observe();
+  REQUIRE(r.poll(a).status == CommandStatus::kSucceeded);
+  REQUIRE(r.poll(b).status == CommandStatus::kRunning);
+  REQUIRE(r.world->block_at({2, 63, 2}) == "red wool");
+  REQUIRE(r.world->block_at({3, 63, 2}) == "air");
+  r.observe();
+  r.observe();
+  REQUIRE(r.poll(b).status == CommandStatus::kSucceeded);
+  REQUIRE(r.poll(c).status == CommandStatus::kSucceeded);
+  REQUIRE(r.world->block_at({2, 62, 5}) == "air");
+  REQUIRE(r.world->changed_count() == 3);
+
+  auto onto = r.mover->place_block({2, 63, 2}, "gold");
+  r.observe();
+  REQUIRE_THAT(r.poll(onto).message, Catch::Contains("already holds red wool"));
+  auto air = r.mover->remove_block({5, 70, 5});
+  r.observe();
+  REQUIRE_THAT(r.poll(air).message, Catch::Contains("there is no block (air)"));
+  r.world->set_block({5, 63, 5}, "bedrock");
+  auto bed = r.mover->remove_block({5, 63, 5});
+  r.observe();
+  REQUIRE_THAT(r.poll(bed).message, Catch::Contains("bedrock cannot be removed"));
+  auto self = r.mover->place_block({0, 63, 0}, "gold");
+  r.observe();
+  REQUIRE_THAT(r.poll(self).message, Catch::Contains("the agent stands there"));
+  REQUIRE_THAT(r.poll(r.mover->place_block({0, 63, 1}, "plaid wool")).message, Catch::Contains("'plaid' is not a colour"));
+  REQUIRE_THAT(r.poll(r.mover->place_block({0, 63, 1}, "air")).message, Catch::Contains("cannot place air"));
+  REQUIRE_THAT(r.poll(r.mover->place_block({0, 99, 1}, "gold")).message, Catch::Contains("outside the world"));
+  REQUIRE_THAT(r.poll(r.mover->remove_block({0, 99, 1})).message, Catch::Contains("outside the world"));
+}
+
+TEST_CASE("stop cancels every queued command", "[lowlevel][voxel_mover]") {
+  Rig r;
+  auto m1 = r.mover->step_to({1, 63, 0});
+  auto m2 = r.mover->step_to({2, 63, 0});
+  auto p = r.mover->place_block({4, 63, 4}, "gold");
+  r.mover->stop();
+  REQUIRE(r.poll(m1).status == CommandStatus::kCancelled);
+  REQUIRE(r.poll(m2).status == CommandStatus::kCancelled);
+  REQUIRE(r.poll(p).status == CommandStatus::kCancelled);
+  REQUIRE(r.mover->queued() == 0);
+  r.observe();
+  REQUIRE(r.mover->cell() == V(0, 63, 0));
+  REQUIRE(r.world->changed_count() == 0);
+  REQUIRE(r.poll(MoveHandle{999}).status == CommandStatus::kFailed);
+}
+
+TEST_CASE("look, look_at, point_at and hold change the body at the next step", "[lowlevel][voxel_mover]") {
+  Rig r;
+  auto l = r.mover->look_at({5, 64, 0});
+  r.observe();
+  REQUIRE(r.poll(l).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->yaw() == Approx(M_PI / 2));  // +x is a left turn from +z
+  REQUIRE(r.mover->pitch() == Approx(0).margin(1e-9));
+  r.mover->set_look(0.25, -0.5);
+  r.mover->hold("gold");
+  r.observe();
+  REQUIRE(r.mover->yaw() == Approx(0.25));
+  REQUIRE(r.mover->pitch() == Approx(-0.5));
+  REQUIRE(r.world->agent().holding == "gold");
+  r.mover->point_at({0, 63, -4}, {0, 65, -4});
+  r.observe();
+  REQUIRE(std::abs(r.mover->yaw()) == Approx(M_PI));
+  REQUIRE(r.poll(r.mover->set_look(std::nan(""), 0)).status == CommandStatus::kFailed);
+}
+
+TEST_CASE("observe: changes since the last observe, entities, self, the voxel view", "[lowlevel][voxel_mover]") {
+  Rig r;
+  r.world->add_player("speaker", {5, 63, 5}, V(0, 63, 0));
+  r.world->spawn_mob("sheep", {2, 63, 2}, {{3, 63, 2}});
+  r.mover->place_block({1, 63, 1}, "gold");
+  auto o1 = r.observe();
+  REQUIRE(o1.voxel_changes.size() == 1);
+  REQUIRE(o1.voxel_changes[0].after == "gold");
+  REQUIRE(o1.voxel_changes[0].before == "air");
+  REQUIRE(o1.voxel_changes[0].cause == "agent");
+  REQUIRE(o1.entities.size() == 2);
+  REQUIRE(o1.entities[0].kind == "player");
+  REQUIRE(o1.entities[0].look_target->isApprox(Eigen::Vector3d(0, 63, 0)));
+  REQUIRE(o1.entities[1].kind == "mob");
+  REQUIRE(o1.entities[1].name == "sheep");
+  REQUIRE(o1.entities[1].position.isApprox(Eigen::Vector3d(3, 63, 2)));  // stepped
+  REQUIRE(o1.self->position.isApprox(Eigen::Vector3d(0, 63, 0)));
+  REQUIRE(o1.voxels);
+  REQUIRE(o1.voxels->block_at({1, 63, 1}) == "gold");
+  auto o2 = r.observe();
+  REQUIRE(o2.voxel_changes.empty());
+  REQUIRE(o2.frame_id > o1.frame_id);
+}
+
+TEST_CASE("say records the agent's chat in the world", "[lowlevel][voxel_mover]") {
+  Rig r;
+  r.mover->say("hello there");
+  REQUIRE(r.world->agent_chats().size() == 1);
+  REQUIRE(r.world->agent_chats()[0].text == "hello there");
+}
+
+TEST_CASE("with step_world off the caller advances the world", "[lowlevel][voxel_mover]") {
+  auto world = std::make_shared<sim::VoxelWorld>();
+  Agent agent;
+  auto mover = make_voxel_sim_mover(world, false);
+  auto h = mover->step_to({0, 63, 1});
+  mover->observe(agent.context());
+  REQUIRE(mover->poll(h).status == CommandStatus::kRunning);
+  REQUIRE(world->steps() == 0);
+  mover->advance();
+  REQUIRE(mover->poll(h).status == CommandStatus::kSucceeded);
+  REQUIRE(world->steps() == 1);
+}
+
+TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lowlevel][voxel_mover]") {
+  auto reg = ComponentRegistry::with_builtins();
+  REQUIRE(reg.of<LowLevelMover>().contains("voxel/sim_mover"));
+  auto agent = Agent::from_json(reg, nlohmann::json::parse(R"({
+    "mover": {"type": "voxel/sim_mover", "config": {"world": {"agent": {"at": [3, 63, 3]}}}}})"));
+  REQUIRE(agent->mover()->voxel()->cell() == V(3, 63, 3));
+  agent->mover()->voxel()->step_to({3, 64, 3});
+  agent->step();
+  REQUIRE(agent->mover()->voxel()->cell() == V(3, 64, 3));
+  REQUIRE_THROWS_WITH(
+      Agent::from_json(reg, nlohmann::json::parse(R"({
+        "mover": {"type": "voxel/sim_mover", "config": {"world": {"blocks": [{"at": [1, 2], "block": "gold"}]}}}})")),
+      Catch::Contains("mover.config.world.blocks[0].at: expected 3 integers"));
+}
