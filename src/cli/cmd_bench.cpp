@@ -9,6 +9,7 @@ namespace droidlet::cli {
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+      {"voxel", "voxel world, body, perception and path finding throughput", bench_voxel},
   };
   return kBenches;
 }

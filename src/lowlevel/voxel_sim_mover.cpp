@@ -56,13 +56,19 @@ MoveHandle VoxelSimMover::issue(Command c, std::deque<Command>& queue) {
 }
 
 MoveHandle VoxelSimMover::failed(const std::string& message) {
-  const std::uint64_t id = next_id_++;
-  states_[id] = {CommandStatus::kFailed, message};
-  return MoveHandle{id};
+  Command c;
+  c.id = next_id_++;
+  finish(c, CommandStatus::kFailed, message);
+  return MoveHandle{c.id};
 }
 
 void VoxelSimMover::finish(const Command& c, CommandStatus status, std::string message) {
   states_[c.id] = {status, std::move(message)};
+  finished_.push_back(c.id);
+  while (finished_.size() > kKeptStates) {
+    states_.erase(finished_.front());
+    finished_.pop_front();
+  }
 }
 
 MoveHandle VoxelSimMover::step_to(const Eigen::Vector3i& cell) {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <deque>
-#include <map>
+#include <unordered_map>
 #include <memory>
 #include <string>
 
@@ -25,7 +25,9 @@ class VoxelWorld;
 namespace droidlet::lowlevel {
 
 /// A LowLevelMover with the VoxelActuator facet over a shared VoxelWorld. The world advances
-/// one step per observe() (configurable), which carries out the queued commands first.
+/// one step per observe() (configurable), which carries out the queued commands first. The
+/// states of the last kKeptStates finished commands stay pollable; older handles read as
+/// failed ("unknown command handle").
 class VoxelSimMover : public LowLevelMover, public VoxelActuator {
  public:
   /// Options (registry config).
@@ -46,6 +48,8 @@ class VoxelSimMover : public LowLevelMover, public VoxelActuator {
   VoxelSimMover(const ComponentArgs& args, Config config);
   ~VoxelSimMover() override;
 
+  /// Finished command states kept for polling.
+  static constexpr std::size_t kKeptStates = 65536;
   /// The world this body lives in.
   const std::shared_ptr<sim::VoxelWorld>& world() const noexcept { return world_; }
   /// Carries out queued commands (one move, one block change), then steps the world. observe()
@@ -93,7 +97,8 @@ class VoxelSimMover : public LowLevelMover, public VoxelActuator {
   Config config_;
   std::uint64_t next_id_ = 1;
   std::deque<Command> moves_, edits_, looks_;
-  std::map<std::uint64_t, CommandState> states_;
+  std::unordered_map<std::uint64_t, CommandState> states_;
+  std::deque<std::uint64_t> finished_;  // ids of done commands, oldest first, for pruning
   std::size_t change_cursor_ = 0;
   std::uint64_t frame_ = 0;
 };
