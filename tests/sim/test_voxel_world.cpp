@@ -247,3 +247,38 @@ TEST_CASE("a ray finds the first block on a line of sight", "[sim][world]") {
   REQUIRE_FALSE(w.first_block_on_ray({0.5, 64.5, 0.5}, {0, 1, 0}));
   REQUIRE_FALSE(w.first_block_on_ray({0.5, 64.5, 0.5}, {0, 0, 1}, 3.0));
 }
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+TEST_CASE("every shared voxel scenario world loads and starts unchanged", "[sim][world][scenarios]") {
+  const char* shared = std::getenv("DROIDLET_SHARED_DIR");
+  if (!shared) {
+    SUCCEED("DROIDLET_SHARED_DIR is not set; skipped");
+    return;
+  }
+  const std::filesystem::path dir = std::filesystem::path(shared) / "scenarios" / "voxel";
+  if (!std::filesystem::is_directory(dir)) {
+    SUCCEED("no shared voxel scenarios; skipped");
+    return;
+  }
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".json" || name.find(".expect.") != std::string::npos) continue;
+    INFO(name);
+    std::ifstream in(entry.path());
+    const json scenario = json::parse(in);
+    VoxelWorld w = VoxelWorld::from_json(scenario.value("world", json::object()));
+    const json report = w.report_json();
+    REQUIRE(report["changes"].empty());
+    REQUIRE(report["players"].size() == w.players().size());
+    REQUIRE_FALSE(w.players().empty());
+    // Every known object's blocks are in place.
+    for (const auto& o : w.objects())
+      for (const auto& b : o.blocks) REQUIRE(w.block_at(b.at) == b.block);
+    ++loaded;
+  }
+  REQUIRE(loaded > 0);
+}
