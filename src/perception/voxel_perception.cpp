@@ -11,6 +11,7 @@
 
 #include "droidlet/core/registry.hpp"
 #include "droidlet/core/types.hpp"
+#include "droidlet/sim/block_types.hpp"
 
 namespace droidlet::perception {
 namespace {
@@ -121,6 +122,66 @@ std::vector<Hole> find_holes(const VoxelView& view, const Eigen::Vector3i& near,
   return holes;
 }
 
+Eigen::Vector3d BlockObject::centroid() const {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (const auto& c : cells) s += c.cast<double>();
+  return cells.empty() ? s : Eigen::Vector3d(s / static_cast<double>(cells.size()));
+}
+
+std::vector<BlockObject> block_objects_at(const VoxelView& view, const std::vector<Eigen::Vector3i>& seeds,
+                                          std::size_t max_cells) {
+  std::vector<BlockObject> out;
+  std::set<Key> seen;
+  const int top = view.ground_top();
+  auto member = [&](const Eigen::Vector3i& c) { return c.y() > top && view.solid(c); };
+  for (const auto& s : seeds) {
+    if (!member(s) || seen.count(key(s))) continue;
+    BlockObject o;
+    std::queue<Eigen::Vector3i> q;
+    q.push(s);
+    seen.insert(key(s));
+    while (!q.empty() && o.cells.size() < max_cells) {
+      const Eigen::Vector3i c = q.front();
+      q.pop();
+      o.cells.push_back(c);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+            if ((dx || dy || dz) && member(n) && seen.insert(key(n)).second) q.push(n);
+          }
+    }
+    std::sort(o.cells.begin(), o.cells.end(), [](const auto& a, const auto& b) { return key(a) < key(b); });
+    o.min = o.max = o.cells.front();
+    for (const auto& c : o.cells) {
+      o.min = o.min.cwiseMin(c);
+      o.max = o.max.cwiseMax(c);
+      o.blocks.push_back(view.block_at(c));
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+ObjectPercept block_object_percept(const BlockObject& object) {
+  ObjectPercept o;
+  o.label = "block_object";
+  o.position = object.centroid();
+  o.bounds = Eigen::AlignedBox3d(object.min.cast<double>(), object.max.cast<double>());
+  std::map<std::string, int> colours;
+  for (const auto& b : object.blocks) {
+    const std::string c = sim::colour_of(b);
+    if (!c.empty()) ++colours[c];
+  }
+  int best = 0;
+  for (const auto& [c, n] : colours)
+    if (n > best) {
+      best = n;
+      o.colour = c;
+    }
+  return o;
+}
+
 ObjectPercept hole_percept(const Hole& hole) {
   ObjectPercept o;
   o.label = "hole";
@@ -141,7 +202,7 @@ std::optional<Eigen::Vector3d> player_attention(const VoxelView& view, const Ent
 
 void VoxelHeuristicPerception::Config::load(ConfigReader& r) {
   base.load(r);
-  r.get("hole_radius", hole_radius).get("sight_distance", sight_distance);
+  r.get("hole_radius", hole_radius).get("sight_distance", sight_distance).get("block_objects", block_objects);
   if (hole_radius < 0) throw ConfigError(json_path(r.path(), "hole_radius"), "must be >= 0");
   if (!(sight_distance > 0)) throw ConfigError(json_path(r.path(), "sight_distance"), "must be > 0");
 }
@@ -164,6 +225,28 @@ PerceptionOutput VoxelHeuristicPerception::on_perceive(const PerceptionContext& 
   for (const auto& e : obs.entities) {
     if (e.kind != "player") continue;
     if (auto t = player_attention(*obs.voxels, e, config_.sight_distance)) out.attention.push_back({e.name, *t, "look"});
+  }
+  if (config_.block_objects && !obs.voxel_changes.empty()) {
+    std::vector<Eigen::Vector3i> seeds;
+    for (const auto& c : obs.voxel_changes) {
+      seeds.push_back(c.cell);
+      // A removed block may have split an object: its neighbours seed the pieces.
+      if (c.after == "air")
+        for (int a = 0; a < 3; ++a)
+          for (int sgn : {-1, 1}) {
+            Eigen::Vector3i n = c.cell;
+            n[a] += sgn;
+            seeds.push_back(n);
+          }
+    }
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& bo : block_objects_at(*obs.voxels, seeds)) {
+      out.objects.push_back(block_object_percept(bo));
+      nlohmann::json cells = nlohmann::json::array();
+      for (const auto& c : bo.cells) cells.push_back({c.x(), c.y(), c.z()});
+      list.push_back({{"cells", cells}, {"blocks", bo.blocks}});
+    }
+    if (!list.empty()) out.extra["block_objects"] = list;
   }
   if (config_.hole_radius > 0 && obs.self) {
     const Eigen::Vector3d p = obs.self->position;

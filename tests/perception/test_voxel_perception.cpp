@@ -109,3 +109,47 @@ TEST_CASE("voxel/heuristic_perception is registered with strict config", "[perce
     "perception": [{"type": "voxel/heuristic_perception", "config": {"hole_radius": -1}}]})")),
                       Catch::Contains("hole_radius: must be >= 0"));
 }
+
+TEST_CASE("block objects: connected blocks above the ground, found from seeds", "[perception][block_objects]") {
+  sim::VoxelWorld w;
+  for (int x = 2; x <= 3; ++x) w.set_block({x, 63, 2}, "red wool");
+  w.set_block({4, 64, 3}, "red wool");  // touches diagonally: same object
+  w.set_block({4, 65, 3}, "gold");
+  w.set_block({-5, 63, -5}, "stone");  // separate
+  auto objs = block_objects_at(w, {{2, 63, 2}, {3, 63, 2}, {-5, 63, -5}, {0, 70, 0}, {0, 62, 0}});
+  REQUIRE(objs.size() == 2);
+  REQUIRE(objs[0].cells.size() == 4);
+  REQUIRE(objs[0].min == V(2, 63, 2));
+  REQUIRE(objs[0].max == V(4, 65, 3));
+  REQUIRE(objs[1].cells.size() == 1);
+  auto p = block_object_percept(objs[0]);
+  REQUIRE(p.label == "block_object");
+  REQUIRE(p.colour == "red");
+  REQUIRE(p.position.isApprox(Eigen::Vector3d(3.25, 63.75, 2.5)));
+  REQUIRE(block_objects_at(w, {{2, 63, 2}}, 2)[0].cells.size() == 2);  // capped
+}
+
+TEST_CASE("the module reports block objects touched by this step's changes", "[perception][block_objects]") {
+  auto world = std::make_shared<sim::VoxelWorld>();
+  world->set_block({1, 63, 1}, "gold");
+  world->set_block({1, 63, 2}, "gold");
+  world->set_block({1, 63, 3}, "gold");
+  world->mark_start();
+  Agent agent;
+  lowlevel::VoxelSimMover mover(world);
+  VoxelHeuristicPerception module;
+  mover.place_block({1, 64, 1}, "iron");
+  auto out = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 1});
+  REQUIRE(out->objects.size() == 1);
+  REQUIRE(out->extra["block_objects"][0]["cells"].size() == 4);
+  // Removing the middle block splits the row: both pieces are reported.
+  mover.remove_block({1, 63, 2});
+  auto split = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 2});
+  REQUIRE(world->block_at({1, 63, 2}) == "air");
+  REQUIRE(split->objects.size() == 2);
+  REQUIRE(split->extra["block_objects"][0]["cells"].size() == 2);
+  REQUIRE(split->extra["block_objects"][1]["cells"].size() == 1);
+  // Nothing changed: nothing reported.
+  auto quiet = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 3});
+  REQUIRE(quiet->objects.empty());
+}
