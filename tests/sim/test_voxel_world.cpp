@@ -79,7 +79,8 @@ TEST_CASE("a player faces its look_at: yaw and pitch", "[sim][world]") {
   REQUIRE(std::abs(p.yaw()) == Approx(M_PI));
   p.look_at = V(8, 63, 5);  // +x: yaw +pi/2
   REQUIRE(p.yaw() == Approx(M_PI / 2));
-  REQUIRE(p.pitch() < 0);  // the eye is above the target cell's centre
+  REQUIRE(p.pitch() == Approx(std::atan2(-1.0, 3.0)));  // eye one cell above the target's level
+  REQUIRE(p.eye().isApprox(Eigen::Vector3d(5.5, 64.5, 5.5)));
   p.look_at.reset();
   REQUIRE(p.yaw() == 0);
   REQUIRE(p.pitch() == 0);

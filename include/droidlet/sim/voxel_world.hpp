@@ -51,8 +51,8 @@ struct Player {
   std::string name;      ///< speaker name
   Eigen::Vector3i at = Eigen::Vector3i::Zero();  ///< the cell it stands in (feet)
   std::optional<Eigen::Vector3i> look_at;        ///< the cell it looks at
-  /// Eye position: the centre of the cell above the feet cell.
-  Eigen::Vector3d eye() const { return at.cast<double>() + Eigen::Vector3d(0, 1, 0); }
+  /// Eye position: the centre of the cell above the feet cell (cell c covers [c, c+1)).
+  Eigen::Vector3d eye() const { return at.cast<double>() + Eigen::Vector3d(0.5, 1.5, 0.5); }
   /// Body yaw: towards look_at, else 0.
   double yaw() const;
   /// Head pitch: towards look_at (positive up), else 0.
