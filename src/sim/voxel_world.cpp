@@ -2,6 +2,7 @@
 #include "droidlet/sim/voxel_world.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -107,6 +108,41 @@ double Player::pitch() const {
   if (!look_at) return 0;
   const Eigen::Vector3d d = look_at->cast<double>() + Eigen::Vector3d::Constant(0.5) - eye();
   return std::atan2(d.y(), std::hypot(d.x(), d.z()));
+}
+
+Eigen::Vector3i read_cell(const nlohmann::json& value, const std::string& path, const VoxelView* world) {
+  const Eigen::Vector3i p = read_point(value, path);
+  if (world && !world->in_bounds(p))
+    throw ConfigError(path, "point " + point_text(p) + " is outside the world bounds [" +
+                                point_text(world->bounds_min()) + ", " + point_text(world->bounds_max()) + "]");
+  return p;
+}
+
+std::string top_down_view(const VoxelWorld& world, const Eigen::Vector3i& centre, int radius) {
+  std::string out;
+  const int top = world.ground_top();
+  auto column = [&](int x, int z) -> char {
+    if (world.agent().at.x() == x && world.agent().at.z() == z) return 'A';
+    for (const auto& p : world.players())
+      if (p.at.x() == x && p.at.z() == z) return 'P';
+    for (const auto& m : world.mobs())
+      if (m.at.x() == x && m.at.z() == z) return 'm';
+    for (int y = world.bounds_max().y(); y > top; --y) {
+      const BlockId id = world.id_at({x, y, z});
+      if (id == kAirId) continue;
+      const char c = material_of(id)[0];
+      return id % kColourSlots ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c;
+    }
+    if (top >= world.bounds_min().y() && !world.solid({x, top, z})) return '_';
+    return '.';
+  };
+  for (int z = centre.z() - radius; z <= centre.z() + radius; ++z) {
+    for (int x = centre.x() - radius; x <= centre.x() + radius; ++x)
+      out += world.in_bounds({x, centre.y(), z}) ? column(x, z) : ' ';
+    out += '\n';
+  }
+  out += "A agent, P player, m mob, letters: top block (upper case: coloured), . ground, _ dug\n";
+  return out;
 }
 
 nlohmann::json to_json_point(const Eigen::Vector3i& p) { return nlohmann::json::array({p.x(), p.y(), p.z()}); }

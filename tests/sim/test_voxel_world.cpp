@@ -283,3 +283,25 @@ TEST_CASE("every shared voxel scenario world loads and starts unchanged", "[sim]
   }
   REQUIRE(loaded > 0);
 }
+
+TEST_CASE("read_cell checks shape and bounds of event points", "[sim][world]") {
+  VoxelWorld w;
+  REQUIRE(read_cell(json::parse("[1, 63, 2]"), "events[0].look_at", &w) == V(1, 63, 2));
+  REQUIRE_THROWS_WITH(read_cell(json::parse("[1, 63]"), "events[0].look_at", &w),
+                      "events[0].look_at: expected 3 integers, got [1,63]");
+  REQUIRE_THROWS_WITH(read_cell(json::parse("[1, 630, 2]"), "events[2].move_to", &w),
+                      Catch::StartsWith("events[2].move_to: point [1, 630, 2] is outside the world bounds"));
+  REQUIRE(read_cell(json::parse("[1, 630, 2]"), "p") == V(1, 630, 2));  // no world: no bounds check
+}
+
+TEST_CASE("top_down_view draws the agent, players, mobs, blocks and holes", "[sim][world]") {
+  VoxelWorld w;
+  w.add_player("speaker", {1, 63, 0});
+  w.spawn_mob("cow", {-1, 63, 0});
+  w.set_block({0, 63, 1}, "gold");
+  w.set_block({1, 64, 1}, "red wool");
+  w.set_block({-1, 62, 1}, "air");
+  const std::string view = top_down_view(w, {0, 63, 0}, 1);
+  REQUIRE(view.substr(0, 12) == "...\nmAP\n_gW\n");
+  REQUIRE_THAT(view, Catch::Contains("A agent"));
+}

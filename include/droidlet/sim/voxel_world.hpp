@@ -207,4 +207,15 @@ class VoxelWorld : public VoxelView {
 /// A point as JSON [x, y, z].
 nlohmann::json to_json_point(const Eigen::Vector3i& p);
 
+/// Reads a cell [x, y, z] at JSON path `path` (for scenario events' `look_at` / `move_to`):
+/// ConfigError "expected 3 integers" for anything else, and, when `world` is given, "point
+/// ... is outside the world bounds" for a cell outside it.
+Eigen::Vector3i read_cell(const nlohmann::json& value, const std::string& path, const VoxelView* world = nullptr);
+
+/// A text map of the columns within `radius` of `centre` (rows +z downwards, columns +x to the
+/// right), for terminal sessions: `A` agent, `P` player, `m` mob, the first letter of the top
+/// block above the ground (upper case for coloured blocks), `.` untouched ground, `_` a dug
+/// column; a legend line follows.
+std::string top_down_view(const VoxelWorld& world, const Eigen::Vector3i& centre, int radius);
+
 }  // namespace droidlet::sim
