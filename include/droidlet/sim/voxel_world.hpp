@@ -94,13 +94,17 @@ class VoxelWorld : public VoxelView {
   /// the JSON path below `path` ("world.blocks[3].at: expected 3 integers").
   static VoxelWorld from_json(const nlohmann::json& world, const std::string& path = "world");
 
-  // --- VoxelView
+  /// The canonical block name at `cell` ("air" outside the bounds).
   std::string block_at(const Eigen::Vector3i& cell) const override;
+  /// True when `cell` holds a block: one index computation, no strings.
   bool solid(const Eigen::Vector3i& cell) const override {
     return in_bounds_fast(cell) && cells_[index(cell)] != kAirId;
   }
+  /// Lowest corner, inclusive.
   Eigen::Vector3i bounds_min() const override { return min_; }
+  /// Highest corner, inclusive.
   Eigen::Vector3i bounds_max() const override { return max_; }
+  /// The y of the ground's top layer.
   int ground_top() const override { return ground_top_; }
 
   /// The block id at `cell` (air outside the bounds).
