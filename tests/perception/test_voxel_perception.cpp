@@ -137,9 +137,14 @@ TEST_CASE("the module reports block objects touched by this step's changes", "[p
   world->mark_start();
   Agent agent;
   lowlevel::VoxelSimMover mover(world);
-  VoxelHeuristicPerception module;
+  VoxelHeuristicPerception::Config cfg;
+  cfg.block_objects = true;
+  VoxelHeuristicPerception module(ComponentArgs{"voxel/heuristic_perception", "vp", Logger("vp")}, cfg);
+  VoxelHeuristicPerception plain;  // off by default
   mover.place_block({1, 64, 1}, "iron");
-  auto out = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 1});
+  const Observation first = mover.observe(agent.context());
+  REQUIRE(plain.perceive({first, nullptr, 0.0, 1})->objects.empty());
+  auto out = module.perceive({first, nullptr, 0.0, 1});
   REQUIRE(out->objects.size() == 1);
   REQUIRE(out->extra["block_objects"][0]["cells"].size() == 4);
   // Removing the middle block splits the row: both pieces are reported.

@@ -64,8 +64,8 @@ std::optional<Eigen::Vector3d> player_attention(const VoxelView& view, const Ent
                                                 double max_distance = 64);
 
 /// "voxel/heuristic_perception": passes the step's block changes, entities and own pose on to
-/// memory, adds each player's attention, the block objects that this step's changes touch
-/// (objects labelled "block_object", with their cells and blocks in
+/// memory, adds each player's attention, (when `block_objects` is on) the block objects that
+/// this step's changes touch (objects labelled "block_object", with their cells and blocks in
 /// `extra["block_objects"][i]`, index i of those objects), and (when `hole_radius` > 0) the
 /// holes around the agent as objects tagged "hole".
 class VoxelHeuristicPerception : public PerceptionModule {
@@ -75,7 +75,7 @@ class VoxelHeuristicPerception : public PerceptionModule {
     PerceptionModule::Config base;  ///< `every`
     int hole_radius = 0;            ///< look for holes this far around the agent (0 = off)
     double sight_distance = 64;     ///< how far a line of sight reaches, in cells
-    bool block_objects = true;      ///< report block objects touched by changes
+    bool block_objects = false;     ///< report block objects touched by changes (costs a flood fill)
     /// Reads `every`, `hole_radius`, `sight_distance`, `block_objects`.
     void load(ConfigReader& r);
   };
