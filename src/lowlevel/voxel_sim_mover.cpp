@@ -258,7 +258,7 @@ std::unique_ptr<VoxelSimMover> make_voxel_sim_mover(std::shared_ptr<sim::VoxelWo
   return std::make_unique<VoxelSimMover>(std::move(world), std::move(config));
 }
 
-void register_components(ComponentRegistry& registry) {
+void register_voxel_sim_mover(ComponentRegistry& registry) {
   registry.of<LowLevelMover>("mover").add<VoxelSimMover>(
       "voxel/sim_mover",
       "Voxel body in a simulated VoxelWorld built from config.world (one move and one block change per step)",

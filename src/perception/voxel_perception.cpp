@@ -257,7 +257,7 @@ PerceptionOutput VoxelHeuristicPerception::on_perceive(const PerceptionContext& 
   return out;
 }
 
-void register_components(ComponentRegistry& registry) {
+void register_voxel_perception(ComponentRegistry& registry) {
   registry.of<PerceptionModule>("perception module")
       .add<VoxelHeuristicPerception>("voxel/heuristic_perception",
                                      "Voxel block changes, entities, own pose, player attention and holes",

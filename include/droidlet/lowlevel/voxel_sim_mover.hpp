@@ -107,7 +107,10 @@ class VoxelSimMover : public LowLevelMover, public VoxelActuator {
 std::unique_ptr<VoxelSimMover> make_voxel_sim_mover(std::shared_ptr<sim::VoxelWorld> world,
                                                     bool step_world = true);
 
-/// Registers this module's movers ("voxel/sim_mover").
+/// Registers "voxel/sim_mover" (called by register_components).
+void register_voxel_sim_mover(ComponentRegistry& registry);
+
+/// Registers this module's movers ("voxel/sim_mover", ...); defined in src/lowlevel/register.cpp.
 void register_components(ComponentRegistry& registry);
 
 }  // namespace droidlet::lowlevel

@@ -92,7 +92,10 @@ class VoxelHeuristicPerception : public PerceptionModule {
   Config config_;
 };
 
-/// Registers this module's perception components ("voxel/heuristic_perception").
+/// Registers "voxel/heuristic_perception" (called by register_components).
+void register_voxel_perception(ComponentRegistry& registry);
+
+/// Registers this module's perception components; defined in src/perception/register.cpp.
 void register_components(ComponentRegistry& registry);
 
 }  // namespace droidlet::perception
