@@ -404,6 +404,8 @@ VoxelWorld VoxelWorld::from_json(const nlohmann::json& world, const std::string&
       throw ConfigError(json_path(gp, "top"), "the ground top " + std::to_string(top_y) +
                                                   " must be below the top of the world (" + std::to_string(hi.y()) + ")");
   }
+  // Custom bounds without a ground section: the default ground only where it fits.
+  if (!ground_j && top_y >= hi.y()) top_y = lo.y() - 1;
   w.set_ground(top_y, fill, surface);
 
   if (const auto* b = blocks_j)

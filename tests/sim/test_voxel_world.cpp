@@ -74,6 +74,15 @@ TEST_CASE("a world from JSON: ground, blocks, boxes, objects, mobs, players, age
   REQUIRE(w.blocks_above_ground().size() == 1 + 4 + 4);
 }
 
+TEST_CASE("custom bounds without ground: the default ground only where it fits", "[sim][world]") {
+  VoxelWorld low = VoxelWorld::from_json(json::parse(R"({"bounds": [[0, 0, 0], [7, 7, 7]], "agent": {"at": [1, 1, 1]}})"));
+  REQUIRE(low.block_at({0, 0, 0}) == "air");
+  REQUIRE(low.ground_top() == -1);
+  VoxelWorld tall = VoxelWorld::from_json(json::parse(R"({"bounds": [[-4, 60, -4], [3, 70, 3]]})"));
+  REQUIRE(tall.block_at({0, 62, 0}) == "grass");
+  REQUIRE(tall.block_at({0, 60, 0}) == "dirt");
+}
+
 TEST_CASE("a player faces its look_at: yaw and pitch", "[sim][world]") {
   Player p{1, "p", {5, 63, 5}, V(5, 63, -8)};
   REQUIRE(std::abs(p.yaw()) == Approx(M_PI));
