@@ -22,8 +22,10 @@ double octile(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
 
 struct Node {
   double f;
+  double g;
   std::uint32_t index;
-  bool operator>(const Node& o) const { return f > o.f; }
+  // Equal f: the deeper node first, which cuts the plateau of ties open space produces.
+  bool operator>(const Node& o) const { return f > o.f || (f == o.f && g < o.g); }
 };
 
 struct Offsets {
@@ -81,7 +83,7 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
   g[s] = 0;
   parent[s] = s;
   stamp[s] = gen;
-  open.push({octile(start, hint), s});
+  open.push({octile(start, hint), 0.0, s});
   std::size_t expanded = 0;
   while (!open.empty()) {
     const Node n = open.top();
@@ -114,7 +116,7 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
       stamp[j] = gen;
       g[j] = ng;
       parent[j] = n.index;
-      open.push({ng + octile(nb, hint), j});
+      open.push({ng + octile(nb, hint), ng, j});
     }
   }
   return fail(ErrorCode::kNotFound, "no path: the goal cannot be reached from the start");
