@@ -108,9 +108,13 @@ int bench_voxel(const std::vector<std::string>& args) {
   // 3. Paths around the wall at x = 4.
   const Eigen::Vector3i from(0, 63, 0), to(8, 63, 0);
   const int paths = 200;
-  std::size_t cells = 0;
+  std::size_t cells = 0, expanded = 0;
   t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < paths; ++i) cells += geometry::find_voxel_path(*world, from, to).value().cells.size();
+  for (int i = 0; i < paths; ++i) {
+    auto p = geometry::find_voxel_path(*world, from, to).value();
+    cells += p.cells.size();
+    expanded += p.expanded;
+  }
   const double astar_s = seconds_since(t0);
   std::size_t bfs_cells = 0;
   t0 = std::chrono::steady_clock::now();
@@ -124,7 +128,8 @@ int bench_voxel(const std::vector<std::string>& args) {
                         {"world_steps_per_s", world_steps / world_s},
                         {"astar_paths_per_s", paths / astar_s},
                         {"baseline_bfs_paths_per_s", paths / bfs_s},
-                        {"path_cells", cells / paths}};
+                        {"path_cells", cells / paths},
+                        {"astar_expanded", expanded / paths}};
   if (json) {
     std::printf("%s\n", out.dump().c_str());
   } else {
@@ -134,7 +139,8 @@ int bench_voxel(const std::vector<std::string>& args) {
                 1e6 / agent_sps);
     std::printf("  %-40s %12.0f steps/s  (%.2f us/step)\n", "baseline: same loop, no perception", fake_sps, 1e6 / fake_sps);
     std::printf("  %-40s %12.0f steps/s\n", "world.step()", world_steps / world_s);
-    std::printf("  %-40s %12.0f paths/s  (%zu cells each)\n", "A* around the wall", paths / astar_s, cells / paths);
+    std::printf("  %-40s %12.0f paths/s  (%zu cells, %zu expanded)\n", "A* around the wall", paths / astar_s,
+                cells / paths, expanded / paths);
     std::printf("  %-40s %12.0f paths/s\n", "baseline: BFS with a hash set", paths / bfs_s);
   }
   return cells > 0 && bfs_cells > 0 ? 0 : 1;

@@ -78,7 +78,9 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
   const std::uint32_t gen = generation & 0x7fffffffu;
   auto seen = [&](std::uint32_t i) { return (stamp[i] & 0x7fffffffu) == gen; };
 
-  std::priority_queue<Node, std::vector<Node>, std::greater<>> open;
+  std::vector<Node> storage;
+  storage.reserve(1024);
+  std::priority_queue<Node, std::vector<Node>, std::greater<>> open(std::greater<>{}, std::move(storage));
   const std::uint32_t s = index(start);
   g[s] = 0;
   parent[s] = s;
@@ -107,7 +109,7 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
                                            " expanded cells");
     for (int k = 0; k < 26; ++k) {
       const Eigen::Vector3i nb = c + kOff.d[k];
-      if (!view.in_bounds(nb) || view.solid(nb)) continue;
+      if ((nb.array() < lo.array()).any() || (nb.array() > hi.array()).any() || view.solid(nb)) continue;
       const std::uint32_t j = index(nb);
       const double ng = g[n.index] + kOff.cost[k];
       if (seen(j)) {
