@@ -30,6 +30,8 @@ add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)
 set_tests_properties("cli: demo runs" PROPERTIES PASS_REGULAR_EXPRESSION "idle at the end")
 add_test(NAME "cli: components lists the fake mover" COMMAND $<TARGET_FILE:droidlet_cli> components)
 set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGULAR_EXPRESSION "testing/fake_mover")
+add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
+set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"voxel_agent_steps_per_s\"")
 
 # A consumer project built against the installed package, then run.
 add_test(NAME "install: consumer project builds and runs against the install tree"

@@ -76,9 +76,11 @@ std::size_t bfs_length(const VoxelView& view, const Eigen::Vector3i& s, const Ei
 int bench_voxel(const std::vector<std::string>& args) {
   bool json = false;
   std::uint64_t steps = 50000;
+  int paths = 200;
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--steps" && i + 1 < args.size()) steps = std::stoull(args[++i]);
+    else if (args[i] == "--paths" && i + 1 < args.size()) paths = std::max(1, std::stoi(args[++i]));
     else return usage_error("bench voxel: unknown argument '" + args[i] + "'");
   }
 
@@ -107,7 +109,6 @@ int bench_voxel(const std::vector<std::string>& args) {
 
   // 3. Paths around the wall at x = 4.
   const Eigen::Vector3i from(0, 63, 0), to(8, 63, 0);
-  const int paths = 200;
   std::size_t cells = 0, expanded = 0;
   t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < paths; ++i) {
