@@ -314,3 +314,11 @@ TEST_CASE("top_down_view draws the agent, players, mobs, blocks and holes", "[si
   REQUIRE(view.substr(0, 12) == "...\nmAP\n_gW\n");
   REQUIRE_THAT(view, Catch::Contains("A agent"));
 }
+
+TEST_CASE("bad bounds in code are logic errors", "[sim][world]") {
+  REQUIRE_THROWS_WITH(VoxelWorld({0, 0, 0}, {-1, 5, 5}), Catch::Contains("is below min"));
+  REQUIRE_THROWS_WITH(VoxelWorld({0, 0, 0}, {4095, 4095, 4095}), Catch::Contains("cells; at most"));
+  VoxelWorld tiny({0, 0, 0}, {1, 1, 1});
+  REQUIRE(tiny.ground_top() == -1);
+  REQUIRE_FALSE(tiny.solid({0, 0, 0}));
+}
