@@ -20,5 +20,6 @@ int bench_agent(const std::vector<std::string>& args);
 int bench_parser(const std::vector<std::string>& args);
 /// `droidlet bench render`: RGB-D + segmentation frames per second (robot worlds).
 int bench_render(const std::vector<std::string>& args);
+int bench_voxel(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

@@ -11,6 +11,7 @@ const std::vector<Bench>& benches() {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
       {"parser", "semantic parser exact match and latency on a JSONL file", bench_parser},
       {"render", "RGB-D + segmentation frames per second at 640x480 (floor world, mesh scene)", bench_render},
+      {"voxel", "voxel world, body, perception and path finding throughput", bench_voxel},
   };
   return kBenches;
 }

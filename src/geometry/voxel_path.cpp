@@ -22,8 +22,10 @@ double octile(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
 
 struct Node {
   double f;
+  double g;
   std::uint32_t index;
-  bool operator>(const Node& o) const { return f > o.f; }
+  // Equal f: the deeper node first, which cuts the plateau of ties open space produces.
+  bool operator>(const Node& o) const { return f > o.f || (f == o.f && g < o.g); }
 };
 
 struct Offsets {
@@ -76,12 +78,14 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
   const std::uint32_t gen = generation & 0x7fffffffu;
   auto seen = [&](std::uint32_t i) { return (stamp[i] & 0x7fffffffu) == gen; };
 
-  std::priority_queue<Node, std::vector<Node>, std::greater<>> open;
+  std::vector<Node> storage;
+  storage.reserve(1024);
+  std::priority_queue<Node, std::vector<Node>, std::greater<>> open(std::greater<>{}, std::move(storage));
   const std::uint32_t s = index(start);
   g[s] = 0;
   parent[s] = s;
   stamp[s] = gen;
-  open.push({octile(start, hint), s});
+  open.push({octile(start, hint), 0.0, s});
   std::size_t expanded = 0;
   while (!open.empty()) {
     const Node n = open.top();
@@ -105,7 +109,7 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
                                            " expanded cells");
     for (int k = 0; k < 26; ++k) {
       const Eigen::Vector3i nb = c + kOff.d[k];
-      if (!view.in_bounds(nb) || view.solid(nb)) continue;
+      if ((nb.array() < lo.array()).any() || (nb.array() > hi.array()).any() || view.solid(nb)) continue;
       const std::uint32_t j = index(nb);
       const double ng = g[n.index] + kOff.cost[k];
       if (seen(j)) {
@@ -114,7 +118,7 @@ Result<VoxelPath> search(const VoxelView& view, const Eigen::Vector3i& start,
       stamp[j] = gen;
       g[j] = ng;
       parent[j] = n.index;
-      open.push({ng + octile(nb, hint), j});
+      open.push({ng + octile(nb, hint), ng, j});
     }
   }
   return fail(ErrorCode::kNotFound, "no path: the goal cannot be reached from the start");

@@ -460,7 +460,7 @@ Observation RobotSimMover::on_observe(AgentContext& ctx) {
   return obs;
 }
 
-void register_components(ComponentRegistry& registry) {
+void register_robot_sim_mover(ComponentRegistry& registry) {
   ComponentInfo info;
   info.summary = "Simulated robot body (locobot/habitat) over a robot world given as `world`";
   info.tags = {"sim"};

@@ -126,6 +126,7 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
 };
 
 /// Registers "robot/sim_mover" (config: `world` = a robot world object, plus Config's keys).
-void register_components(ComponentRegistry& registry);
+/// Registers "robot/sim_mover" (called by lowlevel::register_components).
+void register_robot_sim_mover(ComponentRegistry& registry);
 
 }  // namespace droidlet::lowlevel

@@ -51,8 +51,8 @@ struct Player {
   std::string name;      ///< speaker name
   Eigen::Vector3i at = Eigen::Vector3i::Zero();  ///< the cell it stands in (feet)
   std::optional<Eigen::Vector3i> look_at;        ///< the cell it looks at
-  /// Eye position: the centre of the cell above the feet cell.
-  Eigen::Vector3d eye() const { return at.cast<double>() + Eigen::Vector3d(0, 1, 0); }
+  /// Eye position: the centre of the cell above the feet cell (cell c covers [c, c+1)).
+  Eigen::Vector3d eye() const { return at.cast<double>() + Eigen::Vector3d(0.5, 1.5, 0.5); }
   /// Body yaw: towards look_at, else 0.
   double yaw() const;
   /// Head pitch: towards look_at (positive up), else 0.
@@ -94,13 +94,17 @@ class VoxelWorld : public VoxelView {
   /// the JSON path below `path` ("world.blocks[3].at: expected 3 integers").
   static VoxelWorld from_json(const nlohmann::json& world, const std::string& path = "world");
 
-  // --- VoxelView
+  /// The canonical block name at `cell` ("air" outside the bounds).
   std::string block_at(const Eigen::Vector3i& cell) const override;
+  /// True when `cell` holds a block: one index computation, no strings.
   bool solid(const Eigen::Vector3i& cell) const override {
     return in_bounds_fast(cell) && cells_[index(cell)] != kAirId;
   }
+  /// Lowest corner, inclusive.
   Eigen::Vector3i bounds_min() const override { return min_; }
+  /// Highest corner, inclusive.
   Eigen::Vector3i bounds_max() const override { return max_; }
+  /// The y of the ground's top layer.
   int ground_top() const override { return ground_top_; }
 
   /// The block id at `cell` (air outside the bounds).
@@ -206,5 +210,16 @@ class VoxelWorld : public VoxelView {
 
 /// A point as JSON [x, y, z].
 nlohmann::json to_json_point(const Eigen::Vector3i& p);
+
+/// Reads a cell [x, y, z] at JSON path `path` (for scenario events' `look_at` / `move_to`):
+/// ConfigError "expected 3 integers" for anything else, and, when `world` is given, "point
+/// ... is outside the world bounds" for a cell outside it.
+Eigen::Vector3i read_cell(const nlohmann::json& value, const std::string& path, const VoxelView* world = nullptr);
+
+/// A text map of the columns within `radius` of `centre` (rows +z downwards, columns +x to the
+/// right), for terminal sessions: `A` agent, `P` player, `m` mob, the first letter of the top
+/// block above the ground (upper case for coloured blocks), `.` untouched ground, `_` a dug
+/// column; a legend line follows.
+std::string top_down_view(const VoxelWorld& world, const Eigen::Vector3i& centre, int radius);
 
 }  // namespace droidlet::sim
