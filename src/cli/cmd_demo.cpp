@@ -1,86 +1,93 @@
-// `droidlet demo`: a tiny agent on the testing kit's fake body, narrating what it does.
-// (Replaced by the voxel agent with the dashboard once those exist.)
+// `droidlet demo`: the voxel agent in a small world. On a terminal it is an interactive session
+// (type a chat, see the agent's replies and a top-down view of the world around it); with input
+// piped in it reads one chat per line; with no input it plays a short built-in conversation.
+#include <unistd.h>
+
 #include <cstdio>
+#include <iostream>
+#include <string>
 
 #include "cli/commands.hpp"
+#include "droidlet/agents/voxel_agent.hpp"
 #include "droidlet/core/agent.hpp"
-#include "droidlet/lowlevel/low_level_mover.hpp"
-#include "droidlet/task/task_scheduler.hpp"
-#include "droidlet/testing/fake_mover.hpp"
-#include "droidlet/testing/scripted_perception.hpp"
+#include "droidlet/sim/voxel_world.hpp"
 
 namespace droidlet::cli {
 namespace {
 
-// Walks to a point through the non-blocking base facet, polling the handle each step.
-class WalkTask : public task::Task {
- public:
-  WalkTask(Pose2 target) : Task("move"), target_(target) {}
+std::shared_ptr<sim::VoxelWorld> demo_world() {
+  auto doc = nlohmann::json::parse(R"({
+    "objects": [
+      {"blocks": [{"from": [4, 63, -6], "to": [6, 65, -4], "block": "red wool"}], "name": "cube", "tags": ["cube"], "colour": "red"},
+      {"blocks": [{"from": [-6, 63, 3], "to": [-5, 66, 4], "block": "blue wool"}], "name": "tower", "tags": ["tower"], "colour": "blue"}
+    ],
+    "mobs": [{"type": "cow", "at": [-8, 63, -8], "path": [[-8, 63, -8], [-7, 63, -8], [-6, 63, -8], [-7, 63, -8]], "loop": true}],
+    "players": [{"name": "you", "at": [0, 63, 6], "look_at": [0, 62, -2]}],
+    "agent": {"at": [0, 63, 0], "yaw": 0}
+  })");
+  return std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(doc, "world"));
+}
 
- protected:
-  void on_start(AgentContext& ctx) override { handle_ = ctx.mover().base()->move_absolute(target_); }
-  task::StepStatus on_step(AgentContext& ctx) override {
-    auto s = ctx.mover().poll(handle_);
-    if (!s.done()) return task::StepStatus::kRunning;
-    if (s.status != lowlevel::CommandStatus::kSucceeded) return fail(s.message);
-    auto p = ctx.mover().base()->base_state();
-    ctx.say(fmt::format("I am at ({:.1f}, {:.1f}) now.", p.x, p.z));
-    return task::StepStatus::kFinished;
-  }
-
- private:
-  Pose2 target_;
-  lowlevel::MoveHandle handle_;
-};
-
-class Narrator : public AgentObserver {
- public:
-  void on_event(const AgentEvent& e) override {
-    if (e.kind == EventKind::kTaskStatus)
-      std::printf("step %3llu  task %-6s %s\n", static_cast<unsigned long long>(e.step),
-                  e.data["name"].get<std::string>().c_str(), e.data["status"].get<std::string>().c_str());
-    else if (e.kind == EventKind::kChatOut)
-      std::printf("step %3llu  agent says: %s\n", static_cast<unsigned long long>(e.step),
-                  e.data["text"].get<std::string>().c_str());
-    else if (e.kind == EventKind::kComponentError)
-      std::printf("step %3llu  %s failed (the agent goes on): %s\n",
-                  static_cast<unsigned long long>(e.step), e.data["component"].get<std::string>().c_str(),
-                  e.data["message"].get<std::string>().c_str());
-  }
-};
+// Says `chat` as the player and runs the agent until it is idle again; prints what it said.
+void converse(agents::VoxelAgent& va, const std::string& chat) {
+  Agent& a = va.agent();
+  std::size_t said = a.said().size();
+  a.push_chat(Chat{"you", chat, 0, 0, std::nullopt});
+  a.run_until([](const Agent& ag) {
+    return ag.idle() || (ag.controller() && ag.controller()->awaiting_response_from("you"));
+  }, 3000);
+  for (std::size_t i = said; i < a.said().size(); ++i) std::printf("agent> %s\n", a.said()[i].text.c_str());
+}
 
 }  // namespace
 
 int cmd_demo(const std::vector<std::string>& args) {
-  if (!args.empty()) return usage_error("demo takes no arguments (yet)");
-  std::printf("libdroidlet demo: a tiny agent on the fake body of droidlet::testing\n");
-  Agent agent(AgentConfig{"demo", 0, false});
-  auto mover = std::make_shared<testing::FakeMover>(testing::FakeMover::Config{0.5, {}});
-  agent.set_mover(mover);
-  perception::PerceptionOutput seen;
-  perception::ObjectPercept chair;
-  chair.label = "chair";
-  chair.position = {2, 0, 3};
-  seen.objects.push_back(chair);
-  auto eyes = std::make_shared<testing::ScriptedPerception>(
-      "eyes", std::map<std::uint64_t, perception::PerceptionOutput>{{2, seen}});
-  agent.add_perception(eyes);
-  agent.add_observer(std::make_shared<Narrator>());
-  auto& ctx = agent.context();
-  agent.tasks().add(ctx, std::make_shared<WalkTask>(Pose2{2, 2.5, 0}));
-  int countdown = 3;
-  agent.tasks().add(ctx, task::make_task("countdown", [&countdown](AgentContext& c) {
-    c.say(fmt::format("countdown {}", countdown));
-    return --countdown == 0 ? task::StepStatus::kFinished : task::StepStatus::kRunning;
-  }));
-  agent.tasks().add(ctx, task::make_task("broken", [](AgentContext&) -> task::StepStatus {
-    throw std::runtime_error("this task always throws");
-  }));
-  bool done = agent.run_until([](const Agent& a) { return a.idle(); }, 50);
-  std::printf("ran %llu steps (%.1f s of simulated time); the body received %zu commands; "
-              "%zu failure(s) recorded; %s\n",
-              static_cast<unsigned long long>(agent.step_count()), agent.now(),
-              mover->commands().size(), agent.errors().size(), done ? "idle at the end" : "still busy");
+  if (!args.empty()) return usage_error("demo takes no arguments");
+  auto world = demo_world();
+  agents::VoxelAgent va(world);
+  va.agent().run(2);
+  const bool tty = isatty(STDIN_FILENO) != 0;
+  std::printf("libdroidlet demo: the voxel agent. You are 'you' at (0, 63, 6), looking at (0, 62, -2).\n");
+  std::vector<std::string> script;
+  if (tty) {
+    std::printf("Type a command (\"build a red cube\", \"go left 3\", \"how many cubes are there\", \"destroy that\"),\n"
+                "\"look X Y Z\" to look somewhere else, \"quit\" to leave.\n\n%s\n",
+                sim::top_down_view(*world, world->agent().at, 10).c_str());
+  }
+  std::string line;
+  bool from_stdin = false;
+  while (true) {
+    if (tty) std::printf("you> "), std::fflush(stdout);
+    if (!std::getline(std::cin, line)) break;
+    from_stdin = true;
+    if (line == "quit" || line == "exit") break;
+    if (line.empty()) continue;
+    if (line.rfind("look ", 0) == 0) {
+      int x, y, z;
+      if (std::sscanf(line.c_str() + 5, "%d %d %d", &x, &y, &z) == 3) {
+        world->set_player_look("you", Eigen::Vector3i(x, y, z));
+        std::printf("(you now look at %d %d %d)\n", x, y, z);
+      } else {
+        std::printf("(usage: look X Y Z)\n");
+      }
+      continue;
+    }
+    if (!tty) std::printf("you> %s\n", line.c_str());
+    converse(va, line);
+    if (tty) std::printf("%s\n", sim::top_down_view(*world, world->agent().at, 10).c_str());
+  }
+  if (!from_stdin && !tty) {
+    for (const char* chat : {"hello", "how many cubes are there", "build a gold cube", "what color is the tower",
+                             "that is my cube", "turn left", "the weather is good"}) {
+      std::printf("you> %s\n", chat);
+      converse(va, chat);
+    }
+    std::printf("%s\n", sim::top_down_view(*world, world->agent().at, 8).c_str());
+  }
+  const Agent& a = va.agent();
+  std::printf("ran %llu steps (%.1f s of simulated time), %zu world cells changed, %zu failure(s) recorded; %s\n",
+              static_cast<unsigned long long>(a.step_count()), a.now(), world->changed_count(), a.errors().size(),
+              a.idle() ? "idle at the end" : "still busy");
   return 0;
 }
 
