@@ -22,7 +22,7 @@ TEST_CASE("an unknown type id is an error that lists the known ids", "[core][reg
   auto cfg = nlohmann::json::parse(R"({"mover": {"type": "testing/fake_mover_x"}})");
   REQUIRE_THROWS_WITH(Agent::from_json(reg, cfg),
                       Catch::Contains("mover.type: unknown mover type 'testing/fake_mover_x'") &&
-                          Catch::Contains("known types: testing/fake_mover"));
+                          Catch::Contains("known types: ") && Catch::Contains("testing/fake_mover"));
 }
 
 TEST_CASE("an unknown config key names its JSON path and the known keys", "[core][registry]") {

@@ -28,7 +28,7 @@ inline constexpr double kMaxStepTurn = 0.5;
 inline constexpr double kBaseRadius = 0.2;
 /// Reach of the arm from the base centre, metres (spec).
 inline constexpr double kArmReach = 0.6;
-/// Largest pan/tilt magnitude of the camera head, radians.
+/// Largest pan magnitude of the camera head, radians (look_at turns the base beyond it).
 inline constexpr double kMaxPan = 2.7;
 /// Largest tilt magnitude, radians.
 inline constexpr double kMaxTilt = 1.4;
@@ -63,7 +63,7 @@ struct RobotHuman {
   Eigen::Vector3d at = Eigen::Vector3d::Zero();  ///< feet position
   double yaw = 0;       ///< body yaw
   std::optional<Eigen::Vector3d> look_at;  ///< the point the person looks at
-  /// The box the renderer draws for the person (0.5 x 1.7 x 0.3 m, turned with yaw ignored).
+  /// The box the renderer draws for the person: 0.5 x 1.7 x 0.3 m, axis-aligned (yaw is not drawn).
   geometry::Aabb box() const;
 };
 
@@ -171,7 +171,7 @@ class RobotWorld {
   /// when nothing is there.
   Result<std::string> grasp(const Eigen::Vector3d& target);
   /// Puts the held object on the floor in front of the base; kNotFound when holding nothing,
-  /// kBlocked-like kOutOfReach when there is no room. Returns the object's name.
+  /// kOutOfReach when there is no room there. Returns the object's name.
   Result<std::string> drop();
   /// Moves a human (scenario events); throws NotFoundError for an unknown name.
   void move_human(const std::string& name, const std::optional<Eigen::Vector3d>& at,
