@@ -149,23 +149,24 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
   if (!cell_of(goal.x(), goal.y(), gx, gz))
     return fail(ErrorCode::kOutOfReach, fmt::format("({:.2f}, {:.2f}) is outside the world", goal.x(), goal.y()));
   auto blocked = blocked_cells();
-  // The robot may stand in a dilated cell (it got there); let it leave.
-  blocked[index(sx, sz)] = 0;
-  std::vector<int> goals;
-  if (!blocked[index(gx, gz)]) {
-    goals.push_back(index(gx, gz));
-  } else if (goal_tolerance > 0) {
-    const int r = static_cast<int>(std::ceil(goal_tolerance / config_.resolution));
+  // The robot may stand in a dilated cell (it got there, or started there); let it leave
+  // through cells that are not obstacles themselves.
+  if (blocked[index(sx, sz)]) {
+    const int r = static_cast<int>(std::ceil(config_.robot_radius / config_.resolution)) + 1;
     for (int dz = -r; dz <= r; ++dz)
       for (int dx = -r; dx <= r; ++dx) {
-        const int x = gx + dx, z = gz + dz;
-        if (x < 0 || z < 0 || x >= width_ || z >= height_ || blocked[index(x, z)]) continue;
-        if ((centre_of(x, z) - goal).norm() <= goal_tolerance) goals.push_back(index(x, z));
+        const int x = sx + dx, z = sz + dz;
+        if (x < 0 || z < 0 || x >= width_ || z >= height_) continue;
+        if (cells_[index(x, z)] != CellState::kObstacle && dx * dx + dz * dz <= r * r) blocked[index(x, z)] = 0;
       }
   }
-  if (goals.empty())
+  blocked[index(sx, sz)] = 0;
+  const bool goal_free = !blocked[index(gx, gz)];
+  if (!goal_free && goal_tolerance <= 0)
     return fail(ErrorCode::kOutOfReach,
                 fmt::format("({:.2f}, {:.2f}) is blocked by an obstacle", goal.x(), goal.y()));
+  std::vector<int> goals;
+  if (goal_free) goals.push_back(index(gx, gz));
   std::vector<std::uint8_t> is_goal(cells_.size(), 0);
   for (int g : goals) is_goal[g] = 1;
   // A* with octile distance to the requested goal cell (admissible for the tolerance set up to
@@ -207,9 +208,25 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
       }
     }
   }
+  if (reached < 0 && goal_tolerance > 0) {
+    // The exact goal is blocked or cut off, so the search reached every reachable cell: take
+    // the reachable cell nearest to the goal within the tolerance.
+    double best = goal_tolerance;
+    for (int i = 0; i < static_cast<int>(cells_.size()); ++i) {
+      if (g[i] >= 1e17) continue;
+      const double d = (centre_of(i % width_, i / width_) - goal).norm();
+      if (d <= best) {
+        best = d;
+        reached = i;
+      }
+    }
+    if (reached >= 0) is_goal[reached] = 1;
+  }
   if (reached < 0)
     return fail(ErrorCode::kOutOfReach,
-                fmt::format("no path to ({:.2f}, {:.2f}): it is walled off", goal.x(), goal.y()));
+                goal_free ? fmt::format("no path to ({:.2f}, {:.2f}): it is walled off", goal.x(), goal.y())
+                          : fmt::format("({:.2f}, {:.2f}) is blocked by an obstacle and nothing within {:.1f} m "
+                                        "of it can be reached", goal.x(), goal.y(), goal_tolerance));
   std::vector<int> cells;
   for (int i = reached; i != s && i >= 0; i = parent[i]) cells.push_back(i);
   std::reverse(cells.begin(), cells.end());
@@ -228,7 +245,7 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
   };
   std::vector<Eigen::Vector2d> out;
   Eigen::Vector2d last = start;
-  const Eigen::Vector2d final_point = is_goal[index(gx, gz)] ? goal : centre_of(reached % width_, reached / width_);
+  const Eigen::Vector2d final_point = reached == index(gx, gz) ? goal : centre_of(reached % width_, reached / width_);
   std::vector<Eigen::Vector2d> pts;
   for (std::size_t k = 0; k + 1 < cells.size(); ++k) pts.push_back(centre_of(cells[k] % width_, cells[k] / width_));
   pts.push_back(final_point);

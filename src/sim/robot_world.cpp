@@ -192,14 +192,15 @@ BaseStepResult RobotWorld::step_base(double forward, double left, double dyaw) {
     // Sweep in 1 cm steps so a thin wall is never jumped over.
     const int n = std::max(1, static_cast<int>(std::ceil(len / 0.01)));
     const double x0 = agent_.base.x, z0 = agent_.base.z;
-    const bool start_free = base_free(x0, z0);
+    // A base that starts overlapping something (placed there by the scenario) may move out of
+    // it, but not into anything else.
+    const std::string start_blocker = blocker_at(x0, z0);
     double done = 0;
     for (int k = 1; k <= n; ++k) {
       const double f = static_cast<double>(k) / n;
       const double x = x0 + d.x() * f, z = z0 + d.z() * f;
       std::string b = blocker_at(x, z);
-      // A base that starts overlapping something may still move away from it.
-      if (!b.empty() && start_free) {
+      if (!b.empty() && b != start_blocker) {
         r.blocked = true;
         r.blocker = std::move(b);
         break;

@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 #include "droidlet/core/agent.hpp"
 #include "droidlet/lowlevel/robot_sim_mover.hpp"
@@ -174,4 +175,38 @@ TEST_CASE("robot_sim_mover: in camera mode move_absolute maps the wall it sees a
   CHECK(mover->poll(h).status == CommandStatus::kSucceeded);
   CHECK(std::hypot(mover->base_state().x, mover->base_state().z - 4) < 0.01);
   CHECK(mover->map().state_at(0, 1.6) == geometry::CellState::kObstacle);
+}
+
+TEST_CASE("robot_sim_mover: in the apartment scene the base plans through the doorway") {
+  const std::filesystem::path dir = std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data";
+  auto w = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(
+      nlohmann::json::parse(R"({"bounds": [[-4, -3], [4, 3]], "scene": "apartment.obj",
+                                "agent": {"at": [2, 0, -0.5]}})"),
+      "world", dir, true));
+  RobotSimMover m(w);
+  // The inner wall at x = 0 is a known obstacle; the doorway (z in [0.5, 1.5]) is free.
+  CHECK_FALSE(m.planning_map().traversable(0, -1));
+  CHECK_FALSE(m.planning_map().traversable(2, -1.2));  // the table
+  CHECK(m.planning_map().traversable(0, 1));
+  auto h = m.move_absolute({-2, 1.0, std::nan("")});
+  bool crossed_at_door = false;
+  for (int i = 0; i < 400 && !m.poll(h).done(); ++i) {
+    const double x_before = m.base_state().x;
+    m.advance();
+    w->step();
+    if (x_before > 0 && m.base_state().x <= 0) crossed_at_door = m.base_state().z > 0.5 && m.base_state().z < 1.5;
+  }
+  INFO(m.poll(h).message);
+  REQUIRE(m.poll(h).status == CommandStatus::kSucceeded);
+  CHECK(crossed_at_door);
+  CHECK(std::hypot(m.base_state().x + 2, m.base_state().z - 1) < 0.01);
+  // A goal inside the sofa ends next to it.
+  auto sofa = m.move_absolute({-2.5, -2.2, 0});
+  for (int i = 0; i < 400 && !m.poll(sofa).done(); ++i) {
+    m.advance();
+    w->step();
+  }
+  INFO(m.poll(sofa).message);
+  CHECK(m.poll(sofa).status == CommandStatus::kSucceeded);
+  CHECK(std::hypot(m.base_state().x + 2.5, m.base_state().z + 2.2) < 1.5);
 }

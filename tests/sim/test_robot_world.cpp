@@ -185,3 +185,16 @@ TEST_CASE("robot_world: every shared locobot scenario world loads") {
   }
   CHECK(loaded > 0);
 }
+
+TEST_CASE("robot_world: a base placed overlapping an obstacle may leave it but not enter another") {
+  RobotWorld w;
+  w.add_obstacle({-1, 0.1}, {1, 0.5}, 1.0);   // overlaps the start disc
+  w.add_obstacle({-1, -1.2}, {1, -1.0}, 1.0); // behind
+  RobotAgent facing_back;
+  facing_back.base.yaw = M_PI;  // facing -z
+  w.set_agent(facing_back);
+  BaseStepResult r;
+  for (int i = 0; i < 8; ++i) r = w.step_base(0.25, 0, 0);
+  CHECK(r.blocked);
+  CHECK(w.agent().base.z == Approx(-0.8).margin(0.011));
+}
