@@ -121,7 +121,7 @@ class Parser {
     if (b >= e || e - b > 60) return noop();
     if (auto r = reward(b, e)) return *r;
     if (auto q = question(b, e)) return *q;
-    if (auto p = put_memory(b, e)) return *p;
+    if (auto p = put_memory(strip_prefix(b, e), e)) return *p;
     return command(b, e);
   }
 
@@ -299,15 +299,18 @@ class Parser {
                   {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
     }
     // "the shape to the left of the mule is very gigantic", "the red thing looks like a ladder"
-    if (at(b, e, "the")) {
+    if (in(b, e, {"the", "that", "this"})) {
       for (int v = b + 2; v < e - 1; ++v) {
-        int len = t_[v] == "is" ? 1 : seq(v, e, {"looks", "like"}) ? 2 : 0;
+        int len = t_[v] == "is" ? 1 : seq(v, e, {"looks", "like"}) ? 2 : t_[v] == "looks" ? 1 : 0;
         if (!len) continue;
         int s = v + len;
-        if (at(s, e, "a") || at(s, e, "an")) ++s;
+        bool article = at(s, e, "a") || at(s, e, "an");
+        if (article) ++s;
         if (s >= e || e - s > 3) return std::nullopt;
+        for (int i = s; i < e; ++i)
+          if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
         json tr = value_triple(s, e);
-        if (len == 1 && tr["pred_text"] == "has_tag") return std::nullopt;
+        if (t_[v] == "is" && tr["pred_text"] == "has_tag" && t_[b] == "the" && !article) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
