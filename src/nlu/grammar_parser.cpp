@@ -54,6 +54,15 @@ const Words kVagueCounts = {"few", "several", "many", "some", "couple"};
 const Words kUnits = {"steps", "step", "blocks", "block", "meters", "meter", "metres", "metre", "spaces", "space",
                       "feet", "foot", "squares", "square", "units", "unit", "m"};
 const Words kDemonstratives = {"that", "this", "those", "these", "it", "them"};
+// Words that never sit inside an object description: they mark chit-chat, not commands.
+const Words kChatWords = {"me", "i", "he", "she", "her", "him", "his", "they", "we", "us", "our", "their", "my",
+                          "your", "yours", "you", "who", "why", "ass", "fucking", "damn", "goddammit", "what"};
+// Statement values that are opinions about the conversation, not properties of an object.
+const Words kChatValues = {"right", "true", "nuts", "it", "wrong", "fine", "ok", "okay", "enough", "all", "that",
+                           "this", "crazy", "funny", "great", "good", "bad", "fair", "possible", "impossible",
+                           "serious", "important", "suicide", "bullshit", "disaster", "interesting", "weird",
+                           "amazing", "terrible", "awful", "perfect", "correct", "incorrect", "ridiculous", "insane",
+                           "not", "so", "why", "what", "how", "over", "done", "mine", "yours"};
 
 bool is_int(const std::string& w) {
   std::size_t i = (w.size() > 1 && (w[0] == '-' || w[0] == '+')) ? 1 : 0;
@@ -174,11 +183,14 @@ class Parser {
       return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
     if (seq(b, e, {"how", "many"})) {
       int s = b + 2, x = e;
+      bool tail_found = false;
       for (const auto& tail : std::vector<std::vector<std::string>>{
                {"are", "there"}, {"do", "you", "see"}, {"can", "you", "see"}, {"are", "here"}, {"exist"}, {"there", "are"}}) {
         int n = static_cast<int>(tail.size());
-        if (x - n > s && seq(x - n, x, tail)) { x -= n; break; }
+        if (x - n > s && seq(x - n, x, tail)) { x -= n; tail_found = true; break; }
       }
+      if (!tail_found && x - s > 2) return std::nullopt;
+      if (at(s, x, "times")) return std::nullopt;
       auto f = noun_phrase(s, x, Kind::kRef);
       if (!f) return std::nullopt;
       json filters = *f;
@@ -208,7 +220,7 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is the pond to the left of the cow orange", "is the structure ... a station"
-    if (at(b, e, "is") && !in(b + 1, e, {"that", "this", "it"}) && e - b >= 4) {
+    if (at(b, e, "is") && in(b + 1, e, {"the", "each", "every", "all"}) && e - b >= 4) {
       int ys = e - 1;
       bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]);
       if (adjective) {
@@ -232,8 +244,10 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is that shape a siding", "is this really big"
-    if (at(b, e, "is") && in(b + 1, e, {"that", "this", "it"})) {
+    if (at(b, e, "is") && in(b + 1, e, {"that", "this"})) {
       int s = b + 2;
+      for (int i = s; i < e; ++i)
+        if (kChatWords.count(t_[i]) || kChatValues.count(t_[i]) || t_[i] == "there" || t_[i] == "fact") return std::nullopt;
       json extra = json::array();
       if (in(s, e, kGeneric)) ++s;
       else if (s + 2 == e && (kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]))) {
@@ -251,14 +265,14 @@ class Parser {
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
                                {"triples", extra}}}};
     }
-    if (seq(b, e, {"what", "are", "you", "doing"}) || seq(b, e, {"what", "are", "you", "building"})) {
+    if (exactly(b, e, {"what", "are", "you", "doing"}) || exactly(b, e, {"what", "are", "you", "building"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
     const int what_is = think == 1 ? b + 4 : b + 1;
-    if (at(b, e, "what") && what_is + 1 < e && (t_[what_is] == "is" || t_[what_is] == "'s") && cue_at(what_is + 1, e) &&
+    if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && cue_at(what_is + 1, e) &&
         cue_at(what_is + 1, e)->direction) {
       // "what is under the bedroom"
       auto loc = location(what_is + 1, e, "");
@@ -266,7 +280,7 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
-    if (at(b, e, "what") && what_is < e && (t_[what_is] == "is" || t_[what_is] == "'s")) {
+    if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && !(what_is + 2 <= e && t_[what_is + 1] == "it")) {
       auto f = ref_filters(what_is + 1, e);
       if (!f) return std::nullopt;
       json filters = *f;
@@ -282,7 +296,7 @@ class Parser {
     int subj = b + 1;
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
-    if (at(subj, e, "is") || at(subj, e, "'s")) verb_len = 1;
+    if (at(subj, e, "is")) verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
     if (in(b, e, {"that", "this"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
@@ -292,7 +306,7 @@ class Parser {
         const std::string& w = t_[i];
         if (!std::isalpha(static_cast<unsigned char>(w[0]))) return std::nullopt;
         if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;
-        if (w == "wrong" || w == "good" || w == "not" || w == "what" || w == "why") return std::nullopt;
+        if (kChatValues.count(w) || kChatWords.count(w)) return std::nullopt;
       }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
@@ -309,6 +323,8 @@ class Parser {
         if (s >= e || e - s > 3) return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
+        for (int i = s; i < e; ++i)
+          if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
         json tr = value_triple(s, e);
         if (t_[v] == "is" && tr["pred_text"] == "has_tag" && t_[b] == "the" && !article) return std::nullopt;
         auto f = ref_filters(b, v);
@@ -435,7 +451,8 @@ class Parser {
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
-        {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
+        {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
+        {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
         {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
@@ -533,7 +550,20 @@ class Parser {
   }
 
   std::optional<json> action_body(const std::string& type, int b, int a, int e, json& removal) {
+    if (type == "STOP_ANY") {
+      // "do n't build anything", "stay excavating": everything after the verb names the task
+      json out = {{"action_type", "STOP"}};
+      if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
+      for (int i = a; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+      if (e - a > 4) return std::nullopt;
+      out["target_action_type"] = sp(a, e - 1);
+      return out;
+    }
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
+      if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
+          exactly(a, e, {"what", "you", "are", "doing"}))
+        return json{{"action_type", type}};
       json out = {{"action_type", type}};
       int s = a;
       if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
@@ -542,6 +572,9 @@ class Parser {
       }
       if (at(s, e, "the") && s + 1 < e) ++s;
       if (s < e) {
+        const std::string& w0 = t_[s];
+        bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+        if (!ing && t_[s - 1] != "the" && type != "UNDO") return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
         if (e - s > 4) return std::nullopt;
@@ -559,6 +592,7 @@ class Parser {
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
       if (at(a, e, "back") && a + 1 < e) ++a;  // "come back here"
+      if (a >= e && t_[b] == "go") return std::nullopt;
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
@@ -826,6 +860,7 @@ class Parser {
     bool your = c->words.size() >= 2 && c->words[c->words.size() - 2] == "your";
     if (r >= e) {
       if (dir.empty()) return std::nullopt;
+      if (c->words.size() == 1 && (c->words[0] == "on" || c->words[0] == "in" || c->words[0] == "by")) return std::nullopt;
       loc["reference_object"] = special(my ? "SPEAKER" : "AGENT");
       (void)your;
       return loc;
@@ -1014,6 +1049,7 @@ class Parser {
     for (; i < e; ++i) {
       const std::string& w = t_[i];
       if (!std::isalpha(static_cast<unsigned char>(w[0])) && w != "'s" && !is_int(w)) return std::nullopt;
+      if (kChatWords.count(w)) return std::nullopt;
       if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
         close_run(i);
         material_from = i + 2;
