@@ -453,7 +453,9 @@ class Parser {
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
+        {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
@@ -562,7 +564,8 @@ class Parser {
     }
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
-          exactly(a, e, {"what", "you", "are", "doing"}))
+          exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
+          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}))
         return json{{"action_type", type}};
       json out = {{"action_type", type}};
       int s = a;
@@ -570,11 +573,10 @@ class Parser {
         if (s + 1 == e) return out;
         if (seq(s, e, {"what", "you", "did"}) || seq(s, e, {"what", "you", "just", "did"})) return out;
       }
-      if (at(s, e, "the") && s + 1 < e) ++s;
       if (s < e) {
         const std::string& w0 = t_[s];
         bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
-        if (!ing && t_[s - 1] != "the" && type != "UNDO") return std::nullopt;
+        if (!ing && w0 != "the" && type != "UNDO") return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
         if (e - s > 4) return std::nullopt;
