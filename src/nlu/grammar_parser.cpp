@@ -446,7 +446,7 @@ class Parser {
         {{"pick", "up"}, "GET"}, {{"keep", "following"}, "FOLLOW"}, {{"i", "do", "n't", "want"}, "DESTROY"},
         {{"cut", "down"}, "DESTROY"}, {{"move", "around"}, "AROUND"}, {{"go", "around"}, "AROUND"},
         {{"walk", "around"}, "AROUND"}, {{"put", "up"}, "BUILD"}, {{"set", "up"}, "BUILD"}, {{"stack"}, "BUILD"},
-        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
@@ -562,6 +562,7 @@ class Parser {
       out["target_action_type"] = sp(a, e - 1);
       return out;
     }
+    if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
           exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
@@ -614,8 +615,11 @@ class Parser {
       out = {{"action_type", "DANCE"}, {"dance_pattern", "MOVE_AROUND"},
              {"location", {{"reference_object", *ref}, {"relative_direction", rot}}}};
     } else if (type == "SHOWDANCE") {
-      if (!(a + 1 == e && t_[a] == "dance")) return std::nullopt;
-      out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", a, a)})}}}}}};
+      if (!at(a, e, "dance")) return std::nullopt;
+      json unused;
+      auto d = action_body("DANCE", a, a + 1, e, unused);
+      if (!d) return std::nullopt;
+      out = *d;
     } else if (type == "DANCE") {
       out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
       if (a < e) {
@@ -627,6 +631,7 @@ class Parser {
           auto loc = location(a, x, "DANCE");
           if (!loc) return std::nullopt;
           if (rot) (*loc)["relative_direction"] = rot;
+          else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
           out["location"] = *loc;
         } else if (rot) {
           return std::nullopt;
@@ -890,6 +895,11 @@ class Parser {
     return loc;
   }
 
+  static bool is_coordinate_word(const std::string& w) {
+    static const Words k = {"location", "position", "coordinates", "loc", "location:", "position:", "coordinates:",
+                            "loc:", "coordinate", "coordinate:"};
+    return k.count(w) > 0;
+  }
   bool coordinates(int a, int e) const {
     std::vector<int> nums;
     for (int k = a; k < e; ++k) {
@@ -910,7 +920,7 @@ class Parser {
     if (a + 4 == e && (seq(a, e, {"where", "you", "are", "standing"}))) return special("AGENT");
     if (a + 4 == e && (seq(a, e, {"where", "i", "am", "standing"}))) return special("SPEAKER");
     if (a + 3 == e && (seq(a, e, {"where", "i", "am"}) || seq(a, e, {"where", "i", "'m"}))) return special("SPEAKER");
-    if (in(a, e, {"location", "position", "coordinates", "loc"}) && a + 1 < e) {
+    if (is_coordinate_word(t_[a]) && a + 1 < e) {
       ++a;
       if (at(a, e, ":")) ++a;
     }
@@ -929,6 +939,7 @@ class Parser {
   std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
     int k = e;
     for (int i = a + 1; i < e; ++i) {
+      if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }
       if (cue_at(i, e) && !seq(i, e, {"in", "a", "row"})) {
         const Cue* c = cue_at(i, e);
         if (c->direction == nullptr && !(t_[i] == "to" || t_[i] == "at")) continue;

@@ -13,7 +13,8 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_split_char(char c) { return c == '[' || c == '(' || c == '{' || c == ',' || c == ':' || c == 'x'; }
 bool is_prefix_punct(char c) { return c == '"' || c == '\'' || c == '(' || c == '[' || c == '{' || c == '`'; }
 bool is_suffix_punct(char c) {
-  return c == '.' || c == ',' || c == '!' || c == '?' || c == ';' || c == ':' || c == ')' || c == ']' ||
+  // ':' stays on its word ("location:"), as droidlet's tokenisation leaves it
+  return c == '.' || c == ',' || c == '!' || c == '?' || c == ';' || c == ')' || c == ']' ||
          c == '}' || c == '"' || c == '\'';
 }
 
