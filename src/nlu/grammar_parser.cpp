@@ -52,7 +52,7 @@ const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven
                             "eighty", "ninety", "hundred", "dozen"};
 const Words kVagueCounts = {"few", "several", "many", "some", "couple"};
 const Words kUnits = {"steps", "step", "blocks", "block", "meters", "meter", "metres", "metre", "spaces", "space",
-                      "feet", "foot", "squares", "square", "units", "unit", "m"};
+                      "feet", "foot", "squares", "square", "units", "unit", "m", "tile", "tiles"};
 const Words kDemonstratives = {"that", "this", "those", "these", "it", "them"};
 // Words that never sit inside an object description: they mark chit-chat, not commands.
 const Words kChatWords = {"me", "i", "he", "she", "her", "him", "his", "they", "we", "us", "our", "their", "my",
@@ -802,7 +802,9 @@ class Parser {
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
-      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1])) return k;
+      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1]) &&
+          !in(k + 2, e, {"deep", "wide", "long", "tall", "high"}))
+        return k;
       if (k > a && (seq(k, e, {"a", "little"}) || seq(k, e, {"a", "bit"})) && k + 2 < e && cue_at(k + 2, e)) return k;
       if (k > a && cue_at(k, e)) {
         // "made of", "in a row" are schematic words, not locations
@@ -1063,6 +1065,19 @@ class Parser {
       const std::string& w = t_[i];
       if (!std::isalpha(static_cast<unsigned char>(w[0])) && w != "'s" && !is_int(w)) return std::nullopt;
       if (kChatWords.count(w)) return std::nullopt;
+      if ((kind == Kind::kDig || kind == Kind::kSchematic) && is_count_word(w) && i + 2 < e && kUnits.count(t_[i + 1])) {
+        // "five squares wide and eight squares long"
+        static const std::unordered_map<std::string, std::string> kDimWords = {
+            {"deep", "has_depth"}, {"wide", "has_width"}, {"long", "has_length"}, {"tall", "has_height"}, {"high", "has_height"}};
+        auto d = kDimWords.find(t_[i + 2]);
+        if (d != kDimWords.end()) {
+          close_run(i);
+          triples.push_back(triple(d->second, i, i));
+          i += 2;
+          if (i + 1 < e && t_[i + 1] == "and") ++i;
+          continue;
+        }
+      }
       if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
         close_run(i);
         material_from = i + 2;
