@@ -463,7 +463,8 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
+        {{"get", "down", "from"}, "GETDOWN"}, {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"},
+        {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
         {{"look"}, "LOOK"}, {{"point"}, "POINT"}, {{"face"}, "LOOK"}, {{"wave"}, "DANCE"}, {{"dance"}, "DANCE"},
@@ -601,7 +602,12 @@ class Parser {
         if (!loc) return std::nullopt;
         out["location"] = *loc;
       }
+    } else if (type == "GETDOWN") {
+      auto ref = reference(a, e, "MOVE");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
     } else if (type == "FOLLOW") {
+      if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
       auto ref = reference(a, e, "MOVE");
       if (!ref) return std::nullopt;
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
@@ -859,7 +865,8 @@ class Parser {
     int r = s + static_cast<int>(c->words.size());
     std::string dir = c->direction ? c->direction : "";
     // "left 3 meters"
-    if (!dir.empty() && r < e && is_count_word(t_[r]) && r + 1 < e && kUnits.count(t_[r + 1]) && !loc.contains("steps")) {
+    if (!dir.empty() && r < e && (is_count_word(t_[r]) || t_[r] == "few") && r + 1 < e && kUnits.count(t_[r + 1]) &&
+        !loc.contains("steps")) {
       loc["steps"] = sp(r, r);
       if (t_[r + 1] != "steps" && t_[r + 1] != "step") loc["has_measure"] = sp(r + 1, r + 1);
       r += 2;
@@ -925,6 +932,11 @@ class Parser {
     if (is_coordinate_word(t_[a]) && a + 1 < e) {
       ++a;
       if (at(a, e, ":")) ++a;
+    }
+    if (at(a, e, "where") && e - a >= 3 && t_[e - 1] == "is" && !kChatWords.count(t_[a + 1])) {
+      auto f = ref_filters(a + 1, e - 1);  // "where the chicken is"
+      if (!f) return std::nullopt;
+      return json{{"filters", *f}};
     }
     if (coordinates(a, e)) {
       int s = a, x = e - 1;
@@ -1038,6 +1050,7 @@ class Parser {
     } else if (in(i, e, {"the", "a", "an"})) {
       ++i;
     }
+    while (at(i, e, "the") && i + 1 < e) ++i;  // "the the purple sail"
     // dimensions "3 x 3 (x 3)", "5 by 5"
     std::vector<int> dims;
     int j = i;
