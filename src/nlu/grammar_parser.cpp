@@ -534,9 +534,10 @@ class Parser {
   std::optional<json> fronted(int b, int e, json& removal) {
     if (!cue_at(b, e) && !seq(b, e, {"with"}) && !seq(b, e, {"of"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
     for (int k = b + 2; k < e; ++k) {
-      auto v = verb_of(k, e);
+      int kv = strip_prefix(k, e);  // "on top of 76 donkeys can you please put ..."
+      auto v = verb_of(kv, e);
       if (!v || (v->type != "BUILD" && v->type != "DIG")) continue;
-      auto act = action(k, e, removal);
+      auto act = action(kv, e, removal);
       if (!act || act->contains("location")) return std::nullopt;
       if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"})) {
         int s = b + (t_[b] == "out" ? 2 : 1);
@@ -679,6 +680,8 @@ class Parser {
         auto sch = noun_phrase(a, k, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
         if (!sch) return std::nullopt;
         out["schematic"] = {{"filters", *sch}};
+        // "stack 5 cubes": counted copies go upwards
+        if (t_[b] == "stack" && sch->contains("selector")) out["schematic"]["repeat"] = {{"repeat_dir", "UP"}};
       } else if (type == "DIG") {
         // bare "dig": nothing to add
       } else {
@@ -933,6 +936,7 @@ class Parser {
       ++a;
       if (at(a, e, ":")) ++a;
     }
+    if (at(a, e, "the") && at(a + 1, e, "where")) ++a;
     if (at(a, e, "where") && e - a >= 3 && t_[e - 1] == "is" && !kChatWords.count(t_[a + 1])) {
       auto f = ref_filters(a + 1, e - 1);  // "where the chicken is"
       if (!f) return std::nullopt;
@@ -1102,7 +1106,7 @@ class Parser {
             {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
             {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
         auto at_attr = kAttrs.find(t_[i + 1]);
-        if (w == "with" && at_attr != kAttrs.end() && i + 2 < e) {
+        if ((w == "with" || w == "of") && at_attr != kAttrs.end() && i + 2 < e) {
           close_run(i);
           int s = i + 2, x = s;
           while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from" && t_[x + 1] != "of") ++x;
