@@ -9,5 +9,8 @@ namespace droidlet::nlu::detail {
 
 /// Rule parse of pre-processed tokens → span-form logical form (NOOP when nothing fits).
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens);
+/// The same with dialogue history (oldest first): a fragment that clarifies the last turn
+/// ("behind the spider" after "come there") completes that turn's logical form.
+nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history);
 
 }  // namespace droidlet::nlu::detail

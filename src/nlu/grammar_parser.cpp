@@ -134,6 +134,22 @@ class Parser {
     return command(b, e);
   }
 
+  // The whole chat read as a clarifying location ("behind the spider") for `action_type`.
+  std::optional<json> as_location(const std::string& action_type) {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    b = strip_prefix(b, e);
+    if (b >= e || e - b > 30 || !cue_at(b, e)) return std::nullopt;
+    return location(b, e, action_type);
+  }
+  // The whole chat read as a clarifying description ("the medium green ones").
+  std::optional<json> as_reference() {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    if (b >= e || e - b > 30 || !in(b, e, {"the", "that", "this", "those", "these"})) return std::nullopt;
+    return ref_filters(b, e);
+  }
+
  private:
   std::vector<std::string> t_;
 
@@ -1181,15 +1197,65 @@ class Parser {
 
 class GrammarParser final : public SemanticParser {
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>&) override {
-    return detail::grammar_parse(detail::prepare(text));
+  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
+    return detail::grammar_parse_dialogue(detail::prepare(text), history);
   }
 };
+
+// Moves every span of `v` to sentence `index` (the turn it came from).
+void shift_sentence(json& v, int index) {
+  if (v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_array()) {
+    v[0] = index;
+    return;
+  }
+  if (v.is_object() || v.is_array())
+    for (auto& x : v) shift_sentence(x, index);
+}
 
 }  // namespace
 
 namespace detail {
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens) { return Parser(tokens).run(); }
+
+nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
+  json own = grammar_parse(tokens);
+  if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
+  // A fragment answering the last turn: "come there" / "behind the spider".
+  json before = grammar_parse(prepare(history.back()));
+  shift_sentence(before, 1);
+  const std::string dt = before.value("dialogue_type", "");
+  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {
+    json& act = before["action_sequence"][0];
+    const std::string type = act["action_type"];
+    Parser p(tokens);
+    if (type == "MOVE" || type == "BUILD" || type == "DIG" || type == "FREEBUILD" || type == "DANCE") {
+      if (auto loc = p.as_location(type)) {
+        act["location"] = *loc;
+        act["replace"] = true;
+        return before;
+      }
+    }
+    if (act.contains("reference_object")) {
+      if (auto f = p.as_reference()) {
+        act["reference_object"] = {{"filters", *f}};
+        act["replace"] = true;
+        return before;
+      }
+    }
+  } else if (dt == "GET_MEMORY" || dt == "PUT_MEMORY") {
+    Parser p(tokens);
+    if (auto f = p.as_reference()) {
+      json& filters = before["filters"];
+      json merged = *f;
+      for (const char* k : {"output", "memory_type"})
+        if (filters.contains(k)) merged[k] = filters[k];
+      before["filters"] = merged;
+      before["replace"] = true;
+      return before;
+    }
+  }
+  return own;
+}
 }  // namespace detail
 
 std::unique_ptr<SemanticParser> make_grammar_parser() { return std::make_unique<GrammarParser>(); }

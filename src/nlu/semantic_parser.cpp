@@ -248,8 +248,8 @@ class GrammarComponent final : public SemanticParser {
   GrammarComponent(const ComponentArgs&, Config) {}
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>&) override {
-    return detail::grammar_parse(detail::prepare(text));
+  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
+    return detail::grammar_parse_dialogue(detail::prepare(text), history);
   }
 };
 
@@ -268,12 +268,12 @@ class DefaultParser final : public SemanticParser {
   }
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>&) override {
+  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
     if (!table_.empty()) {
       auto it = table_.find(table_key(text));
       if (it != table_.end()) return it->second;
     }
-    json lf = detail::grammar_parse(detail::prepare(text));
+    json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
     return check_logical_form(lf).empty() ? lf : noop();
   }
 

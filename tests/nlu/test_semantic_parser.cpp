@@ -180,3 +180,24 @@ TEST_CASE("registered parsers: ground-truth table first, then the rule parser", 
                       Catch::Contains("cannot be opened"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("a fragment completes the previous turn's command", "[nlu][parser][dialogue]") {
+  auto parser = nlu::make_grammar_parser();
+  auto lf = parser->parse("behind the spider", {"come there"});
+  CHECK(lf == json::parse(R"({"dialogue_type":"HUMAN_GIVE_COMMAND","action_sequence":[{"action_type":"MOVE","replace":true,
+        "location":{"relative_direction":"BACK","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":[0,[2,2]]}]}}}}]})"));
+  // words of the earlier turn keep sentence index 1, the fragment's words are sentence 0
+  auto b = parser->parse("next to the tree", {"build a red cube"});
+  REQUIRE(b["dialogue_type"] == "HUMAN_GIVE_COMMAND");
+  CHECK(b["action_sequence"][0]["schematic"]["filters"]["triples"][0]["obj_text"] == json::parse("[1, [2, 2]]"));
+  CHECK(nlu::to_text_form(b, {"build a red cube", "next to the tree"})["action_sequence"][0] ==
+        json::parse(R"({"action_type":"BUILD","replace":true,
+          "schematic":{"filters":{"triples":[{"pred_text":"has_colour","obj_text":"red"},{"pred_text":"has_name","obj_text":"cube"}]}},
+          "location":{"relative_direction":"NEAR","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"tree"}]}}}})"));
+  // a description replaces the object of the earlier command
+  auto d = parser->parse("the red ones", {"destroy those cubes"});
+  CHECK(nlu::to_text_form(d, {"destroy those cubes", "the red ones"})["action_sequence"][0]["reference_object"] ==
+        json::parse(R"({"filters":{"triples":[{"pred_text":"has_colour","obj_text":"red"}]}})"));
+  // without history the fragment is not a command
+  CHECK(parser->parse("behind the spider") == nlu::noop());
+}
