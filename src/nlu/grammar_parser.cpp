@@ -52,8 +52,17 @@ const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven
                             "eighty", "ninety", "hundred", "dozen"};
 const Words kVagueCounts = {"few", "several", "many", "some", "couple"};
 const Words kUnits = {"steps", "step", "blocks", "block", "meters", "meter", "metres", "metre", "spaces", "space",
-                      "feet", "foot", "squares", "square", "units", "unit", "m"};
+                      "feet", "foot", "squares", "square", "units", "unit", "m", "tile", "tiles"};
 const Words kDemonstratives = {"that", "this", "those", "these", "it", "them"};
+// Words that never sit inside an object description: they mark chit-chat, not commands.
+const Words kChatWords = {"me", "i", "he", "she", "her", "him", "his", "they", "we", "us", "our", "their", "my",
+                          "your", "yours", "you", "who", "why", "ass", "fucking", "damn", "goddammit", "what"};
+// Statement values that are opinions about the conversation, not properties of an object.
+const Words kChatValues = {"right", "true", "nuts", "it", "wrong", "fine", "ok", "okay", "enough", "all", "that",
+                           "this", "crazy", "funny", "great", "good", "bad", "fair", "possible", "impossible",
+                           "serious", "important", "suicide", "bullshit", "disaster", "interesting", "weird",
+                           "amazing", "terrible", "awful", "perfect", "correct", "incorrect", "ridiculous", "insane",
+                           "not", "so", "why", "what", "how", "over", "done", "mine", "yours"};
 
 bool is_int(const std::string& w) {
   std::size_t i = (w.size() > 1 && (w[0] == '-' || w[0] == '+')) ? 1 : 0;
@@ -121,8 +130,24 @@ class Parser {
     if (b >= e || e - b > 60) return noop();
     if (auto r = reward(b, e)) return *r;
     if (auto q = question(b, e)) return *q;
-    if (auto p = put_memory(b, e)) return *p;
+    if (auto p = put_memory(strip_prefix(b, e), e)) return *p;
     return command(b, e);
+  }
+
+  // The whole chat read as a clarifying location ("behind the spider") for `action_type`.
+  std::optional<json> as_location(const std::string& action_type) {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    b = strip_prefix(b, e);
+    if (b >= e || e - b > 30 || !cue_at(b, e)) return std::nullopt;
+    return location(b, e, action_type);
+  }
+  // The whole chat read as a clarifying description ("the medium green ones").
+  std::optional<json> as_reference() {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    if (b >= e || e - b > 30 || !in(b, e, {"the", "that", "this", "those", "these"})) return std::nullopt;
+    return ref_filters(b, e);
   }
 
  private:
@@ -174,11 +199,14 @@ class Parser {
       return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
     if (seq(b, e, {"how", "many"})) {
       int s = b + 2, x = e;
+      bool tail_found = false;
       for (const auto& tail : std::vector<std::vector<std::string>>{
                {"are", "there"}, {"do", "you", "see"}, {"can", "you", "see"}, {"are", "here"}, {"exist"}, {"there", "are"}}) {
         int n = static_cast<int>(tail.size());
-        if (x - n > s && seq(x - n, x, tail)) { x -= n; break; }
+        if (x - n > s && seq(x - n, x, tail)) { x -= n; tail_found = true; break; }
       }
+      if (!tail_found && x - s > 2) return std::nullopt;
+      if (at(s, x, "times")) return std::nullopt;
       auto f = noun_phrase(s, x, Kind::kRef);
       if (!f) return std::nullopt;
       json filters = *f;
@@ -208,7 +236,7 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is the pond to the left of the cow orange", "is the structure ... a station"
-    if (at(b, e, "is") && !in(b + 1, e, {"that", "this", "it"}) && e - b >= 4) {
+    if (at(b, e, "is") && in(b + 1, e, {"the", "each", "every", "all"}) && e - b >= 4) {
       int ys = e - 1;
       bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]);
       if (adjective) {
@@ -232,8 +260,10 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is that shape a siding", "is this really big"
-    if (at(b, e, "is") && in(b + 1, e, {"that", "this", "it"})) {
+    if (at(b, e, "is") && in(b + 1, e, {"that", "this"})) {
       int s = b + 2;
+      for (int i = s; i < e; ++i)
+        if (kChatWords.count(t_[i]) || kChatValues.count(t_[i]) || t_[i] == "there" || t_[i] == "fact") return std::nullopt;
       json extra = json::array();
       if (in(s, e, kGeneric)) ++s;
       else if (s + 2 == e && (kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]))) {
@@ -251,14 +281,14 @@ class Parser {
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
                                {"triples", extra}}}};
     }
-    if (seq(b, e, {"what", "are", "you", "doing"}) || seq(b, e, {"what", "are", "you", "building"})) {
+    if (exactly(b, e, {"what", "are", "you", "doing"}) || exactly(b, e, {"what", "are", "you", "building"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
     const int what_is = think == 1 ? b + 4 : b + 1;
-    if (at(b, e, "what") && what_is + 1 < e && (t_[what_is] == "is" || t_[what_is] == "'s") && cue_at(what_is + 1, e) &&
+    if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && cue_at(what_is + 1, e) &&
         cue_at(what_is + 1, e)->direction) {
       // "what is under the bedroom"
       auto loc = location(what_is + 1, e, "");
@@ -266,7 +296,7 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
-    if (at(b, e, "what") && what_is < e && (t_[what_is] == "is" || t_[what_is] == "'s")) {
+    if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && !(what_is + 2 <= e && t_[what_is + 1] == "it")) {
       auto f = ref_filters(what_is + 1, e);
       if (!f) return std::nullopt;
       json filters = *f;
@@ -282,7 +312,7 @@ class Parser {
     int subj = b + 1;
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
-    if (at(subj, e, "is") || at(subj, e, "'s")) verb_len = 1;
+    if (at(subj, e, "is")) verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
     if (in(b, e, {"that", "this"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
@@ -292,22 +322,27 @@ class Parser {
         const std::string& w = t_[i];
         if (!std::isalpha(static_cast<unsigned char>(w[0]))) return std::nullopt;
         if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;
-        if (w == "wrong" || w == "good" || w == "not" || w == "what" || w == "why") return std::nullopt;
+        if (kChatValues.count(w) || kChatWords.count(w)) return std::nullopt;
       }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
                   {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
     }
     // "the shape to the left of the mule is very gigantic", "the red thing looks like a ladder"
-    if (at(b, e, "the")) {
+    if (in(b, e, {"the", "that", "this"})) {
       for (int v = b + 2; v < e - 1; ++v) {
-        int len = t_[v] == "is" ? 1 : seq(v, e, {"looks", "like"}) ? 2 : 0;
+        int len = t_[v] == "is" ? 1 : seq(v, e, {"looks", "like"}) ? 2 : t_[v] == "looks" ? 1 : 0;
         if (!len) continue;
         int s = v + len;
-        if (at(s, e, "a") || at(s, e, "an")) ++s;
+        bool article = at(s, e, "a") || at(s, e, "an");
+        if (article) ++s;
         if (s >= e || e - s > 3) return std::nullopt;
+        for (int i = s; i < e; ++i)
+          if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
+        for (int i = s; i < e; ++i)
+          if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
         json tr = value_triple(s, e);
-        if (len == 1 && tr["pred_text"] == "has_tag") return std::nullopt;
+        if (t_[v] == "is" && tr["pred_text"] == "has_tag" && t_[b] == "the" && !article) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
@@ -427,13 +462,16 @@ class Parser {
         {{"pick", "up"}, "GET"}, {{"keep", "following"}, "FOLLOW"}, {{"i", "do", "n't", "want"}, "DESTROY"},
         {{"cut", "down"}, "DESTROY"}, {{"move", "around"}, "AROUND"}, {{"go", "around"}, "AROUND"},
         {{"walk", "around"}, "AROUND"}, {{"put", "up"}, "BUILD"}, {{"set", "up"}, "BUILD"}, {{"stack"}, "BUILD"},
-        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
-        {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
+        {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
+        {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
+        {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
@@ -441,7 +479,8 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
+        {{"get", "down", "from"}, "GETDOWN"}, {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"},
+        {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
         {{"look"}, "LOOK"}, {{"point"}, "POINT"}, {{"face"}, "LOOK"}, {{"wave"}, "DANCE"}, {{"dance"}, "DANCE"},
@@ -511,9 +550,10 @@ class Parser {
   std::optional<json> fronted(int b, int e, json& removal) {
     if (!cue_at(b, e) && !seq(b, e, {"with"}) && !seq(b, e, {"of"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
     for (int k = b + 2; k < e; ++k) {
-      auto v = verb_of(k, e);
+      int kv = strip_prefix(k, e);  // "on top of 76 donkeys can you please put ..."
+      auto v = verb_of(kv, e);
       if (!v || (v->type != "BUILD" && v->type != "DIG")) continue;
-      auto act = action(k, e, removal);
+      auto act = action(kv, e, removal);
       if (!act || act->contains("location")) return std::nullopt;
       if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"})) {
         int s = b + (t_[b] == "out" ? 2 : 1);
@@ -530,15 +570,32 @@ class Parser {
   }
 
   std::optional<json> action_body(const std::string& type, int b, int a, int e, json& removal) {
+    if (type == "STOP_ANY") {
+      // "do n't build anything", "stay excavating": everything after the verb names the task
+      json out = {{"action_type", "STOP"}};
+      if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
+      for (int i = a; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+      if (e - a > 4) return std::nullopt;
+      out["target_action_type"] = sp(a, e - 1);
+      return out;
+    }
+    if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
+      if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
+          exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
+          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}))
+        return json{{"action_type", type}};
       json out = {{"action_type", type}};
       int s = a;
       if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
         if (s + 1 == e) return out;
         if (seq(s, e, {"what", "you", "did"}) || seq(s, e, {"what", "you", "just", "did"})) return out;
       }
-      if (at(s, e, "the") && s + 1 < e) ++s;
       if (s < e) {
+        const std::string& w0 = t_[s];
+        bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+        if (!ing && w0 != "the" && type != "UNDO") return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
         if (e - s > 4) return std::nullopt;
@@ -556,12 +613,18 @@ class Parser {
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
       if (at(a, e, "back") && a + 1 < e) ++a;  // "come back here"
+      if (a >= e && t_[b] == "go") return std::nullopt;
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
         out["location"] = *loc;
       }
+    } else if (type == "GETDOWN") {
+      auto ref = reference(a, e, "MOVE");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
     } else if (type == "FOLLOW") {
+      if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
       auto ref = reference(a, e, "MOVE");
       if (!ref) return std::nullopt;
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
@@ -575,8 +638,11 @@ class Parser {
       out = {{"action_type", "DANCE"}, {"dance_pattern", "MOVE_AROUND"},
              {"location", {{"reference_object", *ref}, {"relative_direction", rot}}}};
     } else if (type == "SHOWDANCE") {
-      if (!(a + 1 == e && t_[a] == "dance")) return std::nullopt;
-      out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", a, a)})}}}}}};
+      if (!at(a, e, "dance")) return std::nullopt;
+      json unused;
+      auto d = action_body("DANCE", a, a + 1, e, unused);
+      if (!d) return std::nullopt;
+      out = *d;
     } else if (type == "DANCE") {
       out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
       if (a < e) {
@@ -588,6 +654,7 @@ class Parser {
           auto loc = location(a, x, "DANCE");
           if (!loc) return std::nullopt;
           if (rot) (*loc)["relative_direction"] = rot;
+          else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
           out["location"] = *loc;
         } else if (rot) {
           return std::nullopt;
@@ -629,6 +696,8 @@ class Parser {
         auto sch = noun_phrase(a, k, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
         if (!sch) return std::nullopt;
         out["schematic"] = {{"filters", *sch}};
+        // "stack 5 cubes": counted copies go upwards
+        if (t_[b] == "stack" && sch->contains("selector")) out["schematic"]["repeat"] = {{"repeat_dir", "UP"}};
       } else if (type == "DIG") {
         // bare "dig": nothing to add
       } else {
@@ -758,7 +827,9 @@ class Parser {
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
-      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1])) return k;
+      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1]) &&
+          !in(k + 2, e, {"deep", "wide", "long", "tall", "high"}))
+        return k;
       if (k > a && (seq(k, e, {"a", "little"}) || seq(k, e, {"a", "bit"})) && k + 2 < e && cue_at(k + 2, e)) return k;
       if (k > a && cue_at(k, e)) {
         // "made of", "in a row" are schematic words, not locations
@@ -813,7 +884,8 @@ class Parser {
     int r = s + static_cast<int>(c->words.size());
     std::string dir = c->direction ? c->direction : "";
     // "left 3 meters"
-    if (!dir.empty() && r < e && is_count_word(t_[r]) && r + 1 < e && kUnits.count(t_[r + 1]) && !loc.contains("steps")) {
+    if (!dir.empty() && r < e && (is_count_word(t_[r]) || t_[r] == "few") && r + 1 < e && kUnits.count(t_[r + 1]) &&
+        !loc.contains("steps")) {
       loc["steps"] = sp(r, r);
       if (t_[r + 1] != "steps" && t_[r + 1] != "step") loc["has_measure"] = sp(r + 1, r + 1);
       r += 2;
@@ -823,6 +895,7 @@ class Parser {
     bool your = c->words.size() >= 2 && c->words[c->words.size() - 2] == "your";
     if (r >= e) {
       if (dir.empty()) return std::nullopt;
+      if (c->words.size() == 1 && (c->words[0] == "on" || c->words[0] == "in" || c->words[0] == "by")) return std::nullopt;
       loc["reference_object"] = special(my ? "SPEAKER" : "AGENT");
       (void)your;
       return loc;
@@ -850,6 +923,11 @@ class Parser {
     return loc;
   }
 
+  static bool is_coordinate_word(const std::string& w) {
+    static const Words k = {"location", "position", "coordinates", "loc", "location:", "position:", "coordinates:",
+                            "loc:", "coordinate", "coordinate:"};
+    return k.count(w) > 0;
+  }
   bool coordinates(int a, int e) const {
     std::vector<int> nums;
     for (int k = a; k < e; ++k) {
@@ -870,9 +948,15 @@ class Parser {
     if (a + 4 == e && (seq(a, e, {"where", "you", "are", "standing"}))) return special("AGENT");
     if (a + 4 == e && (seq(a, e, {"where", "i", "am", "standing"}))) return special("SPEAKER");
     if (a + 3 == e && (seq(a, e, {"where", "i", "am"}) || seq(a, e, {"where", "i", "'m"}))) return special("SPEAKER");
-    if (in(a, e, {"location", "position", "coordinates", "loc"}) && a + 1 < e) {
+    if (is_coordinate_word(t_[a]) && a + 1 < e) {
       ++a;
       if (at(a, e, ":")) ++a;
+    }
+    if (at(a, e, "the") && at(a + 1, e, "where")) ++a;
+    if (at(a, e, "where") && e - a >= 3 && t_[e - 1] == "is" && !kChatWords.count(t_[a + 1])) {
+      auto f = ref_filters(a + 1, e - 1);  // "where the chicken is"
+      if (!f) return std::nullopt;
+      return json{{"filters", *f}};
     }
     if (coordinates(a, e)) {
       int s = a, x = e - 1;
@@ -889,6 +973,7 @@ class Parser {
   std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
     int k = e;
     for (int i = a + 1; i < e; ++i) {
+      if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }
       if (cue_at(i, e) && !seq(i, e, {"in", "a", "row"})) {
         const Cue* c = cue_at(i, e);
         if (c->direction == nullptr && !(t_[i] == "to" || t_[i] == "at")) continue;
@@ -985,6 +1070,7 @@ class Parser {
     } else if (in(i, e, {"the", "a", "an"})) {
       ++i;
     }
+    while (at(i, e, "the") && i + 1 < e) ++i;  // "the the purple sail"
     // dimensions "3 x 3 (x 3)", "5 by 5"
     std::vector<int> dims;
     int j = i;
@@ -1011,6 +1097,20 @@ class Parser {
     for (; i < e; ++i) {
       const std::string& w = t_[i];
       if (!std::isalpha(static_cast<unsigned char>(w[0])) && w != "'s" && !is_int(w)) return std::nullopt;
+      if (kChatWords.count(w)) return std::nullopt;
+      if ((kind == Kind::kDig || kind == Kind::kSchematic) && is_count_word(w) && i + 2 < e && kUnits.count(t_[i + 1])) {
+        // "five squares wide and eight squares long"
+        static const std::unordered_map<std::string, std::string> kDimWords = {
+            {"deep", "has_depth"}, {"wide", "has_width"}, {"long", "has_length"}, {"tall", "has_height"}, {"high", "has_height"}};
+        auto d = kDimWords.find(t_[i + 2]);
+        if (d != kDimWords.end()) {
+          close_run(i);
+          triples.push_back(triple(d->second, i, i));
+          i += 2;
+          if (i + 1 < e && t_[i + 1] == "and") ++i;
+          continue;
+        }
+      }
       if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
         close_run(i);
         material_from = i + 2;
@@ -1022,7 +1122,7 @@ class Parser {
             {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
             {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
         auto at_attr = kAttrs.find(t_[i + 1]);
-        if (w == "with" && at_attr != kAttrs.end() && i + 2 < e) {
+        if ((w == "with" || w == "of") && at_attr != kAttrs.end() && i + 2 < e) {
           close_run(i);
           int s = i + 2, x = s;
           while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from" && t_[x + 1] != "of") ++x;
@@ -1097,15 +1197,65 @@ class Parser {
 
 class GrammarParser final : public SemanticParser {
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>&) override {
-    return detail::grammar_parse(detail::prepare(text));
+  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
+    return detail::grammar_parse_dialogue(detail::prepare(text), history);
   }
 };
+
+// Moves every span of `v` to sentence `index` (the turn it came from).
+void shift_sentence(json& v, int index) {
+  if (v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_array()) {
+    v[0] = index;
+    return;
+  }
+  if (v.is_object() || v.is_array())
+    for (auto& x : v) shift_sentence(x, index);
+}
 
 }  // namespace
 
 namespace detail {
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens) { return Parser(tokens).run(); }
+
+nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
+  json own = grammar_parse(tokens);
+  if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
+  // A fragment answering the last turn: "come there" / "behind the spider".
+  json before = grammar_parse(prepare(history.back()));
+  shift_sentence(before, 1);
+  const std::string dt = before.value("dialogue_type", "");
+  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {
+    json& act = before["action_sequence"][0];
+    const std::string type = act["action_type"];
+    Parser p(tokens);
+    if (type == "MOVE" || type == "BUILD" || type == "DIG" || type == "FREEBUILD" || type == "DANCE") {
+      if (auto loc = p.as_location(type)) {
+        act["location"] = *loc;
+        act["replace"] = true;
+        return before;
+      }
+    }
+    if (act.contains("reference_object")) {
+      if (auto f = p.as_reference()) {
+        act["reference_object"] = {{"filters", *f}};
+        act["replace"] = true;
+        return before;
+      }
+    }
+  } else if (dt == "GET_MEMORY" || dt == "PUT_MEMORY") {
+    Parser p(tokens);
+    if (auto f = p.as_reference()) {
+      json& filters = before["filters"];
+      json merged = *f;
+      for (const char* k : {"output", "memory_type"})
+        if (filters.contains(k)) merged[k] = filters[k];
+      before["filters"] = merged;
+      before["replace"] = true;
+      return before;
+    }
+  }
+  return own;
+}
 }  // namespace detail
 
 std::unique_ptr<SemanticParser> make_grammar_parser() { return std::make_unique<GrammarParser>(); }
