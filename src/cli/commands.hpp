@@ -25,5 +25,6 @@ int cmd_version(const std::vector<std::string>& args);
 int cmd_demo(const std::vector<std::string>& args);
 int cmd_components(const std::vector<std::string>& args);
 int cmd_bench(const std::vector<std::string>& args);
+int cmd_zoo(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

@@ -17,6 +17,7 @@ const std::vector<Command>& commands() {
       {"demo", "run the demo agent and say what it did", cmd_demo},
       {"components", "list registered component types as JSON", cmd_components},
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
+      {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
   };
   return kCommands;
 }
