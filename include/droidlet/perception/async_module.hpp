@@ -1,0 +1,60 @@
+#pragma once
+/// @file Runs a slow perception module on a worker thread: the agent thread submits frames and
+/// polls results by frame id, and keeps its own rate while the network computes.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "droidlet/core/component.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/perception/perception_module.hpp"
+
+namespace droidlet::perception {
+
+/// A finished asynchronous computation.
+struct AsyncResult {
+  std::uint64_t frame_id = 0;       ///< the frame it was computed from
+  Result<PerceptionOutput> output;  ///< what the inner module returned
+  double seconds = 0;               ///< time the inner module took
+};
+
+/// Wraps a module so that perceive() never blocks: each call hands back the newest finished
+/// result (or nothing) and, when the worker is idle, submits the current frame. The inner
+/// module sees no memory (memory is not thread-safe); it gets the observation it was given.
+class AsyncModule : public PerceptionModule {
+ public:
+  /// Options: `inner` is {"type": ..., "config": {...}} of a registered perception module.
+  struct Config {
+    int every = 1;  ///< submit at most every N agent steps
+    nlohmann::json inner = nlohmann::json::object();  ///< the slow module
+    /// Reads the fields above.
+    void load(ConfigReader& r);
+  };
+  /// Builds the inner module from the built-in registry and starts the worker.
+  AsyncModule(const ComponentArgs& args, Config config);
+  /// Runs `inner` on a worker thread.
+  AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner);
+  /// Stops the worker (waits for a running computation).
+  ~AsyncModule() override;
+
+  /// Hands `observation` to the worker; false (and nothing queued) when it is busy.
+  bool submit(const Observation& observation, double time = 0, std::uint64_t step = 0);
+  /// The finished result, if any (each result is returned once).
+  std::optional<AsyncResult> poll();
+  /// Blocks until the worker is idle (tests and shutdown; never needed in the agent loop).
+  void wait_idle();
+  /// True while a frame is being computed.
+  bool busy() const;
+  /// Frames computed so far.
+  std::uint64_t completed() const;
+
+ protected:
+  PerceptionOutput on_perceive(const PerceptionContext& ctx) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace droidlet::perception

@@ -1,0 +1,119 @@
+// The asynchronous wrapper: one worker thread, one frame in flight, newest result wins.
+#include "droidlet/perception/async_module.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include "droidlet/core/config.hpp"
+#include "droidlet/perception/tracking.hpp"
+
+namespace droidlet::perception {
+
+void AsyncModule::Config::load(ConfigReader& r) { r.get("every", every).require("inner", inner); }
+
+struct AsyncModule::Impl {
+  std::unique_ptr<PerceptionModule> inner;
+  mutable std::mutex mu;
+  std::condition_variable cv;
+  std::optional<Observation> pending;
+  double time = 0;
+  std::uint64_t step = 0;
+  bool running = false, stop = false;
+  std::optional<AsyncResult> done;
+  std::uint64_t completed = 0;
+  std::thread worker;
+
+  void loop() {
+    std::unique_lock lock(mu);
+    for (;;) {
+      cv.wait(lock, [&] { return stop || pending.has_value(); });
+      if (stop) return;
+      Observation obs = std::move(*pending);
+      pending.reset();
+      running = true;
+      double t = time;
+      std::uint64_t s = step;
+      lock.unlock();
+      auto t0 = std::chrono::steady_clock::now();
+      PerceptionContext ctx{obs, nullptr, t, s};
+      Result<PerceptionOutput> out = inner->perceive(ctx);
+      double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      lock.lock();
+      done = AsyncResult{obs.frame_id, std::move(out), secs};
+      ++completed;
+      running = false;
+      cv.notify_all();
+    }
+  }
+  void start() { worker = std::thread([this] { loop(); }); }
+};
+
+AsyncModule::AsyncModule(const ComponentArgs& args, Config config)
+    : PerceptionModule(args.name.empty() ? "async" : args.name, PerceptionModule::Config{config.every}),
+      impl_(std::make_unique<Impl>()) {
+  impl_->inner = make_inner_module(config.inner, args, json_path(args.json_path, "inner"));
+  impl_->start();
+}
+
+AsyncModule::AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner)
+    : PerceptionModule(std::move(name)), impl_(std::make_unique<Impl>()) {
+  if (!inner) throw LogicError("async module: inner module is null");
+  impl_->inner = std::move(inner);
+  impl_->start();
+}
+
+AsyncModule::~AsyncModule() {
+  {
+    std::lock_guard lock(impl_->mu);
+    impl_->stop = true;
+  }
+  impl_->cv.notify_all();
+  if (impl_->worker.joinable()) impl_->worker.join();
+}
+
+bool AsyncModule::submit(const Observation& observation, double time, std::uint64_t step) {
+  std::lock_guard lock(impl_->mu);
+  if (impl_->running || impl_->pending) return false;
+  impl_->pending = observation;  // images share their pixels: cheap
+  impl_->time = time;
+  impl_->step = step;
+  impl_->cv.notify_all();
+  return true;
+}
+
+std::optional<AsyncResult> AsyncModule::poll() {
+  std::lock_guard lock(impl_->mu);
+  auto r = std::move(impl_->done);
+  impl_->done.reset();
+  return r;
+}
+
+void AsyncModule::wait_idle() {
+  std::unique_lock lock(impl_->mu);
+  impl_->cv.wait(lock, [&] { return !impl_->running && !impl_->pending; });
+}
+
+bool AsyncModule::busy() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->running || impl_->pending.has_value();
+}
+
+std::uint64_t AsyncModule::completed() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->completed;
+}
+
+PerceptionOutput AsyncModule::on_perceive(const PerceptionContext& ctx) {
+  PerceptionOutput out;
+  if (auto r = poll()) {
+    if (!r->output) throw Error(impl_->inner->name() + " (frame " + std::to_string(r->frame_id) + "): " + r->output.error().message);
+    out = std::move(r->output.value());
+    out.frame_id = r->frame_id;
+  }
+  submit(ctx.observation, ctx.time, ctx.step);
+  return out;
+}
+
+}  // namespace droidlet::perception
