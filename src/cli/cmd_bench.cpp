@@ -9,6 +9,7 @@ namespace droidlet::cli {
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+      {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
   };
   return kBenches;
 }
