@@ -14,6 +14,7 @@ void register_components(ComponentRegistry& registry) {
   r.add<LaserPointerDetector>("perception/laser", "Laser-pointer dot -> attention point", {"heuristic", "fast"});
   r.add<GraspModule>("perception/grasp", "Analytic grasp from RGB-D: plane removal, thickest point, PCA", {"heuristic"});
   r.add<TrackedModule>("perception/tracked", "SORT track ids for the objects of an inner detector", {"heuristic", "fast"});
+  r.add<SelfPerception>("perception/self", "The agent's pose and camera state -> the self node", {"fast"});
   r.add<AsyncModule>("perception/async", "Runs an inner (slow) module on a worker thread", {"wrapper"});
 }
 

@@ -315,3 +315,18 @@ TEST_CASE("record and replay keep pixels, pose and chats; modules run on the rec
   CHECK_THROWS_WITH(Replayer(dir / "nowhere"), Catch::Contains("index.jsonl missing"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("self-perception reports the body state and where the camera looks") {
+  Observation obs;
+  obs.self = SelfState{{2, 0, 3}, 1.0, 0.0, 0.3, -0.2, ""};
+  obs.rgbd = blank_frame(32, 24, 1);
+  SelfPerception self(ComponentArgs{}, SelfPerception::Config{});
+  auto out = self.perceive({obs});
+  REQUIRE(out.ok());
+  REQUIRE(out.value().self);
+  CHECK(out.value().self->position.z() == 3);
+  CHECK(out.value().self->pan == 0.3);
+  const auto& cam = out.value().extra["camera"];
+  CHECK(cam["position"][1].get<double>() == Approx(1.2));
+  CHECK(cam["forward"][2].get<double>() == Approx(-1));  // the y-up pose looks along world -z
+}

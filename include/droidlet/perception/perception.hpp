@@ -10,6 +10,7 @@
 #include "droidlet/perception/laser.hpp"
 #include "droidlet/perception/pose.hpp"
 #include "droidlet/perception/recording.hpp"
+#include "droidlet/perception/self_perception.hpp"
 #include "droidlet/perception/tracking.hpp"
 #include "droidlet/perception/zoo.hpp"
 
