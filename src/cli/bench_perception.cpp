@@ -180,6 +180,15 @@ int bench_perception(const std::vector<std::string>& args) {
     async_pose = std::make_shared<AsyncModule>("async pose", std::make_unique<MoveNetPose>(ComponentArgs{}, MoveNetPose::Config{}));
     agent.add_perception(async_pose);
   }
+  // Warm the networks up (the first forward pass allocates), as an agent does at start-up.
+  for (auto* a : {async_det.get(), async_pose.get()})
+    if (a) {
+      a->submit(obs);
+      a->wait_idle();
+      (void)a->poll();
+    }
+  std::uint64_t base_completed_det = async_det ? async_det->completed() : 0;
+  std::uint64_t base_completed_pose = async_pose ? async_pose->completed() : 0;
   std::uint64_t steps = 0;
   auto t0 = Clock::now();
   double elapsed = 0;
@@ -189,8 +198,8 @@ int bench_perception(const std::vector<std::string>& args) {
     elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
   }
   double loop_hz = steps / elapsed;
-  double det_hz = async_det ? async_det->completed() / elapsed : 0;
-  double pose_hz = async_pose ? async_pose->completed() / elapsed : 0;
+  double det_hz = async_det ? (async_det->completed() - base_completed_det) / elapsed : 0;
+  double pose_hz = async_pose ? (async_pose->completed() - base_completed_pose) / elapsed : 0;
   if (async_det) async_det->wait_idle();
   if (async_pose) async_pose->wait_idle();
 

@@ -6,12 +6,19 @@
 #include <mutex>
 #include <thread>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "droidlet/core/config.hpp"
 #include "droidlet/perception/tracking.hpp"
 
 namespace droidlet::perception {
 
-void AsyncModule::Config::load(ConfigReader& r) { r.get("every", every).require("inner", inner); }
+void AsyncModule::Config::load(ConfigReader& r) {
+  r.get("every", every).require("inner", inner).get("nice", nice);
+  if (nice < 0 || nice > 19) throw ConfigError(json_path(r.path(), "nice"), "must be in [0, 19]");
+}
 
 struct AsyncModule::Impl {
   std::unique_ptr<PerceptionModule> inner;
@@ -25,7 +32,10 @@ struct AsyncModule::Impl {
   std::uint64_t completed = 0;
   std::thread worker;
 
+  int nice = 5;
   void loop() {
+    // A lower priority than the agent thread: when cores are short, the network waits, not the loop.
+    if (nice > 0) (void)::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), nice);
     std::unique_lock lock(mu);
     for (;;) {
       cv.wait(lock, [&] { return stop || pending.has_value(); });
@@ -54,6 +64,7 @@ AsyncModule::AsyncModule(const ComponentArgs& args, Config config)
     : PerceptionModule(args.name.empty() ? "async" : args.name, PerceptionModule::Config{config.every}),
       impl_(std::make_unique<Impl>()) {
   impl_->inner = make_inner_module(config.inner, args, json_path(args.json_path, "inner"));
+  impl_->nice = config.nice;
   impl_->start();
 }
 

@@ -185,7 +185,10 @@ std::vector<ObjectPercept> ColourBlobDetector::detect(const Image& rgb) const {
       int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
       cv::Mat comp = labels(cv::Rect(x, y, w, h)) == i;
       ObjectPercept o;
-      o.colour = detail::dominant_colour(bgr(cv::Rect(x, y, w, h)), comp);
+      // One hue bin per blob, so its mean colour names it (k-means is not needed here).
+      cv::Scalar mean = cv::mean(bgr(cv::Rect(x, y, w, h)), comp);
+      o.colour = detail::colour_name(cv::Vec3b(cv::saturate_cast<std::uint8_t>(mean[0]), cv::saturate_cast<std::uint8_t>(mean[1]),
+                                               cv::saturate_cast<std::uint8_t>(mean[2])));
       o.label = o.colour + " blob";
       o.confidence = std::min(1.0, area / (double(w) * h));
       o.box = Box2{double(x), double(y), double(x + w), double(y + h)};

@@ -28,6 +28,7 @@ class AsyncModule : public PerceptionModule {
   struct Config {
     int every = 1;  ///< submit at most every N agent steps
     nlohmann::json inner = nlohmann::json::object();  ///< the slow module
+    int nice = 5;   ///< worker thread niceness (0..19) so the agent thread wins the cores
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
