@@ -21,6 +21,7 @@ namespace droidlet::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+const ComponentArgs no_args;  // default-constructed once: brace-initialising it per use warns
 
 double median_ms(int reps, const std::function<void()>& f) {
   f();  // warm-up (first inference allocates)
@@ -62,7 +63,7 @@ RgbdFrame bench_frame() {
 // A fake body whose camera returns the bench frame every step.
 class CameraMover : public testing::FakeMover {
  public:
-  explicit CameraMover(RgbdFrame f) : FakeMover(ComponentArgs{}, FakeMover::Config{}), frame_(std::move(f)) {}
+  explicit CameraMover(RgbdFrame f) : FakeMover(no_args, FakeMover::Config{}), frame_(std::move(f)) {}
 
  protected:
   Observation on_observe(AgentContext& ctx) override {
@@ -100,7 +101,6 @@ int bench_perception(const std::vector<std::string>& args) {
   Observation obs;
   obs.frame_id = 1;
   obs.rgbd = frame;
-  PerceptionContext ctx{obs};
   auto zoo = ModelZoo::standard();
   std::vector<Row> rows;
 
@@ -108,7 +108,7 @@ int bench_perception(const std::vector<std::string>& args) {
                     Image c = Image::make(640, 480, 3, PixelType::kU8);
                     std::copy(frame.rgb.data->begin(), frame.rgb.data->end(), c.data->begin());
                   }), 0, ""});
-  LaserPointerDetector laser(ComponentArgs{}, LaserPointerDetector::Config{});
+  LaserPointerDetector laser(no_args, LaserPointerDetector::Config{});
   rows.push_back({"laser pointer", median_ms(50, [&] { (void)laser.find(frame); }), 2, ""});
   SortTracker tracker;
   std::vector<Box2> boxes;
@@ -119,14 +119,14 @@ int bench_perception(const std::vector<std::string>& args) {
                     for (auto& b : boxes) b.x0 += 1, b.x1 += 1;
                     (void)tracker.update(boxes);
                   }), 1, ""});
-  ColourBlobDetector blobs(ComponentArgs{}, ColourBlobDetector::Config{});
+  ColourBlobDetector blobs(no_args, ColourBlobDetector::Config{});
   rows.push_back({"colour blobs", median_ms(20, [&] { (void)blobs.detect(frame.rgb); }), 0, ""});
-  SegmentationDetector seg(ComponentArgs{}, SegmentationDetector::Config{});
+  SegmentationDetector seg(no_args, SegmentationDetector::Config{});
   rows.push_back({"segmentation channel", median_ms(20, [&] { (void)seg.detect(frame, nlohmann::json::object()); }), 0, ""});
   rows.push_back({"grasp from RGB-D", median_ms(10, [&] { (void)predict_grasp(frame); }), 0, ""});
   FaceDetector::Config cascade_cfg;
   cascade_cfg.backend = "cascade";
-  FaceDetector cascade(ComponentArgs{}, cascade_cfg);
+  FaceDetector cascade(no_args, cascade_cfg);
   rows.push_back({"face detection (LBP cascade)", median_ms(10, [&] { (void)cascade.detect(frame.rgb); }), 10, "fallback"});
 
   auto model_row = [&](const std::string& name, const std::string& id, double target, int reps,
@@ -142,7 +142,7 @@ int bench_perception(const std::vector<std::string>& args) {
   model_row("face detection (BlazeFace)", "blazeface_front", 10, 30, [&] {
     FaceDetector::Config c;
     c.backend = "blazeface";
-    blaze = std::make_unique<FaceDetector>(ComponentArgs{}, c);
+    blaze = std::make_unique<FaceDetector>(no_args, c);
     return [&] { (void)blaze->detect(frame.rgb); };
   });
   std::unique_ptr<FaceRecognizer> rec;
@@ -151,24 +151,24 @@ int bench_perception(const std::vector<std::string>& args) {
     FaceRecognizer::Config c;
     c.backend = "faceres";
     c.detector.backend = "cascade";
-    rec = std::make_unique<FaceRecognizer>(ComponentArgs{}, c);
+    rec = std::make_unique<FaceRecognizer>(no_args, c);
     return [&] { (void)rec->embed(face); };
   });
   std::unique_ptr<MoveNetPose> pose;
   model_row("pose (MoveNet Lightning)", "movenet_lightning", 30, 10, [&] {
-    pose = std::make_unique<MoveNetPose>(ComponentArgs{}, MoveNetPose::Config{});
+    pose = std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{});
     return [&] { (void)pose->estimate(frame.rgb); };
   });
   std::unique_ptr<CenterNetDetector> det;
   model_row("detection (CenterNet)", "centernet_mobilenetv3", 200, 5, [&] {
-    det = std::make_unique<CenterNetDetector>(ComponentArgs{}, CenterNetDetector::Config{});
+    det = std::make_unique<CenterNetDetector>(no_args, CenterNetDetector::Config{});
     return [&] { (void)det->detect(frame.rgb); };
   });
 
   // Agent loop: laser + tracked colour blobs on the agent thread, detector and pose async.
   Agent agent;
   agent.set_mover(std::make_shared<CameraMover>(frame));
-  agent.add_perception(std::make_shared<LaserPointerDetector>(ComponentArgs{}, LaserPointerDetector::Config{}));
+  agent.add_perception(std::make_shared<LaserPointerDetector>(no_args, LaserPointerDetector::Config{}));
   std::shared_ptr<AsyncModule> async_det, async_pose;
   if (zoo.available("centernet_mobilenetv3")) {
     ComponentArgs a;
@@ -177,7 +177,7 @@ int bench_perception(const std::vector<std::string>& args) {
     agent.add_perception(async_det);
   }
   if (zoo.available("movenet_lightning")) {
-    async_pose = std::make_shared<AsyncModule>("async pose", std::make_unique<MoveNetPose>(ComponentArgs{}, MoveNetPose::Config{}));
+    async_pose = std::make_shared<AsyncModule>("async pose", std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{}));
     agent.add_perception(async_pose);
   }
   // Warm the networks up (the first forward pass allocates), as an agent does at start-up.

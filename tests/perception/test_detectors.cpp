@@ -21,7 +21,7 @@ const ObjectPercept* best_match(const std::vector<ObjectPercept>& objs, const st
 TEST_CASE("centernet finds the dog, the bicycle and the truck in darknet's dog photo") {
   REQUIRE_PHOTO(path, "dog.jpg");
   REQUIRE_MODEL("centernet_mobilenetv3");
-  CenterNetDetector det(ComponentArgs{}, CenterNetDetector::Config{});
+  CenterNetDetector det(test_support::no_args(), CenterNetDetector::Config{});
   Image img = perception::detail::read_image(path);
   REQUIRE(img.width == 768);
   auto objs = det.detect(img);

@@ -30,7 +30,7 @@ TEST_CASE("BlazeFace finds the face on the Grace Hopper portrait and none on a l
   REQUIRE_MODEL("blazeface_front");
   FaceDetector::Config c;
   c.backend = "blazeface";
-  FaceDetector det(ComponentArgs{}, c);
+  FaceDetector det(test_support::no_args(), c);
   auto faces = det.detect(perception::detail::read_image(path));
   REQUIRE(faces.size() == 1);
   const Box2& b = faces[0].box;
@@ -44,7 +44,7 @@ TEST_CASE("the cascade fallback finds the Grace Hopper face") {
   REQUIRE_PHOTO(path, "grace_hopper_512x512.jpg");
   FaceDetector::Config c;
   c.backend = "cascade";
-  FaceDetector det(ComponentArgs{}, c);
+  FaceDetector det(test_support::no_args(), c);
   CHECK(det.backend() == "cascade");
   auto faces = det.detect(perception::detail::read_image(path));
   REQUIRE(faces.size() >= 1);
@@ -66,7 +66,7 @@ TEST_CASE("face recognition tells the gallery face from a different one") {
     FaceRecognizer::Config c;
     c.backend = backend;
     c.detector.backend = "cascade";
-    FaceRecognizer rec(ComponentArgs{}, c);
+    FaceRecognizer rec(test_support::no_args(), c);
     INFO(backend);
     Image grace = perception::detail::read_image(path);
     auto faces = rec.detector().detect(grace);
@@ -89,7 +89,7 @@ TEST_CASE("face recognition tells the gallery face from a different one") {
 TEST_CASE("MoveNet keypoints fall inside the person's box on darknet's person photo") {
   REQUIRE_PHOTO(path, "person.jpg");
   REQUIRE_MODEL("movenet_lightning");
-  MoveNetPose pose(ComponentArgs{}, MoveNetPose::Config{});
+  MoveNetPose pose(test_support::no_args(), MoveNetPose::Config{});
   auto r = pose.estimate(perception::detail::read_image(path));
   REQUIRE(r.ok());
   const auto& k = r.value().keypoints;

@@ -56,7 +56,7 @@ void draw_dot(RgbdFrame& f, double u, double v) {
 }  // namespace
 
 TEST_CASE("the laser dot is found within 3 px in rendered frames, with distractors") {
-  LaserPointerDetector det(ComponentArgs{}, LaserPointerDetector::Config{});
+  LaserPointerDetector det(test_support::no_args(), LaserPointerDetector::Config{});
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> ux(40, 600), uy(40, 440);
   int found = 0;
@@ -84,7 +84,7 @@ TEST_CASE("the laser dot is found within 3 px in rendered frames, with distracto
 
 TEST_CASE("the laser module credits the attention to the configured person") {
   auto c = load_config<LaserPointerDetector::Config>(nlohmann::json{{"who", "alice"}}, "laser");
-  LaserPointerDetector det(ComponentArgs{}, c);
+  LaserPointerDetector det(test_support::no_args(), c);
   Observation obs;
   obs.frame_id = 4;
   obs.rgbd = blank_frame(320, 240, 1);
@@ -106,7 +106,7 @@ TEST_CASE("the segmentation detector lifts instances to 3-D with colour and labe
   cv::rectangle(rgb, {100, 100, 40, 60}, cv::Scalar(20, 40, 220), cv::FILLED);  // blue (RGB)
   cv::rectangle(depth, {100, 100, 40, 60}, cv::Scalar(1.5), cv::FILLED);
   cv::rectangle(seg, {200, 50, 10, 10}, cv::Scalar(9), cv::FILLED);
-  SegmentationDetector det(ComponentArgs{}, load_config<SegmentationDetector::Config>(nlohmann::json{{"labels", {{"5", "cup"}}}}, "s"));
+  SegmentationDetector det(test_support::no_args(), load_config<SegmentationDetector::Config>(nlohmann::json{{"labels", {{"5", "cup"}}}}, "s"));
   auto objs = det.detect(f, nlohmann::json{{"5", "cup"}});
   REQUIRE(objs.size() == 2);
   const auto& cup = objs[0].source_id == 5 ? objs[0] : objs[1];
@@ -128,7 +128,7 @@ TEST_CASE("the colour-blob detector finds a red square and a blue disc") {
   m.setTo(cv::Scalar(128, 128, 128));
   cv::rectangle(m, {30, 40, 60, 50}, cv::Scalar(220, 20, 20), cv::FILLED);
   cv::circle(m, {220, 150}, 30, cv::Scalar(20, 30, 210), cv::FILLED);
-  ColourBlobDetector det(ComponentArgs{}, ColourBlobDetector::Config{});
+  ColourBlobDetector det(test_support::no_args(), ColourBlobDetector::Config{});
   auto objs = det.detect(img);
   REQUIRE(objs.size() == 2);
   std::map<std::string, Box2> by;
@@ -305,7 +305,7 @@ TEST_CASE("record and replay keep pixels, pose and chats; modules run on the rec
   CHECK(back.entities[0].name == "bob");
   REQUIRE(back.entities[0].look_target);
   CHECK(back.extra["chats"][0]["text"] == "look at the cup");
-  SegmentationDetector det(ComponentArgs{}, SegmentationDetector::Config{});
+  SegmentationDetector det(test_support::no_args(), SegmentationDetector::Config{});
   std::vector<int> widths;
   rp.run({&det}, [&](const Observation&, const PerceptionOutput& out) {
     REQUIRE(out.objects.size() == 1);
@@ -320,7 +320,7 @@ TEST_CASE("self-perception reports the body state and where the camera looks") {
   Observation obs;
   obs.self = SelfState{{2, 0, 3}, 1.0, 0.0, 0.3, -0.2, ""};
   obs.rgbd = blank_frame(32, 24, 1);
-  SelfPerception self(ComponentArgs{}, SelfPerception::Config{});
+  SelfPerception self(test_support::no_args(), SelfPerception::Config{});
   auto out = self.perceive({obs});
   REQUIRE(out.ok());
   REQUIRE(out.value().self);

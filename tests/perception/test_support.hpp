@@ -4,10 +4,17 @@
 #include <filesystem>
 #include <string>
 
+#include "droidlet/core/component.hpp"
 #include "droidlet/perception/zoo.hpp"
 #include "perception/cv_util.hpp"
 
 namespace test_support {
+
+/// Default construction arguments for modules built directly in tests.
+inline const droidlet::ComponentArgs& no_args() {
+  static const droidlet::ComponentArgs a;
+  return a;
+}
 
 /// A photo of Debian's darknet package (dog.jpg, person.jpg) or facedetect (grace_hopper_512x512.jpg);
 /// "" when the package is not installed (the launcher installs both).
