@@ -31,29 +31,56 @@ void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame&
   cv::Mat bgr;
   if (colour && !frame.rgb.empty()) bgr = detail::to_bgr(frame.rgb, "object properties");
   double img_area = std::max(1, frame.rgb.width * frame.rgb.height);
+  bool depth_ok = !frame.depth.empty() && frame.depth.type == PixelType::kF32 && frame.intrinsics.fx > 0 &&
+                  frame.depth.width == frame.rgb.width && frame.depth.height == frame.rgb.height;
   for (auto& o : objects) {
     if (!o.box) continue;
     const Box2& b = *o.box;
-    if (!bgr.empty() && o.colour.empty()) {
-      // The inner 60% of the box: mostly object, little background.
-      double mx = 0.2 * b.width(), my = 0.2 * b.height();
-      cv::Rect r(cv::Point(static_cast<int>(b.x0 + mx), static_cast<int>(b.y0 + my)),
-                 cv::Point(static_cast<int>(b.x1 - mx), static_cast<int>(b.y1 - my)));
-      r &= cv::Rect(0, 0, bgr.cols, bgr.rows);
-      if (r.area() > 0) o.colour = detail::dominant_colour(bgr(r), cv::Mat());
-    }
+    cv::Rect r(cv::Point(static_cast<int>(b.x0), static_cast<int>(b.y0)), cv::Point(static_cast<int>(std::ceil(b.x1)), static_cast<int>(std::ceil(b.y1))));
+    r &= cv::Rect(0, 0, frame.rgb.width, frame.rgb.height);
+    if (r.area() <= 0) continue;
+    // Instance mask from depth: the pixels of the box within a band around its median depth
+    // (the object, not the background behind it or the floor in front).
+    cv::Mat mask;
+    std::optional<double> z = depth_ok ? detail::median_depth(frame.depth, b) : std::nullopt;
     std::string size;
-    auto z = detail::median_depth(frame.depth, b);
-    if (z && frame.intrinsics.fx > 0) {
-      double w = b.width() * *z / frame.intrinsics.fx, h = b.height() * *z / frame.intrinsics.fy;
-      double extent = std::max(w, h);
-      size = extent < 0.15 ? "small" : extent > 0.6 ? "large" : "medium";
-      o.position = detail::back_project(frame, 0.5 * (b.x0 + b.x1), b.y1, *z);
+    if (z) {
+      const double band = std::max(0.1, 0.1 * *z);
+      mask = cv::Mat::zeros(r.size(), CV_8U);
       Eigen::AlignedBox3d box;
-      for (double u : {b.x0, b.x1})
-        for (double v : {b.y0, b.y1}) box.extend(detail::back_project(frame, u, v, *z));
-      o.bounds = box;
-    } else {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      int n = 0;
+      for (int y = r.y; y < r.y + r.height; ++y)
+        for (int x = r.x; x < r.x + r.width; ++x) {
+          float d = frame.depth.at<float>(x, y);
+          if (d <= 0 || std::abs(d - *z) > band) continue;
+          mask.at<std::uint8_t>(y - r.y, x - r.x) = 255;
+          Eigen::Vector3d p = detail::back_project(frame, x + 0.5, y + 0.5, d);
+          box.extend(p);
+          sum += p;
+          ++n;
+        }
+      if (n > 0) {
+        Eigen::Vector3d c = sum / n;
+        o.position = Eigen::Vector3d(c.x(), box.min().y(), c.z());  // bottom centre, world y up
+        o.bounds = box;
+        double extent = box.sizes().maxCoeff();
+        size = extent < 0.15 ? "small" : extent > 0.6 ? "large" : "medium";
+      }
+    }
+    if (!bgr.empty() && o.colour.empty()) {
+      if (!mask.empty() && cv::countNonZero(mask) > 0) {
+        o.colour = detail::dominant_colour(bgr(r), mask);
+      } else {
+        // No depth: the inner 60% of the box is mostly object, little background.
+        double mx = 0.2 * b.width(), my = 0.2 * b.height();
+        cv::Rect inner(cv::Point(static_cast<int>(b.x0 + mx), static_cast<int>(b.y0 + my)),
+                       cv::Point(static_cast<int>(b.x1 - mx), static_cast<int>(b.y1 - my)));
+        inner &= cv::Rect(0, 0, bgr.cols, bgr.rows);
+        if (inner.area() > 0) o.colour = detail::dominant_colour(bgr(inner), cv::Mat());
+      }
+    }
+    if (size.empty()) {
       double frac = b.width() * b.height() / img_area;
       size = frac < 0.02 ? "small" : frac > 0.2 ? "large" : "medium";
     }

@@ -330,3 +330,20 @@ TEST_CASE("self-perception reports the body state and where the camera looks") {
   CHECK(cam["position"][1].get<double>() == Approx(1.2));
   CHECK(cam["forward"][2].get<double>() == Approx(-1));  // the y-up pose looks along world -z
 }
+
+TEST_CASE("object properties use a depth mask: the object's colour and extent, not the box's") {
+  RgbdFrame f = blank_frame(320, 240, 9);
+  cv::Mat rgb = perception::detail::as_mat(f.rgb, "t"), depth = perception::detail::as_mat(f.depth, "t");
+  depth.setTo(3.0f);
+  // A green object 1.5 m away fills the left 60% of a loose box; the rest is far grey wall.
+  cv::rectangle(rgb, {100, 80, 60, 80}, cv::Scalar(30, 200, 40), cv::FILLED);
+  cv::rectangle(depth, {100, 80, 60, 80}, cv::Scalar(1.5), cv::FILLED);
+  std::vector<ObjectPercept> objs(1);
+  objs[0].box = Box2{100, 80, 200, 160};
+  add_object_properties(objs, f);
+  CHECK(objs[0].colour == "green");
+  REQUIRE(objs[0].bounds);
+  CHECK(objs[0].bounds->sizes().x() == Approx(60 * 1.5 / 500).margin(0.01));  // 0.18 m, not the box's 0.30 m
+  CHECK(objs[0].bounds->min().z() == Approx(objs[0].bounds->max().z()).margin(0.01));  // all at 1.5 m
+  CHECK(objs[0].properties == std::vector<std::string>{"medium"});
+}

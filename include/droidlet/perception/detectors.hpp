@@ -16,8 +16,9 @@ namespace droidlet::perception {
 /// The 80 COCO class names in the order detectors trained on COCO use.
 const std::vector<std::string>& coco_labels();
 
-/// Adds colour ("red") and size ("small"/"medium"/"large") properties to `objects` from the
-/// pixels inside each box, and 3-D position and bounds when `frame` has depth.
+/// Adds colour ("red") and size ("small"/"medium"/"large") properties to `objects`. With depth,
+/// an instance mask (box pixels near the box's median depth) gives the colour, the 3-D bounds
+/// and the bottom-centre position; without, the inner part of the box gives the colour.
 void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame& frame, bool colour = true);
 
 /// CenterNet MobileNetV3 from the model zoo (`centernet_mobilenetv3`).
