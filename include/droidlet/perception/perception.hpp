@@ -3,6 +3,7 @@
 
 #include "droidlet/core/registry.hpp"
 #include "droidlet/perception/async_module.hpp"
+#include "droidlet/perception/coco_export.hpp"
 #include "droidlet/perception/dedup.hpp"
 #include "droidlet/perception/detectors.hpp"
 #include "droidlet/perception/faces.hpp"

@@ -1,0 +1,115 @@
+// COCO JSON export / import of annotated images.
+#include "droidlet/perception/coco_export.hpp"
+
+#include <map>
+
+#include "droidlet/core/error.hpp"
+
+namespace droidlet::perception {
+
+namespace {
+const char* kKeypointNames[17] = {"nose", "left_eye", "right_eye", "left_ear", "right_ear", "left_shoulder",
+                                  "right_shoulder", "left_elbow", "right_elbow", "left_wrist", "right_wrist",
+                                  "left_hip", "right_hip", "left_knee", "right_knee", "left_ankle", "right_ankle"};
+}
+
+nlohmann::json to_coco(const std::vector<AnnotatedImage>& images) {
+  nlohmann::json imgs = nlohmann::json::array(), anns = nlohmann::json::array(), cats = nlohmann::json::array();
+  std::map<std::string, int> cat_ids;
+  auto category = [&](const std::string& label) {
+    auto [it, added] = cat_ids.emplace(label, static_cast<int>(cat_ids.size()) + 1);
+    if (added) {
+      nlohmann::json c = {{"id", it->second}, {"name", label}};
+      if (label == "person") c["keypoints"] = kKeypointNames;
+      cats.push_back(c);
+    }
+    return it->second;
+  };
+  int ann_id = 1;
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const auto& im = images[i];
+    int image_id = static_cast<int>(i) + 1;
+    imgs.push_back({{"id", image_id}, {"file_name", im.file_name}, {"width", im.width}, {"height", im.height}});
+    for (const auto& o : im.objects) {
+      if (!o.box) continue;
+      const Box2& b = *o.box;
+      nlohmann::json a = {{"id", ann_id++}, {"image_id", image_id}, {"category_id", category(o.label)},
+                          {"bbox", {b.x0, b.y0, b.width(), b.height()}}, {"area", b.width() * b.height()},
+                          {"iscrowd", 0}, {"score", o.confidence}};
+      if (!o.colour.empty()) a["attributes"] = {{"colour", o.colour}};
+      anns.push_back(a);
+    }
+    for (const auto& p : im.poses) {
+      nlohmann::json kp = nlohmann::json::array();
+      int visible = 0;
+      for (int k = 0; k < 17; ++k) {
+        bool v = p.keypoints(k, 2) >= 0.2f;
+        visible += v;
+        kp.push_back(p.keypoints(k, 0));
+        kp.push_back(p.keypoints(k, 1));
+        kp.push_back(v ? 2 : 0);
+      }
+      nlohmann::json a = {{"id", ann_id++}, {"image_id", image_id}, {"category_id", category("person")},
+                          {"keypoints", kp}, {"num_keypoints", visible}, {"iscrowd", 0}};
+      if (p.box) a["bbox"] = {p.box->x0, p.box->y0, p.box->width(), p.box->height()}, a["area"] = p.box->width() * p.box->height();
+      anns.push_back(a);
+    }
+  }
+  return {{"images", imgs}, {"annotations", anns}, {"categories", cats}};
+}
+
+std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco) {
+  std::string where = "coco";
+  try {
+    std::map<int, std::string> cats;
+    for (const auto& c : coco.at("categories")) cats[c.at("id").get<int>()] = c.at("name").get<std::string>();
+    std::vector<AnnotatedImage> out;
+    std::map<int, std::size_t> index;
+    for (std::size_t i = 0; i < coco.at("images").size(); ++i) {
+      where = "images[" + std::to_string(i) + "]";
+      const auto& im = coco["images"][i];
+      index[im.at("id").get<int>()] = out.size();
+      out.push_back({im.at("file_name").get<std::string>(), im.value("width", 0), im.value("height", 0), {}, {}});
+    }
+    for (std::size_t i = 0; i < coco.at("annotations").size(); ++i) {
+      where = "annotations[" + std::to_string(i) + "]";
+      const auto& a = coco["annotations"][i];
+      auto img = index.find(a.at("image_id").get<int>());
+      if (img == index.end()) throw ParseError(where + ": unknown image_id " + a["image_id"].dump());
+      auto cat = cats.find(a.at("category_id").get<int>());
+      if (cat == cats.end()) throw ParseError(where + ": unknown category_id " + a["category_id"].dump());
+      std::optional<Box2> box;
+      if (a.contains("bbox")) {
+        const auto& b = a["bbox"];
+        if (!b.is_array() || b.size() != 4) throw ParseError(where + ".bbox: expected [x, y, w, h]");
+        double x = b[0], y = b[1], w = b[2], h = b[3];
+        box = Box2{x, y, x + w, y + h};
+      }
+      AnnotatedImage& target = out[img->second];
+      if (a.contains("keypoints")) {
+        const auto& kp = a["keypoints"];
+        if (!kp.is_array() || kp.size() != 51) throw ParseError(where + ".keypoints: expected 51 numbers (COCO-17)");
+        HumanPosePercept p;
+        for (int k = 0; k < 17; ++k) {
+          p.keypoints(k, 0) = kp[3 * k].get<float>();
+          p.keypoints(k, 1) = kp[3 * k + 1].get<float>();
+          p.keypoints(k, 2) = kp[3 * k + 2].get<int>() > 0 ? 1.0f : 0.0f;
+        }
+        p.box = box;
+        target.poses.push_back(p);
+      } else {
+        ObjectPercept o;
+        o.label = cat->second;
+        o.box = box;
+        o.confidence = a.value("score", 1.0);
+        if (a.contains("attributes")) o.colour = a["attributes"].value("colour", "");
+        target.objects.push_back(std::move(o));
+      }
+    }
+    return out;
+  } catch (const nlohmann::json::exception& e) {
+    throw ParseError("COCO JSON " + where + ": " + e.what());
+  }
+}
+
+}  // namespace droidlet::perception
