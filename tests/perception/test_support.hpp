@@ -17,8 +17,13 @@ inline const droidlet::ComponentArgs& no_args() {
 }
 
 /// A photo of Debian's darknet package (dog.jpg, person.jpg) or facedetect (grace_hopper_512x512.jpg);
-/// "" when the package is not installed (the launcher installs both).
+/// "" when the package is not installed (the launcher installs both). $DROIDLET_PHOTO_DIR is
+/// searched first, for systems whose dpkg excludes /usr/share/doc (extract facedetect there with
+/// `apt-get download facedetect && dpkg-deb -x facedetect_*.deb DIR`).
 inline std::string photo(const std::string& name) {
+  if (const char* d = std::getenv("DROIDLET_PHOTO_DIR"); d && *d)
+    for (const char* sub : {"", "usr/share/doc/facedetect/examples/", "usr/share/darknet/data/"})
+      if (std::filesystem::exists(std::filesystem::path(d) / sub / name)) return (std::filesystem::path(d) / sub / name).string();
   for (const char* dir : {"/usr/share/darknet/data/", "/usr/share/doc/facedetect/examples/"}) {
     std::string p = std::string(dir) + name;
     if (std::filesystem::exists(p)) return p;
