@@ -188,7 +188,12 @@ ColourBlobDetector::ColourBlobDetector(const ComponentArgs& args, Config config)
       config_(config) {}
 
 std::vector<ObjectPercept> ColourBlobDetector::detect(const Image& rgb) const {
-  cv::Mat bgr = detail::to_bgr(rgb, "colour blobs"), hsv;
+  cv::Mat full = detail::to_bgr(rgb, "colour blobs"), bgr, hsv;
+  // Blobs are large by definition: above 320 columns, work at half resolution (4x fewer pixels).
+  const double scale = full.cols > 320 ? 2.0 : 1.0;
+  if (scale > 1) cv::resize(full, bgr, cv::Size(), 1 / scale, 1 / scale, cv::INTER_AREA);
+  else bgr = full;
+  const int min_area = std::max(1, static_cast<int>(config_.min_area / (scale * scale)));
   cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);
   std::vector<cv::Mat> ch;
   cv::split(hsv, ch);
@@ -201,13 +206,13 @@ std::vector<ObjectPercept> ColourBlobDetector::detect(const Image& rgb) const {
   for (int b = 0; b < 12; ++b) {
     cv::Mat m = mask & (bins == b);
     if (b == 0) m |= mask & (bins == 12);  // red wraps around
-    if (cv::countNonZero(m) < config_.min_area) continue;
+    if (cv::countNonZero(m) < min_area) continue;
     cv::morphologyEx(m, m, cv::MORPH_OPEN, kernel);
     cv::Mat labels, stats, centroids;
     int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8);
     for (int i = 1; i < n; ++i) {
       int area = stats.at<int>(i, cv::CC_STAT_AREA);
-      if (area < config_.min_area) continue;
+      if (area < min_area) continue;
       int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
       int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
       cv::Mat comp = labels(cv::Rect(x, y, w, h)) == i;
@@ -218,7 +223,7 @@ std::vector<ObjectPercept> ColourBlobDetector::detect(const Image& rgb) const {
                                                cv::saturate_cast<std::uint8_t>(mean[2])));
       o.label = o.colour + " blob";
       o.confidence = std::min(1.0, area / (double(w) * h));
-      o.box = Box2{double(x), double(y), double(x + w), double(y + h)};
+      o.box = Box2{x * scale, y * scale, (x + w) * scale, (y + h) * scale};
       o.tags = {"blob"};
       out.push_back(std::move(o));
     }

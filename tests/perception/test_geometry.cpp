@@ -347,3 +347,15 @@ TEST_CASE("object properties use a depth mask: the object's colour and extent, n
   CHECK(objs[0].bounds->min().z() == Approx(objs[0].bounds->max().z()).margin(0.01));  // all at 1.5 m
   CHECK(objs[0].properties == std::vector<std::string>{"medium"});
 }
+
+TEST_CASE("the colour-blob detector keeps full-resolution boxes on large frames") {
+  Image img = Image::make(640, 480, 3, PixelType::kU8);
+  cv::Mat m = perception::detail::as_mat(img, "test");
+  m.setTo(cv::Scalar(128, 128, 128));
+  cv::rectangle(m, {101, 61, 120, 80}, cv::Scalar(240, 200, 20), cv::FILLED);  // yellow
+  ColourBlobDetector det(test_support::no_args(), ColourBlobDetector::Config{});
+  auto objs = det.detect(img);
+  REQUIRE(objs.size() == 1);
+  CHECK(objs[0].colour == "yellow");
+  CHECK(perception::detail::iou(*objs[0].box, Box2{101, 61, 221, 141}) > 0.95);
+}
