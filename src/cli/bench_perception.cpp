@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <thread>
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
@@ -90,8 +91,10 @@ struct Row {
 int bench_perception(const std::vector<std::string>& args) {
   bool json = false;
   double seconds = 4;
+  double loop_hz_cap = 60;  // a real agent paces its loop; 0 runs it flat out
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
+    else if (args[i] == "--loop-hz" && i + 1 < args.size()) loop_hz_cap = std::stod(args[++i]);
     else if (args[i] == "--seconds" && i + 1 < args.size()) seconds = std::stod(args[++i]);
     else return usage_error("bench perception: unknown argument '" + args[i] + "'");
   }
@@ -195,6 +198,7 @@ int bench_perception(const std::vector<std::string>& args) {
   while (elapsed < seconds) {
     agent.step();
     ++steps;
+    if (loop_hz_cap > 0) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(steps / loop_hz_cap));
     elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
   }
   double loop_hz = steps / elapsed;
@@ -214,6 +218,7 @@ int bench_perception(const std::vector<std::string>& args) {
     }
     out["modules"] = mods;
     out["agent_loop"] = {{"seconds", elapsed}, {"steps", steps}, {"loop_hz", loop_hz}, {"loop_target_hz", 30},
+                         {"loop_pacing_hz", loop_hz_cap},
                          {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"pose_hz", pose_hz},
                          {"async_modules", (async_det ? 1 : 0) + (async_pose ? 1 : 0)}};
     std::printf("%s\n", out.dump().c_str());
@@ -224,7 +229,8 @@ int bench_perception(const std::vector<std::string>& args) {
       std::string tgt = r.target > 0 ? fmt::format("target <= {:g} ms{}", r.target, r.ms < 0 ? "" : r.ms <= r.target ? "  ok" : "  MISSED") : "";
       std::printf("  %-34s %10s ms   %-24s %s\n", r.name.c_str(), ms.c_str(), tgt.c_str(), r.note.c_str());
     }
-    std::printf("agent loop, %.1f s: laser on the agent thread, %s asynchronous\n", elapsed,
+    std::printf("agent loop, %.1f s, paced at %s: laser on the agent thread, %s asynchronous\n", elapsed,
+                loop_hz_cap > 0 ? fmt::format("{:g} Hz", loop_hz_cap).c_str() : "no limit",
                 async_det && async_pose ? "CenterNet + MoveNet" : async_det ? "CenterNet" : async_pose ? "MoveNet" : "no model");
     std::printf("  %-34s %10.1f Hz   target >= 30 Hz%s\n", "agent loop", loop_hz, loop_hz >= 30 ? "  ok" : "  MISSED");
     std::printf("  %-34s %10.1f Hz   target >= 4 Hz%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED");
