@@ -12,6 +12,7 @@ const std::vector<Bench>& benches() {
       {"parser", "semantic parser exact match and latency on a JSONL file", bench_parser},
       {"render", "RGB-D + segmentation frames per second at 640x480 (floor world, mesh scene)", bench_render},
       {"voxel", "voxel world, body, perception and path finding throughput", bench_voxel},
+      {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
   };
   return kBenches;
 }

@@ -20,6 +20,7 @@ const std::vector<Command>& commands() {
       {"run", "run a scenario file and print its report", cmd_run},
       {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
       {"nlu", "language tools: nlu generate --n N --seed S", cmd_nlu},
+      {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
   };
   return kCommands;
 }

@@ -7,6 +7,7 @@
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 #include "droidlet/lowlevel/robot_sim_mover.hpp"
+#include "droidlet/perception/perception.hpp"
 
 namespace droidlet::detail {
 
