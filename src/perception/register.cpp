@@ -1,12 +1,11 @@
 // Registration of the perception module's components: one line per family of modules.
+#include "droidlet/perception/perception.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 
 namespace droidlet::perception {
 
-void register_components(ComponentRegistry& registry) { register_voxel_perception(registry); }
-// Registration of the perception suite's module types.
-#include "droidlet/perception/perception.hpp"
 void register_components(ComponentRegistry& registry) {
+  register_voxel_perception(registry);
   auto& r = registry.of<PerceptionModule>("perception module");
   r.add<CenterNetDetector>("perception/centernet", "CenterNet MobileNetV3 COCO-80 detector (cv::dnn, zoo model)", {"learned", "slow"});
   r.add<ColourBlobDetector>("perception/colour_blobs", "Heuristic detector: saturated colour regions", {"heuristic", "fast"});
