@@ -17,5 +17,6 @@ struct Bench {
 const std::vector<Bench>& benches();
 
 int bench_agent(const std::vector<std::string>& args);
+int bench_memory(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

@@ -9,6 +9,7 @@ namespace droidlet::cli {
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
+      {"memory", "memory workload (insert, tag search, nearest, chats, tags, idle step) vs raw SQLite", bench_memory},
   };
   return kBenches;
 }

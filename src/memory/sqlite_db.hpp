@@ -39,6 +39,15 @@ class Db {
       throw Error(std::string("memory database: ") + msg + " in: " + sql);
     }
   }
+  /// The cached prepared statement for a string literal (looked up by address: no hashing of
+  /// the text on hot paths).
+  sqlite3_stmt* prepare(const char* literal) {
+    auto it = literal_cache_.find(literal);
+    if (it != literal_cache_.end()) return it->second;
+    sqlite3_stmt* s = prepare(std::string(literal));
+    literal_cache_.emplace(literal, s);
+    return s;
+  }
   /// The cached prepared statement for `sql`.
   sqlite3_stmt* prepare(const std::string& sql) {
     auto it = cache_.find(sql);
@@ -56,12 +65,14 @@ class Db {
  private:
   sqlite3* db_ = nullptr;
   std::unordered_map<std::string, sqlite3_stmt*> cache_;
+  std::unordered_map<const char*, sqlite3_stmt*> literal_cache_;
 };
 
 /// Binds, steps and resets one cached statement.
 class Stmt {
  public:
   Stmt(Db& db, const std::string& sql) : db_(db), s_(db.prepare(sql)) {}
+  Stmt(Db& db, const char* literal) : db_(db), s_(db.prepare(literal)) {}
   ~Stmt() {
     sqlite3_reset(s_);
     sqlite3_clear_bindings(s_);

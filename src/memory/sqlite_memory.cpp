@@ -28,8 +28,12 @@ CREATE TABLE IF NOT EXISTS nodes(
   x REAL, y REAL, z REAL, yaw REAL NOT NULL DEFAULT 0, pitch REAL NOT NULL DEFAULT 0,
   has_bounds INTEGER NOT NULL DEFAULT 0, minx REAL, miny REAL, minz REAL, maxx REAL, maxy REAL, maxz REAL,
   text TEXT, num REAL, data TEXT, vec BLOB);
-CREATE INDEX IF NOT EXISTS nodes_kind_eid ON nodes(kind, archive_of, eid);
-CREATE INDEX IF NOT EXISTS nodes_kind_name ON nodes(kind, name);
+CREATE INDEX IF NOT EXISTS nodes_player_name ON nodes(name) WHERE kind = 2;
+CREATE INDEX IF NOT EXISTS nodes_player_eid ON nodes(eid) WHERE kind = 2;
+CREATE INDEX IF NOT EXISTS nodes_attention_eid ON nodes(eid) WHERE kind = 5;
+CREATE INDEX IF NOT EXISTS nodes_task_eid ON nodes(eid) WHERE kind = 35;
+CREATE INDEX IF NOT EXISTS nodes_abstraction_name ON nodes(name) WHERE kind = 36;
+CREATE INDEX IF NOT EXISTS nodes_self ON nodes(id) WHERE kind = 3;
 CREATE INDEX IF NOT EXISTS nodes_archive ON nodes(archive_of) WHERE archive_of != 0;
 CREATE INDEX IF NOT EXISTS nodes_chat_time ON nodes(num) WHERE kind = 32;
 CREATE VIRTUAL TABLE IF NOT EXISTS positions USING rtree(id, minx, maxx, miny, maxy, minz, maxz);
@@ -277,9 +281,8 @@ NodeId SqliteMemory::add_node(const Node& node) {
            "INSERT INTO nodes(kind, create_time, updated_time, attended_time, archive_of, name, eid, ref_type, has_pos, "
            "x, y, z, yaw, pitch, has_bounds, minx, miny, minz, maxx, maxy, maxz, text, num, data, vec) "
            "VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,?20,?21,?22,?23,?24,?25)");
-    Node n = node;
-    n.archive_of = 0;
-    bind_node(s, n, I.now, I.now, I.now);
+    bind_node(s, node, I.now, I.now, I.now);
+    s.bind(5, 0);  // a new node is never an archive
     s.run();
     id = I.db.last_id();
   }
@@ -449,9 +452,9 @@ void SqliteMemory::attend(NodeId id) {
 
 std::vector<NodeId> SqliteMemory::nodes_of_kind(NodeKind kind) const {
   std::vector<NodeId> out;
-  Stmt s(impl_->db, "SELECT id FROM nodes WHERE kind = ?1 AND archive_of = 0 ORDER BY id");
-  s.bind(1, static_cast<int>(kind));
-  while (s.step()) out.push_back(s.i64(0));
+  for (const auto& [id, m] : impl_->meta)
+    if (m.kind == kind && !m.archive) out.push_back(id);
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -528,13 +531,24 @@ std::int64_t SqliteMemory::add_triple(const Triple& t) {
   if (t.object.is_node() && !I.find(t.object.node))
     throw NotFoundError("memory: triple object " + std::to_string(t.object.node) + " does not exist");
   if (!t.object.is_node() && t.object.text.empty()) throw LogicError("memory: a triple needs an object node or text");
-  Stmt s(I.db,
-         "INSERT INTO triples(subj, subj_text, pred, obj, obj_text, skind, confidence) VALUES(?1,?2,?3,?4,?5,?6,?7) "
-         "ON CONFLICT(subj, subj_text, pred, obj, obj_text) DO UPDATE SET confidence = excluded.confidence RETURNING id");
-  s.bind(1, t.subject.node).bind(2, t.subject.is_node() ? std::string() : t.subject.text).bind(3, t.predicate);
-  s.bind(4, t.object.node).bind(5, t.object.is_node() ? std::string() : t.object.text).bind(6, skind).bind(7, t.confidence);
-  std::int64_t id = s.step() ? s.i64(0) : 0;
-  s.reset();
+  static const std::string kEmpty;
+  const std::string& subj_text = t.subject.is_node() ? kEmpty : t.subject.text;
+  const std::string& obj_text = t.object.is_node() ? kEmpty : t.object.text;
+  std::int64_t before = I.db.last_id();
+  {
+    Stmt s(I.db,
+           "INSERT INTO triples(subj, subj_text, pred, obj, obj_text, skind, confidence) VALUES(?1,?2,?3,?4,?5,?6,?7) "
+           "ON CONFLICT(subj, subj_text, pred, obj, obj_text) DO UPDATE SET confidence = excluded.confidence");
+    s.bind(1, t.subject.node).bind(2, subj_text).bind(3, t.predicate);
+    s.bind(4, t.object.node).bind(5, obj_text).bind(6, skind).bind(7, t.confidence);
+    s.run();
+  }
+  std::int64_t id = I.db.last_id();
+  if (id == before) {  // an existing triple was updated: find its id
+    Stmt f(I.db, "SELECT id FROM triples WHERE subj = ?1 AND subj_text = ?2 AND pred = ?3 AND obj = ?4 AND obj_text = ?5");
+    f.bind(1, t.subject.node).bind(2, subj_text).bind(3, t.predicate).bind(4, t.object.node).bind(5, obj_text);
+    id = f.step() ? f.i64(0) : 0;
+  }
   if (I.has_subscribers()) {
     Triple stored = t;
     stored.id = id;
@@ -594,6 +608,15 @@ Triple read_triple(const Stmt& s) {
 }  // namespace
 
 std::vector<Triple> SqliteMemory::get_triples(const TripleFilter& f) const {
+  if (f.subject && f.subject->is_node() && !f.predicate && !f.object) {
+    // Hot path (perception, dialogue): everything known about one node.
+    Stmt s(impl_->db, "SELECT id, subj, subj_text, pred, obj, obj_text, confidence FROM triples WHERE subj = ?1 AND subj_text = ''");
+    s.bind(1, f.subject->node);
+    std::vector<Triple> out;
+    while (s.step()) out.push_back(read_triple(s));
+    std::sort(out.begin(), out.end(), [](const Triple& a, const Triple& b) { return a.id < b.id; });
+    return out;
+  }
   std::vector<std::variant<std::int64_t, std::string>> binds;
   std::string sql = "SELECT id, subj, subj_text, pred, obj, obj_text, confidence FROM triples" + triple_where(f, binds) + " ORDER BY id";
   Stmt s(impl_->db, sql);
@@ -605,6 +628,13 @@ std::vector<Triple> SqliteMemory::get_triples(const TripleFilter& f) const {
 
 std::size_t SqliteMemory::remove_triples(const TripleFilter& f) {
   auto& I = *impl_;
+  if (f.subject && f.subject->is_node() && f.predicate && f.object && !f.object->is_node() && !I.has_subscribers()) {
+    // Hot path (untag): one exact triple, by the unique index.
+    Stmt s(I.db, "DELETE FROM triples WHERE subj = ?1 AND subj_text = '' AND pred = ?2 AND obj = 0 AND obj_text = ?3");
+    s.bind(1, f.subject->node).bind(2, *f.predicate).bind(3, f.object->text);
+    s.run();
+    return static_cast<std::size_t>(I.db.changes());
+  }
   std::vector<std::variant<std::int64_t, std::string>> binds;
   std::string where = triple_where(f, binds);
   std::vector<Triple> removed;
@@ -687,7 +717,7 @@ std::vector<ChatNode> SqliteMemory::recent_chats(std::size_t n) const {
   std::vector<ChatNode> out;
   Stmt s(impl_->db,
          "SELECT id, create_time, updated_time, attended_time, name, text, num FROM nodes "
-         "WHERE kind = 32 AND archive_of = 0 ORDER BY num DESC, id DESC LIMIT ?1");
+         "INDEXED BY nodes_chat_time WHERE kind = 32 AND archive_of = 0 ORDER BY num DESC, id DESC LIMIT ?1");
   s.bind(1, static_cast<std::int64_t>(n));
   while (s.step()) out.push_back(read_chat(s));
   std::reverse(out.begin(), out.end());
@@ -697,7 +727,7 @@ std::vector<ChatNode> SqliteMemory::recent_chats(std::size_t n) const {
 std::optional<ChatNode> SqliteMemory::most_recent_incoming_chat(double after) const {
   Stmt s(impl_->db,
          "SELECT id, create_time, updated_time, attended_time, name, text, num FROM nodes "
-         "WHERE kind = 32 AND archive_of = 0 AND num >= ?1 AND name != ?2 ORDER BY num DESC, id DESC LIMIT 1");
+         "INDEXED BY nodes_chat_time WHERE kind = 32 AND archive_of = 0 AND num >= ?1 AND name != ?2 ORDER BY num DESC, id DESC LIMIT 1");
   s.bind(1, after).bind(2, kAgentSpeaker);
   if (!s.step()) return std::nullopt;
   return read_chat(s);
