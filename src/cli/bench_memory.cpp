@@ -75,7 +75,7 @@ class Raw {
     exec("CREATE TABLE objects(id INTEGER PRIMARY KEY, x REAL, y REAL, z REAL);"
          "CREATE VIRTUAL TABLE positions USING rtree(id, minx, maxx, miny, maxy, minz, maxz);"
          "CREATE TABLE triples(id INTEGER PRIMARY KEY, subj INTEGER NOT NULL, pred TEXT NOT NULL, obj_text TEXT NOT NULL,"
-         " UNIQUE(subj, pred, obj_text));"
+         " confidence REAL NOT NULL DEFAULT 1, UNIQUE(subj, pred, obj_text));"
          "CREATE INDEX triples_pred_obj ON triples(pred, obj_text);"
          "CREATE TABLE chats(id INTEGER PRIMARY KEY, speaker TEXT, text TEXT, time REAL);"
          "CREATE INDEX chats_time ON chats(time);");
@@ -90,7 +90,7 @@ class Raw {
         "AND t.pred = 'has_tag' AND t.obj_text = ?7)");
     insert_chat_ = prep("INSERT INTO chats(speaker, text, time) VALUES(?1, ?2, ?3)");
     recent_chat_ = prep("SELECT id, speaker, text, time FROM chats WHERE speaker != 'agent' ORDER BY time DESC, id DESC LIMIT 1");
-    triples_of_ = prep("SELECT id, subj, pred, obj_text FROM triples WHERE subj = ?1");
+    triples_of_ = prep("SELECT id, subj, pred, obj_text, confidence FROM triples WHERE subj = ?1");
   }
   ~Raw() {
     for (auto* s : {insert_obj_, insert_pos_, insert_tag_, delete_tag_, search_, nearest_, insert_chat_, recent_chat_, triples_of_})
@@ -180,6 +180,7 @@ class Raw {
   struct TripleRow {
     std::int64_t id, subj;
     std::string pred, obj;
+    double confidence;
   };
   std::vector<TripleRow> triples_of(std::int64_t id) {
     std::vector<TripleRow> out;
@@ -187,7 +188,7 @@ class Raw {
     while (sqlite3_step(triples_of_) == SQLITE_ROW)
       out.push_back({sqlite3_column_int64(triples_of_, 0), sqlite3_column_int64(triples_of_, 1),
                      reinterpret_cast<const char*>(sqlite3_column_text(triples_of_, 2)),
-                     reinterpret_cast<const char*>(sqlite3_column_text(triples_of_, 3))});
+                     reinterpret_cast<const char*>(sqlite3_column_text(triples_of_, 3)), sqlite3_column_double(triples_of_, 4)});
     sqlite3_reset(triples_of_);
     return out;
   }
@@ -212,16 +213,23 @@ struct Row {
 // Keeps results alive so the compiler cannot drop the work.
 std::size_t g_sink = 0;
 
+// Each operation runs on both stores in alternation (memory, raw, memory, raw, ...), so load
+// from other processes on the machine hits both sides alike.
 void run_n(std::size_t n, std::uint64_t seed, std::vector<Row>& rows) {
   Workload w(n, seed);
   std::vector<std::vector<std::string>> tag_text(n);
   for (std::size_t i = 0; i < n; ++i)
     for (int t : w.tags[i]) tag_text[i].push_back(tag_name(t));
 
-  // ---- SqliteMemory ----
   auto mem = std::make_shared<memory::SqliteMemory>();
+  Raw raw;
   std::vector<memory::NodeId> ids(n);
+  std::vector<std::int64_t> raw_ids(n);
   std::vector<double> t_insert, t_search, t_nearest, t_chat, t_recent, t_tag, t_triples, t_step;
+  std::vector<double> r_insert, r_search, r_nearest, r_chat, r_recent, r_tag, r_triples, r_step;
+
+  // 1. insert N objects with 1-3 tags, each side in one transaction.
+  raw.exec("BEGIN");
   mem->transaction([&] {
     for (std::size_t i = 0; i < n; ++i) {
       auto a = Clock::now();
@@ -230,19 +238,33 @@ void run_n(std::size_t n, std::uint64_t seed, std::vector<Row>& rows) {
       memory::NodeId id = mem->add(o);
       for (const auto& t : tag_text[i]) mem->tag(id, t);
       ids[i] = id;
-      t_insert.push_back(micros(a, Clock::now()));
+      auto b = Clock::now();
+      raw_ids[i] = raw.insert(w.positions[i], tag_text[i]);
+      auto c = Clock::now();
+      t_insert.push_back(micros(a, b));
+      r_insert.push_back(micros(b, c));
     }
   });
+  raw.exec("COMMIT");
+
+  // 2. tag searches.
   memory::QueryContext ctx;
   for (int t : w.search_tags) {
     memory::Query q;
     q.triples.push_back({"has_tag", tag_name(t), nullptr, std::nullopt, nullptr});
     auto a = Clock::now();
     auto r = mem->execute(q, ctx);
-    t_search.push_back(micros(a, Clock::now()));
-    g_sink += r.ids.size();
+    auto b = Clock::now();
+    auto rr = raw.search(tag_name(t));
+    auto c = Clock::now();
+    t_search.push_back(micros(a, b));
+    r_search.push_back(micros(b, c));
+    if (r.ids.size() != rr.size()) std::fprintf(stderr, "bench memory: tag search sizes differ (%zu vs %zu)\n", r.ids.size(), rr.size());
+    g_sink += r.ids.size() + rr.size();
   }
-  std::vector<memory::NodeId> mem_nearest;
+
+  // 3. nearest object with tag T to p.
+  std::size_t disagree = 0;
   for (std::size_t i = 0; i < w.search_tags.size(); ++i) {
     memory::Query q;
     q.triples.push_back({"has_tag", tag_name(w.search_tags[i]), nullptr, std::nullopt, nullptr});
@@ -259,110 +281,79 @@ void run_n(std::size_t n, std::uint64_t seed, std::vector<Row>& rows) {
     q.selector = sel;
     auto a = Clock::now();
     auto r = mem->execute(q, ctx);
-    t_nearest.push_back(micros(a, Clock::now()));
-    mem_nearest.push_back(r.ids.empty() ? 0 : r.ids[0]);
+    auto b = Clock::now();
+    auto id = raw.nearest(w.probe_points[i], tag_name(w.search_tags[i]), n);
+    auto c = Clock::now();
+    t_nearest.push_back(micros(a, b));
+    r_nearest.push_back(micros(b, c));
+    // Both stores number objects in insertion order after their own first rows.
+    if (id && !r.ids.empty() && (r.ids[0] - ids[0]) != (id - raw_ids[0])) ++disagree;
   }
+  if (disagree) std::fprintf(stderr, "bench memory: %zu nearest-with-tag answers differ from the baseline\n", disagree);
+
+  // 4. chats: insert 10,000, then the most recent incoming one 1,000 times.
   for (int i = 0; i < 10000; ++i) {
     std::string speaker = i % 2 ? "alice" : kAgentSpeaker;
     std::string text = "chat number " + std::to_string(i);
     auto a = Clock::now();
     mem->add_chat(speaker, text, i * 0.1);
-    t_chat.push_back(micros(a, Clock::now()));
+    auto b = Clock::now();
+    raw.add_chat(speaker, text, i * 0.1);
+    auto c = Clock::now();
+    t_chat.push_back(micros(a, b));
+    r_chat.push_back(micros(b, c));
   }
   for (int i = 0; i < 1000; ++i) {
     auto a = Clock::now();
-    auto c = mem->most_recent_incoming_chat();
-    t_recent.push_back(micros(a, Clock::now()));
-    g_sink += c ? c->text.size() : 0;
+    auto m = mem->most_recent_incoming_chat();
+    auto b = Clock::now();
+    auto rc = raw.recent_chat();
+    auto c = Clock::now();
+    t_recent.push_back(micros(a, b));
+    r_recent.push_back(micros(b, c));
+    g_sink += (m ? m->text.size() : 0) + (rc ? rc->text.size() : 0);
   }
+
+  // 5. 10,000 tag/untag calls and 10,000 get_triples(subject).
   for (const auto& [obj, t] : w.tag_ops) {
     std::string extra = "extra" + std::to_string(t);
     auto a = Clock::now();
     mem->tag(ids[obj], extra);
     auto b = Clock::now();
-    mem->untag(ids[obj], extra);
+    raw.tag(raw_ids[obj], extra);
     auto c = Clock::now();
+    mem->untag(ids[obj], extra);
+    auto d = Clock::now();
+    raw.untag(raw_ids[obj], extra);
+    auto e = Clock::now();
     t_tag.push_back(micros(a, b));
-    t_tag.push_back(micros(b, c));
+    r_tag.push_back(micros(b, c));
+    t_tag.push_back(micros(c, d));
+    r_tag.push_back(micros(d, e));
   }
   for (std::size_t obj : w.lookups) {
     auto a = Clock::now();
     auto ts = mem->get_triples({memory::TripleTerm::of(ids[obj]), std::nullopt, std::nullopt});
-    t_triples.push_back(micros(a, Clock::now()));
-    g_sink += ts.size();
-  }
-  {
-    Agent agent;
-    agent.set_memory(mem);
-    for (int i = 0; i < 2000; ++i) {
-      auto a = Clock::now();
-      agent.step();
-      t_step.push_back(micros(a, Clock::now()));
-    }
+    auto b = Clock::now();
+    auto rt = raw.triples_of(raw_ids[obj]);
+    auto c = Clock::now();
+    t_triples.push_back(micros(a, b));
+    r_triples.push_back(micros(b, c));
+    g_sink += ts.size() + rt.size();
   }
 
-  // ---- raw SQLite ----
-  Raw raw;
-  std::vector<double> r_insert, r_search, r_nearest, r_chat, r_recent, r_tag, r_triples, r_step;
-  std::vector<std::int64_t> raw_ids(n);
-  raw.exec("BEGIN");
-  for (std::size_t i = 0; i < n; ++i) {
-    auto a = Clock::now();
-    raw_ids[i] = raw.insert(w.positions[i], tag_text[i]);
-    r_insert.push_back(micros(a, Clock::now()));
-  }
-  raw.exec("COMMIT");
-  for (int t : w.search_tags) {
-    auto a = Clock::now();
-    auto r = raw.search(tag_name(t));
-    r_search.push_back(micros(a, Clock::now()));
-    g_sink += r.size();
-  }
-  std::size_t disagree = 0;
-  for (std::size_t i = 0; i < w.search_tags.size(); ++i) {
-    auto a = Clock::now();
-    auto id = raw.nearest(w.probe_points[i], tag_name(w.search_tags[i]), n);
-    r_nearest.push_back(micros(a, Clock::now()));
-    // Both stores number objects in insertion order after their own first rows.
-    if (id && mem_nearest[i] && (mem_nearest[i] - ids[0]) != (id - raw_ids[0])) ++disagree;
-  }
-  if (disagree) std::fprintf(stderr, "bench memory: %zu nearest-with-tag answers differ from the baseline\n", disagree);
-  for (int i = 0; i < 10000; ++i) {
-    std::string speaker = i % 2 ? "alice" : kAgentSpeaker;
-    std::string text = "chat number " + std::to_string(i);
-    auto a = Clock::now();
-    raw.add_chat(speaker, text, i * 0.1);
-    r_chat.push_back(micros(a, Clock::now()));
-  }
-  for (int i = 0; i < 1000; ++i) {
-    auto a = Clock::now();
-    auto c = raw.recent_chat();
-    r_recent.push_back(micros(a, Clock::now()));
-    g_sink += c ? c->text.size() : 0;
-  }
-  for (const auto& [obj, t] : w.tag_ops) {
-    std::string extra = "extra" + std::to_string(t);
-    auto a = Clock::now();
-    raw.tag(raw_ids[obj], extra);
-    auto b = Clock::now();
-    raw.untag(raw_ids[obj], extra);
-    auto c = Clock::now();
-    r_tag.push_back(micros(a, b));
-    r_tag.push_back(micros(b, c));
-  }
-  for (std::size_t obj : w.lookups) {
-    auto a = Clock::now();
-    auto ts = raw.triples_of(raw_ids[obj]);
-    r_triples.push_back(micros(a, Clock::now()));
-    g_sink += ts.size();
-  }
+  // 6. idle agent steps over the full memory; baseline: the same loop with no memory.
   {
-    // Baseline for the idle step: the same agent loop with no memory at all.
-    Agent agent;
+    Agent with_memory, bare;
+    with_memory.set_memory(mem);
     for (int i = 0; i < 2000; ++i) {
       auto a = Clock::now();
-      agent.step();
-      r_step.push_back(micros(a, Clock::now()));
+      with_memory.step();
+      auto b = Clock::now();
+      bare.step();
+      auto c = Clock::now();
+      t_step.push_back(micros(a, b));
+      r_step.push_back(micros(b, c));
     }
   }
   rows.push_back({"insert", n, median(t_insert), median(r_insert)});

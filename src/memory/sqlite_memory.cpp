@@ -294,6 +294,7 @@ NodeId SqliteMemory::add_node(const Node& node) {
     ++I.positioned;
     I.grow_world(p);
   }
+  if (I.meta.size() + 1 > I.meta.bucket_count()) I.meta.reserve(2 * I.meta.size() + 64);
   I.meta.emplace(id, m);
   ++I.live_count;
   std::vector<std::pair<std::string, std::string>> implied;
@@ -598,9 +599,11 @@ void bind_all(Stmt& s, const std::vector<std::variant<std::int64_t, std::string>
 Triple read_triple(const Stmt& s) {
   Triple t;
   t.id = s.i64(0);
-  t.subject = s.i64(1) ? TripleTerm::of(static_cast<NodeId>(s.i64(1))) : TripleTerm::of(s.text(2));
+  t.subject.node = s.i64(1);
+  if (!t.subject.node) t.subject.text = s.text(2);
   t.predicate = s.text(3);
-  t.object = s.i64(4) ? TripleTerm::of(static_cast<NodeId>(s.i64(4))) : TripleTerm::of(s.text(5));
+  t.object.node = s.i64(4);
+  if (!t.object.node) t.object.text = s.text(5);
   t.confidence = s.f64(6);
   return t;
 }
@@ -648,6 +651,27 @@ std::size_t SqliteMemory::remove_triples(const TripleFilter& f) {
     I.notify({MemoryEventKind::kUntag, t.subject.node, m ? m->kind : NodeKind::kReferenceObject, I.now, t, 0});
   }
   return n;
+}
+
+void SqliteMemory::tag(NodeId node, const std::string& tag) {
+  auto& I = *impl_;
+  if (I.has_subscribers()) return Memory::tag(node, tag);
+  const NodeMeta* m = I.find(node);
+  if (!m) throw NotFoundError("memory: triple subject " + std::to_string(node) + " does not exist");
+  if (m->archive) throw LogicError("memory: archives are read-only; cannot tag " + std::to_string(node));
+  if (tag.empty()) throw LogicError("memory: a triple needs an object node or text");
+  Stmt s(I.db,
+         "INSERT INTO triples(subj, pred, obj_text, skind, confidence) VALUES(?1, 'has_tag', ?2, ?3, 1) "
+         "ON CONFLICT(subj, subj_text, pred, obj, obj_text) DO UPDATE SET confidence = 1");
+  s.bind(1, node).bind(2, tag).bind(3, static_cast<int>(m->kind)).run();
+}
+
+bool SqliteMemory::untag(NodeId node, const std::string& tag) {
+  auto& I = *impl_;
+  if (I.has_subscribers()) return Memory::untag(node, tag);
+  Stmt s(I.db, "DELETE FROM triples WHERE subj = ?1 AND subj_text = '' AND pred = 'has_tag' AND obj = 0 AND obj_text = ?2");
+  s.bind(1, node).bind(2, tag).run();
+  return I.db.changes() > 0;
 }
 
 bool SqliteMemory::has_triple(NodeId node, const std::string& predicate, const std::string& text) const {

@@ -80,6 +80,7 @@ class Engine {
   QueryResult run(const Query& q, const std::string& path) {
     validate(q, path);
     std::vector<NodeId> ids;
+    if (simple_path_applies(q)) return simple_text_query(q);
     if (spatial_path_applies(q)) {
       ids = nearest_spatial(q, path);
     } else {
@@ -556,14 +557,18 @@ class Engine {
         "SELECT r.id, r.minx, r.miny, r.minz FROM positions r WHERE r.minx >= ?1 AND r.maxx <= ?2 AND r.miny >= ?3 "
         "AND r.maxy <= ?4 AND r.minz >= ?5 AND r.maxz <= ?6";
     int param = 7;
+    auto range = kind_range(q.memory_type);
+    std::string lo_kind = std::to_string(7 + 2 * q.triples.size()), hi_kind = std::to_string(8 + 2 * q.triples.size());
     for (const auto& t : q.triples) {
-      sql += pred_matches_tags(t.pred_text) ? " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.pred IN (?"
-                                            : " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.pred IN (?";
-      sql += std::to_string(param) + (pred_matches_tags(t.pred_text) ? ", 'has_tag')" : ")");
-      sql += " AND t.obj = 0 AND t.obj_text = ?" + std::to_string(param + 1) + ")";
+      sql += " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.subj_text = '' AND ";
+      sql += pred_matches_tags(t.pred_text) ? "t.pred IN (?" + std::to_string(param) + ", 'has_tag')" : "t.pred = ?" + std::to_string(param);
+      sql += " AND t.obj = 0 AND t.obj_text = ?" + std::to_string(param + 1) + " AND t.skind BETWEEN ?" + lo_kind + " AND ?" + hi_kind + ")";
       param += 2;
     }
-    auto range = kind_range(q.memory_type);
+    // Without triples the kind range is checked in process.
+    bool check_kind = q.triples.empty();
+    bool check_more = q.author || !q.comparators.empty() || !s.location->relative_direction.empty();
+
     std::unordered_map<NodeId, bool> verdict;
     double r = 1.0;
     std::vector<std::pair<double, NodeId>> hits;
@@ -580,10 +585,18 @@ class Engine {
           st.bind(k, t.pred_text).bind(k + 1, *t.obj_text);
           k += 2;
         }
+        if (!q.triples.empty()) st.bind(k, range.first).bind(k + 1, range.second);
         while (st.step()) {
           ++rows;
           NodeId id = st.i64(0);
           Eigen::Vector3d pt(st.f64(1), st.f64(2), st.f64(3));
+          if (!check_kind && !check_more) {
+            if (id == I_.self && !q.include_self) continue;
+            double d = (pt - *p).norm();
+            hits.emplace_back(d, id);
+            if (d <= r) ++certain;
+            continue;
+          }
           auto v = verdict.find(id);
           if (v == verdict.end()) {
             bool ok = in_range(id, range) && passes(q, id, path);
@@ -609,18 +622,53 @@ class Engine {
     return {hits[s.ordinal - 1].second};
   }
 
-  // ---- output --------------------------------------------------------------------------
-  QueryResult output(const Query& q, const std::vector<NodeId>& ids, const std::string& path) {
+  // One text triple, nothing else: the SQL result is the answer (the common tag search).
+  bool simple_path_applies(const Query& q) {
+    return q.triples.size() == 1 && q.triples[0].obj_text && !is_special_tag(q.triples[0]) && q.comparators.empty() &&
+           !q.author && !q.selector && q.output.kind != Output::Kind::kAttribute;
+  }
+
+  QueryResult simple_text_query(const Query& q) {
+    const auto& t = q.triples[0];
+    auto range = kind_range(q.memory_type);
+    std::vector<std::pair<NodeId, NodeKind>> rows;
+    {
+      Stmt s(I_.db, pred_matches_tags(t.pred_text)
+                        ? "SELECT subj, skind FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4"
+                        : "SELECT subj, skind FROM triples WHERE pred = ?1 AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4");
+      s.bind(1, t.pred_text).bind(2, *t.obj_text).bind(3, range.first).bind(4, range.second);
+      while (s.step()) rows.emplace_back(s.i64(0), static_cast<NodeKind>(s.i64(1)));
+    }
+    auto by_id = [](const auto& a, const auto& b) { return a.first < b.first; };
+    if (!std::is_sorted(rows.begin(), rows.end(), by_id)) std::sort(rows.begin(), rows.end(), by_id);
+    // Only has_* predicates that also match tags can list one subject twice.
+    if (pred_matches_tags(t.pred_text))
+      rows.erase(std::unique(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), rows.end());
     QueryResult r;
-    r.ids = ids;
-    r.count = ids.size();
+    r.ids.reserve(rows.size());
+    r.kinds.reserve(rows.size());
+    bool drop_self = !q.include_self && q.memory_type != MemoryType::kTasks;
+    for (const auto& [id, kind] : rows) {
+      if (drop_self && id == I_.self) continue;
+      r.ids.push_back(id);
+      r.kinds.push_back(kind);
+    }
+    r.count = r.ids.size();
+    return r;
+  }
+
+  // ---- output --------------------------------------------------------------------------
+  QueryResult output(const Query& q, std::vector<NodeId>& ids, const std::string& path) {
+    QueryResult r;
+    r.ids = std::move(ids);
+    r.count = r.ids.size();
     r.kinds.reserve(ids.size());
-    for (NodeId id : ids) {
+    for (NodeId id : r.ids) {
       const NodeMeta* m = I_.find(id);
       r.kinds.push_back(m ? m->kind : NodeKind::kReferenceObject);
     }
     if (q.output.kind == Output::Kind::kAttribute)
-      for (NodeId id : ids) r.values.push_back(attribute(q.output.attribute, id, path + ".output.attribute"));
+      for (NodeId id : r.ids) r.values.push_back(attribute(q.output.attribute, id, path + ".output.attribute"));
     return r;
   }
 

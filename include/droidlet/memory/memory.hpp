@@ -176,12 +176,12 @@ class Memory {
   virtual std::vector<Triple> get_triples(const TripleFilter& filter) const = 0;
   /// Removes triples matching `filter`; returns how many.
   virtual std::size_t remove_triples(const TripleFilter& filter) = 0;
-  /// Adds a (node, has_tag, text) triple.
-  void tag(NodeId node, const std::string& tag) {
+  /// Adds a (node, has_tag, text) triple. Backends may override it with a faster path.
+  virtual void tag(NodeId node, const std::string& tag) {
     add_triple({0, TripleTerm::of(node), "has_tag", TripleTerm::of(tag), 1.0});
   }
   /// Removes the (node, has_tag, text) triple; true when there was one.
-  bool untag(NodeId node, const std::string& tag) {
+  virtual bool untag(NodeId node, const std::string& tag) {
     return remove_triples({TripleTerm::of(node), std::string("has_tag"), TripleTerm::of(tag)}) > 0;
   }
   /// True when (node, has_tag, text) exists.

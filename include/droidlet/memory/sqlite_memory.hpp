@@ -54,6 +54,8 @@ class SqliteMemory : public Memory {
   std::int64_t add_triple(const Triple& triple) override;
   std::vector<Triple> get_triples(const TripleFilter& filter) const override;
   std::size_t remove_triples(const TripleFilter& filter) override;
+  void tag(NodeId node, const std::string& tag) override;
+  bool untag(NodeId node, const std::string& tag) override;
   bool has_triple(NodeId node, const std::string& predicate, const std::string& text) const override;
   std::vector<std::string> tags_of(NodeId node) const override;
   std::vector<NodeId> nodes_with_tag(const std::string& tag) const override;
