@@ -76,7 +76,7 @@ class Raw {
          "CREATE VIRTUAL TABLE positions USING rtree(id, minx, maxx, miny, maxy, minz, maxz);"
          "CREATE TABLE triples(id INTEGER PRIMARY KEY, subj INTEGER NOT NULL, pred TEXT NOT NULL, obj_text TEXT NOT NULL,"
          " confidence REAL NOT NULL DEFAULT 1, UNIQUE(subj, pred, obj_text));"
-         "CREATE INDEX triples_pred_obj ON triples(pred, obj_text);"
+         "CREATE INDEX triples_pred_obj ON triples(pred, obj_text, subj);"
          "CREATE TABLE chats(id INTEGER PRIMARY KEY, speaker TEXT, text TEXT, time REAL);"
          "CREATE INDEX chats_time ON chats(time);");
     insert_obj_ = prep("INSERT INTO objects(x, y, z) VALUES(?1, ?2, ?3)");
@@ -154,7 +154,7 @@ class Raw {
       }
       sqlite3_reset(nearest_);
       if (best <= r || r > 2 * kWorldSide || rows >= total) return best_id;
-      r *= 2;
+      r = best_id ? best * (1 + 1e-9) : 2 * r;  // the best so far bounds the answer
     }
   }
   void add_chat(const std::string& speaker, const std::string& text, double time) {

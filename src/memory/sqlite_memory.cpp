@@ -42,7 +42,7 @@ CREATE TABLE IF NOT EXISTS triples(
   pred TEXT NOT NULL, obj INTEGER NOT NULL DEFAULT 0, obj_text TEXT NOT NULL DEFAULT '',
   skind INTEGER NOT NULL DEFAULT 0, confidence REAL NOT NULL DEFAULT 1,
   UNIQUE(subj, subj_text, pred, obj, obj_text));
-CREATE INDEX IF NOT EXISTS triples_pred_obj ON triples(pred, obj_text, skind);
+CREATE INDEX IF NOT EXISTS triples_pred_obj ON triples(pred, obj_text, skind, subj);
 CREATE INDEX IF NOT EXISTS triples_obj ON triples(obj, pred) WHERE obj != 0;
 CREATE INDEX IF NOT EXISTS triples_subj_text ON triples(subj_text, pred) WHERE subj_text != '';
 CREATE TABLE IF NOT EXISTS archive_tags(archive INTEGER NOT NULL, pred TEXT NOT NULL, obj_text TEXT NOT NULL);
@@ -662,7 +662,7 @@ void SqliteMemory::tag(NodeId node, const std::string& tag) {
   if (tag.empty()) throw LogicError("memory: a triple needs an object node or text");
   Stmt s(I.db,
          "INSERT INTO triples(subj, pred, obj_text, skind, confidence) VALUES(?1, 'has_tag', ?2, ?3, 1) "
-         "ON CONFLICT(subj, subj_text, pred, obj, obj_text) DO UPDATE SET confidence = 1");
+         "ON CONFLICT(subj, subj_text, pred, obj, obj_text) DO NOTHING");
   s.bind(1, node).bind(2, tag).bind(3, static_cast<int>(m->kind)).run();
 }
 
@@ -690,7 +690,8 @@ std::vector<std::string> SqliteMemory::tags_of(NodeId node) const {
 
 std::vector<NodeId> SqliteMemory::nodes_with_tag(const std::string& tag) const {
   std::vector<NodeId> out;
-  Stmt s(impl_->db, "SELECT subj FROM triples WHERE pred = 'has_tag' AND obj_text = ?1 AND skind > 0 AND obj = 0");
+  if (tag.empty()) return out;
+  Stmt s(impl_->db, "SELECT subj FROM triples WHERE pred = 'has_tag' AND obj_text = ?1 AND skind > 0");
   s.bind(1, tag);
   while (s.step()) out.push_back(s.i64(0));
   std::sort(out.begin(), out.end());
@@ -912,7 +913,13 @@ std::vector<NodeId> SqliteMemory::nearest(const Eigen::Vector3d& p, std::size_t 
       if (d <= r) ++certain;
     }
     if (certain >= k || covers_all) break;
-    r *= 2;
+    if (hits.size() >= k) {
+      // The k-th point found so far bounds the answer: one more box of that radius is exact.
+      std::nth_element(hits.begin(), hits.begin() + static_cast<std::ptrdiff_t>(k - 1), hits.end());
+      r = hits[k - 1].first * (1 + 1e-9);
+    } else {
+      r *= 2;
+    }
   }
   std::sort(hits.begin(), hits.end());
   for (std::size_t i = 0; i < hits.size() && i < k; ++i) out.push_back(hits[i].second);

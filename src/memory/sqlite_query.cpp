@@ -42,8 +42,8 @@ bool pred_matches_tags(const std::string& pred) { return pred.rfind("has_", 0) =
 // SQL for one text-object pattern; its shape depends only on whether tags also match.
 const char* pattern_sql(const std::string& pred) {
   return pred_matches_tags(pred)
-             ? "SELECT subj FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4"
-             : "SELECT subj FROM triples WHERE pred = ?1 AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4";
+             ? "SELECT subj FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4"
+             : "SELECT subj FROM triples WHERE pred = ?1 AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4";
 }
 
 std::optional<Eigen::Vector3d> direction_of(const std::string& dir, double yaw) {
@@ -209,6 +209,7 @@ class Engine {
       if (id && m && static_cast<int>(m->kind) >= range.first && static_cast<int>(m->kind) <= range.second) out.push_back(id);
       return out;
     }
+    if (t.obj_text->empty()) return out;  // text objects are never empty; '' marks node objects
     Stmt s(I_.db, pattern_sql(t.pred_text));
     s.bind(1, t.pred_text).bind(2, *t.obj_text).bind(3, range.first).bind(4, range.second);
     while (s.step()) out.push_back(s.i64(0));
@@ -558,15 +559,13 @@ class Engine {
         "AND r.maxy <= ?4 AND r.minz >= ?5 AND r.maxz <= ?6";
     int param = 7;
     auto range = kind_range(q.memory_type);
-    std::string lo_kind = std::to_string(7 + 2 * q.triples.size()), hi_kind = std::to_string(8 + 2 * q.triples.size());
     for (const auto& t : q.triples) {
       sql += " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.subj_text = '' AND ";
       sql += pred_matches_tags(t.pred_text) ? "t.pred IN (?" + std::to_string(param) + ", 'has_tag')" : "t.pred = ?" + std::to_string(param);
-      sql += " AND t.obj = 0 AND t.obj_text = ?" + std::to_string(param + 1) + " AND t.skind BETWEEN ?" + lo_kind + " AND ?" + hi_kind + ")";
+      sql += " AND t.obj = 0 AND t.obj_text = ?" + std::to_string(param + 1) + ")";
       param += 2;
     }
-    // Without triples the kind range is checked in process.
-    bool check_kind = q.triples.empty();
+    // The kind range is checked in process (one hash lookup beats a table row per candidate).
     bool check_more = q.author || !q.comparators.empty() || !s.location->relative_direction.empty();
 
     std::unordered_map<NodeId, bool> verdict;
@@ -585,13 +584,12 @@ class Engine {
           st.bind(k, t.pred_text).bind(k + 1, *t.obj_text);
           k += 2;
         }
-        if (!q.triples.empty()) st.bind(k, range.first).bind(k + 1, range.second);
         while (st.step()) {
           ++rows;
           NodeId id = st.i64(0);
           Eigen::Vector3d pt(st.f64(1), st.f64(2), st.f64(3));
-          if (!check_kind && !check_more) {
-            if (id == I_.self && !q.include_self) continue;
+          if (!check_more) {
+            if ((id == I_.self && !q.include_self) || !in_range(id, range)) continue;
             double d = (pt - *p).norm();
             hits.emplace_back(d, id);
             if (d <= r) ++certain;
@@ -615,7 +613,13 @@ class Engine {
       bool covers_all = rows >= I_.positioned ||
                         ((lo.array() <= I_.world_lo.array()).all() && (hi.array() >= I_.world_hi.array()).all());
       if (certain >= s.ordinal || covers_all) break;
-      r *= 2;
+      if (hits.size() >= s.ordinal) {
+        // The k-th match found so far bounds the answer: one more box of that radius is exact.
+        std::nth_element(hits.begin(), hits.begin() + static_cast<std::ptrdiff_t>(s.ordinal - 1), hits.end());
+        r = hits[s.ordinal - 1].first * (1 + 1e-9);
+      } else {
+        r *= 2;
+      }
     }
     std::sort(hits.begin(), hits.end());
     if (s.ordinal > hits.size()) return {};
@@ -632,10 +636,10 @@ class Engine {
     const auto& t = q.triples[0];
     auto range = kind_range(q.memory_type);
     std::vector<std::pair<NodeId, NodeKind>> rows;
-    {
+    if (!t.obj_text->empty()) {
       Stmt s(I_.db, pred_matches_tags(t.pred_text)
-                        ? "SELECT subj, skind FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4"
-                        : "SELECT subj, skind FROM triples WHERE pred = ?1 AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4");
+                        ? "SELECT subj, skind FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4"
+                        : "SELECT subj, skind FROM triples WHERE pred = ?1 AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4");
       s.bind(1, t.pred_text).bind(2, *t.obj_text).bind(3, range.first).bind(4, range.second);
       while (s.step()) rows.emplace_back(s.i64(0), static_cast<NodeKind>(s.i64(1)));
     }
