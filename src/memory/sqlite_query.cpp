@@ -291,8 +291,16 @@ class Engine {
     return false;
   }
 
+  // SELF is excluded unless asked for (has_tag SELF, or include_self set by the caller).
+  static bool wants_self(const Query& q) {
+    if (q.include_self) return true;
+    for (const auto& t : q.triples)
+      if (t.pred_text == "has_tag" && t.obj_text && upper(*t.obj_text) == "SELF") return true;
+    return false;
+  }
+
   bool passes(const Query& q, NodeId id, const std::string& path) {
-    if (!q.include_self && id == I_.self && q.memory_type != MemoryType::kTasks) return false;
+    if (id == I_.self && q.memory_type != MemoryType::kTasks && !wants_self(q)) return false;
     if (!author_ok(q, id)) return false;
     for (std::size_t i = 0; i < q.comparators.size(); ++i)
       if (!compare(q.comparators[i], id, path + ".comparator[" + std::to_string(i) + "]")) return false;
@@ -589,7 +597,7 @@ class Engine {
           NodeId id = st.i64(0);
           Eigen::Vector3d pt(st.f64(1), st.f64(2), st.f64(3));
           if (!check_more) {
-            if ((id == I_.self && !q.include_self) || !in_range(id, range)) continue;
+            if ((id == I_.self && !wants_self(q)) || !in_range(id, range)) continue;
             double d = (pt - *p).norm();
             hits.emplace_back(d, id);
             if (d <= r) ++certain;

@@ -79,6 +79,14 @@ TEST_CASE("SELF and SPEAKER") {
   CHECK(w.ids(triples({tag("SPEAKER")})) == std::vector<NodeId>{w.alice});
   auto q = parse_filters(triples({tag("SELF")}));
   CHECK(q.include_self);
+  // A typed query built in C++ asks for SELF the same way.
+  Query typed;
+  typed.triples.push_back({"has_tag", std::string("SELF"), nullptr, std::nullopt, nullptr});
+  CHECK(w.m.execute(typed, w.ctx).ids == std::vector<NodeId>{w.self});
+  Query with_self;
+  with_self.include_self = true;
+  auto everything = w.m.execute(with_self, w.ctx).ids;
+  CHECK(std::find(everything.begin(), everything.end(), w.self) != everything.end());
 }
 
 TEST_CASE("nested obj / subj filters and text subjects") {
