@@ -903,7 +903,7 @@ std::vector<NodeId> SqliteMemory::nearest(const Eigen::Vector3d& p, std::size_t 
     Eigen::Vector3d rv = Eigen::Vector3d::Constant(r);
     box_points(I.db, p - rv, p + rv, pts);
     bool covers_all = pts.size() >= I.positioned ||
-                      ((p - rv).array() <= I.world_lo.array()).all() && ((p + rv).array() >= I.world_hi.array()).all();
+                      (((p - rv).array() <= I.world_lo.array()).all() && ((p + rv).array() >= I.world_hi.array()).all());
     std::size_t certain = 0;
     for (const auto& [id, q] : pts) {
       const auto* m = I.find(id);
