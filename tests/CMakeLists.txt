@@ -28,6 +28,10 @@ add_test(NAME "cli: unknown command exits 2" COMMAND ${CMAKE_COMMAND}
 add_test(NAME "cli: help exits 0" COMMAND $<TARGET_FILE:droidlet_cli> help)
 add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)
 set_tests_properties("cli: demo runs" PROPERTIES PASS_REGULAR_EXPRESSION "idle at the end")
+add_test(NAME "cli: bench memory prints every operation" COMMAND $<TARGET_FILE:droidlet_cli> bench memory --n 200 --json)
+set_tests_properties("cli: bench memory prints every operation" PROPERTIES PASS_REGULAR_EXPRESSION "\"op\":\"agent_step\"")
+add_test(NAME "cli: bench memory rejects a bad --n" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> "-DARGS=bench;memory;--n;ten" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
 add_test(NAME "cli: components lists the fake mover" COMMAND $<TARGET_FILE:droidlet_cli> components)
 set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGULAR_EXPRESSION "testing/fake_mover")
 
