@@ -387,6 +387,7 @@ bool SqliteMemory::remove_node(NodeId id) {
   auto& I = *impl_;
   auto it = I.meta.find(id);
   if (it == I.meta.end()) return false;
+  if (id == I.self) throw LogicError("memory: the self node cannot be removed");
   NodeMeta m = it->second;
   std::vector<NodeId> archives = archives_of(id);
   TxGuard tx(I);
@@ -413,7 +414,6 @@ bool SqliteMemory::remove_node(NodeId id) {
     --I.live_count;
     if (m.has_pos) --I.positioned;
   }
-  if (id == I.self) I.self = 0;
   I.notify({MemoryEventKind::kDelete, id, m.kind, I.now, std::nullopt, 0});
   return true;
 }

@@ -387,3 +387,39 @@ TEST_CASE("memory/sqlite is registered with a strict config") {
   args.json_path = "memory.config";
   CHECK_THROWS_WITH(r.create("memory/sqlite", args, {{"pth", "x"}}, "memory"), Catch::Contains("memory.config.pth"));
 }
+
+TEST_CASE("misuse throws errors that say what is wrong") {
+  SqliteMemory m;
+  ReferenceObjectNode a;
+  NodeId id = m.add(a);
+  NodeId ar = m.archive(id);
+  CHECK_THROWS_WITH(m.remove_node(m.self_id()), "memory: the self node cannot be removed");
+  CHECK_THROWS_WITH(m.tag(ar, "x"), Catch::Contains("archives are read-only"));
+  CHECK_THROWS_WITH(m.set_position(ar, {1, 1, 1}), Catch::Contains("no live node"));
+  CHECK_THROWS_WITH(m.set_position(424242, {1, 1, 1}), Catch::Contains("no live node 424242"));
+  CHECK_THROWS_WITH(m.archive(424242), Catch::Contains("no live node 424242"));
+  PlayerNode p;
+  p.id = id;
+  CHECK_THROWS_WITH(m.update(p), Catch::Contains("is a reference_object, not a player"));
+  ReferenceObjectNode missing;
+  missing.id = 424242;
+  CHECK_THROWS_AS(m.update(missing), NotFoundError);
+  CHECK_FALSE(m.get_node(424242).has_value());
+  CHECK_FALSE(m.get<ReferenceObjectNode>(424242).has_value());
+}
+
+TEST_CASE("set_positions moves many nodes in one transaction and reports each") {
+  SqliteMemory m;
+  ReferenceObjectNode a;
+  NodeId x = m.add(a), y = m.add(a);
+  int updates = 0;
+  m.subscribe([&](const MemoryEvent& e) { updates += e.kind == MemoryEventKind::kUpdate; });
+  m.set_time(2);
+  m.set_positions({{x, {1, 0, 0}}, {y, {0, 0, 1}}});
+  CHECK(updates == 2);
+  CHECK(m.get_node(x)->position == Eigen::Vector3d(1, 0, 0));
+  CHECK(m.get_node(y)->updated_time == 2);
+  CHECK(m.within_radius({0, 0, 1}, 0.1) == std::vector<NodeId>{y});
+  CHECK_THROWS_WITH(m.set_positions({{x, {5, 5, 5}}, {999999, {1, 1, 1}}}), Catch::Contains("no live node 999999"));
+  CHECK(m.get_node(x)->position == Eigen::Vector3d(1, 0, 0));  // rolled back
+}
