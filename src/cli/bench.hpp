@@ -22,5 +22,6 @@ int bench_parser(const std::vector<std::string>& args);
 int bench_render(const std::vector<std::string>& args);
 int bench_voxel(const std::vector<std::string>& args);
 int bench_perception(const std::vector<std::string>& args);
+int bench_memory(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

@@ -13,6 +13,7 @@ const std::vector<Bench>& benches() {
       {"render", "RGB-D + segmentation frames per second at 640x480 (floor world, mesh scene)", bench_render},
       {"voxel", "voxel world, body, perception and path finding throughput", bench_voxel},
       {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
+      {"memory", "memory workload (insert, tag search, nearest, chats, tags, idle step) vs raw SQLite", bench_memory},
   };
   return kBenches;
 }

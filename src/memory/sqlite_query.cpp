@@ -42,8 +42,8 @@ bool pred_matches_tags(const std::string& pred) { return pred.rfind("has_", 0) =
 // SQL for one text-object pattern; its shape depends only on whether tags also match.
 const char* pattern_sql(const std::string& pred) {
   return pred_matches_tags(pred)
-             ? "SELECT subj FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4"
-             : "SELECT subj FROM triples WHERE pred = ?1 AND obj_text = ?2 AND obj = 0 AND skind BETWEEN ?3 AND ?4";
+             ? "SELECT subj FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4"
+             : "SELECT subj FROM triples WHERE pred = ?1 AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4";
 }
 
 std::optional<Eigen::Vector3d> direction_of(const std::string& dir, double yaw) {
@@ -80,6 +80,7 @@ class Engine {
   QueryResult run(const Query& q, const std::string& path) {
     validate(q, path);
     std::vector<NodeId> ids;
+    if (simple_path_applies(q)) return simple_text_query(q);
     if (spatial_path_applies(q)) {
       ids = nearest_spatial(q, path);
     } else {
@@ -208,6 +209,7 @@ class Engine {
       if (id && m && static_cast<int>(m->kind) >= range.first && static_cast<int>(m->kind) <= range.second) out.push_back(id);
       return out;
     }
+    if (t.obj_text->empty()) return out;  // text objects are never empty; '' marks node objects
     Stmt s(I_.db, pattern_sql(t.pred_text));
     s.bind(1, t.pred_text).bind(2, *t.obj_text).bind(3, range.first).bind(4, range.second);
     while (s.step()) out.push_back(s.i64(0));
@@ -289,8 +291,16 @@ class Engine {
     return false;
   }
 
+  // SELF is excluded unless asked for (has_tag SELF, or include_self set by the caller).
+  static bool wants_self(const Query& q) {
+    if (q.include_self) return true;
+    for (const auto& t : q.triples)
+      if (t.pred_text == "has_tag" && t.obj_text && upper(*t.obj_text) == "SELF") return true;
+    return false;
+  }
+
   bool passes(const Query& q, NodeId id, const std::string& path) {
-    if (!q.include_self && id == I_.self && q.memory_type != MemoryType::kTasks) return false;
+    if (id == I_.self && q.memory_type != MemoryType::kTasks && !wants_self(q)) return false;
     if (!author_ok(q, id)) return false;
     for (std::size_t i = 0; i < q.comparators.size(); ++i)
       if (!compare(q.comparators[i], id, path + ".comparator[" + std::to_string(i) + "]")) return false;
@@ -556,14 +566,16 @@ class Engine {
         "SELECT r.id, r.minx, r.miny, r.minz FROM positions r WHERE r.minx >= ?1 AND r.maxx <= ?2 AND r.miny >= ?3 "
         "AND r.maxy <= ?4 AND r.minz >= ?5 AND r.maxz <= ?6";
     int param = 7;
+    auto range = kind_range(q.memory_type);
     for (const auto& t : q.triples) {
-      sql += pred_matches_tags(t.pred_text) ? " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.pred IN (?"
-                                            : " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.pred IN (?";
-      sql += std::to_string(param) + (pred_matches_tags(t.pred_text) ? ", 'has_tag')" : ")");
+      sql += " AND EXISTS(SELECT 1 FROM triples t WHERE t.subj = r.id AND t.subj_text = '' AND ";
+      sql += pred_matches_tags(t.pred_text) ? "t.pred IN (?" + std::to_string(param) + ", 'has_tag')" : "t.pred = ?" + std::to_string(param);
       sql += " AND t.obj = 0 AND t.obj_text = ?" + std::to_string(param + 1) + ")";
       param += 2;
     }
-    auto range = kind_range(q.memory_type);
+    // The kind range is checked in process (one hash lookup beats a table row per candidate).
+    bool check_more = q.author || !q.comparators.empty() || !s.location->relative_direction.empty();
+
     std::unordered_map<NodeId, bool> verdict;
     double r = 1.0;
     std::vector<std::pair<double, NodeId>> hits;
@@ -584,6 +596,13 @@ class Engine {
           ++rows;
           NodeId id = st.i64(0);
           Eigen::Vector3d pt(st.f64(1), st.f64(2), st.f64(3));
+          if (!check_more) {
+            if ((id == I_.self && !wants_self(q)) || !in_range(id, range)) continue;
+            double d = (pt - *p).norm();
+            hits.emplace_back(d, id);
+            if (d <= r) ++certain;
+            continue;
+          }
           auto v = verdict.find(id);
           if (v == verdict.end()) {
             bool ok = in_range(id, range) && passes(q, id, path);
@@ -602,25 +621,66 @@ class Engine {
       bool covers_all = rows >= I_.positioned ||
                         ((lo.array() <= I_.world_lo.array()).all() && (hi.array() >= I_.world_hi.array()).all());
       if (certain >= s.ordinal || covers_all) break;
-      r *= 2;
+      if (hits.size() >= s.ordinal) {
+        // The k-th match found so far bounds the answer: one more box of that radius is exact.
+        std::nth_element(hits.begin(), hits.begin() + static_cast<std::ptrdiff_t>(s.ordinal - 1), hits.end());
+        r = hits[s.ordinal - 1].first * (1 + 1e-9);
+      } else {
+        r *= 2;
+      }
     }
     std::sort(hits.begin(), hits.end());
     if (s.ordinal > hits.size()) return {};
     return {hits[s.ordinal - 1].second};
   }
 
-  // ---- output --------------------------------------------------------------------------
-  QueryResult output(const Query& q, const std::vector<NodeId>& ids, const std::string& path) {
+  // One text triple, nothing else: the SQL result is the answer (the common tag search).
+  bool simple_path_applies(const Query& q) {
+    return q.triples.size() == 1 && q.triples[0].obj_text && !is_special_tag(q.triples[0]) && q.comparators.empty() &&
+           !q.author && !q.selector && q.output.kind != Output::Kind::kAttribute;
+  }
+
+  QueryResult simple_text_query(const Query& q) {
+    const auto& t = q.triples[0];
+    auto range = kind_range(q.memory_type);
+    std::vector<std::pair<NodeId, NodeKind>> rows;
+    if (!t.obj_text->empty()) {
+      Stmt s(I_.db, pred_matches_tags(t.pred_text)
+                        ? "SELECT subj, skind FROM triples WHERE pred IN (?1, 'has_tag') AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4"
+                        : "SELECT subj, skind FROM triples WHERE pred = ?1 AND obj_text = ?2 AND skind BETWEEN ?3 AND ?4");
+      s.bind(1, t.pred_text).bind(2, *t.obj_text).bind(3, range.first).bind(4, range.second);
+      while (s.step()) rows.emplace_back(s.i64(0), static_cast<NodeKind>(s.i64(1)));
+    }
+    auto by_id = [](const auto& a, const auto& b) { return a.first < b.first; };
+    if (!std::is_sorted(rows.begin(), rows.end(), by_id)) std::sort(rows.begin(), rows.end(), by_id);
+    // Only has_* predicates that also match tags can list one subject twice.
+    if (pred_matches_tags(t.pred_text))
+      rows.erase(std::unique(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), rows.end());
     QueryResult r;
-    r.ids = ids;
-    r.count = ids.size();
+    r.ids.reserve(rows.size());
+    r.kinds.reserve(rows.size());
+    bool drop_self = !q.include_self && q.memory_type != MemoryType::kTasks;
+    for (const auto& [id, kind] : rows) {
+      if (drop_self && id == I_.self) continue;
+      r.ids.push_back(id);
+      r.kinds.push_back(kind);
+    }
+    r.count = r.ids.size();
+    return r;
+  }
+
+  // ---- output --------------------------------------------------------------------------
+  QueryResult output(const Query& q, std::vector<NodeId>& ids, const std::string& path) {
+    QueryResult r;
+    r.ids = std::move(ids);
+    r.count = r.ids.size();
     r.kinds.reserve(ids.size());
-    for (NodeId id : ids) {
+    for (NodeId id : r.ids) {
       const NodeMeta* m = I_.find(id);
       r.kinds.push_back(m ? m->kind : NodeKind::kReferenceObject);
     }
     if (q.output.kind == Output::Kind::kAttribute)
-      for (NodeId id : ids) r.values.push_back(attribute(q.output.attribute, id, path + ".output.attribute"));
+      for (NodeId id : r.ids) r.values.push_back(attribute(q.output.attribute, id, path + ".output.attribute"));
     return r;
   }
 
