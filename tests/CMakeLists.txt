@@ -48,3 +48,24 @@ if(Python3_Interpreter_FOUND AND TARGET droidlet_test_dsl)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dsl/test_schema.py
                    $<TARGET_FILE:droidlet_test_dsl> ${CMAKE_CURRENT_BINARY_DIR}/dsl_logical_forms.jsonl)
 endif()
+
+# Acceptance scenarios through the shared checker (read in place from DROIDLET_SHARED_DIR, default
+# ../shared next to the checkout); each case prints the checker's failures and summary, and
+# prints a skip line and passes when the checker is missing.
+if(Python3_Interpreter_FOUND)
+  set(DROIDLET_DEFAULT_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
+  set(run_scenarios ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_scenarios.cmake)
+  add_test(NAME "scenarios: shared voxel scenarios"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   "-DSCEN_DIR=@SHARED@/scenarios/voxel" -DDROIDLET=$<TARGET_FILE:droidlet_cli> -DJOBS=2
+                   -P ${run_scenarios})
+  add_test(NAME "scenarios: own voxel scenarios"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/voxel -DDROIDLET=$<TARGET_FILE:droidlet_cli> -DJOBS=2
+                   -P ${run_scenarios})
+  add_test(NAME "scenarios: own voxel expectations pass the self-test"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/voxel -DSELF_TEST=ON -P ${run_scenarios})
+  set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
+                       PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
