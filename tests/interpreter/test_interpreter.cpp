@@ -131,17 +131,7 @@ struct Fixture {
     return id;
   }
 
-  void look_at(const Eigen::Vector3d& p) {
-    memory::AttentionNode a;
-    a.attender = ann;
-    a.target = p;
-    if (NodeId old = mem->attention_of(ann)) {
-      a.id = old;
-      mem->update(a);
-    } else {
-      mem->add(a);
-    }
-  }
+  void look_at(const Eigen::Vector3d& p) { mem->set_attention(ann, p, "look"); }
 
   // Says `text` as ann with an explicit logical form (or none: then it is an answer) and runs.
   void say(const std::string& text, const std::optional<json>& lf = std::nullopt, int steps = 6) {
@@ -214,6 +204,7 @@ TEST_CASE("reference objects: 'it' is the last thing talked about, 'that' is whe
   Fixture f;
   f.object("cube", {8, 63, 8});
   f.object("tower", {-6, 63, -6});
+  f.agent.run(3);  // referring happens later than perceiving
   f.say("go to the cube", move_to_ref(named("cube")));
   REQUIRE(near(f.calls.back().at, {8, 63, 8}));
   json coref = {{"filters", {{"contains_coreference", "yes"}}}};
@@ -493,10 +484,11 @@ TEST_CASE("PUT_MEMORY: tagging what the speaker looks at, then using the tag; re
   NodeId cube = f.object("cube", {8, 63, 8});
   f.object("tower", {-8, 63, -8});
   f.look_at({8, 63, 8});
-  f.say("that is precious",
-        json{{"dialogue_type", "PUT_MEMORY"},
-             {"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}},
-             {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", {{{"pred_text", "has_tag"}, {"obj_text", "precious"}}}}}}}}}});
+  json tag_lf = {{"dialogue_type", "PUT_MEMORY"}};
+  tag_lf["filters"]["selector"]["location"]["reference_object"] = special("SPEAKER_LOOK");
+  tag_lf["upsert"]["memory_data"]["memory_type"] = "TRIPLE";
+  tag_lf["upsert"]["memory_data"]["triples"] = json::array({{{"pred_text", "has_tag"}, {"obj_text", "precious"}}});
+  f.say("that is precious", tag_lf);
   REQUIRE(f.last_said() == "OK, I'm tagging this as 'precious'.");
   REQUIRE(f.mem->has_tag(cube, "precious"));
   f.look_at({-8, 63, -8});

@@ -23,7 +23,7 @@ TEST_CASE("parse_number reads digits and number words", "[interpreter][units]") 
   REQUIRE(parse_number("twice") == 2.0);
   REQUIRE_FALSE(parse_number(""));
   REQUIRE_FALSE(parse_number("far"));
-  REQUIRE_FALSE(parse_number("3 cubes and more") == std::optional<double>(4.0));
+  REQUIRE_FALSE(parse_number("3 cubes"));
 }
 
 TEST_CASE("unit_in_metres converts lengths; cells are marked as world units", "[interpreter][units]") {
