@@ -479,7 +479,7 @@ TEST_CASE("GET_MEMORY: counts, attributes and 'what are you doing'", "[interpret
   REQUIRE_THAT(f.last_said(), Catch::Contains("moving"));
 }
 
-TEST_CASE("PUT_MEMORY: tagging what the speaker looks at, then using the tag; rewards", "[interpreter][put_memory]") {
+TEST_CASE("PUT_MEMORY: tagging what the speaker looks at, then using the tag, and rewards", "[interpreter][put_memory]") {
   Fixture f;
   NodeId cube = f.object("cube", {8, 63, 8});
   f.object("tower", {-8, 63, -8});

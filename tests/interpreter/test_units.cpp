@@ -26,7 +26,7 @@ TEST_CASE("parse_number reads digits and number words", "[interpreter][units]") 
   REQUIRE_FALSE(parse_number("3 cubes"));
 }
 
-TEST_CASE("unit_in_metres converts lengths; cells are marked as world units", "[interpreter][units]") {
+TEST_CASE("unit_in_metres converts lengths and marks cells as world units", "[interpreter][units]") {
   REQUIRE(unit_in_metres("m") == 1.0);
   REQUIRE(unit_in_metres("Meters") == 1.0);
   REQUIRE(unit_in_metres("cm") == Approx(0.01));
