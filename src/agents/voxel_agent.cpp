@@ -363,9 +363,11 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     auto pb = sim::parse_block(block);
     if (!pb) return fail(ErrorCode::kNotFound, "I don't know the block '" + block + "'");
     Eigen::Vector3d near;
-    if (a.contains("reference_object")) {
-      auto objs = ic.resolve_reference_objects(a["reference_object"]);
-      if (!objs) return objs.error();
+    // Holes are found in the world, not in memory: a reference that memory cannot resolve
+    // ("that hole", "the hole") means the one where the speaker looks.
+    Result<std::vector<NodeId>> objs = fail(ErrorCode::kNotFound, "");
+    if (a.contains("reference_object")) objs = ic.resolve_reference_objects(a["reference_object"]);
+    if (objs) {
       auto p = ic.position_of(objs->front());
       if (!p) return p.error();
       near = *p;

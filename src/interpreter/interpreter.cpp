@@ -370,7 +370,17 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
       s.say.push_back(running ? "I am " + what + "." : "I was " + what + ".");
       return s;
     }
-    r = ic.query(filters, {});
+    // "what is that": the coreference is where the speaker looks; questions about things
+    // near a place are about physical objects (not the attention or location nodes there).
+    if (filters.value("contains_coreference", std::string()) == "yes") {
+      filters.erase("contains_coreference");
+      if (!filters.contains("selector"))
+        filters["selector"] = {{"location", {{"reference_object", {{"special_reference", "SPEAKER_LOOK"}}}}}};
+    }
+    std::vector<std::string> extra;
+    if (filters.contains("selector") && filters["selector"].is_object() && filters["selector"].contains("location"))
+      extra.push_back("_physical_object");
+    r = ic.query(filters, extra);
   } catch (const ParseError& e) {
     s.say.push_back(std::string("I didn't understand the question: ") + e.what());
     return s;

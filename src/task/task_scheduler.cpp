@@ -112,11 +112,14 @@ void TaskScheduler::step(AgentContext& ctx) {
       t->start(ctx);
       if (t->status() != TaskStatus::kRunning) continue;
     }
-    if (has_active_child(*this, *t)) continue;
+    // Conditions are checked even while a child runs: "follow the cow for 18 s" is a loop whose
+    // child is the walk, and the loop must end when the time is up.
     if (check(*t, ctx, t->remove_condition()) || check(*t, ctx, t->stop_condition())) {
       t->finish(ctx);
+      for (Task* c : children(t->id())) cancel(ctx, c->id());
       continue;
     }
+    if (has_active_child(*this, *t)) continue;
     if (is_terminal(t->status())) continue;
     t->step(ctx);
   }
