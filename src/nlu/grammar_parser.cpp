@@ -1215,7 +1215,44 @@ void shift_sentence(json& v, int index) {
 }  // namespace
 
 namespace detail {
-nlohmann::json grammar_parse(const std::vector<std::string>& tokens) { return Parser(tokens).run(); }
+nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
+  const std::size_t n = tokens.size();
+  auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
+  // "where are you" / "where am i": the location of the agent / the speaker.
+  if ((n == 3 || (n == 4 && tokens[3] == "now")) && tokens[0] == "where" &&
+      ((tokens[1] == "are" && tokens[2] == "you") || (tokens[1] == "am" && tokens[2] == "i"))) {
+    const char* who = tokens[2] == "you" ? "SELF" : "SPEAKER";
+    return {{"dialogue_type", "GET_MEMORY"},
+            {"filters", {{"output", {{"attribute", "LOCATION"}}},
+                         {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", {{"fixed_value", who}}}}})}}}};
+  }
+  // "... for N seconds / minutes": a time limit on a move or a dance.
+  static const std::set<std::string> kUnits = {"second", "seconds", "sec", "secs", "minute", "minutes", "min", "mins"};
+  static const std::set<std::string> kCounts = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+                                                "ten", "fifteen", "twenty", "thirty", "a"};
+  auto numeric = [&](const std::string& t) {
+    return !t.empty() && (std::all_of(t.begin(), t.end(), [](unsigned char c) { return std::isdigit(c) || c == '.'; }) ||
+                          kCounts.count(t));
+  };
+  if (n >= 4 && tokens[n - 3] == "for" && numeric(tokens[n - 2]) && kUnits.count(tokens[n - 1])) {
+    std::vector<std::string> head(tokens.begin(), tokens.end() - 3);
+    json lf = Parser(head).run();
+    if (lf.value("dialogue_type", "") == "HUMAN_GIVE_COMMAND" && lf["action_sequence"].size() == 1) {
+      json& act = lf["action_sequence"][0];
+      const std::string type = act.value("action_type", "");
+      if (type == "MOVE" || type == "DANCE") {
+        act["stop_condition"] = {
+            {"condition_type", "TIME"},
+            {"condition", {{"comparator", {{"comparison_type", "GREATER_THAN"},
+                                           {"input_left", {{"value_extractor", "NULL"}}},
+                                           {"input_right", {{"value_extractor", span(n - 2)}}},
+                                           {"comparison_measure", span(n - 1)}}}}}};
+        return lf;
+      }
+    }
+  }
+  return Parser(tokens).run();
+}
 
 nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
   json own = grammar_parse(tokens);
