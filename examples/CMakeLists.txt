@@ -16,3 +16,15 @@ foreach(entry ${DROIDLET_TUTORIALS})
     set_tests_properties("tutorial: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
   endif()
 endforeach()
+
+# The voxel-world example agent: a config file and chats on standard input.
+add_executable(voxel_agent voxel_agent/main.cpp)
+target_link_libraries(voxel_agent PRIVATE droidlet::droidlet)
+target_include_directories(voxel_agent PRIVATE ${PROJECT_SOURCE_DIR}/include)
+droidlet_set_warnings(voxel_agent)
+if(DROIDLET_BUILD_TESTS)
+  add_test(NAME "example: voxel agent destroys, undoes and restores"
+           COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:voxel_agent>
+                   -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/voxel_agent/voxel_agent.json
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/voxel_agent/smoke.cmake)
+endif()

@@ -33,6 +33,7 @@ void converse(agents::VoxelAgent& va, const std::string& chat) {
   Agent& a = va.agent();
   std::size_t said = a.said().size();
   a.push_chat(Chat{"you", chat, 0, 0, std::nullopt});
+  a.step();  // the chat is taken before waiting for the agent to settle
   a.run_until([](const Agent& ag) {
     return ag.idle() || (ag.controller() && ag.controller()->awaiting_response_from("you"));
   }, 3000);
