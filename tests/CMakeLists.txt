@@ -87,3 +87,14 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
                        PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+
+# Bad scenario files exit 2 with the JSON path of the problem; nothing runs.
+foreach(bad "unknown_block|world.blocks[0].block" "outside|world.blocks[0].at" "type|max_steps: expected integer"
+            "lf|events[0].logical_form.action_sequence[0].location.relative_direction")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 expect)
+  add_test(NAME "cli: run rejects a bad scenario (${name})"
+           COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:droidlet_cli> -DFILE=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenario_${name}.json
+                   "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_run_error.cmake)
+endforeach()

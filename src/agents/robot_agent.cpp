@@ -420,7 +420,7 @@ class RobotBackend : public scenario::Backend {
     try {
       dsl::parse_logical_form(lf);
     } catch (const ParseError& e) {
-      throw ConfigError(path, e.what());
+      throw scenario::nested_config_error(path, e.what());
     }
   }
 

@@ -386,6 +386,44 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     return r;
   });
 
+  reg.add("FREEBUILD", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    // "finish that": close the gaps of an object — every empty cell inside its bounding box
+    // with at least three of its six neighbours in the object gets the object's main block.
+    static const json kLooked = json::parse(
+        R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
+    json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
+    auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
+    if (!objs) return objs.error();
+    auto v = ic.memory().get<memory::VoxelObjectNode>(objs->front());
+    if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only finish block objects");
+    std::map<std::string, int> counts;
+    Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 20), hi = Eigen::Vector3i::Constant(-(1 << 20));
+    for (const auto& [c, b] : v->blocks) {
+      ++counts[b];
+      Eigen::Vector3i cell(c[0], c[1], c[2]);
+      lo = lo.cwiseMin(cell);
+      hi = hi.cwiseMax(cell);
+    }
+    std::string block = std::max_element(counts.begin(), counts.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
+    const VoxelView& view = view_of(ic);
+    BlockList edits;
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          Eigen::Vector3i c(x, y, z);
+          if (view.solid(c)) continue;
+          int n = 0;
+          for (const Eigen::Vector3i& d : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
+                                           Eigen::Vector3i(0, -1, 0), Eigen::Vector3i(0, 0, 1), Eigen::Vector3i(0, 0, -1)})
+            n += v->blocks.count({c.x() + d.x(), c.y() + d.y(), c.z() + d.z()}) ? 1 : 0;
+          if (n >= 3) edits.push_back({c, block});
+        }
+    if (edits.empty()) return fail(ErrorCode::kNotFound, "that looks finished to me.");
+    HandlerResult r;
+    r.tasks.push_back(std::make_shared<VoxelEditTask>("freebuild", std::move(edits)));
+    return r;
+  });
+
   reg.add("SPAWN", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     json filters = a.value("reference_object", json::object()).value("filters", json::object());
     auto tr = triples_of(filters);
@@ -562,7 +600,7 @@ class VoxelBackend : public scenario::Backend {
     try {
       dsl::parse_logical_form(lf);
     } catch (const ParseError& e) {
-      throw ConfigError(path, e.what());
+      throw scenario::nested_config_error(path, e.what());
     }
   }
 

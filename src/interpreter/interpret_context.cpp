@@ -295,6 +295,24 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
     return fail(ErrorCode::kInvalidArgument, std::string("I could not understand that: ") + e.what());
   }
   if (r.ids.empty()) return fail(ErrorCode::kNotFound, "I don't know what you're referring to");
+  // Without a selector a reference means one thing; when several match, the one nearest to
+  // where the speaker looks (else to the speaker) is meant, as droidlet's paper says.
+  if (r.ids.size() > 1 && !filters.contains("selector") && !opt.ignore_selector) {
+    auto look = speaker_look();
+    Eigen::Vector3d anchor = look ? *look : speaker_position();
+    NodeId best = r.ids.front();
+    double best_d = 1e300;
+    for (NodeId id : r.ids) {
+      auto p = position_of(id);
+      if (!p) continue;
+      double d = (*p - anchor).squaredNorm();
+      if (d < best_d) {
+        best_d = d;
+        best = id;
+      }
+    }
+    return std::vector<NodeId>{best};
+  }
   return r.ids;
 }
 
@@ -462,6 +480,31 @@ std::shared_ptr<task::Condition> InterpretContext::resolve_condition(const json&
           return task::compare(*l, cmp, *r, 1e-6);
         },
         fmt::format("{} {}", type, cmp_name));
+  }
+  if (type == "MEMORY") {
+    // memory_exists: the filters match something; memory_modified: what they match changed
+    // (added, removed or updated) since the condition was first checked.
+    json cond = c.value("condition", json::object());
+    const bool modified = cond.contains("memory_modified");
+    json f = modified ? cond["memory_modified"] : cond.value("memory_exists", json());
+    if (!f.is_object()) throw ParseError(json_path(path, "condition") + ": expected memory_exists or memory_modified filters");
+    memory::parse_filters(f, json_path(json_path(path, "condition"), modified ? "memory_modified" : "memory_exists"));
+    auto baseline = std::make_shared<std::optional<std::pair<std::vector<NodeId>, double>>>();
+    return task::make_condition(
+        [=](AgentContext& ctx) {
+          InterpretContext ic(ctx, *reg, speaker, "");
+          auto r = ic.query(f);
+          if (!modified) return !r.ids.empty();
+          double latest = 0;
+          for (NodeId id : r.ids)
+            if (auto n = ic.memory().get_node(id)) latest = std::max(latest, n->updated_time);
+          if (!*baseline) {
+            *baseline = std::make_pair(r.ids, latest);
+            return false;
+          }
+          return r.ids != (*baseline)->first || latest > (*baseline)->second;
+        },
+        modified ? "memory modified" : "memory exists");
   }
   auto custom = registry_.hooks.conditions.find(type);
   if (custom != registry_.hooks.conditions.end()) return custom->second(*this, c, path);

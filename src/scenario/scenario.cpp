@@ -109,6 +109,15 @@ Scenario load_scenario(const std::filesystem::path& file) {
   return s;
 }
 
+ConfigError nested_config_error(const std::string& path, const std::string& message) {
+  auto colon = message.find(": ");
+  if (colon != std::string::npos && colon > 0 && message.find(' ') > colon) {
+    std::string inner = message.substr(0, colon);
+    return ConfigError(inner[0] == '[' ? path + inner : json_path(path, inner), message.substr(colon + 2));
+  }
+  return ConfigError(path, message);
+}
+
 void register_backend(const std::string& agent, BackendFactory factory) {
   std::lock_guard lock(backends_mutex());
   backends()[agent] = std::move(factory);

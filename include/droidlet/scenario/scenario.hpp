@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/core/error.hpp"
 #include "droidlet/core/types.hpp"
 
 namespace droidlet {
@@ -81,6 +82,10 @@ class Backend {
     return lf;
   }
 };
+
+/// A ConfigError at `path` for a message that starts with a path inside that value
+/// ("action_sequence[0].location: ...", as the DSL reader writes them), joined into one path.
+ConfigError nested_config_error(const std::string& path, const std::string& message);
 
 /// Builds the backend of one agent kind; throws ConfigError for an invalid world.
 using BackendFactory = std::function<std::unique_ptr<Backend>(const Scenario& scenario)>;

@@ -1,0 +1,12 @@
+# `droidlet run FILE` must exit 2 with a one-line error naming EXPECT (a JSON path), and print no report.
+execute_process(COMMAND ${CMD} run ${FILE} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "expected exit 2, got ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+string(FIND "${err}" "${EXPECT}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "expected the error to name '${EXPECT}', got: ${err}")
+endif()
+if(NOT out STREQUAL "")
+  message(FATAL_ERROR "a report was printed for an invalid scenario: ${out}")
+endif()
