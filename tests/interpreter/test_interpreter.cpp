@@ -526,3 +526,37 @@ TEST_CASE("error paths are answered, never thrown", "[interpreter][errors]") {
   REQUIRE(f.agent.errors().empty());
   REQUIRE(f.agent.idle());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Ambiguity and memory conditions
+
+TEST_CASE("an ambiguous reference means the match nearest to where the speaker looks", "[interpreter][reference]") {
+  Fixture f;
+  f.object("cube", {10, 63, 0});
+  f.object("cube", {-10, 63, 0});
+  f.look_at({-9, 63, 1});
+  f.say("go to the cube", move_to_ref(named("cube")));
+  REQUIRE(f.call_names() == std::vector<std::string>{"move_to"});
+  REQUIRE(f.calls[0].at.x() < 0);
+  f.calls.clear();
+  f.look_at({11, 63, 1});
+  f.say("go to the cube", move_to_ref(named("cube")));
+  REQUIRE(f.calls.at(0).at.x() > 0);
+}
+
+TEST_CASE("MEMORY conditions: memory_exists holds once something matches", "[interpreter][conditions]") {
+  Fixture f;
+  f.move_steps = 1000;
+  json cond = {{"condition_type", "MEMORY"},
+               {"condition", {{"memory_exists", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "pig"}}}}}}}}};
+  json lf = cmd({{"action_type", "MOVE"}, {"location", {{"reference_object", special("SPEAKER")}}}, {"stop_condition", cond}});
+  f.say("follow me until there is a pig", lf, 10);
+  REQUIRE(f.task_named("move"));
+  REQUIRE(f.task_named("move")->status() == task::TaskStatus::kRunning);
+  f.object("pig", {3, 63, 3});
+  f.agent.run(3);
+  REQUIRE(f.task_named("move")->status() == task::TaskStatus::kFinished);
+  json bad = cmd({{"action_type", "MOVE"}, {"stop_condition", {{"condition_type", "MEMORY"}, {"condition", {{"memory_existz", 1}}}}}});
+  f.say("follow me until", bad);
+  REQUIRE_THAT(f.last_said(), Catch::Contains("expected memory_exists or memory_modified"));
+}
