@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "agents/assembly.hpp"
 #include "agents/voxel_writer.hpp"
 #include "droidlet/agents/voxel_tasks.hpp"
 #include "droidlet/core/agent.hpp"
@@ -35,17 +36,9 @@ using nlohmann::json;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-std::string leaf(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number()) return j.dump();
-  if (j.is_object() && j.contains("fixed_value")) return leaf(j["fixed_value"]);
-  return "";
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
+using interpreter::leaf_text;
+std::string leaf(const json& j) { return leaf_text(j); }
+std::string lower(const std::string& s) { return interpreter::lower_case(s); }
 
 Eigen::Vector3i to_cell(const Eigen::Vector3d& p) {
   return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z()))};
@@ -508,32 +501,7 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_voxel_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
-  std::weak_ptr<memory::SqliteMemory> mem = I.memory;
-  I.dialogue->set_chat_recorder([mem](AgentContext& ctx, const Chat& c) {
-    if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
-  });
-  interpreter::install_handlers(*I.dialogue, I.actions);
-  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
-  I.dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
-    return parser->parse(text, history);
-  });
-  I.agent->set_controller(I.dialogue);
-  // Every task is mirrored in memory, so "what are you doing" is a memory query.
-  I.agent->tasks().add_listener([mem](AgentContext& ctx, const task::Task& t) {
-    auto m = mem.lock();
-    if (!m) return;
-    memory::TaskNode n;
-    n.task_id = static_cast<std::int64_t>(t.id());
-    n.name = t.name();
-    n.priority = t.priority();
-    n.status = task::to_string(t.status());
-    n.run_count = static_cast<std::int64_t>(t.run_count());
-    n.parent = t.parent() ? m->task_node(static_cast<std::int64_t>(t.parent())) : 0;
-    n.created_step = static_cast<std::int64_t>(t.created_step());
-    n.finished_step = task::is_terminal(t.status()) ? static_cast<std::int64_t>(t.ended_step()) : -1;
-    m->set_time(ctx.now());
-    m->upsert_task(n);
-  });
+  wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
 }
 
 VoxelAgent::~VoxelAgent() = default;
@@ -597,11 +565,7 @@ class VoxelBackend : public scenario::Backend {
     return interpreter::text_leaves(lf, chat, false);
   }
   void validate_logical_form(const json& lf, const std::string& path) const override {
-    try {
-      dsl::parse_logical_form(lf);
-    } catch (const ParseError& e) {
-      throw scenario::nested_config_error(path, e.what());
-    }
+    check_scenario_logical_form(lf, path);
   }
 
  private:

@@ -17,6 +17,18 @@ namespace droidlet::interpreter {
 using memory::NodeId;
 using nlohmann::json;
 
+std::string leaf_text(const json& j) {
+  if (j.is_string()) return j.get<std::string>();
+  if (j.is_number()) return j.dump();
+  if (j.is_object() && j.contains("fixed_value")) return leaf_text(j["fixed_value"]);
+  return "";
+}
+
+std::string lower_case(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Small parsers
 
@@ -82,12 +94,6 @@ std::optional<Eigen::Vector3d> direction_vector(const std::string& d, double yaw
 }
 
 namespace {
-std::string leaf_text(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number()) return j.dump();
-  if (j.is_object() && j.contains("fixed_value")) return leaf_text(j["fixed_value"]);
-  return "";
-}
 
 std::vector<double> numbers_in(const std::string& text) {
   std::vector<double> out;

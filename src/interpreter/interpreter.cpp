@@ -28,17 +28,8 @@ using nlohmann::json;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-std::string leaf(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_number()) return j.dump();
-  if (j.is_object() && j.contains("fixed_value")) return leaf(j["fixed_value"]);
-  return "";
-}
-
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
+std::string leaf(const json& j) { return leaf_text(j); }
+std::string lower(const std::string& s) { return lower_case(s); }
 
 std::string fmt_number(double v) {
   if (std::abs(v - std::round(v)) < 1e-6) return fmt::format("{}", static_cast<long long>(std::llround(v)));

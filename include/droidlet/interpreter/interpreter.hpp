@@ -147,6 +147,10 @@ class InterpretContext {
   std::string chat_;
 };
 
+/// The text of a leaf of a text-form logical form (a string, a number, or a wrapped fixed value).
+std::string leaf_text(const nlohmann::json& leaf);
+/// ASCII lower case.
+std::string lower_case(std::string text);
 /// Metres per unit name ("m", "meters", "cm", "feet", "inches", "yards", "steps", "blocks").
 std::optional<double> unit_in_metres(const std::string& unit);
 /// A number in text ("3", "-2.5", "three", "a dozen"), or nullopt.

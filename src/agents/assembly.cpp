@@ -1,0 +1,51 @@
+// Assembly steps shared by the example agents.
+#include "agents/assembly.hpp"
+
+#include "droidlet/core/agent.hpp"
+#include "droidlet/dsl/logical_form.hpp"
+#include "droidlet/memory/nodes.hpp"
+#include "droidlet/nlu/semantic_parser.hpp"
+#include "droidlet/scenario/scenario.hpp"
+#include "droidlet/task/task_scheduler.hpp"
+
+namespace droidlet::agents {
+
+void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManager>& dialogue,
+                     const std::shared_ptr<interpreter::ActionRegistry>& actions,
+                     const std::shared_ptr<memory::Memory>& memory) {
+  std::weak_ptr<memory::Memory> mem = memory;
+  dialogue->set_chat_recorder([mem](AgentContext& ctx, const Chat& c) {
+    if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
+  });
+  interpreter::install_handlers(*dialogue, actions);
+  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
+  dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
+    return parser->parse(text, history);
+  });
+  agent.set_controller(dialogue);
+  agent.tasks().add_listener([mem](AgentContext& ctx, const task::Task& t) {
+    auto m = mem.lock();
+    if (!m) return;
+    memory::TaskNode n;
+    n.task_id = static_cast<std::int64_t>(t.id());
+    n.name = t.name();
+    n.priority = t.priority();
+    n.status = task::to_string(t.status());
+    n.run_count = static_cast<std::int64_t>(t.run_count());
+    n.parent = t.parent() ? m->task_node(static_cast<std::int64_t>(t.parent())) : 0;
+    n.created_step = static_cast<std::int64_t>(t.created_step());
+    n.finished_step = task::is_terminal(t.status()) ? static_cast<std::int64_t>(t.ended_step()) : -1;
+    m->set_time(ctx.now());
+    m->upsert_task(n);
+  });
+}
+
+void check_scenario_logical_form(const nlohmann::json& lf, const std::string& path) {
+  try {
+    dsl::parse_logical_form(lf);
+  } catch (const ParseError& e) {
+    throw scenario::nested_config_error(path, e.what());
+  }
+}
+
+}  // namespace droidlet::agents

@@ -1,0 +1,29 @@
+#pragma once
+// Assembly steps every example agent shares: the controller with the interpreter's handlers and
+// the grammar parser, chats and tasks mirrored in memory, scenario logical-form checks.
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/interpreter/interpreter.hpp"
+
+namespace droidlet {
+class Agent;
+}
+
+namespace droidlet::agents {
+
+/// Makes `dialogue` the agent's controller: interpreter handlers for `actions`, the grammar
+/// parser for chats without a logical form, every chat recorded in `memory`, and every task
+/// mirrored there (so "what are you doing" is a memory query).
+void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManager>& dialogue,
+                     const std::shared_ptr<interpreter::ActionRegistry>& actions,
+                     const std::shared_ptr<memory::Memory>& memory);
+
+/// Checks a scenario's logical form with the DSL reader; throws ConfigError at `path` + the
+/// path inside the form.
+void check_scenario_logical_form(const nlohmann::json& lf, const std::string& path);
+
+}  // namespace droidlet::agents
