@@ -16,3 +16,22 @@ foreach(entry ${DROIDLET_TUTORIALS})
     set_tests_properties("tutorial: ${name}" PROPERTIES PASS_REGULAR_EXPRESSION "${expect}")
   endif()
 endforeach()
+
+# The robot example agents: a world JSON file on the command line, chats from stdin or --chat.
+foreach(robot locobot habitat)
+  add_executable(${robot}_agent ${robot}_agent/main.cpp)
+  target_link_libraries(${robot}_agent PRIVATE droidlet::droidlet)
+  droidlet_set_warnings(${robot}_agent)
+endforeach()
+if(DROIDLET_BUILD_TESTS)
+  add_test(NAME "example: locobot_agent answers and moves"
+           COMMAND locobot_agent ${CMAKE_CURRENT_SOURCE_DIR}/locobot_agent/config/world.json
+                   --chat "what colour is the chair" --chat "go forward 2 meters")
+  set_tests_properties("example: locobot_agent answers and moves" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "agent: [^\n]*red.*\\[idle\\] at \\(0\\.00, 2\\.00\\)")
+  add_test(NAME "example: habitat_agent answers and moves"
+           COMMAND habitat_agent ${CMAKE_CURRENT_SOURCE_DIR}/habitat_agent/config/world.json
+                   --chat "what colour is the vase" --chat "turn left 90 degrees")
+  set_tests_properties("example: habitat_agent answers and moves" PROPERTIES
+                       PASS_REGULAR_EXPRESSION "agent: [^\n]*white.*\\[idle\\] at \\(2\\.00, 1\\.00\\) yaw 1\\.57")
+endif()

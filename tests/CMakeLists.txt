@@ -84,6 +84,21 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME "scenarios: own voxel expectations pass the self-test"
            COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
                    -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/voxel -DSELF_TEST=ON -P ${run_scenarios})
+  add_test(NAME "scenarios: shared locobot scenarios"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   "-DSCEN_DIR=@SHARED@/scenarios/locobot" -DDROIDLET=$<TARGET_FILE:droidlet_cli> -DJOBS=2
+                   -P ${run_scenarios})
+  foreach(robot locobot habitat)
+    add_test(NAME "scenarios: own ${robot} scenarios"
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                     -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${robot} -DDROIDLET=$<TARGET_FILE:droidlet_cli> -DJOBS=2
+                     -P ${run_scenarios})
+    add_test(NAME "scenarios: own ${robot} expectations pass the self-test"
+             COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                     -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${robot} -DSELF_TEST=ON -P ${run_scenarios})
+  endforeach()
   set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
+                       "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
+                       "scenarios: own habitat scenarios"
                        PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()

@@ -17,7 +17,10 @@
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
+#include "droidlet/perception/dedup.hpp"
+#include "droidlet/perception/detectors.hpp"
 #include "droidlet/perception/perception_module.hpp"
+#include "droidlet/core/component.hpp"
 #include "droidlet/scenario/scenario.hpp"
 #include "droidlet/sim/robot_world.hpp"
 #include "droidlet/task/control.hpp"
@@ -72,14 +75,118 @@ class GroundTruthPerception : public perception::PerceptionModule {
   std::shared_ptr<const sim::RobotWorld> world_;
 };
 
+// Camera perception (scenario "camera"): only what the segmentation-channel detector finds in
+// the rendered frame. The world supplies what Habitat's semantic annotations would (instance id
+// -> name and tags, a person's gaze); positions come from depth and colours from the RGB.
+class CameraPerception : public perception::PerceptionModule {
+ public:
+  explicit CameraPerception(std::shared_ptr<const sim::RobotWorld> world)
+      : PerceptionModule("camera_perception"), world_(std::move(world)), detector_(ComponentArgs{}, {}) {}
+
+ protected:
+  perception::PerceptionOutput on_perceive(const perception::PerceptionContext& ctx) override {
+    perception::PerceptionOutput out;
+    out.self = ctx.observation.self;
+    if (!ctx.observation.rgbd) return out;
+    json labels = json::object();
+    std::unordered_map<std::int64_t, const sim::RobotObject*> objects;
+    std::unordered_map<std::int64_t, const sim::RobotHuman*> humans;
+    for (const auto& o : world_->objects()) {
+      labels[std::to_string(o.id)] = o.name;
+      objects[o.id] = &o;
+    }
+    for (const auto& h : world_->humans()) {
+      labels[std::to_string(h.id)] = h.name;
+      humans[h.id] = &h;
+    }
+    for (auto& d : detector_.detect(*ctx.observation.rgbd, labels)) {
+      if (auto h = humans.find(d.source_id); h != humans.end()) {
+        EntityState e;
+        e.kind = "human";
+        e.name = h->second->name;
+        e.eid = h->second->id;
+        e.position = Eigen::Vector3d(d.position.x(), 0, d.position.z());
+        e.yaw = h->second->yaw;
+        e.look_target = h->second->look_at ? *h->second->look_at
+                                            : e.position + Eigen::Vector3d(0, 1.5, 0) + 3.0 * forward_of(h->second->yaw);
+        out.entities.push_back(std::move(e));
+      } else if (auto o = objects.find(d.source_id); o != objects.end()) {
+        if (world_->agent().holding && *world_->agent().holding == o->second->id) continue;  // in the gripper
+        d.tags = o->second->tags;
+        if (o->second->graspable) d.tags.push_back("_graspable");
+        d.source_id = -1;  // identity is the writer's de-duplication, not the simulator's id
+        out.objects.push_back(std::move(d));
+      }  // walls, obstacles and scene parts are not objects
+    }
+    return out;
+  }
+
+ private:
+  std::shared_ptr<const sim::RobotWorld> world_;
+  perception::SegmentationDetector detector_;
+};
+
 // Commits robot perception: detected objects keyed by source id, humans with attention, self.
 class RobotMemoryWriter : public perception::OutputWriter {
+ public:
+  /// `dedup`: detections carry no identity (camera mode); the matcher decides new or known.
+  explicit RobotMemoryWriter(bool dedup = false) : dedup_(dedup), matcher_(match_config()) {}
+
  protected:
+  static perception::MatchConfig match_config() {
+    perception::MatchConfig c;
+    c.max_distance = 0.6;  // partial views shift an object's centroid by up to half its size
+    c.max_height_difference = 0.5;
+    return c;
+  }
+
+  void commit_deduplicated(memory::Memory& m, const perception::PerceptionOutput& out) {
+    auto decisions = matcher_.match_frame(out.objects, known_);
+    for (std::size_t i = 0; i < out.objects.size(); ++i) {
+      const auto& o = out.objects[i];
+      const auto& dec = decisions[i];
+      if (dec.is_new) {
+        memory::DetectedObjectNode d;
+        d.label = o.label;
+        d.colour = o.colour;
+        d.properties = o.properties;
+        d.position = o.position;
+        d.bounds = o.bounds;
+        NodeId id = m.add(d);
+        m.tag(id, "_physical_object");
+        for (const auto& t : o.tags) m.tag(id, t);
+        perception::KnownObject k;
+        k.id = static_cast<std::int64_t>(id);
+        k.percept = o;
+        known_.push_back(std::move(k));
+        continue;
+      }
+      auto k = std::find_if(known_.begin(), known_.end(), [&](const perception::KnownObject& x) { return x.id == dec.id; });
+      if (k == known_.end()) continue;
+      // Later views win over a running average: the closest, fullest view is usually the newest.
+      double w = 1.0 / std::min(k->views + 1, 3);
+      Eigen::Vector3d merged = (1 - w) * k->percept.position + w * o.position;
+      ++k->views;
+      if ((merged - k->percept.position).squaredNorm() > 1e-10) {
+        k->percept.position = merged;
+        if (auto n = m.get_node(static_cast<NodeId>(k->id))) {
+          n->position = merged;
+          if (o.bounds) n->bounds = o.bounds;
+          m.update_node(*n);
+        }
+      } else {
+        m.attend(static_cast<NodeId>(k->id));
+      }
+    }
+  }
+
   void on_commit(AgentContext& ctx, const perception::PerceptionOutput& out) override {
     memory::Memory& m = ctx.memory();
     m.set_time(ctx.now());
     m.transaction([&] {
+      if (dedup_) commit_deduplicated(m, out);
       for (const auto& o : out.objects) {
+        if (dedup_) break;
         auto key = o.source_id >= 0 ? o.source_id : static_cast<std::int64_t>(std::hash<std::string>{}(o.label));
         auto it = objects_.find(key);
         if (it == objects_.end()) {
@@ -152,6 +259,9 @@ class RobotMemoryWriter : public perception::OutputWriter {
   }
 
  private:
+  bool dedup_ = false;
+  perception::ObjectMatcher matcher_;
+  std::vector<perception::KnownObject> known_;
   std::unordered_map<std::int64_t, std::pair<NodeId, Eigen::Vector3d>> objects_;
   std::unordered_map<std::string, std::pair<NodeId, Eigen::Vector3d>> humans_;
   std::unordered_map<std::string, Eigen::Vector3d> looks_;
@@ -332,8 +442,12 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   lowlevel::RobotSimMover::Config bc;
   bc.step_world = true;
   I.agent->set_mover(std::make_shared<lowlevel::RobotSimMover>(I.world, bc));
-  I.agent->add_perception(std::make_shared<GroundTruthPerception>(I.world));
-  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>());
+  const bool camera = I.world->perception() == sim::PerceptionMode::kCamera;
+  if (camera)
+    I.agent->add_perception(std::make_shared<CameraPerception>(I.world));
+  else
+    I.agent->add_perception(std::make_shared<GroundTruthPerception>(I.world));
+  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>(camera));
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_robot_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
