@@ -36,6 +36,8 @@ using nlohmann::json;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Marks the percept of the object in the gripper (camera mode): it updates, never creates.
+constexpr const char* kHeldTag = "_held";
 
 // Ground-truth perception: every object and human as if perceived (scenario "ground_truth").
 class GroundTruthPerception : public perception::PerceptionModule {
@@ -111,12 +113,23 @@ class CameraPerception : public perception::PerceptionModule {
                                             : e.position + Eigen::Vector3d(0, 1.5, 0) + 3.0 * forward_of(h->second->yaw);
         out.entities.push_back(std::move(e));
       } else if (auto o = objects.find(d.source_id); o != objects.end()) {
-        if (world_->agent().holding && *world_->agent().holding == o->second->id) continue;  // in the gripper
+        if (world_->agent().holding && *world_->agent().holding == o->second->id) continue;  // reported below
         d.tags = o->second->tags;
         if (o->second->graspable) d.tags.push_back("_graspable");
         d.source_id = -1;  // identity is the writer's de-duplication, not the simulator's id
         out.objects.push_back(std::move(d));
       }  // walls, obstacles and scene parts are not objects
+    }
+    // What the gripper holds is known by proprioception, not sight: it moves with the robot.
+    if (const auto held = world_->agent().holding) {
+      for (const auto& o : world_->objects()) {
+        if (o.id != *held) continue;
+        perception::ObjectPercept p;
+        p.label = o.name;
+        p.position = o.at;
+        p.tags = {kHeldTag};
+        out.objects.push_back(std::move(p));
+      }
     }
     return out;
   }
@@ -141,9 +154,30 @@ class RobotMemoryWriter : public perception::OutputWriter {
   }
 
   void commit_deduplicated(memory::Memory& m, const perception::PerceptionOutput& out) {
-    auto decisions = matcher_.match_frame(out.objects, known_);
-    for (std::size_t i = 0; i < out.objects.size(); ++i) {
-      const auto& o = out.objects[i];
+    std::vector<perception::ObjectPercept> seen;
+    for (const auto& o : out.objects) {
+      bool held = std::find(o.tags.begin(), o.tags.end(), kHeldTag) != o.tags.end();
+      if (!held) {
+        seen.push_back(o);
+        continue;
+      }
+      // The held object is the known one of that label nearest to the gripper; it jumps there.
+      perception::KnownObject* best = nullptr;
+      for (auto& k : known_)
+        if (k.percept.label == o.label &&
+            (!best || perception::horizontal_distance(k.percept.position, o.position) <
+                          perception::horizontal_distance(best->percept.position, o.position)))
+          best = &k;
+      if (!best || (best->percept.position - o.position).squaredNorm() < 1e-10) continue;
+      best->percept.position = o.position;
+      if (auto n = m.get_node(static_cast<NodeId>(best->id))) {
+        n->position = o.position;
+        m.update_node(*n);
+      }
+    }
+    auto decisions = matcher_.match_frame(seen, known_);
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      const auto& o = seen[i];
       const auto& dec = decisions[i];
       if (dec.is_new) {
         memory::DetectedObjectNode d;

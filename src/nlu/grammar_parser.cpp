@@ -52,7 +52,8 @@ const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven
                             "eighty", "ninety", "hundred", "dozen"};
 const Words kVagueCounts = {"few", "several", "many", "some", "couple"};
 const Words kUnits = {"steps", "step", "blocks", "block", "meters", "meter", "metres", "metre", "spaces", "space",
-                      "feet", "foot", "squares", "square", "units", "unit", "m", "tile", "tiles"};
+                      "feet", "foot", "squares", "square", "units", "unit", "m", "tile", "tiles", "cm",
+                      "centimeters", "centimeter", "centimetres", "centimetre", "inches", "inch", "yards", "yard"};
 const Words kDemonstratives = {"that", "this", "those", "these", "it", "them"};
 // Words that never sit inside an object description: they mark chit-chat, not commands.
 const Words kChatWords = {"me", "i", "he", "she", "her", "him", "his", "they", "we", "us", "our", "their", "my",
