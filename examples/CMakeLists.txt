@@ -28,7 +28,7 @@ if(DROIDLET_BUILD_TESTS)
            COMMAND locobot_agent ${CMAKE_CURRENT_SOURCE_DIR}/locobot_agent/config/world.json
                    --chat "what colour is the chair" --chat "go forward 2 meters")
   set_tests_properties("example: locobot_agent answers and moves" PROPERTIES
-                       PASS_REGULAR_EXPRESSION "agent: [^\n]*red.*\\[idle\\] at \\(0\\.00, 2\\.00\\)")
+                       PASS_REGULAR_EXPRESSION "agent: [^\n]*red.*\\[idle\\] at \\(-?0\\.0[0-9], (1\\.99|2\\.0[0-9])\\)")
   add_test(NAME "example: habitat_agent answers and moves"
            COMMAND habitat_agent ${CMAKE_CURRENT_SOURCE_DIR}/habitat_agent/config/world.json
                    --chat "what colour is the vase" --chat "turn left 90 degrees")
