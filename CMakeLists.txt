@@ -70,12 +70,16 @@ if(DROIDLET_BUILD_CLI)
   droidlet_precompile(droidlet_cli)
 endif()
 
+# Testing is enabled before the examples so that their smoke tests (and the tutorials') register.
+if(DROIDLET_BUILD_TESTS)
+  enable_testing()
+endif()
+
 if(DROIDLET_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 
 if(DROIDLET_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 
