@@ -83,7 +83,7 @@ class GroundTruthPerception : public perception::PerceptionModule {
 class CameraPerception : public perception::PerceptionModule {
  public:
   explicit CameraPerception(std::shared_ptr<const sim::RobotWorld> world)
-      : PerceptionModule("camera_perception"), world_(std::move(world)), detector_(ComponentArgs{}, {}) {}
+      : PerceptionModule("camera_perception"), world_(std::move(world)), detector_(detector_args(), {}) {}
 
  protected:
   perception::PerceptionOutput on_perceive(const perception::PerceptionContext& ctx) override {
@@ -135,6 +135,14 @@ class CameraPerception : public perception::PerceptionModule {
   }
 
  private:
+  static ComponentArgs detector_args() {
+    ComponentArgs a;
+    a.type = "perception/segmentation";
+    a.name = "segmentation";
+    a.logger = Logger("perception.segmentation");
+    return a;
+  }
+
   std::shared_ptr<const sim::RobotWorld> world_;
   perception::SegmentationDetector detector_;
 };
