@@ -2,6 +2,8 @@
 // assembly, and the scenario backends.
 #include "droidlet/agents/robot_agent.hpp"
 
+#include "agents/assembly.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,7 +19,10 @@
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
+#include "droidlet/perception/dedup.hpp"
+#include "droidlet/perception/detectors.hpp"
 #include "droidlet/perception/perception_module.hpp"
+#include "droidlet/core/component.hpp"
 #include "droidlet/scenario/scenario.hpp"
 #include "droidlet/sim/robot_world.hpp"
 #include "droidlet/task/control.hpp"
@@ -33,6 +38,8 @@ using nlohmann::json;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Marks the percept of the object in the gripper (camera mode): it updates, never creates.
+constexpr const char* kHeldTag = "_held";
 
 // Ground-truth perception: every object and human as if perceived (scenario "ground_truth").
 class GroundTruthPerception : public perception::PerceptionModule {
@@ -72,14 +79,158 @@ class GroundTruthPerception : public perception::PerceptionModule {
   std::shared_ptr<const sim::RobotWorld> world_;
 };
 
+// Camera perception (scenario "camera"): only what the segmentation-channel detector finds in
+// the rendered frame. The world supplies what Habitat's semantic annotations would (instance id
+// -> name and tags, a person's gaze); positions come from depth and colours from the RGB.
+class CameraPerception : public perception::PerceptionModule {
+ public:
+  explicit CameraPerception(std::shared_ptr<const sim::RobotWorld> world)
+      : PerceptionModule("camera_perception"), world_(std::move(world)), detector_(detector_args(), {}) {}
+
+ protected:
+  perception::PerceptionOutput on_perceive(const perception::PerceptionContext& ctx) override {
+    perception::PerceptionOutput out;
+    out.self = ctx.observation.self;
+    if (!ctx.observation.rgbd) return out;
+    json labels = json::object();
+    std::unordered_map<std::int64_t, const sim::RobotObject*> objects;
+    std::unordered_map<std::int64_t, const sim::RobotHuman*> humans;
+    for (const auto& o : world_->objects()) {
+      labels[std::to_string(o.id)] = o.name;
+      objects[o.id] = &o;
+    }
+    for (const auto& h : world_->humans()) {
+      labels[std::to_string(h.id)] = h.name;
+      humans[h.id] = &h;
+    }
+    for (auto& d : detector_.detect(*ctx.observation.rgbd, labels)) {
+      if (auto h = humans.find(d.source_id); h != humans.end()) {
+        EntityState e;
+        e.kind = "human";
+        e.name = h->second->name;
+        e.eid = h->second->id;
+        e.position = Eigen::Vector3d(d.position.x(), 0, d.position.z());
+        e.yaw = h->second->yaw;
+        e.look_target = h->second->look_at ? *h->second->look_at
+                                            : e.position + Eigen::Vector3d(0, 1.5, 0) + 3.0 * forward_of(h->second->yaw);
+        out.entities.push_back(std::move(e));
+      } else if (auto o = objects.find(d.source_id); o != objects.end()) {
+        if (world_->agent().holding && *world_->agent().holding == o->second->id) continue;  // reported below
+        d.tags = o->second->tags;
+        if (o->second->graspable) d.tags.push_back("_graspable");
+        d.source_id = -1;  // identity is the writer's de-duplication, not the simulator's id
+        out.objects.push_back(std::move(d));
+      }  // walls, obstacles and scene parts are not objects
+    }
+    // What the gripper holds is known by proprioception, not sight: it moves with the robot.
+    if (const auto held = world_->agent().holding) {
+      for (const auto& o : world_->objects()) {
+        if (o.id != *held) continue;
+        perception::ObjectPercept p;
+        p.label = o.name;
+        p.position = o.at;
+        p.tags = {kHeldTag};
+        out.objects.push_back(std::move(p));
+      }
+    }
+    return out;
+  }
+
+ private:
+  static ComponentArgs detector_args() {
+    ComponentArgs a;
+    a.type = "perception/segmentation";
+    a.name = "segmentation";
+    a.logger = Logger("perception.segmentation");
+    return a;
+  }
+
+  std::shared_ptr<const sim::RobotWorld> world_;
+  perception::SegmentationDetector detector_;
+};
+
 // Commits robot perception: detected objects keyed by source id, humans with attention, self.
 class RobotMemoryWriter : public perception::OutputWriter {
+ public:
+  /// `dedup`: detections carry no identity (camera mode); the matcher decides new or known.
+  explicit RobotMemoryWriter(bool dedup = false) : dedup_(dedup), matcher_(match_config()) {}
+
  protected:
+  static perception::MatchConfig match_config() {
+    perception::MatchConfig c;
+    c.max_distance = 0.6;  // partial views shift an object's centroid by up to half its size
+    c.max_height_difference = 0.5;
+    return c;
+  }
+
+  void commit_deduplicated(memory::Memory& m, const perception::PerceptionOutput& out) {
+    std::vector<perception::ObjectPercept> seen;
+    for (const auto& o : out.objects) {
+      bool held = std::find(o.tags.begin(), o.tags.end(), kHeldTag) != o.tags.end();
+      if (!held) {
+        seen.push_back(o);
+        continue;
+      }
+      // The held object is the known one of that label nearest to the gripper; it jumps there.
+      perception::KnownObject* best = nullptr;
+      for (auto& k : known_)
+        if (k.percept.label == o.label &&
+            (!best || perception::horizontal_distance(k.percept.position, o.position) <
+                          perception::horizontal_distance(best->percept.position, o.position)))
+          best = &k;
+      if (!best || (best->percept.position - o.position).squaredNorm() < 1e-10) continue;
+      best->percept.position = o.position;
+      if (auto n = m.get_node(static_cast<NodeId>(best->id))) {
+        n->position = o.position;
+        m.update_node(*n);
+      }
+    }
+    auto decisions = matcher_.match_frame(seen, known_);
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      const auto& o = seen[i];
+      const auto& dec = decisions[i];
+      if (dec.is_new) {
+        memory::DetectedObjectNode d;
+        d.label = o.label;
+        d.colour = o.colour;
+        d.properties = o.properties;
+        d.position = o.position;
+        d.bounds = o.bounds;
+        NodeId id = m.add(d);
+        m.tag(id, "_physical_object");
+        for (const auto& t : o.tags) m.tag(id, t);
+        perception::KnownObject k;
+        k.id = static_cast<std::int64_t>(id);
+        k.percept = o;
+        known_.push_back(std::move(k));
+        continue;
+      }
+      auto k = std::find_if(known_.begin(), known_.end(), [&](const perception::KnownObject& x) { return x.id == dec.id; });
+      if (k == known_.end()) continue;
+      // Later views win over a running average: the closest, fullest view is usually the newest.
+      double w = 1.0 / std::min(k->views + 1, 3);
+      Eigen::Vector3d merged = (1 - w) * k->percept.position + w * o.position;
+      ++k->views;
+      if ((merged - k->percept.position).squaredNorm() > 1e-10) {
+        k->percept.position = merged;
+        if (auto n = m.get_node(static_cast<NodeId>(k->id))) {
+          n->position = merged;
+          if (o.bounds) n->bounds = o.bounds;
+          m.update_node(*n);
+        }
+      } else {
+        m.attend(static_cast<NodeId>(k->id));
+      }
+    }
+  }
+
   void on_commit(AgentContext& ctx, const perception::PerceptionOutput& out) override {
     memory::Memory& m = ctx.memory();
     m.set_time(ctx.now());
     m.transaction([&] {
+      if (dedup_) commit_deduplicated(m, out);
       for (const auto& o : out.objects) {
+        if (dedup_) break;
         auto key = o.source_id >= 0 ? o.source_id : static_cast<std::int64_t>(std::hash<std::string>{}(o.label));
         auto it = objects_.find(key);
         if (it == objects_.end()) {
@@ -152,6 +303,9 @@ class RobotMemoryWriter : public perception::OutputWriter {
   }
 
  private:
+  bool dedup_ = false;
+  perception::ObjectMatcher matcher_;
+  std::vector<perception::KnownObject> known_;
   std::unordered_map<std::int64_t, std::pair<NodeId, Eigen::Vector3d>> objects_;
   std::unordered_map<std::string, std::pair<NodeId, Eigen::Vector3d>> humans_;
   std::unordered_map<std::string, Eigen::Vector3d> looks_;
@@ -332,36 +486,16 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   lowlevel::RobotSimMover::Config bc;
   bc.step_world = true;
   I.agent->set_mover(std::make_shared<lowlevel::RobotSimMover>(I.world, bc));
-  I.agent->add_perception(std::make_shared<GroundTruthPerception>(I.world));
-  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>());
+  const bool camera = I.world->perception() == sim::PerceptionMode::kCamera;
+  if (camera)
+    I.agent->add_perception(std::make_shared<CameraPerception>(I.world));
+  else
+    I.agent->add_perception(std::make_shared<GroundTruthPerception>(I.world));
+  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>(camera));
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_robot_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
-  std::weak_ptr<memory::SqliteMemory> mem = I.memory;
-  I.dialogue->set_chat_recorder([mem](AgentContext& ctx, const Chat& c) {
-    if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
-  });
-  interpreter::install_handlers(*I.dialogue, I.actions);
-  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
-  I.dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
-    return parser->parse(text, history);
-  });
-  I.agent->set_controller(I.dialogue);
-  I.agent->tasks().add_listener([mem](AgentContext& ctx, const task::Task& t) {
-    auto m = mem.lock();
-    if (!m) return;
-    memory::TaskNode n;
-    n.task_id = static_cast<std::int64_t>(t.id());
-    n.name = t.name();
-    n.priority = t.priority();
-    n.status = task::to_string(t.status());
-    n.run_count = static_cast<std::int64_t>(t.run_count());
-    n.parent = t.parent() ? m->task_node(static_cast<std::int64_t>(t.parent())) : 0;
-    n.created_step = static_cast<std::int64_t>(t.created_step());
-    n.finished_step = task::is_terminal(t.status()) ? static_cast<std::int64_t>(t.ended_step()) : -1;
-    m->set_time(ctx.now());
-    m->upsert_task(n);
-  });
+  wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
 }
 
 RobotAgent::~RobotAgent() = default;
@@ -417,11 +551,7 @@ class RobotBackend : public scenario::Backend {
     return interpreter::text_leaves(lf, chat, false);
   }
   void validate_logical_form(const json& lf, const std::string& path) const override {
-    try {
-      dsl::parse_logical_form(lf);
-    } catch (const ParseError& e) {
-      throw scenario::nested_config_error(path, e.what());
-    }
+    check_scenario_logical_form(lf, path);
   }
 
  private:
