@@ -13,7 +13,7 @@ option(DROIDLET_INSTALL "Generate install rules" ON)
 # the system interpreter (Debian's, which has python3-pytest and numpy) over a PATH one.
 set(Python3_FIND_UNVERSIONED_NAMES FIRST)
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the bindings are built for")
 endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)

@@ -8,13 +8,14 @@ set_target_properties(droidlet_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python
   # Find libdroidlet next to the module in the build tree and under lib/ once installed.
   BUILD_RPATH "${PROJECT_BINARY_DIR}/lib"
-  INSTALL_RPATH "$ORIGIN/../../..;$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR}")
+  # Installed in <prefix>/lib/python3/dist-packages: libdroidlet is in <prefix>/<libdir>.
+  INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 target_include_directories(droidlet_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(droidlet_python PRIVATE droidlet droidlet_testing)
 droidlet_set_warnings(droidlet_python)
 
 if(DROIDLET_INSTALL)
-  set(DROIDLET_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+  set(DROIDLET_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
       "Where `make install` puts the droidlet Python module (relative to the prefix)")
   install(TARGETS droidlet_python LIBRARY DESTINATION ${DROIDLET_PYTHON_INSTALL_DIR})
 endif()
