@@ -8,6 +8,24 @@ option(DROIDLET_BUILD_TESTS "Build droidlet's tests" ${PROJECT_IS_TOP_LEVEL})
 option(DROIDLET_BUILD_EXAMPLES "Build the example agents and tutorials" ${PROJECT_IS_TOP_LEVEL})
 option(DROIDLET_BUILD_CLI "Build the droidlet command-line program" ${PROJECT_IS_TOP_LEVEL})
 option(DROIDLET_INSTALL "Generate install rules" ON)
+
+# Python bindings: on by default when Python 3 development files and pybind11 are found. Prefer
+# the system interpreter (Debian's, which has python3-pytest and numpy) over a PATH one.
+set(Python3_FIND_UNVERSIONED_NAMES FIRST)
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the bindings are built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(DROIDLET_PYTHON_DEFAULT ON)
+else()
+  set(DROIDLET_PYTHON_DEFAULT OFF)
+endif()
+option(DROIDLET_BUILD_PYTHON "Build the droidlet Python module (pybind11)" ${DROIDLET_PYTHON_DEFAULT})
 option(BUILD_SHARED_LIBS "Build droidlet as a shared library" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -81,6 +99,10 @@ endif()
 
 if(DROIDLET_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+
+if(DROIDLET_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
 endif()
 
 if(DROIDLET_INSTALL)
