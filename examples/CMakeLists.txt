@@ -31,10 +31,11 @@ endif()
 
 # The robot example agents: a world JSON file on the command line, chats from stdin or --chat.
 foreach(robot locobot habitat)
-  add_executable(${robot}_agent ${robot}_agent/main.cpp)
+  add_executable(${robot}_agent locobot_agent/main.cpp)
   target_link_libraries(${robot}_agent PRIVATE droidlet::droidlet)
   droidlet_set_warnings(${robot}_agent)
 endforeach()
+target_compile_definitions(habitat_agent PRIVATE DROIDLET_HABITAT=1)
 if(DROIDLET_BUILD_TESTS)
   add_test(NAME "example: locobot_agent answers and moves"
            COMMAND locobot_agent ${CMAKE_CURRENT_SOURCE_DIR}/locobot_agent/config/world.json

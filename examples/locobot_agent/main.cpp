@@ -1,8 +1,10 @@
-// The Locobot agent example: runs the robot agent on a world JSON file (the `world` object of a scenario
+// The Locobot and Habitat-like agent examples (one source, built twice; DROIDLET_HABITAT selects
+// the mesh-scene world): run the robot agent on a world JSON file (the `world` object of a scenario
 // file) and talks to it. Chats come from `--chat TEXT` arguments, or else from standard input, one
 // per line; after each one the agent runs until it is idle again and its replies are printed.
 //
 //   locobot_agent config/world.json [--speaker NAME] [--max-steps N] [--chat TEXT]...
+//   habitat_agent config/world.json ...  (the world may name a `scene` mesh)
 #include <droidlet/agents/robot_agent.hpp>
 #include <droidlet/core/agent.hpp>
 #include <droidlet/core/error.hpp>
@@ -18,8 +20,16 @@
 #include <vector>
 
 namespace {
+
+#ifdef DROIDLET_HABITAT
+constexpr bool kHabitat = true;
+constexpr const char* kName = "habitat";
+#else
+constexpr bool kHabitat = false;
+constexpr const char* kName = "locobot";
+#endif
 int usage() {
-  std::fprintf(stderr, "usage: locobot_agent WORLD.json [--speaker NAME] [--max-steps N] [--chat TEXT]...\n");
+  std::fprintf(stderr, "usage: %s_agent WORLD.json [--speaker NAME] [--max-steps N] [--chat TEXT]...\n", kName);
   return 2;
 }
 }  // namespace
@@ -56,13 +66,13 @@ int main(int argc, char** argv) {
       throw droidlet::ConfigError(world_path, std::string("invalid JSON: ") + e.what());
     }
     auto dir = std::filesystem::path(world_path).parent_path();
-    auto world = std::make_shared<droidlet::sim::RobotWorld>(droidlet::sim::RobotWorld::from_json(j, "world", dir, false));
+    auto world = std::make_shared<droidlet::sim::RobotWorld>(droidlet::sim::RobotWorld::from_json(j, "world", dir, kHabitat));
     if (speaker.empty()) {
       if (world->humans().empty()) throw droidlet::ConfigError("world.humans", "the world needs a person to talk to the agent");
       speaker = world->humans().front().name;
     }
     droidlet::agents::RobotAgentConfig config;
-    config.name = "locobot";
+    config.name = kName;
     droidlet::agents::RobotAgent robot(world, config);
     droidlet::Agent& agent = robot.agent();
     agent.step();  // first perception: in ground-truth mode memory now holds the world
