@@ -351,6 +351,26 @@ Result<Eigen::Vector3d> InterpretContext::resolve_location(const json& loc, cons
       // "go left" has the agent as reference; directions still follow the speaker's frame.
     }
     remember_referent(r->front());
+  } else if (loc.is_object() && loc.value("contains_coreference", std::string()) == "yes") {
+    // droidlet's convention: "here" is where the speaker stands, "there"/"that" where they look.
+    std::string lower_chat = lower_case(chat_);
+    bool here = false;
+    std::string w;
+    for (char ch : lower_chat + " ") {
+      if (std::isalnum(static_cast<unsigned char>(ch))) {
+        w.push_back(ch);
+      } else {
+        here = here || w == "here";
+        w.clear();
+      }
+    }
+    if (here) {
+      base = speaker_position();
+    } else {
+      auto look = speaker_look();
+      if (!look) return look.error();
+      base = *look;
+    }
   } else if (fallback == "SPEAKER") {
     base = speaker_position();
   } else if (fallback == "AGENT") {

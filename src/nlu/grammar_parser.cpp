@@ -453,6 +453,7 @@ class Parser {
   };
   std::optional<Verb> verb_of(int i, int e) const {
     static const std::vector<std::pair<std::vector<std::string>, std::string>> kVerbs = {
+        {{"drop"}, "DROP"}, {{"put", "down"}, "DROP"}, {{"let", "go", "of"}, "DROP"}, {{"release"}, "DROP"},
         {{"make", "me", "a", "copy", "of"}, "COPY"}, {{"make", "me", "copies", "of"}, "COPY"},
         {{"create", "copies", "of"}, "COPY"}, {{"create", "a", "copy", "of"}, "COPY"}, {{"build", "a", "copy", "of"}, "COPY"},
         {{"build", "copies", "of"}, "COPY"}, {{"emulate"}, "COPY"}, {{"we", "need"}, "BUILD"}, {{"build", "me"}, "BUILD"},
@@ -604,6 +605,14 @@ class Parser {
       }
       return out;
     }
+    if (type == "DROP") {
+      // "drop it", "put down the ball", "release that": let go of what is held.
+      int s = a;
+      if (at(s, e, "it") || at(s, e, "that") || at(s, e, "this")) ++s;
+      else if (at(s, e, "the") || at(s, e, "your")) s = e;
+      if (s == e) return json{{"action_type", "DROP"}};
+      return std::nullopt;
+    }
     if (type == "TURN") return turn(a, e);
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
@@ -613,7 +622,14 @@ class Parser {
     json out;
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
-      if (at(a, e, "back") && a + 1 < e) ++a;  // "come back here"
+      // "come back here" drops "back"; "go back 2 meters" keeps it as a direction.
+      if (at(a, e, "back") && a + 1 < e) {
+        static const std::set<std::string> kWordNumbers = {"a", "one", "two", "three", "four", "five", "six",
+                                                           "seven", "eight", "nine", "ten", "few", "couple"};
+        const std::string& next = t_[a + 1];
+        bool distance = std::isdigit(static_cast<unsigned char>(next[0])) || kWordNumbers.count(next) > 0;
+        if (!distance) ++a;
+      }
       if (a >= e && t_[b] == "go") return std::nullopt;
       if (a < e) {
         auto loc = location(a, e, "MOVE");

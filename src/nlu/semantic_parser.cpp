@@ -112,6 +112,7 @@ const std::unordered_map<std::string, std::set<std::string>> kActionKeys = {
     {"DANCE", {"location", "dance_type", "stop_condition", "remove_condition", "replace", "dance_pattern"}},
     {"GET", {"reference_object", "receiver", "replace"}},
     {"SCOUT", {"reference_object", "replace"}},
+    {"DROP", {"reference_object", "location", "replace"}},
     {"STOP", {"target_action_type"}},
     {"RESUME", {"target_action_type"}},
     {"UNDO", {"target_action_type"}},
