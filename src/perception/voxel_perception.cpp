@@ -19,42 +19,6 @@ namespace {
 using Key = std::tuple<int, int, int>;
 Key key(const Eigen::Vector3i& c) { return {c.x(), c.y(), c.z()}; }
 
-// First solid cell on a ray (cells cover [c, c+1)), walking every crossed cell.
-std::optional<Eigen::Vector3i> ray_hit(const VoxelView& view, const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
-                                       double max_distance) {
-  const double len = dir.norm();
-  if (len == 0) return std::nullopt;
-  const Eigen::Vector3d d = dir / len;
-  Eigen::Vector3i cell(static_cast<int>(std::floor(from.x())), static_cast<int>(std::floor(from.y())),
-                       static_cast<int>(std::floor(from.z())));
-  Eigen::Vector3i step = Eigen::Vector3i::Zero();
-  Eigen::Vector3d t_max, t_delta;
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0) {
-      step[a] = 1;
-      t_max[a] = (cell[a] + 1 - from[a]) / d[a];
-      t_delta[a] = 1 / d[a];
-    } else if (d[a] < 0) {
-      step[a] = -1;
-      t_max[a] = (from[a] - cell[a]) / -d[a];
-      t_delta[a] = -1 / d[a];
-    } else {
-      t_max[a] = t_delta[a] = std::numeric_limits<double>::infinity();
-    }
-  }
-  const Eigen::Vector3i lo = view.bounds_min(), hi = view.bounds_max();
-  for (;;) {
-    int a = 0;
-    if (t_max[1] < t_max[a]) a = 1;
-    if (t_max[2] < t_max[a]) a = 2;
-    if (t_max[a] > max_distance) return std::nullopt;
-    cell[a] += step[a];
-    t_max[a] += t_delta[a];
-    if (view.solid(cell)) return cell;
-    if ((step[a] > 0 && cell[a] > hi[a]) || (step[a] < 0 && cell[a] < lo[a])) return std::nullopt;
-  }
-}
-
 }  // namespace
 
 Eigen::Vector3d Hole::centroid() const {
@@ -196,7 +160,7 @@ std::optional<Eigen::Vector3d> player_attention(const VoxelView& view, const Ent
   if (player.look_target) return player.look_target;
   const Eigen::Vector3d eye = player.position + Eigen::Vector3d(0.5, 1.5, 0.5);
   const Eigen::Vector3d dir = forward_of(player.yaw) * std::cos(player.pitch) + Eigen::Vector3d(0, std::sin(player.pitch), 0);
-  if (auto hit = ray_hit(view, eye, dir, max_distance)) return hit->cast<double>();
+  if (auto hit = view.first_solid_on_ray(eye, dir, max_distance)) return hit->cast<double>();
   return std::nullopt;
 }
 

@@ -295,44 +295,7 @@ std::vector<VoxelChange> VoxelWorld::changes_since(std::size_t& cursor) const {
 std::optional<Eigen::Vector3i> VoxelWorld::first_block_on_ray(const Eigen::Vector3d& from,
                                                                const Eigen::Vector3d& direction,
                                                                double max_distance) const {
-  const double len = direction.norm();
-  if (len == 0) return std::nullopt;
-  const Eigen::Vector3d d = direction / len;
-  // Cell c covers [c, c+1) on each axis; walk the cells the ray crosses in order.
-  Eigen::Vector3i cell(static_cast<int>(std::floor(from.x())), static_cast<int>(std::floor(from.y())),
-                       static_cast<int>(std::floor(from.z())));
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] > 0) {
-      step[a] = 1;
-      t_max[a] = (cell[a] + 1 - from[a]) / d[a];
-      t_delta[a] = 1 / d[a];
-    } else if (d[a] < 0) {
-      step[a] = -1;
-      t_max[a] = (from[a] - cell[a]) / -d[a];
-      t_delta[a] = -1 / d[a];
-    } else {
-      step[a] = 0;
-      t_max[a] = kInf;
-      t_delta[a] = kInf;
-    }
-  }
-  double t = 0;
-  while (t <= max_distance) {
-    int a = 0;
-    if (t_max[1] < t_max[a]) a = 1;
-    if (t_max[2] < t_max[a]) a = 2;
-    t = t_max[a];
-    if (t > max_distance) break;
-    cell[a] += step[a];
-    t_max[a] += t_delta[a];
-    if (solid(cell)) return cell;
-    // Once outside and moving away on that axis, nothing more can be hit.
-    if ((step[a] > 0 && cell[a] > max_[a]) || (step[a] < 0 && cell[a] < min_[a])) break;
-  }
-  return std::nullopt;
+  return first_solid_on_ray(from, direction, max_distance);
 }
 
 std::vector<PlacedBlock> VoxelWorld::blocks_above_ground() const {

@@ -121,6 +121,10 @@ class VoxelView {
   virtual Eigen::Vector3i bounds_max() const = 0;
   /// The y of the ground's top layer (cells with y <= this were filled at the start).
   virtual int ground_top() const = 0;
+  /// The first solid cell a ray from `from` along `direction` crosses within `max_distance`
+  /// (cells cover [c, c+1) on each axis), or nullopt. Used for lines of sight.
+  std::optional<Eigen::Vector3i> first_solid_on_ray(const Eigen::Vector3d& from, const Eigen::Vector3d& direction,
+                                                    double max_distance) const;
   /// True when `cell` lies inside the bounds.
   bool in_bounds(const Eigen::Vector3i& cell) const {
     const Eigen::Vector3i lo = bounds_min(), hi = bounds_max();
