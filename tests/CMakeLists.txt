@@ -15,7 +15,7 @@ foreach(module ${DROIDLET_TEST_MODULES})
   target_link_libraries(droidlet_test_${module} PRIVATE droidlet droidlet_testing Catch2::Catch2WithMain
                         SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
   target_include_directories(droidlet_test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(droidlet_test_${module} PRIVATE DROIDLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  droidlet_source_dir_define(${sources})
   droidlet_set_warnings(droidlet_test_${module})
   droidlet_precompile(droidlet_test_${module})
   set(extra_properties "")
