@@ -2,7 +2,9 @@
 #include "droidlet/memory/nodes.hpp"
 
 #include <algorithm>
+#include <concepts>
 #include <limits>
+#include <type_traits>
 
 namespace droidlet::memory {
 
@@ -98,125 +100,214 @@ void NodeHeader::read_header(const Node& n) {
   archive_of = n.archive_of;
 }
 
-Node ReferenceObjectNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.position = position;
-  n.yaw = yaw;
-  n.pitch = pitch;
-  n.bounds = bounds;
-  n.name = name;
-  n.ref_type = ref_type;
-  n.eid = eid;
-  return n;
+namespace {
+
+// Where each typed field lives in the stored Node, written once per kind and read both ways:
+// `bind` runs with a writer (typed → Node) or a reader (Node → typed), so the two directions can
+// never drift apart.
+struct NodeWriter {
+  Node& n;
+  void column(const Eigen::Vector3d& v, std::optional<Eigen::Vector3d> Node::*m) { n.*m = v; }
+  template <class T>
+  void column(const T& v, T Node::*m) { n.*m = v; }
+  template <class T>
+  void data(const char* key, const T& v, const T& /*fallback*/) { n.data[key] = v; }
+  void ref_type(const char* fixed) { n.ref_type = fixed; }
+};
+
+struct NodeReader {
+  const Node& n;
+  void column(Eigen::Vector3d& v, std::optional<Eigen::Vector3d> Node::*m) {
+    v = (n.*m).value_or(Eigen::Vector3d::Zero());
+  }
+  template <class T>
+  void column(T& v, T Node::*m) { v = n.*m; }
+  template <class T>
+  void data(const char* key, T& v, const T& fallback) { v = value_or<T>(n.data, key, fallback); }
+  void ref_type(const char* /*fixed*/) {}
+};
+
+template <class R, class T>
+concept Is = std::same_as<std::remove_const_t<R>, T>;
+
+template <class Io, Is<ReferenceObjectNode> R>
+void bind(Io& io, R& r) {
+  io.column(r.position, &Node::position);
+  io.column(r.yaw, &Node::yaw);
+  io.column(r.pitch, &Node::pitch);
+  io.column(r.bounds, &Node::bounds);
+  io.column(r.name, &Node::name);
+  io.column(r.ref_type, &Node::ref_type);
+  io.column(r.eid, &Node::eid);
 }
-ReferenceObjectNode ReferenceObjectNode::from_node(const Node& n) {
-  ReferenceObjectNode r;
-  r.read_header(n);
-  r.position = pos_or_zero(n);
-  r.yaw = n.yaw;
-  r.pitch = n.pitch;
-  r.bounds = n.bounds;
-  r.name = n.name;
-  r.ref_type = n.ref_type;
-  r.eid = n.eid;
-  return r;
+template <class Io, Is<PlayerNode> R>
+void bind(Io& io, R& p) {
+  io.column(p.name, &Node::name);
+  io.column(p.eid, &Node::eid);
+  io.column(p.position, &Node::position);
+  io.column(p.yaw, &Node::yaw);
+  io.column(p.pitch, &Node::pitch);
+  io.column(p.ref_type, &Node::ref_type);
+}
+template <class Io, Is<SelfNode> R>
+void bind(Io& io, R& s) {
+  io.column(s.name, &Node::name);
+  io.column(s.eid, &Node::eid);
+  io.column(s.position, &Node::position);
+  io.column(s.yaw, &Node::yaw);
+  io.column(s.pitch, &Node::pitch);
+  io.ref_type("self");
+}
+template <class Io, Is<LocationNode> R>
+void bind(Io& io, R& l) {
+  io.column(l.position, &Node::position);
+  io.ref_type("location");
+}
+template <class Io, Is<AttentionNode> R>
+void bind(Io& io, R& a) {
+  io.column(a.target, &Node::position);
+  io.ref_type("attention");
+  io.data("attender", a.attender, NodeId{0});
+  io.data("how", a.how, std::string("look"));
+}
+template <class Io, Is<DetectedObjectNode> R>
+void bind(Io& io, R& d) {
+  io.column(d.label, &Node::name);
+  io.column(d.position, &Node::position);
+  io.column(d.bounds, &Node::bounds);
+  io.column(d.track_id, &Node::eid);
+  io.ref_type("detected_object");
+  io.data("colour", d.colour, std::string());
+  io.data("properties", d.properties, std::vector<std::string>{});
+  io.column(d.feature, &Node::vec);
+}
+template <class Io, Is<MobNode> R>
+void bind(Io& io, R& m) {
+  io.column(m.eid, &Node::eid);
+  io.column(m.mob_type, &Node::name);
+  io.column(m.position, &Node::position);
+  io.column(m.yaw, &Node::yaw);
+  io.column(m.pitch, &Node::pitch);
+  io.ref_type("mob");
+}
+template <class Io, Is<ItemStackNode> R>
+void bind(Io& io, R& s) {
+  io.column(s.eid, &Node::eid);
+  io.column(s.type_name, &Node::name);
+  io.column(s.position, &Node::position);
+  io.ref_type("item_stack");
+  io.data("count", s.count, 1);
+}
+template <class Io, Is<ChatNode> R>
+void bind(Io& io, R& c) {
+  io.column(c.speaker, &Node::name);
+  io.data("text", c.text, std::string());
+  io.data("time", c.time, 0.0);
+}
+template <class Io, Is<ProgramNode> R>
+void bind(Io& io, R& p) {
+  io.data("logical_form", p.logical_form, nlohmann::json::object());
+}
+template <class Io, Is<TimeNode> R>
+void bind(Io& io, R& t) {
+  io.data("time", t.time, 0.0);
+}
+template <class Io, Is<TaskNode> R>
+void bind(Io& io, R& t) {
+  io.column(t.task_id, &Node::eid);
+  io.column(t.name, &Node::name);
+  io.data("priority", t.priority, 0);
+  io.data("status", t.status, std::string("waiting"));
+  io.data("run_count", t.run_count, std::int64_t{0});
+  io.data("parent", t.parent, NodeId{0});
+  io.data("created_step", t.created_step, std::int64_t{0});
+  io.data("finished_step", t.finished_step, std::int64_t{-1});
+}
+template <class Io, Is<NamedAbstractionNode> R>
+void bind(Io& io, R& a) {
+  io.column(a.name, &Node::name);
+}
+template <class Io, Is<SetNode> R>
+void bind(Io& io, R& s) {
+  io.column(s.name, &Node::name);
+}
+template <class Io, Is<DanceNode> R>
+void bind(Io& io, R& d) {
+  io.column(d.name, &Node::name);
+  io.data("steps", d.steps, nlohmann::json::array());
+}
+template <class Io, Is<BlockTypeNode> R>
+void bind(Io& io, R& b) {
+  io.column(b.type_name, &Node::name);
+  io.data("block_id", b.block_id, 0);
+  io.data("meta", b.meta, 0);
+}
+template <class Io, Is<MobTypeNode> R>
+void bind(Io& io, R& m) {
+  io.column(m.type_name, &Node::name);
+  io.data("mob_id", m.mob_id, 0);
+}
+template <class Io, Is<RewardNode> R>
+void bind(Io& io, R& r) {
+  io.data("value", r.value, std::string("POSITIVE"));
+  io.data("time", r.time, 0.0);
 }
 
-Node PlayerNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = name;
-  n.eid = eid;
-  n.position = position;
-  n.yaw = yaw;
-  n.pitch = pitch;
-  n.ref_type = ref_type;
+template <class T>
+Node write_node(const T& typed) {
+  Node n = base(T::kKind, typed);
+  NodeWriter io{n};
+  bind(io, typed);
   return n;
-}
-PlayerNode PlayerNode::from_node(const Node& n) {
-  PlayerNode p;
-  p.read_header(n);
-  p.name = n.name;
-  p.eid = n.eid;
-  p.position = pos_or_zero(n);
-  p.yaw = n.yaw;
-  p.pitch = n.pitch;
-  p.ref_type = n.ref_type;
-  return p;
 }
 
-Node SelfNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = name;
-  n.eid = eid;
-  n.position = position;
-  n.yaw = yaw;
-  n.pitch = pitch;
-  n.ref_type = "self";
-  return n;
-}
-SelfNode SelfNode::from_node(const Node& n) {
-  SelfNode s;
-  s.read_header(n);
-  s.name = n.name;
-  s.eid = n.eid;
-  s.position = pos_or_zero(n);
-  s.yaw = n.yaw;
-  s.pitch = n.pitch;
-  return s;
+template <class T>
+T read_node(const Node& n) {
+  T typed;
+  typed.read_header(n);
+  NodeReader io{n};
+  bind(io, typed);
+  return typed;
 }
 
-Node LocationNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.position = position;
-  n.ref_type = "location";
-  return n;
-}
-LocationNode LocationNode::from_node(const Node& n) {
-  LocationNode l;
-  l.read_header(n);
-  l.position = pos_or_zero(n);
-  return l;
-}
+}  // namespace
 
-Node AttentionNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.position = target;
-  n.ref_type = "attention";
-  n.data = {{"attender", attender}, {"how", how}};
-  return n;
-}
-AttentionNode AttentionNode::from_node(const Node& n) {
-  AttentionNode a;
-  a.read_header(n);
-  a.target = pos_or_zero(n);
-  a.attender = value_or<NodeId>(n.data, "attender", 0);
-  a.how = value_or<std::string>(n.data, "how", "look");
-  return a;
-}
-
-Node DetectedObjectNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = label;
-  n.position = position;
-  n.bounds = bounds;
-  n.eid = track_id;
-  n.ref_type = "detected_object";
-  n.data = {{"colour", colour}, {"properties", properties}};
-  n.vec = feature;
-  return n;
-}
-DetectedObjectNode DetectedObjectNode::from_node(const Node& n) {
-  DetectedObjectNode d;
-  d.read_header(n);
-  d.label = n.name;
-  d.position = pos_or_zero(n);
-  d.bounds = n.bounds;
-  d.track_id = n.eid;
-  d.colour = value_or<std::string>(n.data, "colour", "");
-  d.properties = value_or<std::vector<std::string>>(n.data, "properties", {});
-  d.feature = n.vec;
-  return d;
-}
+Node ReferenceObjectNode::to_node() const { return write_node(*this); }
+ReferenceObjectNode ReferenceObjectNode::from_node(const Node& n) { return read_node<ReferenceObjectNode>(n); }
+Node PlayerNode::to_node() const { return write_node(*this); }
+PlayerNode PlayerNode::from_node(const Node& n) { return read_node<PlayerNode>(n); }
+Node SelfNode::to_node() const { return write_node(*this); }
+SelfNode SelfNode::from_node(const Node& n) { return read_node<SelfNode>(n); }
+Node LocationNode::to_node() const { return write_node(*this); }
+LocationNode LocationNode::from_node(const Node& n) { return read_node<LocationNode>(n); }
+Node AttentionNode::to_node() const { return write_node(*this); }
+AttentionNode AttentionNode::from_node(const Node& n) { return read_node<AttentionNode>(n); }
+Node DetectedObjectNode::to_node() const { return write_node(*this); }
+DetectedObjectNode DetectedObjectNode::from_node(const Node& n) { return read_node<DetectedObjectNode>(n); }
+Node MobNode::to_node() const { return write_node(*this); }
+MobNode MobNode::from_node(const Node& n) { return read_node<MobNode>(n); }
+Node ItemStackNode::to_node() const { return write_node(*this); }
+ItemStackNode ItemStackNode::from_node(const Node& n) { return read_node<ItemStackNode>(n); }
+Node ChatNode::to_node() const { return write_node(*this); }
+ChatNode ChatNode::from_node(const Node& n) { return read_node<ChatNode>(n); }
+Node ProgramNode::to_node() const { return write_node(*this); }
+ProgramNode ProgramNode::from_node(const Node& n) { return read_node<ProgramNode>(n); }
+Node TimeNode::to_node() const { return write_node(*this); }
+TimeNode TimeNode::from_node(const Node& n) { return read_node<TimeNode>(n); }
+Node TaskNode::to_node() const { return write_node(*this); }
+TaskNode TaskNode::from_node(const Node& n) { return read_node<TaskNode>(n); }
+Node NamedAbstractionNode::to_node() const { return write_node(*this); }
+NamedAbstractionNode NamedAbstractionNode::from_node(const Node& n) { return read_node<NamedAbstractionNode>(n); }
+Node SetNode::to_node() const { return write_node(*this); }
+SetNode SetNode::from_node(const Node& n) { return read_node<SetNode>(n); }
+Node DanceNode::to_node() const { return write_node(*this); }
+DanceNode DanceNode::from_node(const Node& n) { return read_node<DanceNode>(n); }
+Node BlockTypeNode::to_node() const { return write_node(*this); }
+BlockTypeNode BlockTypeNode::from_node(const Node& n) { return read_node<BlockTypeNode>(n); }
+Node MobTypeNode::to_node() const { return write_node(*this); }
+MobTypeNode MobTypeNode::from_node(const Node& n) { return read_node<MobTypeNode>(n); }
+Node RewardNode::to_node() const { return write_node(*this); }
+RewardNode RewardNode::from_node(const Node& n) { return read_node<RewardNode>(n); }
 
 Node HumanPoseNode::to_node() const {
   Node n = base(kKind, *this);
@@ -302,146 +393,6 @@ InstSegNode InstSegNode::from_node(const Node& n) {
   return s;
 }
 
-Node MobNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.eid = eid;
-  n.name = mob_type;
-  n.position = position;
-  n.yaw = yaw;
-  n.pitch = pitch;
-  n.ref_type = "mob";
-  return n;
-}
-MobNode MobNode::from_node(const Node& n) {
-  MobNode m;
-  m.read_header(n);
-  m.eid = n.eid;
-  m.mob_type = n.name;
-  m.position = pos_or_zero(n);
-  m.yaw = n.yaw;
-  m.pitch = n.pitch;
-  return m;
-}
-
-Node ItemStackNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.eid = eid;
-  n.name = type_name;
-  n.position = position;
-  n.ref_type = "item_stack";
-  n.data = {{"count", count}};
-  return n;
-}
-ItemStackNode ItemStackNode::from_node(const Node& n) {
-  ItemStackNode s;
-  s.read_header(n);
-  s.eid = n.eid;
-  s.type_name = n.name;
-  s.position = pos_or_zero(n);
-  s.count = value_or<int>(n.data, "count", 1);
-  return s;
-}
-
-Node ChatNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = speaker;
-  n.data = {{"text", text}, {"time", time}};
-  return n;
-}
-ChatNode ChatNode::from_node(const Node& n) {
-  ChatNode c;
-  c.read_header(n);
-  c.speaker = n.name;
-  c.text = value_or<std::string>(n.data, "text", "");
-  c.time = value_or<double>(n.data, "time", 0.0);
-  return c;
-}
-
-Node ProgramNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.data = {{"logical_form", logical_form}};
-  return n;
-}
-ProgramNode ProgramNode::from_node(const Node& n) {
-  ProgramNode p;
-  p.read_header(n);
-  p.logical_form = n.data.value("logical_form", nlohmann::json::object());
-  return p;
-}
-
-Node TimeNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.data = {{"time", time}};
-  return n;
-}
-TimeNode TimeNode::from_node(const Node& n) {
-  TimeNode t;
-  t.read_header(n);
-  t.time = value_or<double>(n.data, "time", 0.0);
-  return t;
-}
-
-Node TaskNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.eid = task_id;
-  n.name = name;
-  n.data = {{"priority", priority},       {"status", status},
-            {"run_count", run_count},     {"parent", parent},
-            {"created_step", created_step}, {"finished_step", finished_step}};
-  return n;
-}
-TaskNode TaskNode::from_node(const Node& n) {
-  TaskNode t;
-  t.read_header(n);
-  t.task_id = n.eid;
-  t.name = n.name;
-  t.priority = value_or<int>(n.data, "priority", 0);
-  t.status = value_or<std::string>(n.data, "status", "waiting");
-  t.run_count = value_or<std::int64_t>(n.data, "run_count", 0);
-  t.parent = value_or<NodeId>(n.data, "parent", 0);
-  t.created_step = value_or<std::int64_t>(n.data, "created_step", 0);
-  t.finished_step = value_or<std::int64_t>(n.data, "finished_step", -1);
-  return t;
-}
-
-Node NamedAbstractionNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = name;
-  return n;
-}
-NamedAbstractionNode NamedAbstractionNode::from_node(const Node& n) {
-  NamedAbstractionNode a;
-  a.read_header(n);
-  a.name = n.name;
-  return a;
-}
-
-Node SetNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = name;
-  return n;
-}
-SetNode SetNode::from_node(const Node& n) {
-  SetNode s;
-  s.read_header(n);
-  s.name = n.name;
-  return s;
-}
-
-Node DanceNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = name;
-  n.data = {{"steps", steps}};
-  return n;
-}
-DanceNode DanceNode::from_node(const Node& n) {
-  DanceNode d;
-  d.read_header(n);
-  d.name = n.name;
-  d.steps = n.data.value("steps", nlohmann::json::array());
-  return d;
-}
-
 Node SchematicNode::to_node() const {
   Node n = base(kKind, *this);
   n.name = name;
@@ -454,48 +405,6 @@ SchematicNode SchematicNode::from_node(const Node& n) {
   s.name = n.name;
   s.blocks = blocks_from_json(n.data.value("blocks", nlohmann::json::array()));
   return s;
-}
-
-Node BlockTypeNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = type_name;
-  n.data = {{"block_id", block_id}, {"meta", meta}};
-  return n;
-}
-BlockTypeNode BlockTypeNode::from_node(const Node& n) {
-  BlockTypeNode b;
-  b.read_header(n);
-  b.type_name = n.name;
-  b.block_id = value_or<int>(n.data, "block_id", 0);
-  b.meta = value_or<int>(n.data, "meta", 0);
-  return b;
-}
-
-Node MobTypeNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.name = type_name;
-  n.data = {{"mob_id", mob_id}};
-  return n;
-}
-MobTypeNode MobTypeNode::from_node(const Node& n) {
-  MobTypeNode m;
-  m.read_header(n);
-  m.type_name = n.name;
-  m.mob_id = value_or<int>(n.data, "mob_id", 0);
-  return m;
-}
-
-Node RewardNode::to_node() const {
-  Node n = base(kKind, *this);
-  n.data = {{"value", value}, {"time", time}};
-  return n;
-}
-RewardNode RewardNode::from_node(const Node& n) {
-  RewardNode r;
-  r.read_header(n);
-  r.value = value_or<std::string>(n.data, "value", "POSITIVE");
-  r.time = value_or<double>(n.data, "time", 0.0);
-  return r;
 }
 
 }  // namespace droidlet::memory
