@@ -1,0 +1,136 @@
+#pragma once
+/// @file The dashboard's annotation database: frames with boxes and polygons, (utterance,
+/// logical form) pairs and named programs, in one SQLite file, exported as COCO JSON (vision)
+/// and JSONL / `utterance|json` lines (logical forms, usable directly as parser ground truth).
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "droidlet/perception/perception_output.hpp"
+
+namespace droidlet::dashboard {
+
+/// One stored image: live camera frames and frames of a recording land here alike.
+struct StoredFrame {
+  std::int64_t id = 0;     ///< row id, increasing in insertion order
+  std::string source;      ///< "live", a recording's name, "coco" ...; propagation stays within one
+  int width = 0;           ///< pixels
+  int height = 0;          ///< pixels
+  std::string png;         ///< PNG bytes (empty when listed without pixels, or imported without)
+  nlohmann::json meta = nlohmann::json::object();  ///< free-form (step, camera pose, file name)
+};
+
+/// One object on a frame: a box, optionally a polygon outline, a label and properties.
+struct VisionAnnotation {
+  std::int64_t id = 0;        ///< row id (0 before saving)
+  std::int64_t frame_id = 0;  ///< the frame it is drawn on
+  std::string label;          ///< category name ("chair")
+  perception::Box2 box;       ///< image box; for a polygon, its bounds when not given
+  std::vector<std::array<double, 2>> polygon;  ///< outline (x, y) points, empty for a plain box
+  nlohmann::json properties = nlohmann::json::object();  ///< {"colour": "red", ...}
+  std::int64_t track_id = -1;  ///< links copies made by propagation, -1 when never tracked
+};
+
+/// An (utterance, logical form) pair; the form is stored canonical after the typed reader accepted it.
+struct LfAnnotation {
+  std::int64_t id = 0;       ///< row id
+  std::string utterance;     ///< what was said
+  nlohmann::json logical_form;  ///< canonical HEAD JSON
+  std::string source;        ///< "chat", "editor", "import"
+};
+
+/// A named DSL program: a logical form that can be run on the agent.
+struct Program {
+  std::int64_t id = 0;          ///< row id
+  std::string name;             ///< short name, unique
+  std::string description;      ///< what it does, in words (also the chat text when run)
+  nlohmann::json logical_form;  ///< canonical HEAD JSON (HUMAN_GIVE_COMMAND with an action_sequence)
+};
+
+/// {"id", "frame_id", "label", "box": [x0, y0, x1, y1], "polygon": [[x, y], ...], "properties", "track_id"}.
+nlohmann::json to_json(const VisionAnnotation& a);
+/// Reads the form to_json writes (id, frame_id, polygon, properties, track_id optional; a
+/// polygon without a box gets its bounds); ParseError naming `path`.
+VisionAnnotation annotation_from_json(const nlohmann::json& j, const std::string& path);
+/// {"id", "source", "width", "height", "meta"} (never the pixels).
+nlohmann::json to_json(const StoredFrame& f);
+/// {"id", "utterance", "logical_form", "source"}.
+nlohmann::json to_json(const LfAnnotation& a);
+/// {"id", "name", "description", "logical_form"}.
+nlohmann::json to_json(const Program& p);
+
+/// The annotation database. Thread-safe (one mutex): the dashboard calls it from IO threads.
+class AnnotationStore {
+ public:
+  /// Opens (creating) the database at `path`; ":memory:" keeps it in RAM. ConfigError when it cannot be opened.
+  explicit AnnotationStore(const std::string& path = ":memory:");
+  ~AnnotationStore();
+  AnnotationStore(const AnnotationStore&) = delete;
+  AnnotationStore& operator=(const AnnotationStore&) = delete;
+
+  /// Stores a frame; ParseError when `png` is not a decodable image (width/height come from it).
+  std::int64_t add_frame(const std::string& png, const std::string& source, const nlohmann::json& meta = nlohmann::json::object());
+  /// Stores every RGB frame of a recording (perception::Recorder's layout) as frames of source
+  /// `source` (default: the directory's name), meta {frame_id, time}; NotFoundError without an
+  /// index. Returns the new frame ids.
+  std::vector<std::int64_t> import_recording(const std::filesystem::path& dir, const std::string& source = "");
+  /// The frame with its pixels, or nullopt.
+  std::optional<StoredFrame> frame(std::int64_t id) const;
+  /// Every frame without pixels, in id order (all sources when `source` is empty).
+  std::vector<StoredFrame> frames(const std::string& source = "") const;
+
+  /// Replaces every annotation of a frame (what the vision tool's "save" does); returns the new
+  /// rows. NotFoundError for an unknown frame, ParseError naming `annotations[i]...` for a bad one.
+  std::vector<VisionAnnotation> save_annotations(std::int64_t frame_id, const std::vector<VisionAnnotation>& annotations);
+  /// The annotations of one frame, in id order.
+  std::vector<VisionAnnotation> annotations(std::int64_t frame_id) const;
+  /// Copies the frame's annotations onto up to `count` following frames of the same source,
+  /// tracking each box by appearance (template match) and SORT association; returns the copies.
+  std::vector<VisionAnnotation> propagate(std::int64_t frame_id, int count);
+
+  /// Validates `logical_form` with the typed DSL reader (ParseError whose message starts with
+  /// the JSON path) and stores the pair canonically. Utterances may not hold '|' or line breaks
+  /// (the ground-truth table format could not keep them).
+  std::int64_t add_logical_form(const std::string& utterance, const nlohmann::json& logical_form,
+                                const std::string& source = "editor");
+  /// Every pair, in id order.
+  std::vector<LfAnnotation> logical_forms() const;
+  /// Removes a pair; false when there was none.
+  bool remove_logical_form(std::int64_t id);
+
+  /// Stores (or, same name, replaces) a program; the form is validated like add_logical_form
+  /// and must be a HUMAN_GIVE_COMMAND. Returns its id.
+  std::int64_t save_program(const std::string& name, const std::string& description, const nlohmann::json& logical_form);
+  /// Every program, in id order.
+  std::vector<Program> programs() const;
+  /// One program, or nullopt.
+  std::optional<Program> program(std::int64_t id) const;
+
+  /// COCO JSON of every annotated frame: boxes, polygons as `segmentation`, properties as
+  /// `attributes`; images named `frame_<id>.png` (GET /api/annotations/frames/<id>.png).
+  nlohmann::json export_coco() const;
+  /// One {"utterance", "logical_form"} object per line.
+  std::string export_jsonl() const;
+  /// `utterance|json` lines: load directly with the nlu/ground_truth parser.
+  std::string export_ground_truth() const;
+
+  /// Reads COCO JSON: an image named `frame_<id>.png` of a stored frame gets the annotations,
+  /// any other image becomes a frame of source "coco" without pixels. Returns annotations added.
+  std::size_t import_coco(const nlohmann::json& coco);
+  /// Reads JSONL pairs (as export_jsonl writes); ParseError naming `line N` and the JSON path.
+  /// All or nothing. Returns pairs added.
+  std::size_t import_jsonl(const std::string& text);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace droidlet::dashboard
