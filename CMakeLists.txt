@@ -51,7 +51,15 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/droidlet/core/
 # src/testing the installed test kit).
 file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing)/")
-add_library(droidlet ${DROIDLET_LIB_SOURCES})
+# The dashboard's web page (src/dashboard/web/) is compiled into the library as one generated file.
+file(GLOB_RECURSE DROIDLET_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dashboard/web/*)
+set(DROIDLET_WEB_CPP ${PROJECT_BINARY_DIR}/generated/dashboard_web_assets.cpp)
+add_custom_command(OUTPUT ${DROIDLET_WEB_CPP}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${PROJECT_SOURCE_DIR}/src/dashboard/web -DOUT=${DROIDLET_WEB_CPP}
+          -P ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
+  DEPENDS ${DROIDLET_WEB_ASSETS} ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
+  COMMENT "Embedding the dashboard's web assets")
+add_library(droidlet ${DROIDLET_LIB_SOURCES} ${DROIDLET_WEB_CPP})
 add_library(droidlet::droidlet ALIAS droidlet)
 target_include_directories(droidlet
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>

@@ -18,3 +18,7 @@ find_package(assimp REQUIRED)
 list(APPEND DROIDLET_PRIVATE_LIBS assimp::assimp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs dnn video objdetect face)
 list(APPEND DROIDLET_PRIVATE_LIBS ${OpenCV_LIBS})
+# The dashboard's HTTP + WebSocket server: Boost.Beast and Asio are header-only and live in the
+# default include path, so nothing is linked (Boost::headers would add a definition to every
+# compile of every target, for nothing).
+find_package(Boost 1.74 REQUIRED)
