@@ -1,0 +1,53 @@
+#pragma once
+/// @file An example agent (voxel, locobot, habitat) with its simulated world and a dashboard
+/// server showing it: what `droidlet serve`, `droidlet demo` and `droidlet bench dashboard` run.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "droidlet/dashboard/dashboard_server.hpp"
+
+namespace droidlet::dashboard {
+
+/// Which agent to show and how.
+struct DashboardAppOptions {
+  std::string agent = "voxel";  ///< "voxel" | "locobot" | "habitat"
+  std::string scenario;         ///< scenario file whose world (seed, dt) is used; "" = a built-in world
+};
+
+/// The agent kinds DashboardApp builds.
+std::vector<std::string> dashboard_agent_kinds();
+
+/// An agent, its world and a dashboard server with every built-in pane and the extensions.
+class DashboardApp {
+ public:
+  /// Builds the agent and the server (not started); throws ConfigError for an unknown agent
+  /// kind, an unreadable scenario, or a scenario for another agent kind.
+  DashboardApp(DashboardAppOptions options, DashboardConfig config);
+  ~DashboardApp();
+  DashboardApp(const DashboardApp&) = delete;
+  DashboardApp& operator=(const DashboardApp&) = delete;
+
+  /// Starts the server.
+  void start();
+  /// Stops the server.
+  void stop();
+  /// One agent step, then the browser work (queued requests, events) of that step.
+  void step();
+  /// The agent.
+  Agent& agent();
+  /// The server.
+  DashboardServer& server();
+  /// "voxel", "locobot" or "habitat".
+  const std::string& agent_kind() const;
+  /// The page's address once started (`http://HOST:PORT/`, with `?token=` when one is set).
+  std::string url() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace droidlet::dashboard

@@ -1,0 +1,251 @@
+// An example agent with its world and the dashboard: builds the agent, installs the panes and
+// turns agent events into incremental browser messages.
+#include "droidlet/dashboard/dashboard_app.hpp"
+
+#include <deque>
+
+#include "dashboard/pane.hpp"
+#include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/agents/voxel_agent.hpp"
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/scenario/scenario.hpp"
+#include "droidlet/sim/robot_world.hpp"
+#include "droidlet/sim/voxel_world.hpp"
+#include "droidlet/task/task_scheduler.hpp"
+
+namespace droidlet::dashboard {
+
+using json = nlohmann::json;
+
+namespace {
+
+// The demo's world: a red cube, a blue tower, a cow walking about, and you.
+json default_voxel_world() {
+  return json::parse(R"({
+    "objects": [
+      {"blocks": [{"from": [4, 63, -6], "to": [6, 65, -4], "block": "red wool"}], "name": "cube", "tags": ["cube"], "colour": "red"},
+      {"blocks": [{"from": [-6, 63, 3], "to": [-5, 66, 4], "block": "blue wool"}], "name": "tower", "tags": ["tower"], "colour": "blue"}
+    ],
+    "mobs": [{"type": "cow", "at": [-8, 63, -8], "path": [[-8, 63, -8], [-7, 63, -8], [-6, 63, -8], [-7, 63, -8]], "loop": true}],
+    "players": [{"name": "you", "at": [0, 63, 6], "look_at": [0, 62, -2]}],
+    "agent": {"at": [0, 63, 0], "yaw": 0}
+  })");
+}
+
+// A cup, a ball and a person in front of the robot's camera (yaw 0 faces +z).
+json default_robot_world() {
+  return json::parse(R"({
+    "humans": [{"name": "you", "at": [0.6, 0, 3.2], "yaw": 3.14159}],
+    "agent": {"at": [0, 0, 0], "yaw": 0.0, "pan": 0.0, "tilt": 0.0},
+    "perception": "ground_truth",
+    "objects": [
+      {"name": "cup", "at": [-0.7, 0, 2.2], "size": [0.3, 0.35, 0.3], "colour": "green", "tags": ["cup"], "graspable": true},
+      {"name": "ball", "at": [0.9, 0, 1.8], "size": [0.4, 0.4, 0.4], "colour": "red", "tags": ["ball"], "graspable": true}
+    ]
+  })");
+}
+
+// A short text of an event for the timeline.
+std::string summary(const AgentEvent& e) {
+  const json& d = e.data;
+  auto str = [&](const char* k) { return d.contains(k) && d[k].is_string() ? d[k].get<std::string>() : std::string(); };
+  switch (e.kind) {
+    case EventKind::kChatIn: return str("speaker") + ": " + str("text");
+    case EventKind::kChatOut: return "agent: " + str("text");
+    case EventKind::kLogicalForm:
+      return "parsed \"" + str("chat") + "\"" +
+             (d.contains("logical_form") && d["logical_form"].contains("dialogue_type")
+                  ? " as " + d["logical_form"]["dialogue_type"].dump()
+                  : "");
+    case EventKind::kTaskAdded: return "task " + d.value("name", std::string()) + " added";
+    case EventKind::kTaskStatus: return "task " + str("name") + " " + str("status");
+    case EventKind::kDialogue: return "dialogue queue: " + std::to_string(d.value("queue", json::array()).size());
+    case EventKind::kComponentError: return str("component") + " failed: " + str("message");
+    default: return d.is_object() ? d.dump().substr(0, 120) : std::string();
+  }
+}
+
+// Collects agent events on the agent thread (cheap: a copy) and turns them into browser
+// messages in pump(); keeps the recent ones for a new browser's snapshot.
+class EventCollector : public AgentObserver {
+ public:
+  void on_event(const AgentEvent& event) override {
+    if (event.kind == EventKind::kStep || event.kind == EventKind::kMemory) return;  // per-step noise
+    pending_.push_back(event);
+  }
+
+  void flush(DashboardServer& server, Agent& agent) {
+    std::vector<AgentEvent> events;
+    events.swap(pending_);
+    for (const auto& e : events) {
+      const json& d = e.data;
+      switch (e.kind) {
+        case EventKind::kChatIn:
+        case EventKind::kChatOut:
+          server.broadcast({{"type", "chat"}, {"speaker", d.value("speaker", std::string())},
+                            {"text", d.value("text", std::string())}, {"time", e.time}, {"step", e.step}});
+          break;
+        case EventKind::kLogicalForm: {
+          json m = {{"type", "logical_form"}, {"speaker", d.value("speaker", std::string())},
+                    {"chat", d.value("chat", std::string())}, {"logical_form", d.value("logical_form", json())},
+                    {"time", e.time}, {"step", e.step}};
+          push_bounded(logical_forms_, m, 50);
+          server.broadcast(m);
+          break;
+        }
+        case EventKind::kTaskStatus: {
+          json m = task_row(agent, d.value("id", std::int64_t{0}));
+          if (m.is_null()) m = {{"id", d.value("id", 0)}, {"name", d.value("name", "")}, {"status", d.value("status", "")}};
+          m["type"] = "task";
+          server.broadcast(m);
+          break;
+        }
+        case EventKind::kDialogue:
+          dialogue_ = d.value("queue", json::array());
+          server.broadcast({{"type", "dialogue"}, {"queue", dialogue_}});
+          break;
+        default: break;
+      }
+      json t = {{"type", "event"}, {"kind", to_string(e.kind)}, {"source", e.source},
+                {"time", e.time},  {"step", e.step},           {"summary", summary(e)}};
+      push_bounded(timeline_, t, 200);
+      server.broadcast(t);
+    }
+  }
+
+  static json task_row(Agent& agent, std::int64_t id) {
+    const task::Task* t = agent.tasks().find(id);
+    if (!t) return nullptr;
+    return {{"id", t->id()},       {"name", t->name()},         {"status", task::to_string(t->status())},
+            {"parent", t->parent()}, {"priority", t->priority()}, {"failure", t->failure()}};
+  }
+
+  json logical_forms() const { return json(std::vector<json>(logical_forms_.begin(), logical_forms_.end())); }
+  json timeline() const { return json(std::vector<json>(timeline_.begin(), timeline_.end())); }
+  const json& dialogue() const { return dialogue_; }
+
+ private:
+  static void push_bounded(std::deque<json>& q, json m, std::size_t n) {
+    q.push_back(std::move(m));
+    while (q.size() > n) q.pop_front();
+  }
+  std::vector<AgentEvent> pending_;
+  std::deque<json> logical_forms_, timeline_;
+  json dialogue_ = json::array();
+};
+
+}  // namespace
+
+std::vector<std::string> dashboard_agent_kinds() { return {"habitat", "locobot", "voxel"}; }
+
+struct DashboardApp::Impl {
+  DashboardAppOptions options;
+  std::string kind;
+  std::shared_ptr<sim::VoxelWorld> voxel_world;
+  std::shared_ptr<sim::RobotWorld> robot_world;
+  std::unique_ptr<agents::VoxelAgent> voxel;
+  std::unique_ptr<agents::RobotAgent> robot;
+  Agent* agent = nullptr;
+  std::unique_ptr<DashboardServer> server;
+  std::shared_ptr<EventCollector> events = std::make_shared<EventCollector>();
+  std::map<std::string, std::function<json()>> snapshot;
+  std::unique_ptr<PaneContext> pane_ctx;
+};
+
+DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) : impl_(std::make_unique<Impl>()) {
+  auto& I = *impl_;
+  I.options = std::move(options);
+  I.kind = I.options.agent;
+  auto kinds = dashboard_agent_kinds();
+  if (std::find(kinds.begin(), kinds.end(), I.kind) == kinds.end())
+    throw ConfigError("agent", "unknown agent kind '" + I.kind + "' (known: habitat, locobot, voxel)");
+  json world = I.kind == "voxel" ? default_voxel_world() : default_robot_world();
+  std::uint64_t seed = 0;
+  double dt = 0.1;
+  std::filesystem::path dir;
+  if (!I.options.scenario.empty()) {
+    auto scn = scenario::load_scenario(I.options.scenario);
+    if (scn.agent != I.kind)
+      throw ConfigError("agent", "scenario " + I.options.scenario + " is for the " + scn.agent + " agent, not " + I.kind);
+    world = scn.world;
+    seed = scn.seed;
+    dt = scn.dt;
+    dir = scn.dir;
+  }
+  dialogue::DialogueManager* dm = nullptr;
+  if (I.kind == "voxel") {
+    I.voxel_world = std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(world, "world"));
+    agents::VoxelAgentConfig c;
+    c.seed = seed;
+    c.dt = dt;
+    I.voxel = std::make_unique<agents::VoxelAgent>(I.voxel_world, c);
+    I.agent = &I.voxel->agent();
+    dm = &I.voxel->dialogue();
+  } else {
+    I.robot_world = std::make_shared<sim::RobotWorld>(
+        sim::RobotWorld::from_json(world, "world", dir, I.kind == "habitat"));
+    agents::RobotAgentConfig c;
+    c.name = I.kind;
+    c.seed = seed;
+    c.dt = dt;
+    I.robot = std::make_unique<agents::RobotAgent>(I.robot_world, c);
+    I.agent = &I.robot->agent();
+    dm = &I.robot->dialogue();
+  }
+  I.server = std::make_unique<DashboardServer>(*I.agent, std::move(config));
+  I.agent->add_observer(I.events);
+
+  I.pane_ctx = std::make_unique<PaneContext>(PaneContext{*I.server, *I.agent, I.kind, I.voxel_world.get(),
+                                                         I.robot_world.get(), dm, &I.snapshot});
+  auto* impl = &I;
+  I.snapshot["agent"] = [impl] { return json(impl->kind); };
+  I.snapshot["step"] = [impl] { return json(impl->agent->step_count()); };
+  I.snapshot["logical_forms"] = [impl] { return impl->events->logical_forms(); };
+  I.snapshot["timeline"] = [impl] { return impl->events->timeline(); };
+  I.snapshot["dialogue"] = [impl] { return impl->events->dialogue(); };
+  I.snapshot["tasks"] = [impl] {
+    json out = json::array();
+    for (const task::Task* t : impl->agent->tasks().all()) out.push_back(EventCollector::task_row(*impl->agent, t->id()));
+    return out;
+  };
+  for (const auto& pane : pane_table()) pane.install(*I.pane_ctx);
+  I.server->set_snapshot([impl] {
+    json hello = json::object();
+    for (const auto& [key, fn] : impl->snapshot) hello[key] = fn();
+    return hello;
+  });
+  I.server->add_pump_hook([impl] { impl->events->flush(*impl->server, *impl->agent); });
+  I.server->add_route("GET", "/api/info", [kind = I.kind](const HttpRequest&) {
+    return json_response({{"agent", kind}});
+  });
+  install_extensions(*I.server, I.server->config());
+}
+
+DashboardApp::~DashboardApp() {
+  if (impl_->server) impl_->server->stop();
+}
+
+void DashboardApp::start() { impl_->server->start(); }
+void DashboardApp::stop() { impl_->server->stop(); }
+
+void DashboardApp::step() {
+  impl_->agent->step();
+  impl_->server->pump();
+}
+
+Agent& DashboardApp::agent() { return *impl_->agent; }
+DashboardServer& DashboardApp::server() { return *impl_->server; }
+const std::string& DashboardApp::agent_kind() const { return impl_->kind; }
+
+std::string DashboardApp::url() const {
+  const auto& c = impl_->server->config();
+  std::string host = c.host == "0.0.0.0" ? "127.0.0.1" : c.host;
+  if (host.find(':') != std::string::npos) host = "[" + host + "]";
+  std::string u = "http://" + host + ":" + std::to_string(impl_->server->port()) + "/";
+  if (!c.token.empty()) u += "?token=" + c.token;
+  return u;
+}
+
+}  // namespace droidlet::dashboard

@@ -1,0 +1,138 @@
+// Camera pane (robot agents): every few steps a frame from the agent's camera is rendered at a
+// small size, encoded as PNG (RGB and a false-colour depth), and announced with a `frame`
+// message carrying the detection boxes and the pose; the browser fetches the images over HTTP.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <mutex>
+
+#include "dashboard/pane.hpp"
+#include "droidlet/core/agent.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/sim/renderer.hpp"
+#include "droidlet/sim/robot_world.hpp"
+
+namespace droidlet::dashboard {
+
+using json = nlohmann::json;
+
+namespace {
+
+struct CameraState {
+  sim::Renderer renderer;
+  std::uint64_t frame_id = 0;
+  std::uint64_t step = 0;
+  std::mutex depth_mutex;
+  std::string depth_png;
+  explicit CameraState(sim::RenderOptions o) : renderer(o) {}
+};
+
+std::string encode_png(const cv::Mat& m) {
+  std::vector<unsigned char> buf;
+  cv::imencode(".png", m, buf);
+  return std::string(buf.begin(), buf.end());
+}
+
+// The box around `corners` in pixels, or null when the object is behind the camera or off screen.
+json project_box(const RgbdFrame& f, const std::vector<Eigen::Vector3d>& corners) {
+  const Eigen::Isometry3d cam_from_world = f.world_from_camera.inverse();
+  const auto& k = f.intrinsics;
+  double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+  for (const auto& p : corners) {
+    Eigen::Vector3d c = cam_from_world * p;
+    if (c.z() < 0.05) return nullptr;
+    double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
+    x0 = std::min(x0, u), y0 = std::min(y0, v), x1 = std::max(x1, u), y1 = std::max(y1, v);
+  }
+  x0 = std::max(x0, 0.0), y0 = std::max(y0, 0.0);
+  x1 = std::min(x1, static_cast<double>(k.width)), y1 = std::min(y1, static_cast<double>(k.height));
+  if (x1 <= x0 || y1 <= y0) return nullptr;
+  return {std::round(x0), std::round(y0), std::round(x1), std::round(y1)};
+}
+
+std::vector<Eigen::Vector3d> box_corners(const Eigen::AlignedBox3d& b) {
+  std::vector<Eigen::Vector3d> out;
+  for (int i = 0; i < 8; ++i)
+    out.push_back({(i & 1) ? b.max().x() : b.min().x(), (i & 2) ? b.max().y() : b.min().y(),
+                   (i & 4) ? b.max().z() : b.min().z()});
+  return out;
+}
+
+json detections(const memory::Memory& mem, const RgbdFrame& f) {
+  json out = json::array();
+  for (auto id : mem.nodes_of_kind(memory::NodeKind::kDetectedObject)) {
+    auto n = mem.get_node(id);
+    if (!n || !n->position) continue;
+    Eigen::AlignedBox3d b = n->bounds && !n->bounds->isEmpty()
+                                ? *n->bounds
+                                : Eigen::AlignedBox3d(*n->position - Eigen::Vector3d(0.1, 0, 0.1),
+                                                      *n->position + Eigen::Vector3d(0.1, 0.2, 0.1));
+    json box = project_box(f, box_corners(b));
+    if (box.is_null()) continue;
+    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "object"}});
+  }
+  for (auto id : mem.nodes_of_kind(memory::NodeKind::kPlayer)) {
+    auto n = mem.get_node(id);
+    if (!n || !n->position || n->ref_type != "human") continue;
+    Eigen::AlignedBox3d b(*n->position - Eigen::Vector3d(0.25, 0, 0.25), *n->position + Eigen::Vector3d(0.25, 1.75, 0.25));
+    json box = project_box(f, box_corners(b));
+    if (box.is_null()) continue;
+    // The face is the top eighth of the person's box.
+    json face = {box[0], box[1], box[2], box[1].get<double>() + (box[3].get<double>() - box[1].get<double>()) / 8};
+    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "person"}, {"face", face}});
+  }
+  return out;
+}
+
+}  // namespace
+
+void install_camera_pane(PaneContext& ctx) {
+  sim::RobotWorld* world = ctx.robot_world;
+  if (!world) return;
+  sim::RenderOptions o;
+  o.width = 320;
+  o.height = 240;
+  o.threads = 1;
+  auto state = std::make_shared<CameraState>(o);
+  DashboardServer* server = &ctx.server;
+  Agent* agent = &ctx.agent;
+  ctx.server.add_pump_hook([state, world, server, agent] {
+    if (++state->step % 4 != 1 || server->client_count() == 0) return;
+    RgbdFrame f = state->renderer.render(*world);
+    if (f.rgb.empty()) return;
+    cv::Mat rgb(f.rgb.height, f.rgb.width, CV_8UC3, f.rgb.data->data());
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    server->set_frame_png(encode_png(bgr));
+    if (!f.depth.empty()) {
+      cv::Mat depth(f.depth.height, f.depth.width, CV_32FC1, f.depth.data->data());
+      cv::Mat d8, colour;
+      depth.convertTo(d8, CV_8U, 255.0 / 8.0);  // 0..8 m
+      cv::applyColorMap(d8, colour, cv::COLORMAP_VIRIDIS);
+      std::lock_guard lock(state->depth_mutex);
+      state->depth_png = encode_png(colour);
+    }
+    const auto& a = world->agent();
+    json msg = {{"type", "frame"},
+                {"id", ++state->frame_id},
+                {"width", f.rgb.width},
+                {"height", f.rgb.height},
+                {"pose", {{"x", a.base.x}, {"z", a.base.z}, {"yaw", a.base.yaw}, {"pan", a.pan}, {"tilt", a.tilt}}},
+                {"detections", agent->memory() ? detections(*agent->memory(), f) : json::array()}};
+    server->broadcast(msg);
+  });
+  ctx.server.add_route("GET", "/api/frame.png", [server](const HttpRequest&) {
+    std::string png = server->latest_frame_png();
+    if (png.empty()) return json_response({{"error", "no frame yet"}}, 404);
+    return HttpResponse{200, "image/png", std::move(png)};
+  });
+  ctx.server.add_route("GET", "/api/depth.png", [state](const HttpRequest&) {
+    std::lock_guard lock(state->depth_mutex);
+    if (state->depth_png.empty()) return json_response({{"error", "no frame yet"}}, 404);
+    return HttpResponse{200, "image/png", state->depth_png};
+  });
+  ctx.snapshot_part("camera", [] { return json(true); });
+}
+
+}  // namespace droidlet::dashboard

@@ -1,0 +1,166 @@
+#include <catch2/catch.hpp>
+
+#include "dashboard/loopback_client.hpp"
+#include "droidlet/core/agent.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/dashboard/dashboard_app.hpp"
+
+using namespace droidlet;
+using namespace droidlet::dashboard;
+using namespace dashboard_test;
+using json = nlohmann::json;
+
+namespace {
+DashboardConfig any_port() {
+  DashboardConfig c;
+  c.port = 0;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("a voxel app's hello has the world, memory and conversation", "[dashboard]") {
+  DashboardApp app({}, any_port());
+  app.start();
+  CHECK(app.agent_kind() == "voxel");
+  CHECK(app.url() == "http://127.0.0.1:" + std::to_string(app.server().port()) + "/");
+  AgentThread loop([&] { app.step(); });
+  WsClient ws(app.server().port());
+  REQUIRE(ws.ok());
+  json hello = ws.read_until("hello");
+  REQUIRE(hello.is_object());
+  CHECK(hello["agent"] == "voxel");
+  CHECK(hello["speaker"] == "you");
+  std::size_t red = 0;
+  for (const auto& b : hello["voxels"]["blocks"]) red += b[3].get<std::string>().find("red") != std::string::npos;
+  CHECK(red == 27);  // the 3x3x3 red cube
+  bool self = false, player = false;
+  for (const auto& r : hello["memory"]) {
+    self = self || r["kind"] == "self";
+    player = player || (r["kind"] == "player" && r["name"] == "you");
+  }
+  CHECK(self);
+  CHECK(player);
+  CHECK(hello["tasks"].is_array());
+  CHECK(hello["timeline"].is_array());
+}
+
+TEST_CASE("a chat from the browser gets a reply, a logical form, tasks and new blocks", "[dashboard]") {
+  DashboardApp app({}, any_port());
+  app.start();
+  AgentThread loop([&] { app.step(); });
+  WsClient ws(app.server().port());
+  REQUIRE(ws.ok());
+  REQUIRE(ws.read_until("hello").is_object());
+  ws.send(json{{"type", "chat"}, {"text", "build a red cube"}, {"id", 1}});
+  json ack = ws.read_until("chat_reply");
+  CHECK(ack["ok"] == true);
+  CHECK(ack["id"] == 1);
+  bool echoed = false, replied = false, parsed = false, task = false;
+  std::size_t new_red = 0;
+  for (int i = 0; i < 20000 && !(echoed && replied && parsed && task && new_red >= 8); ++i) {
+    json m = ws.read_json();
+    if (m.is_null()) break;
+    const std::string type = m.value("type", "");
+    if (type == "chat" && m["speaker"] == "you" && m["text"] == "build a red cube") echoed = true;
+    if (type == "chat" && m["speaker"] == "agent" && echoed) replied = true;
+    if (type == "logical_form" && m["chat"] == "build a red cube") parsed = m["logical_form"].contains("dialogue_type");
+    if (type == "task") task = true;
+    if (type == "voxels")
+      for (const auto& b : m["blocks"]) new_red += b[3].get<std::string>().find("red") != std::string::npos;
+  }
+  CHECK(echoed);
+  CHECK(replied);
+  CHECK(parsed);
+  CHECK(task);
+  CHECK(new_red >= 8);
+}
+
+TEST_CASE("memory changes arrive as rows; the memory API searches and shows a node's details", "[dashboard]") {
+  DashboardApp app({}, any_port());
+  app.start();
+  AgentThread loop([&] { app.step(); });
+  WsClient ws(app.server().port());
+  REQUIRE(ws.ok());
+  json hello = ws.read_until("hello");
+  REQUIRE(hello.is_object());
+  // The cow walks: its node's new position comes as a memory message with its row.
+  json mem = ws.read_until("memory", 20000, [](const json& m) { return !m["nodes"].empty(); });
+  REQUIRE(mem.is_object());
+  CHECK(mem["nodes"][0].contains("kind"));
+  CHECK(mem["nodes"][0].contains("tags"));
+  Reply found = http_request(app.server().port(), "GET", "/api/memory?q=cube");
+  REQUIRE(found.status == 200);
+  json rows = json::parse(found.body)["rows"];
+  REQUIRE_FALSE(rows.empty());
+  auto id = rows[0]["id"].get<std::int64_t>();
+  Reply d = http_request(app.server().port(), "GET", "/api/memory/node?id=" + std::to_string(id));
+  REQUIRE(d.status == 200);
+  json details = json::parse(d.body);
+  CHECK(details["node"]["id"] == id);
+  CHECK(details["triples"].is_array());
+  CHECK_FALSE(details["triples"].empty());
+  CHECK(details["archives"].is_array());
+  CHECK(http_request(app.server().port(), "GET", "/api/memory/node?id=999999").status == 404);
+  CHECK(http_request(app.server().port(), "GET", "/api/memory/node?id=x").status == 400);
+  ws.send(json{{"type", "query_memory"}, {"q", "tower"}});
+  json q = ws.read_until("query_memory_reply");
+  CHECK(q["total"].get<int>() >= 1);
+}
+
+TEST_CASE("teleop moves the voxel body; stop and resume answer", "[dashboard]") {
+  DashboardApp app({}, any_port());
+  app.start();
+  AgentThread loop([&] { app.step(); });
+  WsClient ws(app.server().port());
+  REQUIRE(ws.ok());
+  REQUIRE(ws.read_until("hello").is_object());
+  ws.send(json{{"type", "teleop"}, {"command", "forward"}});
+  json r = ws.read_until("teleop_reply");
+  CHECK(r["ok"] == true);
+  CHECK(r["to"] == json::array({0, 63, 1}));  // yaw 0 faces +z
+  ws.send(json{{"type", "teleop"}, {"command", "moonwalk"}});
+  json e = ws.read_until("error");
+  CHECK_THAT(e["error"].get<std::string>(), Catch::Contains("unknown teleop command 'moonwalk'"));
+  ws.send(json{{"type", "stop"}});
+  CHECK(ws.read_until("stop_reply").contains("paused"));
+  ws.send(json{{"type", "resume"}});
+  CHECK(ws.read_until("resume_reply").contains("resumed"));
+  ws.send(json{{"type", "chat"}, {"text", ""}});
+  CHECK_THAT(ws.read_until("error")["error"].get<std::string>(), Catch::Contains("text must be"));
+}
+
+TEST_CASE("a robot app sends camera frames with detections; the PNG is served", "[dashboard]") {
+  DashboardAppOptions o;
+  o.agent = "locobot";
+  DashboardApp app(o, any_port());
+  app.start();
+  AgentThread loop([&] { app.step(); });
+  WsClient ws(app.server().port());
+  REQUIRE(ws.ok());
+  json hello = ws.read_until("hello");
+  CHECK(hello["camera"] == true);
+  CHECK_FALSE(hello.contains("voxels"));
+  json frame = ws.read_until("frame");
+  REQUIRE(frame.is_object());
+  CHECK(frame["width"] == 320);
+  CHECK(frame["pose"].contains("yaw"));
+  REQUIRE_FALSE(frame["detections"].empty());
+  bool person = false;
+  for (const auto& d : frame["detections"]) person = person || d["kind"] == "person";
+  CHECK(person);
+  Reply png = http_request(app.server().port(), "GET", "/api/frame.png?id=1");
+  REQUIRE(png.status == 200);
+  CHECK(png.content_type == "image/png");
+  CHECK(png.body.substr(1, 3) == "PNG");
+  CHECK(http_request(app.server().port(), "GET", "/api/depth.png").status == 200);
+}
+
+TEST_CASE("an unknown agent kind or a scenario for another agent is a configuration error", "[dashboard]") {
+  DashboardAppOptions o;
+  o.agent = "toaster";
+  CHECK_THROWS_WITH(DashboardApp(o, any_port()), Catch::Contains("unknown agent kind 'toaster'"));
+  DashboardAppOptions s;
+  s.agent = "locobot";
+  s.scenario = std::string(DROIDLET_SOURCE_DIR) + "/tests/dashboard/browser/data/chair_world.json";
+  CHECK_THROWS_WITH(DashboardApp(s, any_port()), Catch::Contains("is for the voxel agent"));
+}
