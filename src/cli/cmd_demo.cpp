@@ -1,15 +1,24 @@
-// `droidlet demo`: the voxel agent in a small world. On a terminal it is an interactive session
-// (type a chat, see the agent's replies and a top-down view of the world around it); with input
-// piped in it reads one chat per line; with no input it plays a short built-in conversation.
+// `droidlet demo`: the voxel agent in a small world. On a terminal it serves the web dashboard
+// (printing its address) and takes chats typed in the terminal too; `--no-dashboard` keeps the
+// terminal-only session (type a chat, see the replies and a top-down view of the world). With
+// input piped in it reads one chat per line; with no input it plays a short built-in
+// conversation (`--dashboard` serves the page in these cases too).
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <deque>
 #include <iostream>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/serve_loop.hpp"
+#include "droidlet/dashboard/dashboard_app.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
 #include "droidlet/core/agent.hpp"
+#include "droidlet/core/error.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 
 namespace droidlet::cli {
@@ -40,10 +49,58 @@ void converse(agents::VoxelAgent& va, const std::string& chat) {
   for (std::size_t i = said; i < a.said().size(); ++i) std::printf("agent> %s\n", a.said()[i].text.c_str());
 }
 
+// The dashboard demo: the page on 127.0.0.1 (port 8000, or any free one when taken); lines
+// typed in the terminal are chats too, and the agent's replies are printed.
+int dashboard_demo() {
+  dashboard::DashboardConfig cfg;
+  if (const char* t = std::getenv("DROIDLET_TOKEN")) cfg.token = t;
+  std::unique_ptr<dashboard::DashboardApp> app;
+  try {
+    app = std::make_unique<dashboard::DashboardApp>(dashboard::DashboardAppOptions{}, cfg);
+    app->start();
+  } catch (const ConfigError&) {
+    cfg.port = 0;  // 8000 is taken
+    app = std::make_unique<dashboard::DashboardApp>(dashboard::DashboardAppOptions{}, cfg);
+    app->start();
+  }
+  auto lines = std::make_shared<std::pair<std::mutex, std::deque<std::string>>>();
+  std::printf("libdroidlet demo: the voxel agent with its dashboard. Open the address below; you can also\n"
+              "type chats here (\"build a red cube\", \"that is a chair\"), \"quit\" to leave.\n");
+  std::thread([lines] {
+    std::string line;
+    while (std::getline(std::cin, line)) {
+      std::lock_guard lock(lines->first);
+      lines->second.push_back(line);
+    }
+  }).detach();
+  Agent& a = app->agent();
+  std::size_t said = a.said().size();
+  return run_dashboard_loop(*app, 20, 0, 0, [&] {
+    std::deque<std::string> todo;
+    {
+      std::lock_guard lock(lines->first);
+      todo.swap(lines->second);
+    }
+    for (const auto& l : todo) {
+      if (l == "quit" || l == "exit") return false;
+      if (!l.empty()) a.push_chat(Chat{"you", l, a.now(), a.step_count(), std::nullopt});
+    }
+    for (; said < a.said().size(); ++said) std::printf("agent> %s\n", a.said()[said].text.c_str());
+    std::fflush(stdout);
+    return true;
+  });
+}
+
 }  // namespace
 
 int cmd_demo(const std::vector<std::string>& args) {
-  if (!args.empty()) return usage_error("demo takes no arguments");
+  bool dashboard = isatty(STDIN_FILENO) != 0, terminal_only = false;
+  for (const auto& a : args) {
+    if (a == "--dashboard") dashboard = true;
+    else if (a == "--no-dashboard") terminal_only = true;
+    else return usage_error("demo: unknown argument '" + a + "' (--dashboard, --no-dashboard)");
+  }
+  if (dashboard && !terminal_only) return dashboard_demo();
   auto world = demo_world();
   agents::VoxelAgent va(world);
   va.agent().run(2);

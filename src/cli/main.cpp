@@ -21,6 +21,7 @@ const std::vector<Command>& commands() {
       {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
       {"nlu", "language tools: nlu generate --n N --seed S", cmd_nlu},
       {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
+      {"serve", "an example agent with the web dashboard: serve --agent voxel|locobot|habitat", cmd_serve},
   };
   return kCommands;
 }
