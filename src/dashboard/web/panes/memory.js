@@ -1,0 +1,44 @@
+// The memory table: every node kind, searchable by kind, name, tag or id; rows on screen update
+// live from `memory` messages.
+export default {
+  id: 'memory',
+  title: 'Memory',
+  order: 40,
+  mount(el, dash) {
+    const input = dash.el('input', { type: 'text', id: 'memory-search', placeholder: 'search: kind, name, tag, id' });
+    const count = dash.el('span', { class: 'muted' });
+    const tbody = dash.el('tbody');
+    el.append(dash.el('div', { class: 'row' }, input, count),
+      dash.el('table', { id: 'memory-table' },
+        dash.el('thead', {}, dash.el('tr', {}, ...['id', 'kind', 'name', 'position', 'tags'].map((h) => dash.el('th', {}, h)))), tbody));
+    const rows = new Map();  // id -> <tr>
+    const fmt = (p) => (p ? p.map((v) => v.toFixed(1)).join(', ') : '');
+    const render = (r) => dash.el('tr', { 'data-id': r.id },
+      dash.el('td', {}, r.id), dash.el('td', {}, r.kind), dash.el('td', {}, r.name),
+      dash.el('td', {}, fmt(r.position)), dash.el('td', {}, ...(r.tags || []).map((t) => dash.el('span', { class: 'tag' }, t))));
+    let seq = 0;
+    async function search() {
+      const mine = ++seq;
+      const res = await dash.api('GET', '/api/memory?limit=300&q=' + encodeURIComponent(input.value.trim()));
+      if (mine !== seq) return;  // a newer search is on its way
+      rows.clear();
+      tbody.replaceChildren(...res.rows.map((r) => { const tr = render(r); rows.set(r.id, tr); return tr; }));
+      count.textContent = `${res.rows.length} of ${res.total}`;
+    }
+    let timer = null;
+    input.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(search, 150); });
+    dash.on('hello', () => search());
+    dash.on('memory', (m) => {
+      for (const r of m.nodes || []) {
+        const old = rows.get(r.id);
+        if (!old) continue;
+        const tr = render(r);
+        tr.className = 'flash';
+        old.replaceWith(tr);
+        rows.set(r.id, tr);
+      }
+      for (const id of m.removed || []) { rows.get(id)?.remove(); rows.delete(id); }
+    });
+    return { search, rows: () => [...rows.keys()] };
+  },
+};
