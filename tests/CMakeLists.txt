@@ -49,6 +49,14 @@ set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGU
 add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
 set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"voxel_agent_steps_per_s\"")
 
+# The dashboard in a real browser (headless Chromium through playwright-core).
+include(${CMAKE_CURRENT_SOURCE_DIR}/dashboard/browser/browser_tests.cmake)
+add_test(NAME "cli: serve refuses a non-loopback host without a token" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/expect_serve_refused.cmake)
+set_tests_properties("cli: serve refuses a non-loopback host without a token" PROPERTIES ENVIRONMENT "DROIDLET_TOKEN=")
+add_test(NAME "cli: bench dashboard runs" COMMAND $<TARGET_FILE:droidlet_cli> bench dashboard --steps 200 --probes 20 --json)
+set_tests_properties("cli: bench dashboard runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"baseline_rtt_median_ms\"" RUN_SERIAL TRUE TIMEOUT 300)
+
 # A consumer project built against the installed package, then run.
 add_test(NAME "install: consumer project builds and runs against the install tree"
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}

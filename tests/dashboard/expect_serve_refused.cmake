@@ -1,0 +1,11 @@
+# `droidlet serve --host 0.0.0.0` without a token must exit 2 naming the token, before listening.
+execute_process(COMMAND ${CMD} serve --host 0.0.0.0 --port 0 --steps 1 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "expected exit 2, got ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "needs a token")
+  message(FATAL_ERROR "expected the error to say a token is needed, got: ${err}")
+endif()
+if(out MATCHES "dashboard: http")
+  message(FATAL_ERROR "it listened anyway: ${out}")
+endif()
