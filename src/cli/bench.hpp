@@ -23,5 +23,7 @@ int bench_render(const std::vector<std::string>& args);
 int bench_voxel(const std::vector<std::string>& args);
 int bench_perception(const std::vector<std::string>& args);
 int bench_memory(const std::vector<std::string>& args);
+/// `droidlet bench dashboard`: event → browser latency and the agent loop rate with a browser open.
+int bench_dashboard(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

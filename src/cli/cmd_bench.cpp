@@ -14,6 +14,7 @@ const std::vector<Bench>& benches() {
       {"voxel", "voxel world, body, perception and path finding throughput", bench_voxel},
       {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
       {"memory", "memory workload (insert, tag search, nearest, chats, tags, idle step) vs raw SQLite", bench_memory},
+      {"dashboard", "event -> browser latency and agent loop rate with and without a browser", bench_dashboard},
   };
   return kBenches;
 }
