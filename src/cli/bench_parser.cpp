@@ -39,7 +39,7 @@ struct Tally {
 }  // namespace
 
 int bench_parser(const std::vector<std::string>& args) {
-  std::string data, parser_type = "nlu/default";
+  std::string data, parser_type = "nlu/default", mismatch_path;
   std::set<std::string> formats;
   bool json_out = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -49,12 +49,21 @@ int bench_parser(const std::vector<std::string>& args) {
       std::stringstream ss(args[++i]);
       std::string f;
       while (std::getline(ss, f, ',')) formats.insert(f);
-    } else if (args[i] == "--json") json_out = true;
+    } else if (args[i] == "--mismatches" && i + 1 < args.size()) mismatch_path = args[++i];
+    else if (args[i] == "--json") json_out = true;
     else return usage_error("bench parser: unknown argument '" + args[i] + "'");
   }
   if (data.empty()) return usage_error("bench parser: --data FILE.jsonl is required");
   std::ifstream in(data);
   if (!in) throw NotFoundError("bench parser: cannot open '" + data + "'");
+
+  // One JSON line per miss (utterance, expected, got; both in the scored text form), so failure
+  // categories can be counted without re-running the parser.
+  std::ofstream mismatches;
+  if (!mismatch_path.empty()) {
+    mismatches.open(mismatch_path);
+    if (!mismatches) throw NotFoundError("bench parser: cannot write '" + mismatch_path + "'");
+  }
 
   ComponentRegistry registry = full_registry();
   ComponentArgs cargs;
@@ -90,6 +99,8 @@ int bench_parser(const std::vector<std::string>& args) {
     auto gk = nlu::scoring_key(nlu::to_text_form(gold, turns));
     auto pk = nlu::scoring_key(nlu::to_text_form(pred, turns));
     bool hit = gk == pk, base = gk == noop_key;
+    if (!hit && mismatches.is_open())
+      mismatches << nlohmann::json{{"utterance", rec["utterance"]}, {"expected", gk}, {"got", pk}}.dump() << '\n';
     auto add = [&](Tally& t) { ++t.n; t.hit += hit; t.base += base; };
     add(all);
     add(by_dialogue[gold.value("dialogue_type", "?")]);

@@ -3,9 +3,16 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace droidlet::nlu::detail {
+
+/// droidlet's chat pre-processing: lower-case, then dsl::tokenize (spans index these tokens).
+std::vector<std::string> chat_tokens(std::string_view text);
+/// Tokens i..j (inclusive, clamped) joined with spaces and lemmatised by dsl::lemmatize, the
+/// text droidlet compares spans by.
+std::string chat_span_text(const std::vector<std::string>& tokens, long i, long j);
 
 /// Rule parse of pre-processed tokens → span-form logical form (NOOP when nothing fits).
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens);

@@ -11,9 +11,9 @@
 #include <unordered_set>
 #include <vector>
 
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 #include "nlu/grammar.hpp"
-#include "nlu/text.hpp"
 
 namespace droidlet::nlu {
 namespace {
@@ -1215,7 +1215,7 @@ class Parser {
 class GrammarParser final : public SemanticParser {
  protected:
   json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::prepare(text), history);
+    return detail::grammar_parse_dialogue(detail::chat_tokens(text), history);
   }
 };
 
@@ -1232,6 +1232,66 @@ void shift_sentence(json& v, int index) {
 }  // namespace
 
 namespace detail {
+namespace {
+// "u-boat", "semi-truck", "location:": droidlet's generator writes these as one word and its
+// spans count them as one, where spaCy's rules (dsl::tokenize) would split them.
+bool whole_word(std::string_view w) {
+  if (w.empty() || w[0] < 'a' || w[0] > 'z') return false;
+  auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  if (w.size() > 1 && w.back() == ':') {
+    w.remove_suffix(1);
+    return std::all_of(w.begin(), w.end(), [](char c) { return c >= 'a' && c <= 'z'; });
+  }
+  bool hyphen = false;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] == '-') {
+      if (i + 1 >= w.size() || !alnum(w[i + 1]) || !alnum(w[i - 1])) return false;
+      hyphen = true;
+    } else if (!alnum(w[i])) {
+      return false;
+    }
+  }
+  return hyphen;
+}
+}  // namespace
+
+std::vector<std::string> chat_tokens(std::string_view text) {
+  std::string low(text);
+  for (char& c : low)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  low = dsl::insert_spaces(low);
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < low.size()) {
+    while (i < low.size() && std::isspace(static_cast<unsigned char>(low[i]))) ++i;
+    std::size_t j = i;
+    while (j < low.size() && !std::isspace(static_cast<unsigned char>(low[j]))) ++j;
+    if (j > i) {
+      std::string_view chunk(low.data() + i, j - i);
+      if (whole_word(chunk)) {
+        out.emplace_back(chunk);
+      } else {
+        for (auto& t : dsl::tokenize(chunk)) out.push_back(std::move(t));
+      }
+    }
+    i = j;
+  }
+  return out;
+}
+
+std::string chat_span_text(const std::vector<std::string>& tokens, long i, long j) {
+  if (tokens.empty()) return "";
+  const long n = static_cast<long>(tokens.size());
+  i = std::clamp(i, 0L, n - 1);
+  j = std::clamp(j, i, n - 1);
+  std::string out;
+  for (long k = i; k <= j; ++k) {
+    if (k > i) out.push_back(' ');
+    out += dsl::lemmatize(tokens[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
   const std::size_t n = tokens.size();
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
@@ -1275,7 +1335,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
   json own = grammar_parse(tokens);
   if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
   // A fragment answering the last turn: "come there" / "behind the spider".
-  json before = grammar_parse(prepare(history.back()));
+  json before = grammar_parse(chat_tokens(history.back()));
   shift_sentence(before, 1);
   const std::string dt = before.value("dialogue_type", "");
   if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {

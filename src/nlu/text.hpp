@@ -1,22 +1,23 @@
 #pragma once
-// Private text preparation of the nlu module: droidlet's chat pre-processing and an English
-// tokenisation close to spaCy's, so spans index the same tokens droidlet's parser saw. The dsl
-// module owns the public version (dsl/tokenize.hpp); this copy keeps nlu buildable on its own.
+// Forwarding shim: the tokenizer and lemmatiser live in the dsl module (dsl/tokenize.hpp). These
+// names stay only for the nlu sources that still call them (semantic_parser.cpp); new code calls
+// detail::chat_tokens (grammar.hpp) or dsl directly.
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "droidlet/dsl/tokenize.hpp"
+#include "nlu/grammar.hpp"
+
 namespace droidlet::nlu::detail {
 
-/// Lower-cases and spaces digits away from `[ ( { , : x` as droidlet's preprocess does.
-std::string preprocess(std::string_view text);
-/// Splits pre-processed text into tokens (punctuation and contractions split off).
-std::vector<std::string> tokenize(std::string_view text);
-/// preprocess + tokenize.
-std::vector<std::string> prepare(std::string_view text);
-/// A cheap English lemma (plural nouns and common verb forms), used when spans become text.
-std::string lemmatize(const std::string& word);
+/// Lower-cased chat split into droidlet's tokens (see chat_tokens).
+inline std::vector<std::string> prepare(std::string_view text) { return chat_tokens(text); }
+/// dsl::lemmatize.
+inline std::string lemmatize(const std::string& word) { return dsl::lemmatize(word); }
 /// Tokens i..j (inclusive, clamped) joined with spaces, lemmatised as droidlet resolves spans.
-std::string span_text(const std::vector<std::string>& tokens, long i, long j);
+inline std::string span_text(const std::vector<std::string>& tokens, long i, long j) {
+  return chat_span_text(tokens, i, j);
+}
 
 }  // namespace droidlet::nlu::detail
