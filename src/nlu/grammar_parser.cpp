@@ -44,6 +44,16 @@ const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens
                      "endermites", "shulker", "shulkers", "ghast", "ghasts", "blaze", "blazes", "pillager",
                      "pillagers", "husk", "husks", "phantom", "phantoms", "golem", "golems", "dolphin", "dolphins",
                      "turtle", "turtles", "panda", "pandas", "evoker", "evokers", "vindicator", "vindicators"};
+// Two-word Minecraft mob names whose last word alone is not a mob ("magma cube" vs "cube").
+const std::set<std::pair<std::string, std::string>> kMobPairs = {
+    {"magma", "cube"}, {"magma", "cubes"}, {"polar", "bear"}, {"polar", "bears"}, {"zombie", "pigman"},
+    {"zombie", "pigmen"}, {"iron", "golem"}, {"snow", "golem"}, {"wither", "skeleton"}, {"elder", "guardian"},
+    {"ender", "dragon"}, {"tropical", "fish"}, {"sea", "turtle"}, {"wandering", "trader"}, {"trader", "llama"},
+    {"cave", "spider"}, {"cave", "spiders"}, {"skeleton", "horse"}, {"zombie", "horse"}, {"zombie", "villager"},
+    {"puffer", "fish"}, {"glow", "squid"}, {"iron", "golems"}, {"snow", "golems"}};
+const Words kMoreMobs = {"bear", "bears", "pigman", "pigmen", "piglin", "piglins", "hoglin", "hoglins", "wither",
+                         "dragon", "pufferfish", "salmon", "cod", "axolotl", "axolotls", "strider", "striders",
+                         "trader", "traders", "ravager", "ravagers", "drowned", "zoglin", "illager", "illagers"};
 const Words kHoles = {"hole", "holes", "tunnel", "tunnels", "cave", "caves", "pit", "pits", "mine", "mines",
                       "trench", "trenches", "ditch", "ditches", "pond", "ponds", "well", "wells"};
 const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
@@ -153,6 +163,15 @@ class Parser {
 
  private:
   std::vector<std::string> t_;
+
+  // Does a mob name end just before x ("sheep", "polar bears")?
+  bool is_mob_end(int x) const {
+    if (x <= 0) return false;
+    const std::string& w = t_[x - 1];
+    const std::string lemma = dsl::lemmatize(w);  // "vexes", "silverfishes", "pigmans"
+    if (kMobs.count(w) || kMoreMobs.count(w) || kMobs.count(lemma) || kMoreMobs.count(lemma)) return true;
+    return x >= 2 && (kMobPairs.count({t_[x - 2], w}) > 0 || kMobPairs.count({t_[x - 2], lemma}) > 0);
+  }
 
   static bool is_punct(const std::string& w) {
     return w.size() == 1 && std::ispunct(static_cast<unsigned char>(w[0])) && w != "-";
@@ -687,7 +706,7 @@ class Parser {
         }
         if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
         int head = split_location(a, x);
-        if (head == x && x > a && kMobs.count(t_[x - 1])) return spawn(a, e);
+        if (head == x && x > a && is_mob_end(x)) return spawn(a, e);
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
@@ -787,7 +806,7 @@ class Parser {
     if (!f) return std::nullopt;
     if (!count.is_null()) {
       if ((*f).contains("selector")) return std::nullopt;
-      (*f)["selector"] = {{"return_quantity", {{"random", count}}}, {"same", "ALLOWED"}};
+      (*f)["selector"] = {{"return_quantity", {{"random", count}}}, {"same", "DISALLOWED"}};
     }
     return json{{"action_type", "SPAWN"}, {"reference_object", {{"filters", *f}}}};
   }
@@ -1018,6 +1037,9 @@ class Parser {
   }
 
   enum class Kind { kRef, kSchematic, kDig, kMob };
+  // droidlet's data: counted schematics may repeat ("build 3 cubes"), counted reference objects
+  // and spawned mobs are distinct ones ("spawn 3 pigs" is three pigs, DISALLOWED).
+  static const char* counted_same(Kind k) { return k == Kind::kSchematic || k == Kind::kDig ? "ALLOWED" : "DISALLOWED"; }
 
   // A noun phrase → FILTERS (triples, selector, contains_coreference).
   std::optional<json> noun_phrase(int a, int e, Kind kind, const std::string& action = "") {
@@ -1030,7 +1052,7 @@ class Parser {
     auto set_all = [&] { f["selector"]["return_quantity"] = "ALL"; };
     auto set_count = [&](int s, int x) {
       f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
-      f["selector"]["same"] = (kind == Kind::kRef) ? "DISALLOWED" : "ALLOWED";
+      f["selector"]["same"] = counted_same(kind);
     };
     if (seq(i, e, {"all", "of", "the"}) || seq(i, e, {"each", "of", "the"}) || seq(i, e, {"every", "one", "of", "the"})) {
       set_all();
@@ -1075,7 +1097,7 @@ class Parser {
       ++i;
       if (i + 1 == e && is_count_word(t_[i])) {  // "these 76"
         f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
-        f["selector"]["same"] = kind == Kind::kRef ? "DISALLOWED" : "ALLOWED";
+        f["selector"]["same"] = counted_same(kind);
         ++i;
       }
       if (i < e && is_count_word(t_[i]) && i + 1 < e) {  // "these 40 structures"
