@@ -31,7 +31,12 @@ const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "gl
                           "bricks", "diamond", "emerald", "wool", "plank", "planks", "oak", "spruce", "birch",
                           "granite", "obsidian", "clay", "ice", "snow", "concrete", "quartz", "lapis", "redstone",
                           "coal", "gravel", "netherrack", "marble", "cobble", "sandstone", "terracotta", "lava",
-                          "water", "bedrock", "mud", "copper", "steel", "golden"};
+                          "water", "bedrock", "mud", "copper", "steel", "golden", "jungle", "acacia", "sponge",
+                          "andesite", "diorite", "prismarine", "purpur", "glowstone", "bookshelf", "mycelium",
+                          "podzol", "cobweb", "tnt", "netherite", "air"};
+// Words that start a block type only when one follows ("dark oak", "polished granite").
+const Words kBlockStarters = {"dark", "polished", "smooth", "coarse", "wet", "flowing", "still", "mossy", "cracked",
+                              "chiseled", "packed", "nether", "soul", "stained", "cut"};
 const Words kGeneric = {"thing", "things", "object", "objects", "structure", "structures", "shape", "shapes", "one",
                         "ones", "stuff", "building", "buildings", "item", "items", "block", "blocks"};
 const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens", "horse", "horses", "zombie",
@@ -54,6 +59,21 @@ const std::set<std::pair<std::string, std::string>> kMobPairs = {
 const Words kMoreMobs = {"bear", "bears", "pigman", "pigmen", "piglin", "piglins", "hoglin", "hoglins", "wither",
                          "dragon", "pufferfish", "salmon", "cod", "axolotl", "axolotls", "strider", "striders",
                          "trader", "traders", "ravager", "ravagers", "drowned", "zoglin", "illager", "illagers"};
+// Shapes the voxel agent builds, as droidlet's templates name them.
+const Words kShapes = {"cube", "cuboid", "box", "rectanguloid", "sphere", "ball", "dome", "pyramid", "square",
+                       "rectangle", "circle", "disk", "triangle", "ellipsoid", "tower", "stack", "slab", "platform",
+                       "block", "arch", "shell", "wall", "ring", "column", "pillar"};
+// Words that continue a block type name after its first word ("gold ore", "oak wood plank").
+const Words kBlockWords = {"ore", "block", "blocks", "wood", "plank", "planks", "sapling", "saplings", "leaves", "log",
+                           "logs", "oak", "lazuli", "stone", "brick", "bricks", "sandstone", "water", "lava", "dirt",
+                           "sponge", "granite", "diorite", "andesite", "quartz", "glass", "pane", "wool", "concrete",
+                           "powder", "terracotta", "slab", "stairs", "fence", "cobblestone", "ice", "sand", "gravel",
+                           "prismarine", "lamp", "spruce", "birch", "jungle", "acacia"};
+// "with radius 4": the attribute words of a schematic and their predicates.
+const std::unordered_map<std::string, std::string> kSchematicAttrs = {
+    {"height", "has_height"}, {"radius", "has_radius"}, {"base", "has_base"}, {"thickness", "has_thickness"},
+    {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
+    {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
 const Words kHoles = {"hole", "holes", "tunnel", "tunnels", "cave", "caves", "pit", "pits", "mine", "mines",
                       "trench", "trenches", "ditch", "ditches", "pond", "ponds", "well", "wells"};
 const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
@@ -100,6 +120,7 @@ const std::vector<Cue>& cues() {
       {{"to", "the", "right", "of"}, "RIGHT"}, {{"on", "the", "right", "of"}, "RIGHT"},
       {{"towards", "the", "left", "of"}, "LEFT"}, {{"towards", "the", "right", "of"}, "RIGHT"},
       {{"in", "front", "of"}, "FRONT"},        {{"in", "the", "front", "of"}, "FRONT"},
+      {{"to", "the", "top", "of"}, "UP"},      {{"at", "the", "top", "of"}, "UP"},
       {{"on", "top", "of"}, "UP"},             {{"in", "back", "of"}, "BACK"},
       {{"at", "the", "back", "of"}, "BACK"},   {{"in", "the", "middle", "of"}, "BETWEEN"},
       {{"in", "between"}, "BETWEEN"},          {{"between"}, "BETWEEN"},
@@ -163,6 +184,36 @@ class Parser {
 
  private:
   std::vector<std::string> t_;
+
+  // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
+  static std::pair<int, int> name_span(const json& filters) {
+    if (!filters.contains("triples")) return {-1, -1};
+    for (const auto& t : filters["triples"])
+      if (t["pred_text"] == "has_name" && t["obj_text"].is_array())
+        return {t["obj_text"][1][0].get<int>(), t["obj_text"][1][1].get<int>()};
+    return {-1, -1};
+  }
+  // Only a counted plain shape ("5 hollow cubes"), nothing else said of it.
+  bool bare_shape(const json& filters) const {
+    if (!filters.contains("triples") || filters["triples"].size() != 1) return false;
+    auto [s, x] = name_span(filters);
+    if (s < 0 || !kShapes.count(dsl::lemmatize(t_[x]))) return false;
+    for (int k = s; k < x; ++k)
+      if (!in(k, x, {"hollow", "empty", "spherical"})) return false;
+    return true;
+  }
+  bool plural_schematic(const json& filters) const {
+    if (filters.contains("selector")) return true;
+    auto [s, x] = name_span(filters);
+    return s >= 0 && dsl::lemmatize(t_[x]) != t_[x];
+  }
+
+  // Does a schematic attribute phrase start at k ("with ...", "of size", "using", "out of")?
+  bool attribute_start(int k, int e) const {
+    if (in(k, e, {"with", "using", "from"})) return true;
+    if (seq(k, e, {"out", "of"}) || seq(k, e, {"made", "of"})) return true;
+    return at(k, e, "of") && k + 1 < e;
+  }
 
   // Does a mob name end just before x ("sheep", "polar bears")?
   bool is_mob_end(int x) const {
@@ -569,21 +620,26 @@ class Parser {
 
   // "under the yellow mall build me a tower": a location before the verb.
   std::optional<json> fronted(int b, int e, json& removal) {
-    if (!cue_at(b, e) && !seq(b, e, {"with"}) && !seq(b, e, {"of"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
+    if (!cue_at(b, e) && !in(b, e, {"with", "of", "from", "using"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
     for (int k = b + 2; k < e; ++k) {
       int kv = strip_prefix(k, e);  // "on top of 76 donkeys can you please put ..."
       auto v = verb_of(kv, e);
       if (!v || (v->type != "BUILD" && v->type != "DIG")) continue;
       auto act = action(kv, e, removal);
-      if (!act || act->contains("location")) return std::nullopt;
-      if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"})) {
+      if (!act) return std::nullopt;
+      if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"}) || seq(b, e, {"from"}) || seq(b, e, {"using"})) {
         int s = b + (t_[b] == "out" ? 2 : 1);
         if (!act->contains("schematic") || s >= k) return std::nullopt;
         (*act)["schematic"]["filters"]["triples"].push_back(triple("has_block_type", s, k - 1));
         return act;
       }
+      if (act->contains("location")) return std::nullopt;
       auto loc = location(b, k, (*act)["action_type"].get<std::string>());
       if (!loc) return std::nullopt;
+      // "behind these build ...": droidlet's templates read a fronted plural demonstrative as all of them
+      if (in(k - 1, k, {"these", "those"}) && loc->contains("reference_object") &&
+          (*loc)["reference_object"].value("filters", json::object()) == json{{"contains_coreference", "yes"}})
+        (*loc)["reference_object"]["filters"]["selector"]["return_quantity"] = "ALL";
       (*act)["location"] = *loc;
       return act;
     }
@@ -726,22 +782,49 @@ class Parser {
         } else {
           return std::nullopt;
         }
+      } else if (type == "BUILD" && k > a && in(a, k, {"something", "anything", "stuff"}) &&
+                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})))) {
+        // "build something (you know)": the agent chooses what
       } else if (k > a) {
-        bool holey = type == "BUILD" && kHoles.count(t_[k - 1]) > 0;
+        // "5 cubes in a row", "5 cubes next to each other": copies side by side
+        int ke = k;
+        std::string repeat;
+        if (ke - a > 3 && seq(ke - 3, ke, {"in", "a", "row"})) { repeat = "RIGHT"; ke -= 3; }
+        else if (ke - a > 4 && seq(ke - 4, ke, {"next", "to", "each", "other"})) { repeat = "RIGHT"; ke -= 4; }
+        bool holey = type == "BUILD" && kHoles.count(t_[ke - 1]) > 0;
         if (holey) out["action_type"] = "DIG";
-        auto sch = noun_phrase(a, k, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
+        auto sch = noun_phrase(a, ke, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
+        if (holey && type == "BUILD" && sch && sch->dump().find("has_block_type") != std::string::npos) {
+          holey = false;  // "a sponge cave" is built of sponge, not dug
+          out["action_type"] = "BUILD";
+          sch = noun_phrase(a, ke, Kind::kSchematic);
+        }
         if (!sch) return std::nullopt;
         out["schematic"] = {{"filters", *sch}};
-        // "stack 5 cubes": counted copies go upwards
-        if (t_[b] == "stack" && sch->contains("selector")) out["schematic"]["repeat"] = {{"repeat_dir", "UP"}};
-      } else if (type == "DIG") {
-        // bare "dig": nothing to add
+        const bool counted = sch->contains("selector");
+        // the verb says where counted copies go: "stack"/"put up" upwards, "place"/"put" a row
+        // of plain shapes (droidlet's templates)
+        if (repeat.empty() && counted && type == "BUILD") {
+          if (t_[b] == "stack" || seq(b, e, {"put", "up"})) repeat = "UP";
+          else if ((t_[b] == "place" || t_[b] == "put") && bare_shape(*sch)) repeat = "RIGHT";
+        }
+        if (!repeat.empty()) out["schematic"]["repeat"] = {{"repeat_dir", repeat}};
+      } else if (type == "DIG" || (type == "BUILD" && k < e)) {
+        // bare "dig", "build behind the house": nothing said of what
       } else {
         return std::nullopt;
       }
       if (k < e) {
         auto loc = location(k, e, type == "COPY" ? "COPY" : type);
         if (!loc) return std::nullopt;
+        // "build cubes around the tree": many copies surround it
+        if (out.contains("schematic") && out["action_type"] == "BUILD" && loc->value("relative_direction", "") == "AROUND" &&
+            !out["schematic"].contains("repeat") && plural_schematic(out["schematic"]["filters"])) {
+          loc->erase("relative_direction");
+          json& sf = out["schematic"]["filters"];
+          if (!sf.contains("selector")) sf["selector"]["return_quantity"] = "ALL";
+          out["schematic"]["repeat"] = {{"repeat_dir", "AROUND"}};
+        }
         out["location"] = *loc;
       }
     } else if (type == "SPAWN") {
@@ -863,13 +946,21 @@ class Parser {
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
-      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1]) &&
-          !in(k + 2, e, {"deep", "wide", "long", "tall", "high"}))
-        return k;
+      // "5 steps behind X" (a distance needs a direction here: "build 5 squares" is a count)
+      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 2 < e && kUnits.count(t_[k + 1]) &&
+          cue_at(k + 2, e)) {
+        int s = k;  // "eighty two steps": the distance starts at its first number word
+        while (s - 1 > a && is_count_word(t_[s - 1]) && !is_int(t_[s - 1]) && !is_int(t_[k])) --s;
+        return s;
+      }
+      if (seq(k, e, {"where", "you"})) return k;
       if (k > a && (seq(k, e, {"a", "little"}) || seq(k, e, {"a", "bit"})) && k + 2 < e && cue_at(k + 2, e)) return k;
+      // "6 by 25": "by" between numbers is a dimension, not "near"
+      if (t_[k] == "by" && k > a && is_int(t_[k - 1]) && k + 1 < e && is_int(t_[k + 1])) continue;
       if (k > a && cue_at(k, e)) {
         // "made of", "in a row" are schematic words, not locations
         if (seq(k, e, {"in", "a", "row"})) continue;
+        if (seq(k, e, {"next", "to", "each", "other"})) { k += 3; continue; }
         return k;
       }
     }
@@ -1048,6 +1139,10 @@ class Parser {
     json triples = json::array();
     int i = a;
     bool coref = false;
+    // "the all the cows", "the each glass", "the five blazes": a stray article before a quantity
+    if (at(i, e, "the") && i + 2 < e && (in(i + 1, e, {"all", "every", "each"}) || is_count_word(t_[i + 1]) ||
+                                          in(i + 1, e, kVagueCounts)))
+      ++i;
     // quantity
     auto set_all = [&] { f["selector"]["return_quantity"] = "ALL"; };
     auto set_count = [&](int s, int x) {
@@ -1119,10 +1214,14 @@ class Parser {
       else { ++j; break; }
     }
     if (dims.size() >= 2 || (dims.size() == 1 && (kind == Kind::kDig) && j < e)) {
-      static const char* kBuild[] = {"has_length", "has_width", "has_height"};
+      // droidlet: a hole's numbers are its length, width and depth; anything else built has
+      // one has_size covering "5 x 3" (the interpreter splits it)
       static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
-      for (std::size_t d = 0; d < dims.size() && d < 3; ++d)
-        triples.push_back(triple(kind == Kind::kDig ? kDigDims[d] : kBuild[d], dims[d], dims[d]));
+      if (kind == Kind::kDig) {
+        for (std::size_t d = 0; d < dims.size() && d < 3; ++d) triples.push_back(triple(kDigDims[d], dims[d], dims[d]));
+      } else {
+        triples.push_back(triple("has_size", dims.front(), dims.back()));
+      }
       i = j;
     }
     // modifiers and head
@@ -1150,28 +1249,33 @@ class Parser {
           continue;
         }
       }
-      if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
+      const bool schematic = kind == Kind::kSchematic || kind == Kind::kDig;
+      if (!schematic && (w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
         close_run(i);
         material_from = i + 2;
         break;
       }
-      if ((kind == Kind::kSchematic || kind == Kind::kDig) && (w == "with" || w == "from" || w == "of") && i + 1 < e) {
-        static const std::unordered_map<std::string, std::string> kAttrs = {
-            {"height", "has_height"}, {"radius", "has_radius"}, {"base", "has_base"}, {"thickness", "has_thickness"},
-            {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
-            {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
-        auto at_attr = kAttrs.find(t_[i + 1]);
-        if ((w == "with" || w == "of") && at_attr != kAttrs.end() && i + 2 < e) {
-          close_run(i);
-          int s = i + 2, x = s;
-          while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from" && t_[x + 1] != "of") ++x;
-          triples.push_back(triple(at_attr->second, s, x));
+      if (schematic && attribute_start(i, e) && i + 1 < e) {
+        // "with radius 4", "of size 3 by 5", "using stone", "out of dark oak wood"
+        const int s = i + ((w == "made" || w == "out") ? 2 : 1);
+        if (s >= e) return std::nullopt;
+        close_run(i);
+        auto at_attr = kSchematicAttrs.find(t_[s]);
+        if ((w == "with" || w == "of") && at_attr != kSchematicAttrs.end() && s + 1 < e) {
+          int v = s + 1, x = v;
+          if (is_int(t_[v])) {
+            // numbers, "by"/"x" between them; a number followed by a unit is a distance, not ours
+            while (x + 2 < e && (t_[x + 1] == "by" || t_[x + 1] == "x") && is_int(t_[x + 2])) x += 2;
+            while (x + 1 < e && is_int(t_[x + 1]) && !(x + 2 < e && kUnits.count(t_[x + 2]))) ++x;
+          } else {
+            while (x + 1 < e && !attribute_start(x + 1, e)) ++x;
+          }
+          triples.push_back(triple(at_attr->second, v, x));
           i = x;
           continue;
         }
-        close_run(i);
-        int s = i + 1, x = s;
-        while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from") ++x;
+        int x = s;
+        while (x + 1 < e && !attribute_start(x + 1, e)) ++x;
         triples.push_back(triple("has_block_type", s, x));
         i = x;
         continue;
@@ -1189,7 +1293,15 @@ class Parser {
       }
       if (kSizes.count(w) && i + 1 < e) {
         close_run(i);
-        triples.push_back(triple("has_size", i, i));
+        const int x = (t_[i + 1] == "sized" && i + 2 < e) ? i + 1 : i;  // "medium sized"
+        triples.push_back(triple("has_size", i, x));
+        i = x;
+        continue;
+      }
+      if (w == "red" && i + 2 < e && in(i + 1, e, {"sand", "sandstone", "mushroom"})) {  // blocks named by a colour
+        close_run(i);
+        triples.push_back(triple("has_block_type", i, i + 1));
+        ++i;
         continue;
       }
       if (kColours.count(w) && i + 1 < e) {
@@ -1197,9 +1309,15 @@ class Parser {
         triples.push_back(triple("has_colour", i, i));
         continue;
       }
-      if (kMaterials.count(w) && i + 1 < e && kind != Kind::kMob && run_start < 0) {
+      const bool starter = kBlockStarters.count(w) && i + 2 < e && (kBlockWords.count(t_[i + 1]) || kMaterials.count(t_[i + 1]));
+      if ((kMaterials.count(w) || starter) && i + 1 < e && kind != Kind::kMob && run_start < 0) {
+        // "lapis lazuli block ridges", "dark oak wood plank fortress": the block type runs on
+        // while its words do, leaving the last word as the name
         close_run(i);
-        triples.push_back(triple("has_block_type", i, i));
+        int x = i;
+        while (x + 2 < e && kBlockWords.count(t_[x + 1])) ++x;
+        triples.push_back(triple("has_block_type", i, x));
+        i = x;
         continue;
       }
       if (run_start < 0) run_start = i;
@@ -1211,7 +1329,9 @@ class Parser {
       auto [s, x] = unknown_runs[r];
       bool last = r + 1 == unknown_runs.size();
       if (last) {
-        if (kGeneric.count(t_[x])) {
+        // a block is a shape one can build; "thing", "structure" only describe
+        const bool shape = kind == Kind::kSchematic && (t_[x] == "block" || t_[x] == "blocks");
+        if (kGeneric.count(t_[x]) && !shape) {
           if (x > s) triples.push_back(triple("has_tag", s, x - 1));
           continue;
         }
