@@ -25,7 +25,8 @@ const Words kColours = {"red", "blue", "green", "yellow", "orange", "purple", "p
                         "gray", "brown", "cyan", "magenta", "silver", "violet", "golden", "turquoise", "beige"};
 const Words kSizes = {"tiny", "small", "little", "big", "large", "huge", "gigantic", "giant", "enormous", "medium",
                       "massive", "short", "tall", "long", "wide", "thin", "thick", "narrow", "mini", "colossal",
-                      "humongous", "biggest", "smallest", "largest", "tallest", "miniature", "sized", "microscopic"};
+                      "humongous", "biggest", "smallest", "largest", "tallest", "miniature", "sized", "microscopic",
+                      "deep", "shallow"};
 const Words kIntensifiers = {"very", "really", "super", "extremely", "quite", "so", "fairly", "pretty"};
 const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "glass", "sand", "cobblestone", "brick",
                           "bricks", "diamond", "emerald", "wool", "plank", "planks", "oak", "spruce", "birch",
@@ -592,6 +593,22 @@ class Parser {
     return e;
   }
 
+  // "dig for sand", "mine down to stone" at the end of [b, e): dig until that block is next to us.
+  int take_dig_target(int b, int e, json& stop) const {
+    for (int k = e - 2; k > b; --k) {
+      int s = -1;
+      if (t_[k] == "for") s = k + 1;
+      else if (t_[k] == "to" && t_[k - 1] == "down" && k - 1 >= b) s = k + 1;
+      if (s < 0) continue;
+      if (e - s > 4) return e;
+      for (int i = s; i < e && t_[k] == "for"; ++i)
+        if (!kMaterials.count(t_[i]) && !kBlockWords.count(t_[i]) && !kBlockStarters.count(t_[i])) return e;
+      stop = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", sp(s, e - 1)}};
+      return t_[k] == "to" ? k - 1 : k;
+    }
+    return e;
+  }
+
   std::optional<json> action(int b, int e, json& removal) {
     auto v = verb_of(b, e);
     if (!v) return fronted(b, e, removal);
@@ -692,8 +709,21 @@ class Parser {
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
     e = take_until(a, e, stop);
+    bool digging = type == "DIG";
+    for (int x = a; x < e && type == "BUILD"; ++x) digging = digging || kHoles.count(t_[x]) > 0;
+    if (digging && stop.is_null()) e = take_dig_target(a, e, stop);
     if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
       e = take_times(a, e, removal);
+    json dig_times;
+    if (type == "DIG" || type == "BUILD") {
+      // "dig a hole 5 times", "build a cube 3 times": that many of the schematic
+      json r;
+      int x = take_times(a, e, r);
+      if (x < e && x > a) {
+        dig_times = r["condition"]["input_right"]["value"];
+        e = x;
+      }
+    }
     json out;
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
@@ -791,7 +821,8 @@ class Parser {
         std::string repeat;
         if (ke - a > 3 && seq(ke - 3, ke, {"in", "a", "row"})) { repeat = "RIGHT"; ke -= 3; }
         else if (ke - a > 4 && seq(ke - 4, ke, {"next", "to", "each", "other"})) { repeat = "RIGHT"; ke -= 4; }
-        bool holey = type == "BUILD" && kHoles.count(t_[ke - 1]) > 0;
+        bool holey = false;  // "build a tunnel 3 wide" digs
+        for (int x = a; x < ke && type == "BUILD"; ++x) holey = holey || kHoles.count(t_[x]) > 0;
         if (holey) out["action_type"] = "DIG";
         auto sch = noun_phrase(a, ke, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
         if (holey && type == "BUILD" && sch && sch->dump().find("has_block_type") != std::string::npos) {
@@ -800,6 +831,10 @@ class Parser {
           sch = noun_phrase(a, ke, Kind::kSchematic);
         }
         if (!sch) return std::nullopt;
+        if (!dig_times.is_null()) {
+          if (sch->contains("selector")) return std::nullopt;
+          (*sch)["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "ALLOWED"}};
+        }
         out["schematic"] = {{"filters", *sch}};
         const bool counted = sch->contains("selector");
         // the verb says where counted copies go: "stack"/"put up" upwards, "place"/"put" a row
@@ -943,6 +978,21 @@ class Parser {
   // Index where a location phrase starts in [a, e) (e when none); never at a itself unless the
   // whole range is a location.
   int split_location(int a, int e) const {
+    // "dig in front of X", "dig 5 steps behind X", "dig a bit left of X": no schematic at all
+    {
+      int s = a;
+      if (seq(s, e, {"a", "little", "bit"})) s += 3;
+      else if (seq(s, e, {"a", "little"}) || seq(s, e, {"a", "bit"})) s += 2;
+      else if ((is_count_word(t_[s]) || t_[s] == "few") && s + 1 < e) {
+        int k = s;
+        while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+        if (k + 1 < e && kUnits.count(t_[k + 1])) s = k + 2;
+      }
+      const Cue* c = s < e ? cue_at(s, e) : nullptr;
+      const bool weak = s == a && c && c->words.size() == 1 && in(s, e, {"up", "down", "in", "on", "by", "left", "right"});
+      const bool compound = in(s, e, {"under", "below"}) && in(s + 1, e, {"ground", "grass", "water"});  // "under ground"
+      if (c && c->direction && !weak && !compound && !seq(s, e, {"in", "a", "row"})) return a;
+    }
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
@@ -1169,7 +1219,11 @@ class Parser {
     } else if (is_count_word(t_[i]) && !(t_[i] == "one" && i + 1 == e) && i + 1 < e &&
                !(i + 2 < e && (t_[i + 1] == "x" || t_[i + 1] == "by"))) {
       int s = i;
-      while (i + 1 < e && is_count_word(t_[i + 1]) && !(i + 2 < e && (t_[i + 2] == "x" || t_[i + 2] == "by"))) ++i;
+      // "four 14 caves": a count is words or digits, the switch starts a size
+      while (i + 1 < e && is_count_word(t_[i + 1]) && is_int(t_[i + 1]) == is_int(t_[s]) &&
+             !(kind == Kind::kDig && is_int(t_[s])) &&  // "dig 14 8 holes": 14 holes 8 long
+             !(i + 2 < e && (t_[i + 2] == "x" || t_[i + 2] == "by")))
+        ++i;
       set_count(s, i);
       ++i;
     } else if (in(i, e, {"the", "a", "an", "my", "your", "any"})) {
