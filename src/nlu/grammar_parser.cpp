@@ -615,13 +615,30 @@ class Parser {
     int a = b + v->length;
     std::string type = v->type;
     json copies;
-    if (type == "BUILD" && a < e && is_count_word(t_[a])) {
-      // "make 73 copies of this lighthouse"
+    if (type == "BUILD" && a < e) {
+      // "make (a | some | 73) cop(y|ies) of X", "create 66 of those": a copy of something there
       int k = a;
-      while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
-      if (seq(k + 1, e, {"copies", "of"})) {
-        copies = sp(a, k);
-        a = k + 3;
+      bool counted = false;
+      if (is_count_word(t_[k]) || in(k, e, kVagueCounts)) {
+        counted = !(t_[k] == "one" || t_[k] == "a");
+        while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+        ++k;
+      } else if (seq(k, e, {"a", "few"})) {
+        counted = true;
+        k += 2;
+      } else if (in(k, e, {"a", "another"})) {
+        const bool another = t_[k] == "another";
+        ++k;
+        if (another && at(k, e, "one") && at(k + 1, e, "of")) ++k;  // "another one of X"
+      }
+      int of = -1;
+      if (in(k, e, {"copy", "copies", "replica", "replicas", "duplicate", "duplicates"}) && at(k + 1, e, "of")) of = k + 1;
+      else if (k > a && t_[k - 1] == "another" && at(k, e, "of")) of = k;
+      else if (k > a + 1 && seq(k - 2, e, {"another", "one", "of"})) of = k;
+      else if (counted && at(k, e, "of") && k + 1 < e) of = k;
+      if (of >= 0 && of + 1 < e) {
+        if (counted) copies = sp(a, k - 1);
+        a = of + 1;
         type = "COPY";
       }
     }
@@ -715,7 +732,8 @@ class Parser {
     if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
       e = take_times(a, e, removal);
     json dig_times;
-    if (type == "DIG" || type == "BUILD") {
+    const int e_with_times = e;
+    if (type == "DIG" || type == "BUILD" || type == "COPY") {
       // "dig a hole 5 times", "build a cube 3 times": that many of the schematic
       json r;
       int x = take_times(a, e, r);
@@ -792,7 +810,7 @@ class Parser {
         }
         if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
         int head = split_location(a, x);
-        if (head == x && x > a && is_mob_end(x)) return spawn(a, e);
+        if (head == x && x > a && is_mob_end(x)) return spawn(a, e_with_times);
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
@@ -803,6 +821,10 @@ class Parser {
         if (k > a) {
           auto ref = reference(a, k, "COPY");
           if (!ref) return std::nullopt;
+          if (!dig_times.is_null()) {  // "copy that 3 times": three of it
+            if (!ref->contains("filters") || (*ref)["filters"].contains("selector")) return std::nullopt;
+            (*ref)["filters"]["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "DISALLOWED"}};
+          }
           out["reference_object"] = *ref;
         } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
           // "copy where I am looking to here"
@@ -1026,7 +1048,6 @@ class Parser {
     if (a >= e) return std::nullopt;
     if (in(a, e, {"over"}) && a + 1 < e && in(a + 1, e, {"here", "there"}) && a + 2 == e) ++a;
     if (a + 1 == e && (t_[a] == "here" || t_[a] == "there")) {
-      if (t_[a] == "here" && action == "COPY") return json{{"reference_object", special("AGENT")}};
       return json{{"contains_coreference", "yes"}};
     }
     if (seq(a, e, {"to", "here"}) && a + 2 == e && action == "COPY") return json{{"reference_object", special("AGENT")}};
@@ -1249,7 +1270,8 @@ class Parser {
         f["selector"]["same"] = counted_same(kind);
         ++i;
       }
-      if (i < e && is_count_word(t_[i]) && i + 1 < e) {  // "these 40 structures"
+      if (i < e && (is_count_word(t_[i]) || kVagueCounts.count(t_[i])) && i + 1 <= e &&
+          (i + 1 < e || kVagueCounts.count(t_[i]))) {  // "these 40 structures", "these few"
         int s = i;
         while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
         set_count(s, i);
