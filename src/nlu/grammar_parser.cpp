@@ -515,7 +515,16 @@ class Parser {
 
   bool starts_clause(int i, int e) const {
     int s = strip_prefix(i, e);
-    return verb_of(s, e).has_value();
+    if (verb_of(s, e).has_value()) return true;
+    // "... and behind the pigs we need a wall", "... and using stone build a cube": a fronted
+    // location or material before a building verb
+    if (!cue_at(s, e) && !in(s, e, {"with", "using", "of", "from"}) && !seq(s, e, {"out", "of"})) return false;
+    for (int k = s + 2; k < e && k < s + 16; ++k) {
+      if (in(k, e, {"and", "then"})) return false;
+      auto v = verb_of(strip_prefix(k, e), e);
+      if (v && (v->type == "BUILD" || v->type == "DIG")) return true;
+    }
+    return false;
   }
 
   struct Verb {
@@ -548,7 +557,7 @@ class Parser {
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
-        {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
+        {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"destruct"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
@@ -725,7 +734,12 @@ class Parser {
     if (type == "TURN") return turn(a, e);
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
-    e = take_until(a, e, stop);
+    if (e - a >= 6 && seq(e - 6, e, {"until", "i", "tell", "you", "to", "stop"})) {
+      // "jump until I tell you to stop": no end of its own
+      e -= 6;
+      stop = {{"condition_type", "NEVER"}};
+    }
+    if (stop.is_null()) e = take_until(a, e, stop);
     bool digging = type == "DIG";
     for (int x = a; x < e && type == "BUILD"; ++x) digging = digging || kHoles.count(t_[x]) > 0;
     if (digging && stop.is_null()) e = take_dig_target(a, e, stop);
