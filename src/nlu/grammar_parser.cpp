@@ -544,7 +544,7 @@ class Parser {
         {{"pick", "up"}, "GET"}, {{"keep", "following"}, "FOLLOW"}, {{"i", "do", "n't", "want"}, "DESTROY"},
         {{"cut", "down"}, "DESTROY"}, {{"move", "around"}, "AROUND"}, {{"go", "around"}, "AROUND"},
         {{"walk", "around"}, "AROUND"}, {{"put", "up"}, "BUILD"}, {{"set", "up"}, "BUILD"}, {{"stack"}, "BUILD"},
-        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop", "down"}, "DESTROY"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
@@ -623,6 +623,13 @@ class Parser {
     if (!v) return fronted(b, e, removal);
     int a = b + v->length;
     std::string type = v->type;
+    if (type == "DIG" && t_[b] == "clear" && a < e && !in(a, e, {"under", "below"})) {
+      // "clear the cathedral" destroys it; "clear a hole", "clear behind X" digs
+      const int k = split_location(a, e);
+      bool hole = false;
+      for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
+      if (k > a && !hole) type = "DESTROY";
+    }
     json copies;
     if (type == "BUILD" && a < e) {
       // "make (a | some | 73) cop(y|ies) of X", "create 66 of those": a copy of something there
@@ -910,6 +917,11 @@ class Parser {
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
       if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something", "everything"}))
+        return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
+                                seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"})))
+        return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
       auto ref = reference(a, x, type);
       if (!ref) return std::nullopt;
       out = {{"action_type", type}, {"reference_object", *ref}};
@@ -928,15 +940,12 @@ class Parser {
         schematic = {{"filters", {{"triples", json::array({triple("has_block_type", s, e - 1)})}}}};
         x = with;
       }
-      json ref;
-      if (x > a) {
-        auto r = reference(a, x, "FILL");
-        if (!r) return std::nullopt;
-        ref = *r;
-      } else {
-        return std::nullopt;
-      }
-      out = {{"action_type", "FILL"}, {"reference_object", ref}};
+      if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
+      if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
+      if (x == a) return std::nullopt;
+      auto ref = reference(a, x, "FILL");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "FILL"}, {"reference_object", *ref}};
       if (!schematic.is_null()) out["schematic"] = schematic;
     } else {
       return std::nullopt;
@@ -1186,6 +1195,11 @@ class Parser {
     int k = e;
     for (int i = a + 1; i < e; ++i) {
       if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }
+      if ((is_count_word(t_[i]) || t_[i] == "few") && i + 2 < e && kUnits.count(t_[i + 1]) && cue_at(i + 2, e)) {
+        k = i;  // "the cave 5 steps behind X", "4 caves twenty two steps left of X"
+        while (k - 1 > a && is_count_word(t_[k - 1]) && !is_int(t_[k - 1]) && !is_int(t_[i])) --k;
+        break;
+      }
       if (cue_at(i, e) && !seq(i, e, {"in", "a", "row"})) {
         const Cue* c = cue_at(i, e);
         if (c->direction == nullptr && !(t_[i] == "to" || t_[i] == "at")) continue;
