@@ -185,6 +185,7 @@ class Parser {
 
  private:
   std::vector<std::string> t_;
+  bool helped_ = false;  // the clause being read began with "help me"
 
   // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
   static std::pair<int, int> name_span(const json& filters) {
@@ -497,7 +498,10 @@ class Parser {
     json actions = json::array();
     json top_remove;
     for (auto [cb, ce] : clauses) {
+      const int said = cb;
       cb = strip_prefix(cb, ce);
+      helped_ = false;  // "help me build something": building together is FREEBUILD
+      for (int k = said; k + 1 < cb; ++k) helped_ = helped_ || seq(k, cb, {"help", "me"});
       ce = strip_suffix(cb, ce);
       json removal;
       auto a = action(cb, ce, removal);
@@ -628,7 +632,10 @@ class Parser {
       const int k = split_location(a, e);
       bool hole = false;
       for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
-      if (k > a && !hole) type = "DESTROY";
+      const bool described = in(a, e, {"the", "that", "this", "these", "those", "a", "an", "all", "every", "each", "some",
+                                       "few", "it"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
+                             kSizes.count(t_[a]) || kIntensifiers.count(t_[a]);
+      if (k > a && !hole && described) type = "DESTROY";
     }
     json copies;
     if (type == "BUILD" && a < e) {
@@ -856,8 +863,11 @@ class Parser {
           return std::nullopt;
         }
       } else if (type == "BUILD" && k > a && in(a, k, {"something", "anything", "stuff"}) &&
-                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})))) {
-        // "build something (you know)": the agent chooses what
+                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})) ||
+                  (a + 3 == k && seq(a + 1, k, {"with", "me"})))) {
+        // "build something (you know)": the agent chooses what; with the speaker's help it
+        // is a joint build
+        if (helped_ || (a + 3 == k && t_[a + 1] == "with")) out["action_type"] = "FREEBUILD";
       } else if (k > a) {
         // "5 cubes in a row", "5 cubes next to each other": copies side by side
         int ke = k;
@@ -889,6 +899,7 @@ class Parser {
         if (!repeat.empty()) out["schematic"]["repeat"] = {{"repeat_dir", repeat}};
       } else if (type == "DIG" || (type == "BUILD" && k < e)) {
         // bare "dig", "build behind the house": nothing said of what
+        if (type == "BUILD" && helped_) out["action_type"] = "FREEBUILD";
       } else {
         return std::nullopt;
       }
