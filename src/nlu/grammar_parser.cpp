@@ -1034,6 +1034,7 @@ class Parser {
   // Index where a location phrase starts in [a, e) (e when none); never at a itself unless the
   // whole range is a location.
   int split_location(int a, int e) const {
+    if (a >= e) return e;
     // "dig in front of X", "dig 5 steps behind X", "dig a bit left of X": no schematic at all
     {
       int s = a;
