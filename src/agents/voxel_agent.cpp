@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "agents/assembly.hpp"
 #include "agents/voxel_writer.hpp"
@@ -114,6 +115,20 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
     if (!w) return fail(ErrorCode::kInvalidArgument, "how big is '" + *v + "'?");
     return std::optional<int>(*w);
   };
+  // droidlet writes "a 5 x 3 wall" as one has_size "5 x 3": the numbers are length, width, height
+  if (auto sz = first(tr, "has_size")) {
+    std::vector<int> dims;
+    std::string word;
+    std::istringstream words(*sz);
+    while (words >> word)
+      if (auto n = interpreter::parse_number(word)) dims.push_back(std::max(1, static_cast<int>(std::lround(*n))));
+    if (dims.size() >= 2) {
+      tr.erase("has_size");
+      tr.emplace("has_length", std::to_string(dims[0]));
+      tr.emplace("has_width", std::to_string(dims[1]));
+      if (dims.size() >= 3) tr.emplace("has_height", std::to_string(dims[2]));
+    }
+  }
   for (auto [key, field] : std::initializer_list<std::pair<const char*, std::optional<int>*>>{
            {"has_size", &p.size}, {"has_radius", &p.radius}, {"has_height", &p.height}, {"has_width", &p.width},
            {"has_length", &p.length}, {"has_depth", &p.depth}, {"has_thickness", &p.thickness}, {"has_distance", &p.distance}}) {

@@ -1,0 +1,210 @@
+// The rule parser on a fixed set of commands written for this test (never taken from droidlet's
+// data): at least three per action type and per dialogue type, compared in droidlet's scored text
+// form (spans as lemmatised words, fixed values unwrapped, triples as sets).
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "droidlet/nlu/semantic_parser.hpp"
+#include "nlu/grammar.hpp"
+
+using namespace droidlet;
+using nlohmann::json;
+
+namespace {
+
+json parsed_key(const std::string& text, const std::vector<std::string>& history = {}) {
+  auto parser = nlu::make_grammar_parser();
+  std::vector<std::string> turns = history;
+  turns.push_back(text);
+  return nlu::scoring_key(nlu::to_text_form(parser->parse(text, history), turns));
+}
+
+}  // namespace
+
+TEST_CASE("grammar parser: commands of every action and dialogue type", "[nlu][grammar]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const Case cases[] = {
+      // BUILD
+      {"build a small stone tower behind me",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"special_reference":"SPEAKER"},"relative_direction":"BACK"},"schematic":{"filters":{"triples":[{"obj_text":"small","pred_text":"has_size"},{"obj_text":"stone","pred_text":"has_block_type"},{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"make 4 red cubes in a row",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"selector":{"return_quantity":{"random":"4"},"same":"ALLOWED"},"triples":[{"obj_text":"cube","pred_text":"has_name"},{"obj_text":"red","pred_text":"has_colour"}]},"repeat":{"repeat_dir":"RIGHT"}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"put up 3 glass towers",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"selector":{"return_quantity":{"random":"3"},"same":"ALLOWED"},"triples":[{"obj_text":"glass","pred_text":"has_block_type"},{"obj_text":"tower","pred_text":"has_name"}]},"repeat":{"repeat_dir":"UP"}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"build a 4 x 6 wall of cobblestone",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"4 x 6","pred_text":"has_size"},{"obj_text":"cobblestone","pred_text":"has_block_type"},{"obj_text":"wall","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"with sandstone build a dome next to the tree",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tree","pred_text":"has_name"}]}},"relative_direction":"NEAR"},"schematic":{"filters":{"triples":[{"obj_text":"dome","pred_text":"has_name"},{"obj_text":"sandstone","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // COPY
+      {"make 2 copies of the barn",
+       R"({"action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"selector":{"return_quantity":{"random":"2"},"same":"DISALLOWED"},"triples":[{"obj_text":"barn","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"copy that house 3 times",
+       R"({"action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"contains_coreference":"yes","selector":{"return_quantity":{"random":"3"},"same":"DISALLOWED"},"triples":[{"obj_text":"house","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"build another one of the big tower to the left of the pond",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"pond","pred_text":"has_name"}]}},"relative_direction":"LEFT"},"reference_object":{"filters":{"triples":[{"obj_text":"big","pred_text":"has_size"},{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // SPAWN
+      {"spawn 3 pigs",
+       R"({"action_sequence":[{"action_type":"SPAWN","reference_object":{"filters":{"selector":{"return_quantity":{"random":"3"},"same":"DISALLOWED"},"triples":[{"obj_text":"pig","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"create two polar bears",
+       R"({"action_sequence":[{"action_type":"SPAWN","reference_object":{"filters":{"selector":{"return_quantity":{"random":"two"},"same":"DISALLOWED"},"triples":[{"obj_text":"polar bear","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"summon a chicken 4 times",
+       R"({"action_sequence":[{"action_type":"SPAWN","reference_object":{"filters":{"selector":{"return_quantity":{"random":"4"},"same":"DISALLOWED"},"triples":[{"obj_text":"chicken","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // DESTROY
+      {"destroy the blue barn",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"},{"obj_text":"blue","pred_text":"has_colour"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"chop down every tree near the lake",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"lake","pred_text":"has_name"}]}},"relative_direction":"NEAR"},"return_quantity":"ALL"},"triples":[{"obj_text":"tree","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"clear the small shed",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"shed","pred_text":"has_name"},{"obj_text":"small","pred_text":"has_size"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // DIG
+      {"dig a 3 by 2 by 4 hole",
+       R"({"action_sequence":[{"action_type":"DIG","schematic":{"filters":{"triples":[{"obj_text":"2","pred_text":"has_width"},{"obj_text":"3","pred_text":"has_length"},{"obj_text":"4","pred_text":"has_depth"},{"obj_text":"hole","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"excavate 2 deep tunnels under the bridge",
+       R"({"action_sequence":[{"action_type":"DIG","location":{"reference_object":{"filters":{"triples":[{"obj_text":"bridge","pred_text":"has_name"}]}},"relative_direction":"DOWN"},"schematic":{"filters":{"selector":{"return_quantity":{"random":"2"},"same":"ALLOWED"},"triples":[{"obj_text":"deep","pred_text":"has_size"},{"obj_text":"tunnel","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"dig down to gravel",
+       R"({"action_sequence":[{"action_type":"DIG","stop_condition":{"block_type":"gravel","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"mine a pit 5 blocks wide",
+       R"({"action_sequence":[{"action_type":"DIG","schematic":{"filters":{"triples":[{"obj_text":"5","pred_text":"has_width"},{"obj_text":"pit","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // FILL
+      {"fill the pond with sand",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"triples":[{"obj_text":"pond","pred_text":"has_name"}]}},"schematic":{"filters":{"triples":[{"obj_text":"sand","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"cover the hole up",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"triples":[{"obj_text":"hole","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"fill",
+       R"({"action_sequence":[{"action_type":"FILL"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // FREEBUILD
+      {"finish the castle",
+       R"({"action_sequence":[{"action_type":"FREEBUILD","reference_object":{"filters":{"triples":[{"obj_text":"castle","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"help me build something over there",
+       R"({"action_sequence":[{"action_type":"FREEBUILD","location":{"contains_coreference":"yes"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"complete that wall",
+       R"({"action_sequence":[{"action_type":"FREEBUILD","reference_object":{"filters":{"contains_coreference":"yes","triples":[{"obj_text":"wall","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // MOVE
+      {"go to the barn",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"walk 5 steps forward",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"FRONT","steps":"5"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"follow the pig",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"pig","pred_text":"has_name"}]}}},"stop_condition":{"condition_type":"NEVER"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // DANCE
+      {"jump until I tell you to stop",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"jump","pred_text":"has_name"}]}},"stop_condition":{"condition_type":"NEVER"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"spin 3 times",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"spin","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND","remove_condition":{"condition":{"comparison_type":"EQUAL","input_left":{"filters":{"output":{"attribute":"RUN_COUNT"},"special":"THIS"}},"input_right":{"value":"3"}},"condition_type":"COMPARATOR"}})"},
+      {"turn left",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"body_turn":{"relative_yaw":"90"}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // GET
+      {"bring me the apple",
+       R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"special_reference":"SPEAKER"}},"reference_object":{"filters":{"triples":[{"obj_text":"apple","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"fetch the red ball",
+       R"({"action_sequence":[{"action_type":"GET","reference_object":{"filters":{"triples":[{"obj_text":"ball","pred_text":"has_name"},{"obj_text":"red","pred_text":"has_colour"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"grab the key",
+       R"({"action_sequence":[{"action_type":"GET","reference_object":{"filters":{"triples":[{"obj_text":"key","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // SCOUT
+      {"find the pig",
+       R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"pig","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"look for a diamond",
+       R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"diamond","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"search for the tower",
+       R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // STOP
+      {"stop",
+       R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"stop digging",
+       R"({"action_sequence":[{"action_type":"STOP","target_action_type":"dig"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"halt",
+       R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // RESUME
+      {"resume",
+       R"({"action_sequence":[{"action_type":"RESUME"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"continue building",
+       R"({"action_sequence":[{"action_type":"RESUME","target_action_type":"building"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"keep going",
+       R"({"action_sequence":[{"action_type":"RESUME"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // UNDO
+      {"undo",
+       R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"undo that",
+       R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"revert",
+       R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // GET_MEMORY
+      {"how many pigs are there",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":"COUNT","triples":[{"obj_text":"pig","pred_text":"has_name"}]}})"},
+      {"what colour is the tower",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"COLOUR"},"triples":[{"obj_text":"tower","pred_text":"has_name"}]}})"},
+      {"what is that",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","memory_type":"REFERENCE_OBJECT","output":{"attribute":"NAME"}}})"},
+      // PUT_MEMORY
+      {"tag the barn as old",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"old","pred_text":"has_tag"}]}}})"},
+      {"that is a house",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"contains_coreference":"yes"},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"house","pred_text":"has_tag"}]}}})"},
+      {"good job",
+       R"({"dialogue_type":"PUT_MEMORY","upsert":{"memory_data":{"memory_type":"REWARD","reward_value":"POSITIVE"}}})"},
+      // GET_CAPABILITIES
+      {"what can you do",
+       R"({"action_type":"ANY","dialogue_type":"GET_CAPABILITIES"})"},
+      {"what are your capabilities",
+       R"({"action_type":"ANY","dialogue_type":"GET_CAPABILITIES"})"},
+      {"what can you do ?",
+       R"({"action_type":"ANY","dialogue_type":"GET_CAPABILITIES"})"},
+      // NOOP
+      {"i like pizza",
+       R"({"dialogue_type":"NOOP"})"},
+      {"the weather is nice today",
+       R"({"dialogue_type":"NOOP"})"},
+      {"hello there friend",
+       R"({"dialogue_type":"NOOP"})"},
+      // composite
+      {"build a house and then go to the tree",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"house","pred_text":"has_name"}]}}},{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tree","pred_text":"has_name"}]}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+  }
+}
+
+TEST_CASE("grammar parser: a fragment completes the last turn with sentence-1 spans", "[nlu][grammar]") {
+  auto parser = nlu::make_grammar_parser();
+  json lf = parser->parse("behind the barn", {"build a tower"});
+  REQUIRE(lf["dialogue_type"] == "HUMAN_GIVE_COMMAND");
+  const json& act = lf["action_sequence"][0];
+  CHECK(act["action_type"] == "BUILD");
+  CHECK(act["replace"] == true);
+  // the schematic's span points into the earlier turn (sentence index 1), the location's into this one
+  CHECK(act["schematic"]["filters"]["triples"][0]["obj_text"] == json::parse("[1, [2, 2]]"));
+  CHECK(act["location"]["reference_object"]["filters"]["triples"][0]["obj_text"] == json::parse("[0, [2, 2]]"));
+  CHECK(act["location"]["relative_direction"] == "BACK");
+}
+
+TEST_CASE("grammar parser: verbs without objects and odd input never crash", "[nlu][grammar]") {
+  auto parser = nlu::make_grammar_parser();
+  for (const char* text : {"", "build", "can you please build", "dig", "make me", "copy", "spawn", "fill up", "the",
+                           "5 x", "with", "behind", "and then", "put up", "clear", "help me", "((( 3 4", "\xff\xfe"}) {
+    INFO(text);
+    json lf = parser->parse(text);
+    CHECK(lf.contains("dialogue_type"));
+    CHECK(nlu::check_logical_form(lf).empty());
+  }
+}
+
+TEST_CASE("grammar parser: tokens are dsl's, with droidlet's whole words", "[nlu][grammar]") {
+  using Tokens = std::vector<std::string>;
+  // lower-cased, punctuation and contractions split as dsl::tokenize does
+  CHECK(nlu::detail::chat_tokens("Don't build it, Bob!") == Tokens{"do", "n't", "build", "it", ",", "bob", "!"});
+  // sizes and coordinates are spaced apart
+  CHECK(nlu::detail::chat_tokens("a 3x4 wall at (1,2,3)") ==
+        Tokens{"a", "3", "x", "4", "wall", "at", "(", "1", ",", "2", ",", "3", ")"});
+  // hyphenated names and "location:" stay one word, as droidlet's spans count them
+  CHECK(nlu::detail::chat_tokens("build a semi-truck at location: 1 2 3") ==
+        Tokens{"build", "a", "semi-truck", "at", "location:", "1", "2", "3"});
+  CHECK(nlu::detail::chat_span_text({"two", "red", "cubes"}, 1, 2) == "red cube");
+  CHECK(nlu::detail::chat_span_text({"two", "red", "cubes"}, 2, 9) == "cube");
+}
