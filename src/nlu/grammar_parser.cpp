@@ -623,6 +623,21 @@ class Parser {
   }
 
   std::optional<json> action(int b, int e, json& removal) {
+    // "keep hopping", "dance forever": a dance that does not end by itself
+    static const Words kDancing = {"jumping", "hopping", "flying", "spinning", "dancing", "bouncing", "wiggling",
+                                   "wobbling", "nodding", "waving", "shaking"};
+    const bool forever = e - b >= 2 && t_[e - 1] == "forever";
+    if ((at(b, e, "keep") && in(b + 1, e, kDancing)) || forever) {
+      const int vb = at(b, e, "keep") && in(b + 1, e, kDancing) ? b + 1 : b;
+      auto v = verb_of(vb, e);
+      if (vb == b + 1 || (v && v->type == "DANCE")) {
+        auto d = action_body("DANCE", vb, vb + 1, forever ? e - 1 : e, removal);
+        if (d && (*d)["action_type"] == "DANCE" && !d->contains("stop_condition")) {
+          (*d)["stop_condition"] = {{"condition_type", "NEVER"}};
+          return d;
+        }
+      }
+    }
     auto v = verb_of(b, e);
     if (!v) return fronted(b, e, removal);
     int a = b + v->length;
@@ -756,7 +771,7 @@ class Parser {
     if (stop.is_null()) e = take_until(a, e, stop);
     bool digging = type == "DIG";
     for (int x = a; x < e && type == "BUILD"; ++x) digging = digging || kHoles.count(t_[x]) > 0;
-    if (digging && stop.is_null()) e = take_dig_target(a, e, stop);
+    if ((digging || type == "MOVE") && stop.is_null()) e = take_dig_target(a, e, stop);  // "walk left down to sand"
     if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
       e = take_times(a, e, removal);
     json dig_times;
@@ -782,6 +797,7 @@ class Parser {
         if (!distance) ++a;
       }
       if (a >= e && t_[b] == "go") return std::nullopt;
+      if (a + 1 == e && t_[a] == "somewhere") return out;  // "move somewhere": the agent picks
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
@@ -1186,6 +1202,7 @@ class Parser {
       if (at(a, e, ":")) ++a;
     }
     if (at(a, e, "the") && at(a + 1, e, "where")) ++a;
+    if (at(a, e, "the") && coordinates(a + 1, e)) ++a;  // "over the 20 -27 88"
     if (at(a, e, "where") && e - a >= 3 && t_[e - 1] == "is" && !kChatWords.count(t_[a + 1])) {
       auto f = ref_filters(a + 1, e - 1);  // "where the chicken is"
       if (!f) return std::nullopt;
