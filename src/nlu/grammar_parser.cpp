@@ -11,9 +11,9 @@
 #include <unordered_set>
 #include <vector>
 
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 #include "nlu/grammar.hpp"
-#include "nlu/text.hpp"
 
 namespace droidlet::nlu {
 namespace {
@@ -25,13 +25,19 @@ const Words kColours = {"red", "blue", "green", "yellow", "orange", "purple", "p
                         "gray", "brown", "cyan", "magenta", "silver", "violet", "golden", "turquoise", "beige"};
 const Words kSizes = {"tiny", "small", "little", "big", "large", "huge", "gigantic", "giant", "enormous", "medium",
                       "massive", "short", "tall", "long", "wide", "thin", "thick", "narrow", "mini", "colossal",
-                      "humongous", "biggest", "smallest", "largest", "tallest", "miniature", "sized", "microscopic"};
+                      "humongous", "biggest", "smallest", "largest", "tallest", "miniature", "sized", "microscopic",
+                      "deep", "shallow"};
 const Words kIntensifiers = {"very", "really", "super", "extremely", "quite", "so", "fairly", "pretty"};
 const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "glass", "sand", "cobblestone", "brick",
                           "bricks", "diamond", "emerald", "wool", "plank", "planks", "oak", "spruce", "birch",
                           "granite", "obsidian", "clay", "ice", "snow", "concrete", "quartz", "lapis", "redstone",
                           "coal", "gravel", "netherrack", "marble", "cobble", "sandstone", "terracotta", "lava",
-                          "water", "bedrock", "mud", "copper", "steel", "golden"};
+                          "water", "bedrock", "mud", "copper", "steel", "golden", "jungle", "acacia", "sponge",
+                          "andesite", "diorite", "prismarine", "purpur", "glowstone", "bookshelf", "mycelium",
+                          "podzol", "cobweb", "tnt", "netherite", "air"};
+// Words that start a block type only when one follows ("dark oak", "polished granite").
+const Words kBlockStarters = {"dark", "polished", "smooth", "coarse", "wet", "flowing", "still", "mossy", "cracked",
+                              "chiseled", "packed", "nether", "soul", "stained", "cut"};
 const Words kGeneric = {"thing", "things", "object", "objects", "structure", "structures", "shape", "shapes", "one",
                         "ones", "stuff", "building", "buildings", "item", "items", "block", "blocks"};
 const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens", "horse", "horses", "zombie",
@@ -44,6 +50,31 @@ const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens
                      "endermites", "shulker", "shulkers", "ghast", "ghasts", "blaze", "blazes", "pillager",
                      "pillagers", "husk", "husks", "phantom", "phantoms", "golem", "golems", "dolphin", "dolphins",
                      "turtle", "turtles", "panda", "pandas", "evoker", "evokers", "vindicator", "vindicators"};
+// Two-word Minecraft mob names whose last word alone is not a mob ("magma cube" vs "cube").
+const std::set<std::pair<std::string, std::string>> kMobPairs = {
+    {"magma", "cube"}, {"magma", "cubes"}, {"polar", "bear"}, {"polar", "bears"}, {"zombie", "pigman"},
+    {"zombie", "pigmen"}, {"iron", "golem"}, {"snow", "golem"}, {"wither", "skeleton"}, {"elder", "guardian"},
+    {"ender", "dragon"}, {"tropical", "fish"}, {"sea", "turtle"}, {"wandering", "trader"}, {"trader", "llama"},
+    {"cave", "spider"}, {"cave", "spiders"}, {"skeleton", "horse"}, {"zombie", "horse"}, {"zombie", "villager"},
+    {"puffer", "fish"}, {"glow", "squid"}, {"iron", "golems"}, {"snow", "golems"}};
+const Words kMoreMobs = {"bear", "bears", "pigman", "pigmen", "piglin", "piglins", "hoglin", "hoglins", "wither",
+                         "dragon", "pufferfish", "salmon", "cod", "axolotl", "axolotls", "strider", "striders",
+                         "trader", "traders", "ravager", "ravagers", "drowned", "zoglin", "illager", "illagers"};
+// Shapes the voxel agent builds, as droidlet's templates name them.
+const Words kShapes = {"cube", "cuboid", "box", "rectanguloid", "sphere", "ball", "dome", "pyramid", "square",
+                       "rectangle", "circle", "disk", "triangle", "ellipsoid", "tower", "stack", "slab", "platform",
+                       "block", "arch", "shell", "wall", "ring", "column", "pillar"};
+// Words that continue a block type name after its first word ("gold ore", "oak wood plank").
+const Words kBlockWords = {"ore", "block", "blocks", "wood", "plank", "planks", "sapling", "saplings", "leaves", "log",
+                           "logs", "oak", "lazuli", "stone", "brick", "bricks", "sandstone", "water", "lava", "dirt",
+                           "sponge", "granite", "diorite", "andesite", "quartz", "glass", "pane", "wool", "concrete",
+                           "powder", "terracotta", "slab", "stairs", "fence", "cobblestone", "ice", "sand", "gravel",
+                           "prismarine", "lamp", "spruce", "birch", "jungle", "acacia"};
+// "with radius 4": the attribute words of a schematic and their predicates.
+const std::unordered_map<std::string, std::string> kSchematicAttrs = {
+    {"height", "has_height"}, {"radius", "has_radius"}, {"base", "has_base"}, {"thickness", "has_thickness"},
+    {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
+    {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
 const Words kHoles = {"hole", "holes", "tunnel", "tunnels", "cave", "caves", "pit", "pits", "mine", "mines",
                       "trench", "trenches", "ditch", "ditches", "pond", "ponds", "well", "wells"};
 const Words kNumberWords = {"one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
@@ -90,6 +121,7 @@ const std::vector<Cue>& cues() {
       {{"to", "the", "right", "of"}, "RIGHT"}, {{"on", "the", "right", "of"}, "RIGHT"},
       {{"towards", "the", "left", "of"}, "LEFT"}, {{"towards", "the", "right", "of"}, "RIGHT"},
       {{"in", "front", "of"}, "FRONT"},        {{"in", "the", "front", "of"}, "FRONT"},
+      {{"to", "the", "top", "of"}, "UP"},      {{"at", "the", "top", "of"}, "UP"},
       {{"on", "top", "of"}, "UP"},             {{"in", "back", "of"}, "BACK"},
       {{"at", "the", "back", "of"}, "BACK"},   {{"in", "the", "middle", "of"}, "BETWEEN"},
       {{"in", "between"}, "BETWEEN"},          {{"between"}, "BETWEEN"},
@@ -153,6 +185,46 @@ class Parser {
 
  private:
   std::vector<std::string> t_;
+  bool helped_ = false;  // the clause being read began with "help me"
+
+  // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
+  static std::pair<int, int> name_span(const json& filters) {
+    if (!filters.contains("triples")) return {-1, -1};
+    for (const auto& t : filters["triples"])
+      if (t["pred_text"] == "has_name" && t["obj_text"].is_array())
+        return {t["obj_text"][1][0].get<int>(), t["obj_text"][1][1].get<int>()};
+    return {-1, -1};
+  }
+  // Only a counted plain shape ("5 hollow cubes"), nothing else said of it.
+  bool bare_shape(const json& filters) const {
+    if (!filters.contains("triples") || filters["triples"].size() != 1) return false;
+    auto [s, x] = name_span(filters);
+    if (s < 0 || !kShapes.count(dsl::lemmatize(t_[x]))) return false;
+    for (int k = s; k < x; ++k)
+      if (!in(k, x, {"hollow", "empty", "spherical"})) return false;
+    return true;
+  }
+  bool plural_schematic(const json& filters) const {
+    if (filters.contains("selector")) return true;
+    auto [s, x] = name_span(filters);
+    return s >= 0 && dsl::lemmatize(t_[x]) != t_[x];
+  }
+
+  // Does a schematic attribute phrase start at k ("with ...", "of size", "using", "out of")?
+  bool attribute_start(int k, int e) const {
+    if (in(k, e, {"with", "using", "from"})) return true;
+    if (seq(k, e, {"out", "of"}) || seq(k, e, {"made", "of"})) return true;
+    return at(k, e, "of") && k + 1 < e;
+  }
+
+  // Does a mob name end just before x ("sheep", "polar bears")?
+  bool is_mob_end(int x) const {
+    if (x <= 0) return false;
+    const std::string& w = t_[x - 1];
+    const std::string lemma = dsl::lemmatize(w);  // "vexes", "silverfishes", "pigmans"
+    if (kMobs.count(w) || kMoreMobs.count(w) || kMobs.count(lemma) || kMoreMobs.count(lemma)) return true;
+    return x >= 2 && (kMobPairs.count({t_[x - 2], w}) > 0 || kMobPairs.count({t_[x - 2], lemma}) > 0);
+  }
 
   static bool is_punct(const std::string& w) {
     return w.size() == 1 && std::ispunct(static_cast<unsigned char>(w[0])) && w != "-";
@@ -426,7 +498,10 @@ class Parser {
     json actions = json::array();
     json top_remove;
     for (auto [cb, ce] : clauses) {
+      const int said = cb;
       cb = strip_prefix(cb, ce);
+      helped_ = false;  // "help me build something": building together is FREEBUILD
+      for (int k = said; k + 1 < cb; ++k) helped_ = helped_ || seq(k, cb, {"help", "me"});
       ce = strip_suffix(cb, ce);
       json removal;
       auto a = action(cb, ce, removal);
@@ -444,7 +519,16 @@ class Parser {
 
   bool starts_clause(int i, int e) const {
     int s = strip_prefix(i, e);
-    return verb_of(s, e).has_value();
+    if (verb_of(s, e).has_value()) return true;
+    // "... and behind the pigs we need a wall", "... and using stone build a cube": a fronted
+    // location or material before a building verb
+    if (!cue_at(s, e) && !in(s, e, {"with", "using", "of", "from"}) && !seq(s, e, {"out", "of"})) return false;
+    for (int k = s + 2; k < e && k < s + 16; ++k) {
+      if (in(k, e, {"and", "then"})) return false;
+      auto v = verb_of(strip_prefix(k, e), e);
+      if (v && (v->type == "BUILD" || v->type == "DIG")) return true;
+    }
+    return false;
   }
 
   struct Verb {
@@ -464,7 +548,7 @@ class Parser {
         {{"pick", "up"}, "GET"}, {{"keep", "following"}, "FOLLOW"}, {{"i", "do", "n't", "want"}, "DESTROY"},
         {{"cut", "down"}, "DESTROY"}, {{"move", "around"}, "AROUND"}, {{"go", "around"}, "AROUND"},
         {{"walk", "around"}, "AROUND"}, {{"put", "up"}, "BUILD"}, {{"set", "up"}, "BUILD"}, {{"stack"}, "BUILD"},
-        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
+        {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop", "down"}, "DESTROY"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
         {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
@@ -477,7 +561,7 @@ class Parser {
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
         {{"assemble"}, "BUILD"}, {{"erect"}, "BUILD"}, {{"create"}, "BUILD"}, {{"form"}, "BUILD"},
         {{"spawn"}, "SPAWN"}, {{"summon"}, "SPAWN"}, {{"produce"}, "SPAWN"}, {{"destroy"}, "DESTROY"},
-        {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
+        {{"remove"}, "DESTROY"}, {{"break"}, "DESTROY"}, {{"destruct"}, "DESTROY"}, {{"demolish"}, "DESTROY"}, {{"delete"}, "DESTROY"},
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
@@ -522,19 +606,77 @@ class Parser {
     return e;
   }
 
+  // "dig for sand", "mine down to stone" at the end of [b, e): dig until that block is next to us.
+  int take_dig_target(int b, int e, json& stop) const {
+    for (int k = e - 2; k > b; --k) {
+      int s = -1;
+      if (t_[k] == "for") s = k + 1;
+      else if (t_[k] == "to" && t_[k - 1] == "down" && k - 1 >= b) s = k + 1;
+      if (s < 0) continue;
+      if (e - s > 4) return e;
+      for (int i = s; i < e && t_[k] == "for"; ++i)
+        if (!kMaterials.count(t_[i]) && !kBlockWords.count(t_[i]) && !kBlockStarters.count(t_[i])) return e;
+      stop = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", sp(s, e - 1)}};
+      return t_[k] == "to" ? k - 1 : k;
+    }
+    return e;
+  }
+
   std::optional<json> action(int b, int e, json& removal) {
+    // "keep hopping", "dance forever": a dance that does not end by itself
+    static const Words kDancing = {"jumping", "hopping", "flying", "spinning", "dancing", "bouncing", "wiggling",
+                                   "wobbling", "nodding", "waving", "shaking"};
+    const bool forever = e - b >= 2 && t_[e - 1] == "forever";
+    if ((at(b, e, "keep") && in(b + 1, e, kDancing)) || forever) {
+      const int vb = at(b, e, "keep") && in(b + 1, e, kDancing) ? b + 1 : b;
+      auto v = verb_of(vb, e);
+      if (vb == b + 1 || (v && v->type == "DANCE")) {
+        auto d = action_body("DANCE", vb, vb + 1, forever ? e - 1 : e, removal);
+        if (d && (*d)["action_type"] == "DANCE" && !d->contains("stop_condition")) {
+          (*d)["stop_condition"] = {{"condition_type", "NEVER"}};
+          return d;
+        }
+      }
+    }
     auto v = verb_of(b, e);
     if (!v) return fronted(b, e, removal);
     int a = b + v->length;
     std::string type = v->type;
+    if (type == "DIG" && t_[b] == "clear" && a < e && !in(a, e, {"under", "below"})) {
+      // "clear the cathedral" destroys it; "clear a hole", "clear behind X" digs
+      const int k = split_location(a, e);
+      bool hole = false;
+      for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
+      const bool described = in(a, e, {"the", "that", "this", "these", "those", "a", "an", "all", "every", "each", "some",
+                                       "few", "it"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
+                             kSizes.count(t_[a]) || kIntensifiers.count(t_[a]);
+      if (k > a && !hole && described) type = "DESTROY";
+    }
     json copies;
-    if (type == "BUILD" && a < e && is_count_word(t_[a])) {
-      // "make 73 copies of this lighthouse"
+    if (type == "BUILD" && a < e) {
+      // "make (a | some | 73) cop(y|ies) of X", "create 66 of those": a copy of something there
       int k = a;
-      while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
-      if (seq(k + 1, e, {"copies", "of"})) {
-        copies = sp(a, k);
-        a = k + 3;
+      bool counted = false;
+      if (is_count_word(t_[k]) || in(k, e, kVagueCounts)) {
+        counted = !(t_[k] == "one" || t_[k] == "a");
+        while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+        ++k;
+      } else if (seq(k, e, {"a", "few"})) {
+        counted = true;
+        k += 2;
+      } else if (in(k, e, {"a", "another"})) {
+        const bool another = t_[k] == "another";
+        ++k;
+        if (another && at(k, e, "one") && at(k + 1, e, "of")) ++k;  // "another one of X"
+      }
+      int of = -1;
+      if (in(k, e, {"copy", "copies", "replica", "replicas", "duplicate", "duplicates"}) && at(k + 1, e, "of")) of = k + 1;
+      else if (k > a && t_[k - 1] == "another" && at(k, e, "of")) of = k;
+      else if (k > a + 1 && seq(k - 2, e, {"another", "one", "of"})) of = k;
+      else if (counted && at(k, e, "of") && k + 1 < e) of = k;
+      if (of >= 0 && of + 1 < e) {
+        if (counted) copies = sp(a, k - 1);
+        a = of + 1;
         type = "COPY";
       }
     }
@@ -550,21 +692,26 @@ class Parser {
 
   // "under the yellow mall build me a tower": a location before the verb.
   std::optional<json> fronted(int b, int e, json& removal) {
-    if (!cue_at(b, e) && !seq(b, e, {"with"}) && !seq(b, e, {"of"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
+    if (!cue_at(b, e) && !in(b, e, {"with", "of", "from", "using"}) && !seq(b, e, {"out", "of"})) return std::nullopt;
     for (int k = b + 2; k < e; ++k) {
       int kv = strip_prefix(k, e);  // "on top of 76 donkeys can you please put ..."
       auto v = verb_of(kv, e);
       if (!v || (v->type != "BUILD" && v->type != "DIG")) continue;
       auto act = action(kv, e, removal);
-      if (!act || act->contains("location")) return std::nullopt;
-      if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"})) {
+      if (!act) return std::nullopt;
+      if (seq(b, e, {"with"}) || seq(b, e, {"of"}) || seq(b, e, {"out", "of"}) || seq(b, e, {"from"}) || seq(b, e, {"using"})) {
         int s = b + (t_[b] == "out" ? 2 : 1);
         if (!act->contains("schematic") || s >= k) return std::nullopt;
         (*act)["schematic"]["filters"]["triples"].push_back(triple("has_block_type", s, k - 1));
         return act;
       }
+      if (act->contains("location")) return std::nullopt;
       auto loc = location(b, k, (*act)["action_type"].get<std::string>());
       if (!loc) return std::nullopt;
+      // "behind these build ...": droidlet's templates read a fronted plural demonstrative as all of them
+      if (in(k - 1, k, {"these", "those"}) && loc->contains("reference_object") &&
+          (*loc)["reference_object"].value("filters", json::object()) == json{{"contains_coreference", "yes"}})
+        (*loc)["reference_object"]["filters"]["selector"]["return_quantity"] = "ALL";
       (*act)["location"] = *loc;
       return act;
     }
@@ -616,9 +763,28 @@ class Parser {
     if (type == "TURN") return turn(a, e);
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
-    e = take_until(a, e, stop);
+    if (e - a >= 6 && seq(e - 6, e, {"until", "i", "tell", "you", "to", "stop"})) {
+      // "jump until I tell you to stop": no end of its own
+      e -= 6;
+      stop = {{"condition_type", "NEVER"}};
+    }
+    if (stop.is_null()) e = take_until(a, e, stop);
+    bool digging = type == "DIG";
+    for (int x = a; x < e && type == "BUILD"; ++x) digging = digging || kHoles.count(t_[x]) > 0;
+    if ((digging || type == "MOVE") && stop.is_null()) e = take_dig_target(a, e, stop);  // "walk left down to sand"
     if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
       e = take_times(a, e, removal);
+    json dig_times;
+    const int e_with_times = e;
+    if (type == "DIG" || type == "BUILD" || type == "COPY") {
+      // "dig a hole 5 times", "build a cube 3 times": that many of the schematic
+      json r;
+      int x = take_times(a, e, r);
+      if (x < e && x > a) {
+        dig_times = r["condition"]["input_right"]["value"];
+        e = x;
+      }
+    }
     json out;
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
@@ -631,6 +797,7 @@ class Parser {
         if (!distance) ++a;
       }
       if (a >= e && t_[b] == "go") return std::nullopt;
+      if (a + 1 == e && t_[a] == "somewhere") return out;  // "move somewhere": the agent picks
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
@@ -687,7 +854,7 @@ class Parser {
         }
         if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
         int head = split_location(a, x);
-        if (head == x && x > a && kMobs.count(t_[x - 1])) return spawn(a, e);
+        if (head == x && x > a && is_mob_end(x)) return spawn(a, e_with_times);
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
@@ -698,6 +865,10 @@ class Parser {
         if (k > a) {
           auto ref = reference(a, k, "COPY");
           if (!ref) return std::nullopt;
+          if (!dig_times.is_null()) {  // "copy that 3 times": three of it
+            if (!ref->contains("filters") || (*ref)["filters"].contains("selector")) return std::nullopt;
+            (*ref)["filters"]["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "DISALLOWED"}};
+          }
           out["reference_object"] = *ref;
         } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
           // "copy where I am looking to here"
@@ -707,22 +878,58 @@ class Parser {
         } else {
           return std::nullopt;
         }
+      } else if (type == "BUILD" && k > a && in(a, k, {"something", "anything", "stuff"}) &&
+                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})) ||
+                  (a + 3 == k && seq(a + 1, k, {"with", "me"})))) {
+        // "build something (you know)": the agent chooses what; with the speaker's help it
+        // is a joint build
+        if (helped_ || (a + 3 == k && t_[a + 1] == "with")) out["action_type"] = "FREEBUILD";
       } else if (k > a) {
-        bool holey = type == "BUILD" && kHoles.count(t_[k - 1]) > 0;
+        // "5 cubes in a row", "5 cubes next to each other": copies side by side
+        int ke = k;
+        std::string repeat;
+        if (ke - a > 3 && seq(ke - 3, ke, {"in", "a", "row"})) { repeat = "RIGHT"; ke -= 3; }
+        else if (ke - a > 4 && seq(ke - 4, ke, {"next", "to", "each", "other"})) { repeat = "RIGHT"; ke -= 4; }
+        bool holey = false;  // "build a tunnel 3 wide" digs
+        for (int x = a; x < ke && type == "BUILD"; ++x) holey = holey || kHoles.count(t_[x]) > 0;
         if (holey) out["action_type"] = "DIG";
-        auto sch = noun_phrase(a, k, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
+        auto sch = noun_phrase(a, ke, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
+        if (holey && type == "BUILD" && sch && sch->dump().find("has_block_type") != std::string::npos) {
+          holey = false;  // "a sponge cave" is built of sponge, not dug
+          out["action_type"] = "BUILD";
+          sch = noun_phrase(a, ke, Kind::kSchematic);
+        }
         if (!sch) return std::nullopt;
+        if (!dig_times.is_null()) {
+          if (sch->contains("selector")) return std::nullopt;
+          (*sch)["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "ALLOWED"}};
+        }
         out["schematic"] = {{"filters", *sch}};
-        // "stack 5 cubes": counted copies go upwards
-        if (t_[b] == "stack" && sch->contains("selector")) out["schematic"]["repeat"] = {{"repeat_dir", "UP"}};
-      } else if (type == "DIG") {
-        // bare "dig": nothing to add
+        const bool counted = sch->contains("selector");
+        // the verb says where counted copies go: "stack"/"put up" upwards, "place"/"put" a row
+        // of plain shapes (droidlet's templates)
+        if (repeat.empty() && counted && type == "BUILD") {
+          if (t_[b] == "stack" || seq(b, e, {"put", "up"})) repeat = "UP";
+          else if ((t_[b] == "place" || t_[b] == "put") && bare_shape(*sch)) repeat = "RIGHT";
+        }
+        if (!repeat.empty()) out["schematic"]["repeat"] = {{"repeat_dir", repeat}};
+      } else if (type == "DIG" || (type == "BUILD" && k < e)) {
+        // bare "dig", "build behind the house": nothing said of what
+        if (type == "BUILD" && helped_) out["action_type"] = "FREEBUILD";
       } else {
         return std::nullopt;
       }
       if (k < e) {
         auto loc = location(k, e, type == "COPY" ? "COPY" : type);
         if (!loc) return std::nullopt;
+        // "build cubes around the tree": many copies surround it
+        if (out.contains("schematic") && out["action_type"] == "BUILD" && loc->value("relative_direction", "") == "AROUND" &&
+            !out["schematic"].contains("repeat") && plural_schematic(out["schematic"]["filters"])) {
+          loc->erase("relative_direction");
+          json& sf = out["schematic"]["filters"];
+          if (!sf.contains("selector")) sf["selector"]["return_quantity"] = "ALL";
+          out["schematic"]["repeat"] = {{"repeat_dir", "AROUND"}};
+        }
         out["location"] = *loc;
       }
     } else if (type == "SPAWN") {
@@ -737,6 +944,11 @@ class Parser {
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
       if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something", "everything"}))
+        return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
+                                seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"})))
+        return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
       auto ref = reference(a, x, type);
       if (!ref) return std::nullopt;
       out = {{"action_type", type}, {"reference_object", *ref}};
@@ -755,15 +967,12 @@ class Parser {
         schematic = {{"filters", {{"triples", json::array({triple("has_block_type", s, e - 1)})}}}};
         x = with;
       }
-      json ref;
-      if (x > a) {
-        auto r = reference(a, x, "FILL");
-        if (!r) return std::nullopt;
-        ref = *r;
-      } else {
-        return std::nullopt;
-      }
-      out = {{"action_type", "FILL"}, {"reference_object", ref}};
+      if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
+      if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
+      if (x == a) return std::nullopt;
+      auto ref = reference(a, x, "FILL");
+      if (!ref) return std::nullopt;
+      out = {{"action_type", "FILL"}, {"reference_object", *ref}};
       if (!schematic.is_null()) out["schematic"] = schematic;
     } else {
       return std::nullopt;
@@ -787,7 +996,7 @@ class Parser {
     if (!f) return std::nullopt;
     if (!count.is_null()) {
       if ((*f).contains("selector")) return std::nullopt;
-      (*f)["selector"] = {{"return_quantity", {{"random", count}}}, {"same", "ALLOWED"}};
+      (*f)["selector"] = {{"return_quantity", {{"random", count}}}, {"same", "DISALLOWED"}};
     }
     return json{{"action_type", "SPAWN"}, {"reference_object", {{"filters", *f}}}};
   }
@@ -841,16 +1050,40 @@ class Parser {
   // Index where a location phrase starts in [a, e) (e when none); never at a itself unless the
   // whole range is a location.
   int split_location(int a, int e) const {
+    if (a >= e) return e;
+    // "dig in front of X", "dig 5 steps behind X", "dig a bit left of X": no schematic at all
+    {
+      int s = a;
+      if (seq(s, e, {"a", "little", "bit"})) s += 3;
+      else if (seq(s, e, {"a", "little"}) || seq(s, e, {"a", "bit"})) s += 2;
+      else if ((is_count_word(t_[s]) || t_[s] == "few") && s + 1 < e) {
+        int k = s;
+        while (k + 1 < e && is_count_word(t_[k + 1])) ++k;
+        if (k + 1 < e && kUnits.count(t_[k + 1])) s = k + 2;
+      }
+      const Cue* c = s < e ? cue_at(s, e) : nullptr;
+      const bool weak = s == a && c && c->words.size() == 1 && in(s, e, {"up", "down", "in", "on", "by", "left", "right"});
+      const bool compound = in(s, e, {"under", "below"}) && in(s + 1, e, {"ground", "grass", "water"});  // "under ground"
+      if (c && c->direction && !weak && !compound && !seq(s, e, {"in", "a", "row"})) return a;
+    }
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
       if (in(k, e, {"here", "there"}) && (k + 1 == e)) return k;
-      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 1 < e && kUnits.count(t_[k + 1]) &&
-          !in(k + 2, e, {"deep", "wide", "long", "tall", "high"}))
-        return k;
+      // "5 steps behind X" (a distance needs a direction here: "build 5 squares" is a count)
+      if (k > a && (is_count_word(t_[k]) || t_[k] == "few") && k + 2 < e && kUnits.count(t_[k + 1]) &&
+          cue_at(k + 2, e)) {
+        int s = k;  // "eighty two steps": the distance starts at its first number word
+        while (s - 1 > a && is_count_word(t_[s - 1]) && !is_int(t_[s - 1]) && !is_int(t_[k])) --s;
+        return s;
+      }
+      if (seq(k, e, {"where", "you"})) return k;
       if (k > a && (seq(k, e, {"a", "little"}) || seq(k, e, {"a", "bit"})) && k + 2 < e && cue_at(k + 2, e)) return k;
+      // "6 by 25": "by" between numbers is a dimension, not "near"
+      if (t_[k] == "by" && k > a && is_int(t_[k - 1]) && k + 1 < e && is_int(t_[k + 1])) continue;
       if (k > a && cue_at(k, e)) {
         // "made of", "in a row" are schematic words, not locations
         if (seq(k, e, {"in", "a", "row"})) continue;
+        if (seq(k, e, {"next", "to", "each", "other"})) { k += 3; continue; }
         return k;
       }
     }
@@ -866,7 +1099,6 @@ class Parser {
     if (a >= e) return std::nullopt;
     if (in(a, e, {"over"}) && a + 1 < e && in(a + 1, e, {"here", "there"}) && a + 2 == e) ++a;
     if (a + 1 == e && (t_[a] == "here" || t_[a] == "there")) {
-      if (t_[a] == "here" && action == "COPY") return json{{"reference_object", special("AGENT")}};
       return json{{"contains_coreference", "yes"}};
     }
     if (seq(a, e, {"to", "here"}) && a + 2 == e && action == "COPY") return json{{"reference_object", special("AGENT")}};
@@ -970,6 +1202,7 @@ class Parser {
       if (at(a, e, ":")) ++a;
     }
     if (at(a, e, "the") && at(a + 1, e, "where")) ++a;
+    if (at(a, e, "the") && coordinates(a + 1, e)) ++a;  // "over the 20 -27 88"
     if (at(a, e, "where") && e - a >= 3 && t_[e - 1] == "is" && !kChatWords.count(t_[a + 1])) {
       auto f = ref_filters(a + 1, e - 1);  // "where the chicken is"
       if (!f) return std::nullopt;
@@ -991,6 +1224,11 @@ class Parser {
     int k = e;
     for (int i = a + 1; i < e; ++i) {
       if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }
+      if ((is_count_word(t_[i]) || t_[i] == "few") && i + 2 < e && kUnits.count(t_[i + 1]) && cue_at(i + 2, e)) {
+        k = i;  // "the cave 5 steps behind X", "4 caves twenty two steps left of X"
+        while (k - 1 > a && is_count_word(t_[k - 1]) && !is_int(t_[k - 1]) && !is_int(t_[i])) --k;
+        break;
+      }
       if (cue_at(i, e) && !seq(i, e, {"in", "a", "row"})) {
         const Cue* c = cue_at(i, e);
         if (c->direction == nullptr && !(t_[i] == "to" || t_[i] == "at")) continue;
@@ -1018,6 +1256,9 @@ class Parser {
   }
 
   enum class Kind { kRef, kSchematic, kDig, kMob };
+  // droidlet's data: counted schematics may repeat ("build 3 cubes"), counted reference objects
+  // and spawned mobs are distinct ones ("spawn 3 pigs" is three pigs, DISALLOWED).
+  static const char* counted_same(Kind k) { return k == Kind::kSchematic || k == Kind::kDig ? "ALLOWED" : "DISALLOWED"; }
 
   // A noun phrase → FILTERS (triples, selector, contains_coreference).
   std::optional<json> noun_phrase(int a, int e, Kind kind, const std::string& action = "") {
@@ -1026,11 +1267,15 @@ class Parser {
     json triples = json::array();
     int i = a;
     bool coref = false;
+    // "the all the cows", "the each glass", "the five blazes": a stray article before a quantity
+    if (at(i, e, "the") && i + 2 < e && (in(i + 1, e, {"all", "every", "each"}) || is_count_word(t_[i + 1]) ||
+                                          in(i + 1, e, kVagueCounts)))
+      ++i;
     // quantity
     auto set_all = [&] { f["selector"]["return_quantity"] = "ALL"; };
     auto set_count = [&](int s, int x) {
       f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
-      f["selector"]["same"] = (kind == Kind::kRef) ? "DISALLOWED" : "ALLOWED";
+      f["selector"]["same"] = counted_same(kind);
     };
     if (seq(i, e, {"all", "of", "the"}) || seq(i, e, {"each", "of", "the"}) || seq(i, e, {"every", "one", "of", "the"})) {
       set_all();
@@ -1052,7 +1297,11 @@ class Parser {
     } else if (is_count_word(t_[i]) && !(t_[i] == "one" && i + 1 == e) && i + 1 < e &&
                !(i + 2 < e && (t_[i + 1] == "x" || t_[i + 1] == "by"))) {
       int s = i;
-      while (i + 1 < e && is_count_word(t_[i + 1]) && !(i + 2 < e && (t_[i + 2] == "x" || t_[i + 2] == "by"))) ++i;
+      // "four 14 caves": a count is words or digits, the switch starts a size
+      while (i + 1 < e && is_count_word(t_[i + 1]) && is_int(t_[i + 1]) == is_int(t_[s]) &&
+             !(kind == Kind::kDig && is_int(t_[s])) &&  // "dig 14 8 holes": 14 holes 8 long
+             !(i + 2 < e && (t_[i + 2] == "x" || t_[i + 2] == "by")))
+        ++i;
       set_count(s, i);
       ++i;
     } else if (in(i, e, {"the", "a", "an", "my", "your", "any"})) {
@@ -1075,10 +1324,11 @@ class Parser {
       ++i;
       if (i + 1 == e && is_count_word(t_[i])) {  // "these 76"
         f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
-        f["selector"]["same"] = kind == Kind::kRef ? "DISALLOWED" : "ALLOWED";
+        f["selector"]["same"] = counted_same(kind);
         ++i;
       }
-      if (i < e && is_count_word(t_[i]) && i + 1 < e) {  // "these 40 structures"
+      if (i < e && (is_count_word(t_[i]) || kVagueCounts.count(t_[i])) && i + 1 <= e &&
+          (i + 1 < e || kVagueCounts.count(t_[i]))) {  // "these 40 structures", "these few"
         int s = i;
         while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
         set_count(s, i);
@@ -1097,10 +1347,14 @@ class Parser {
       else { ++j; break; }
     }
     if (dims.size() >= 2 || (dims.size() == 1 && (kind == Kind::kDig) && j < e)) {
-      static const char* kBuild[] = {"has_length", "has_width", "has_height"};
+      // droidlet: a hole's numbers are its length, width and depth; anything else built has
+      // one has_size covering "5 x 3" (the interpreter splits it)
       static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
-      for (std::size_t d = 0; d < dims.size() && d < 3; ++d)
-        triples.push_back(triple(kind == Kind::kDig ? kDigDims[d] : kBuild[d], dims[d], dims[d]));
+      if (kind == Kind::kDig) {
+        for (std::size_t d = 0; d < dims.size() && d < 3; ++d) triples.push_back(triple(kDigDims[d], dims[d], dims[d]));
+      } else {
+        triples.push_back(triple("has_size", dims.front(), dims.back()));
+      }
       i = j;
     }
     // modifiers and head
@@ -1128,28 +1382,33 @@ class Parser {
           continue;
         }
       }
-      if ((w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
+      const bool schematic = kind == Kind::kSchematic || kind == Kind::kDig;
+      if (!schematic && (w == "made" || w == "out") && i + 1 < e && t_[i + 1] == "of" && i + 2 < e) {
         close_run(i);
         material_from = i + 2;
         break;
       }
-      if ((kind == Kind::kSchematic || kind == Kind::kDig) && (w == "with" || w == "from" || w == "of") && i + 1 < e) {
-        static const std::unordered_map<std::string, std::string> kAttrs = {
-            {"height", "has_height"}, {"radius", "has_radius"}, {"base", "has_base"}, {"thickness", "has_thickness"},
-            {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"}, {"size", "has_size"},
-            {"slope", "has_slope"}, {"distance", "has_distance"}, {"orientation", "has_orientation"}};
-        auto at_attr = kAttrs.find(t_[i + 1]);
-        if ((w == "with" || w == "of") && at_attr != kAttrs.end() && i + 2 < e) {
-          close_run(i);
-          int s = i + 2, x = s;
-          while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from" && t_[x + 1] != "of") ++x;
-          triples.push_back(triple(at_attr->second, s, x));
+      if (schematic && attribute_start(i, e) && i + 1 < e) {
+        // "with radius 4", "of size 3 by 5", "using stone", "out of dark oak wood"
+        const int s = i + ((w == "made" || w == "out") ? 2 : 1);
+        if (s >= e) return std::nullopt;
+        close_run(i);
+        auto at_attr = kSchematicAttrs.find(t_[s]);
+        if ((w == "with" || w == "of") && at_attr != kSchematicAttrs.end() && s + 1 < e) {
+          int v = s + 1, x = v;
+          if (is_int(t_[v])) {
+            // numbers, "by"/"x" between them; a number followed by a unit is a distance, not ours
+            while (x + 2 < e && (t_[x + 1] == "by" || t_[x + 1] == "x") && is_int(t_[x + 2])) x += 2;
+            while (x + 1 < e && is_int(t_[x + 1]) && !(x + 2 < e && kUnits.count(t_[x + 2]))) ++x;
+          } else {
+            while (x + 1 < e && !attribute_start(x + 1, e)) ++x;
+          }
+          triples.push_back(triple(at_attr->second, v, x));
           i = x;
           continue;
         }
-        close_run(i);
-        int s = i + 1, x = s;
-        while (x + 1 < e && t_[x + 1] != "with" && t_[x + 1] != "from") ++x;
+        int x = s;
+        while (x + 1 < e && !attribute_start(x + 1, e)) ++x;
         triples.push_back(triple("has_block_type", s, x));
         i = x;
         continue;
@@ -1167,7 +1426,15 @@ class Parser {
       }
       if (kSizes.count(w) && i + 1 < e) {
         close_run(i);
-        triples.push_back(triple("has_size", i, i));
+        const int x = (t_[i + 1] == "sized" && i + 2 < e) ? i + 1 : i;  // "medium sized"
+        triples.push_back(triple("has_size", i, x));
+        i = x;
+        continue;
+      }
+      if (w == "red" && i + 2 < e && in(i + 1, e, {"sand", "sandstone", "mushroom"})) {  // blocks named by a colour
+        close_run(i);
+        triples.push_back(triple("has_block_type", i, i + 1));
+        ++i;
         continue;
       }
       if (kColours.count(w) && i + 1 < e) {
@@ -1175,9 +1442,15 @@ class Parser {
         triples.push_back(triple("has_colour", i, i));
         continue;
       }
-      if (kMaterials.count(w) && i + 1 < e && kind != Kind::kMob && run_start < 0) {
+      const bool starter = kBlockStarters.count(w) && i + 2 < e && (kBlockWords.count(t_[i + 1]) || kMaterials.count(t_[i + 1]));
+      if ((kMaterials.count(w) || starter) && i + 1 < e && kind != Kind::kMob && run_start < 0) {
+        // "lapis lazuli block ridges", "dark oak wood plank fortress": the block type runs on
+        // while its words do, leaving the last word as the name
         close_run(i);
-        triples.push_back(triple("has_block_type", i, i));
+        int x = i;
+        while (x + 2 < e && kBlockWords.count(t_[x + 1])) ++x;
+        triples.push_back(triple("has_block_type", i, x));
+        i = x;
         continue;
       }
       if (run_start < 0) run_start = i;
@@ -1189,7 +1462,9 @@ class Parser {
       auto [s, x] = unknown_runs[r];
       bool last = r + 1 == unknown_runs.size();
       if (last) {
-        if (kGeneric.count(t_[x])) {
+        // a block is a shape one can build; "thing", "structure" only describe
+        const bool shape = kind == Kind::kSchematic && (t_[x] == "block" || t_[x] == "blocks");
+        if (kGeneric.count(t_[x]) && !shape) {
           if (x > s) triples.push_back(triple("has_tag", s, x - 1));
           continue;
         }
@@ -1215,7 +1490,7 @@ class Parser {
 class GrammarParser final : public SemanticParser {
  protected:
   json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::prepare(text), history);
+    return detail::grammar_parse_dialogue(detail::chat_tokens(text), history);
   }
 };
 
@@ -1232,6 +1507,66 @@ void shift_sentence(json& v, int index) {
 }  // namespace
 
 namespace detail {
+namespace {
+// "u-boat", "semi-truck", "location:": droidlet's generator writes these as one word and its
+// spans count them as one, where spaCy's rules (dsl::tokenize) would split them.
+bool whole_word(std::string_view w) {
+  if (w.empty() || w[0] < 'a' || w[0] > 'z') return false;
+  auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  if (w.size() > 1 && w.back() == ':') {
+    w.remove_suffix(1);
+    return std::all_of(w.begin(), w.end(), [](char c) { return c >= 'a' && c <= 'z'; });
+  }
+  bool hyphen = false;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w[i] == '-') {
+      if (i + 1 >= w.size() || !alnum(w[i + 1]) || !alnum(w[i - 1])) return false;
+      hyphen = true;
+    } else if (!alnum(w[i])) {
+      return false;
+    }
+  }
+  return hyphen;
+}
+}  // namespace
+
+std::vector<std::string> chat_tokens(std::string_view text) {
+  std::string low(text);
+  for (char& c : low)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  low = dsl::insert_spaces(low);
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < low.size()) {
+    while (i < low.size() && std::isspace(static_cast<unsigned char>(low[i]))) ++i;
+    std::size_t j = i;
+    while (j < low.size() && !std::isspace(static_cast<unsigned char>(low[j]))) ++j;
+    if (j > i) {
+      std::string_view chunk(low.data() + i, j - i);
+      if (whole_word(chunk)) {
+        out.emplace_back(chunk);
+      } else {
+        for (auto& t : dsl::tokenize(chunk)) out.push_back(std::move(t));
+      }
+    }
+    i = j;
+  }
+  return out;
+}
+
+std::string chat_span_text(const std::vector<std::string>& tokens, long i, long j) {
+  if (tokens.empty()) return "";
+  const long n = static_cast<long>(tokens.size());
+  i = std::clamp(i, 0L, n - 1);
+  j = std::clamp(j, i, n - 1);
+  std::string out;
+  for (long k = i; k <= j; ++k) {
+    if (k > i) out.push_back(' ');
+    out += dsl::lemmatize(tokens[static_cast<std::size_t>(k)]);
+  }
+  return out;
+}
+
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
   const std::size_t n = tokens.size();
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
@@ -1275,7 +1610,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
   json own = grammar_parse(tokens);
   if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
   // A fragment answering the last turn: "come there" / "behind the spider".
-  json before = grammar_parse(prepare(history.back()));
+  json before = grammar_parse(chat_tokens(history.back()));
   shift_sentence(before, 1);
   const std::string dt = before.value("dialogue_type", "");
   if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {
