@@ -1,64 +1,37 @@
 // The project's own template generator. Every family writes its words into a Sentence while it
 // builds the logical form, so spans are the positions the words really got, and the logical
-// form is HEAD from the start (no legacy intermediate format to rewrite).
+// form is HEAD from the start (no legacy intermediate format to rewrite). Phrases that may come
+// first ("using stone we need ...") are simply generated first: word order and span order agree.
 #include "droidlet/nlu/generator.hpp"
 
+#include <algorithm>
+#include <set>
 #include <sstream>
 #include <utility>
+
+#include "nlu/generator_vocab.hpp"
 
 namespace droidlet::nlu {
 namespace {
 
 using nlohmann::json;
 using Strings = std::vector<std::string>;
+using namespace vocab;
 
-// Word lists of the generator (its own; the parser keeps separate, wider lists).
-const Strings kShapes = {"cube", "sphere", "tower", "wall", "house", "pyramid", "dome", "arch", "bridge", "hut",
-                         "circle", "square", "rectangle", "platform", "staircase", "fence", "pillar", "statue",
-                         "castle", "tunnel", "ring", "column", "igloo"};
-const Strings kObjects = {"cube", "house", "tower", "wall", "tree", "chair", "table", "box", "pillar", "statue",
-                          "hut", "bridge", "lamp", "toy", "ball", "sword", "bed", "door", "window", "shed", "barn"};
-const std::vector<std::pair<std::string, std::string>> kMobs = {
-    {"sheep", "sheep"}, {"pig", "pigs"},         {"cow", "cows"},       {"chicken", "chickens"},
-    {"horse", "horses"}, {"rabbit", "rabbits"}, {"llama", "llamas"},   {"cat", "cats"},
-    {"zombie", "zombies"}, {"spider", "spiders"}, {"villager", "villagers"}, {"bee", "bees"}};
-const Strings kSizes = {"tiny", "small", "little", "big", "large", "huge", "gigantic", "medium"};
-const Strings kColours = {"red", "blue", "green", "yellow", "orange", "purple", "black", "white", "brown", "pink",
-                          "grey"};
-const Strings kMaterials = {"gold", "stone", "wood", "dirt", "iron", "glass", "sand", "brick", "cobblestone",
-                            "diamond", "wool", "obsidian"};
-const Strings kTags = {"fluffy", "shiny", "pretty", "ugly", "old", "scary", "cool", "soft", "mine", "special"};
-const Strings kDances = {"dance", "wave", "jump", "hop", "spin", "fly", "nod", "bounce"};
-const Strings kPrefixes = {"", "", "", "please ", "can you ", "could you ", "help me ", "let 's ", "i want you to "};
-const Strings kNoops = {"the weather is good today", "hello", "hi there", "i like pizza", "how are you",
-                        "what a nice day", "my name is alex", "i am tired", "see you later", "thanks",
-                        "that movie was great", "where did you grow up", "i do n't know", "good morning",
-                        "tell me a joke", "nice to meet you", "it is raining outside", "bye", "yes", "no",
-                        "maybe later", "i think so", "whatever you say", "my dog is sleeping"};
-const std::vector<std::pair<std::string, std::string>> kDirections = {
-    {"to the left of", "LEFT"}, {"to the right of", "RIGHT"}, {"in front of", "FRONT"}, {"behind", "BACK"},
-    {"above", "UP"}, {"below", "DOWN"}, {"near", "NEAR"}, {"next to", "NEAR"}, {"away from", "AWAY"},
-    {"inside", "INSIDE"}, {"on top of", "UP"}, {"under", "DOWN"}, {"around", "AROUND"}};
-const std::vector<std::pair<std::string, std::string>> kBareDirections = {
-    {"left", "LEFT"}, {"right", "RIGHT"}, {"forward", "FRONT"}, {"back", "BACK"}, {"up", "UP"}, {"down", "DOWN"}};
-const Strings kNumbers = {"2", "3", "4", "5", "6", "7", "8", "10", "12", "15", "20", "two", "three", "four", "five"};
-
-json sp(int s, int e, int sentence = 0) { return json::array({sentence, json::array({s, e})}); }
 json fixed(const std::string& v) { return {{"fixed_value", v}}; }
 json special(const std::string& v) { return {{"special_reference", fixed(v)}}; }
-json triple(const std::string& p, std::pair<int, int> s, int sentence = 0) {
-  return {{"pred_text", p}, {"obj_text", sp(s.first, s.second, sentence)}};
-}
 
-// Words written so far; add() returns the inclusive token span the words took.
+// Words written so far; add() returns the span the words took in this sentence.
 struct Sentence {
+  int index = 0;  // span sentence index: 0 = the current turn, 1 = the turn before
   Strings tokens;
-  std::pair<int, int> add(const std::string& words) {
+  json add(const std::string& words) {
     int s = static_cast<int>(tokens.size());
     std::istringstream in(words);
     std::string w;
     while (in >> w) tokens.push_back(w);
-    return {s, static_cast<int>(tokens.size()) - 1};
+    if (static_cast<int>(tokens.size()) == s) return nullptr;
+    return json::array({index, json::array({s, static_cast<int>(tokens.size()) - 1})});
   }
   std::string text() const {
     std::string out;
@@ -67,11 +40,63 @@ struct Sentence {
   }
 };
 
-// Adds words and returns their span; one statement so the span never precedes the words.
-json add_span(Sentence& s, const std::string& words, int sentence = 0) {
-  auto r = s.add(words);
-  return sp(r.first, r.second, sentence);
+json triple(const std::string& pred, const json& span) { return {{"pred_text", pred}, {"obj_text", span}}; }
+
+std::string plural(const std::string& phrase) {
+  static const std::vector<std::pair<std::string, std::string>> kIrregular = {
+      {"shelf", "shelves"}, {"knife", "knives"}, {"wolf", "wolves"}, {"man", "men"}, {"child", "children"},
+      {"mouse", "mice"}, {"foot", "feet"}, {"stairs", "stairs"}, {"sheep", "sheep"}, {"keys", "keys"}};
+  auto cut = phrase.rfind(' ');
+  std::string head = cut == std::string::npos ? "" : phrase.substr(0, cut + 1);
+  std::string w = cut == std::string::npos ? phrase : phrase.substr(cut + 1);
+  for (const auto& [one, many] : kIrregular)
+    if (w == one) return head + many;
+  auto ends = [&](const std::string& e) { return w.size() >= e.size() && w.compare(w.size() - e.size(), e.size(), e) == 0; };
+  if (ends("s") || ends("x") || ends("ch") || ends("sh") || ends("z")) return head + w + "es";
+  if (ends("y") && w.size() > 1 && std::string("aeiou").find(w[w.size() - 2]) == std::string::npos)
+    return head + w.substr(0, w.size() - 1) + "ies";
+  return head + w + "s";
 }
+
+const Strings kOnes = {"", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven",
+                       "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen", "nineteen"};
+const Strings kTens = {"", "", "twenty", "thirty", "forty", "fifty", "sixty", "seventy", "eighty", "ninety"};
+std::string number_words(int n) {
+  if (n < 20) return kOnes[n];
+  if (n == 100) return "one hundred";
+  return kTens[n / 10] + (n % 10 ? " " + kOnes[n % 10] : "");
+}
+
+// A relative direction phrase (words → value) for locations relative to an object.
+struct Dir {
+  const char* words;
+  const char* value;
+};
+const std::vector<Dir> kDirs = {
+    {"to the left of", "LEFT"}, {"towards the left of", "LEFT"}, {"left of", "LEFT"}, {"on the left of", "LEFT"},
+    {"on the left side of", "LEFT"}, {"to the right of", "RIGHT"}, {"towards the right of", "RIGHT"},
+    {"right of", "RIGHT"}, {"on the right side of", "RIGHT"}, {"on the right of", "RIGHT"},
+    {"in front of", "FRONT"}, {"ahead of", "FRONT"}, {"to the front of", "FRONT"}, {"behind", "BACK"},
+    {"at the back of", "BACK"}, {"to the back of", "BACK"}, {"in back of", "BACK"}, {"above", "UP"},
+    {"on top of", "UP"}, {"over", "UP"}, {"to the top of", "UP"}, {"on", "UP"}, {"atop", "UP"},
+    {"below", "DOWN"}, {"under", "DOWN"}, {"beneath", "DOWN"}, {"underneath", "DOWN"}, {"to the bottom of", "DOWN"},
+    {"near", "NEAR"}, {"next to", "NEAR"}, {"close to", "NEAR"}, {"beside", "NEAR"}, {"by", "NEAR"},
+    {"nearby", "NEAR"}, {"down from", "DOWN"}, {"away from", "AWAY"}, {"far from", "AWAY"}, {"far away from", "AWAY"},
+    {"inside", "INSIDE"}, {"in", "INSIDE"}, {"within", "INSIDE"}, {"into", "INSIDE"}, {"outside", "OUTSIDE"},
+    {"outside of", "OUTSIDE"}};
+// Directions relative to the agent itself ("go left", "move 3 steps forward").
+const std::vector<Dir> kSelfDirs = {
+    {"left", "LEFT"}, {"to the left", "LEFT"}, {"right", "RIGHT"}, {"to the right", "RIGHT"},
+    {"forward", "FRONT"}, {"forwards", "FRONT"}, {"ahead", "FRONT"}, {"straight", "FRONT"},
+    {"back", "BACK"}, {"backward", "BACK"}, {"backwards", "BACK"}, {"up", "UP"}, {"upwards", "UP"},
+    {"down", "DOWN"}, {"downwards", "DOWN"}, {"under", "DOWN"}, {"below", "DOWN"}, {"above", "UP"},
+    {"to the top of", "UP"}, {"on top", "UP"}, {"away", "AWAY"}, {"away from", "AWAY"}, {"inside", "INSIDE"},
+    {"outside", "OUTSIDE"}, {"in front", "FRONT"}, {"behind", "BACK"}};
+
+const Strings kPolite = {"", "", "", "", "", "please ", "can you ", "can you please ", "could you ", "help me ",
+                         "let 's ", "i want you to ", "would you ", "will you ", "i need you to ", "go ahead and ",
+                         "you should ", "please , ", "hey , ", "now "};
+const Strings kTails = {"", "", "", "", "", "", " please", " for me", " now", " right now", " thanks"};
 
 class Gen {
  public:
@@ -81,317 +106,895 @@ class Gen {
   bool chance(int percent) { return static_cast<int>(below(100)) < percent; }
   template <class T>
   const T& pick(const std::vector<T>& v) { return v[below(v.size())]; }
+  std::string pick_s(std::initializer_list<const char*> v) {
+    auto i = below(v.size());
+    return *(v.begin() + i);
+  }
 
-  // "the big red cube", "all the houses", "3 towers", "that", "the fluffy object", ...
-  json ref_filters(Sentence& s, bool allow_location = true, bool allow_coref = true, int sentence = 0) {
+  // ---- leaves -----------------------------------------------------------------------------
+  std::string count_words() {  // a count >= 2 in digits or words, or a vague amount
+    int r = static_cast<int>(below(10));
+    if (r < 4) return std::to_string(2 + below(98));
+    if (r < 8) return number_words(2 + static_cast<int>(below(98)));
+    return pick_s({"a few", "few", "some", "several", "a couple of", "many"});
+  }
+  std::string small_number() {
+    return chance(60) ? std::to_string(1 + below(30)) : number_words(1 + static_cast<int>(below(30)));
+  }
+  std::string coords() {
+    auto c = [&] { return std::to_string(static_cast<int>(below(200)) - 100); };
+    std::string a = c(), b = c(), d = c();
+    if (chance(15)) return "( " + a + " , " + b + " , " + d + " )";
+    if (chance(10)) return a + " , " + b + " , " + d;
+    return a + " " + b + " " + d;
+  }
+  json size_span(Sentence& s) {
+    if (chance(25)) {
+      s.add(pick(kIntensifiers));
+      // the intensifier is part of the size words ("very tiny")
+      auto start = s.tokens.size() - 1;
+      auto w = s.add(pick(kSizes));
+      w[1][0] = static_cast<int>(start);
+      return w;
+    }
+    return s.add(pick(kSizes));
+  }
+
+  // ---- reference objects ------------------------------------------------------------------
+  struct RefOpts {
+    bool coref = true;      // "that", "this", "it"
+    bool location = true;   // "the cube behind the house"
+    bool quantity = true;   // "all the", "3", "every"
+    bool generic = true;    // "the red thing"
+    bool mobs = true;
+    bool things = false;    // household objects
+    bool speaker_look = false;  // "where I am looking"
+    int depth = 0;
+    std::string only;       // "hole" → hole names only, "mob" → mobs only
+    int loc_pct = 22;       // how often a located selector follows
+  };
+
+  std::string ref_name(const RefOpts& o) {
+    static const Strings kHoles = {"hole", "holes", "mine", "pit", "tunnel", "trench", "ditch", "cave", "crater", "gap", "pond"};
+    if (o.only == "hole") return pick(Strings{"hole", "mine", "pit", "tunnel", "trench", "ditch", "cave", "crater", "gap"});
+    if (o.only == "mob") return pick(kMobs).first;
+    int r = static_cast<int>(below(10));
+    if (o.mobs && r < 3) return pick(kMobs).first;
+    if (o.things && r < 6) return pick(kThings);
+    (void)kHoles;
+    return pick(kSchematics);
+  }
+
+  // FILTERS of a reference object, words written into `s`.
+  json ref_filters(Sentence& s, const RefOpts& o) {
     json f = json::object();
     json triples = json::array();
-    int form = static_cast<int>(below(10));
-    if (allow_coref && form == 0) {
-      s.add(pick(Strings{"that", "this", "it"}));
-      return {{"contains_coreference", "yes"}};
-    }
-    if (form == 1) {
-      s.add(pick(Strings{"that", "this"}));
-      triples.push_back(triple("has_name", s.add(pick(kObjects)), sentence));
-      f["contains_coreference"] = "yes";
-      f["triples"] = triples;
+    int form = static_cast<int>(below(20));
+    if (o.speaker_look && form == 0) {
+      s.add(pick_s({"where i am looking", "where i 'm looking", "what i am looking at", "what i 'm looking at",
+                    "the thing i am looking at", "where i am pointing"}));
+      f["selector"]["location"] = {{"reference_object", special("SPEAKER_LOOK")}};
       return f;
     }
-    bool plural = false;
-    if (form == 2) {
-      s.add(pick(Strings{"all the", "every", "each", "all of the"}));
-      plural = s.tokens.back() != "every" && s.tokens.back() != "each";
-      f["selector"]["return_quantity"] = "ALL";
-    } else if (form == 3) {
-      f["selector"]["return_quantity"] = {{"random", add_span(s, pick(kNumbers), sentence)}};
-      f["selector"]["same"] = "DISALLOWED";
-      plural = true;
-    } else {
-      s.add("the");
+    if (o.coref && form <= 2) {  // bare pronoun
+      s.add(pick_s({"that", "this", "it", "that", "this", "these", "those", "that one", "this one"}));
+      f["contains_coreference"] = "yes";
+      return f;
     }
-    if (chance(35)) triples.push_back(triple("has_size", s.add(pick(kSizes)), sentence));
-    if (chance(35)) triples.push_back(triple("has_colour", s.add(pick(kColours)), sentence));
-    if (form == 4 && triples.empty()) {
-      triples.push_back(triple("has_tag", s.add(pick(kTags)), sentence));
-      s.add(pick(Strings{"thing", "object", "structure"}));
-    } else if (chance(15) && !triples.empty()) {
-      s.add(pick(Strings{"thing", "object", "one"}));
+    bool plural_head = false;
+    bool coref = false;
+    int det = static_cast<int>(below(20));
+    if (o.coref && det <= 3) {
+      std::string w = pick_s({"that", "this", "that", "this", "these", "those"});
+      s.add(w);
+      coref = true;
+      plural_head = w == "these" || w == "those";
+      if (plural_head && o.quantity && chance(30)) f["selector"]["return_quantity"] = "ALL";
+    } else if (o.quantity && det <= 6) {
+      std::string w = pick_s({"all the", "all", "every", "each", "all of the", "each of the", "every single"});
+      s.add(w);
+      plural_head = w.rfind("all", 0) == 0 || w == "each of the";
+      f["selector"]["return_quantity"] = "ALL";
+    } else if (o.quantity && det <= 8) {
+      f["selector"]["return_quantity"] = {{"random", s.add(count_words())}};
+      f["selector"]["same"] = "DISALLOWED";
+      if (o.coref && chance(12)) {
+        s.add(pick_s({"of these", "of those", "of them"}));
+        f["contains_coreference"] = "yes";
+        return f;
+      }
+      if (chance(20)) s.add(pick_s({"of the", "of these", "of those", "of this", "of that"}));
+      const std::string& w = s.tokens.back();
+      if (w == "these" || w == "those" || w == "this" || w == "that") coref = true;
+      plural_head = true;
+    } else if (o.quantity && det == 9 && o.coref) {
+      s.add(pick_s({"each of these", "all of these", "each of those", "all of those", "every one of these"}));
+      f["selector"]["return_quantity"] = "ALL";
+      f["contains_coreference"] = "yes";
+      return f;
+    } else if (det <= 17) {
+      s.add(pick_s({"the", "the", "the", "a", "the", "the", "my", "your", "that"}));
+      if (s.tokens.back() == "that") {
+        coref = o.coref;
+        if (!o.coref) s.tokens.back() = "the";
+      }
+    }  // else: no determiner ("go to wither skeleton")
+    if (coref) f["contains_coreference"] = "yes";
+    bool has_attr = false;
+    if (chance(30)) { triples.push_back(triple("has_size", size_span(s))); has_attr = true; }
+    if (chance(28)) { triples.push_back(triple("has_colour", s.add(pick(kColours)))); has_attr = true; }
+    if (chance(6)) { triples.push_back(triple("has_tag", s.add(pick(kTags)))); has_attr = true; }
+    bool generic = o.generic && o.only.empty() && (chance(has_attr ? 40 : 8) || (coref && chance(25)));
+    if (generic) {
+      std::string g = pick_s({"thing", "object", "structure", "shape", "one", "block", "item"});
+      if (g == "one" && !has_attr) g = "thing";
+      s.add(plural_head ? plural(g) : g);
     } else {
-      std::string name = pick(kObjects);
-      if (plural) name = name == "box" ? "boxes" : name + "s";
-      triples.push_back(triple("has_name", s.add(name), sentence));
+      std::string name = ref_name(o);
+      if (plural_head) {
+        bool mob = false;
+        for (const auto& m : kMobs)
+          if (m.first == name) { name = m.second; mob = true; }
+        if (!mob) name = plural(name);
+      }
+      triples.push_back(triple("has_name", s.add(name)));
     }
     if (!triples.empty()) f["triples"] = triples;
-    if (allow_location && chance(20)) {
-      auto [words, dir] = pick(kDirections);
-      s.add(words);
-      s.add("the");
-      json inner = {{"triples", json::array({triple("has_name", s.add(pick(kObjects)), sentence)})}};
-      f["selector"]["location"] = {{"relative_direction", dir}, {"reference_object", {{"filters", inner}}}};
+    if (o.location && o.depth == 0 && chance(o.loc_pct)) {
+      if (chance(15)) s.add(pick_s({"that is", "which is", "that 's", "that are"}));
+      RefOpts inner = o;
+      inner.depth = 1;
+      inner.only.clear();
+      f["selector"]["location"] = selector_location(s, inner);
     }
     return f;
   }
 
-  json reference(Sentence& s) { return {{"filters", ref_filters(s, false, false)}}; }
+  // Where a reference object is: mostly relative to another object, sometimes a fixed place.
+  json selector_location(Sentence& s, const RefOpts& inner) {
+    int r = static_cast<int>(below(20));
+    if (r < 2) {
+      s.add(pick_s({"here", "over here", "there", "over there", "right here", "around here"}));
+      return {{"contains_coreference", "yes"}};
+    }
+    if (r < 4) {
+      s.add(pick_s({"at loc", "at loc :", "at location", "at location :", "at coordinates", "at coordinates :", "at"}));
+      return {{"reference_object", {{"special_reference", {{"coordinates_span", s.add(coords())}}}}}};
+    }
+    if (r == 4) { s.add(pick_s({"where i am", "where i am standing", "where i 'm standing"})); return {{"reference_object", special("SPEAKER")}}; }
+    if (r == 5) { s.add(pick_s({"where you are", "where you are standing"})); return {{"reference_object", special("AGENT")}}; }
+    if (r == 6) { s.add(pick_s({"where i am looking", "where i 'm looking"})); return {{"reference_object", special("SPEAKER_LOOK")}}; }
+    return location_rel(s, inner, r < 9);
+  }
 
-  // A location phrase for MOVE/BUILD/DIG/DANCE.
+  json reference(Sentence& s, const RefOpts& o) { return {{"filters", ref_filters(s, o)}}; }
+
+  // An object a location is relative to: a filters reference or a special one.
+  json location_anchor(Sentence& s, const RefOpts& o, bool allow_specials) {
+    int r = static_cast<int>(below(20));
+    if (allow_specials && r == 0) { s.add("me"); return special("SPEAKER"); }
+    if (allow_specials && r == 1) { s.add(pick_s({"where i am", "where i am standing", "where i 'm standing"})); return special("SPEAKER"); }
+    if (allow_specials && r == 2) { s.add(pick_s({"where you are", "where you are standing", "you"})); return special("AGENT"); }
+    if (allow_specials && r == 3) { s.add(pick_s({"where i am looking", "where i 'm looking"})); return special("SPEAKER_LOOK"); }
+    if (allow_specials && r <= 5) {
+      if (chance(40)) s.add(pick_s({"loc", "loc :", "location", "location :", "coordinates", "position"}));
+      return {{"special_reference", {{"coordinates_span", s.add(coords())}}}};
+    }
+    return reference(s, o);
+  }
+
+  // "[N steps] [a bit] to the left of X", "between X and Y", ...
+  json location_rel(Sentence& s, const RefOpts& o, bool allow_specials) {
+    json loc = json::object();
+    if (chance(12)) {  // BETWEEN
+      if (chance(12)) {
+        loc["steps"] = s.add(small_number());
+        s.add(pick_s({"steps", "blocks"}));
+      }
+      s.add(pick_s({"between", "in between", "in the middle of", "in the middle of", "between"}));
+      RefOpts inner = o;
+      inner.depth = 1;
+      if (chance(30)) {  // one plural or coreferent reference
+        inner.coref = true;
+        json f = ref_filters(s, inner);
+        loc["reference_object"] = {{"filters", f}};
+      } else {
+        loc["reference_object_1"] = {{"filters", ref_filters(s, inner)}};
+        s.add("and");
+        loc["reference_object_2"] = {{"filters", ref_filters(s, inner)}};
+      }
+      loc["relative_direction"] = "BETWEEN";
+      return loc;
+    }
+    if (chance(18)) {
+      loc["steps"] = s.add(chance(15) ? pick_s({"a few", "few", "some"}) : small_number());
+      s.add(pick_s({"steps", "steps", "blocks", "spaces", "squares"}));
+    } else if (chance(15)) {
+      s.add(pick_s({"a little", "a bit", "slightly", "just", "right"}));
+    }
+    const Dir& d = pick(kDirs);
+    s.add(d.words);
+    loc["relative_direction"] = d.value;
+    loc["reference_object"] = location_anchor(s, o, allow_specials);
+    return loc;
+  }
+
+  // A location for an action: coreference, specials, coordinates or a relative phrase.
   json location(Sentence& s, bool for_move) {
-    switch (below(8)) {
-      case 0:
-        if (for_move) { s.add(pick(Strings{"here", "there", "over there"})); return {{"contains_coreference", "yes"}}; }
-        s.add("there");
-        return {{"contains_coreference", "yes"}};
-      case 1: {
-        s.add(pick(Strings{"to", "at"}));
-        int a = static_cast<int>(below(40)) - 20, b = 60 + static_cast<int>(below(8)), c = static_cast<int>(below(40)) - 20;
-        auto span = s.add(std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c));
-        return {{"reference_object", {{"special_reference", {{"coordinates_span", sp(span.first, span.second)}}}}}};
-      }
-      case 2:
-        s.add(pick(Strings{"where i am looking", "at where i am looking"}));
-        return {{"reference_object", special("SPEAKER_LOOK")}};
-      case 3: {
-        auto steps = s.add(pick(kNumbers));
-        s.add("steps");
-        auto [w, dir] = pick(kBareDirections);
-        s.add(w);
-        return {{"steps", sp(steps.first, steps.second)}, {"relative_direction", dir}, {"reference_object", special("AGENT")}};
-      }
-      case 4: {
-        s.add("between the");
-        auto a = s.add(pick(kObjects));
-        s.add("and the");
-        auto b = s.add(pick(kObjects));
-        return {{"relative_direction", "BETWEEN"},
-                {"reference_object_1", {{"filters", {{"triples", json::array({triple("has_name", a)})}}}}},
-                {"reference_object_2", {{"filters", {{"triples", json::array({triple("has_name", b)})}}}}}};
-      }
-      case 5:
-        if (for_move) { s.add("to me"); return {{"reference_object", special("SPEAKER")}}; }
-        [[fallthrough]];
-      default: {
-        auto [w, dir] = pick(kDirections);
-        s.add(w);
-        json ref = reference(s);
-        json loc = {{"reference_object", ref}};
-        if (dir != "NEAR" || w != "to") loc["relative_direction"] = dir;
-        return loc;
-      }
+    RefOpts o;
+    int r = static_cast<int>(below(20));
+    if (r <= 2) {
+      s.add(for_move ? pick_s({"here", "there", "over here", "over there", "to there", "right here", "back here"})
+                     : pick_s({"here", "there", "over here", "over there", "right there", "right here"}));
+      return {{"contains_coreference", "yes"}};
+    }
+    if (r == 3) {
+      s.add(pick_s({"where i am", "where i am standing", "where i 'm standing", "next to me", "to me",
+                    "by me", "to where i am"}));
+      json loc = {{"reference_object", special("SPEAKER")}};
+      if (s.tokens.back() == "me" && s.tokens[s.tokens.size() - 2] != "to") loc["relative_direction"] = "NEAR";
+      return loc;
+    }
+    if (r == 4) {
+      s.add(pick_s({"where you are", "where you are standing", "where you stand"}));
+      return {{"reference_object", special("AGENT")}};
+    }
+    if (r == 5) {
+      s.add(pick_s({"where i am looking", "where i 'm looking", "at where i am looking", "where i am pointing"}));
+      return {{"reference_object", special("SPEAKER_LOOK")}};
+    }
+    if (r == 6) {
+      s.add(pick_s({"at", "to", "at loc", "at loc :", "at location", "at location :", "at coordinates", "to location",
+                    "at position", "at the point"}));
+      return {{"reference_object", {{"special_reference", {{"coordinates_span", s.add(coords())}}}}}};
+    }
+    if (for_move && r <= 9) {
+      s.add(pick_s({"to", "to", "towards", "toward", "next to", "to where", "up to", "over to"}));
+      bool where = s.tokens.back() == "where";
+      json ref = location_anchor(s, o, false);
+      if (where) s.add(pick_s({"is", "is", "are"}));
+      json loc = {{"reference_object", ref}};
+      if (s.tokens.size() >= 2 && s.tokens[s.tokens.size() - 2] == "next") loc["relative_direction"] = "NEAR";
+      return loc;
+    }
+    return location_rel(s, o, true);
+  }
+
+  // Agent-relative moves: "go left", "move 5 steps forward", "come under".
+  json self_location(Sentence& s, bool steps_first) {
+    json loc = {{"reference_object", special("AGENT")}};
+    auto steps = [&] {
+      int k = static_cast<int>(below(10));
+      loc["steps"] = s.add(k == 0 ? pick_s({"a few", "few", "some"})
+                           : k == 1 ? "0." + std::to_string(1 + below(9)) : k == 2 ? std::to_string(1 + below(5)) + ".5" : small_number());
+      std::string unit = pick_s({"steps", "steps", "steps", "blocks", "meters", "metres", "feet", "foot", "yards",
+                                 "inches", "centimeters", "cm", "spaces", "m"});
+      auto u = s.add(unit);
+      if (unit != "steps" && unit != "blocks" && unit != "spaces") loc["has_measure"] = u;
+    };
+    if (steps_first && chance(50)) steps();
+    const Dir& d = pick(kSelfDirs);
+    s.add(d.words);
+    loc["relative_direction"] = d.value;
+    if (!loc.contains("steps") && chance(35)) steps();
+    return loc;
+  }
+
+  // ---- schematics -------------------------------------------------------------------------
+  json block_span(Sentence& s) { return s.add(pick(kBlocks)); }
+  void material_phrase(Sentence& s, json& triples) {
+    s.add(pick_s({"out of", "using", "with", "from", "of", "made of", "made out of", "in"}));
+    triples.push_back(triple("has_block_type", block_span(s)));
+  }
+  // dimension phrases after a schematic name
+  void dims(Sentence& s, json& triples) {
+    int r = static_cast<int>(below(11));
+    auto n = [&] { return std::to_string(1 + below(50)); };
+    if (r == 9) {
+      s.add(pick_s({"with slope", "of slope", "with a slope of"}));
+      triples.push_back(triple("has_slope", s.add(n())));
+      return;
+    }
+    if (r == 10) {
+      s.add(pick_s({"with distance", "at a distance of", "with spacing"}));
+      triples.push_back(triple("has_distance", s.add(n())));
+      return;
+    }
+    if (r == 0) {
+      s.add(pick_s({"of size", "with size", "size"}));
+      std::string v = chance(50) ? n() : (chance(50) ? n() + " " + n() + " " + n() : n() + " by " + n() + " by " + n());
+      triples.push_back(triple("has_size", s.add(v)));
+    } else if (r == 1) {
+      s.add(pick_s({"with radius", "of radius", "radius"}));
+      triples.push_back(triple("has_radius", s.add(n())));
+    } else if (r == 2) {
+      s.add(pick_s({"with height", "of height", "height"}));
+      triples.push_back(triple("has_height", s.add(n())));
+    } else if (r == 3) {
+      s.add(pick_s({"with thickness", "of thickness", "thickness"}));
+      triples.push_back(triple("has_thickness", s.add(n())));
+    } else if (r == 4) {
+      s.add(pick_s({"with width", "of width"}));
+      triples.push_back(triple("has_width", s.add(n())));
+    } else if (r == 5) {
+      s.add(pick_s({"with base", "of base"}));
+      triples.push_back(triple("has_base", s.add(chance(20) ? "-" + n() : n())));
+    } else if (r == 6) {
+      s.add(pick_s({"with length", "of length"}));
+      triples.push_back(triple("has_length", s.add(n())));
+    } else if (r == 7) {
+      triples.push_back(triple("has_height", s.add(n())));
+      s.add(pick_s({"blocks tall", "blocks high", "high", "tall"}));
+    } else {
+      s.add(pick_s({"with orientation", "facing", "oriented"}));
+      triples.push_back(triple("has_orientation", s.add(pick_s({"vertical", "horizontal", "vertically", "horizontally", "sideways", "flat", "xy", "yz", "xz", "upright"}))));
     }
   }
 
-  json act_build(Sentence& s) {
-    s.add(pick(Strings{"build", "make", "construct", "build", "make"}));
+  // The schematic of a BUILD; `plural_head` tells whether a count came first.
+  json schematic(Sentence& s, bool& counted, bool allow_count = true) {
     json f = json::object();
     json triples = json::array();
-    bool plural = false;
-    if (chance(20)) {
-      auto n = s.add(pick(kNumbers));
-      f["selector"] = {{"return_quantity", {{"random", sp(n.first, n.second)}}}, {"same", "ALLOWED"}};
-      plural = true;
-    } else {
-      s.add("a");
+    bool plural_head = false;
+    int r = static_cast<int>(below(10));
+    if (allow_count && r < 3) {
+      f["selector"] = {{"return_quantity", {{"random", s.add(count_words())}}}, {"same", "ALLOWED"}};
+      plural_head = true;
+      counted = true;
+    } else if (r < 8) {
+      s.add(pick_s({"a", "a", "an", "one", "the"}));
+      if (s.tokens.back() == "an") s.tokens.back() = "a";
     }
-    if (chance(25)) {
-      auto l = s.add(std::to_string(2 + below(9)));
-      s.add("x");
-      auto w = s.add(std::to_string(2 + below(9)));
-      triples.push_back(triple("has_length", l));
-      triples.push_back(triple("has_width", w));
+    bool pre_material = false;
+    if (chance(10)) {
+      auto l = s.add(std::to_string(1 + below(20)));
+      s.add(pick_s({"x", "by"}));
+      auto w = s.add(std::to_string(1 + below(20)));
+      if (chance(40)) {
+        s.add(pick_s({"x", "by"}));
+        auto h = s.add(std::to_string(1 + below(20)));
+        json sz = json::array({s.index, json::array({l[1][0], h[1][1]})});
+        triples.push_back(triple("has_size", sz));
+      } else {
+        triples.push_back(triple("has_height", l));
+        triples.push_back(triple("has_base", w));
+      }
     }
-    if (chance(35)) triples.push_back(triple("has_size", s.add(pick(kSizes))));
-    if (chance(30)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
-    if (chance(35)) triples.push_back(triple("has_block_type", s.add(pick(kMaterials))));
-    std::string shape = pick(kShapes);
-    if (plural) shape += (shape.back() == 'h' ? "es" : "s");
-    triples.push_back(triple("has_name", s.add(shape)));
+    if (chance(30)) triples.push_back(triple("has_size", size_span(s)));
+    if (chance(20)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+    if (chance(25)) { triples.push_back(triple("has_block_type", block_span(s))); pre_material = true; }
+    std::string name = pick(kSchematics);
+    triples.push_back(triple("has_name", s.add(plural_head ? plural(name) : name)));
+    int ndims = chance(35) ? 1 + static_cast<int>(below(3)) : 0;
+    for (int i = 0; i < ndims; ++i) dims(s, triples);
+    if (!pre_material && chance(30)) material_phrase(s, triples);
+    if (chance(8)) dims(s, triples);
     f["triples"] = triples;
-    json a = {{"action_type", "BUILD"}, {"schematic", {{"filters", f}}}};
-    if (chance(50)) a["location"] = location(s, false);
+    json sch = {{"filters", f}};
+    if (plural_head && chance(20)) {
+      static const std::vector<Dir> kRows = {{"in a row", "RIGHT"}, {"in a line", "RIGHT"}, {"side by side", "RIGHT"},
+                                             {"stacked up", "UP"}, {"on top of each other", "UP"}, {"in a column", "UP"},
+                                             {"in a circle", "AROUND"}, {"in a ring", "AROUND"}};
+      const Dir& d = pick(kRows);
+      s.add(d.words);
+      sch["repeat"] = {{"repeat_dir", d.value}};
+    }
+    return sch;
+  }
+
+  // ---- actions ----------------------------------------------------------------------------
+  json act_build(Sentence& s, bool lead_allowed = true) {
+    static const Strings kVerbs = {"build", "make", "construct", "create", "assemble", "put", "place", "rebuild",
+                                   "erect", "put up", "set up", "build me", "make me", "produce", "form", "craft",
+                                   "generate", "shape", "raise", "install", "put down", "set down"};
+    json a = {{"action_type", "BUILD"}};
+    bool counted = false;
+    int order = static_cast<int>(below(10));
+    json lead_material;
+    if (lead_allowed && order == 0) {  // "using stone build a cube"
+      s.add(pick_s({"using", "with", "out of", "from", "of"}));
+      lead_material = block_span(s);
+    } else if (lead_allowed && order == 1) {
+      a["location"] = location(s, false);
+      if (chance(30)) s.add(",");
+    }
+    if (chance(18)) s.add(pick_s({"we need", "i need", "i want", "we want", "there should be", "i would like"}));
+    else s.add(pick(kVerbs));
+    json sch = schematic(s, counted);
+    if (!lead_material.is_null()) sch["filters"]["triples"].push_back(triple("has_block_type", lead_material));
+    if (!counted && chance(6)) {
+      json n = s.add(small_number());
+      s.add("times");
+      sch["filters"]["selector"] = {{"return_quantity", {{"random", n}}}, {"same", "ALLOWED"}};
+    }
+    if (!a.contains("location") && counted && !sch.contains("repeat") && chance(12)) {
+      s.add(pick_s({"around", "all around", "surrounding"}));
+      sch["repeat"] = {{"repeat_dir", "AROUND"}};
+      a["location"] = {{"reference_object", reference(s, RefOpts{})}};
+    }
+    if (!a.contains("location") && chance(55)) a["location"] = location(s, false);
+    a["schematic"] = sch;
     return a;
   }
   json act_copy(Sentence& s) {
-    s.add(pick(Strings{"copy", "make a copy of", "duplicate", "replicate"}));
     json a = {{"action_type", "BUILD"}};
-    if (chance(25)) {
-      s.add("where i am looking");
-      a["reference_object"] = {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
-    } else {
-      a["reference_object"] = {{"filters", ref_filters(s, false)}};
+    RefOpts o;
+    o.speaker_look = true;
+    std::string verb = pick_s({"copy", "make a copy of", "duplicate", "replicate", "reproduce", "clone",
+                               "make another one of", "make another", "build another", "make copies of",
+                               "make me a copy of", "create a copy of", "emulate", "mirror", "build a copy of",
+                               "make one more of", "do another", "make a duplicate of"});
+    s.add(verb);
+    json f = ref_filters(s, o);
+    if (!f.contains("selector") || !f["selector"].contains("return_quantity")) {
+      if (chance(8)) {
+        json n = s.add(small_number());
+        s.add("times");
+        f["selector"]["return_quantity"] = {{"random", n}};
+        f["selector"]["same"] = "DISALLOWED";
+      }
     }
-    if (chance(60)) a["location"] = location(s, false);
+    a["reference_object"] = {{"filters", f}};
+    if (chance(65)) a["location"] = location(s, false);
     return a;
   }
   json act_destroy(Sentence& s) {
-    s.add(pick(Strings{"destroy", "remove", "break", "demolish", "tear down", "get rid of"}));
-    return {{"action_type", "DESTROY"}, {"reference_object", {{"filters", ref_filters(s)}}}};
+    s.add(pick_s({"destroy", "remove", "break", "demolish", "tear down", "get rid of", "blow up", "chop", "chop down",
+                  "dismantle", "i do n't want", "delete", "knock down", "wreck", "take down", "erase", "smash",
+                  "clear", "raze", "obliterate", "break down", "kill"}));
+    int r = static_cast<int>(below(20));
+    if (r == 0) {
+      s.add(pick_s({"anything", "something", "stuff", "things"}));
+      return {{"action_type", "DESTROY"}};
+    }
+    if (r == 1) {
+      s.add(pick_s({"everything", "all of it", "all of them", "everything here"}));
+      return {{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"selector", {{"return_quantity", "ALL"}}}}}}}};
+    }
+    RefOpts o;
+    o.speaker_look = true;
+    o.loc_pct = 40;
+    json a = {{"action_type", "DESTROY"}, {"reference_object", reference(s, o)}};
+    return a;
   }
   json act_dig(Sentence& s) {
-    s.add(pick(Strings{"dig", "dig", "excavate"}));
-    s.add("a");
-    json triples = json::array();
-    if (chance(50)) {
-      triples.push_back(triple("has_length", s.add(std::to_string(1 + below(9)))));
-      s.add("x");
-      triples.push_back(triple("has_width", s.add(std::to_string(1 + below(9)))));
-      if (chance(40)) {
-        s.add("x");
-        triples.push_back(triple("has_depth", s.add(std::to_string(1 + below(9)))));
+    json a = {{"action_type", "DIG"}};
+    s.add(pick_s({"dig", "dig", "mine", "excavate", "clear", "dig out", "dig up", "carve out", "make", "hollow out"}));
+    int r = static_cast<int>(below(10));
+    if (r < 8) {
+      json f = json::object();
+      json triples = json::array();
+      bool plural_head = false;
+      int q = static_cast<int>(below(10));
+      if (q < 2) {
+        f["selector"] = {{"return_quantity", {{"random", s.add(count_words())}}}, {"same", "ALLOWED"}};
+        plural_head = true;
+      } else if (q < 8) {
+        s.add(pick_s({"a", "a", "one", "the"}));
       }
-    } else if (chance(40)) {
-      triples.push_back(triple("has_size", s.add(pick(kSizes))));
+      auto n = [&] { return chance(60) ? std::to_string(1 + below(20)) : number_words(1 + static_cast<int>(below(19))); };
+      int shape = static_cast<int>(below(10));
+      if (shape < 2) {
+        triples.push_back(triple("has_length", s.add(n())));
+        s.add(pick_s({"x", "by"}));
+        triples.push_back(triple("has_width", s.add(n())));
+        if (chance(40)) {
+          s.add(pick_s({"x", "by"}));
+          triples.push_back(triple("has_depth", s.add(n())));
+        }
+      } else if (shape < 4) {
+        triples.push_back(triple("has_size", size_span(s)));
+      }
+      std::string name = pick(Strings{"hole", "hole", "pit", "tunnel", "mine", "trench", "cave", "ditch", "shaft",
+                                      "well", "crater", "basement", "pond", "moat", "burrow"});
+      triples.push_back(triple("has_name", s.add(plural_head ? plural(name) : name)));
+      if (shape >= 4 && shape < 7) {  // "3 blocks deep and 4 wide"
+        static const std::vector<std::pair<const char*, const char*>> kDims = {
+            {"deep", "has_depth"}, {"wide", "has_width"}, {"long", "has_length"}};
+        std::size_t first = below(3);
+        int k = 1 + static_cast<int>(below(3));
+        for (int i = 0; i < k; ++i) {
+          if (i > 0) s.add(pick_s({"and", "", ","}));
+          const auto& d = kDims[(first + static_cast<std::size_t>(i)) % 3];
+          triples.push_back(triple(d.second, s.add(n())));
+          s.add(pick_s({"", "blocks", "block", "squares", "tiles", "steps"}));
+          s.add(d.first);
+        }
+      }
+      f["triples"] = triples;
+      a["schematic"] = {{"filters", f}};
+    } else if (r == 8) {
+      s.add(pick_s({"down", "a hole", "deep", ""}));
+      if (s.tokens.back() == "hole") a["schematic"] = {{"filters", {{"triples", json::array({triple("has_name", json::array({s.index, json::array({static_cast<int>(s.tokens.size()) - 1, static_cast<int>(s.tokens.size()) - 1})}))})}}}};
     }
-    triples.push_back(triple("has_name", s.add(pick(Strings{"hole", "pit", "tunnel", "mine", "trench", "cave"}))));
-    json a = {{"action_type", "DIG"}, {"schematic", {{"filters", {{"triples", triples}}}}}};
-    if (chance(40)) a["location"] = location(s, false);
-    else if (chance(25)) {
-      s.add("until you find");
-      json block = add_span(s, pick(kMaterials));
-      a["stop_condition"] = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", block}};
+    if (chance(50)) a["location"] = location(s, false);
+    if (chance(18)) {
+      s.add(pick_s({"until you find", "until you see", "until you hit", "until you reach", "down to", "till you find",
+                    "until you get to", "until you come across"}));
+      a["stop_condition"] = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", block_span(s)}};
     }
     return a;
   }
   json act_fill(Sentence& s) {
-    s.add(pick(Strings{"fill", "fill up", "fill in", "cover up"}));
+    s.add(pick_s({"fill", "fill up", "fill in", "cover", "cover up", "plug", "close up", "patch up", "seal"}));
     json a = {{"action_type", "FILL"}};
-    if (chance(40)) {
-      s.add(pick(Strings{"that", "this"}));
-      s.add("hole");
-      a["reference_object"] = {{"filters", {{"contains_coreference", "yes"}}}};
+    RefOpts o;
+    o.only = "hole";
+    o.generic = false;
+    o.speaker_look = true;
+    o.loc_pct = 40;
+    json f;
+    if (chance(15)) {
+      s.add(pick_s({"that", "this", "it"}));
+      f = {{"contains_coreference", "yes"}};
+      if (s.tokens.back() != "it" && chance(60)) {
+        f["triples"] = json::array({triple("has_name", s.add(ref_name(o)))});
+      }
     } else {
-      s.add("the");
-      json triples = json::array();
-      if (chance(30)) triples.push_back(triple("has_size", s.add(pick(kSizes))));
-      triples.push_back(triple("has_name", s.add(pick(Strings{"hole", "pit", "trench", "ditch"}))));
-      a["reference_object"] = {{"filters", {{"triples", triples}}}};
+      f = ref_filters(s, o);
     }
-    if (chance(60)) {
-      s.add(pick(Strings{"with", "using"}));
-      a["schematic"] = {{"filters", {{"triples", json::array({triple("has_block_type", s.add(pick(kMaterials)))})}}}};
+    if (chance(10)) s.add("up");
+
+    if (chance(50)) {
+      s.add(pick_s({"with", "using", "with", "using", "out of"}));
+      a["schematic"] = {{"filters", {{"triples", json::array({triple("has_block_type", block_span(s))})}}}};
     }
+    a["reference_object"] = {{"filters", f}};
     return a;
   }
   json act_spawn(Sentence& s) {
-    s.add(pick(Strings{"spawn", "spawn", "summon"}));
-    auto [one, many] = pick(kMobs);
+    s.add(pick_s({"spawn", "spawn", "summon", "create", "generate", "produce", "make", "bring out", "conjure"}));
+    const auto& [one, many] = pick(kMobs);
     json f = json::object();
-    if (chance(60)) {
-      auto n = s.add(pick(kNumbers));
-      f["selector"] = {{"return_quantity", {{"random", sp(n.first, n.second)}}}, {"same", "ALLOWED"}};
+    int r = static_cast<int>(below(10));
+    if (r < 5) {
+      f["selector"] = {{"return_quantity", {{"random", s.add(count_words())}}}, {"same", "DISALLOWED"}};
       f["triples"] = json::array({triple("has_name", s.add(many))});
     } else {
-      s.add("a");
+      if (r < 8) s.add(pick_s({"a", "one", "a", "a new"}));
       f["triples"] = json::array({triple("has_name", s.add(one))});
+      if (chance(25)) {
+        json n = s.add(small_number());
+        s.add("times");
+        f["selector"] = {{"return_quantity", {{"random", n}}}, {"same", "DISALLOWED"}};
+      }
     }
-    return {{"action_type", "SPAWN"}, {"reference_object", {{"filters", f}}}};
+    json a = {{"action_type", "SPAWN"}, {"reference_object", {{"filters", f}}}};
+    if (chance(10)) s.add(pick_s({"on the ground", "in the world", "nearby"}));
+    else if (chance(15)) a["location"] = location(s, false);
+    return a;
   }
   json act_freebuild(Sentence& s) {
-    s.add(pick(Strings{"complete", "finish"}));
-    return {{"action_type", "FREEBUILD"}, {"reference_object", {{"filters", ref_filters(s)}}}};
-  }
-  json act_move(Sentence& s, json* removal) {
-    switch (below(5)) {
-      case 0: {
-        s.add("follow");
-        json ref = chance(40) ? (s.add("me"), special("SPEAKER")) : reference(s);
-        return {{"action_type", "MOVE"}, {"location", {{"reference_object", ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
-      }
-      case 1: {
-        s.add(pick(Strings{"go", "move", "walk"}));
-        auto [w, dir] = pick(kBareDirections);
-        s.add(w);
-        json loc = {{"relative_direction", dir}, {"reference_object", special("AGENT")}};
-        if (chance(60)) {
-          loc["steps"] = add_span(s, pick(kNumbers));
-          auto unit = s.add(pick(Strings{"steps", "meters", "blocks"}));
-          if (s.tokens.back() != "steps") loc["has_measure"] = sp(unit.first, unit.second);
-        }
-        return {{"action_type", "MOVE"}, {"location", loc}};
-      }
-      case 2:
-        s.add(pick(Strings{"come here", "come back here"}));
-        return {{"action_type", "MOVE"}, {"location", {{"contains_coreference", "yes"}}}};
-      default: {
-        s.add(pick(Strings{"go", "move", "walk", "head"}));
-        json a = {{"action_type", "MOVE"}, {"location", location(s, true)}};
-        (void)removal;
-        return a;
-      }
-    }
-  }
-  json act_dance(Sentence& s, json* removal) {
-    switch (below(4)) {
-      case 0: {
-        s.add("turn");
-        auto [w, sign] = pick(std::vector<std::pair<std::string, std::string>>{{"left", ""}, {"right", "-"}});
-        s.add(w);
-        std::string angle = "90";
-        if (chance(50)) {
-          angle = pick(Strings{"45", "90", "135", "180"});
-          s.add(angle + " degrees");
-        }
-        return {{"action_type", "DANCE"}, {"dance_type", {{"body_turn", {{"relative_yaw", fixed(sign + angle)}}}}}};
-      }
-      case 1: {
-        std::string verb = pick(Strings{"look", "point"});
-        s.add(verb + " at");
-        json loc = {{"reference_object", reference(s)}};
-        return {{"action_type", "DANCE"}, {"dance_type", {{verb == "look" ? "look_turn" : "point", {{"location", loc}}}}}};
-      }
-      default: {
-        auto v = s.add(pick(kDances));
-        json a = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", v)})}}}}}};
-        if (chance(30)) {
-          s.add("around the");
-          auto n = s.add(pick(kObjects));
-          a["location"] = {{"relative_direction", chance(50) ? "CLOCKWISE" : "ANTICLOCKWISE"},
-                           {"reference_object", {{"filters", {{"triples", json::array({triple("has_name", n)})}}}}}};
-          s.add(a["location"]["relative_direction"] == "CLOCKWISE" ? "clockwise" : "anticlockwise");
-        }
-        if (removal && chance(30)) {
-          auto n = s.add(pick(kNumbers));
-          s.add("times");
-          *removal = {{"condition_type", "COMPARATOR"},
-                      {"condition", {{"comparison_type", "EQUAL"},
-                                     {"input_left", {{"filters", {{"output", {{"attribute", "RUN_COUNT"}}}, {"special", fixed("THIS")}}}}},
-                                     {"input_right", {{"value", sp(n.first, n.second)}}}}}};
-        }
-        return a;
-      }
-    }
-  }
-  json act_get(Sentence& s) {
-    bool bring = chance(40);
-    s.add(bring ? pick(Strings{"bring", "give"}) : pick(Strings{"get", "fetch", "grab", "pick up"}));
-    json a = {{"action_type", "GET"}};
-    if (bring && chance(50)) {
-      s.add("me");
-      a["reference_object"] = reference(s);
-      a["receiver"] = {{"reference_object", special("SPEAKER")}};
+    json a = {{"action_type", "FREEBUILD"}};
+    if (chance(15)) {
+      s.add(pick_s({"build something", "make something", "build anything", "create something", "make anything",
+                    "build whatever you want", "make whatever you like", "surprise me with something"}));
+      a["location"] = location(s, false);
       return a;
     }
-    a["reference_object"] = reference(s);
-    if (bring) {
-      s.add("to me");
-      a["receiver"] = {{"reference_object", special("SPEAKER")}};
+    s.add(pick_s({"complete", "finish", "finish building", "complete building", "finish making", "finish off",
+                  "wrap up", "complete the construction of", "finish the construction of", "fill in the rest of"}));
+    RefOpts o;
+    o.speaker_look = true;
+    o.loc_pct = 45;
+    a["reference_object"] = reference(s, o);
+    if (chance(30)) s.add(pick_s({"for me", "please"}));
+    return a;
+  }
+  json act_move(Sentence& s, json* removal) {
+    int r = static_cast<int>(below(20));
+    if (r <= 2) {  // follow
+      s.add(pick_s({"follow", "keep following", "come with", "follow behind", "walk with", "keep walking with",
+                    "stay with", "tail", "go after", "chase"}));
+      json ref;
+      if (chance(35)) { s.add("me"); ref = special("SPEAKER"); }
+      else { RefOpts o; o.things = true; ref = reference(s, o); }
+      json a = {{"action_type", "MOVE"}, {"location", {{"reference_object", ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
+      if (chance(20)) time_condition(s, a);
+      return a;
+    }
+    if (r <= 6) {  // agent-relative
+      s.add(pick_s({"go", "move", "walk", "head", "come", "step", "run", "turn and go", "travel", "back up", "fly"}));
+      if (s.tokens.back() == "up" && s.tokens[s.tokens.size() - 2] == "back") {
+        json loc = {{"relative_direction", "BACK"}, {"reference_object", special("AGENT")}};
+        if (chance(40)) { loc["steps"] = s.add(small_number()); s.add("steps"); }
+        return {{"action_type", "MOVE"}, {"location", loc}};
+      }
+      json a = {{"action_type", "MOVE"}, {"location", self_location(s, true)}};
+      stop_or_count(s, a, removal);
+      return a;
+    }
+    if (r == 7) {
+      s.add(pick_s({"come here", "come back here", "come over here", "get over here", "come back", "come to me",
+                    "come closer", "come", "get back here"}));
+      if (s.tokens.back() == "me" || s.tokens.back() == "closer" ) return {{"action_type", "MOVE"}, {"location", {{"reference_object", special("SPEAKER")}}}};
+      if (s.tokens.back() == "come" || s.tokens.back() == "back") return {{"action_type", "MOVE"}, {"location", {{"reference_object", special("SPEAKER")}}}};
+      return {{"action_type", "MOVE"}, {"location", {{"contains_coreference", "yes"}}}};
+    }
+    if (r == 8) {
+      s.add(pick_s({"move anywhere", "walk anywhere", "go somewhere", "move around a bit", "go anywhere", "wander",
+                    "walk around", "move somewhere"}));
+      return {{"action_type", "MOVE"}};
+    }
+    if (r == 9) {  // "move 5 steps [N times]"
+      s.add(pick_s({"move", "walk", "go", "take"}));
+      json loc = {{"steps", s.add(small_number())}};
+      s.add(pick_s({"steps", "steps", "blocks"}));
+      json a = {{"action_type", "MOVE"}, {"location", loc}};
+      stop_or_count(s, a, removal);
+      return a;
+    }
+    if (r == 10) {
+      s.add(pick_s({"find", "go find", "find me", "locate", "go to find"}));
+      RefOpts o;
+      o.things = true;
+      o.location = false;
+      return {{"action_type", "MOVE"}, {"location", {{"reference_object", reference(s, o)}}}};
+    }
+    s.add(pick_s({"go", "move", "walk", "head", "come", "run", "get", "travel", "navigate", "go over", "keep walking",
+                  "keep moving", "climb", "jump", "step", "stand", "go stand", "get down", "come down", "go and stand"}));
+    json a = {{"action_type", "MOVE"}, {"location", location(s, true)}};
+    stop_or_count(s, a, removal);
+    return a;
+  }
+  // "until you see X", "for 5 seconds", "3 times" (the latter only when the caller can place it)
+  void stop_or_count(Sentence& s, json& a, json* removal) {
+    int r = static_cast<int>(below(20));
+    if (r == 0) {
+      s.add(pick_s({"until you see", "until you reach", "until you find", "until you hit", "till you see", "for"}));
+      a["stop_condition"] = {{"condition_type", "ADJACENT_TO_BLOCK_TYPE"}, {"block_type", block_span(s)}};
+    } else if (r == 1) {
+      time_condition(s, a);
+    } else if (r == 2 && removal) {
+      *removal = run_count(s);
+    }
+  }
+  void time_condition(Sentence& s, json& a) {
+    s.add("for");
+    json n = s.add(small_number());
+    json unit = s.add(pick_s({"seconds", "minutes", "second", "minute", "hours", "secs"}));
+    a["stop_condition"] = {{"condition_type", "TIME"},
+                           {"condition", {{"comparator", {{"comparison_type", "GREATER_THAN"},
+                                                          {"input_left", {{"value_extractor", "NULL"}}},
+                                                          {"input_right", {{"value_extractor", n}}},
+                                                          {"comparison_measure", unit}}}}}};
+  }
+  json run_count(Sentence& s) {
+    json n = s.add(chance(20) ? pick_s({"twice", "thrice"}) : small_number());
+    if (s.tokens.back() != "twice" && s.tokens.back() != "thrice") s.add("times");
+    return {{"condition_type", "COMPARATOR"},
+            {"condition", {{"comparison_type", "EQUAL"},
+                           {"input_left", {{"filters", {{"output", {{"attribute", "RUN_COUNT"}}}, {"special", fixed("THIS")}}}}},
+                           {"input_right", {{"value", n}}}}}};
+  }
+  json act_dance(Sentence& s, json* removal) {
+    int r = static_cast<int>(below(10));
+    json a = {{"action_type", "DANCE"}};
+    if (r < 2) {  // "move around the X clockwise"
+      s.add(pick_s({"move around", "go around", "walk around", "circle around", "run around", "circle", "orbit"}));
+      json ref = reference(s, RefOpts{true, false, false, true, true, false, false, 0, ""});
+      std::string dir = chance(50) ? "CLOCKWISE" : "ANTICLOCKWISE";
+      if (chance(80))
+        s.add(dir == "CLOCKWISE" ? pick_s({"clockwise", "clockwise", "in a clockwise direction"})
+                                 : pick_s({"anticlockwise", "counterclockwise", "counter clockwise", "anti clockwise"}));
+      a["location"] = {{"reference_object", ref}, {"relative_direction", dir}};
+      a["dance_pattern"] = "MOVE_AROUND";
+    } else {
+      if (chance(25)) {
+        s.add(pick_s({"do a dance", "show me a dance", "dance for me", "do a little dance", "perform a dance",
+                      "do your dance", "bust a move"}));
+        // the dance name is the word "dance" (or "move")
+        int last = static_cast<int>(s.tokens.size()) - 1;
+        int at = last;
+        for (int i = last; i >= 0; --i)
+          if (s.tokens[i] == "dance" || s.tokens[i] == "move") { at = i; break; }
+        a["dance_type"] = {{"filters", {{"triples", json::array({triple("has_name", json::array({s.index, json::array({at, at})}))})}}}};
+        if (s.tokens.back() == "me" && s.tokens.size() >= 3 && s.tokens[s.tokens.size() - 3] == "dance") {}
+      } else {
+        a["dance_type"] = {{"filters", {{"triples", json::array({triple("has_name", s.add(pick(kDances)))})}}}};
+      }
+      if (chance(35)) {
+        s.add("around");
+        json ref = reference(s, RefOpts{true, false, false, true, true, false, false, 0, ""});
+        std::string dir = chance(50) ? "CLOCKWISE" : "ANTICLOCKWISE";
+        // without a direction word droidlet picks one at random; so does this generator
+        if (chance(75))
+          s.add(dir == "CLOCKWISE" ? pick_s({"clockwise", "clockwise", "in a clockwise direction"})
+                                   : pick_s({"anticlockwise", "counterclockwise", "counter clockwise", "anti clockwise"}));
+        a["location"] = {{"reference_object", ref}, {"relative_direction", dir}};
+      } else if (chance(10)) {
+        std::string dir = chance(50) ? "CLOCKWISE" : "ANTICLOCKWISE";
+        s.add(dir == "CLOCKWISE" ? "clockwise" : pick_s({"anticlockwise", "counterclockwise"}));
+        a["location"] = {{"relative_direction", dir}, {"reference_object", special("AGENT")}};
+      }
+    }
+    int c = static_cast<int>(below(10));
+    if (c < 3 && removal) *removal = run_count(s);
+    else if (c == 3) {
+      s.add(pick_s({"forever", "non stop", "nonstop", "without stopping", "until i say stop", "continuously"}));
+      a["stop_condition"] = {{"condition_type", "NEVER"}};
+    } else if (c == 4) {
+      time_condition(s, a);
     }
     return a;
   }
+  json act_turn(Sentence& s) {
+    int r = static_cast<int>(below(10));
+    json a = {{"action_type", "DANCE"}};
+    if (r < 4) {
+      s.add(pick_s({"turn", "rotate", "spin", "turn yourself", "pivot", "turn your body"}));
+      bool left = chance(50);
+      s.add(left ? pick_s({"left", "to the left", "to your left", "anticlockwise", "counterclockwise"})
+                 : pick_s({"right", "to the right", "to your right", "clockwise"}));
+      std::string angle = "90";
+      if (chance(50)) {
+        angle = pick(Strings{"45", "90", "135", "180", "360"});
+        s.add(angle + " " + pick_s({"degrees", "degrees", "deg"}));
+      }
+      a["dance_type"] = {{"body_turn", {{"relative_yaw", fixed(left ? angle : "-" + angle)}}}};
+      return a;
+    }
+    if (r == 4) {
+      s.add(pick_s({"turn around", "spin around", "face the other way", "do a 180", "turn back"}));
+      a["dance_type"] = {{"body_turn", {{"relative_yaw", fixed("180")}}}};
+      return a;
+    }
+    if (r == 5) {
+      bool up = chance(50);
+      s.add(up ? pick_s({"look up", "look upwards", "tilt your head up", "look at the sky"})
+               : pick_s({"look down", "look downwards", "tilt your head down", "look at the ground"}));
+      a["dance_type"] = {{"look_turn", {{"relative_pitch", fixed(up ? "90" : "-90")}}}};
+      return a;
+    }
+    std::string kind = chance(50) ? "look_turn" : "point";
+    s.add(kind == "look_turn" ? pick_s({"look at", "look toward", "look towards", "face", "turn to", "turn towards",
+                                        "stare at", "watch", "turn and look at", "turn your head to"})
+                              : pick_s({"point at", "point to", "point towards", "point toward", "show me", "gesture at",
+                                        "point your arm at"}));
+    json loc;
+    int t = static_cast<int>(below(10));
+    if (t == 0) { s.add("me"); loc = {{"reference_object", special("SPEAKER")}}; }
+    else if (t == 1) { s.add(pick_s({"where i am looking", "where i am pointing", "where i 'm looking"})); loc = {{"reference_object", special("SPEAKER_LOOK")}}; }
+    else if (t == 2) { s.add(pick_s({"that", "this", "it", "there"})); loc = s.tokens.back() == "there" ? json{{"contains_coreference", "yes"}} : json{{"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}}; }
+    else if (t == 3) { if (chance(50)) s.add(pick_s({"location", "loc"})); loc = {{"reference_object", {{"special_reference", {{"coordinates_span", s.add(coords())}}}}}}; }
+    else { RefOpts o; o.things = true; o.quantity = false; loc = {{"reference_object", reference(s, o)}}; }
+    a["dance_type"] = {{kind, {{"location", loc}}}};
+    return a;
+  }
+  json act_get(Sentence& s) {
+    int r = static_cast<int>(below(10));
+    RefOpts o;
+    o.things = true;
+    o.mobs = false;
+    o.quantity = chance(30);
+    json a = {{"action_type", "GET"}};
+    if (r < 4) {  // bring me X / give me X
+      s.add(pick_s({"bring me", "give me", "fetch me", "get me", "go get me", "hand me", "pass me", "grab me", "bring"}));
+      if (s.tokens.back() == "bring") { a["reference_object"] = reference(s, o); s.add(pick_s({"to me", "here", "over here"}));
+        a["receiver"] = s.tokens.back() == "me" ? json{{"reference_object", special("SPEAKER")}} : json{{"location", {{"contains_coreference", "yes"}}}};
+        return a; }
+      a["reference_object"] = reference(s, o);
+      a["receiver"] = {{"reference_object", special("SPEAKER")}};
+      return a;
+    }
+    if (r < 7) {  // bring X to Y
+      s.add(pick_s({"bring", "take", "give", "carry", "deliver", "hand"}));
+      a["reference_object"] = reference(s, o);
+      s.add("to");
+      int t = static_cast<int>(below(4));
+      if (t == 0) { s.add("me"); a["receiver"] = {{"reference_object", special("SPEAKER")}}; }
+      else if (t == 1) { a["receiver"] = {{"reference_object", {{"filters", {{"triples", json::array({triple("has_name", s.add(pick(kPeople)))})}}}}}}; }
+      else { RefOpts w; w.things = true; w.quantity = false; w.location = false;
+        if (chance(50)) a["receiver"] = {{"reference_object", reference(s, w)}};
+        else { s.tokens.pop_back(); a["receiver"] = {{"location", location_rel(s, w, true)}}; } }
+      return a;
+    }
+    s.add(pick_s({"get", "fetch", "grab", "pick up", "take", "collect", "retrieve", "go get", "go and get", "pick"}));
+    a["reference_object"] = reference(s, o);
+    if (s.tokens.back() != "up" && chance(10)) s.add("up");
+    return a;
+  }
+  json act_drop(Sentence& s) {
+    s.add(pick_s({"drop", "put down", "release", "let go of", "set down", "place down"}));
+    json a = {{"action_type", "DROP"}};
+    if (chance(70)) { RefOpts o; o.things = true; o.quantity = false; o.location = false; a["reference_object"] = reference(s, o); }
+    if (chance(30)) a["location"] = location(s, false);
+    return a;
+  }
   json act_scout(Sentence& s) {
-    s.add(pick(Strings{"find", "look for", "search for"}));
-    return {{"action_type", "SCOUT"}, {"reference_object", reference(s)}};
+    s.add(pick_s({"look for", "search for", "scout for", "explore and find", "hunt for", "seek", "go look for",
+                  "try to find", "search the area for", "explore to find", "scout the area for"}));
+    RefOpts o;
+    o.things = true;
+    o.location = false;
+    return {{"action_type", "SCOUT"}, {"reference_object", reference(s, o)}};
+  }
+  json act_other(Sentence& s) {
+    s.add(pick_s({"paint", "kick", "push", "pull", "throw", "open", "close", "clean", "wash", "color", "decorate",
+                  "rotate", "flip", "lift", "shake", "climb", "ride", "feed", "pet", "hug", "tickle", "light up"}));
+    RefOpts o;
+    o.things = true;
+    json a = {{"action_type", "OTHERACTION"}, {"reference_object", reference(s, o)}};
+    if (chance(25)) a["location"] = location(s, false);
+    return a;
   }
   json act_control(Sentence& s, const std::string& type) {
-    static const std::vector<std::pair<std::string, std::string>> kTargets = {
-        {"building", "BUILD"}, {"digging", "DIG"}, {"moving", "MOVE"}, {"dancing", "DANCE"}, {"walking", "MOVE"}};
+    static const Strings kGerunds = {"building", "digging", "moving", "dancing", "walking", "destroying", "filling",
+                                     "copying", "spawning", "tagging", "labeling", "making copies", "constructing",
+                                     "mining", "following", "jumping", "flying", "making", "creating", "exploring",
+                                     "excavating", "completing", "destructing", "filling holes", "building houses",
+                                     "making towers", "digging holes", "breaking things", "wandering", "searching",
+                                     "fetching", "spinning", "running", "demolishing", "covering holes"};
+    static const Strings kVerbs = {"build", "dig", "move", "dance", "destroy", "fill", "copy", "spawn", "tag", "mine",
+                                   "follow", "walk", "label", "make", "break", "create", "fetch", "jump"};
+    static const Strings kPast = {"built", "dug", "made", "destroyed", "tagged", "filled", "copied", "spawned",
+                                  "labeled", "created", "broke", "did"};
     json a = {{"action_type", type}};
-    if (type == "STOP") s.add(pick(Strings{"stop", "halt", "pause", "stop", "freeze"}));
-    else if (type == "RESUME") s.add(pick(Strings{"resume", "continue", "keep going", "carry on"}));
-    else s.add(pick(Strings{"undo", "undo that", "revert that"}));
-    if (type != "UNDO" && s.tokens.size() == 1 && chance(40)) {
-      a["target_action_type"] = add_span(s, pick(kTargets).first);
+    auto whole = [&] {  // droidlet marks "forget ..." commands by their whole sentence
+      a["target_action_type"] = json::array({s.index, json::array({0, static_cast<int>(s.tokens.size()) - 1})});
+      suppress_tail_ = true;
+    };
+    int r = static_cast<int>(below(10));
+    if (type == "STOP") {
+      if (r < 3) {
+        s.add(pick_s({"stop", "halt", "freeze", "stop it", "stop that", "stop now", "quit it", "cut it out",
+                      "stop what you are doing", "stop everything", "enough", "wait", "hold on", "pause", "stop task",
+                      "do n't do that", "stop the task", "stop doing that", "cancel that", "abort", "stay still"}));
+        return a;
+      }
+      if (r < 7) {
+        s.add(pick_s({"stop", "quit", "stop", "cease", "pause", "stay", "halt", "end", "stop", "give up"}));
+        a["target_action_type"] = s.add(pick(kGerunds));
+        return a;
+      }
+      if (r < 9) {
+        s.add(pick_s({"do n't", "do not", "never", "do n't", "stop"}));
+        if (s.tokens.back() == "stop" || chance(30)) {
+          a["target_action_type"] = s.add(pick_s({"the ", "that ", "this ", "your "}) + pick(kVerbs) +
+                                          pick_s({" action", " task", " job", " command"}));
+          return a;
+        }
+        a["target_action_type"] = s.add(pick_s({"do any ", "do the ", "", "", ""}) + pick(kVerbs) +
+                                        pick_s({" anything", " any more", "", "", " anymore", " any more copies", " stuff"}));
+        return a;
+      }
+      s.add(pick_s({"stop", "quit", "please stop", "stop"}));
+      a["target_action_type"] = s.add(pick(kGerunds));
+      s.add(pick_s({"now", "right now", "immediately", "at once"}));
+      return a;
     }
+    if (type == "RESUME") {
+      if (r < 4) {
+        s.add(pick_s({"resume", "continue", "keep going", "carry on", "go on", "keep doing that", "keep going on",
+                      "go back to what you were doing", "go back to doing what you were doing",
+                      "continue what you were doing", "resume your task", "start again", "unpause", "keep at it",
+                      "pick up where you left off", "you can continue", "proceed", "resume the task"}));
+        return a;
+      }
+      s.add(pick_s({"resume", "continue", "keep", "go back to", "carry on", "start", "restart", "continue with",
+                    "keep on", "get back to", "return to"}));
+      a["target_action_type"] = s.add(pick(kGerunds));
+      return a;
+    }
+    if (r < 3) {
+      s.add(pick_s({"undo", "undo that", "revert that", "undo the last action", "undo last action", "take that back",
+                    "reverse that", "undo what you just did", "revert", "go back", "undo it", "undo your last move",
+                    "revert the last change", "undo the last thing you did"}));
+      return a;
+    }
+    if (r == 3) {
+      s.add(pick_s({"forget", "forget", "ignore", "never mind"}));
+      s.add(pick_s({"that tag", "i tagged that", "that label", "what i said", "the last tag", "i labeled that",
+                    "that name", "what i told you"}));
+      whole();
+      return a;
+    }
+    s.add(pick_s({"undo", "revert", "reverse", "undo", "take back", "revert", "roll back"}));
+    int t = static_cast<int>(below(4));
+    if (t == 0) a["target_action_type"] = s.add("what you " + pick(kPast));
+    else if (t == 1) a["target_action_type"] = s.add(pick_s({"the ", "", "the last "}) + pick(kGerunds) + pick_s({"", "", " the hole", " the house"}));
+    else if (t == 2) a["target_action_type"] = s.add(pick_s({"the ", "the "}) + pick(Strings{"hole", "house", "tower", "construction", "copy", "wall", "tunnel", "tag", "label"}));
+    else a["target_action_type"] = s.add(pick_s({"the ", "the last ", "that ", "your "}) + pick(kVerbs) + pick_s({" action", "", " task", " command"}));
     return a;
   }
 
@@ -405,145 +1008,532 @@ class Gen {
     if (kind == "freebuild") return act_freebuild(s);
     if (kind == "move") return act_move(s, removal);
     if (kind == "dance") return act_dance(s, removal);
+    if (kind == "turn") return act_turn(s);
     if (kind == "get") return act_get(s);
+    if (kind == "drop") return act_drop(s);
     if (kind == "scout") return act_scout(s);
+    if (kind == "otheraction") return act_other(s);
     if (kind == "stop") return act_control(s, "STOP");
     if (kind == "resume") return act_control(s, "RESUME");
     return act_control(s, "UNDO");
   }
 
   json command(Sentence& s, const std::string& kind) {
-    s.add(pick(kPrefixes));
+    s.add(pick(kPolite));
     json removal;
     json a = action(s, kind, &removal);
+    if (!suppress_tail_) s.add(pick(kTails));
     json lf = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", json::array({a})}};
     if (!removal.is_null()) lf["remove_condition"] = removal;
     return lf;
   }
 
   json composite(Sentence& s) {
-    static const Strings kParts = {"build", "destroy", "dig", "fill", "spawn", "move", "dance", "get", "copy"};
-    s.add(pick(kPrefixes));
+    static const Strings kParts = {"build", "destroy", "dig", "fill", "spawn", "move", "move", "dance", "get", "copy",
+                                   "freebuild", "stop", "resume", "turn", "scout", "undo"};
+    s.add(pick(kPolite));
     json seq = json::array();
-    seq.push_back(action(s, pick(kParts), nullptr));
-    int more = chance(20) ? 2 : 1;
-    for (int i = 0; i < more; ++i) {
-      s.add(pick(Strings{"and then", "then", "and"}));
-      seq.push_back(action(s, pick(kParts), nullptr));
+    int n = chance(15) ? 3 : 2;
+    for (int i = 0; i < n; ++i) {
+      if (i > 0) {
+        s.add(pick_s({"and then", "then", "and", "and then", "after that", ", then", "and after that", "and also",
+                      ", and then", "next"}));
+        if (chance(30)) s.add(pick(kPolite));
+      }
+      json removal;
+      json a = action(s, pick(kParts), &removal);
+      if (suppress_tail_) a.erase("target_action_type");  // "forget ..." only reads as one whole command
+      suppress_tail_ = false;
+      if (!removal.is_null()) a["remove_condition"] = removal;  // in a sequence the count stays on its action
+      seq.push_back(a);
     }
+    s.add(pick(kTails));
     return {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", seq}};
   }
 
+  // ---- questions --------------------------------------------------------------------------
+  static json task_question(const json& triples, const std::string& attribute) {
+    json info = {{"reference_object", {{"attribute", attribute}}}};
+    json output = {{"attribute", {{"task_info", info}}}};
+    json f = {{"memory_type", "TASKS"}, {"triples", triples}, {"output", output}};
+    return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+  }
   json get_memory(Sentence& s) {
-    switch (below(4)) {
-      case 0: {
-        s.add("how many");
-        std::string name = pick(kObjects);
-        json triples = json::array();
-        if (chance(30)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
-        triples.push_back(triple("has_name", s.add(name == "box" ? "boxes" : name + "s")));
-        s.add(pick(Strings{"are there", "do you see", "are there"}));
-        return {{"dialogue_type", "GET_MEMORY"}, {"filters", {{"triples", triples}, {"output", "COUNT"}, {"memory_type", "REFERENCE_OBJECT"}}}};
-      }
-      case 1: {
-        s.add(pick(Strings{"what color is", "what colour is"}));
-        json f = ref_filters(s, false);
-        f["output"] = {{"attribute", "COLOUR"}};
-        return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
-      }
-      case 2:
-        s.add("what are you doing");
-        return {{"dialogue_type", "GET_MEMORY"},
-                {"filters", {{"memory_type", "TASKS"},
-                             {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
-                             {"output", {{"attribute", "NAME"}}}}}};
-      default: {
-        s.add("what is");
-        json f = ref_filters(s, false);
-        f["output"] = {{"attribute", "NAME"}};
-        f["memory_type"] = "REFERENCE_OBJECT";
-        return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
-      }
+    RefOpts o;
+    o.quantity = false;
+    o.loc_pct = 40;
+    o.things = chance(30);
+    int r = static_cast<int>(below(24));
+    auto mem = [](json f) { f["memory_type"] = "REFERENCE_OBJECT"; return f; };
+    if (r < 4) {  // "is the X [loc] ADJ", "is that a NAME"
+      s.add("is");
+      RefOpts q = o;
+      q.generic = true;
+      json f = ref_filters(s, q);
+      int w = static_cast<int>(below(3));
+      if (w == 2) s.add(pick_s({"a", "a", "an", "one of the"}));
+      json t = w == 0 ? triple("has_colour", s.add(pick(kColours)))
+                      : w == 1 ? triple("has_size", size_span(s)) : triple("has_name", s.add(pick(kSchematics)));
+      f["triples"].push_back(t);
+      f["output"] = "MEMORY";
+      if (chance(15)) s.add("?");
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", mem(f)}};
     }
+    if (r < 7) {  // colour
+      s.add(pick_s({"what color is", "what colour is", "what is the colour of", "what is the color of",
+                    "what color do you think is", "what colour do you think is", "tell me the colour of",
+                    "which colour is", "what color are"}));
+      json f = ref_filters(s, o);
+      f["output"] = {{"attribute", "COLOUR"}};
+      if (chance(15)) s.add("?");
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(50) ? mem(f) : f}};
+    }
+    if (r < 9) {  // size
+      s.add(pick_s({"what size is", "what size do you think is", "what is the size of", "how big is", "how large is"}));
+      json f = ref_filters(s, o);
+      f["output"] = {{"attribute", "SIZE"}};
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(50) ? mem(f) : f}};
+    }
+    if (r < 12) {  // name
+      s.add(pick_s({"what is", "what do you think is", "what is the name of", "what 's", "what do you call",
+                    "what is that", "what is this", "name", "tell me what is"}));
+      json f;
+      std::string last = s.tokens.back();
+      if (last == "that" || last == "this") {
+        f = {{"contains_coreference", "yes"}};
+        if (chance(40)) {
+          json t = s.add(pick_s({"thing", "object", "structure", "shape"}));
+          (void)t;
+        }
+      } else if (chance(30)) {
+        f = json::object();
+        const Dir& d = pick(kDirs);
+        s.add(d.words);
+        f["selector"]["location"] = {{"relative_direction", d.value}, {"reference_object", location_anchor(s, o, true)}};
+      } else {
+        f = ref_filters(s, o);
+      }
+      f["output"] = {{"attribute", "NAME"}};
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(75) ? mem(f) : f}};
+    }
+    if (r < 14) {  // count
+      s.add(pick_s({"how many", "how many", "count the", "tell me how many"}));
+      json triples = json::array();
+      if (chance(25)) triples.push_back(triple("has_size", size_span(s)));
+      if (chance(35)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+      if (!triples.empty() && chance(40)) s.add(pick_s({"things", "objects", "structures", "blocks"}));
+      else {
+        int k = static_cast<int>(below(3));
+        std::string n = k == 0 ? pick(kMobs).second : plural(k == 1 ? pick(kSchematics) : pick(kThings));
+        triples.push_back(triple("has_name", s.add(n)));
+      }
+      s.add(pick_s({"are there", "do you see", "are there", "can you see", "are around", "are here", "exist", "", "do we have"}));
+      json f = {{"triples", triples}, {"output", "COUNT"}};
+      if (chance(40)) f["memory_type"] = "REFERENCE_OBJECT";
+      if (chance(25)) s.add("?");
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+    }
+    if (r < 16) {  // where
+      s.add(pick_s({"where is", "where are", "where 's", "have you seen", "do you know where", "show me", "show me to",
+                    "where did you put", "where can i find", "where 'd you put"}));
+      std::string lead = s.tokens.back();
+      json f = ref_filters(s, RefOpts{false, false, false, true, true, true, false, 0, ""});
+      if (lead == "where" ) s.add("is");
+      f["output"] = {{"attribute", "LOCATION"}};
+      if (chance(20)) s.add("?");
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+    }
+    if (r == 16) {
+      bool me = chance(50);
+      s.add(me ? pick_s({"where am i", "where am i standing", "what is my location", "where am i now"})
+               : pick_s({"where are you", "where are you now", "what is your location", "where are you standing"}));
+      return {{"dialogue_type", "GET_MEMORY"},
+              {"filters", {{"output", {{"attribute", "LOCATION"}}}, {"memory_type", "REFERENCE_OBJECT"},
+                           {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed(me ? "SPEAKER" : "SELF")}}})}}}};
+    }
+    if (r == 17) {  // tasks
+      static const std::vector<std::pair<const char*, const char*>> kDoing = {
+          {"building", "BUILD"}, {"digging", "DIG"}, {"destroying", "DESTROY"}, {"filling", "FILL"}, {"making", "BUILD"},
+          {"spawning", "SPAWN"}, {"looking for", "SCOUT"}, {"getting", "GET"}, {"dancing", "DANCE"}};
+      json triples = json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}});
+      int t = static_cast<int>(below(4));
+      if (t == 0) {
+        s.add(pick_s({"what are you doing", "what are you up to", "what are you doing now", "what are you working on",
+                      "what is your current task", "what task are you doing"}));
+        return {{"dialogue_type", "GET_MEMORY"}, {"filters", {{"memory_type", "TASKS"}, {"triples", triples}, {"output", {{"attribute", "NAME"}}}}}};
+      }
+      if (t == 1) {
+        s.add(pick_s({"where are you going", "where are you headed", "where are you walking to", "where are you moving to"}));
+        triples.push_back({{"pred_text", "has_name"}, {"obj_text", fixed("MOVE")}});
+        return task_question(triples, "LOCATION");
+      }
+      const auto& d = pick(kDoing);
+      s.add(std::string("what are you ") + d.first);
+      if (chance(30)) s.add("now");
+      triples.push_back({{"pred_text", "has_name"}, {"obj_text", fixed(d.second)}});
+      return task_question(triples, "NAME");
+    }
+    if (r == 18) {  // "is there anything red"
+      s.add(pick_s({"is there anything", "is there something", "do you see anything", "can you see anything", "are there any things"}));
+      json t = chance(50) ? triple("has_colour", s.add(pick(kColours))) : triple("has_size", size_span(s));
+      if (chance(20)) s.add(pick_s({"here", "around", "nearby"}));
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", {{"output", "MEMORY"}, {"triples", json::array({t})}}}};
+    }
+    if (r == 19) {  // height / width
+      bool tall = chance(50);
+      s.add(tall ? pick_s({"how tall is", "how high is", "what is the height of"}) : pick_s({"how wide is", "what is the width of"}));
+      json f = ref_filters(s, o);
+      f["output"] = {{"attribute", tall ? "HEIGHT" : "WIDTH"}};
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+    }
+    if (r == 20) {  // nearest / farthest
+      bool near = chance(70);
+      s.add(pick_s({"what is the name of the", "what is the", "which is the"}));
+      std::string head = pick_s({"thing", "object", "structure"});
+      s.add(head);
+      bool to_me = chance(50);
+      s.add(near ? pick_s({"closest to", "nearest to", "nearest", "closest"}) : pick_s({"farthest from", "furthest from"}));
+      std::string last = s.tokens.back();
+      if (last == "to" || last == "from") s.add(to_me ? "me" : "you");
+      else to_me = false;
+      json argval = {{"ordinal", fixed("FIRST")}, {"polarity", near ? "MIN" : "MAX"},
+                     {"quantity", {{"attribute", {{"linear_extent", {{"source", {{"reference_object", special(to_me ? "SPEAKER" : "AGENT")}}}}}}}}}};
+      return {{"dialogue_type", "GET_MEMORY"},
+              {"filters", {{"output", {{"attribute", "NAME"}}}, {"selector", {{"return_quantity", {{"argval", argval}}}}}}}};
+    }
+    if (r == 21) {  // "how many blocks are in the X"
+      s.add(pick_s({"how many blocks are in", "how many blocks does", "how many blocks make up", "count the blocks in"}));
+      bool does = s.tokens.back() == "does";
+      json f = ref_filters(s, o);
+      if (does) s.add("have");
+      f["output"] = {{"attribute", {{"num_blocks", {{"block_filters", json::object()}}}}}};
+      f["memory_type"] = "REFERENCE_OBJECT";
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+    }
+    // "what is where i am looking", "what do you see"
+    s.add(pick_s({"what is where i am looking", "what am i looking at", "what is there where i am looking",
+                  "what is in front of me", "what do you see"}));
+    std::string last = s.tokens.back();
+    json f = {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}};
+    if (last == "me") f["selector"]["location"] = {{"relative_direction", "FRONT"}, {"reference_object", special("SPEAKER")}};
+    else if (last == "see") f["selector"]["location"] = {{"reference_object", special("AGENT")}, {"relative_direction", "NEAR"}};
+    else f["selector"]["location"] = {{"reference_object", special("SPEAKER_LOOK")}};
+    return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
+  }
+
+  // The value a tag statement writes: size, colour or a free tag (with the predicate that fits).
+  json tag_value(Sentence& s, bool allow_phrase) {
+    int r = static_cast<int>(below(10));
+    if (r < 3) return triple("has_size", size_span(s));
+    if (r < 6) return triple("has_colour", s.add(pick(kColours)));
+    if (allow_phrase && r == 6) {  // "a crooked tower" as one tag
+      s.add(pick_s({"a", "a", "an", "one"}));
+      int first = static_cast<int>(s.tokens.size());
+      if (chance(40)) size_span(s);
+      else if (chance(70)) s.add(pick(kTags));
+      s.add(chance(30) ? pick(kMobs).first : pick(kSchematics));
+      return triple("has_tag", json::array({s.index, json::array({first, static_cast<int>(s.tokens.size()) - 1})}));
+    }
+    return triple("has_tag", s.add(pick(kTags)));
   }
 
   json put_memory(Sentence& s) {
-    switch (below(3)) {
-      case 0: {
-        bool good = chance(60);
-        s.add(good ? pick(Strings{"good job", "well done", "great job", "nice work"}) : pick(Strings{"bad job", "wrong", "that is wrong"}));
-        return {{"dialogue_type", "PUT_MEMORY"},
-                {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", good ? "POSITIVE" : "NEGATIVE"}}}}}};
-      }
-      case 1: {
-        s.add(pick(Strings{"that is", "this is"}));
-        auto t = s.add(pick(kTags));
-        return {{"dialogue_type", "PUT_MEMORY"},
-                {"filters", {{"contains_coreference", "yes"}}},
-                {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", t)})}}}}}};
-      }
-      default: {
-        s.add(pick(Strings{"tag", "label"}));
-        json f = ref_filters(s, false);
-        s.add("as");
-        auto t = s.add(pick(kTags));
-        return {{"dialogue_type", "PUT_MEMORY"},
-                {"filters", f},
-                {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", t)})}}}}}};
-      }
+    int r = static_cast<int>(below(10));
+    if (r < 2) {
+      bool good = chance(60);
+      s.add(good ? pick_s({"good job", "well done", "great job", "nice work", "good work", "awesome", "perfect",
+                           "that is right", "that 's correct", "excellent", "good bot", "you did great", "great",
+                           "nice", "that was perfect", "exactly right", "bravo", "nicely done", "you are doing great"})
+                 : pick_s({"bad job", "wrong", "that is wrong", "that 's not right", "that was completely wrong",
+                           "not what i wanted", "terrible", "bad bot", "no that is wrong", "you did it wrong",
+                           "that was bad", "incorrect", "awful", "that is not correct", "you messed up"}));
+      json lf = {{"dialogue_type", "PUT_MEMORY"},
+                 {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", good ? "POSITIVE" : "NEGATIVE"}}}}}};
+      if (chance(50)) lf["filters"] = json::object();
+      return lf;
     }
+    json f;
+    json value;
+    if (r < 5) {  // "that is fluffy", "this big cube is red"
+      RefOpts o;
+      o.quantity = false;
+      if (chance(40)) {
+        s.add(pick_s({"that", "this", "it", "that one", "this one"}));
+        f = {{"contains_coreference", "yes"}};
+      } else {
+        s.add(pick_s({"that", "this"}));
+        f = {{"contains_coreference", "yes"}};
+        json triples = json::array();
+        if (chance(30)) triples.push_back(triple("has_size", size_span(s)));
+        if (chance(30)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+        if (!triples.empty() && chance(50)) s.add(pick_s({"thing", "object", "structure", "shape"}));
+        else triples.push_back(triple("has_name", s.add(ref_name(o))));
+        f["triples"] = triples;
+      }
+      s.add(pick_s({"is", "looks", "is", "seems", "is really", "looks like"}));
+      bool phrase = s.tokens.back() == "is" || s.tokens.back() == "like";
+      value = tag_value(s, phrase);
+    } else if (r < 7) {  // "the X [loc] is Y"
+      RefOpts o;
+      o.quantity = false;
+      o.coref = false;
+      f = ref_filters(s, o);
+      s.add(pick_s({"is", "is", "looks", "seems"}));
+      value = tag_value(s, s.tokens.back() == "is");
+    } else {  // "tag X as Y", "name X with Y"
+      s.add(pick_s({"tag", "label", "name", "call", "mark", "tag", "label"}));
+      RefOpts o;
+      o.loc_pct = 45;
+      f = ref_filters(s, o);
+      s.add(pick_s({"as", "with", "as", "as being"}));
+      value = tag_value(s, false);
+    }
+    if (chance(10)) s.add(pick_s({"now", "please", "ok"}));
+    return {{"dialogue_type", "PUT_MEMORY"},
+            {"filters", f},
+            {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value})}}}}}};
   }
 
-  // Two turns: an object named in the earlier turn, the action in the current one.
+  // Everyday talk that asks nothing of the agent: canned lines and composed ones.
+  void chit_chat(Sentence& s) {
+    int r = static_cast<int>(below(10));
+    if (r < 3) { s.add(pick(kChat)); return; }
+    if (chance(35)) s.add(pick(kTalkFillers));
+    if (r < 7) {
+      s.add(pick(kTalkSubjects));
+      s.add(pick(kTalkPredicates));
+      if (chance(20)) s.add(pick_s({"and", "but", "because", "so"}) + std::string(" ") + pick(kTalkSubjects) + " " + pick(kTalkPredicates));
+    } else if (r < 9) {
+      s.add(pick(kTalkQuestions));
+    } else {
+      s.add(pick(kTalkFillers));
+    }
+    if (chance(25)) s.add(chance(50) ? pick(kTalkNames) : pick(kTalkFillers));
+  }
+
+  json capabilities(Sentence& s) {
+    int r = static_cast<int>(below(10));
+    if (r < 5) {
+      s.add(pick_s({"what can you do", "what are your capabilities", "what do you know how to do", "help",
+                    "what actions can you do", "what are you able to do", "what commands do you understand",
+                    "list your skills", "what can i ask you to do", "how can you help me"}));
+      return {{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
+    }
+    if (r < 7) {
+      s.add(pick_s({"what can you build", "what things can you make", "what can you construct", "what shapes can you build"}));
+      return {{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "BUILD"}};
+    }
+    s.add(pick_s({"can you", "are you able to", "do you know how to", "can you please"}));
+    s.add(pick_s({"topple", "juggle", "sing", "cook", "paint", "swim", "drive", "read", "write", "play chess with me",
+                  "knit", "fold", "melt", "tickle", "bake"}));
+    if (chance(60)) { RefOpts o; o.things = true; o.coref = false; o.quantity = false; o.location = false; ref_filters(s, o); }
+    return {{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "UNKNOWN"}};
+  }
+
+  // ---- two-turn dialogues -----------------------------------------------------------------
+  // The first turn is a whole command or question, the second adds or corrects one part (a
+  // location, a material, which object); the logical form is the merged one with
+  // `replace: true`, spans pointing into both turns (sentence 1 = the first turn).
+
+  // "the very little brown ones", "the one behind the cow": a clarifying reference.
+  json clarify_ref(Sentence& now, bool want_location) {
+    now.add(pick_s({"the", "the", "i mean the", "no , the", "sorry , the"}));
+    RefOpts o;
+    json triples = json::array();
+    if (chance(35)) triples.push_back(triple("has_size", size_span(now)));
+    if (chance(40)) triples.push_back(triple("has_colour", now.add(pick(kColours))));
+    if (chance(40)) triples.push_back(triple("has_name", now.add(ref_name(o))));
+    else now.add(pick_s({"one", "ones", "thing", "object", "structure", "shape"}));
+    json f = json::object();
+    if (!triples.empty()) f["triples"] = triples;
+    if (want_location || triples.empty() || chance(40)) {
+      if (chance(15)) now.add(pick_s({"that is", "which is"}));
+      RefOpts inner;
+      inner.depth = 1;
+      f["selector"]["location"] = selector_location(now, inner);
+    }
+    return f;
+  }
+  // The first turn's filters completed by the second's: triples joined, the new location wins,
+  // the coreference is resolved by the clarification.
+  static json merge_filters(json old, const json& add) {
+    old.erase("contains_coreference");
+    if (add.contains("triples")) {
+      json t = old.value("triples", json::array());
+      std::set<std::string> preds;
+      for (const auto& x : add["triples"]) preds.insert(x["pred_text"].get<std::string>());
+      json kept = json::array();
+      for (const auto& x : t)
+        if (!preds.count(x["pred_text"].get<std::string>())) kept.push_back(x);
+      for (const auto& x : add["triples"]) kept.push_back(x);
+      old["triples"] = kept;
+    }
+    if (add.contains("selector") && add["selector"].contains("location")) old["selector"]["location"] = add["selector"]["location"];
+    if (old.contains("triples") && old["triples"].empty()) old.erase("triples");
+    return old;
+  }
+
   GeneratedExample multi_turn() {
     Sentence first, now;
-    first.add(pick(Strings{"i want a", "i need a", "there should be a"}));
-    json triples = json::array();
-    if (chance(60)) triples.push_back(triple("has_colour", first.add(pick(kColours)), 1));
-    triples.push_back(triple("has_name", first.add(pick(kShapes)), 1));
-    now.add(pick(Strings{"build it", "make it", "build one"}));
-    json a = {{"action_type", "BUILD"}, {"schematic", {{"filters", {{"triples", triples}}}}}};
-    if (chance(50)) {
-      now.add("here");
-      a["location"] = {{"contains_coreference", "yes"}};
+    first.index = 1;
+    now.index = 0;
+    json lf;
+    int r = static_cast<int>(below(12));
+    auto tail = [&] { if (chance(25)) now.add(pick_s({"please", "thanks", "instead", "then"})); };
+    auto command = [&](json a) {
+      a["replace"] = true;
+      return json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", json::array({a})}};
+    };
+    if (r == 0) {  // move somewhere else
+      first.add(pick(kPolite));
+      json a = act_move(first, nullptr);
+      if (chance(25)) now.add(pick_s({"no ,", "i mean", "actually", "sorry ,", "go", "move"}));
+      a["location"] = location_rel(now, RefOpts{}, true);
+      a.erase("stop_condition");
+      tail();
+      lf = command(a);
+    } else if (r == 1) {  // dance in a direction
+      first.add(pick(kPolite));
+      std::string d = pick(kDances);
+      json name = first.add(d);
+      now.add(pick(kPolite));
+      now.add(chance(60) ? d : "do it");
+      std::string dir = chance(50) ? "CLOCKWISE" : "ANTICLOCKWISE";
+      now.add(dir == "CLOCKWISE" ? "clockwise" : pick_s({"anticlockwise", "counterclockwise"}));
+      json a = {{"action_type", "DANCE"},
+                {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", name)})}}}}},
+                {"location", {{"relative_direction", dir}, {"reference_object", special("AGENT")}}}};
+      lf = command(a);
+    } else if (r <= 4) {  // build / dig / copy / freebuild: a location in the second turn
+      first.add(pick(kPolite));
+      json a = r == 2 ? act_build(first, false) : r == 3 ? act_dig(first) : chance(50) ? act_copy(first) : act_freebuild(first);
+      a.erase("stop_condition");
+      if (chance(40)) now.add(pick_s({"put it", "build it", "make it", "do it", "copy", "reproduce", "replicate",
+                                      "dig", "place it", "no ,"}));
+      a["location"] = location(now, false);
+      tail();
+      lf = command(a);
+    } else if (r == 5) {  // build / fill: a material in the second turn
+      first.add(pick(kPolite));
+      bool fill = chance(50);
+      json a = fill ? act_fill(first) : act_build(first, false);
+      now.add(pick_s({"use", "using", "with", "make it with", "fill using", "fill with", "make using", "out of",
+                      "use some", "try"}));
+      json block = block_span(now);
+      if (fill) {
+        a["schematic"] = {{"filters", {{"triples", json::array({triple("has_block_type", block)})}}}};
+      } else {
+        json t = json::array();
+        for (const auto& x : a["schematic"]["filters"]["triples"])
+          if (x["pred_text"] != "has_block_type") t.push_back(x);
+        t.push_back(triple("has_block_type", block));
+        a["schematic"]["filters"]["triples"] = t;
+      }
+      tail();
+      lf = command(a);
+    } else if (r <= 8) {  // destroy / fill / freebuild / copy: which object
+      first.add(pick(kPolite));
+      int k = static_cast<int>(below(4));
+      json a = k == 0 ? act_destroy(first) : k == 1 ? act_fill(first) : k == 2 ? act_freebuild(first) : act_copy(first);
+      if (!a.contains("reference_object")) a = act_destroy(first);
+      if (!a.contains("reference_object") || !a["reference_object"].contains("filters")) {
+        first.add("that");
+        a["reference_object"] = {{"filters", {{"contains_coreference", "yes"}}}};
+      }
+      json add = clarify_ref(now, k == 1);
+      a["reference_object"]["filters"] = merge_filters(a["reference_object"]["filters"], add);
+      tail();
+      lf = command(a);
+    } else if (r <= 10) {  // a question about "that", then which one
+      bool attr = chance(40);
+      json f = {{"memory_type", "REFERENCE_OBJECT"}};
+      if (attr) {
+        bool colour = chance(50);
+        first.add(colour ? pick_s({"what color is", "what colour is", "what color do you think is", "what is the colour of"})
+                         : pick_s({"what size is", "what size do you think is", "what is the size of"}));
+        first.add(pick_s({"that", "this", "it", "that thing", "this one"}));
+        f["output"] = {{"attribute", colour ? "COLOUR" : "SIZE"}};
+      } else {
+        first.add("is");
+        first.add(pick_s({"that", "this", "it", "that thing", "this shape", "that object"}));
+        int w = static_cast<int>(below(3));
+        if (w == 2) first.add(pick_s({"a", "an"}));
+        json t = w == 0 ? triple("has_colour", first.add(pick(kColours)))
+                        : w == 1 ? triple("has_size", size_span(first)) : triple("has_name", first.add(pick(kSchematics)));
+        f["triples"] = json::array({t});
+        f["output"] = "MEMORY";
+      }
+      json add = clarify_ref(now, true);
+      f = merge_filters(f, add);
+      lf = {{"dialogue_type", "GET_MEMORY"}, {"filters", f}, {"replace", true}};
+    } else {  // tag "it", then which one
+      first.add(pick_s({"it is", "that is", "this is", "it looks", "that looks", "this looks"}));
+      json value = tag_value(first, first.tokens.back() == "is");
+      json f = clarify_ref(now, false);
+      lf = {{"dialogue_type", "PUT_MEMORY"}, {"filters", f}, {"replace", true},
+            {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value})}}}}}};
     }
     GeneratedExample ex;
     ex.history = {first.text()};
     ex.utterance = now.text();
-    ex.logical_form = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", json::array({a})}};
+    ex.logical_form = lf;
     ex.kind = "multi_turn";
     return ex;
   }
 
  private:
   std::mt19937_64& rng_;
+  bool suppress_tail_ = false;  // a span covering the whole sentence must stay the whole sentence
 };
+
+struct Family {
+  const char* name;
+  int weight;  // visits per round of the schedule
+};
+const std::vector<Family> kFamilies = {
+    {"build", 6}, {"copy", 4}, {"destroy", 4}, {"dig", 4}, {"fill", 4}, {"spawn", 2}, {"freebuild", 3},
+    {"move", 6}, {"dance", 3}, {"turn", 2}, {"get", 2}, {"drop", 1}, {"scout", 1}, {"otheraction", 1},
+    {"stop", 1}, {"resume", 1}, {"undo", 1}, {"get_memory", 6}, {"put_memory", 4}, {"noop", 3},
+    {"get_capabilities", 1}, {"composite", 5}, {"multi_turn", 5}};
+
+// Round-robin by weight: the first round visits every family once, later rounds only the heavier ones.
+const std::vector<std::string>& schedule() {
+  static const std::vector<std::string> order = [] {
+    std::vector<std::string> o;
+    int max_w = 0;
+    for (const auto& f : kFamilies) max_w = std::max(max_w, f.weight);
+    for (int round = 0; round < max_w; ++round)
+      for (const auto& f : kFamilies)
+        if (f.weight > round) o.emplace_back(f.name);
+    return o;
+  }();
+  return order;
+}
 
 }  // namespace
 
 TemplateGenerator::TemplateGenerator(std::uint64_t seed) : rng_(seed) {}
 
 const std::vector<std::string>& TemplateGenerator::kinds() {
-  static const std::vector<std::string> k = {"build", "copy", "destroy", "dig", "fill", "spawn", "freebuild",
-                                             "move", "dance", "get", "scout", "stop", "resume", "undo",
-                                             "get_memory", "put_memory", "noop", "get_capabilities",
-                                             "composite", "multi_turn"};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v;
+    for (const auto& f : kFamilies) v.emplace_back(f.name);
+    return v;
+  }();
   return k;
 }
 
 GeneratedExample TemplateGenerator::next() {
-  const std::string kind = kinds()[counter_++ % kinds().size()];
+  const std::string kind = schedule()[counter_++ % schedule().size()];
   Gen g(rng_);
   if (kind == "multi_turn") return g.multi_turn();
   Sentence s;
   json lf;
   if (kind == "get_memory") lf = g.get_memory(s);
   else if (kind == "put_memory") lf = g.put_memory(s);
-  else if (kind == "noop") { s.add(g.pick(kNoops)); lf = {{"dialogue_type", "NOOP"}}; }
-  else if (kind == "get_capabilities") {
-    s.add(g.pick(Strings{"what can you do", "what are your capabilities"}));
-    lf = {{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
-  } else if (kind == "composite") lf = g.composite(s);
+  else if (kind == "noop") { g.chit_chat(s); lf = {{"dialogue_type", "NOOP"}}; }
+  else if (kind == "get_capabilities") lf = g.capabilities(s);
+  else if (kind == "composite") lf = g.composite(s);
   else lf = g.command(s, kind);
   return GeneratedExample{s.text(), {}, std::move(lf), kind};
 }
