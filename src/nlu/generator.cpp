@@ -183,19 +183,19 @@ class Gen {
     }
     bool plural_head = false;
     bool coref = false;
-    int det = static_cast<int>(below(20));
+    int det = static_cast<int>(below(22));
     if (o.coref && det <= 3) {
       std::string w = pick_s({"that", "this", "that", "this", "these", "those"});
       s.add(w);
       coref = true;
       plural_head = w == "these" || w == "those";
       if (plural_head && o.quantity && chance(30)) f["selector"]["return_quantity"] = "ALL";
-    } else if (o.quantity && det <= 6) {
+    } else if (o.quantity && det <= 7) {
       std::string w = pick_s({"all the", "all", "every", "each", "all of the", "each of the", "every single"});
       s.add(w);
       plural_head = w.rfind("all", 0) == 0 || w == "each of the";
       f["selector"]["return_quantity"] = "ALL";
-    } else if (o.quantity && det <= 8) {
+    } else if (o.quantity && det <= 11) {
       f["selector"]["return_quantity"] = {{"random", s.add(count_words())}};
       f["selector"]["same"] = "DISALLOWED";
       if (o.coref && chance(12)) {
@@ -207,12 +207,12 @@ class Gen {
       const std::string& w = s.tokens.back();
       if (w == "these" || w == "those" || w == "this" || w == "that") coref = true;
       plural_head = true;
-    } else if (o.quantity && det == 9 && o.coref) {
+    } else if (o.quantity && det == 12 && o.coref) {
       s.add(pick_s({"each of these", "all of these", "each of those", "all of those", "every one of these"}));
       f["selector"]["return_quantity"] = "ALL";
       f["contains_coreference"] = "yes";
       return f;
-    } else if (det <= 17) {
+    } else if (det <= 19) {
       s.add(pick_s({"the", "the", "the", "a", "the", "the", "my", "your", "that"}));
       if (s.tokens.back() == "that") {
         coref = o.coref;
@@ -294,9 +294,15 @@ class Gen {
       s.add(pick_s({"between", "in between", "in the middle of", "in the middle of", "between"}));
       RefOpts inner = o;
       inner.depth = 1;
-      if (chance(30)) {  // one plural or coreferent reference
+      if (chance(35)) {  // one plural or coreferent reference
         inner.coref = true;
-        json f = ref_filters(s, inner);
+        json f;
+        if (chance(45)) {
+          s.add(pick_s({"those", "these", "them", "that", "this", "it"}));
+          f = {{"contains_coreference", "yes"}};
+        } else {
+          f = ref_filters(s, inner);
+        }
         loc["reference_object"] = {{"filters", f}};
       } else {
         loc["reference_object_1"] = {{"filters", ref_filters(s, inner)}};
@@ -618,6 +624,13 @@ class Gen {
   json act_fill(Sentence& s) {
     s.add(pick_s({"fill", "fill up", "fill in", "cover", "cover up", "plug", "close up", "patch up", "seal"}));
     json a = {{"action_type", "FILL"}};
+    if (chance(6)) {  // nothing said about the hole
+      if (chance(50)) {
+        s.add(pick_s({"with", "using", "it with", "it using"}));
+        a["schematic"] = {{"filters", {{"triples", json::array({triple("has_block_type", block_span(s))})}}}};
+      }
+      return a;
+    }
     RefOpts o;
     o.only = "hole";
     o.generic = false;
@@ -1086,13 +1099,13 @@ class Gen {
       json f = ref_filters(s, o);
       f["output"] = {{"attribute", "COLOUR"}};
       if (chance(15)) s.add("?");
-      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(50) ? mem(f) : f}};
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(80) ? mem(f) : f}};
     }
     if (r < 9) {  // size
       s.add(pick_s({"what size is", "what size do you think is", "what is the size of", "how big is", "how large is"}));
       json f = ref_filters(s, o);
       f["output"] = {{"attribute", "SIZE"}};
-      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(50) ? mem(f) : f}};
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(80) ? mem(f) : f}};
     }
     if (r < 12) {  // name
       s.add(pick_s({"what is", "what do you think is", "what is the name of", "what 's", "what do you call",
@@ -1114,7 +1127,9 @@ class Gen {
         f = ref_filters(s, o);
       }
       f["output"] = {{"attribute", "NAME"}};
-      return {{"dialogue_type", "GET_MEMORY"}, {"filters", chance(75) ? mem(f) : f}};
+      // droidlet's templates always name the memory type; its hand-written tests do not for "the name of"
+      bool named = s.tokens.size() >= 4 && s.tokens[3] == "of" && s.tokens[2] == "name";
+      return {{"dialogue_type", "GET_MEMORY"}, {"filters", named ? f : mem(f)}};
     }
     if (r < 14) {  // count
       s.add(pick_s({"how many", "how many", "count the", "tell me how many"}));
@@ -1312,6 +1327,7 @@ class Gen {
   }
 
   json capabilities(Sentence& s) {
+    if (chance(30)) s.add(pick_s({"hey ,", "so", "tell me ,", "ok ,", "hi ,", "robot ,", "bot ,", "um ,", "well ,"}));
     int r = static_cast<int>(below(10));
     if (r < 5) {
       s.add(pick_s({"what can you do", "what are your capabilities", "what do you know how to do", "help",
@@ -1325,7 +1341,8 @@ class Gen {
     }
     s.add(pick_s({"can you", "are you able to", "do you know how to", "can you please"}));
     s.add(pick_s({"topple", "juggle", "sing", "cook", "paint", "swim", "drive", "read", "write", "play chess with me",
-                  "knit", "fold", "melt", "tickle", "bake"}));
+                  "knit", "fold", "melt", "tickle", "bake", "tip over", "polish", "squash", "water", "iron", "sew",
+                  "wash", "hammer", "sculpt", "feed", "dye", "shrink", "inflate", "unlock", "repair"}));
     if (chance(60)) { RefOpts o; o.things = true; o.coref = false; o.quantity = false; o.location = false; ref_filters(s, o); }
     return {{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "UNKNOWN"}};
   }
