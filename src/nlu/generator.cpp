@@ -152,6 +152,7 @@ class Gen {
     int depth = 0;
     std::string only;       // "hole" → hole names only, "mob" → mobs only
     int loc_pct = 22;       // how often a located selector follows
+    int generic_pct = 12;   // how often a bare "thing"/"shape" heads a reference without attributes
   };
 
   std::string ref_name(const RefOpts& o) {
@@ -224,7 +225,7 @@ class Gen {
     if (chance(30)) { triples.push_back(triple("has_size", size_span(s))); has_attr = true; }
     if (chance(28)) { triples.push_back(triple("has_colour", s.add(pick(kColours)))); has_attr = true; }
     if (chance(6)) { triples.push_back(triple("has_tag", s.add(pick(kTags)))); has_attr = true; }
-    bool generic = o.generic && o.only.empty() && (chance(has_attr ? 40 : 8) || (coref && chance(25)));
+    bool generic = o.generic && o.only.empty() && (chance(has_attr ? 40 : o.generic_pct) || (coref && chance(25)));
     if (generic) {
       std::string g = pick_s({"thing", "object", "structure", "shape", "one", "block", "item"});
       if (g == "one" && !has_attr) g = "thing";
@@ -286,7 +287,7 @@ class Gen {
   // "[N steps] [a bit] to the left of X", "between X and Y", ...
   json location_rel(Sentence& s, const RefOpts& o, bool allow_specials) {
     json loc = json::object();
-    if (chance(12)) {  // BETWEEN
+    if (chance(between_pct_)) {  // BETWEEN
       if (chance(12)) {
         loc["steps"] = s.add(small_number());
         s.add(pick_s({"steps", "blocks"}));
@@ -698,9 +699,17 @@ class Gen {
     int r = static_cast<int>(below(20));
     if (r <= 2) {  // follow
       s.add(pick_s({"follow", "keep following", "come with", "follow behind", "walk with", "keep walking with",
-                    "stay with", "tail", "go after", "chase"}));
+                    "stay with", "tail", "go after", "chase", "catch", "track", "keep up with"}));
       json ref;
-      if (chance(35)) { s.add("me"); ref = special("SPEAKER"); }
+      if (chance(30)) { s.add("me"); ref = special("SPEAKER"); }
+      else if (chance(30)) {  // "follow this cow": droidlet names the gaze next to the filters
+        s.add(pick_s({"this", "that"}));
+        json triples = json::array();
+        if (chance(25)) triples.push_back(triple("has_size", size_span(s)));
+        if (chance(25)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+        triples.push_back(triple("has_name", s.add(pick(kMobs).first)));
+        ref = {{"filters", {{"triples", triples}}}, {"special_reference", fixed("SPEAKER_LOOK")}};
+      }
       else { RefOpts o; o.things = true; ref = reference(s, o); }
       json a = {{"action_type", "MOVE"}, {"location", {{"reference_object", ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
       if (chance(20)) time_condition(s, a);
@@ -746,7 +755,9 @@ class Gen {
     }
     s.add(pick_s({"go", "move", "walk", "head", "come", "run", "get", "travel", "navigate", "go over", "keep walking",
                   "keep moving", "climb", "jump", "step", "stand", "go stand", "get down", "come down", "go and stand"}));
+    between_pct_ = 25;
     json a = {{"action_type", "MOVE"}, {"location", location(s, true)}};
+    between_pct_ = 12;
     stop_or_count(s, a, removal);
     return a;
   }
@@ -1075,12 +1086,14 @@ class Gen {
     RefOpts o;
     o.quantity = false;
     o.loc_pct = 40;
+    o.generic_pct = 35;
     o.things = chance(30);
     int r = static_cast<int>(below(24));
     auto mem = [](json f) { f["memory_type"] = "REFERENCE_OBJECT"; return f; };
     if (r < 4) {  // "is the X [loc] ADJ", "is that a NAME"
       s.add("is");
       RefOpts q = o;
+      q.loc_pct = 50;
       q.generic = true;
       json f = ref_filters(s, q);
       int w = static_cast<int>(below(3));
@@ -1292,6 +1305,8 @@ class Gen {
       RefOpts o;
       o.quantity = false;
       o.coref = false;
+      o.loc_pct = 45;
+      o.generic_pct = 35;
       f = ref_filters(s, o);
       s.add(pick_s({"is", "is", "looks", "seems"}));
       value = tag_value(s, s.tokens.back() == "is");
@@ -1299,6 +1314,7 @@ class Gen {
       s.add(pick_s({"tag", "label", "name", "call", "mark", "tag", "label"}));
       RefOpts o;
       o.loc_pct = 45;
+      o.generic_pct = 35;
       f = ref_filters(s, o);
       s.add(pick_s({"as", "with", "as", "as being"}));
       value = tag_value(s, false);
@@ -1500,7 +1516,8 @@ class Gen {
 
  private:
   std::mt19937_64& rng_;
-  bool suppress_tail_ = false;  // a span covering the whole sentence must stay the whole sentence
+  bool suppress_tail_ = false;
+  int between_pct_ = 12;  // moves go "between" things more often than builds  // a span covering the whole sentence must stay the whole sentence
 };
 
 struct Family {
