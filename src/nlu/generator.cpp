@@ -219,6 +219,7 @@ class Gen {
         coref = o.coref;
         if (!o.coref) s.tokens.back() = "the";
       }
+      if (s.tokens.back() == "the" && chance(4)) s.add("the");  // droidlet's data has this slip too
     }  // else: no determiner ("go to wither skeleton")
     if (coref) f["contains_coreference"] = "yes";
     bool has_attr = false;

@@ -26,11 +26,12 @@ class TemplateGenerator {
  public:
   /// Starts the pseudo-random sequence at `seed`.
   explicit TemplateGenerator(std::uint64_t seed);
-  /// The next pair, cycling through every template family so small n covers all of them.
+  /// The next pair. Families are visited round-robin by weight (commands droidlet's data has
+  /// most of come more often); the first round visits every family once, so small n covers all.
   GeneratedExample next();
   /// `n` pairs.
   std::vector<GeneratedExample> generate(std::size_t n);
-  /// Every template family name, in the order next() visits them.
+  /// Every template family name (the `kind` of an example), in the order of the first round.
   static const std::vector<std::string>& kinds();
 
  private:
