@@ -67,6 +67,18 @@ set_target_properties(droidlet PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION $
 droidlet_set_warnings(droidlet)
 droidlet_precompile(droidlet)
 
+# The learned parser's committed model is embedded in the library (src/nlu/learned_model.cpp), so
+# a fresh clone and an install tree need no file next to them; `droidlet nlu train` rewrites it.
+set(DROIDLET_NLU_MODEL ${PROJECT_SOURCE_DIR}/src/nlu/models/learned_parser.bin)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/nlu/learned_model.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+if(EXISTS ${DROIDLET_NLU_MODEL})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DROIDLET_NLU_MODEL})
+  file(SHA256 ${DROIDLET_NLU_MODEL} DROIDLET_NLU_MODEL_SHA256)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/nlu/learned_model.cpp PROPERTIES
+    COMPILE_DEFINITIONS "DROIDLET_NLU_MODEL_FILE=\"${DROIDLET_NLU_MODEL}\";DROIDLET_NLU_MODEL_SHA256=\"${DROIDLET_NLU_MODEL_SHA256}\""
+    OBJECT_DEPENDS ${DROIDLET_NLU_MODEL})
+endif()
+
 # The installed test kit: fakes and contract checks for users' own tests.
 file(GLOB_RECURSE DROIDLET_TESTING_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/testing/*.cpp)
 add_library(droidlet_testing ${DROIDLET_TESTING_SOURCES})

@@ -19,7 +19,7 @@ const std::vector<Command>& commands() {
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
       {"run", "run a scenario file and print its report", cmd_run},
       {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
-      {"nlu", "language tools: nlu generate --n N --seed S", cmd_nlu},
+      {"nlu", "language tools: nlu generate --n N --seed S, nlu train [--n N] [--seed S] [--epochs E] [--out FILE]", cmd_nlu},
       {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
   };
   return kCommands;

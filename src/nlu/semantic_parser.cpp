@@ -10,6 +10,7 @@
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"
+#include "droidlet/nlu/learned_parser.hpp"
 #include "nlu/grammar.hpp"
 #include "nlu/text.hpp"
 
@@ -254,18 +255,52 @@ class GrammarComponent final : public SemanticParser {
   }
 };
 
-/// Table (when configured) → grammar parser → structural check → NOOP.
+// The learned parser of a config: the file `model` names, else the library's embedded model.
+std::unique_ptr<LearnedParser> load_learned(const ComponentArgs& args, const std::string& model) {
+  if (!model.empty()) return LearnedParser::from_file(resolve(args, model));
+  return LearnedParser::embedded();
+}
+
+/// The learned parser as a component.
+class LearnedComponent final : public SemanticParser {
+ public:
+  struct Config {
+    std::string model;  ///< optional model file (relative to the agent's base directory); default: embedded
+    void load(ConfigReader& r) {
+      r.get("model", model);
+      r.finish();
+    }
+  };
+  LearnedComponent(const ComponentArgs& args, Config c) : learned_(load_learned(args, c.model)) {}
+
+ protected:
+  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
+    return learned_->parse(text, history);
+  }
+
+ private:
+  std::unique_ptr<LearnedParser> learned_;
+};
+
+/// Table (when configured) → learned parser, or the grammar parser where the learned one is not
+/// confident (threshold tuned on generated held-out data at training time) → check → NOOP.
 class DefaultParser final : public SemanticParser {
  public:
   struct Config {
     std::string ground_truth;  ///< optional `utterance|json` table checked first
+    std::string model;         ///< optional learned-parser model file; default: the embedded one
+    bool learned = true;       ///< false: the grammar parser alone (as before the learned parser)
     void load(ConfigReader& r) {
       r.get("ground_truth", ground_truth);
+      r.get("model", model);
+      r.get("learned", learned);
       r.finish();
     }
   };
   DefaultParser(const ComponentArgs& args, Config c) {
     if (!c.ground_truth.empty()) table_ = load_table(resolve(args, c.ground_truth));
+    // Without a model (a build before the first `nlu train`) the default is the grammar alone.
+    if (c.learned && (!c.model.empty() || LearnedParser::has_embedded_model())) learned_ = load_learned(args, c.model);
   }
 
  protected:
@@ -274,12 +309,17 @@ class DefaultParser final : public SemanticParser {
       auto it = table_.find(table_key(text));
       if (it != table_.end()) return it->second;
     }
+    if (learned_) {
+      ScoredParse p = learned_->parse_scored(text, history);
+      if (p.valid && p.confidence >= learned_->confidence_threshold()) return p.logical_form;
+    }
     json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
     return check_logical_form(lf).empty() ? lf : noop();
   }
 
  private:
   std::unordered_map<std::string, json> table_;
+  std::unique_ptr<LearnedParser> learned_;
 };
 
 }  // namespace
@@ -289,8 +329,12 @@ void register_components(ComponentRegistry& registry) {
   r.add<GroundTruthParser>("nlu/ground_truth", "exact match of pre-processed chat against a table of utterance|json lines",
                            {"table"});
   r.add<GrammarComponent>("nlu/grammar", "rule parser for the commands the agents need", {"heuristic"});
-  r.add<DefaultParser>("nlu/default", "ground-truth table, then the rule parser, checked; NOOP otherwise",
-                       {"heuristic"});
+  r.add<LearnedComponent>("nlu/learned", "transition decoder over the linearised tree, trained on the generator",
+                          {"learned"});
+  r.add<DefaultParser>("nlu/default",
+                       "ground-truth table, then the learned parser (the rule parser where it is more confident), "
+                       "checked; NOOP otherwise",
+                       {"heuristic", "learned"});
 }
 
 }  // namespace droidlet::nlu

@@ -53,7 +53,7 @@ std::string check_logical_form(const nlohmann::json& lf);
 /// The rule parser used by "nlu/grammar" (exposed so tools and tests can use it without a registry).
 std::unique_ptr<SemanticParser> make_grammar_parser();
 
-/// Registers "nlu/ground_truth", "nlu/grammar" and "nlu/default".
+/// Registers "nlu/ground_truth", "nlu/grammar", "nlu/learned" and "nlu/default".
 void register_components(ComponentRegistry& registry);
 
 }  // namespace droidlet::nlu

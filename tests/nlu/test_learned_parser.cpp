@@ -1,0 +1,135 @@
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "droidlet/core/component.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/nlu/generator.hpp"
+#include "droidlet/nlu/learned_parser.hpp"
+
+using namespace droidlet;
+using nlohmann::json;
+
+namespace {
+
+// A small model trained once for the whole file: seconds, not minutes.
+nlu::LearnedTrainOptions tiny_options() {
+  nlu::LearnedTrainOptions o;
+  o.n = 3000;
+  o.held_out = 400;
+  o.seed = 7;
+  o.epochs = 4;
+  o.hash_bits = 18;
+  return o;
+}
+
+const std::vector<std::uint8_t>& tiny_model(nlu::LearnedTrainReport* report = nullptr) {
+  static nlu::LearnedTrainReport r;
+  static const std::vector<std::uint8_t> bytes = nlu::train_learned_model(tiny_options(), &r);
+  if (report) *report = r;
+  return bytes;
+}
+
+bool same(const json& pred, const nlu::GeneratedExample& e) {
+  std::vector<std::string> turns = e.history;
+  turns.push_back(e.utterance);
+  return nlu::scoring_key(nlu::to_text_form(pred, turns)) == nlu::scoring_key(nlu::to_text_form(e.logical_form, turns));
+}
+
+}  // namespace
+
+TEST_CASE("a small learned model parses held-out generated commands of every family", "[nlu][learned]") {
+  nlu::LearnedTrainReport report;
+  const auto& bytes = tiny_model(&report);
+  CHECK(report.train_examples == 3000);
+  CHECK(report.held_out_examples == 400);
+  CHECK(report.model_bytes == bytes.size());
+  CHECK(report.held_out_exact > 0.8);
+  nlu::LearnedParser parser(bytes);
+  // held-out pairs from a seed the training never saw, scored per template family
+  nlu::TemplateGenerator gen(424242);
+  std::map<std::string, std::pair<int, int>> by_kind;  // kind → (right, total)
+  for (const auto& e : gen.generate(20 * nlu::TemplateGenerator::kinds().size())) {
+    auto& [right, total] = by_kind[e.kind];
+    ++total;
+    right += same(parser.parse(e.utterance, e.history), e);
+  }
+  REQUIRE(by_kind.size() == nlu::TemplateGenerator::kinds().size());
+  for (const auto& [kind, rt] : by_kind) {
+    INFO(kind << ": " << rt.first << " of " << rt.second);
+    CHECK(rt.first * 2 >= rt.second);
+  }
+}
+
+TEST_CASE("the learned parser writes spans into the chat and values the DSL accepts", "[nlu][learned]") {
+  nlu::LearnedParser parser(tiny_model());
+  nlu::TemplateGenerator gen(99);
+  for (const auto& e : gen.generate(60)) {
+    auto p = parser.parse_scored(e.utterance, e.history);
+    INFO(e.utterance);
+    CHECK(p.valid);
+    CHECK(nlu::check_logical_form(p.logical_form).empty());
+  }
+}
+
+TEST_CASE("training is reproducible from the seed", "[nlu][learned]") {
+  auto o = tiny_options();
+  o.n = 400;
+  o.held_out = 20;
+  o.epochs = 2;
+  o.hash_bits = 16;
+  auto a = nlu::train_learned_model(o);
+  auto b = nlu::train_learned_model(o);
+  CHECK(a == b);
+  o.seed = 8;
+  auto c = nlu::train_learned_model(o);
+  CHECK(a != c);
+}
+
+TEST_CASE("a corrupt or missing model file is a clear error", "[nlu][learned]") {
+  auto bytes = tiny_model();
+  auto dir = std::filesystem::temp_directory_path() / "droidlet_learned_parser_test";
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::vector<std::uint8_t>& b) {
+    std::ofstream out(dir / name, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+    return dir / name;
+  };
+  CHECK(nlu::LearnedParser::from_file(write("good.bin", bytes))->parse("build a cube")["dialogue_type"] ==
+        "HUMAN_GIVE_COMMAND");
+  auto flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;
+  REQUIRE_THROWS_AS(nlu::LearnedParser::from_file(write("flipped.bin", flipped)), ParseError);
+  REQUIRE_THROWS_WITH(nlu::LearnedParser::from_file(write("flipped.bin", flipped)), Catch::Contains("checksum mismatch"));
+  auto cut = std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 3));
+  REQUIRE_THROWS_WITH(nlu::LearnedParser::from_file(write("cut.bin", cut)), Catch::Contains("cut.bin"));
+  REQUIRE_THROWS_WITH(nlu::LearnedParser(std::vector<std::uint8_t>{'h', 'e', 'l', 'l', 'o'}),
+                      Catch::Contains("not a model file"));
+  REQUIRE_THROWS_AS(nlu::LearnedParser::from_file(dir / "missing.bin"), NotFoundError);
+  // the registry names the config path of a bad model
+  auto reg = ComponentRegistry::with_builtins();
+  ComponentArgs args;
+  args.base_dir = dir;
+  auto p = reg.of<nlu::SemanticParser>().create("nlu/learned", args, json{{"model", "good.bin"}}, "parser");
+  CHECK(p->parse("destroy the red house")["action_sequence"][0]["action_type"] == "DESTROY");
+  REQUIRE_THROWS(reg.of<nlu::SemanticParser>().create("nlu/learned", args, json{{"model", "cut.bin"}}, "parser"));
+  auto d = reg.of<nlu::SemanticParser>().create("nlu/default", args, json{{"model", "good.bin"}}, "parser");
+  CHECK(d->parse("destroy the red house")["action_sequence"][0]["action_type"] == "DESTROY");
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("texts with nothing to parse are NOOP and never throw", "[nlu][learned]") {
+  nlu::LearnedParser parser(tiny_model());
+  for (const std::string& text : {std::string(""), std::string("   "), std::string("?!?"), std::string("\xff\xfe\x80"),
+                                 std::string(". , ; :")}) {
+    CHECK(parser.parse(text) == nlu::noop());
+  }
+  std::string long_text;
+  for (int i = 0; i < 400; ++i) long_text += "build a cube and ";
+  CHECK_NOTHROW(parser.parse(long_text));
+  CHECK(nlu::check_logical_form(parser.parse(long_text)).empty());
+  CHECK_NOTHROW(parser.parse("to the left of", {"", "\x01\x02"}));
+}
