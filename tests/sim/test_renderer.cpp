@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <random>
 
 #include "droidlet/geometry/mesh.hpp"
 #include "droidlet/sim/renderer.hpp"
@@ -11,6 +13,61 @@ using droidlet::geometry::CameraModel;
 
 namespace {
 std::filesystem::path data_dir() { return std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data"; }
+
+// Pixels where two images differ in any byte.
+int differing_pixels(const droidlet::Image& a, const droidlet::Image& b) {
+  REQUIRE(a.width == b.width);
+  REQUIRE(a.height == b.height);
+  REQUIRE(a.stride() == b.stride());
+  const std::size_t px = a.stride() / static_cast<std::size_t>(a.width);
+  int n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      n += std::memcmp(a.row<std::uint8_t>(y) + px * static_cast<std::size_t>(x),
+                       b.row<std::uint8_t>(y) + px * static_cast<std::size_t>(x), px) != 0;
+  return n;
+}
+
+// A cluttered random room: walls and furniture, small and thin objects (some right next to the
+// camera), people (one sometimes standing where the camera is), a random camera pose.
+RobotWorld random_room(std::mt19937& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto in = [&](double a, double b) { return a + (b - a) * U(rng); };
+  RobotWorld w;
+  w.set_bounds({-6, -6}, {6, 6});
+  RobotAgent a;
+  a.base = {in(-3, 3), in(-3, 3), in(-3.2, 3.2)};
+  a.pan = in(-1.5, 1.5);
+  a.tilt = in(-1.0, 1.0);
+  w.set_agent(a);
+  w.add_obstacle({-6, 5.8}, {6, 6}, 1.2);
+  w.add_obstacle({-6, -6}, {-5.8, 6}, in(0.5, 2.5));
+  const int furniture = 2 + static_cast<int>(U(rng) * 4);
+  for (int i = 0; i < furniture; ++i) {
+    const double x = in(-5, 4), z = in(-5, 4);
+    w.add_obstacle({x, z}, {x + in(0.02, 1.5), z + in(0.02, 1.5)}, in(0.1, 2.0));
+  }
+  const int objects = 3 + static_cast<int>(U(rng) * 5);
+  const char* colours[] = {"red", "blue", "yellow", "green", "white", "orange", "purple", "unknown"};
+  for (int i = 0; i < objects; ++i) {
+    RobotObject o;
+    o.name = "thing" + std::to_string(i);
+    if (i == 0) {  // right in front of the camera, close enough to cross the near plane
+      const double r = in(0.05, 0.3), yaw = a.base.yaw + a.pan + in(-0.4, 0.4);
+      o.at = {a.base.x + r * std::sin(yaw), in(0.0, 0.5), a.base.z + r * std::cos(yaw)};
+    } else {
+      o.at = {in(-5, 5), in(0.0, 0.8), in(-5, 5)};
+    }
+    o.size = {in(0.005, 0.6), in(0.005, 0.8), in(0.005, 0.6)};
+    o.colour = colours[i % 8];
+    w.add_object(o);
+  }
+  RobotHuman h;
+  h.name = "here";  // half the time the camera is inside this person's box: never drawn
+  h.at = U(rng) < 0.5 ? Eigen::Vector3d(a.base.x, 0, a.base.z) : Eigen::Vector3d(in(-5, 5), 0, in(-5, 5));
+  w.add_human(h);
+  return w;
+}
 }  // namespace
 
 TEST_CASE("renderer: depth of a box face matches the analytic depth") {
@@ -109,4 +166,35 @@ TEST_CASE("renderer: the apartment scene loads from OBJ and glTF, renders and bl
     CHECK(w.blocker_at(2.0, 2.8) == "a wall of the scene");
   }
   CHECK_THROWS_WITH(droidlet::geometry::load_mesh(data_dir() / "missing.obj"), Catch::StartsWith("scene mesh not found"));
+}
+
+TEST_CASE("renderer: the culled fast path is bit for bit the brute-force reference on random rooms") {
+  std::mt19937 rng(20261217);
+  int seen_boxes = 0;
+  for (int scene = 0; scene < 24; ++scene) {
+    INFO("scene " << scene);
+    RobotWorld w = random_room(rng);
+    for (int threads : {1, 3}) {
+      INFO("threads " << threads);
+      Renderer r(RenderOptions{160, 120, 1.2, threads, 20});
+      const CameraModel cam = r.agent_camera(w);
+      const auto fast = r.render(w, cam);
+      const auto ref = r.render_naive(w, cam);
+      CHECK(differing_pixels(fast.depth, ref.depth) == 0);
+      CHECK(differing_pixels(fast.segmentation, ref.segmentation) == 0);
+      CHECK(differing_pixels(fast.rgb, ref.rgb) == 0);
+      for (int y = 0; y < 120; y += 3)
+        for (int x = 0; x < 160; x += 3) seen_boxes += fast.segmentation.at<std::int32_t>(x, y) != 0;
+    }
+  }
+  CHECK(seen_boxes > 1000);  // the rooms are not empty views of the floor
+  // Full size, once: the outlines' pixel margins are the same at any resolution.
+  RobotWorld w = random_room(rng);
+  Renderer r(RenderOptions{640, 480, 1.2, 2, 20});
+  const CameraModel cam = r.agent_camera(w);
+  const auto fast = r.render(w, cam);
+  const auto ref = r.render_naive(w, cam);
+  CHECK(differing_pixels(fast.depth, ref.depth) == 0);
+  CHECK(differing_pixels(fast.segmentation, ref.segmentation) == 0);
+  CHECK(differing_pixels(fast.rgb, ref.rgb) == 0);
 }

@@ -1,8 +1,9 @@
 #pragma once
 /// @file Renders what the agent's camera sees in a RobotWorld: RGB, metric depth and an
 /// instance-segmentation channel (as Habitat's semantic sensor). Floor and boxes are ray cast
-/// (boxes only inside their projected screen rectangle); scene meshes are rasterised into the
-/// same depth buffer; rows are split across threads.
+/// (each box only on the pixels its projected outline covers, so the image is exactly the
+/// brute-force one); scene meshes are rasterised into the same depth buffer; threads share the
+/// rows in interleaved blocks.
 
 #include <Eigen/Core>
 
@@ -46,7 +47,9 @@ class Renderer {
   /// Renders from any camera (its intrinsics must match the options' size).
   RgbdFrame render(const RobotWorld& world, const geometry::CameraModel& camera);
   /// The same image by brute force (every primitive and triangle for every pixel, one thread):
-  /// the baseline of `droidlet bench render`, and a cross-check in tests.
+  /// the baseline of `droidlet bench render`, and the reference of tests. Without a scene mesh
+  /// it is bit for bit what render() gives; scene triangles are ray cast here and rasterised
+  /// there, so pixels on triangle edges may differ.
   RgbdFrame render_naive(const RobotWorld& world, const geometry::CameraModel& camera);
 
  private:
