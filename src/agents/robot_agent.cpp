@@ -48,8 +48,9 @@ class GroundTruthPerception : public perception::PerceptionModule {
       : PerceptionModule("ground_truth_perception"), world_(std::move(world)) {}
 
  protected:
-  perception::PerceptionOutput on_perceive(const perception::PerceptionContext&) override {
+  perception::PerceptionOutput on_perceive(const perception::PerceptionContext& ctx) override {
     perception::PerceptionOutput out;
+    out.self = ctx.observation.self;  // proprioception: without it "forward" starts from the origin
     for (const auto& o : world_->objects()) {
       perception::ObjectPercept p;
       p.label = o.name;
@@ -328,10 +329,15 @@ Eigen::Vector3d approach(const Eigen::Vector3d& from, const Eigen::Vector3d& tar
   return p;
 }
 
-std::shared_ptr<task::Task> move_task(const Eigen::Vector3d& p) {
+// A move to a point. `near`: the point is where to stand next to something (an object, a
+// person), so a free spot close to it will do; otherwise a point the robot cannot stand on is a
+// failure the robot reports (after getting as close as the map allows).
+std::shared_ptr<task::Task> move_task(const Eigen::Vector3d& p, bool near = false) {
   Pose2 goal{p.x(), p.z(), kNaN};
-  return body_task("move", [goal](lowlevel::LowLevelMover& m) {
+  return body_task("move", [goal, near](lowlevel::LowLevelMover& m) {
     if (!m.base()) return lowlevel::MoveHandle{};
+    if (near)
+      if (auto* sim = dynamic_cast<lowlevel::RobotSimMover*>(&m)) return sim->move_near(goal);
     return m.base()->move_absolute(goal);
   });
 }
@@ -349,7 +355,12 @@ task::StepStatus BodyCommandTask::on_step(AgentContext& ctx) {
   }
   auto s = ctx.mover().poll(pending_);
   if (!s.done()) return task::StepStatus::kRunning;
-  if (s.status != lowlevel::CommandStatus::kSucceeded) return fail(s.message.empty() ? "the command failed" : s.message);
+  if (s.status != lowlevel::CommandStatus::kSucceeded) {
+    const std::string why = s.message.empty() ? "the command failed" : s.message;
+    // A move that cannot be done says why, so "go into the wall" is not a silent no.
+    if (name() == "move" && s.status == lowlevel::CommandStatus::kFailed) ctx.say("I could not finish moving: " + why);
+    return fail(why);
+  }
   return task::StepStatus::kFinished;
 }
 
@@ -368,7 +379,7 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
   h.metres_per_unit = 1.0;
   h.move_to = [](InterpretContext& ic, const Eigen::Vector3d& target, bool near) {
     Eigen::Vector3d p = near ? approach(ic.agent_position(), target, 0.8) : Eigen::Vector3d(target.x(), 0, target.z());
-    return move_task(p);
+    return move_task(p, near);
   };
   h.turn = [](InterpretContext&, double dyaw) {
     return body_task("turn", [dyaw](lowlevel::LowLevelMover& m) { return m.base() ? m.base()->turn(dyaw) : lowlevel::MoveHandle{}; });
@@ -419,7 +430,7 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
     if (!p) return p.error();
     Eigen::Vector3d where = *p;
     HandlerResult r;
-    r.tasks.push_back(move_task(approach(ic.agent_position(), where, 0.4)));
+    r.tasks.push_back(move_task(approach(ic.agent_position(), where, 0.4), true));
     r.tasks.push_back(body_task("get", [where](lowlevel::LowLevelMover& m) { return m.arm() ? m.arm()->grasp(where) : lowlevel::MoveHandle{}; }));
     if (a.contains("receiver")) {
       const json& rc = a["receiver"];
@@ -431,7 +442,7 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
         to = ic.position_of(who->front());
       }
       if (!to) return to.error();
-      r.tasks.push_back(move_task(approach(where, *to, 0.8)));
+      r.tasks.push_back(move_task(approach(where, *to, 0.8), true));
       r.tasks.push_back(body_task("drop", [](lowlevel::LowLevelMover& m) { return m.arm() ? m.arm()->drop() : lowlevel::MoveHandle{}; }));
     }
     r.tasks = {std::make_shared<task::Sequence>(r.tasks, "get")};

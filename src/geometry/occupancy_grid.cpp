@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <queue>
 
 #include <fmt/format.h>
@@ -208,9 +209,27 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
       }
     }
   }
+  std::optional<Eigen::Vector2d> approach_point;
   if (reached < 0 && goal_tolerance > 0) {
-    // The exact goal is blocked or cut off, so the search reached every reachable cell: take
-    // the reachable cell nearest to the goal within the tolerance.
+    // The exact goal is blocked or cut off, so the search reached every reachable cell. First
+    // choice: the point nearest the goal on the straight line back towards the start ("up to
+    // the wall", keeping the heading); the robot's disc must fit there, not just the cell.
+    const Eigen::Vector2d back = start - goal;
+    const double len = back.norm();
+    if (len > 1e-9)
+      for (double t = 0; t <= std::min(goal_tolerance, len); t += 0.25 * config_.resolution) {
+        const Eigen::Vector2d p = goal + back * (t / len);
+        int x, z;
+        if (!cell_of(p.x(), p.y(), x, z)) continue;
+        const int i = index(x, z);
+        if (blocked[i] || g[i] >= 1e17 || !traversable(p.x(), p.y())) continue;
+        reached = i;
+        approach_point = p;
+        break;
+      }
+  }
+  if (reached < 0 && goal_tolerance > 0) {
+    // Otherwise the reachable cell nearest to the goal within the tolerance.
     double best = goal_tolerance;
     for (int i = 0; i < static_cast<int>(cells_.size()); ++i) {
       if (g[i] >= 1e17) continue;
@@ -225,7 +244,7 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
   if (reached < 0)
     return fail(ErrorCode::kOutOfReach,
                 goal_free ? fmt::format("no path to ({:.2f}, {:.2f}): it is walled off", goal.x(), goal.y())
-                          : fmt::format("({:.2f}, {:.2f}) is blocked by an obstacle and nothing within {:.1f} m "
+                          : fmt::format("({:.2f}, {:.2f}) is blocked by an obstacle and nothing within {:.2f} m "
                                         "of it can be reached", goal.x(), goal.y(), goal_tolerance));
   std::vector<int> cells;
   for (int i = reached; i != s && i >= 0; i = parent[i]) cells.push_back(i);
@@ -245,7 +264,9 @@ Result<std::vector<Eigen::Vector2d>> OccupancyGrid::plan(const Eigen::Vector2d& 
   };
   std::vector<Eigen::Vector2d> out;
   Eigen::Vector2d last = start;
-  const Eigen::Vector2d final_point = reached == index(gx, gz) ? goal : centre_of(reached % width_, reached / width_);
+  const Eigen::Vector2d final_point = reached == index(gx, gz) ? goal
+                                     : approach_point          ? *approach_point
+                                                               : centre_of(reached % width_, reached / width_);
   std::vector<Eigen::Vector2d> pts;
   for (std::size_t k = 0; k + 1 < cells.size(); ++k) pts.push_back(centre_of(cells[k] % width_, cells[k] / width_));
   pts.push_back(final_point);

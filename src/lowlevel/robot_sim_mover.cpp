@@ -86,6 +86,9 @@ struct RobotSimMover::Command {
   int steps = 0;
   double spin_left = 0;  // explore: radians still to turn while looking around
   bool have_goal = false;
+  double tolerance = 0;   // absolute: how far from a blocked target the path may end
+  bool strict = false;    // absolute: ending short of the target is a failure (not move_near)
+  std::string short_of;   // the failure message when the planned path ends short of the target
 };
 
 void RobotSimMover::Config::load(ConfigReader& r) {
@@ -154,6 +157,21 @@ MoveHandle RobotSimMover::move_absolute(const Pose2& target) {
   c->kind = Kind::kAbsolute;
   c->target = target;
   c->have_goal = true;
+  c->strict = true;
+  // The footprint's own size plus one cell of rasterisation: a target closer than that to free
+  // space was meant as "up to the wall"; a deeper one is a mistake to report, not to drive to.
+  c->tolerance = sim::kBaseRadius + config_.map_resolution;
+  const MoveHandle h = issue(std::move(c), kBase);
+  replan(*slots_[kBase]);
+  return h;
+}
+
+MoveHandle RobotSimMover::move_near(const Pose2& target, double within) {
+  auto c = std::make_unique<Command>();
+  c->kind = Kind::kAbsolute;
+  c->target = target;
+  c->have_goal = true;
+  c->tolerance = within < 0 ? config_.goal_tolerance : within;
   const MoveHandle h = issue(std::move(c), kBase);
   replan(*slots_[kBase]);
   return h;
@@ -168,12 +186,22 @@ MoveHandle RobotSimMover::explore() {
 
 bool RobotSimMover::replan(Command& c) {
   const Pose2 b = world_->agent().base;
-  auto path = planning_map().plan({b.x, b.z}, {c.target.x, c.target.z}, config_.goal_tolerance);
+  const Eigen::Vector2d goal(c.target.x, c.target.z);
+  auto path = planning_map().plan({b.x, b.z}, goal, c.tolerance);
   if (!path) {
     finish(c, CommandStatus::kFailed, "cannot get there: " + path.error().message);
     return false;
   }
   c.path = std::move(*path);
+  c.short_of.clear();
+  const Eigen::Vector2d end = c.path.empty() ? Eigen::Vector2d(b.x, b.z) : c.path.back();
+  // Within a cell the shortfall is the map's rounding, not the target's fault.
+  if (c.strict && (end - goal).norm() > config_.map_resolution + 1e-9) {
+    std::string what = world_->blocker_at(goal.x(), goal.y());
+    if (what.empty()) what = "something on my map";
+    c.short_of = fmt::format("stopped {:.2f} m short of ({:.2f}, {:.2f}): {} is in the way",
+                             (end - goal).norm(), goal.x(), goal.y(), what);
+  }
   return true;
 }
 
@@ -333,6 +361,10 @@ void RobotSimMover::step_base_command(Command& c) {
     return;
   }
   if (states_[c.id].status != CommandStatus::kRunning) return;
+  if (c.kind == Kind::kAbsolute && !c.short_of.empty()) {
+    finish(c, CommandStatus::kFailed, c.short_of);  // as close as it gets: say why not closer
+    return;
+  }
   if (std::isnan(c.target.yaw)) {
     finish(c, CommandStatus::kSucceeded);
     return;

@@ -116,3 +116,34 @@ TEST_CASE("occupancy_grid: frontiers lie between free and unknown space") {
   CHECK_FALSE(g.nearest_frontier({0, 0}));
   CHECK(g.explored_fraction() == Approx(1.0));
 }
+
+TEST_CASE("occupancy_grid: a goal in a wall ends on the near side within a small tolerance, or fails") {
+  // Two rooms as in the habitat apartment: a north wall at z = 2.9 and an inner wall at x = 0
+  // with a doorway at z in [0.5, 1.5]. The robot stands in the east room.
+  OccupancyGrid g = free_grid();
+  g.mark_rect({-5, 2.9}, {5, 3.0}, CellState::kObstacle);
+  g.mark_rect({-0.05, -5}, {0.05, 0.5}, CellState::kObstacle);
+  g.mark_rect({-0.05, 1.5}, {0.05, 2.9}, CellState::kObstacle);
+  const Eigen::Vector2d start(2, 0.8);
+  const double tolerance = 0.2 + 0.05;  // the robot radius and a cell
+  // 0.1 m inside the dilated wall: the path ends just in front of it, straight ahead.
+  auto up = g.plan(start, {2, 2.8}, tolerance);
+  REQUIRE(up.ok());
+  CHECK(up->size() == 1);
+  CHECK((up->back() - Eigen::Vector2d(2, 2.8)).norm() <= tolerance);
+  CHECK(up->back().y() <= 2.9 - 0.2);
+  CHECK(std::abs(up->back().x() - 2) <= 0.05);
+  CHECK(g.traversable(up->back().x(), up->back().y()));
+  // In the middle of the inner wall: the nearest free cells lie 0.3 m away on either side, and
+  // the one on the far side would be a drive through the doorway. Too far: a failure that says
+  // why, rather than a long trip to somewhere else.
+  auto in_wall = g.plan(start, {0, 2}, tolerance);
+  REQUIRE_FALSE(in_wall.ok());
+  CHECK(in_wall.error().code == droidlet::ErrorCode::kOutOfReach);
+  CHECK_THAT(in_wall.error().message, Catch::Contains("(0.00, 2.00) is blocked by an obstacle") &&
+                                          Catch::Contains("nothing within 0.25 m"));
+  // With the generous tolerance of "go next to it", the nearest reachable cell is used.
+  auto near = g.plan(start, {0, 2}, 1.0);
+  REQUIRE(near.ok());
+  CHECK((near->back() - Eigen::Vector2d(0, 2)).norm() <= 0.35);
+}

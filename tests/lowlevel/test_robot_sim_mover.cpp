@@ -200,8 +200,8 @@ TEST_CASE("robot_sim_mover: in the apartment scene the base plans through the do
   REQUIRE(m.poll(h).status == CommandStatus::kSucceeded);
   CHECK(crossed_at_door);
   CHECK(std::hypot(m.base_state().x + 2, m.base_state().z - 1) < 0.01);
-  // A goal inside the sofa ends next to it.
-  auto sofa = m.move_absolute({-2.5, -2.2, 0});
+  // "Go to the sofa" (a goal inside it, as near as possible) ends next to it.
+  auto sofa = m.move_near({-2.5, -2.2, 0});
   for (int i = 0; i < 400 && !m.poll(sofa).done(); ++i) {
     m.advance();
     w->step();
@@ -209,4 +209,32 @@ TEST_CASE("robot_sim_mover: in the apartment scene the base plans through the do
   INFO(m.poll(sofa).message);
   CHECK(m.poll(sofa).status == CommandStatus::kSucceeded);
   CHECK(std::hypot(m.base_state().x + 2.5, m.base_state().z + 2.2) < 1.5);
+}
+
+TEST_CASE("robot_sim_mover: move_absolute into a wall stops in front of it and fails saying why") {
+  const std::filesystem::path dir = std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data";
+  auto w = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(
+      nlohmann::json::parse(R"({"bounds": [[-4, -3], [4, 3]], "scene": "apartment.obj",
+                                "agent": {"at": [2, 0, 0.8]}})"),
+      "world", dir, true));
+  RobotSimMover m(w);
+  // 2 m ahead is z = 2.8, inside the north wall's footprint margin (the wall starts at 2.9).
+  auto h = m.move_absolute({2, 2.8, std::nan("")});
+  const int steps = run(m, h, 100);
+  REQUIRE(steps > 0);
+  CHECK(m.poll(h).status == CommandStatus::kFailed);
+  CHECK_THAT(m.poll(h).message, Catch::StartsWith("stopped 0.1") && Catch::Contains("short of (2.00, 2.80)") &&
+                                    Catch::Contains("a wall of the scene is in the way"));
+  CHECK(m.base_state().x == Approx(2).margin(0.05));
+  CHECK(m.base_state().z > 2.6);
+  CHECK(m.base_state().z <= 2.7 + 1e-9);
+  // Inside the inner wall (x = 0): nothing free within the radius and a cell, so it fails at
+  // once instead of driving through the doorway to the nearest free cell on the far side.
+  const auto before = m.base_state();
+  auto deep = m.move_absolute({0, 2, std::nan("")});
+  CHECK(m.poll(deep).status == CommandStatus::kFailed);
+  CHECK_THAT(m.poll(deep).message, Catch::StartsWith("cannot get there: (0.00, 2.00) is blocked by an obstacle"));
+  run(m, deep, 5);
+  CHECK(m.base_state().x == before.x);
+  CHECK(m.base_state().z == before.z);
 }

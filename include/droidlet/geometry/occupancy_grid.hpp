@@ -62,8 +62,9 @@ class OccupancyGrid {
   double explored_fraction() const;
 
   /// A* path (x, z waypoints, start excluded, goal included) on the dilated map. When the goal
-  /// itself is blocked, the nearest traversable cell within `goal_tolerance` metres is used.
-  /// kOutOfReach when no path exists.
+  /// itself is blocked or cut off, the path ends within `goal_tolerance` metres of it: at the
+  /// nearest point on the line back towards the start where the robot fits and that it can
+  /// reach, else at the nearest reachable cell. kOutOfReach when no path exists.
   Result<std::vector<Eigen::Vector2d>> plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal,
                                             double goal_tolerance = 0.0) const;
   /// The nearest reachable free cell next to an unknown cell (a frontier), or nullopt when

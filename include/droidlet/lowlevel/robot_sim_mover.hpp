@@ -35,7 +35,7 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
     int image_height = 480;       ///< camera image rows
     int explore_max_steps = 2000; ///< explore() fails after this many steps
     int max_replans = 20;         ///< a planned move fails after this many blocked replans
-    double goal_tolerance = 1.0;  ///< a blocked move_absolute goal may end this close to it
+    double goal_tolerance = 1.0;  ///< move_near()'s default: a blocked goal may end this close to it
     /// Reads the keys above.
     void load(ConfigReader& r);
   };
@@ -52,8 +52,15 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
 
   // BaseFacet
   /// Plans on the occupancy map (ground truth: the known world) and drives there; fails at once
-  /// with a message when the target is unreachable. A NaN yaw keeps the arrival heading.
+  /// with a message when the target is unreachable. A target the base cannot stand on (inside
+  /// or too close to an obstacle) is driven towards as far as the nearest free cell within the
+  /// base radius and a cell of it, and then the move fails saying what is in the way; farther
+  /// from free space it fails at once. A NaN yaw keeps the arrival heading.
   MoveHandle move_absolute(const Pose2& target) override;
+  /// Drives to a free spot as close as possible to `target` within `within` metres (negative:
+  /// the config's goal_tolerance) and succeeds there: "go to the table" gives the table's
+  /// position, and the robot stops next to it.
+  MoveHandle move_near(const Pose2& target, double within = -1);
   /// Straight-line relative move (no planning); fails when blocked.
   MoveHandle move_relative(double forward, double left, double dyaw) override;
   /// Turns in place.
