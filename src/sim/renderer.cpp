@@ -202,20 +202,41 @@ void rasterise(const std::vector<Tri>& tris, const geometry::CameraModel& cam, R
       const int y0 = std::max(0, static_cast<int>(std::floor(vmin)));
       const int y1 = std::min(H - 1, static_cast<int>(std::ceil(vmax)));
       const float inv_area = 1.0f / area;
+      const int tri[3] = {i0, i1, i2};
       for (int y = share.next(y0); y <= y1; y = share.next(y + 1)) {
         const float py = y + 0.5f;
-        for (int x = x0; x <= x1; ++x) {
+        // Only the columns near where the row crosses the triangle's edges (a pixel either
+        // side): the inside test below decides, this only skips what cannot pass it.
+        float cmin = std::numeric_limits<float>::infinity(), cmax = -cmin;
+        for (int e = 0; e < 3; ++e) {
+          const int a = tri[e], b = tri[(e + 1) % 3];
+          const float lo = std::min(sv[a], sv[b]), hi = std::max(sv[a], sv[b]);
+          if (py < lo || py > hi) continue;
+          if (hi - lo < 1e-6f) {
+            cmin = std::min({cmin, su[a], su[b]});
+            cmax = std::max({cmax, su[a], su[b]});
+            continue;
+          }
+          const float x = su[a] + (su[b] - su[a]) * ((py - sv[a]) / (sv[b] - sv[a]));
+          cmin = std::min(cmin, x);
+          cmax = std::max(cmax, x);
+        }
+        if (!(cmin <= cmax)) continue;
+        const int xa = std::max(x0, static_cast<int>(std::floor(std::max(cmin, -1.0f) - 0.5f)) - 1);
+        const int xb = std::min(x1, static_cast<int>(std::ceil(std::min(cmax, static_cast<float>(W) + 1) - 0.5f)) + 1);
+        for (int x = xa; x <= xb; ++x) {
           const float px = x + 0.5f;
           const float b0 = ((su[i1] - px) * (sv[i2] - py) - (sv[i1] - py) * (su[i2] - px)) * inv_area;
           const float b1 = ((su[i2] - px) * (sv[i0] - py) - (sv[i2] - py) * (su[i0] - px)) * inv_area;
           const float b2 = 1.0f - b0 - b1;
           if (b0 < 0 || b1 < 0 || b2 < 0) continue;
-          const float z = 1.0f / (b0 * iz[i0] + b1 * iz[i1] + b2 * iz[i2]);
+          const float w = b0 * iz[i0] + b1 * iz[i1] + b2 * iz[i2];  // 1 / depth
           const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(W) + static_cast<std::size_t>(x);
           const bool scene = seg[i] >= first_scene_id && seg[i] < end_scene_id;
           const float limit = scene ? depth[i] : depth[i] * kSceneTie;
-          if (depth[i] != 0.0f && z >= limit) continue;
-          depth[i] = z;
+          // depth >= limit, without dividing for the (many) pixels that are hidden
+          if (depth[i] != 0.0f && limit * w <= 1.0f) continue;
+          depth[i] = 1.0f / w;
           seg[i] = t.id;
           put_rgb(rgb + 3 * i, colour);
         }
