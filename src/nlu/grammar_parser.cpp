@@ -1494,6 +1494,24 @@ class GrammarParser final : public SemanticParser {
   }
 };
 
+// "the red one" after "destroy the cube": the answer narrows the earlier description (its
+// triples join, its location is added, the earlier count, output and memory type stay).
+json narrow(json merged, const json& answer) {
+  merged.erase("contains_coreference");
+  if (answer.contains("triples")) {
+    json tr = merged.value("triples", json::array());
+    for (const auto& t : answer["triples"])
+      if (std::find(tr.begin(), tr.end(), t) == tr.end()) tr.push_back(t);
+    merged["triples"] = tr;
+  }
+  if (answer.contains("selector"))
+    for (auto it = answer["selector"].begin(); it != answer["selector"].end(); ++it)
+      if (it.key() == "location" || !merged.value("selector", json::object()).contains("return_quantity"))
+        merged["selector"][it.key()] = it.value();
+  if (answer.contains("contains_coreference") && !merged.contains("triples")) merged["contains_coreference"] = "yes";
+  return merged;
+}
+
 // Moves every span of `v` to sentence `index` (the turn it came from).
 void shift_sentence(json& v, int index) {
   if (v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_array()) {
@@ -1626,7 +1644,8 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
     }
     if (act.contains("reference_object")) {
       if (auto f = p.as_reference()) {
-        act["reference_object"] = {{"filters", *f}};
+        json merged = narrow(act["reference_object"].value("filters", json::object()), *f);
+        act["reference_object"] = {{"filters", merged}};
         act["replace"] = true;
         return before;
       }
@@ -1634,11 +1653,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
   } else if (dt == "GET_MEMORY" || dt == "PUT_MEMORY") {
     Parser p(tokens);
     if (auto f = p.as_reference()) {
-      json& filters = before["filters"];
-      json merged = *f;
-      for (const char* k : {"output", "memory_type"})
-        if (filters.contains(k)) merged[k] = filters[k];
-      before["filters"] = merged;
+      before["filters"] = narrow(before["filters"], *f);
       before["replace"] = true;
       return before;
     }

@@ -202,10 +202,10 @@ TEST_CASE("a fragment completes the previous turn's command", "[nlu][parser][dia
         json::parse(R"({"action_type":"BUILD","replace":true,
           "schematic":{"filters":{"triples":[{"pred_text":"has_colour","obj_text":"red"},{"pred_text":"has_name","obj_text":"cube"}]}},
           "location":{"relative_direction":"NEAR","reference_object":{"filters":{"triples":[{"pred_text":"has_name","obj_text":"tree"}]}}}})"));
-  // a description replaces the object of the earlier command
+  // a description narrows the object of the earlier command (droidlet keeps both)
   auto d = parser->parse("the red ones", {"destroy those cubes"});
   CHECK(nlu::to_text_form(d, {"destroy those cubes", "the red ones"})["action_sequence"][0]["reference_object"] ==
-        json::parse(R"({"filters":{"triples":[{"pred_text":"has_colour","obj_text":"red"}]}})"));
+        json::parse(R"({"filters":{"triples":[{"pred_text":"has_name","obj_text":"cube"},{"pred_text":"has_colour","obj_text":"red"}]}})"));
   // without history the fragment is not a command
   CHECK(parser->parse("behind the spider") == nlu::noop());
 }
