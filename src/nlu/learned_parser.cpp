@@ -857,17 +857,17 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
   Model q = deserialise(bytes.data(), bytes.size());
   auto grammar = make_grammar_parser();
   std::size_t hits = 0;
-  std::vector<std::pair<double, int>> gain;  // (confidence, learned right - grammar right)
-  int base = 0;                             // grammar right where learned is invalid
+  // nlu/default's rule: the rule parser, and where it gives NOOP the learned parser when its
+  // confidence reaches t. Only those pairs depend on t: gain = learned right - NOOP right.
+  std::vector<std::pair<double, int>> gain;  // (confidence, gain)
   for (const auto& e : held_out) {
     ScoredParse p = decode(q, e.utterance, e.history);
     bool lr = same_parse(p.logical_form, e);
-    bool gr = same_parse(grammar->parse(e.utterance, e.history), e);
     hits += lr;
-    if (!p.valid) base += gr;
-    else gain.emplace_back(p.confidence, static_cast<int>(lr) - static_cast<int>(gr));
+    if (!p.valid || grammar->parse(e.utterance, e.history) != noop()) continue;
+    gain.emplace_back(p.confidence, static_cast<int>(lr) - static_cast<int>(same_parse(noop(), e)));
   }
-  // Threshold t: learned when its confidence >= t, grammar otherwise; pick the best t.
+  // Learned for every such pair with confidence >= t; pick the best t.
   std::sort(gain.begin(), gain.end());
   double best_t = gain.empty() ? 0 : gain.front().first;
   long total = 0, best_total = std::numeric_limits<long>::min();

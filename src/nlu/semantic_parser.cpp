@@ -282,14 +282,16 @@ class LearnedComponent final : public SemanticParser {
   std::unique_ptr<LearnedParser> learned_;
 };
 
-/// Table (when configured) → learned parser, or the grammar parser where the learned one is not
-/// confident (threshold tuned on generated held-out data at training time) → check → NOOP.
+/// Table (when configured) → rule parser → where it gives NOOP, the learned parser when its
+/// confidence reaches the threshold tuned on generated held-out data at training time → NOOP.
 class DefaultParser final : public SemanticParser {
  public:
   struct Config {
     std::string ground_truth;  ///< optional `utterance|json` table checked first
     std::string model;         ///< optional learned-parser model file; default: the embedded one
-    bool learned = true;       ///< false: the grammar parser alone (as before the learned parser)
+    /// Off by default: on the shared evaluation data the learned fallback gains nothing yet and
+    /// turns 3% of chit-chat into commands (docs/nlu.md, "Measured").
+    bool learned = false;
     void load(ConfigReader& r) {
       r.get("ground_truth", ground_truth);
       r.get("model", model);
@@ -309,12 +311,15 @@ class DefaultParser final : public SemanticParser {
       auto it = table_.find(table_key(text));
       if (it != table_.end()) return it->second;
     }
-    if (learned_) {
+    json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
+    if (!check_logical_form(lf).empty()) lf = noop();
+    // The rule parser is sure of what it reads (the agents' scenarios rely on it); where it
+    // reads nothing, the learned parser answers when it is confident enough.
+    if (learned_ && lf == noop()) {
       ScoredParse p = learned_->parse_scored(text, history);
       if (p.valid && p.confidence >= learned_->confidence_threshold()) return p.logical_form;
     }
-    json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
-    return check_logical_form(lf).empty() ? lf : noop();
+    return lf;
   }
 
  private:
@@ -332,8 +337,8 @@ void register_components(ComponentRegistry& registry) {
   r.add<LearnedComponent>("nlu/learned", "transition decoder over the linearised tree, trained on the generator",
                           {"learned"});
   r.add<DefaultParser>("nlu/default",
-                       "ground-truth table, then the learned parser (the rule parser where it is more confident), "
-                       "checked; NOOP otherwise",
+                       "ground-truth table, then the rule parser, the learned parser where the rule parser reads "
+                       "nothing and the learned one is confident; NOOP otherwise",
                        {"heuristic", "learned"});
 }
 

@@ -120,7 +120,7 @@ TEST_CASE("a corrupt or missing model file is a clear error", "[nlu][learned]") 
   auto p = reg.of<nlu::SemanticParser>().create("nlu/learned", args, json{{"model", "good.bin"}}, "parser");
   CHECK(p->parse("destroy the red house")["action_sequence"][0]["action_type"] == "DESTROY");
   REQUIRE_THROWS(reg.of<nlu::SemanticParser>().create("nlu/learned", args, json{{"model", "cut.bin"}}, "parser"));
-  auto d = reg.of<nlu::SemanticParser>().create("nlu/default", args, json{{"model", "good.bin"}}, "parser");
+  auto d = reg.of<nlu::SemanticParser>().create("nlu/default", args, json{{"model", "good.bin"}, {"learned", true}}, "parser");
   CHECK(d->parse("destroy the red house")["action_sequence"][0]["action_type"] == "DESTROY");
   std::filesystem::remove_all(dir);
 }

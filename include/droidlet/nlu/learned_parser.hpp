@@ -32,7 +32,7 @@ struct LearnedTrainReport {
   std::size_t train_examples = 0;   ///< pairs trained on
   std::size_t held_out_examples = 0;  ///< pairs evaluated on
   double held_out_exact = 0;        ///< exact match (droidlet's scoring) on the held-out pairs
-  double confidence_threshold = 0;  ///< tuned rule for nlu/default (learned unless below it)
+  double confidence_threshold = 0;  ///< nlu/default uses the learned parse where the rule parser gives NOOP and confidence >= this
   std::size_t model_bytes = 0;      ///< size of the serialised model
 };
 
@@ -70,7 +70,7 @@ class LearnedParser final : public SemanticParser {
 
   /// Parses and reports the confidence; never throws.
   ScoredParse parse_scored(const std::string& text, const std::vector<std::string>& history = {}) const;
-  /// The confidence threshold tuned at training time for nlu/default.
+  /// The confidence threshold tuned at training time for nlu/default (see LearnedTrainReport).
   double confidence_threshold() const;
 
  protected:
