@@ -44,6 +44,9 @@ add_test(NAME "cli: bench memory prints every operation" COMMAND $<TARGET_FILE:d
 set_tests_properties("cli: bench memory prints every operation" PROPERTIES PASS_REGULAR_EXPRESSION "\"op\":\"agent_step\"")
 add_test(NAME "cli: bench memory rejects a bad --n" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> "-DARGS=bench;memory;--n;ten" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
+add_test(NAME "cli: nlu train writes a model and reports held-out exact match"
+         COMMAND $<TARGET_FILE:droidlet_cli> nlu train --n 300 --epochs 1 --held-out 20 --bits 14 --out ${CMAKE_CURRENT_BINARY_DIR}/nlu_train_test.bin)
+set_tests_properties("cli: nlu train writes a model and reports held-out exact match" PROPERTIES PASS_REGULAR_EXPRESSION "held-out generated exact match: .*model: .*bytes")
 add_test(NAME "cli: components lists the fake mover" COMMAND $<TARGET_FILE:droidlet_cli> components)
 set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGULAR_EXPRESSION "testing/fake_mover")
 add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
