@@ -8,8 +8,8 @@ logical form with span values removed, triples as sets) of the shared evaluation
 generator can produce: whole logical forms and every sub-tree. The shared files are only read
 here, never copied.
 
-usage: nlu_generator_report.py DROIDLET_LAUNCHER_OR_BINARY [--n N] [--seed S] [--jsonl FILE]
-  e.g. scripts/nlu_generator_report.py ./droidlet --n 50000
+usage: generator_report.py DROIDLET_LAUNCHER_OR_BINARY [--n N] [--seed S] [--jsonl FILE]
+  e.g. scripts/generator_report.py ./droidlet --n 50000
 """
 import argparse
 import collections
