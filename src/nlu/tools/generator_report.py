@@ -9,7 +9,7 @@ generator can produce: whole logical forms and every sub-tree. The shared files 
 here, never copied.
 
 usage: generator_report.py DROIDLET_LAUNCHER_OR_BINARY [--n N] [--seed S] [--jsonl FILE]
-  e.g. scripts/generator_report.py ./droidlet --n 50000
+  e.g. src/nlu/tools/generator_report.py ./droidlet --n 50000
 """
 import argparse
 import collections
