@@ -35,3 +35,12 @@ if(DROIDLET_BUILD_TESTS AND DROIDLET_BUILD_EXAMPLES)
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
     PASS_REGULAR_EXPRESSION "red chairs in memory: [1-9]")
 endif()
+
+if(DROIDLET_BUILD_TESTS AND DROIDLET_BUILD_EXAMPLES)
+  add_test(NAME python_body_example
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/python_body.py)
+  set_tests_properties(python_body_example PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+    PASS_REGULAR_EXPRESSION "body commands:.*turn \\+90 degrees.*grasp at.*open the gripper"
+    FAIL_REGULAR_EXPRESSION "errors:|Traceback")
+endif()

@@ -4,11 +4,15 @@
 #include <pybind11/functional.h>
 
 #include "common.hpp"
+#include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/agents/voxel_agent.hpp"
 #include "droidlet/core/agent.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/interpreter/interpreter.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/memory/memory.hpp"
+#include "droidlet/nlu/semantic_parser.hpp"
 #include "droidlet/perception/perception_module.hpp"
 #include "droidlet/task/task.hpp"
 #include "droidlet/task/task_scheduler.hpp"
@@ -118,6 +122,23 @@ void init_agent(py::module_& m) {
             a.push_chat(std::move(c));
           },
           py::arg("speaker"), py::arg("text"), "Queues an incoming chat")
+      .def(
+          "install_actions",
+          [](Agent& a, const std::string& actions) {
+            auto reg = std::make_shared<interpreter::ActionRegistry>();
+            if (actions == "robot") agents::add_robot_handlers(*reg);
+            else if (actions == "voxel") agents::add_voxel_handlers(*reg);
+            else throw ConfigError("actions", "unknown action set '" + actions + "' (known: robot, voxel)");
+            auto& dm = dialogue_manager(a);
+            interpreter::install_handlers(dm, reg);
+            std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
+            dm.set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
+              return parser->parse(text, history);
+            });
+          },
+          py::arg("actions"),
+          "Makes chats commands: the grammar parser and the interpreter with the robot or voxel action handlers, "
+          "whose tasks drive the body's facets (a Python body's facet methods included)")
       .def("say", &Agent::say, py::arg("text"))
       .def_property_readonly("said", [](const Agent& a) {
         py::list out;

@@ -9,6 +9,7 @@
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/observation.hpp"
 #include "droidlet/core/types.hpp"
+#include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/memory/memory.hpp"
 
 namespace droidlet::python {
@@ -89,6 +90,44 @@ void init_core(py::module_& m) {
       .def_readwrite("tilt", &SelfState::tilt)
       .def_readwrite("holding", &SelfState::holding);
 
+  py::class_<CameraIntrinsics>(m, "CameraIntrinsics", "Pinhole intrinsics in pixels")
+      .def(py::init([](double fx, double fy, double cx, double cy, int width, int height) {
+             return CameraIntrinsics{fx, fy, cx, cy, width, height};
+           }),
+           py::arg("fx") = 0.0, py::arg("fy") = 0.0, py::arg("cx") = 0.0, py::arg("cy") = 0.0, py::arg("width") = 0,
+           py::arg("height") = 0)
+      .def_readwrite("fx", &CameraIntrinsics::fx)
+      .def_readwrite("fy", &CameraIntrinsics::fy)
+      .def_readwrite("cx", &CameraIntrinsics::cx)
+      .def_readwrite("cy", &CameraIntrinsics::cy)
+      .def_readwrite("width", &CameraIntrinsics::width)
+      .def_readwrite("height", &CameraIntrinsics::height);
+
+  // Images as in Observation: read-only numpy views without copies; assigning copies.
+  py::class_<RgbdFrame>(m, "RgbdFrame", "One camera frame: RGB, metric depth, instance ids, intrinsics, pose")
+      .def(py::init([](const py::object& rgb, const py::object& depth) {
+             RgbdFrame f;
+             if (!rgb.is_none()) f.rgb = image_from_numpy(rgb.cast<py::array>());
+             if (!depth.is_none()) f.depth = image_from_numpy(depth.cast<py::array>());
+             return f;
+           }),
+           py::arg("rgb") = py::none(), py::arg("depth") = py::none())
+      .def_property(
+          "rgb", [](const RgbdFrame& f) { return image_to_numpy(f.rgb); },
+          [](RgbdFrame& f, const py::array& a) { f.rgb = image_from_numpy(a); }, "H x W x 3 uint8, or None")
+      .def_property(
+          "depth", [](const RgbdFrame& f) { return image_to_numpy(f.depth); },
+          [](RgbdFrame& f, const py::array& a) { f.depth = image_from_numpy(a); }, "H x W float32 metres, or None")
+      .def_property(
+          "segmentation", [](const RgbdFrame& f) { return image_to_numpy(f.segmentation); },
+          [](RgbdFrame& f, const py::array& a) { f.segmentation = image_from_numpy(a); },
+          "H x W int32 instance ids, or None")
+      .def_readwrite("intrinsics", &RgbdFrame::intrinsics)
+      .def_property(
+          "world_from_camera", [](const RgbdFrame& f) { return Eigen::Matrix4d(f.world_from_camera.matrix()); },
+          [](RgbdFrame& f, const Eigen::Matrix4d& m4) { f.world_from_camera.matrix() = m4; },
+          "4 x 4 camera pose in the world (camera x right, y down, z forward)");
+
   py::class_<Observation>(m, "Observation", "What the body sensed this step")
       .def(py::init<>())
       .def_readwrite("frame_id", &Observation::frame_id)
@@ -98,6 +137,9 @@ void init_core(py::module_& m) {
           "extra", [](const Observation& o) { return from_json(o.extra); },
           [](Observation& o, const py::object& v) { o.extra = to_json(v, "extra"); })
       .def_property_readonly("has_rgbd", [](const Observation& o) { return o.rgbd.has_value(); })
+      .def_property(
+          "rgbd", [](const Observation& o) { return o.rgbd; },
+          [](Observation& o, std::optional<RgbdFrame> f) { o.rgbd = std::move(f); }, "The camera frame (a copy sharing pixels), or None")
       .def_property(
           "rgb", [](const Observation& o) { return o.rgbd ? image_to_numpy(o.rgbd->rgb) : py::none(); },
           [](Observation& o, const py::array& a) {
@@ -120,6 +162,10 @@ void init_core(py::module_& m) {
       .def_property_readonly("has_memory", &AgentContext::has_memory)
       .def_property_readonly(
           "memory", [](const AgentContext& c) { return &c.memory(); }, py::return_value_policy::reference)
+      .def_property_readonly("has_mover", &AgentContext::has_mover)
+      .def_property_readonly(
+          "mover", [](const AgentContext& c) { return &c.mover(); }, py::return_value_policy::reference,
+          "The body (facets through mover.base(), .camera(), .arm(), .voxel())")
       .def("say", &AgentContext::say, py::arg("text"))
       .def("report_error", &AgentContext::report_error, py::arg("component"), py::arg("message"));
 }
