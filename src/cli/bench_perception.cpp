@@ -12,6 +12,8 @@
 #include <functional>
 #include <thread>
 
+#include <time.h>
+
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
 #include "droidlet/core/agent.hpp"
@@ -24,16 +26,32 @@ namespace {
 using Clock = std::chrono::steady_clock;
 const ComponentArgs no_args;  // default-constructed once: brace-initialising it per use warns
 
-double median_ms(int reps, const std::function<void()>& f) {
+// CPU time of the calling thread: with cv::setNumThreads(1) every module runs on it, so this is
+// what an inference costs however loaded the machine is (wall time also counts waiting).
+double thread_cpu_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall_ms = -1;  // median
+  double cpu_ms = -1;   // median
+};
+
+Timing median_ms(int reps, const std::function<void()>& f) {
   f();  // warm-up (first inference allocates)
-  std::vector<double> t;
+  std::vector<double> t, c;
   for (int i = 0; i < reps; ++i) {
     auto t0 = Clock::now();
+    double c0 = thread_cpu_ms();
     f();
+    c.push_back(thread_cpu_ms() - c0);
     t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
+  std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+  return {t[t.size() / 2], c[c.size() / 2]};
 }
 
 // The bench frame: darknet's dog photo scaled to 640x480 when installed (else a synthetic
@@ -81,7 +99,7 @@ class CameraMover : public testing::FakeMover {
 
 struct Row {
   std::string name;
-  double ms = -1;   // -1: not run
+  Timing t;           // ms < 0: not run
   double target = 0;  // 0: none
   std::string note;
 };
@@ -92,12 +110,20 @@ int bench_perception(const std::vector<std::string>& args) {
   bool json = false;
   double seconds = 4;
   double loop_hz_cap = 60;  // a real agent paces its loop; 0 runs it flat out
+  int pose_every = 6;       // pose at 10 Hz of a 60 Hz loop: flat out it takes a core from the detector
+  int nice = 0;             // worker niceness (AsyncModule's default is 5)
+  int input_size = 384;     // CenterNet input side in the agent loop
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--loop-hz" && i + 1 < args.size()) loop_hz_cap = std::stod(args[++i]);
     else if (args[i] == "--seconds" && i + 1 < args.size()) seconds = std::stod(args[++i]);
+    else if (args[i] == "--pose-every" && i + 1 < args.size()) pose_every = std::stoi(args[++i]);
+    else if (args[i] == "--nice" && i + 1 < args.size()) nice = std::stoi(args[++i]);
+    else if (args[i] == "--input-size" && i + 1 < args.size()) input_size = std::stoi(args[++i]);
     else return usage_error("bench perception: unknown argument '" + args[i] + "'");
   }
+  if (pose_every < 1 || nice < 0 || nice > 19 || input_size < 128 || input_size > 1024 || input_size % 32 != 0)
+    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19], --input-size a multiple of 32 in [128, 1024]");
   using namespace perception;
   cv::setNumThreads(1);  // the agent and the async worker share 2 cores
   RgbdFrame frame = bench_frame();
@@ -127,6 +153,10 @@ int bench_perception(const std::vector<std::string>& args) {
   SegmentationDetector seg(no_args, SegmentationDetector::Config{});
   rows.push_back({"segmentation channel", median_ms(20, [&] { (void)seg.detect(frame, nlohmann::json::object()); }), 0, ""});
   rows.push_back({"grasp from RGB-D", median_ms(10, [&] { (void)predict_grasp(frame); }), 0, ""});
+  // Instance masks of the dog's box (the photo scaled to 640x480): the depth band vs GrabCut.
+  const Box2 dog_box{108, 183, 260, 450};
+  rows.push_back({"instance mask (depth band)", median_ms(20, [&] { (void)instance_mask(frame, dog_box, MaskMethod::kDepth); }), 0, ""});
+  rows.push_back({"instance mask (GrabCut, 80 px, 2 it)", median_ms(20, [&] { (void)instance_mask(frame, dog_box, MaskMethod::kGrabCut); }), 0, ""});
   FaceDetector::Config cascade_cfg;
   cascade_cfg.backend = "cascade";
   FaceDetector cascade(no_args, cascade_cfg);
@@ -135,7 +165,7 @@ int bench_perception(const std::vector<std::string>& args) {
   auto model_row = [&](const std::string& name, const std::string& id, double target, int reps,
                        const std::function<std::function<void()>()>& make) {
     if (!zoo.available(id)) {
-      rows.push_back({name, -1, target, "not fetched: ./droidlet zoo fetch " + id});
+      rows.push_back({name, Timing{}, target, "not fetched: ./droidlet zoo fetch " + id});
       return;
     }
     auto run = make();
@@ -162,10 +192,16 @@ int bench_perception(const std::vector<std::string>& args) {
     pose = std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{});
     return [&] { (void)pose->estimate(frame.rgb); };
   });
-  std::unique_ptr<CenterNetDetector> det;
-  model_row("detection (CenterNet)", "centernet_mobilenetv3", 200, 5, [&] {
+  std::unique_ptr<CenterNetDetector> det, det_small;
+  model_row("detection (CenterNet 512)", "centernet_mobilenetv3", 200, 5, [&] {
     det = std::make_unique<CenterNetDetector>(no_args, CenterNetDetector::Config{});
     return [&] { (void)det->detect(frame.rgb); };
+  });
+  model_row(fmt::format("detection (CenterNet {})", input_size), "centernet_mobilenetv3", 200, 5, [&] {
+    CenterNetDetector::Config c;
+    c.input_size = input_size;
+    det_small = std::make_unique<CenterNetDetector>(no_args, c);
+    return [&] { (void)det_small->detect(frame.rgb); };
   });
 
   // Agent loop: laser + tracked colour blobs on the agent thread, detector and pose async.
@@ -176,11 +212,14 @@ int bench_perception(const std::vector<std::string>& args) {
   if (zoo.available("centernet_mobilenetv3")) {
     ComponentArgs a;
     a.name = "centernet";
-    async_det = std::make_shared<AsyncModule>("async centernet", std::make_unique<CenterNetDetector>(a, CenterNetDetector::Config{}));
+    CenterNetDetector::Config c;
+    c.input_size = input_size;
+    async_det = std::make_shared<AsyncModule>("async centernet", std::make_unique<CenterNetDetector>(a, c), 1, nice);
     agent.add_perception(async_det);
   }
   if (zoo.available("movenet_lightning")) {
-    async_pose = std::make_shared<AsyncModule>("async pose", std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{}));
+    async_pose = std::make_shared<AsyncModule>("async pose", std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{}),
+                                               pose_every, nice);
     agent.add_perception(async_pose);
   }
   // Warm the networks up (the first forward pass allocates), as an agent does at start-up.
@@ -190,8 +229,9 @@ int bench_perception(const std::vector<std::string>& args) {
       a->wait_idle();
       (void)a->poll();
     }
-  std::uint64_t base_completed_det = async_det ? async_det->completed() : 0;
-  std::uint64_t base_completed_pose = async_pose ? async_pose->completed() : 0;
+  const AsyncStats det0 = async_det ? async_det->stats() : AsyncStats{};
+  const AsyncStats pose0 = async_pose ? async_pose->stats() : AsyncStats{};
+  const double loop_cpu0 = thread_cpu_ms();
   std::uint64_t steps = 0;
   auto t0 = Clock::now();
   double elapsed = 0;
@@ -201,40 +241,70 @@ int bench_perception(const std::vector<std::string>& args) {
     if (loop_hz_cap > 0) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(steps / loop_hz_cap));
     elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
   }
+  const double loop_cpu_ms = (thread_cpu_ms() - loop_cpu0) / std::max<std::uint64_t>(1, steps);
   double loop_hz = steps / elapsed;
-  double det_hz = async_det ? (async_det->completed() - base_completed_det) / elapsed : 0;
-  double pose_hz = async_pose ? (async_pose->completed() - base_completed_pose) / elapsed : 0;
+  // Per finished inference in the window: wall ms (with waiting for a core) and worker CPU ms.
+  struct Rate {
+    double hz = 0, wall_ms = -1, cpu_ms = -1;
+  };
+  auto rate = [&](const std::shared_ptr<AsyncModule>& m, const AsyncStats& s0) {
+    Rate r;
+    if (!m) return r;
+    AsyncStats s = m->stats();
+    auto n = s.completed - s0.completed;
+    r.hz = n / elapsed;
+    if (n > 0) r.wall_ms = 1e3 * (s.wall_seconds - s0.wall_seconds) / n, r.cpu_ms = 1e3 * (s.cpu_seconds - s0.cpu_seconds) / n;
+    return r;
+  };
+  const Rate det_r = rate(async_det, det0), pose_r = rate(async_pose, pose0);
+  const double det_hz = det_r.hz, pose_hz = pose_r.hz;
   if (async_det) async_det->wait_idle();
   if (async_pose) async_pose->wait_idle();
+  auto ms_json = [](double v) { return v < 0 ? nlohmann::json() : nlohmann::json(v); };
 
   if (json) {
     nlohmann::json out = nlohmann::json::object();
     nlohmann::json mods = nlohmann::json::object();
     for (const auto& r : rows) {
-      nlohmann::json m = {{"ms", r.ms < 0 ? nlohmann::json() : nlohmann::json(r.ms)}};
-      if (r.target > 0) m["target_ms"] = r.target, m["meets_target"] = r.ms >= 0 && r.ms <= r.target;
+      nlohmann::json m = {{"ms", ms_json(r.t.wall_ms)}, {"cpu_ms", ms_json(r.t.cpu_ms)}};
+      if (r.target > 0) m["target_ms"] = r.target, m["meets_target"] = r.t.wall_ms >= 0 && r.t.wall_ms <= r.target;
       if (!r.note.empty()) m["note"] = r.note;
       mods[r.name] = m;
     }
     out["modules"] = mods;
     out["agent_loop"] = {{"seconds", elapsed}, {"steps", steps}, {"loop_hz", loop_hz}, {"loop_target_hz", 30},
                          {"loop_pacing_hz", loop_hz_cap},
-                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"pose_hz", pose_hz},
+                         {"loop_cpu_ms_per_step", loop_cpu_ms},
+                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_input_size", input_size},
+                         {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
+                         {"pose_hz", pose_hz}, {"pose_every", pose_every},
+                         {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
+                         {"worker_nice", nice},
                          {"async_modules", (async_det ? 1 : 0) + (async_pose ? 1 : 0)}};
+    out["cores_online"] = std::thread::hardware_concurrency();
     std::printf("%s\n", out.dump().c_str());
   } else {
-    std::printf("perception modules at 640x480 (median ms per frame, cv::setNumThreads(1))\n");
+    std::printf("perception modules at 640x480 (median per frame, cv::setNumThreads(1); CPU = thread CPU time)\n");
+    std::printf("  %-38s %10s   %10s   %s\n", "", "wall", "CPU", "");
     for (const auto& r : rows) {
-      std::string ms = r.ms < 0 ? "-" : fmt::format("{:.2f}", r.ms);
-      std::string tgt = r.target > 0 ? fmt::format("target <= {:g} ms{}", r.target, r.ms < 0 ? "" : r.ms <= r.target ? "  ok" : "  MISSED") : "";
-      std::printf("  %-34s %10s ms   %-24s %s\n", r.name.c_str(), ms.c_str(), tgt.c_str(), r.note.c_str());
+      std::string ms = r.t.wall_ms < 0 ? "-" : fmt::format("{:.2f}", r.t.wall_ms);
+      std::string cpu = r.t.cpu_ms < 0 ? "-" : fmt::format("{:.2f}", r.t.cpu_ms);
+      std::string tgt = r.target > 0 ? fmt::format("target <= {:g} ms{}", r.target, r.t.wall_ms < 0 ? "" : r.t.wall_ms <= r.target ? "  ok" : "  MISSED") : "";
+      std::printf("  %-38s %10s ms %10s ms   %-24s %s\n", r.name.c_str(), ms.c_str(), cpu.c_str(), tgt.c_str(), r.note.c_str());
     }
     std::printf("agent loop, %.1f s, paced at %s: laser on the agent thread, %s asynchronous\n", elapsed,
                 loop_hz_cap > 0 ? fmt::format("{:g} Hz", loop_hz_cap).c_str() : "no limit",
                 async_det && async_pose ? "CenterNet + MoveNet" : async_det ? "CenterNet" : async_pose ? "MoveNet" : "no model");
-    std::printf("  %-34s %10.1f Hz   target >= 30 Hz%s\n", "agent loop", loop_hz, loop_hz >= 30 ? "  ok" : "  MISSED");
-    std::printf("  %-34s %10.1f Hz   target >= 4 Hz%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED");
-    std::printf("  %-34s %10.1f Hz\n", "pose results (async)", pose_hz);
+    std::printf("  (CenterNet at %d px, pose submitted every %d steps, workers at nice %d, %u cores online)\n", input_size,
+                pose_every, nice, std::thread::hardware_concurrency());
+    auto per = [](const Rate& r) {
+      return r.wall_ms < 0 ? std::string() : fmt::format("  {:.1f} ms wall, {:.1f} ms CPU per result", r.wall_ms, r.cpu_ms);
+    };
+    std::printf("  %-38s %10.1f Hz   target >= 30 Hz%s  (%.2f ms CPU per step)\n", "agent loop", loop_hz,
+                loop_hz >= 30 ? "  ok" : "  MISSED", loop_cpu_ms);
+    std::printf("  %-38s %10.1f Hz   target >= 4 Hz%s%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED",
+                per(det_r).c_str());
+    std::printf("  %-38s %10.1f Hz%s\n", "pose results (async)", pose_hz, per(pose_r).c_str());
   }
   return 0;
 }

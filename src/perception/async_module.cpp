@@ -6,6 +6,8 @@
 #include <mutex>
 #include <thread>
 
+#include <time.h>
+
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -20,6 +22,15 @@ void AsyncModule::Config::load(ConfigReader& r) {
   if (nice < 0 || nice > 19) throw ConfigError(json_path(r.path(), "nice"), "must be in [0, 19]");
 }
 
+namespace {
+// CPU time of the calling thread: what a computation cost, whatever else ran on the cores.
+double thread_cpu_seconds() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
 struct AsyncModule::Impl {
   std::unique_ptr<PerceptionModule> inner;
   mutable std::mutex mu;
@@ -30,6 +41,7 @@ struct AsyncModule::Impl {
   bool running = false, stop = false;
   std::optional<AsyncResult> done;
   std::uint64_t completed = 0;
+  AsyncStats stats;
   std::thread worker;
 
   int nice = 5;
@@ -47,12 +59,17 @@ struct AsyncModule::Impl {
       std::uint64_t s = step;
       lock.unlock();
       auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_seconds();
       PerceptionContext ctx{obs, nullptr, t, s};
       Result<PerceptionOutput> out = inner->perceive(ctx);
+      const double cpu = thread_cpu_seconds() - c0;
       double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       lock.lock();
-      done = AsyncResult{obs.frame_id, std::move(out), secs};
+      done = AsyncResult{obs.frame_id, std::move(out), secs, cpu};
       ++completed;
+      ++stats.completed;
+      stats.wall_seconds += secs;
+      stats.cpu_seconds += cpu;
       running = false;
       cv.notify_all();
     }
@@ -68,10 +85,13 @@ AsyncModule::AsyncModule(const ComponentArgs& args, Config config)
   impl_->start();
 }
 
-AsyncModule::AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner)
-    : PerceptionModule(std::move(name)), impl_(std::make_unique<Impl>()) {
+AsyncModule::AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner, int every, int nice)
+    : PerceptionModule(std::move(name), PerceptionModule::Config{every}), impl_(std::make_unique<Impl>()) {
   if (!inner) throw LogicError("async module: inner module is null");
+  if (every < 1) throw LogicError("async module: every must be at least 1");
+  if (nice < 0 || nice > 19) throw LogicError("async module: nice must be in [0, 19]");
   impl_->inner = std::move(inner);
+  impl_->nice = nice;
   impl_->start();
 }
 
@@ -114,6 +134,11 @@ bool AsyncModule::busy() const {
 std::uint64_t AsyncModule::completed() const {
   std::lock_guard lock(impl_->mu);
   return impl_->completed;
+}
+
+AsyncStats AsyncModule::stats() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->stats;
 }
 
 PerceptionOutput AsyncModule::on_perceive(const PerceptionContext& ctx) {

@@ -27,52 +27,165 @@ const std::vector<std::string>& coco_labels() {
   return k;
 }
 
-void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame& frame, bool colour) {
+MaskMethod parse_mask_method(const std::string& name, const std::string& path) {
+  if (name == "depth") return MaskMethod::kDepth;
+  if (name == "grabcut") return MaskMethod::kGrabCut;
+  throw ConfigError(path, "unknown mask method '" + name + "' (known: depth, grabcut)");
+}
+
+namespace {
+
+cv::Rect clipped_rect(const Box2& b, int width, int height) {
+  cv::Rect r(cv::Point(static_cast<int>(b.x0), static_cast<int>(b.y0)),
+             cv::Point(static_cast<int>(std::ceil(b.x1)), static_cast<int>(std::ceil(b.y1))));
+  return r & cv::Rect(0, 0, width, height);
+}
+
+bool depth_usable(const RgbdFrame& f) {
+  return !f.depth.empty() && f.depth.type == PixelType::kF32 && f.depth.channels == 1 && f.intrinsics.fx > 0 &&
+         f.depth.width == f.rgb.width && f.depth.height == f.rgb.height;
+}
+
+// Box pixels within a band around the box's median depth: the object, not the background
+// behind it or the floor in front.
+cv::Mat depth_mask(const RgbdFrame& f, const Box2& b, const cv::Rect& r) {
+  std::optional<double> z = detail::median_depth(f.depth, b);
+  if (!z) return {};
+  const double band = std::max(0.1, 0.1 * *z);
+  cv::Mat mask = cv::Mat::zeros(r.size(), CV_8U);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const float* row = f.depth.row<float>(y);
+    for (int x = r.x; x < r.x + r.width; ++x)
+      if (row[x] > 0 && std::abs(row[x] - *z) <= band) mask.at<std::uint8_t>(y - r.y, x - r.x) = 255;
+  }
+  return mask;
+}
+
+// GrabCut seeded from the box. It needs background samples, so it runs on the box plus a margin
+// (the rectangle kept two pixels inside the crop where the frame leaves no margin), downscaled so
+// the cost does not grow with the box.
+cv::Mat grabcut_mask(const cv::Mat& bgr, const cv::Rect& r, int iterations, int max_side) {
+  if (r.width < 4 || r.height < 4) return {};
+  const int mx = std::max(4, r.width / 8), my = std::max(4, r.height / 8);
+  cv::Rect crop = cv::Rect(r.x - mx, r.y - my, r.width + 2 * mx, r.height + 2 * my) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  cv::Rect inner(r.x - crop.x, r.y - crop.y, r.width, r.height);
+  // Where the box touches the frame edge, leave a 2-pixel background strip inside the crop.
+  int l = inner.x == 0 ? 2 : 0, t = inner.y == 0 ? 2 : 0;
+  int rr = inner.x + inner.width >= crop.width ? 2 : 0, bb = inner.y + inner.height >= crop.height ? 2 : 0;
+  cv::Rect seed(inner.x + l, inner.y + t, inner.width - l - rr, inner.height - t - bb);
+  if (seed.width < 2 || seed.height < 2) return {};
+  const double scale = std::min(1.0, static_cast<double>(max_side) / std::max(crop.width, crop.height));
+  cv::Mat small;
+  cv::Rect sseed = seed;
+  if (scale < 1) {
+    cv::resize(bgr(crop), small, cv::Size(), scale, scale, cv::INTER_AREA);
+    sseed = cv::Rect(cv::Point(static_cast<int>(seed.x * scale), static_cast<int>(seed.y * scale)),
+                     cv::Point(static_cast<int>(std::ceil((seed.x + seed.width) * scale)),
+                               static_cast<int>(std::ceil((seed.y + seed.height) * scale))));
+    sseed &= cv::Rect(1, 1, small.cols - 2, small.rows - 2);
+    if (sseed.width < 2 || sseed.height < 2) return {};
+  } else {
+    small = bgr(crop).clone();
+  }
+  cv::Mat gc, bgd, fgd;
+  cv::RNG saved = cv::theRNG();
+  cv::theRNG().state = 0x1234abcdULL;  // GrabCut's GMM initialisation is k-means: same frame, same mask
+  try {
+    cv::grabCut(small, gc, sseed, bgd, fgd, std::max(1, iterations), cv::GC_INIT_WITH_RECT);
+  } catch (const cv::Exception&) {
+    cv::theRNG() = saved;
+    return {};  // degenerate crops (a single colour) have no GMM: no mask
+  }
+  cv::theRNG() = saved;
+  cv::Mat fg = (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD);
+  cv::Mat full;
+  if (scale < 1) {
+    cv::resize(fg, full, crop.size(), 0, 0, cv::INTER_LINEAR);
+    cv::threshold(full, full, 127, 255, cv::THRESH_BINARY);
+  } else {
+    full = fg;
+  }
+  return full(inner).clone();
+}
+
+}  // namespace
+
+Image instance_mask(const RgbdFrame& frame, const Box2& box, MaskMethod method, int iterations, int max_side) {
+  const int w = frame.rgb.empty() ? frame.depth.width : frame.rgb.width;
+  const int h = frame.rgb.empty() ? frame.depth.height : frame.rgb.height;
+  cv::Rect r = clipped_rect(box, w, h);
+  if (r.area() <= 0) return {};
+  cv::Mat m;
+  if (method == MaskMethod::kDepth) {
+    if (frame.depth.empty() || frame.depth.type != PixelType::kF32 || frame.depth.channels != 1 ||
+        frame.depth.width != w || frame.depth.height != h)
+      return {};
+    m = depth_mask(frame, box, r);
+  } else {
+    if (frame.rgb.empty()) return {};
+    m = grabcut_mask(detail::to_bgr(frame.rgb, "grabcut mask"), r, iterations, max_side);
+  }
+  if (m.empty()) return {};
+  return detail::from_mat(m);
+}
+
+void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame& frame, bool colour, MaskMethod method) {
   cv::Mat bgr;
-  if (colour && !frame.rgb.empty()) bgr = detail::to_bgr(frame.rgb, "object properties");
+  if ((colour || method == MaskMethod::kGrabCut) && !frame.rgb.empty()) bgr = detail::to_bgr(frame.rgb, "object properties");
   double img_area = std::max(1, frame.rgb.width * frame.rgb.height);
-  bool depth_ok = !frame.depth.empty() && frame.depth.type == PixelType::kF32 && frame.intrinsics.fx > 0 &&
-                  frame.depth.width == frame.rgb.width && frame.depth.height == frame.rgb.height;
+  const bool depth_ok = depth_usable(frame);
   for (auto& o : objects) {
     if (!o.box) continue;
     const Box2& b = *o.box;
-    cv::Rect r(cv::Point(static_cast<int>(b.x0), static_cast<int>(b.y0)), cv::Point(static_cast<int>(std::ceil(b.x1)), static_cast<int>(std::ceil(b.y1))));
-    r &= cv::Rect(0, 0, frame.rgb.width, frame.rgb.height);
+    cv::Rect r = clipped_rect(b, frame.rgb.width, frame.rgb.height);
     if (r.area() <= 0) continue;
-    // Instance mask from depth: the pixels of the box within a band around its median depth
-    // (the object, not the background behind it or the floor in front).
     cv::Mat mask;
-    std::optional<double> z = depth_ok ? detail::median_depth(frame.depth, b) : std::nullopt;
+    if (method == MaskMethod::kGrabCut) {
+      if (!bgr.empty()) mask = grabcut_mask(bgr, r, 2, 80);
+    } else if (depth_ok) {
+      mask = depth_mask(frame, b, r);
+    }
     std::string size;
-    if (z) {
-      const double band = std::max(0.1, 0.1 * *z);
-      mask = cv::Mat::zeros(r.size(), CV_8U);
-      Eigen::AlignedBox3d box;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (int y = r.y; y < r.y + r.height; ++y)
-        for (int x = r.x; x < r.x + r.width; ++x) {
-          float d = frame.depth.at<float>(x, y);
-          if (d <= 0 || std::abs(d - *z) > band) continue;
-          mask.at<std::uint8_t>(y - r.y, x - r.x) = 255;
-          Eigen::Vector3d p = detail::back_project(frame, x + 0.5, y + 0.5, d);
-          box.extend(p);
-          sum += p;
-          ++n;
+    if (depth_ok && !mask.empty()) {
+      // 3-D from the masked pixels near their median depth (GrabCut's silhouette may keep a
+      // little background: the band drops it).
+      std::vector<float> zs;
+      for (int y = 0; y < r.height; ++y)
+        for (int x = 0; x < r.width; ++x)
+          if (mask.at<std::uint8_t>(y, x)) {
+            float d = frame.depth.at<float>(x + r.x, y + r.y);
+            if (d > 0) zs.push_back(d);
+          }
+      if (!zs.empty()) {
+        std::nth_element(zs.begin(), zs.begin() + zs.size() / 2, zs.end());
+        const double z = zs[zs.size() / 2], band = std::max(0.1, 0.1 * z);
+        Eigen::AlignedBox3d box;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        int n = 0;
+        for (int y = 0; y < r.height; ++y)
+          for (int x = 0; x < r.width; ++x) {
+            if (!mask.at<std::uint8_t>(y, x)) continue;
+            float d = frame.depth.at<float>(x + r.x, y + r.y);
+            if (d <= 0 || std::abs(d - z) > band) continue;
+            Eigen::Vector3d p = detail::back_project(frame, x + r.x + 0.5, y + r.y + 0.5, d);
+            box.extend(p);
+            sum += p;
+            ++n;
+          }
+        if (n > 0) {
+          Eigen::Vector3d c = sum / n;
+          o.position = Eigen::Vector3d(c.x(), box.min().y(), c.z());  // bottom centre, world y up
+          o.bounds = box;
+          double extent = box.sizes().maxCoeff();
+          size = extent < 0.15 ? "small" : extent > 0.6 ? "large" : "medium";
         }
-      if (n > 0) {
-        Eigen::Vector3d c = sum / n;
-        o.position = Eigen::Vector3d(c.x(), box.min().y(), c.z());  // bottom centre, world y up
-        o.bounds = box;
-        double extent = box.sizes().maxCoeff();
-        size = extent < 0.15 ? "small" : extent > 0.6 ? "large" : "medium";
       }
     }
-    if (!bgr.empty() && o.colour.empty()) {
+    if (colour && !bgr.empty() && o.colour.empty()) {
       if (!mask.empty() && cv::countNonZero(mask) > 0) {
         o.colour = detail::dominant_colour(bgr(r), mask);
       } else {
-        // No depth: the inner 60% of the box is mostly object, little background.
+        // No mask: the inner 60% of the box is mostly object, little background.
         double mx = 0.2 * b.width(), my = 0.2 * b.height();
         cv::Rect inner(cv::Point(static_cast<int>(b.x0 + mx), static_cast<int>(b.y0 + my)),
                        cv::Point(static_cast<int>(b.x1 - mx), static_cast<int>(b.y1 - my)));
@@ -91,7 +204,10 @@ void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame&
 // ---------------------------------------------------------------------------------------------
 void CenterNetDetector::Config::load(ConfigReader& r) {
   r.get("every", every).get("model", model).get("model_path", model_path).get("threshold", threshold);
-  r.get("max_detections", max_detections).get("properties", properties);
+  r.get("max_detections", max_detections).get("properties", properties).get("mask", mask).get("input_size", input_size);
+  (void)parse_mask_method(mask, json_path(r.path(), "mask"));
+  if (input_size < 128 || input_size > 1024 || input_size % 32 != 0)
+    throw ConfigError(json_path(r.path(), "input_size"), "must be a multiple of 32 in [128, 1024]");
   if (threshold <= 0 || threshold >= 1) throw ConfigError(json_path(r.path(), "threshold"), "must be in (0, 1)");
   if (max_detections < 1) throw ConfigError(json_path(r.path(), "max_detections"), "must be at least 1");
 }
@@ -100,6 +216,8 @@ struct CenterNetDetector::Impl {
   Config config;
   cv::dnn::Net net;
   std::vector<std::string> outputs{"tower_0/Sigmoid", "tower_0/mul"};
+  MaskMethod mask = MaskMethod::kDepth;
+  cv::Mat blob;  // reused input buffer
 };
 
 CenterNetDetector::CenterNetDetector(const ComponentArgs& args, Config config)
@@ -109,6 +227,9 @@ CenterNetDetector::CenterNetDetector(const ComponentArgs& args, Config config)
   std::string path = config.model_path.empty() ? ModelZoo::standard().path(config.model).string() : config.model_path;
   impl_->net = cv::dnn::readNetFromTensorflow(path);
   if (impl_->net.empty()) throw NotFoundError("centernet: cannot load " + path);
+  impl_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  impl_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  impl_->mask = parse_mask_method(config.mask, json_path(args.json_path, "mask"));
 }
 
 CenterNetDetector::~CenterNetDetector() = default;
@@ -116,10 +237,12 @@ CenterNetDetector::~CenterNetDetector() = default;
 std::vector<ObjectPercept> CenterNetDetector::detect(const Image& rgb) {
   cv::Mat src = detail::as_mat(rgb, "centernet");
   if (rgb.channels != 3 || rgb.type != PixelType::kU8) throw ParseError("centernet: expected an 8-bit RGB image");
-  constexpr int kSize = 512, kGrid = 128, kStride = 4;
+  // Fully convolutional: any multiple of 32 works; the heat map is a quarter of the input.
+  const int kSize = impl_->config.input_size, kGrid = kSize / 4;
+  constexpr int kStride = 4;
   // The frame is already RGB, so no channel swap.
-  cv::Mat blob = cv::dnn::blobFromImage(src, 1.0, cv::Size(kSize, kSize), cv::Scalar(), false, false);
-  impl_->net.setInput(blob);
+  cv::dnn::blobFromImage(src, impl_->blob, 1.0, cv::Size(kSize, kSize), cv::Scalar(), false, false);
+  impl_->net.setInput(impl_->blob);
   std::vector<cv::Mat> outs;
   impl_->net.forward(outs, impl_->outputs);
   const cv::Mat& heat = outs[0];  // 1 x 80 x 128 x 128
@@ -170,7 +293,7 @@ PerceptionOutput CenterNetDetector::on_perceive(const PerceptionContext& ctx) {
   PerceptionOutput out;
   if (!ctx.observation.rgbd || ctx.observation.rgbd->rgb.empty()) return out;
   out.objects = detect(ctx.observation.rgbd->rgb);
-  if (impl_->config.properties) add_object_properties(out.objects, *ctx.observation.rgbd);
+  if (impl_->config.properties) add_object_properties(out.objects, *ctx.observation.rgbd, true, impl_->mask);
   return out;
 }
 

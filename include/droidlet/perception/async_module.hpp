@@ -16,7 +16,15 @@ namespace droidlet::perception {
 struct AsyncResult {
   std::uint64_t frame_id = 0;       ///< the frame it was computed from
   Result<PerceptionOutput> output;  ///< what the inner module returned
-  double seconds = 0;               ///< time the inner module took
+  double seconds = 0;               ///< wall time the inner module took
+  double cpu_seconds = 0;           ///< CPU time of the worker thread in it (less than `seconds` when cores are short)
+};
+
+/// Totals over the computations an AsyncModule finished.
+struct AsyncStats {
+  std::uint64_t completed = 0;  ///< frames computed
+  double wall_seconds = 0;      ///< summed wall time of the computations
+  double cpu_seconds = 0;       ///< summed worker-thread CPU time of the computations
 };
 
 /// Wraps a module so that perceive() never blocks: each call hands back the newest finished
@@ -34,8 +42,8 @@ class AsyncModule : public PerceptionModule {
   };
   /// Builds the inner module from the built-in registry and starts the worker.
   AsyncModule(const ComponentArgs& args, Config config);
-  /// Runs `inner` on a worker thread.
-  AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner);
+  /// Runs `inner` on a worker thread, submitting at most every `every` agent steps.
+  AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner, int every = 1, int nice = 5);
   /// Stops the worker (waits for a running computation).
   ~AsyncModule() override;
 
@@ -49,6 +57,8 @@ class AsyncModule : public PerceptionModule {
   bool busy() const;
   /// Frames computed so far.
   std::uint64_t completed() const;
+  /// Frames computed so far with their summed wall and CPU time.
+  AsyncStats stats() const;
 
  protected:
   PerceptionOutput on_perceive(const PerceptionContext& ctx) override;

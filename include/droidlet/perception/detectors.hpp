@@ -16,10 +16,27 @@ namespace droidlet::perception {
 /// The 80 COCO class names in the order detectors trained on COCO use.
 const std::vector<std::string>& coco_labels();
 
-/// Adds colour ("red") and size ("small"/"medium"/"large") properties to `objects`. With depth,
-/// an instance mask (box pixels near the box's median depth) gives the colour, the 3-D bounds
-/// and the bottom-centre position; without, the inner part of the box gives the colour.
-void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame& frame, bool colour = true);
+/// How an object's pixels are cut out of its detection box.
+enum class MaskMethod {
+  kDepth,    ///< box pixels within a band around the box's median depth (needs depth; ~free)
+  kGrabCut,  ///< cv::grabCut initialised from the box on a downscaled crop (colour; a few ms)
+};
+
+/// "depth" or "grabcut"; anything else throws ConfigError at `path` listing both.
+MaskMethod parse_mask_method(const std::string& name, const std::string& path);
+
+/// The object's pixels inside `box` (clipped to the frame) as a U8 x 1 image of the clipped
+/// box's size, 255 = object. Empty when the box is empty or the method lacks its input (depth
+/// for kDepth, RGB for kGrabCut). GrabCut runs at most `max_side` pixels on the crop's longer
+/// side, for `iterations` rounds, seeded so that a frame always gives the same mask.
+Image instance_mask(const RgbdFrame& frame, const Box2& box, MaskMethod method, int iterations = 2, int max_side = 80);
+
+/// Adds colour ("red") and size ("small"/"medium"/"large") properties to `objects`. An instance
+/// mask (instance_mask with `mask`) gives the colour and, with depth, the 3-D bounds and the
+/// bottom-centre position (masked pixels near their median depth); without a mask the inner
+/// part of the box gives the colour.
+void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame& frame, bool colour = true,
+                           MaskMethod mask = MaskMethod::kDepth);
 
 /// CenterNet MobileNetV3 from the model zoo (`centernet_mobilenetv3`).
 class CenterNetDetector : public PerceptionModule {
@@ -32,6 +49,8 @@ class CenterNetDetector : public PerceptionModule {
     double threshold = 0.3;        ///< minimum class score
     int max_detections = 50;       ///< strongest peaks kept
     bool properties = true;        ///< compute colour / size / 3-D
+    std::string mask = "depth";    ///< instance masks: "depth" or "grabcut" (see MaskMethod)
+    int input_size = 512;          ///< network input side (multiple of 32; smaller is faster)
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
