@@ -207,6 +207,22 @@ class PyLowLevelMover : public LowLevelMover,
   }
 };
 
+/// A facet of a body as Python sees it: the C++ facet pointer plus a reference to the body.
+template <class F>
+struct FacetRef {
+  F* facet = nullptr;  ///< inside the body
+  py::object owner;    ///< keeps the body alive
+};
+
+/// The body's facet `get` as a FacetRef, or None.
+template <class F>
+py::object facet_ref(py::object self, F* (LowLevelMover::*get)()) {
+  auto* m = self.cast<LowLevelMover*>();
+  F* f = (m->*get)();
+  if (!f) return py::none();
+  return py::cast(FacetRef<F>{f, std::move(self)});
+}
+
 }  // namespace
 
 void init_lowlevel(py::module_& m) {
@@ -245,34 +261,41 @@ void init_lowlevel(py::module_& m) {
       .def_readonly("arm", &MoverCapabilities::arm)
       .def_readonly("voxel", &MoverCapabilities::voxel);
 
-  // The facets as C++ calls (virtual: a Python body's facet comes back to its Python methods).
-  py::class_<BaseFacet>(m, "BaseFacet", "Mobile base of a body (from mover.base())")
-      .def("move_absolute", &BaseFacet::move_absolute, py::arg("target"))
-      .def("move_relative", &BaseFacet::move_relative, py::arg("forward"), py::arg("left"), py::arg("dyaw"))
-      .def("turn", &BaseFacet::turn, py::arg("dyaw"))
-      .def("base_state", &BaseFacet::base_state);
-  py::class_<CameraFacet>(m, "CameraFacet", "Pan/tilt RGB-D camera of a body (from mover.camera())")
-      .def("look_at", &CameraFacet::look_at, py::arg("target"))
-      .def("set_pan_tilt", &CameraFacet::set_pan_tilt, py::arg("pan"), py::arg("tilt"))
-      .def("pan", &CameraFacet::pan)
-      .def("tilt", &CameraFacet::tilt)
-      .def("get_rgb_depth", &CameraFacet::get_rgb_depth);
-  py::class_<ArmFacet>(m, "ArmFacet", "Arm and gripper of a body (from mover.arm())")
-      .def("point_at", &ArmFacet::point_at, py::arg("target"))
-      .def("grasp", &ArmFacet::grasp, py::arg("target"))
-      .def("drop", &ArmFacet::drop)
-      .def("holding", &ArmFacet::holding);
-  py::class_<VoxelActuator>(m, "VoxelActuator", "Voxel-world body (from mover.voxel())")
-      .def("step_to", &VoxelActuator::step_to, py::arg("cell"))
-      .def("place_block", &VoxelActuator::place_block, py::arg("cell"), py::arg("block"))
-      .def("remove_block", &VoxelActuator::remove_block, py::arg("cell"))
-      .def("set_look", &VoxelActuator::set_look, py::arg("yaw"), py::arg("pitch"))
-      .def("look_at", &VoxelActuator::look_at, py::arg("target"))
-      .def("point_at", &VoxelActuator::point_at, py::arg("from_cell"), py::arg("to_cell"))
-      .def("hold", &VoxelActuator::hold, py::arg("item"))
-      .def("cell", &VoxelActuator::cell)
-      .def("yaw", &VoxelActuator::yaw)
-      .def("pitch", &VoxelActuator::pitch);
+  // The facets as C++ calls through their virtuals (a Python body's facet comes back to its
+  // Python methods). A handle object, not the facet pointer: pybind11 would map a pointer into a
+  // Python body back to the body itself, skipping C++. The handle keeps the body alive.
+  py::class_<FacetRef<BaseFacet>>(m, "BaseFacet", "Mobile base of a body (from mover.base())")
+      .def("move_absolute", [](FacetRef<BaseFacet>& f, const Pose2& p) { return f.facet->move_absolute(p); }, py::arg("target"))
+      .def("move_relative", [](FacetRef<BaseFacet>& f, double fw, double l, double y) { return f.facet->move_relative(fw, l, y); },
+           py::arg("forward"), py::arg("left"), py::arg("dyaw"))
+      .def("turn", [](FacetRef<BaseFacet>& f, double y) { return f.facet->turn(y); }, py::arg("dyaw"))
+      .def("base_state", [](FacetRef<BaseFacet>& f) { return f.facet->base_state(); });
+  py::class_<FacetRef<CameraFacet>>(m, "CameraFacet", "Pan/tilt RGB-D camera of a body (from mover.camera())")
+      .def("look_at", [](FacetRef<CameraFacet>& f, const Eigen::Vector3d& p) { return f.facet->look_at(p); }, py::arg("target"))
+      .def("set_pan_tilt", [](FacetRef<CameraFacet>& f, double p, double t) { return f.facet->set_pan_tilt(p, t); },
+           py::arg("pan"), py::arg("tilt"))
+      .def("pan", [](FacetRef<CameraFacet>& f) { return f.facet->pan(); })
+      .def("tilt", [](FacetRef<CameraFacet>& f) { return f.facet->tilt(); })
+      .def("get_rgb_depth", [](FacetRef<CameraFacet>& f) { return f.facet->get_rgb_depth(); });
+  py::class_<FacetRef<ArmFacet>>(m, "ArmFacet", "Arm and gripper of a body (from mover.arm())")
+      .def("point_at", [](FacetRef<ArmFacet>& f, const Eigen::Vector3d& p) { return f.facet->point_at(p); }, py::arg("target"))
+      .def("grasp", [](FacetRef<ArmFacet>& f, const Eigen::Vector3d& p) { return f.facet->grasp(p); }, py::arg("target"))
+      .def("drop", [](FacetRef<ArmFacet>& f) { return f.facet->drop(); })
+      .def("holding", [](FacetRef<ArmFacet>& f) { return f.facet->holding(); });
+  py::class_<FacetRef<VoxelActuator>>(m, "VoxelActuator", "Voxel-world body (from mover.voxel())")
+      .def("step_to", [](FacetRef<VoxelActuator>& f, const Eigen::Vector3i& c) { return f.facet->step_to(c); }, py::arg("cell"))
+      .def("place_block", [](FacetRef<VoxelActuator>& f, const Eigen::Vector3i& c, const std::string& b) { return f.facet->place_block(c, b); },
+           py::arg("cell"), py::arg("block"))
+      .def("remove_block", [](FacetRef<VoxelActuator>& f, const Eigen::Vector3i& c) { return f.facet->remove_block(c); }, py::arg("cell"))
+      .def("set_look", [](FacetRef<VoxelActuator>& f, double y, double p) { return f.facet->set_look(y, p); }, py::arg("yaw"),
+           py::arg("pitch"))
+      .def("look_at", [](FacetRef<VoxelActuator>& f, const Eigen::Vector3d& p) { return f.facet->look_at(p); }, py::arg("target"))
+      .def("point_at", [](FacetRef<VoxelActuator>& f, const Eigen::Vector3i& a, const Eigen::Vector3i& b) { return f.facet->point_at(a, b); },
+           py::arg("from_cell"), py::arg("to_cell"))
+      .def("hold", [](FacetRef<VoxelActuator>& f, const std::string& i) { return f.facet->hold(i); }, py::arg("item"))
+      .def("cell", [](FacetRef<VoxelActuator>& f) { return Eigen::Vector3i(f.facet->cell()); })
+      .def("yaw", [](FacetRef<VoxelActuator>& f) { return f.facet->yaw(); })
+      .def("pitch", [](FacetRef<VoxelActuator>& f) { return f.facet->pitch(); });
 
   py::class_<LowLevelMover, PyLowLevelMover, std::shared_ptr<LowLevelMover>>(
       m, "LowLevelMover",
@@ -285,18 +308,11 @@ void init_lowlevel(py::module_& m) {
       .def(
           "poll", [](const LowLevelMover& m, std::uint64_t id) { return m.poll(MoveHandle{id}); }, py::arg("handle_id"))
       .def("capabilities", &LowLevelMover::capabilities)
-      .def(
-          "base", [](LowLevelMover& m) { return m.base(); }, py::return_value_policy::reference_internal,
-          "The base facet, or None")
-      .def(
-          "camera", [](LowLevelMover& m) { return m.camera(); }, py::return_value_policy::reference_internal,
-          "The camera facet, or None")
-      .def(
-          "arm", [](LowLevelMover& m) { return m.arm(); }, py::return_value_policy::reference_internal,
-          "The arm facet, or None")
-      .def(
-          "voxel", [](LowLevelMover& m) { return m.voxel(); }, py::return_value_policy::reference_internal,
-          "The voxel actuator facet, or None");
+      .def("base", [](py::object self) { return facet_ref(self, &LowLevelMover::base); }, "The base facet, or None")
+      .def("camera", [](py::object self) { return facet_ref(self, &LowLevelMover::camera); }, "The camera facet, or None")
+      .def("arm", [](py::object self) { return facet_ref(self, &LowLevelMover::arm); }, "The arm facet, or None")
+      .def("voxel", [](py::object self) { return facet_ref(self, &LowLevelMover::voxel); },
+           "The voxel actuator facet, or None");
 }
 
 }  // namespace droidlet::python

@@ -112,18 +112,16 @@ int bench_perception(const std::vector<std::string>& args) {
   double loop_hz_cap = 60;  // a real agent paces its loop; 0 runs it flat out
   int pose_every = 6;       // pose at 10 Hz of a 60 Hz loop: flat out it takes a core from the detector
   int nice = 0;             // worker niceness (AsyncModule's default is 5)
-  int input_size = 384;     // CenterNet input side in the agent loop
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--loop-hz" && i + 1 < args.size()) loop_hz_cap = std::stod(args[++i]);
     else if (args[i] == "--seconds" && i + 1 < args.size()) seconds = std::stod(args[++i]);
     else if (args[i] == "--pose-every" && i + 1 < args.size()) pose_every = std::stoi(args[++i]);
     else if (args[i] == "--nice" && i + 1 < args.size()) nice = std::stoi(args[++i]);
-    else if (args[i] == "--input-size" && i + 1 < args.size()) input_size = std::stoi(args[++i]);
     else return usage_error("bench perception: unknown argument '" + args[i] + "'");
   }
-  if (pose_every < 1 || nice < 0 || nice > 19 || input_size < 128 || input_size > 1024 || input_size % 32 != 0)
-    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19], --input-size a multiple of 32 in [128, 1024]");
+  if (pose_every < 1 || nice < 0 || nice > 19)
+    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19]");
   using namespace perception;
   cv::setNumThreads(1);  // the agent and the async worker share 2 cores
   RgbdFrame frame = bench_frame();
@@ -192,16 +190,10 @@ int bench_perception(const std::vector<std::string>& args) {
     pose = std::make_unique<MoveNetPose>(no_args, MoveNetPose::Config{});
     return [&] { (void)pose->estimate(frame.rgb); };
   });
-  std::unique_ptr<CenterNetDetector> det, det_small;
-  model_row("detection (CenterNet 512)", "centernet_mobilenetv3", 200, 5, [&] {
+  std::unique_ptr<CenterNetDetector> det;
+  model_row("detection (CenterNet)", "centernet_mobilenetv3", 200, 5, [&] {
     det = std::make_unique<CenterNetDetector>(no_args, CenterNetDetector::Config{});
     return [&] { (void)det->detect(frame.rgb); };
-  });
-  model_row(fmt::format("detection (CenterNet {})", input_size), "centernet_mobilenetv3", 200, 5, [&] {
-    CenterNetDetector::Config c;
-    c.input_size = input_size;
-    det_small = std::make_unique<CenterNetDetector>(no_args, c);
-    return [&] { (void)det_small->detect(frame.rgb); };
   });
 
   // Agent loop: laser + tracked colour blobs on the agent thread, detector and pose async.
@@ -212,9 +204,7 @@ int bench_perception(const std::vector<std::string>& args) {
   if (zoo.available("centernet_mobilenetv3")) {
     ComponentArgs a;
     a.name = "centernet";
-    CenterNetDetector::Config c;
-    c.input_size = input_size;
-    async_det = std::make_shared<AsyncModule>("async centernet", std::make_unique<CenterNetDetector>(a, c), 1, nice);
+    async_det = std::make_shared<AsyncModule>("async centernet", std::make_unique<CenterNetDetector>(a, CenterNetDetector::Config{}), 1, nice);
     agent.add_perception(async_det);
   }
   if (zoo.available("movenet_lightning")) {
@@ -275,8 +265,7 @@ int bench_perception(const std::vector<std::string>& args) {
     out["agent_loop"] = {{"seconds", elapsed}, {"steps", steps}, {"loop_hz", loop_hz}, {"loop_target_hz", 30},
                          {"loop_pacing_hz", loop_hz_cap},
                          {"loop_cpu_ms_per_step", loop_cpu_ms},
-                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_input_size", input_size},
-                         {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
+                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
                          {"pose_hz", pose_hz}, {"pose_every", pose_every},
                          {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
                          {"worker_nice", nice},
@@ -295,8 +284,7 @@ int bench_perception(const std::vector<std::string>& args) {
     std::printf("agent loop, %.1f s, paced at %s: laser on the agent thread, %s asynchronous\n", elapsed,
                 loop_hz_cap > 0 ? fmt::format("{:g} Hz", loop_hz_cap).c_str() : "no limit",
                 async_det && async_pose ? "CenterNet + MoveNet" : async_det ? "CenterNet" : async_pose ? "MoveNet" : "no model");
-    std::printf("  (CenterNet at %d px, pose submitted every %d steps, workers at nice %d, %u cores online)\n", input_size,
-                pose_every, nice, std::thread::hardware_concurrency());
+    std::printf("  (pose submitted every %d steps, workers at nice %d, %u cores online)\n", pose_every, nice, std::thread::hardware_concurrency());
     auto per = [](const Rate& r) {
       return r.wall_ms < 0 ? std::string() : fmt::format("  {:.1f} ms wall, {:.1f} ms CPU per result", r.wall_ms, r.cpu_ms);
     };

@@ -204,10 +204,8 @@ void add_object_properties(std::vector<ObjectPercept>& objects, const RgbdFrame&
 // ---------------------------------------------------------------------------------------------
 void CenterNetDetector::Config::load(ConfigReader& r) {
   r.get("every", every).get("model", model).get("model_path", model_path).get("threshold", threshold);
-  r.get("max_detections", max_detections).get("properties", properties).get("mask", mask).get("input_size", input_size);
+  r.get("max_detections", max_detections).get("properties", properties).get("mask", mask);
   (void)parse_mask_method(mask, json_path(r.path(), "mask"));
-  if (input_size < 128 || input_size > 1024 || input_size % 32 != 0)
-    throw ConfigError(json_path(r.path(), "input_size"), "must be a multiple of 32 in [128, 1024]");
   if (threshold <= 0 || threshold >= 1) throw ConfigError(json_path(r.path(), "threshold"), "must be in (0, 1)");
   if (max_detections < 1) throw ConfigError(json_path(r.path(), "max_detections"), "must be at least 1");
 }
@@ -237,9 +235,8 @@ CenterNetDetector::~CenterNetDetector() = default;
 std::vector<ObjectPercept> CenterNetDetector::detect(const Image& rgb) {
   cv::Mat src = detail::as_mat(rgb, "centernet");
   if (rgb.channels != 3 || rgb.type != PixelType::kU8) throw ParseError("centernet: expected an 8-bit RGB image");
-  // Fully convolutional: any multiple of 32 works; the heat map is a quarter of the input.
-  const int kSize = impl_->config.input_size, kGrid = kSize / 4;
-  constexpr int kStride = 4;
+  // The graph's upsampling layers have fixed sizes: the input must be 512 x 512.
+  constexpr int kSize = 512, kGrid = 128, kStride = 4;
   // The frame is already RGB, so no channel swap.
   cv::dnn::blobFromImage(src, impl_->blob, 1.0, cv::Size(kSize, kSize), cv::Scalar(), false, false);
   impl_->net.setInput(impl_->blob);

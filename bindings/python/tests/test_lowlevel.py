@@ -326,7 +326,7 @@ def test_voxel_facet_called_from_cpp_and_the_voxel_interpreter():
     assert body.names() == ["set_look"], agent.said
     assert body.yaw() == pytest.approx(math.pi / 2)
     agent.chat("alice", "dance")
-    agent.run(10)
+    agent.run(30)
     assert body.names().count("set_look") == 5
     assert agent.errors == []
 

@@ -50,7 +50,6 @@ class CenterNetDetector : public PerceptionModule {
     int max_detections = 50;       ///< strongest peaks kept
     bool properties = true;        ///< compute colour / size / 3-D
     std::string mask = "depth";    ///< instance masks: "depth" or "grabcut" (see MaskMethod)
-    int input_size = 512;          ///< network input side (multiple of 32; smaller is faster)
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
