@@ -1,9 +1,17 @@
-// Extensions of the dashboard beyond the built-in panes. The annotation tools install their
-// routes here; until then there is nothing to add.
+// Extensions of the dashboard beyond the built-in panes: the annotation tools and their store.
+#include <cstdlib>
+
+#include "droidlet/dashboard/annotation_routes.hpp"
 #include "droidlet/dashboard/dashboard_server.hpp"
 
 namespace droidlet::dashboard {
 
-void install_extensions(DashboardServer& server, const DashboardConfig& config) {}
+void install_extensions(DashboardServer& server, const DashboardConfig& config) {
+  // DROIDLET_ANNOTATION_DB names a file when the config keeps the in-memory default, so
+  // `droidlet serve` can keep annotations across runs without a flag of its own.
+  std::string path = config.annotation_db.empty() ? std::string(":memory:") : config.annotation_db;
+  if (const char* env = std::getenv("DROIDLET_ANNOTATION_DB"); env && *env && path == ":memory:") path = env;
+  install_annotation_routes(server, std::make_shared<AnnotationStore>(path));
+}
 
 }  // namespace droidlet::dashboard
