@@ -57,7 +57,10 @@ await run('annot_lf', async ({ browser, setPage }) => {
   const gt = await page.evaluate(() => fetch(window.dashboard.url('/api/annotations/export/ground_truth')).then((r) => r.text()));
   check(gt.split('\n').some((l) => l.startsWith(utterance + '|{')), 'the ground-truth table has an `utterance|json` line');
   check(await pane.locator('[data-test=saved-pair]', { hasText: utterance }).count() === 1, 'the pane lists the saved pair');
-  check(page.problems.length === 0, 'no errors in the page: ' + page.problems.join('; '));
+  // Chromium logs the deliberately refused validation above (400) and its own /favicon.ico
+  // request (404, the page has no icon); anything else is a problem.
+  const problems = page.problems.filter((p) => !/^Failed to load resource: .* (400|404)/.test(p));
+  check(problems.length === 0, 'no errors in the page: ' + problems.join('; '));
   await screenshot(page, 'annot-lf');
   check(await stopServer(server) === 0, 'serve exits 0 on SIGTERM');
 });
