@@ -72,7 +72,8 @@ std::string summary(const AgentEvent& e) {
 class EventCollector : public AgentObserver {
  public:
   void on_event(const AgentEvent& event) override {
-    if (event.kind == EventKind::kStep || event.kind == EventKind::kMemory) return;  // per-step noise
+    // Per-step noise: steps and perception outputs come every step; memory has its own stream.
+    if (event.kind == EventKind::kStep || event.kind == EventKind::kMemory || event.kind == EventKind::kPerception) return;
     pending_.push_back(event);
   }
 

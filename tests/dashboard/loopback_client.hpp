@@ -2,6 +2,8 @@
 // A small Beast client for the dashboard tests: HTTP requests and one WebSocket, on 127.0.0.1,
 // every wait bounded (async operations run for at most kWait), and a thread that plays the
 // agent thread by pumping the server.
+#include <utility>  // Boost 1.74 Asio uses std::exchange without including it
+
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
