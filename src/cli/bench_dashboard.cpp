@@ -164,7 +164,10 @@ class EchoClient {
 class Browser {
  public:
   Browser(const std::string& chromium, const std::string& url) {
-    dir_ = std::filesystem::temp_directory_path() / ("droidlet-bench-chromium-" + std::to_string(getpid()));
+    // One profile per browser: a second Chromium on a profile in use hands its URL to the first.
+    static int count = 0;
+    dir_ = std::filesystem::temp_directory_path() /
+           ("droidlet-bench-chromium-" + std::to_string(getpid()) + "-" + std::to_string(++count));
     std::filesystem::create_directories(dir_);
     std::string profile = "--user-data-dir=" + dir_.string();
     pid_ = fork();
