@@ -172,7 +172,7 @@ TEST_CASE("message handlers run on the agent thread and their replies carry the 
   CHECK(handler_thread == pump_thread);
 }
 
-TEST_CASE("an oversized message closes the connection with 1009; an oversized body gets 413", "[dashboard]") {
+TEST_CASE("an oversized message closes the connection with 1009, an oversized body gets 413", "[dashboard]") {
   Agent agent;
   DashboardConfig c = any_port();
   c.max_message_bytes = 2048;
