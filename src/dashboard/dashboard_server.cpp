@@ -141,7 +141,12 @@ struct DashboardServer::Impl {
   std::map<std::string, MessageHandler> handlers;     // agent thread
   std::map<std::string, MessageHandler> io_handlers;  // IO thread
   std::function<json()> snapshot;
-  std::vector<std::function<void()>> pump_hooks;
+  struct PumpHook {
+    std::function<void()> run;
+    std::chrono::steady_clock::duration min_interval{};
+    std::chrono::steady_clock::time_point last{};
+  };
+  std::vector<PumpHook> pump_hooks;
 
   std::mutex jobs_mutex;
   std::vector<std::function<void()>> jobs;
@@ -577,7 +582,11 @@ void DashboardServer::add_io_message_handler(std::string type, std::function<jso
 
 void DashboardServer::set_snapshot(std::function<json()> snapshot) { impl_->snapshot = std::move(snapshot); }
 
-void DashboardServer::add_pump_hook(std::function<void()> hook) { impl_->pump_hooks.push_back(std::move(hook)); }
+void DashboardServer::add_pump_hook(std::function<void()> hook, double min_interval_ms) {
+  auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double, std::milli>(std::max(0.0, min_interval_ms)));
+  impl_->pump_hooks.push_back({std::move(hook), interval, {}});
+}
 
 void DashboardServer::broadcast(const json& message) {
   auto& I = *impl_;
@@ -606,7 +615,12 @@ void DashboardServer::pump() {
     jobs.swap(I.jobs);
   }
   for (auto& job : jobs) job();
-  for (auto& hook : I.pump_hooks) hook();
+  const auto now = std::chrono::steady_clock::now();
+  for (auto& hook : I.pump_hooks) {
+    if (hook.min_interval.count() > 0 && now - hook.last < hook.min_interval) continue;
+    hook.last = now;
+    hook.run();
+  }
 }
 
 }  // namespace droidlet::dashboard

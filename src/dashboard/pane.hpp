@@ -46,6 +46,12 @@ struct PaneEntry {
   void (*install)(PaneContext&);  ///< registers everything the pane needs
 };
 
+/// How often bulk updates (memory rows, blocks) reach the browser at most, in wall ms: often
+/// enough to look live, rarely enough that a flat-out agent loop does not feed a browser per step.
+inline constexpr double kBulkUpdateMs = 40;
+/// How often the camera pane renders and sends a frame at most, in wall ms.
+inline constexpr double kFrameUpdateMs = 100;
+
 /// Every pane with a C++ side (panes/panes.cpp).
 const std::vector<PaneEntry>& pane_table();
 

@@ -90,8 +90,10 @@ class DashboardServer {
   void add_io_message_handler(std::string type, std::function<nlohmann::json(const nlohmann::json&)> handler);
   /// Builds the `hello` message's snapshot for a new browser (runs on the agent thread).
   void set_snapshot(std::function<nlohmann::json()> snapshot);
-  /// Runs `hook` at the end of every pump() (event collectors flush here).
-  void add_pump_hook(std::function<void()> hook);
+  /// Runs `hook` at the end of pump() (event collectors flush here), at most once every
+  /// `min_interval_ms` of wall time: bulk updates (memory rows, blocks, frames) coalesce, since a
+  /// loop stepping flat out would otherwise send a message per step and starve on the browser.
+  void add_pump_hook(std::function<void()> hook, double min_interval_ms = 0);
 
   /// Sends `message` to every connected browser that has had its hello; thread-safe.
   void broadcast(const nlohmann::json& message);

@@ -22,7 +22,6 @@ namespace {
 struct CameraState {
   sim::Renderer renderer;
   std::uint64_t frame_id = 0;
-  std::uint64_t step = 0;
   std::mutex depth_mutex;
   std::string depth_png;
   explicit CameraState(sim::RenderOptions o) : renderer(o) {}
@@ -98,7 +97,7 @@ void install_camera_pane(PaneContext& ctx) {
   DashboardServer* server = &ctx.server;
   Agent* agent = &ctx.agent;
   ctx.server.add_pump_hook([state, world, server, agent] {
-    if (++state->step % 4 != 1 || server->client_count() == 0) return;
+    if (server->client_count() == 0) return;
     RgbdFrame f = state->renderer.render(*world);
     if (f.rgb.empty()) return;
     cv::Mat rgb(f.rgb.height, f.rgb.width, CV_8UC3, f.rgb.data->data());
@@ -121,7 +120,7 @@ void install_camera_pane(PaneContext& ctx) {
                 {"pose", {{"x", a.base.x}, {"z", a.base.z}, {"yaw", a.base.yaw}, {"pan", a.pan}, {"tilt", a.tilt}}},
                 {"detections", agent->memory() ? detections(*agent->memory(), f) : json::array()}};
     server->broadcast(msg);
-  });
+  }, kFrameUpdateMs);
   ctx.server.add_route("GET", "/api/frame.png", [server](const HttpRequest&) {
     std::string png = server->latest_frame_png();
     if (png.empty()) return json_response({{"error", "no frame yet"}}, 404);

@@ -125,19 +125,20 @@ void install_memory_pane(PaneContext& ctx) {
       return;
     }
     json rows = json::array();
-    for (auto id : changes->changed) {
-      auto k = mem->kind_of(id);
+    // A full message leaves the rest of the changes for the next flush: none is dropped.
+    auto it = changes->changed.begin();
+    for (; it != changes->changed.end() && rows.size() < kMaxRowsPerMessage; ++it) {
+      auto k = mem->kind_of(*it);
       if (!k || *k == memory::NodeKind::kChat) continue;  // chats arrive as chat events
-      json row = node_row(*mem, id);
+      json row = node_row(*mem, *it);
       if (row.is_null() || row.contains("archive_of")) continue;
       rows.push_back(std::move(row));
-      if (rows.size() >= kMaxRowsPerMessage) break;
     }
+    changes->changed.erase(changes->changed.begin(), it);
     json removed(std::vector<memory::NodeId>(changes->removed.begin(), changes->removed.end()));
-    changes->changed.clear();
     changes->removed.clear();
     if (!rows.empty() || !removed.empty()) server->broadcast({{"type", "memory"}, {"nodes", rows}, {"removed", removed}});
-  });
+  }, kBulkUpdateMs);
   ctx.snapshot_part("memory", [mem] {
     json rows = json::array();
     for (auto k : memory::all_node_kinds()) {

@@ -19,7 +19,7 @@ void install_voxels_pane(PaneContext& ctx) {
     json blocks = json::array();
     for (const auto& c : changes) blocks.push_back({c.cell.x(), c.cell.y(), c.cell.z(), c.after});
     server->broadcast({{"type", "voxels"}, {"blocks", blocks}});
-  });
+  }, kBulkUpdateMs);
   ctx.snapshot_part("voxels", [world] {
     json blocks = json::array();
     for (const auto& b : world->blocks_above_ground()) blocks.push_back({b.at.x(), b.at.y(), b.at.z(), b.block});
