@@ -208,7 +208,7 @@ std::string find_chromium(const std::string& flag) {
 }  // namespace
 
 int bench_dashboard(const std::vector<std::string>& args) {
-  std::uint64_t steps = 1500;
+  std::uint64_t steps = 20000;  // at ~35,000 steps/s, shorter runs measure start-up noise
   std::size_t probes_n = 200;
   bool as_json = false;
   std::string chromium_flag;
