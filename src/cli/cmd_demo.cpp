@@ -25,15 +25,7 @@ namespace droidlet::cli {
 namespace {
 
 std::shared_ptr<sim::VoxelWorld> demo_world() {
-  auto doc = nlohmann::json::parse(R"({
-    "objects": [
-      {"blocks": [{"from": [4, 63, -6], "to": [6, 65, -4], "block": "red wool"}], "name": "cube", "tags": ["cube"], "colour": "red"},
-      {"blocks": [{"from": [-6, 63, 3], "to": [-5, 66, 4], "block": "blue wool"}], "name": "tower", "tags": ["tower"], "colour": "blue"}
-    ],
-    "mobs": [{"type": "cow", "at": [-8, 63, -8], "path": [[-8, 63, -8], [-7, 63, -8], [-6, 63, -8], [-7, 63, -8]], "loop": true}],
-    "players": [{"name": "you", "at": [0, 63, 6], "look_at": [0, 62, -2]}],
-    "agent": {"at": [0, 63, 0], "yaw": 0}
-  })");
+  auto doc = dashboard::default_voxel_world();
   return std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(doc, "world"));
 }
 

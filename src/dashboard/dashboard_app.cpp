@@ -22,17 +22,6 @@ using json = nlohmann::json;
 namespace {
 
 // The demo's world: a red cube, a blue tower, a cow walking about, and you.
-json default_voxel_world() {
-  return json::parse(R"({
-    "objects": [
-      {"blocks": [{"from": [4, 63, -6], "to": [6, 65, -4], "block": "red wool"}], "name": "cube", "tags": ["cube"], "colour": "red"},
-      {"blocks": [{"from": [-6, 63, 3], "to": [-5, 66, 4], "block": "blue wool"}], "name": "tower", "tags": ["tower"], "colour": "blue"}
-    ],
-    "mobs": [{"type": "cow", "at": [-8, 63, -8], "path": [[-8, 63, -8], [-7, 63, -8], [-6, 63, -8], [-7, 63, -8]], "loop": true}],
-    "players": [{"name": "you", "at": [0, 63, 6], "look_at": [0, 62, -2]}],
-    "agent": {"at": [0, 63, 0], "yaw": 0}
-  })");
-}
 
 // A cup, a ball and a person in front of the robot's camera (yaw 0 faces +z).
 json default_robot_world() {
@@ -138,6 +127,18 @@ class EventCollector : public AgentObserver {
 };
 
 }  // namespace
+
+json default_voxel_world() {
+  return json::parse(R"({
+    "objects": [
+      {"blocks": [{"from": [4, 63, -6], "to": [6, 65, -4], "block": "red wool"}], "name": "cube", "tags": ["cube"], "colour": "red"},
+      {"blocks": [{"from": [-6, 63, 3], "to": [-5, 66, 4], "block": "blue wool"}], "name": "tower", "tags": ["tower"], "colour": "blue"}
+    ],
+    "mobs": [{"type": "cow", "at": [-8, 63, -8], "path": [[-8, 63, -8], [-7, 63, -8], [-6, 63, -8], [-7, 63, -8]], "loop": true}],
+    "players": [{"name": "you", "at": [0, 63, 6], "look_at": [0, 62, -2]}],
+    "agent": {"at": [0, 63, 0], "yaw": 0}
+  })");
+}
 
 std::vector<std::string> dashboard_agent_kinds() { return {"habitat", "locobot", "voxel"}; }
 

@@ -17,6 +17,10 @@ struct DashboardAppOptions {
   std::string scenario;         ///< scenario file whose world (seed, dt) is used; "" = a built-in world
 };
 
+/// The voxel world `serve` and `demo` start in when no scenario is given: a red cube, a blue
+/// tower, a cow on a path and the player "you" (world JSON as in the scenario spec).
+nlohmann::json default_voxel_world();
+
 /// The agent kinds DashboardApp builds.
 std::vector<std::string> dashboard_agent_kinds();
 

@@ -60,11 +60,16 @@ export async function start(token) {
     },
     /** A URL of this server with the token (for <img src>). */
     url: withToken,
-    /** Creates an element: el('div', {class: 'x', onclick: f}, child, 'text', ...). */
+    /**
+     * Creates an element: el('div', {class: 'x', onclick: f, on: {input: g}, text: 't'}, child, ...).
+     * Every pane builds its DOM with this one helper.
+     */
     el(tag, attrs = {}, ...children) {
       const e = document.createElement(tag);
       for (const [k, v] of Object.entries(attrs || {})) {
-        if (k.startsWith('on') && typeof v === 'function') e.addEventListener(k.slice(2), v);
+        if (k === 'on' && v && typeof v === 'object') for (const [ev, fn] of Object.entries(v)) e.addEventListener(ev, fn);
+        else if (k === 'text') e.textContent = v;
+        else if (k.startsWith('on') && typeof v === 'function') e.addEventListener(k.slice(2), v);
         else if (k === 'class') e.className = v;
         else e.setAttribute(k, v);
       }

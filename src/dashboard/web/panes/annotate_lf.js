@@ -107,22 +107,13 @@ const STYLE = `.lf-node{border-left:2px solid #bbb;padding-left:6px;margin:2px 0
 
 const at = (path, key) => (typeof key === 'number' ? `${path}[${key}]` : path ? `${path}.${key}` : key);
 
-function h(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'on') for (const [ev, fn] of Object.entries(v)) e.addEventListener(ev, fn);
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
 
 export default {
   id: 'annotate_lf',
   title: 'Annotate: logical forms',
   order: 81,
   mount(root, dash) {
+    const h = dash.el;
     // dash.api rejects on an error status; the panes show the server's message instead.
     const call = (method, path, body) => dash.api(method, path, body).catch((e) => ({ error: e.message }));
     if (!document.getElementById('annotation-style')) document.head.append(h('style', { id: 'annotation-style', text: STYLE }));

@@ -2,22 +2,13 @@
 // propagation to the following frames (server-side tracking), save, COCO export.
 const API = '/api/annotations';
 
-function el(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'on') for (const [ev, fn] of Object.entries(v)) e.addEventListener(ev, fn);
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
 
 export default {
   id: 'annotate_vision',
   title: 'Annotate: vision',
   order: 80,
   mount(root, dash) {
+    const el = dash.el;
     // dash.api rejects on an error status; the panes show the server's message instead.
     const call = (method, path, body) => dash.api(method, path, body).catch((e) => ({ error: e.message }));
     const state = { frame: null, image: null, anns: [], selected: -1, mode: 'box', drag: null, poly: [], dirty: false };

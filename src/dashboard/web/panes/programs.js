@@ -39,22 +39,13 @@ const BLOCKS = {
   UNDO: { slots: {}, action: () => ({ action_type: 'UNDO' }) },
 };
 
-function h(tag, attrs = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'on') for (const [ev, fn] of Object.entries(v)) e.addEventListener(ev, fn);
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v);
-  }
-  for (const c of children) e.append(c);
-  return e;
-}
 
 export default {
   id: 'programs',
   title: 'Programs',
   order: 82,
   mount(root, dash) {
+    const h = dash.el;
     // dash.api rejects on an error status; the panes show the server's message instead.
     const call = (method, path, body) => dash.api(method, path, body).catch((e) => ({ error: e.message }));
     const seq = [];  // [{block, slots: {...}}]
