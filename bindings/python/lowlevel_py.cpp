@@ -266,6 +266,8 @@ void init_lowlevel(py::module_& m) {
   // Python body back to the body itself, skipping C++. The handle keeps the body alive.
   py::class_<FacetRef<BaseFacet>>(m, "BaseFacet", "Mobile base of a body (from mover.base())")
       .def("move_absolute", [](FacetRef<BaseFacet>& f, const Pose2& p) { return f.facet->move_absolute(p); }, py::arg("target"))
+      .def("move_near", [](FacetRef<BaseFacet>& f, const Pose2& p, double within) { return f.facet->move_near(p, within); },
+           py::arg("target"), py::arg("within") = -1.0)
       .def("move_relative", [](FacetRef<BaseFacet>& f, double fw, double l, double y) { return f.facet->move_relative(fw, l, y); },
            py::arg("forward"), py::arg("left"), py::arg("dyaw"))
       .def("turn", [](FacetRef<BaseFacet>& f, double y) { return f.facet->turn(y); }, py::arg("dyaw"))

@@ -336,9 +336,7 @@ std::shared_ptr<task::Task> move_task(const Eigen::Vector3d& p, bool near = fals
   Pose2 goal{p.x(), p.z(), kNaN};
   return body_task("move", [goal, near](lowlevel::LowLevelMover& m) {
     if (!m.base()) return lowlevel::MoveHandle{};
-    if (near)
-      if (auto* sim = dynamic_cast<lowlevel::RobotSimMover*>(&m)) return sim->move_near(goal);
-    return m.base()->move_absolute(goal);
+    return near ? m.base()->move_near(goal) : m.base()->move_absolute(goal);
   });
 }
 }  // namespace

@@ -51,6 +51,13 @@ class BaseFacet {
   virtual ~BaseFacet() = default;
   /// Drives to a world pose (position and final yaw).
   virtual MoveHandle move_absolute(const Pose2& target) = 0;
+  /// Drives to a free spot next to `target` (an object, a person): ending within `within` metres
+  /// of it (negative: the body's own tolerance) is arrival. Bodies without such a notion drive
+  /// to the target itself.
+  virtual MoveHandle move_near(const Pose2& target, double within = -1) {
+    (void)within;
+    return move_absolute(target);
+  }
   /// Drives `forward` and `left` metres in the current base frame, then turns by `dyaw`.
   virtual MoveHandle move_relative(double forward, double left, double dyaw) = 0;
   /// Turns in place by `dyaw` radians (positive = left).

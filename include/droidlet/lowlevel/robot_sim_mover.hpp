@@ -60,7 +60,7 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
   /// Drives to a free spot as close as possible to `target` within `within` metres (negative:
   /// the config's goal_tolerance) and succeeds there: "go to the table" gives the table's
   /// position, and the robot stops next to it.
-  MoveHandle move_near(const Pose2& target, double within = -1);
+  MoveHandle move_near(const Pose2& target, double within = -1) override;
   /// Straight-line relative move (no planning); fails when blocked.
   MoveHandle move_relative(double forward, double left, double dyaw) override;
   /// Turns in place.
