@@ -191,10 +191,20 @@ int bench_perception(const std::vector<std::string>& args) {
     return [&] { (void)pose->estimate(frame.rgb); };
   });
   std::unique_ptr<CenterNetDetector> det;
-  model_row("detection (CenterNet)", "centernet_mobilenetv3", 200, 5, [&] {
+  // One thread: what the detector costs beside the agent loop (the pipeline below runs it so).
+  model_row("detection (CenterNet), 1 thread", "centernet_mobilenetv3", 0, 5, [&] {
     det = std::make_unique<CenterNetDetector>(no_args, CenterNetDetector::Config{});
     return [&] { (void)det->detect(frame.rgb); };
   });
+  // All cores: the "on 2 cores" figure for a detector run on its own. CPU here is the
+  // calling thread's share only, so it reads low; wall time is the figure.
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (det) {
+    cv::setNumThreads(cores);
+    rows.push_back({fmt::format("detection (CenterNet), {} threads", cores), median_ms(5, [&] { (void)det->detect(frame.rgb); }), 200,
+                    "wall time; CPU = calling thread only"});
+    cv::setNumThreads(1);
+  }
 
   // Agent loop: laser + tracked colour blobs on the agent thread, detector and pose async.
   Agent agent;
@@ -265,7 +275,7 @@ int bench_perception(const std::vector<std::string>& args) {
     out["agent_loop"] = {{"seconds", elapsed}, {"steps", steps}, {"loop_hz", loop_hz}, {"loop_target_hz", 30},
                          {"loop_pacing_hz", loop_hz_cap},
                          {"loop_cpu_ms_per_step", loop_cpu_ms},
-                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
+                         {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_target_ms", 200}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
                          {"pose_hz", pose_hz}, {"pose_every", pose_every},
                          {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
                          {"worker_nice", nice},
@@ -290,8 +300,8 @@ int bench_perception(const std::vector<std::string>& args) {
     };
     std::printf("  %-38s %10.1f Hz   target >= 30 Hz%s  (%.2f ms CPU per step)\n", "agent loop", loop_hz,
                 loop_hz >= 30 ? "  ok" : "  MISSED", loop_cpu_ms);
-    std::printf("  %-38s %10.1f Hz   target >= 4 Hz%s%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED",
-                per(det_r).c_str());
+    std::printf("  %-38s %10.1f Hz   target >= 4 Hz%s%s%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED",
+                per(det_r).c_str(), det_r.wall_ms < 0 ? "" : det_r.wall_ms <= 200 ? " (target <= 200 ms: ok)" : " (target <= 200 ms: MISSED)");
     std::printf("  %-38s %10.1f Hz%s\n", "pose results (async)", pose_hz, per(pose_r).c_str());
   }
   return 0;
