@@ -199,6 +199,56 @@ Result<Eigen::Vector3d> InterpretContext::position_of(NodeId id) const {
   return fail(ErrorCode::kNotFound, "I don't know where that is");
 }
 
+void InterpretContext::confirm_referent(const json& ref, NodeId id) { confirmed_[ref.dump()] = id; }
+
+NodeId InterpretContext::guess_referent(const json& filters, const std::vector<std::string>& tags) {
+  auto look = speaker_look();
+  const Eigen::Vector3d anchor = look ? *look : speaker_position();
+  const NodeId speaker = speaker_node();
+  // Things a reference can mean; people, the agent, places and gazes are never offered.
+  auto nearest = [&](const std::vector<NodeId>& ids, double max_dist) {
+    NodeId best = 0;
+    double best_d = max_dist * max_dist;
+    for (NodeId id : ids) {
+      auto n = memory().get_node(id);
+      if (!n || id == speaker) continue;
+      using memory::NodeKind;
+      if (n->kind != NodeKind::kReferenceObject && n->kind != NodeKind::kDetectedObject &&
+          n->kind != NodeKind::kVoxelObject && n->kind != NodeKind::kMob && n->kind != NodeKind::kItemStack)
+        continue;
+      auto p = position_of(id);
+      if (!p) continue;
+      double d = (*p - anchor).squaredNorm();
+      if (d <= best_d) best_d = d, best = id;
+    }
+    return best;
+  };
+  auto run = [&](const json& f) -> std::vector<NodeId> {
+    try {
+      return query(f, tags).ids;
+    } catch (const ParseError&) {
+      return {};
+    }
+  };
+  json relaxed = filters;
+  relaxed.erase("selector");
+  // "the red cube" when the only cube is blue: the name alone, anywhere.
+  if (filters.contains("triples") && filters["triples"].is_array()) {
+    json names = json::array();
+    for (const auto& t : filters["triples"])
+      if (t.is_object() && t.value("pred_text", std::string()) == "has_name") names.push_back(t);
+    if (!names.empty() && names.size() < filters["triples"].size()) {
+      relaxed["triples"] = names;
+      if (NodeId id = nearest(run(relaxed), 1e9)) return id;
+    }
+  }
+  // Else what the speaker is looking at (droidlet's protocol), within a few units of the gaze.
+  if (!look) return 0;
+  relaxed.erase("triples");
+  constexpr double kLookRadius = 3.0;
+  return nearest(run(relaxed), kLookRadius * registry_.hooks.metres_per_unit);
+}
+
 NodeId InterpretContext::last_referent() const {
   // The most recently attended reference object that is not a person or the agent.
   NodeId best = 0;
@@ -239,6 +289,7 @@ memory::QueryResult InterpretContext::query(const json& filters, const std::vect
 }
 
 Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const json& ref, const ResolveOptions& opt) {
+  provisional_.reset();  // a guess belongs to the reference that failed last
   if (!ref.is_object()) return fail(ErrorCode::kInvalidArgument, "I don't understand what you are referring to");
   if (ref.contains("special_reference")) {
     const json& sr = ref["special_reference"];
@@ -264,6 +315,8 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
     }
     return fail(ErrorCode::kInvalidArgument, "I don't know the special reference '" + s + "'");
   }
+  if (auto it = confirmed_.find(ref.dump()); it != confirmed_.end() && memory().exists(it->second))
+    return std::vector<NodeId>{it->second};
   json filters = ref.value("filters", json::object());
   bool coref = filters.is_object() && filters.value("contains_coreference", std::string()) == "yes";
   std::vector<std::string> tags = opt.extra_tags;
@@ -300,7 +353,24 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
   } catch (const ParseError& e) {
     return fail(ErrorCode::kInvalidArgument, std::string("I could not understand that: ") + e.what());
   }
-  if (r.ids.empty()) return fail(ErrorCode::kNotFound, "I don't know what you're referring to");
+  if (r.ids.empty()) {
+    if (NodeId guess = guess_referent(filters, tags)) {
+      std::string words;
+      if (filters.contains("triples") && filters["triples"].is_array()) {
+        std::vector<std::string> name, other;  // "red cube": properties first, the name last
+        for (const auto& t : filters["triples"]) {
+          if (!t.is_object() || !t.contains("obj_text")) continue;
+          std::string w = leaf_text(t["obj_text"]);
+          if (w.empty() || w.front() == '_') continue;
+          (t.value("pred_text", std::string()) == "has_name" ? name : other).push_back(w);
+        }
+        for (const auto* part : {&other, &name})
+          for (const auto& w : *part) words += (words.empty() ? "" : " ") + w;
+      }
+      provisional_ = Provisional{ref, guess, words};
+    }
+    return fail(ErrorCode::kNotFound, "I don't know what you're referring to");
+  }
   // Without a selector a reference means one thing; when several match, the one nearest to
   // where the speaker looks (else to the speaker) is meant, as droidlet's paper says.
   if (r.ids.size() > 1 && !filters.contains("selector") && !opt.ignore_selector) {

@@ -242,9 +242,31 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
     s.say.push_back("I thought you wanted me to do something, but now I don't know what.");
     return s;
   }
+  if (declined_) {
+    s.say.push_back("I don't know what you're referring to");
+    return s;
+  }
   InterpretContext ic(ctx, *registry_, speaker(), chat_);
+  for (const auto& [ref, id] : confirmed_) ic.confirm_referent(ref, id);
   auto results = run_handlers(ic, actions);
   if (!results) {
+    // Nothing matched a reference, but something may be what was meant: point at it and ask;
+    // this object stays below the question and interprets again with the answer.
+    constexpr int kMaxClarifications = 3;
+    const auto& guess = ic.provisional();
+    if (results.error().code == ErrorCode::kNotFound && guess && clarifications_ < kMaxClarifications) {
+      ++clarifications_;
+      asked_ = std::make_pair(guess->ref, guess->candidate);
+      std::shared_ptr<task::Task> point;
+      if (registry_->hooks.point_at)
+        if (auto p = ic.position_of(guess->candidate)) point = registry_->hooks.point_at(ic, *p);
+      std::string question = guess->description.empty()
+                                 ? "I can't find that. Do you mean this?"
+                                 : "I can't find the " + guess->description + ". Do you mean this?";
+      s.finished = false;
+      s.push.push_back(std::make_shared<dialogue::ClarifyReferenceObject>(speaker(), json(guess->candidate), point, question));
+      return s;
+    }
     s.say.push_back(results.error().message);
     return s;
   }
@@ -290,6 +312,13 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
   if (!reply.empty()) s.say.push_back(reply);
   else if (!s.tasks.empty()) s.say.push_back("ok");
   return s;
+}
+
+void Interpreter::on_child_finished(AgentContext&, const json& data) {
+  if (!asked_) return;
+  if (data.value("response", std::string()) == "yes") confirmed_.push_back(*asked_);
+  else declined_ = true;
+  asked_.reset();
 }
 
 // ---------------------------------------------------------------------------------------------

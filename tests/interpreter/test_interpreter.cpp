@@ -225,6 +225,46 @@ TEST_CASE("reference objects: nothing found is said, not thrown", "[interpreter]
   REQUIRE(f.agent.idle());
 }
 
+TEST_CASE("reference objects: with no match the agent points at its best guess and asks", "[interpreter][reference][clarify]") {
+  Fixture f;
+  f.object("cube", {8, 63, 8}, "red");
+  json blue_cube = named("cube");
+  blue_cube["filters"]["triples"].push_back({{"pred_text", "has_colour"}, {"obj_text", "blue"}});
+
+  SECTION("the name alone matches: yes goes there") {
+    f.say("go to the blue cube", move_to_ref(blue_cube));
+    REQUIRE(f.last_said() == "I can't find the blue cube. Do you mean this?");
+    REQUIRE(f.call_names() == std::vector<std::string>{"point_at"});
+    REQUIRE(near(f.calls[0].at, {8, 63, 8}));
+    f.say("yes");
+    REQUIRE(f.call_names() == std::vector<std::string>{"point_at", "move_to"});
+    REQUIRE(near(f.calls[1].at, {8, 63, 8}));
+  }
+  SECTION("no: the agent says it does not know and does nothing") {
+    f.say("go to the blue cube", move_to_ref(blue_cube));
+    f.say("no");
+    REQUIRE(f.last_said() == "I don't know what you're referring to");
+    REQUIRE(f.call_names() == std::vector<std::string>{"point_at"});
+    REQUIRE(f.agent.idle());
+  }
+  SECTION("an unknown name: what the speaker looks at is offered") {
+    f.object("tower", {-6, 63, -6});
+    f.look_at({-6, 64, -5});
+    f.say("go to the pyramid", move_to_ref(named("pyramid")));
+    REQUIRE(f.last_said() == "I can't find the pyramid. Do you mean this?");
+    f.say("yeah");
+    REQUIRE(f.call_names().back() == "move_to");
+    REQUIRE(near(f.calls.back().at, {-6, 63, -6}));
+  }
+  SECTION("nothing near the gaze: no question, just not found") {
+    f.look_at({40, 63, 40});
+    f.say("go to the pyramid", move_to_ref(named("pyramid")));
+    REQUIRE(f.last_said() == "I don't know what you're referring to");
+    REQUIRE(f.calls.empty());
+  }
+  REQUIRE(f.agent.errors().empty());
+}
+
 // ---------------------------------------------------------------------------------------------
 // Locations
 

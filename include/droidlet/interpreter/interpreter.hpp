@@ -140,11 +140,28 @@ class InterpretContext {
   /// Records a referent.
   void remember_referent(memory::NodeId id);
 
+  /// A guess offered when a reference matched nothing: the interpreter asks "do you mean this?".
+  struct Provisional {
+    nlohmann::json ref;       ///< the reference_object dict that matched nothing
+    memory::NodeId candidate = 0;  ///< what the speaker may have meant
+    std::string description;  ///< the words of the reference ("red cube"; "" when none)
+  };
+  /// Makes `ref` (as a dict, compared by value) resolve to `id`: the speaker confirmed it.
+  void confirm_referent(const nlohmann::json& ref, memory::NodeId id);
+  /// The guess of the last reference that matched nothing, if there was one.
+  const std::optional<Provisional>& provisional() const { return provisional_; }
+
  private:
+  // The object the speaker probably meant by `filters` that matched nothing: one that matches
+  // the name alone (nearest to where they look, else to them), else the object they look at.
+  memory::NodeId guess_referent(const nlohmann::json& filters, const std::vector<std::string>& tags);
+
   AgentContext& ctx_;
   const ActionRegistry& registry_;
   std::string speaker_;
   std::string chat_;
+  std::map<std::string, memory::NodeId> confirmed_;
+  std::optional<Provisional> provisional_;
 };
 
 /// The text of a leaf of a text-form logical form (a string, a number, or a wrapped fixed value).
@@ -166,6 +183,8 @@ std::optional<Eigen::Vector3d> direction_vector(const std::string& direction, do
 nlohmann::json text_leaves(const nlohmann::json& logical_form, const Chat& chat, bool lemmas = true);
 
 /// The HUMAN_GIVE_COMMAND dialogue object: runs each action of the sequence through its handler.
+/// When a reference matches nothing but a guess exists, it points at the guess, asks "do you
+/// mean this?" (a ClarifyReferenceObject above it) and, on yes, interprets again with it.
 class Interpreter : public dialogue::DialogueObject {
  public:
   /// Interprets `logical_form` (text leaves) said by `speaker` as `chat`.
@@ -174,11 +193,16 @@ class Interpreter : public dialogue::DialogueObject {
 
  protected:
   dialogue::DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
+  void on_child_finished(AgentContext& ctx, const nlohmann::json& data) override;
 
  private:
   nlohmann::json lf_;
   std::string chat_;
   std::shared_ptr<const ActionRegistry> registry_;
+  std::vector<std::pair<nlohmann::json, memory::NodeId>> confirmed_;  // answered "yes"
+  std::optional<std::pair<nlohmann::json, memory::NodeId>> asked_;    // awaiting the answer
+  bool declined_ = false;  // the speaker said no (or did not answer)
+  int clarifications_ = 0;
 };
 
 /// Answers a GET_MEMORY question from memory (counts, names, colours, locations, sizes, tags,
