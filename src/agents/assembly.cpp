@@ -2,6 +2,9 @@
 #include "agents/assembly.hpp"
 
 #include "droidlet/core/agent.hpp"
+#include "droidlet/core/clock.hpp"
+#include "droidlet/core/config.hpp"
+#include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
@@ -9,6 +12,22 @@
 #include "droidlet/task/task_scheduler.hpp"
 
 namespace droidlet::agents {
+
+void SimAgentConfig::load(ConfigReader& r) {
+  r.get("name", name).get("seed", seed).get("dt", dt).get("memory_path", memory_path);
+  if (const auto* d = r.raw("dialogue")) dialogue = load_config<dialogue::DialogueManager::Config>(*d, json_path(r.path(), "dialogue"));
+}
+
+std::pair<std::unique_ptr<Agent>, std::shared_ptr<memory::SqliteMemory>> make_agent_core(const SimAgentConfig& config) {
+  auto agent = std::make_unique<Agent>(AgentConfig{config.name, config.seed, false});
+  agent->set_clock(std::make_shared<SimulatedClock>(config.dt));
+  memory::SqliteMemory::Config mc;
+  mc.path = config.memory_path;
+  mc.agent_name = config.name;
+  auto memory = std::make_shared<memory::SqliteMemory>(mc);
+  agent->set_memory(memory);
+  return {std::move(agent), std::move(memory)};
+}
 
 void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManager>& dialogue,
                      const std::shared_ptr<interpreter::ActionRegistry>& actions,

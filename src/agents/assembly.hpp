@@ -3,17 +3,26 @@
 // the grammar parser, chats and tasks mirrored in memory, scenario logical-form checks.
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
+#include "droidlet/agents/sim_agent_config.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 
 namespace droidlet {
 class Agent;
+namespace memory {
+class SqliteMemory;
 }
+}  // namespace droidlet
 
 namespace droidlet::agents {
+
+/// The core every example agent starts from: an Agent named and seeded by `config` on a
+/// simulated clock of `config.dt`, with its SQLite memory (at `config.memory_path`) set.
+std::pair<std::unique_ptr<Agent>, std::shared_ptr<memory::SqliteMemory>> make_agent_core(const SimAgentConfig& config);
 
 /// Makes `dialogue` the agent's controller: interpreter handlers for `actions`, the grammar
 /// parser for chats without a logical form, every chat recorded in `memory`, and every task

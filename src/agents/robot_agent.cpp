@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -469,11 +470,6 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
 
 // ---------------------------------------------------------------------------------------------
 
-void RobotAgentConfig::load(ConfigReader& r) {
-  r.get("name", name).get("seed", seed).get("dt", dt).get("memory_path", memory_path);
-  if (const auto* d = r.raw("dialogue")) dialogue = load_config<dialogue::DialogueManager::Config>(*d, json_path(r.path(), "dialogue"));
-}
-
 struct RobotAgent::Impl {
   std::shared_ptr<sim::RobotWorld> world;
   std::unique_ptr<Agent> agent;
@@ -485,13 +481,7 @@ struct RobotAgent::Impl {
 RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig config) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.world = std::move(world);
-  I.agent = std::make_unique<Agent>(AgentConfig{config.name, config.seed, false});
-  I.agent->set_clock(std::make_shared<SimulatedClock>(config.dt));
-  memory::SqliteMemory::Config mc;
-  mc.path = config.memory_path;
-  mc.agent_name = config.name;
-  I.memory = std::make_shared<memory::SqliteMemory>(mc);
-  I.agent->set_memory(I.memory);
+  std::tie(I.agent, I.memory) = make_agent_core(config);
   lowlevel::RobotSimMover::Config bc;
   bc.step_world = true;
   I.agent->set_mover(std::make_shared<lowlevel::RobotSimMover>(I.world, bc));

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -454,11 +455,6 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
 // ---------------------------------------------------------------------------------------------
 // Assembly
 
-void VoxelAgentConfig::load(ConfigReader& r) {
-  r.get("name", name).get("seed", seed).get("dt", dt).get("memory_path", memory_path);
-  if (const auto* d = r.raw("dialogue")) dialogue = load_config<dialogue::DialogueManager::Config>(*d, json_path(r.path(), "dialogue"));
-}
-
 struct VoxelAgent::Impl {
   std::shared_ptr<sim::VoxelWorld> world;
   std::unique_ptr<Agent> agent;
@@ -471,13 +467,7 @@ struct VoxelAgent::Impl {
 VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.world = std::move(world);
-  I.agent = std::make_unique<Agent>(AgentConfig{config.name, config.seed, false});
-  I.agent->set_clock(std::make_shared<SimulatedClock>(config.dt));
-  memory::SqliteMemory::Config mc;
-  mc.path = config.memory_path;
-  mc.agent_name = config.name;
-  I.memory = std::make_shared<memory::SqliteMemory>(mc);
-  I.agent->set_memory(I.memory);
+  std::tie(I.agent, I.memory) = make_agent_core(config);
   I.agent->set_mover(lowlevel::make_voxel_sim_mover(I.world, true));
   I.agent->provide<VoxelView>(std::static_pointer_cast<VoxelView>(I.world));
   auto access = std::make_shared<VoxelWorldAccess>();

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "droidlet/agents/sim_agent_config.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
@@ -23,15 +24,9 @@ class Memory;
 
 namespace droidlet::agents {
 
-/// Options of the robot agents.
-struct RobotAgentConfig {
-  std::string name = "locobot";  ///< agent name
-  std::uint64_t seed = 0;        ///< seeds random choices
-  double dt = 0.1;               ///< simulated seconds per step
-  std::string memory_path = ":memory:";  ///< SqliteMemory file
-  dialogue::DialogueManager::Config dialogue;  ///< safety list, greetings, ...
-  /// Reads `name`, `seed`, `dt`, `memory_path`, `dialogue`.
-  void load(ConfigReader& r);
+/// Options of the robot agents (the shared ones; the name defaults to "locobot").
+struct RobotAgentConfig : SimAgentConfig {
+  RobotAgentConfig() { name = "locobot"; }
 };
 
 /// A robot agent in a shared RobotWorld (floor world, optionally with a mesh scene).

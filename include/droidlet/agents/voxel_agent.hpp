@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "droidlet/agents/sim_agent_config.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 
@@ -22,15 +23,9 @@ class Memory;
 
 namespace droidlet::agents {
 
-/// Options of the voxel agent.
-struct VoxelAgentConfig {
-  std::string name = "voxel";  ///< agent name
-  std::uint64_t seed = 0;      ///< seeds the agent's random choices
-  double dt = 0.1;             ///< simulated seconds per step
-  std::string memory_path = ":memory:";  ///< SqliteMemory file
-  dialogue::DialogueManager::Config dialogue;  ///< safety list, greetings, ...
-  /// Reads `name`, `seed`, `dt`, `memory_path`, `dialogue`.
-  void load(ConfigReader& r);
+/// Options of the voxel agent (the shared ones; the name defaults to "voxel").
+struct VoxelAgentConfig : SimAgentConfig {
+  VoxelAgentConfig() { name = "voxel"; }
 };
 
 /// A voxel agent living in a shared VoxelWorld.
