@@ -80,7 +80,7 @@ endif()
 
 # Acceptance scenarios through the shared checker (read in place from DROIDLET_SHARED_DIR, default
 # ../shared next to the checkout); each case prints the checker's failures and summary, and
-# prints a skip line and passes when the checker is missing.
+# prints a skip line (ctest: Skipped) when the checker is missing.
 if(Python3_Interpreter_FOUND)
   set(DROIDLET_DEFAULT_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
   set(run_scenarios ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_scenarios.cmake)
@@ -112,6 +112,14 @@ if(Python3_Interpreter_FOUND)
                        "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
                        "scenarios: own habitat scenarios"
                        PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  # Without the checker the case reports "Skipped" (not "Passed"), so a run without ../shared
+  # cannot look green by accident.
+  set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
+                       "scenarios: own voxel expectations pass the self-test"
+                       "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
+                       "scenarios: own locobot expectations pass the self-test"
+                       "scenarios: own habitat scenarios" "scenarios: own habitat expectations pass the self-test"
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "^SKIP: ")
 endif()
 
 # Bad scenario files exit 2 with the JSON path of the problem; nothing runs.
