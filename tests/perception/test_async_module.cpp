@@ -1,14 +1,19 @@
 #include <catch2/catch.hpp>
 
+#include <future>
+
 #include <cmath>
 
 #include "droidlet/core/agent.hpp"
 #include "droidlet/perception/async_module.hpp"
+#include "droidlet/perception/perception.hpp"
 #include "droidlet/testing/fake_mover.hpp"
+#include "frames.hpp"
 #include "test_support.hpp"
 
 using namespace droidlet;
 using namespace droidlet::perception;
+using namespace test_support;
 
 namespace {
 // Burns a fixed amount of arithmetic per frame, so each computation has CPU time to measure.
@@ -59,4 +64,50 @@ TEST_CASE("the async wrapper submits only on its due steps") {
   CHECK(async->completed() == 3);
   CHECK_THROWS_WITH(AsyncModule("bad", std::make_unique<Busy>(), 0), Catch::Contains("every"));
   CHECK_THROWS_WITH(AsyncModule("bad", std::make_unique<Busy>(), 1, 20), Catch::Contains("nice"));
+}
+
+namespace {
+// Blocks until released, then labels its one object with the frame id it saw.
+class GatedModule : public PerceptionModule {
+ public:
+  explicit GatedModule(std::shared_future<void> gate) : PerceptionModule("gated"), gate_(std::move(gate)) {}
+
+ protected:
+  PerceptionOutput on_perceive(const PerceptionContext& ctx) override {
+    gate_.wait();
+    PerceptionOutput out;
+    ObjectPercept o;
+    o.label = "frame " + std::to_string(ctx.observation.frame_id);
+    out.objects.push_back(o);
+    return out;
+  }
+
+ private:
+  std::shared_future<void> gate_;
+};
+}  // namespace
+
+TEST_CASE("the async wrapper computes on a worker and hands results back by frame id") {
+  std::promise<void> release;
+  AsyncModule async("async", std::make_unique<GatedModule>(release.get_future().share()));
+  Observation a, b;
+  a.frame_id = 10;
+  b.frame_id = 11;
+  auto first = async.perceive({a});  // submits frame 10, nothing ready yet
+  REQUIRE(first.ok());
+  CHECK(first.value().objects.empty());
+  CHECK(async.busy());
+  CHECK_FALSE(async.submit(b));  // one frame in flight at a time
+  release.set_value();
+  async.wait_idle();
+  CHECK(async.completed() == 1);
+  auto second = async.perceive({b});
+  REQUIRE(second.ok());
+  REQUIRE(second.value().objects.size() == 1);
+  CHECK(second.value().objects[0].label == "frame 10");
+  CHECK(second.value().frame_id == 10);
+  async.wait_idle();
+  auto r = async.poll();
+  REQUIRE(r);
+  CHECK(r->frame_id == 11);
 }

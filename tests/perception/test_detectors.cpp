@@ -3,10 +3,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "droidlet/perception/detectors.hpp"
+#include "droidlet/perception/perception.hpp"
+#include "frames.hpp"
 #include "test_support.hpp"
 
 using namespace droidlet;
 using namespace droidlet::perception;
+using namespace test_support;
 
 namespace {
 const ObjectPercept* best_match(const std::vector<ObjectPercept>& objs, const std::string& label, const Box2& truth, double& best) {
@@ -180,4 +183,75 @@ TEST_CASE("centernet with GrabCut masks finds and colours the dog") {
   bool dog_coloured = false;
   for (const auto& p : out.value().objects) dog_coloured |= p.label == "dog" && !p.colour.empty();
   CHECK(dog_coloured);
+}
+
+TEST_CASE("the segmentation detector lifts instances to 3-D with colour and label") {
+  RgbdFrame f = blank_frame(320, 240, 2);
+  f.segmentation = Image::make(320, 240, 1, PixelType::kI32);
+  cv::Mat seg = perception::detail::as_mat(f.segmentation, "test"), rgb = perception::detail::as_mat(f.rgb, "test");
+  cv::Mat depth = perception::detail::as_mat(f.depth, "test");
+  cv::rectangle(seg, {100, 100, 40, 60}, cv::Scalar(5), cv::FILLED);
+  cv::rectangle(rgb, {100, 100, 40, 60}, cv::Scalar(20, 40, 220), cv::FILLED);  // blue (RGB)
+  cv::rectangle(depth, {100, 100, 40, 60}, cv::Scalar(1.5), cv::FILLED);
+  cv::rectangle(seg, {200, 50, 10, 10}, cv::Scalar(9), cv::FILLED);
+  SegmentationDetector det(test_support::no_args(), load_config<SegmentationDetector::Config>(nlohmann::json{{"labels", {{"5", "cup"}}}}, "s"));
+  auto objs = det.detect(f, nlohmann::json{{"5", "cup"}});
+  REQUIRE(objs.size() == 2);
+  const auto& cup = objs[0].source_id == 5 ? objs[0] : objs[1];
+  CHECK(cup.label == "cup");
+  CHECK(cup.colour == "blue");
+  // Bottom centre: the x/z centre of the points and the lowest world y (image row 159).
+  Eigen::Vector3d low = perception::detail::back_project(f, 120, 159.5, 1.5);
+  CHECK(cup.position.y() == Approx(low.y()).margin(0.01));
+  Eigen::Vector3d mid = perception::detail::back_project(f, 120, 130, 1.5);
+  CHECK(cup.position.x() == Approx(mid.x()).margin(0.01));
+  CHECK(cup.position.z() == Approx(mid.z()).margin(0.01));
+  const auto& other = objs[0].source_id == 9 ? objs[0] : objs[1];
+  CHECK(other.label == "object");
+}
+
+TEST_CASE("the colour-blob detector finds a red square and a blue disc") {
+  Image img = Image::make(320, 240, 3, PixelType::kU8);
+  cv::Mat m = perception::detail::as_mat(img, "test");
+  m.setTo(cv::Scalar(128, 128, 128));
+  cv::rectangle(m, {30, 40, 60, 50}, cv::Scalar(220, 20, 20), cv::FILLED);
+  cv::circle(m, {220, 150}, 30, cv::Scalar(20, 30, 210), cv::FILLED);
+  ColourBlobDetector det(test_support::no_args(), ColourBlobDetector::Config{});
+  auto objs = det.detect(img);
+  REQUIRE(objs.size() == 2);
+  std::map<std::string, Box2> by;
+  for (const auto& o : objs) by[o.colour] = *o.box;
+  REQUIRE(by.count("red"));
+  REQUIRE(by.count("blue"));
+  CHECK(perception::detail::iou(by["red"], Box2{30, 40, 90, 90}) > 0.9);
+  CHECK(perception::detail::iou(by["blue"], Box2{190, 120, 251, 181}) > 0.85);
+}
+
+TEST_CASE("object properties use a depth mask: the object's colour and extent, not the box's") {
+  RgbdFrame f = blank_frame(320, 240, 9);
+  cv::Mat rgb = perception::detail::as_mat(f.rgb, "t"), depth = perception::detail::as_mat(f.depth, "t");
+  depth.setTo(3.0f);
+  // A green object 1.5 m away fills the left 60% of a loose box; the rest is far grey wall.
+  cv::rectangle(rgb, {100, 80, 60, 80}, cv::Scalar(30, 200, 40), cv::FILLED);
+  cv::rectangle(depth, {100, 80, 60, 80}, cv::Scalar(1.5), cv::FILLED);
+  std::vector<ObjectPercept> objs(1);
+  objs[0].box = Box2{100, 80, 200, 160};
+  add_object_properties(objs, f);
+  CHECK(objs[0].colour == "green");
+  REQUIRE(objs[0].bounds);
+  CHECK(objs[0].bounds->sizes().x() == Approx(60 * 1.5 / 500).margin(0.01));  // 0.18 m, not the box's 0.30 m
+  CHECK(objs[0].bounds->min().z() == Approx(objs[0].bounds->max().z()).margin(0.01));  // all at 1.5 m
+  CHECK(objs[0].properties == std::vector<std::string>{"medium"});
+}
+
+TEST_CASE("the colour-blob detector keeps full-resolution boxes on large frames") {
+  Image img = Image::make(640, 480, 3, PixelType::kU8);
+  cv::Mat m = perception::detail::as_mat(img, "test");
+  m.setTo(cv::Scalar(128, 128, 128));
+  cv::rectangle(m, {101, 61, 120, 80}, cv::Scalar(240, 200, 20), cv::FILLED);  // yellow
+  ColourBlobDetector det(test_support::no_args(), ColourBlobDetector::Config{});
+  auto objs = det.detect(img);
+  REQUIRE(objs.size() == 1);
+  CHECK(objs[0].colour == "yellow");
+  CHECK(perception::detail::iou(*objs[0].box, Box2{101, 61, 221, 141}) > 0.95);
 }
