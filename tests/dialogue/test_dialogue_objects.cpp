@@ -1,0 +1,85 @@
+#include <catch2/catch.hpp>
+
+#include "droidlet/dialogue/dialogue_manager.hpp"
+#include "droidlet/dialogue/dialogue_objects.hpp"
+#include "droidlet/task/task_scheduler.hpp"
+#include "fixture.hpp"
+
+using namespace droidlet;
+using namespace droidlet::dialogue;
+using namespace dialogue_test;
+
+TEST_CASE("confirmation is a real gate: tasks run only after yes", "[dialogue][confirm]") {
+  for (std::string answer : {"yes", "no"}) {
+    Fixture f;
+    int runs = 0;
+    f.dm->set_handler("HUMAN_GIVE_COMMAND", [&](AgentContext&, const Chat& c, const nlohmann::json&) {
+      std::vector<std::shared_ptr<task::Task>> tasks{task::make_task("undo", [&](AgentContext&) {
+        ++runs;
+        return task::StepStatus::kFinished;
+      })};
+      return std::make_shared<ConfirmTask>(c.speaker, "do you want me to undo that?", std::move(tasks));
+    });
+    f.agent.push_chat(chat("ann", "wave"));
+    f.agent.run(5);
+    REQUIRE(f.said() == std::vector<std::string>{"do you want me to undo that?"});
+    REQUIRE(runs == 0);
+    REQUIRE(f.dm->awaiting_response_from("ann"));
+    REQUIRE_FALSE(f.dm->awaiting_response_from("bob"));
+    REQUIRE_FALSE(f.agent.idle());
+    f.agent.push_chat(chat("ann", answer));
+    f.agent.run(5);
+    REQUIRE(runs == (answer == "yes" ? 1 : 0));
+    REQUIRE(f.parsed_texts.size() == 1);  // the answer went to the question, not the parser
+    REQUIRE(f.agent.idle());
+  }
+}
+
+TEST_CASE("await response times out on the agent clock", "[dialogue][await]") {
+  Fixture f;
+  f.dm->push(std::make_shared<AwaitResponse>("ann", 1.0));
+  f.agent.run(5);
+  REQUIRE_FALSE(f.agent.idle());
+  f.agent.run(10);
+  REQUIRE(f.said().back() == "Okay! I'll stop waiting for you to answer that.");
+  REQUIRE(f.agent.idle());
+}
+
+TEST_CASE("clarification yes and no reach the asking object", "[dialogue][clarify]") {
+  struct Asker : DialogueObject {
+    nlohmann::json got;
+    bool asked = false;
+    Asker() : DialogueObject("asker", "ann") {}
+    DialogueStep on_step(AgentContext&, const std::optional<Chat>&) override {
+      DialogueStep s;
+      if (!asked) {
+        asked = true;
+        s.push.push_back(std::make_shared<ClarifyReferenceObject>("ann", nlohmann::json{{"memid", 7}}));
+      } else if (!got.is_null()) {
+        s.finished = true;
+      }
+      return s;
+    }
+    void on_child_finished(AgentContext&, const nlohmann::json& d) override { got = d; }
+  };
+  for (std::string answer : {"yes please", "nope", "banana"}) {
+    Fixture f;
+    auto a = std::make_shared<Asker>();
+    f.dm->push(a);
+    f.agent.run(4);
+    REQUIRE(f.said() == std::vector<std::string>{"do you mean this?"});
+    f.agent.push_chat(chat("ann", answer));
+    f.agent.run(4);
+    std::string expect = answer == "yes please" ? "yes" : answer == "nope" ? "no" : "unknown";
+    REQUIRE(a->got["response"] == expect);
+    REQUIRE(a->got["candidate"]["memid"] == 7);
+    REQUIRE(f.agent.idle());
+  }
+}
+
+TEST_CASE("capabilities list the actions", "[dialogue][capabilities]") {
+  Fixture f;
+  f.dm->push(std::make_shared<Capabilities>("ann", std::vector<std::string>{"move", "build", "dance"}));
+  f.agent.run(1);
+  REQUIRE_THAT(f.said().at(0), Catch::StartsWith("I can move, build and dance."));
+}
