@@ -1,11 +1,17 @@
 // `droidlet nlu generate --n N --seed S`: JSON Lines of generated (utterance, logical form) pairs.
 // `droidlet nlu train [--n N] [--seed S] [--epochs E] [--held-out H] [--bits B] [--out FILE]`:
 // trains the learned parser on generated pairs and writes its model.
+// `droidlet nlu compare --data FILE.jsonl [--format P,..] [--model FILE] [--dump FILE]`: how complementary the
+// rule and the learned parser are (each one's exact match, both, either = a combination's bound).
 #include <cstdio>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/registry_all.hpp"
+#include "droidlet/core/component.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/nlu/generator.hpp"
 #include "droidlet/nlu/learned_parser.hpp"
@@ -71,13 +77,101 @@ int cmd_train(const std::vector<std::string>& args) {
   return 0;
 }
 
+std::vector<std::string> split_turns(const std::string& u) {
+  std::vector<std::string> out;
+  const std::string sep = " <SEP> ";
+  std::size_t pos = 0;
+  for (auto k = u.find(sep); k != std::string::npos; pos = k + sep.size(), k = u.find(sep, pos))
+    out.push_back(u.substr(pos, k - pos));
+  out.push_back(u.substr(pos));
+  return out;
+}
+
+// Scores nlu/grammar, nlu/learned and nlu/default on the same records as `bench parser` does
+// and counts the records each gets right alone; `--dump` writes one line per record (keys,
+// learned confidence) so a combination rule can be studied without re-parsing.
+int cmd_compare(const std::vector<std::string>& args) {
+  std::string data, dump_path, model;
+  std::set<std::string> formats;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--data" && i + 1 < args.size()) data = args[++i];
+    else if (args[i] == "--dump" && i + 1 < args.size()) dump_path = args[++i];
+    else if (args[i] == "--model" && i + 1 < args.size()) model = args[++i];
+    else if (args[i] == "--format" && i + 1 < args.size()) {
+      std::stringstream ss(args[++i]);
+      for (std::string f; std::getline(ss, f, ',');) formats.insert(f);
+    } else return usage_error("nlu compare: unknown argument '" + args[i] + "'");
+  }
+  if (data.empty()) return usage_error("nlu compare: --data FILE.jsonl is required");
+  std::ifstream in(data);
+  if (!in) throw NotFoundError("nlu compare: cannot open '" + data + "'");
+  std::ofstream dump;
+  if (!dump_path.empty()) {
+    dump.open(dump_path);
+    if (!dump) throw NotFoundError("nlu compare: cannot write '" + dump_path + "'");
+  }
+  ComponentRegistry registry = full_registry();
+  auto make = [&](const std::string& id, const nlohmann::json& config) {
+    ComponentArgs a;
+    a.type = id;
+    return registry.of<nlu::SemanticParser>().create(id, a, config, "parser");
+  };
+  auto rule = make("nlu/grammar", nlohmann::json::object());
+  auto deflt = make("nlu/default", model.empty() ? nlohmann::json::object() : nlohmann::json{{"model", model}});
+  auto learned = model.empty() ? nlu::LearnedParser::embedded() : nlu::LearnedParser::from_file(model);
+  int n = 0, r_hit = 0, l_hit = 0, d_hit = 0, both = 0, either = 0, r_noop_l_hit = 0;
+  std::string line;
+  for (int lineno = 1; std::getline(in, line); ++lineno) {
+    if (line.empty()) continue;
+    auto rec = nlohmann::json::parse(line, nullptr, false);
+    if (rec.is_discarded() || !rec.contains("utterance") || !rec.contains("logical_form"))
+      throw ParseError(data + ":" + std::to_string(lineno) + ": expected a JSON object with utterance and logical_form");
+    if (!formats.empty()) {
+      const std::string fmt = rec.value("format", "");
+      bool keep = false;
+      for (const auto& f : formats) keep = keep || fmt.rfind(f, 0) == 0;
+      if (!keep) continue;
+    }
+    if (rec.value("kind", "command") != "command" || !rec["logical_form"].is_object()) continue;
+    auto turns = split_turns(rec["utterance"].get<std::string>());
+    std::vector<std::string> history(turns.begin(), turns.end() - 1);
+    auto key = [&](const nlohmann::json& lf) { return nlu::scoring_key(nlu::to_text_form(lf, turns)); };
+    auto gold = key(rec["logical_form"]);
+    auto r = rule->parse(turns.back(), history);
+    auto l = learned->parse_scored(turns.back(), history);
+    auto d = key(deflt->parse(turns.back(), history));
+    auto rk = key(r), lk = key(l.logical_form);
+    bool rh = rk == gold, lh = lk == gold;
+    ++n;
+    r_hit += rh;
+    l_hit += lh;
+    d_hit += d == gold;
+    both += rh && lh;
+    either += rh || lh;
+    r_noop_l_hit += r == nlu::noop() && lh;
+    if (dump.is_open())
+      dump << nlohmann::json{{"utterance", rec["utterance"]}, {"expected", gold}, {"rule", rk}, {"learned", lk},
+                             {"default", d}, {"confidence", l.confidence}, {"valid", l.valid}, {"unexplained", l.unexplained}}
+                  .dump()
+           << '\n';
+  }
+  auto pc = [&](int k) { return n ? 100.0 * k / n : 0.0; };
+  std::printf("%d records of %s (learned model's nlu/default threshold %.3f)\n", n, data.c_str(),
+              learned->confidence_threshold());
+  std::printf("  nlu/grammar %.1f%%, nlu/learned %.1f%%, nlu/default %.1f%%\n", pc(r_hit), pc(l_hit), pc(d_hit));
+  std::printf("  both right %.1f%%, either right (oracle) %.1f%%, learned right where the rule parser gives NOOP %.1f%%\n",
+              pc(both), pc(either), pc(r_noop_l_hit));
+  return 0;
+}
+
 }  // namespace
 
 int cmd_nlu(const std::vector<std::string>& args) {
-  if (args.empty()) return usage_error("nlu: expected a subcommand (generate, train)");
+  if (args.empty()) return usage_error("nlu: expected a subcommand (generate, train, compare)");
   if (args[0] == "generate") return cmd_generate(args);
   if (args[0] == "train") return cmd_train(args);
-  return usage_error("nlu: unknown subcommand '" + args[0] + "' (known: generate, train)");
+  if (args[0] == "compare") return cmd_compare(args);
+  return usage_error("nlu: unknown subcommand '" + args[0] + "' (known: generate, train, compare)");
 }
 
 }  // namespace droidlet::cli
