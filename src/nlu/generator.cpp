@@ -1528,7 +1528,7 @@ struct Family {
 const std::vector<Family> kFamilies = {
     {"build", 6}, {"copy", 4}, {"destroy", 4}, {"dig", 4}, {"fill", 4}, {"spawn", 2}, {"freebuild", 3},
     {"move", 6}, {"dance", 3}, {"turn", 2}, {"get", 2}, {"drop", 1}, {"scout", 1}, {"otheraction", 1},
-    {"stop", 1}, {"resume", 1}, {"undo", 1}, {"get_memory", 6}, {"put_memory", 4}, {"noop", 3},
+    {"stop", 1}, {"resume", 1}, {"undo", 1}, {"get_memory", 6}, {"put_memory", 4}, {"noop", 8},
     {"get_capabilities", 1}, {"composite", 5}, {"multi_turn", 5}};
 
 // Round-robin by weight: the first round visits every family once, later rounds only the heavier ones.

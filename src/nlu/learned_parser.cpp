@@ -10,7 +10,9 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/dsl/logical_form.hpp"
@@ -284,6 +286,7 @@ struct Model {
   std::vector<std::string> actions;
   std::unordered_map<std::string, std::uint32_t> action_ids;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> allowed;  // context → actions
+  std::unordered_set<std::string> vocab;  // every word of the training chats (version 2 on)
   std::vector<float> w;
 
   void init(int b) {
@@ -596,7 +599,8 @@ class Walker {
 // Serialisation: magic, header, action inventory, contexts, sparse int16 weights, checksum.
 
 constexpr char kMagic[8] = {'D', 'L', 'N', 'L', 'U', 'M', '0', '1'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2 adds the training vocabulary; a version-1 file loads with none (no unknown-word gate).
+constexpr std::uint32_t kVersion = 2;
 
 struct Writer {
   std::vector<std::uint8_t> b;
@@ -693,6 +697,10 @@ std::vector<std::uint8_t> serialise(const Model& m) {
     w.varint(v.size());
     for (auto a : v) w.varint(a);
   }
+  std::vector<std::string> words(m.vocab.begin(), m.vocab.end());
+  std::sort(words.begin(), words.end());
+  w.varint(words.size());
+  for (const auto& x : words) w.str(x);
   float maxabs = 0;
   for (float x : m.w) maxabs = std::max(maxabs, std::fabs(x));
   const double scale = maxabs > 0 ? maxabs / 32767.0 : 1.0;
@@ -726,7 +734,8 @@ Model deserialise(const std::uint8_t* data, std::size_t size) {
     throw ParseError("learned parser model: checksum mismatch (the file is corrupt or truncated)");
   Reader r{data, size - 8};
   r.i = 8;
-  if (auto v = r.u32(); v != kVersion) r.fail("unsupported version " + std::to_string(v));
+  const auto version = r.u32();
+  if (version < 1 || version > kVersion) r.fail("unsupported version " + std::to_string(version));
   Model m;
   auto bits = r.u32();
   if (bits < 8 || bits > 26) r.fail("bad table size 2^" + std::to_string(bits));
@@ -749,6 +758,11 @@ Model deserialise(const std::uint8_t* data, std::size_t size) {
       v.push_back(static_cast<std::uint32_t>(a));
     }
   }
+  if (version >= 2) {
+    auto nv = r.varint();
+    if (nv > size) r.fail("bad vocabulary size");
+    for (std::uint64_t k = 0; k < nv; ++k) m.vocab.insert(r.str());
+  }
   double scale = r.f64();
   auto nz = r.varint();
   if (nz > m.w.size()) r.fail("bad weight count");
@@ -768,6 +782,33 @@ std::vector<std::string> turns_of(const GeneratedExample& e) {
   std::vector<std::string> t = e.history;
   t.push_back(e.utterance);
   return t;
+}
+
+void mark_spans(const json& v, std::vector<bool>& covered) {
+  if (is_span(v)) {
+    if (v[0].get<long>() != 0) return;
+    const long n = static_cast<long>(covered.size());
+    for (long i = std::max(0L, v[1][0].get<long>()); i <= v[1][1].get<long>() && i < n; ++i)
+      covered[static_cast<std::size_t>(i)] = true;
+  } else if (v.is_object() || v.is_array()) {
+    for (const auto& x : v) mark_spans(x, covered);
+  }
+}
+
+// Words of the chat that training never showed and that no span of the parse copies. Such a
+// word is something the model cannot have read: in a command it is a name the parse copies into
+// a span; left over, the chat is most likely talk the generator has no words for.
+int unexplained_words(const Model& m, const std::vector<std::string>& words, const json& lf) {
+  if (m.vocab.empty()) return 0;
+  std::vector<bool> covered(words.size(), false);
+  mark_spans(lf, covered);
+  int n = 0;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const auto& w = words[i];
+    if (covered[i] || is_number(w) || m.vocab.count(w)) continue;
+    if (std::any_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); })) ++n;
+  }
+  return n;
 }
 
 ScoredParse decode(const Model& m, const std::string& text, const std::vector<std::string>& history) {
@@ -790,6 +831,7 @@ ScoredParse decode(const Model& m, const std::string& text, const std::vector<st
     if (w.failed()) return out;
     if (!check_logical_form(lf).empty()) return out;
     (void)dsl::parse_logical_form(lf);  // only what the typed DSL accepts
+    out.unexplained = unexplained_words(m, in.sentences[0].words, lf);
     out.logical_form = std::move(lf);
     out.confidence = std::isfinite(w.min_margin()) ? w.min_margin() : 1e9;
     out.valid = true;
@@ -835,6 +877,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
   inputs.reserve(train.size());
   for (const auto& e : train) {
     inputs.push_back(make_input(e.utterance, e.history));
+    for (const auto& s : inputs.back().sentences) m.vocab.insert(s.words.begin(), s.words.end());
     Walker w(m, &t, inputs.back(), Mode::kCollect);
     w.run(&e.logical_form);
   }
@@ -864,7 +907,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
     ScoredParse p = decode(q, e.utterance, e.history);
     bool lr = same_parse(p.logical_form, e);
     hits += lr;
-    if (!p.valid || grammar->parse(e.utterance, e.history) != noop()) continue;
+    if (!p.valid || p.unexplained > 0 || grammar->parse(e.utterance, e.history) != noop()) continue;
     gain.emplace_back(p.confidence, static_cast<int>(lr) - static_cast<int>(same_parse(noop(), e)));
   }
   // Learned for every such pair with confidence >= t; pick the best t.

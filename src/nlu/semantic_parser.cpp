@@ -282,27 +282,35 @@ class LearnedComponent final : public SemanticParser {
   std::unique_ptr<LearnedParser> learned_;
 };
 
-/// Table (when configured) → rule parser → where it gives NOOP, the learned parser when its
-/// confidence reaches the threshold tuned on generated held-out data at training time → NOOP.
+/// Table (when configured) → rule parser → where it gives NOOP, the learned parser when every
+/// word is one it was trained on or one its parse copies, and its confidence is high enough → NOOP.
 class DefaultParser final : public SemanticParser {
  public:
   struct Config {
     std::string ground_truth;  ///< optional `utterance|json` table checked first
     std::string model;         ///< optional learned-parser model file; default: the embedded one
-    /// Off by default: on the shared evaluation data the learned fallback gains nothing yet and
-    /// turns 3% of chit-chat into commands (docs/nlu.md, "Measured").
-    bool learned = false;
+    /// On by default: on human commands the rule parser reads nothing in a fifth of the cases
+    /// and the learned parser gets half of those right (docs/nlu.md, "Measured").
+    bool learned = true;
+    /// The least confidence a learned parse needs (the model's tuned threshold when higher).
+    /// Generated data cannot set it: the model reads all of the generator's chit-chat as NOOP,
+    /// but a fifth of unseen talk (the templated noop file) as commands, mostly below 5.
+    double min_confidence = 5.0;
     void load(ConfigReader& r) {
       r.get("ground_truth", ground_truth);
       r.get("model", model);
       r.get("learned", learned);
+      r.get("min_confidence", min_confidence);
       r.finish();
     }
   };
   DefaultParser(const ComponentArgs& args, Config c) {
     if (!c.ground_truth.empty()) table_ = load_table(resolve(args, c.ground_truth));
     // Without a model (a build before the first `nlu train`) the default is the grammar alone.
-    if (c.learned && (!c.model.empty() || LearnedParser::has_embedded_model())) learned_ = load_learned(args, c.model);
+    if (c.learned && (!c.model.empty() || LearnedParser::has_embedded_model())) {
+      learned_ = load_learned(args, c.model);
+      min_confidence_ = std::max(c.min_confidence, learned_->confidence_threshold());
+    }
   }
 
  protected:
@@ -317,7 +325,8 @@ class DefaultParser final : public SemanticParser {
     // reads nothing, the learned parser answers when it is confident enough.
     if (learned_ && lf == noop()) {
       ScoredParse p = learned_->parse_scored(text, history);
-      if (p.valid && p.confidence >= learned_->confidence_threshold()) return p.logical_form;
+      // A word the model never saw that its parse does not copy means it did not read the chat.
+      if (p.valid && p.unexplained == 0 && p.confidence >= min_confidence_) return p.logical_form;
     }
     return lf;
   }
@@ -325,6 +334,7 @@ class DefaultParser final : public SemanticParser {
  private:
   std::unordered_map<std::string, json> table_;
   std::unique_ptr<LearnedParser> learned_;
+  double min_confidence_ = 0;
 };
 
 }  // namespace

@@ -2,11 +2,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <set>
 
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/generator.hpp"
 #include "droidlet/nlu/learned_parser.hpp"
 
@@ -142,4 +145,37 @@ TEST_CASE("texts with nothing to parse are NOOP and never throw", "[nlu][learned
   CHECK_NOTHROW(parser.parse(long_text));
   CHECK(nlu::check_logical_form(parser.parse(long_text)).empty());
   CHECK_NOTHROW(parser.parse("to the left of", {"", "\x01\x02"}));
+}
+
+TEST_CASE("a word the model never saw and no span copies is counted as unexplained", "[nlu][learned]") {
+  nlu::LearnedParser parser(tiny_model());
+  // The training vocabulary, rebuilt from the same generator run the tiny model was trained on.
+  std::set<std::string> vocab;
+  nlu::TemplateGenerator gen(tiny_options().seed);
+  for (const auto& e : gen.generate(tiny_options().n)) {
+    for (const auto& t : dsl::tokenize(e.utterance)) vocab.insert(t);
+    for (const auto& h : e.history)
+      for (const auto& t : dsl::tokenize(h)) vocab.insert(t);
+  }
+  for (const std::string text : {"build a cube", "destroy the zorblax", "zorblax quibbled fervently with grommets",
+                                 "go forward 3 steps", "the grommets are fervently blue"}) {
+    INFO(text);
+    auto p = parser.parse_scored(text);
+    if (!p.valid || p.logical_form == nlu::noop()) continue;
+    auto words = dsl::tokenize(text);
+    std::vector<bool> covered(words.size(), false);
+    std::function<void(const json&)> mark = [&](const json& v) {
+      if (v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[1].is_array()) {
+        if (v[0] == 0)
+          for (int i = v[1][0].get<int>(); i <= v[1][1].get<int>(); ++i) covered[static_cast<std::size_t>(i)] = true;
+      } else if (v.is_structured()) {
+        for (const auto& x : v) mark(x);
+      }
+    };
+    mark(p.logical_form);
+    int expected = 0;
+    for (std::size_t i = 0; i < words.size(); ++i) expected += !covered[i] && !vocab.count(words[i]) && words[i] != "3";
+    CHECK(p.unexplained == expected);
+  }
+  CHECK(parser.parse_scored("build a cube").unexplained == 0);
 }

@@ -209,3 +209,32 @@ TEST_CASE("a fragment completes the previous turn's command", "[nlu][parser][dia
   // without history the fragment is not a command
   CHECK(parser->parse("behind the spider") == nlu::noop());
 }
+
+TEST_CASE("nlu/default: the learned parser answers where the rule parser reads nothing", "[nlu][registry][learned]") {
+  auto reg = ComponentRegistry::with_builtins();
+  auto& parsers = reg.of<nlu::SemanticParser>();
+  ComponentArgs args;
+  args.json_path = "parser";
+  auto grammar = parsers.create("nlu/grammar", args, json::object(), "parser");
+  auto learned = parsers.create("nlu/learned", args, json::object(), "parser");
+  auto def = parsers.create("nlu/default", args, json::object(), "parser");
+  auto rule_only = parsers.create("nlu/default", args, json{{"learned", false}}, "parser");
+  auto strict = parsers.create("nlu/default", args, json{{"min_confidence", 1e9}}, "parser");
+  // Generated phrasings the rules do not cover; the shipped model reads them with a wide margin.
+  for (const std::string text : {"what can you construct", "patch up the mine thanks"}) {
+    INFO(text);
+    REQUIRE(grammar->parse(text) == nlu::noop());
+    const json lf = learned->parse(text);
+    REQUIRE(lf != nlu::noop());
+    CHECK(def->parse(text) == lf);
+    CHECK(rule_only->parse(text) == nlu::noop());
+    CHECK(strict->parse(text) == nlu::noop());
+  }
+  CHECK(def->parse("what can you construct")["dialogue_type"] == "GET_CAPABILITIES");
+  // What the rule parser reads stays its reading.
+  CHECK(def->parse("build a gold cube") == grammar->parse("build a gold cube"));
+  // Talk in words the model never saw is not turned into a command.
+  CHECK(def->parse("zorblax quibbled fervently with grommets yesterday") == nlu::noop());
+  REQUIRE_THROWS_WITH(parsers.create("nlu/default", args, json{{"min_confidence", "high"}}, "parser"),
+                      Catch::Contains("parser.min_confidence"));
+}

@@ -32,7 +32,7 @@ struct LearnedTrainReport {
   std::size_t train_examples = 0;   ///< pairs trained on
   std::size_t held_out_examples = 0;  ///< pairs evaluated on
   double held_out_exact = 0;        ///< exact match (droidlet's scoring) on the held-out pairs
-  double confidence_threshold = 0;  ///< nlu/default uses the learned parse where the rule parser gives NOOP and confidence >= this
+  double confidence_threshold = 0;  ///< nlu/default uses the learned parse where the rule parser gives NOOP, no word is unexplained and confidence >= this
   std::size_t model_bytes = 0;      ///< size of the serialised model
 };
 
@@ -41,6 +41,9 @@ struct ScoredParse {
   nlohmann::json logical_form;  ///< span form; NOOP when decoding gave nothing the DSL accepts
   double confidence = 0;        ///< smallest margin between the best and the runner-up decision
   bool valid = false;           ///< false when decoding failed and `logical_form` is the fallback NOOP
+  /// Words of the chat never seen in training and copied by no span of the parse (0 for a model
+  /// without a vocabulary); nlu/default takes a learned parse only when this is 0.
+  int unexplained = 0;
 };
 
 /// Trains on `train`, evaluates on `held_out`, and returns the serialised model.
