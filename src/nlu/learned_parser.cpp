@@ -784,6 +784,24 @@ std::vector<std::string> turns_of(const GeneratedExample& e) {
   return t;
 }
 
+// A greedy decoder does not see the triples it already wrote, so it can write one twice; a
+// repeated triple says nothing more (droidlet compares triples as sets).
+void drop_repeated_triples(json& v) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (it.key() == "triples" && it.value().is_array()) {
+        json kept = json::array();
+        for (const auto& t : it.value())
+          if (std::find(kept.begin(), kept.end(), t) == kept.end()) kept.push_back(t);
+        it.value() = std::move(kept);
+      }
+      drop_repeated_triples(it.value());
+    }
+  } else if (v.is_array()) {
+    for (auto& x : v) drop_repeated_triples(x);
+  }
+}
+
 void mark_spans(const json& v, std::vector<bool>& covered) {
   if (is_span(v)) {
     if (v[0].get<long>() != 0) return;
@@ -829,6 +847,7 @@ ScoredParse decode(const Model& m, const std::string& text, const std::vector<st
     Walker w(const_cast<Model&>(m), nullptr, in, Mode::kDecode);
     json lf = w.run(nullptr);
     if (w.failed()) return out;
+    drop_repeated_triples(lf);
     if (!check_logical_form(lf).empty()) return out;
     (void)dsl::parse_logical_form(lf);  // only what the typed DSL accepts
     out.unexplained = unexplained_words(m, in.sentences[0].words, lf);

@@ -179,3 +179,24 @@ TEST_CASE("a word the model never saw and no span copies is counted as unexplain
   }
   CHECK(parser.parse_scored("build a cube").unexplained == 0);
 }
+
+TEST_CASE("a learned parse never repeats a triple", "[nlu][learned]") {
+  auto shipped = nlu::LearnedParser::embedded();
+  nlu::TemplateGenerator gen(99);
+  int with_triples = 0;
+  std::function<void(const json&)> check = [&](const json& v) {
+    if (v.is_object()) {
+      if (v.contains("triples") && v["triples"].is_array()) {
+        ++with_triples;
+        const auto& t = v["triples"];
+        for (std::size_t i = 0; i < t.size(); ++i)
+          for (std::size_t j = i + 1; j < t.size(); ++j) CHECK(t[i] != t[j]);
+      }
+      for (const auto& x : v) check(x);
+    } else if (v.is_array()) {
+      for (const auto& x : v) check(x);
+    }
+  };
+  for (const auto& e : gen.generate(300)) check(shipped->parse(e.utterance, e.history));
+  CHECK(with_triples > 50);
+}
