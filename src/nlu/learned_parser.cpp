@@ -490,7 +490,9 @@ class Walker {
     return it->second;
   }
 
-  json object(const json* gold, int depth) {
+  // `first_prev` is the context of the first key: "^", or for a list item also what the item
+  // before it was (its pred_text), so the second triple knows what the first one said.
+  json object(const json* gold, int depth, const std::string& first_prev = "^") {
     json out = json::object();
     if (depth > kMaxDepth) {
       failed_ = true;
@@ -501,7 +503,7 @@ class Walker {
       for (auto it = gold->begin(); it != gold->end(); ++it) keys.push_back(it.key());
       std::sort(keys.begin(), keys.end(), key_less);
     }
-    std::string prev = "^";
+    std::string prev = first_prev;
     for (std::size_t step = 0;; ++step) {
       if (gold && step > keys.size()) break;
       if (step >= static_cast<std::size_t>(kMaxKeys)) {
@@ -562,20 +564,39 @@ class Walker {
     const bool actions = key == "action_sequence";
     const int saved_index = action_index_;
     const std::size_t n = gold ? gold->size() : 0;
+    // Triples are read in sentence order (a span's start; copied values first), so each one's
+    // span comes after the one before and the start pointer's "after the last span" feature
+    // carries the walk; droidlet compares triples as sets, so the order is free.
+    json ordered;
+    if (gold && key == "triples") {
+      std::vector<json> items(gold->begin(), gold->end());
+      auto start = [](const json& t) {
+        if (!t.is_object() || !t.contains("obj_text") || !is_span(t["obj_text"])) return -1L;
+        return t["obj_text"][0].get<long>() * 1000 + t["obj_text"][1][0].get<long>();
+      };
+      std::stable_sort(items.begin(), items.end(), [&](const json& a, const json& b) { return start(a) < start(b); });
+      ordered = json(items);
+      gold = &ordered;
+    }
+    std::string before;  // the pred_text of the item before, if any
     for (std::size_t i = 0; i <= static_cast<std::size_t>(kMaxListItems); ++i) {
       if (failed_ && mode_ != Mode::kDecode) break;
       path_.push_back(key + "[]");
       std::int64_t g = -1;
       if (gold) g = gold_id(i < n ? "ITEM" : "END");
-      const std::string prev = "#" + std::to_string(std::min<std::size_t>(i, 3));
+      const std::string prev = "#" + std::to_string(std::min<std::size_t>(i, 3)) + before;
       long a = gold && g < 0 ? -1 : choose(full() + "|" + prev, back() + "|" + prev, g);
       if (a < 0 || m_.actions[static_cast<std::size_t>(a)] != "ITEM") {
         path_.pop_back();
         break;
       }
       if (actions) action_index_ = static_cast<int>(i);
-      out.push_back(object(gold ? &(*gold)[i] : nullptr, depth));
+      out.push_back(object(gold ? &(*gold)[i] : nullptr, depth, "^" + before));
       path_.pop_back();
+      const json& item = out.back();
+      before = item.is_object() && item.contains("pred_text") && item["pred_text"].is_string()
+                   ? "~" + item["pred_text"].get<std::string>()
+                   : "";
       if (gold && i >= n) break;
     }
     action_index_ = saved_index;
