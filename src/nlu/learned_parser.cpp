@@ -10,7 +10,9 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <set>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/dsl/logical_form.hpp"
@@ -284,6 +286,7 @@ struct Model {
   std::vector<std::string> actions;
   std::unordered_map<std::string, std::uint32_t> action_ids;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> allowed;  // context → actions
+  std::unordered_set<std::string> vocab;  // every word of the training chats (version 2 on)
   std::vector<float> w;
 
   void init(int b) {
@@ -487,7 +490,9 @@ class Walker {
     return it->second;
   }
 
-  json object(const json* gold, int depth) {
+  // `first_prev` is the context of the first key: "^", or for a list item also what the item
+  // before it was (its pred_text), so the second triple knows what the first one said.
+  json object(const json* gold, int depth, const std::string& first_prev = "^") {
     json out = json::object();
     if (depth > kMaxDepth) {
       failed_ = true;
@@ -498,7 +503,7 @@ class Walker {
       for (auto it = gold->begin(); it != gold->end(); ++it) keys.push_back(it.key());
       std::sort(keys.begin(), keys.end(), key_less);
     }
-    std::string prev = "^";
+    std::string prev = first_prev;
     for (std::size_t step = 0;; ++step) {
       if (gold && step > keys.size()) break;
       if (step >= static_cast<std::size_t>(kMaxKeys)) {
@@ -559,20 +564,39 @@ class Walker {
     const bool actions = key == "action_sequence";
     const int saved_index = action_index_;
     const std::size_t n = gold ? gold->size() : 0;
+    // Triples are read in sentence order (a span's start; copied values first), so each one's
+    // span comes after the one before and the start pointer's "after the last span" feature
+    // carries the walk; droidlet compares triples as sets, so the order is free.
+    json ordered;
+    if (gold && key == "triples") {
+      std::vector<json> items(gold->begin(), gold->end());
+      auto start = [](const json& t) {
+        if (!t.is_object() || !t.contains("obj_text") || !is_span(t["obj_text"])) return -1L;
+        return t["obj_text"][0].get<long>() * 1000 + t["obj_text"][1][0].get<long>();
+      };
+      std::stable_sort(items.begin(), items.end(), [&](const json& a, const json& b) { return start(a) < start(b); });
+      ordered = json(items);
+      gold = &ordered;
+    }
+    std::string before;  // the pred_text of the item before, if any
     for (std::size_t i = 0; i <= static_cast<std::size_t>(kMaxListItems); ++i) {
       if (failed_ && mode_ != Mode::kDecode) break;
       path_.push_back(key + "[]");
       std::int64_t g = -1;
       if (gold) g = gold_id(i < n ? "ITEM" : "END");
-      const std::string prev = "#" + std::to_string(std::min<std::size_t>(i, 3));
+      const std::string prev = "#" + std::to_string(std::min<std::size_t>(i, 3)) + before;
       long a = gold && g < 0 ? -1 : choose(full() + "|" + prev, back() + "|" + prev, g);
       if (a < 0 || m_.actions[static_cast<std::size_t>(a)] != "ITEM") {
         path_.pop_back();
         break;
       }
       if (actions) action_index_ = static_cast<int>(i);
-      out.push_back(object(gold ? &(*gold)[i] : nullptr, depth));
+      out.push_back(object(gold ? &(*gold)[i] : nullptr, depth, "^" + before));
       path_.pop_back();
+      const json& item = out.back();
+      before = item.is_object() && item.contains("pred_text") && item["pred_text"].is_string()
+                   ? "~" + item["pred_text"].get<std::string>()
+                   : "";
       if (gold && i >= n) break;
     }
     action_index_ = saved_index;
@@ -596,7 +620,8 @@ class Walker {
 // Serialisation: magic, header, action inventory, contexts, sparse int16 weights, checksum.
 
 constexpr char kMagic[8] = {'D', 'L', 'N', 'L', 'U', 'M', '0', '1'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2 adds the training vocabulary; a version-1 file loads with none (no unknown-word gate).
+constexpr std::uint32_t kVersion = 2;
 
 struct Writer {
   std::vector<std::uint8_t> b;
@@ -693,6 +718,10 @@ std::vector<std::uint8_t> serialise(const Model& m) {
     w.varint(v.size());
     for (auto a : v) w.varint(a);
   }
+  std::vector<std::string> words(m.vocab.begin(), m.vocab.end());
+  std::sort(words.begin(), words.end());
+  w.varint(words.size());
+  for (const auto& x : words) w.str(x);
   float maxabs = 0;
   for (float x : m.w) maxabs = std::max(maxabs, std::fabs(x));
   const double scale = maxabs > 0 ? maxabs / 32767.0 : 1.0;
@@ -726,7 +755,8 @@ Model deserialise(const std::uint8_t* data, std::size_t size) {
     throw ParseError("learned parser model: checksum mismatch (the file is corrupt or truncated)");
   Reader r{data, size - 8};
   r.i = 8;
-  if (auto v = r.u32(); v != kVersion) r.fail("unsupported version " + std::to_string(v));
+  const auto version = r.u32();
+  if (version < 1 || version > kVersion) r.fail("unsupported version " + std::to_string(version));
   Model m;
   auto bits = r.u32();
   if (bits < 8 || bits > 26) r.fail("bad table size 2^" + std::to_string(bits));
@@ -749,6 +779,11 @@ Model deserialise(const std::uint8_t* data, std::size_t size) {
       v.push_back(static_cast<std::uint32_t>(a));
     }
   }
+  if (version >= 2) {
+    auto nv = r.varint();
+    if (nv > size) r.fail("bad vocabulary size");
+    for (std::uint64_t k = 0; k < nv; ++k) m.vocab.insert(r.str());
+  }
   double scale = r.f64();
   auto nz = r.varint();
   if (nz > m.w.size()) r.fail("bad weight count");
@@ -770,6 +805,51 @@ std::vector<std::string> turns_of(const GeneratedExample& e) {
   return t;
 }
 
+// A greedy decoder does not see the triples it already wrote, so it can write one twice; a
+// repeated triple says nothing more (droidlet compares triples as sets).
+void drop_repeated_triples(json& v) {
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (it.key() == "triples" && it.value().is_array()) {
+        json kept = json::array();
+        for (const auto& t : it.value())
+          if (std::find(kept.begin(), kept.end(), t) == kept.end()) kept.push_back(t);
+        it.value() = std::move(kept);
+      }
+      drop_repeated_triples(it.value());
+    }
+  } else if (v.is_array()) {
+    for (auto& x : v) drop_repeated_triples(x);
+  }
+}
+
+void mark_spans(const json& v, std::vector<bool>& covered) {
+  if (is_span(v)) {
+    if (v[0].get<long>() != 0) return;
+    const long n = static_cast<long>(covered.size());
+    for (long i = std::max(0L, v[1][0].get<long>()); i <= v[1][1].get<long>() && i < n; ++i)
+      covered[static_cast<std::size_t>(i)] = true;
+  } else if (v.is_object() || v.is_array()) {
+    for (const auto& x : v) mark_spans(x, covered);
+  }
+}
+
+// Words of the chat that training never showed and that no span of the parse copies. Such a
+// word is something the model cannot have read: in a command it is a name the parse copies into
+// a span; left over, the chat is most likely talk the generator has no words for.
+int unexplained_words(const Model& m, const std::vector<std::string>& words, const json& lf) {
+  if (m.vocab.empty()) return 0;
+  std::vector<bool> covered(words.size(), false);
+  mark_spans(lf, covered);
+  int n = 0;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    const auto& w = words[i];
+    if (covered[i] || is_number(w) || m.vocab.count(w)) continue;
+    if (std::any_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); })) ++n;
+  }
+  return n;
+}
+
 ScoredParse decode(const Model& m, const std::string& text, const std::vector<std::string>& history) {
   ScoredParse out;
   out.logical_form = noop();
@@ -788,8 +868,10 @@ ScoredParse decode(const Model& m, const std::string& text, const std::vector<st
     Walker w(const_cast<Model&>(m), nullptr, in, Mode::kDecode);
     json lf = w.run(nullptr);
     if (w.failed()) return out;
+    drop_repeated_triples(lf);
     if (!check_logical_form(lf).empty()) return out;
     (void)dsl::parse_logical_form(lf);  // only what the typed DSL accepts
+    out.unexplained = unexplained_words(m, in.sentences[0].words, lf);
     out.logical_form = std::move(lf);
     out.confidence = std::isfinite(w.min_margin()) ? w.min_margin() : 1e9;
     out.valid = true;
@@ -835,6 +917,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
   inputs.reserve(train.size());
   for (const auto& e : train) {
     inputs.push_back(make_input(e.utterance, e.history));
+    for (const auto& s : inputs.back().sentences) m.vocab.insert(s.words.begin(), s.words.end());
     Walker w(m, &t, inputs.back(), Mode::kCollect);
     w.run(&e.logical_form);
   }
@@ -864,7 +947,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
     ScoredParse p = decode(q, e.utterance, e.history);
     bool lr = same_parse(p.logical_form, e);
     hits += lr;
-    if (!p.valid || grammar->parse(e.utterance, e.history) != noop()) continue;
+    if (!p.valid || p.unexplained > 0 || grammar->parse(e.utterance, e.history) != noop()) continue;
     gain.emplace_back(p.confidence, static_cast<int>(lr) - static_cast<int>(same_parse(noop(), e)));
   }
   // Learned for every such pair with confidence >= t; pick the best t.
