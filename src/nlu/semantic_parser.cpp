@@ -3,13 +3,16 @@
 #include "droidlet/nlu/semantic_parser.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/learned_parser.hpp"
 #include "nlu/grammar.hpp"
 #include "nlu/text.hpp"
@@ -86,6 +89,31 @@ void resolve_deictic(json& v, bool deictic) {
   }
 }
 
+// Text written into a gold form ("meters", "Laurens") against a predicted span, which reads as
+// lemmatised lower-case words ("meter", "lauren"): both go through the span lemmatiser, so a
+// span on the right words scores as right. Only keys that hold the speaker's words; fixed values
+// stay exact.
+void normalise_text_leaves(json& v) {
+  static const std::set<std::string> kTextKeys = {"obj_text", "subj_text", "has_measure", "comparison_measure"};
+  if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      if (it.value().is_string() && kTextKeys.count(it.key())) {
+        std::istringstream words(it.value().get<std::string>());
+        std::string w, out;
+        while (words >> w) {
+          std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+          out += (out.empty() ? "" : " ") + dsl::lemmatize(w);
+        }
+        it.value() = out;
+      } else {
+        normalise_text_leaves(it.value());
+      }
+    }
+  } else if (v.is_array()) {
+    for (auto& x : v) normalise_text_leaves(x);
+  }
+}
+
 void sort_triples(json& v) {
   if (v.is_object()) {
     for (auto it = v.begin(); it != v.end(); ++it) sort_triples(it.value());
@@ -155,6 +183,7 @@ json resolve_deictic_coreference(const json& lf, const std::string& chat) {
 
 json scoring_key(const json& text_form_lf) {
   json out = text_form_lf;
+  normalise_text_leaves(out);
   sort_triples(out);
   return out;
 }

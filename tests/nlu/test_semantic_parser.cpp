@@ -238,3 +238,23 @@ TEST_CASE("nlu/default: the learned parser answers where the rule parser reads n
   REQUIRE_THROWS_WITH(parsers.create("nlu/default", args, json{{"min_confidence", "high"}}, "parser"),
                       Catch::Contains("parser.min_confidence"));
 }
+
+TEST_CASE("scoring: gold written as text compares with predicted spans; fixed values stay exact", "[nlu][scoring]") {
+  const std::string chat = "go left 3 feet to Laurens";
+  // The span form a parser writes, and the same form with the words typed in, as some gold does.
+  json spans = json::parse(R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "MOVE",
+      "location": {"relative_direction": "LEFT", "steps": [0, [2, 2]], "has_measure": [0, [3, 3]],
+                   "reference_object": {"filters": {"triples": [{"pred_text": "has_name", "obj_text": [0, [5, 5]]}]}}}}]})");
+  json typed = spans;
+  auto& loc = typed["action_sequence"][0]["location"];
+  loc["steps"] = "3";
+  loc["has_measure"] = "feet";
+  loc["reference_object"]["filters"]["triples"][0]["obj_text"] = "Laurens";
+  CHECK(nlu::scoring_key(nlu::to_text_form(spans, {chat})) == nlu::scoring_key(nlu::to_text_form(typed, {chat})));
+  json wrong_word = typed;
+  wrong_word["action_sequence"][0]["location"]["has_measure"] = "meters";
+  CHECK(nlu::scoring_key(nlu::to_text_form(spans, {chat})) != nlu::scoring_key(nlu::to_text_form(wrong_word, {chat})));
+  json lower_fixed = typed;
+  lower_fixed["action_sequence"][0]["location"]["relative_direction"] = "left";
+  CHECK(nlu::scoring_key(nlu::to_text_form(spans, {chat})) != nlu::scoring_key(nlu::to_text_form(lower_fixed, {chat})));
+}

@@ -43,7 +43,9 @@ nlohmann::json to_text_form(const nlohmann::json& lf, const std::vector<std::str
 /// in a chat with "this"/"that" select by the speaker's gaze (a SPEAKER_LOOK selector location).
 nlohmann::json resolve_deictic_coreference(const nlohmann::json& lf, const std::string& chat);
 
-/// Canonical comparison key as droidlet scores parses: text form, triples sorted as sets.
+/// Canonical comparison key as droidlet scores parses: text form, triples sorted as sets; words
+/// the speaker said (obj_text, subj_text, has_measure, comparison_measure) lower-cased and
+/// lemmatised as span text is, so gold written as text compares with predicted spans.
 nlohmann::json scoring_key(const nlohmann::json& text_form_lf);
 
 /// A structural check of a HEAD logical form (dialogue types, action types, known keys); returns
