@@ -250,15 +250,20 @@ class Parser {
     static const std::vector<std::vector<std::string>> kPos = {
         {"good", "job"}, {"great", "job"}, {"nice", "job"}, {"well", "done"}, {"good", "work"},
         {"great", "work"}, {"nice", "work"}, {"good", "bot"}, {"good", "boy"}, {"awesome"}, {"excellent"},
-        {"perfect"}, {"nicely", "done"}, {"that", "is", "good"}, {"that", "was", "good"}, {"good", "job", "bot"}};
+        {"perfect"}, {"nicely", "done"}, {"that", "is", "good"}, {"that", "was", "good"}, {"good", "job", "bot"},
+        {"nice"}, {"great"}, {"that", "is", "amazing"}, {"that", "was", "amazing"}, {"you", "did", "well"},
+        {"you", "did", "great"}, {"that", "is", "great"}};
     static const std::vector<std::vector<std::string>> kNeg = {
         {"bad", "job"}, {"bad", "bot"}, {"wrong"}, {"that", "is", "wrong"}, {"that", "'s", "wrong"},
-        {"that", "was", "wrong"}, {"terrible"}, {"not", "good"}, {"poor", "job"}, {"bad", "work"}};
+        {"that", "was", "wrong"}, {"terrible"}, {"not", "good"}, {"poor", "job"}, {"bad", "work"}, {"failure"},
+        {"you", "failed"}, {"not", "that"}, {"that", "was", "completely", "wrong"}, {"that", "is", "completely", "wrong"},
+        {"not", "what", "i", "asked", "for"}, {"that", "is", "not", "what", "i", "asked", "for"},
+        {"that", "'s", "not", "what", "i", "asked", "for"}};
     for (const auto& p : kPos)
-      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"}, {"filters", json::object()},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
     for (const auto& p : kNeg)
-      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"}, {"filters", json::object()},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "NEGATIVE"}}}}}};
     return std::nullopt;
   }
@@ -295,8 +300,11 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
-      // droidlet's templates add the memory type; the scenarios' colour question has none
-      if (kAttr.at(t_[b + 1]) != "COLOUR" || filters.contains("contains_coreference")) filters["memory_type"] = "REFERENCE_OBJECT";
+      // droidlet's templates add the memory type to every colour question about a located or
+      // pointed-at object; the plain "what colour is the chair" (human data, scenarios) has none
+      if (kAttr.at(t_[b + 1]) != "COLOUR" || filters.contains("contains_coreference") || filters.contains("selector") ||
+          think)
+        filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "what is the colour of X"
@@ -311,8 +319,10 @@ class Parser {
     // "is the pond to the left of the cow orange", "is the structure ... a station"
     if (at(b, e, "is") && in(b + 1, e, {"the", "each", "every", "all"}) && e - b >= 4) {
       int ys = e - 1;
-      bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]);
+      const bool sized = seq(e - 2, e, {"medium", "sized"});
+      bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]) || sized;
       if (adjective) {
+        if (sized) --ys;
         while (ys - 1 > b + 1 && kIntensifiers.count(t_[ys - 1])) --ys;
       } else {
         int art = -1;
@@ -338,16 +348,25 @@ class Parser {
       for (int i = s; i < e; ++i)
         if (kChatWords.count(t_[i]) || kChatValues.count(t_[i]) || t_[i] == "there" || t_[i] == "fact") return std::nullopt;
       json extra = json::array();
+      // "is this cemetery (very) large": the words before the size or colour name the object
+      int ys = e - 1;
+      const bool sized = seq(e - 2, e, {"medium", "sized"});
+      const bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]) || sized;
+      if (adjective) {
+        if (sized) --ys;
+        while (ys - 1 >= s && kIntensifiers.count(t_[ys - 1])) --ys;
+      }
       if (in(s, e, kGeneric)) ++s;
-      else if (s + 2 == e && (kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]))) {
-        extra.push_back(triple("has_name", s, s));  // "is this cemetery large"
-        ++s;
+      else if (adjective && ys > s && !at(s, e, "a") && !at(s, e, "an")) {
+        extra.push_back(triple("has_name", s, ys - 1));
+        s = ys;
       }
       if (at(s, e, "a") || at(s, e, "an")) ++s;
       if (s >= e || e - s > 3) return std::nullopt;
       for (int i = s; i < e; ++i)
         if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
       json tr = value_triple(s, e);
+      if (sized && tr["pred_text"] == "has_tag") tr["pred_text"] = "has_size";
       if (tr["pred_text"] == "has_tag") tr["pred_text"] = "has_name";
       extra.push_back(tr);
       return json{{"dialogue_type", "GET_MEMORY"},
@@ -359,6 +378,14 @@ class Parser {
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
+    }
+    if (at(b, e, "what") && seq(b + 1, e, {"do", "you"}) && in(b + 3, e, {"see", "observe", "notice"}) && b + 4 < e &&
+        cue_at(b + 4, e) && cue_at(b + 4, e)->direction) {
+      // "what do you see behind the tree": the names of what is there
+      auto loc = location(b + 4, e, "");
+      if (!loc) return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
     const int what_is = think == 1 ? b + 4 : b + 1;
     if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && cue_at(what_is + 1, e) &&
@@ -387,10 +414,12 @@ class Parser {
     int verb_len = 0;
     if (at(subj, e, "is")) verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
-    if (in(b, e, {"that", "this"}) && verb_len && subj + verb_len < e) {
+    else if (at(subj, e, "looks")) verb_len = 1;
+    if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
-      if (at(s, e, "a") || at(s, e, "an") || at(s, e, "the")) ++s;
-      if (s >= e || e - s > 2) return std::nullopt;
+      const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the");
+      if (article) ++s;
+      if (s >= e || e - s > (article ? 4 : 2)) return std::nullopt;
       for (int i = s; i < e; ++i) {
         const std::string& w = t_[i];
         if (!std::isalpha(static_cast<unsigned char>(w[0]))) return std::nullopt;
@@ -399,7 +428,7 @@ class Parser {
       }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
-                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
+                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e, true)})}}}}}};
     }
     // "the shape to the left of the mule is very gigantic", "the red thing looks like a ladder"
     if (in(b, e, {"the", "that", "this"})) {
@@ -409,13 +438,12 @@ class Parser {
         int s = v + len;
         bool article = at(s, e, "a") || at(s, e, "an");
         if (article) ++s;
-        if (s >= e || e - s > 3) return std::nullopt;
+        if (s >= e || e - s > (article ? 4 : 3)) return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
         for (int i = s; i < e; ++i)
           if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
-        json tr = value_triple(s, e);
-        if (t_[v] == "is" && tr["pred_text"] == "has_tag" && t_[b] == "the" && !article) return std::nullopt;
+        json tr = value_triple(s, e, true);
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
@@ -434,19 +462,25 @@ class Parser {
           if (s >= e) return std::nullopt;
           return json{{"dialogue_type", "PUT_MEMORY"},
                       {"filters", *f},
-                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
+                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e, true)})}}}}}};
         }
       }
     }
     return std::nullopt;
   }
 
-  // What a statement says of an object: a colour, a size, or else a tag.
-  json value_triple(int s, int e) const {
+  // What is said of an object: a colour, a size, or else a tag. In a statement ("tag it as
+  // tall") droidlet's templates count only the plain size scale (tiny .. gigantic, or any size
+  // word with an intensifier) as a size; "tall", "deep", "long" and, by majority, bare "large"
+  // are tags there, while a question ("is it tall") reads every size word as a size.
+  json value_triple(int s, int e, bool statement = false) const {
+    static const Words kScale = {"tiny", "small", "little", "medium", "big", "huge", "gigantic"};
     int k = s;
     while (k < e - 1 && kIntensifiers.count(t_[k])) ++k;
     if (k == e - 1 && kColours.count(t_[k])) return triple("has_colour", s, e - 1);
-    if (k == e - 1 && kSizes.count(t_[k])) return triple("has_size", s, e - 1);
+    if (k == e - 2 && t_[k] == "medium" && t_[k + 1] == "sized") return triple("has_size", s, e - 1);
+    if (k == e - 1 && kSizes.count(t_[k]) && (!statement || k > s || kScale.count(t_[k])))
+      return triple("has_size", s, e - 1);
     return triple("has_tag", s, e - 1);
   }
 
@@ -551,7 +585,8 @@ class Parser {
         {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop", "down"}, "DESTROY"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
-        {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
+        {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "walking", "with"}, "FOLLOW"}, {{"keep", "moving", "with"}, "FOLLOW"},
+        {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
@@ -565,7 +600,7 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"get", "down", "from"}, "GETDOWN"}, {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"},
+        {{"get", "down", "from"}, "GETDOWN"},
         {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
@@ -797,7 +832,7 @@ class Parser {
         if (!distance) ++a;
       }
       if (a >= e && t_[b] == "go") return std::nullopt;
-      if (a + 1 == e && t_[a] == "somewhere") return out;  // "move somewhere": the agent picks
+      if (a + 1 == e && (t_[a] == "somewhere" || t_[a] == "anywhere")) return out;  // the agent picks
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
@@ -811,8 +846,15 @@ class Parser {
       if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
       auto ref = reference(a, e, "MOVE");
       if (!ref) return std::nullopt;
+      // "follow that bat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
+      if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
+                                          json{{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}) {
+        (*ref)["filters"].erase("selector");
+        (*ref)["special_reference"] = fixed("SPEAKER_LOOK");
+      }
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
     } else if (type == "AROUND") {
+      if (a == e) return json{{"action_type", "MOVE"}};  // "move around": wander
       int x = e;
       std::string rot = "ANTICLOCKWISE";
       if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
@@ -943,6 +985,17 @@ class Parser {
         else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
+      if (type == "SCOUT" && t_[b] == "find") {
+        // "find (me) the spider": a mob is found by going to it; anything else is searched for
+        const int s = at(a, e, "me") && a + 1 < e ? a + 1 : a;
+        int n = s;
+        if (in(n, e, {"the", "a", "an"})) ++n;
+        if (n < e && is_mob_end(e) && (n + 1 == e || (n + 2 == e && kMobPairs.count({t_[n], t_[n + 1]}) > 0))) {
+          auto mob = reference(s, e, "MOVE");
+          if (!mob) return std::nullopt;
+          return json{{"action_type", "MOVE"}, {"location", {{"reference_object", *mob}}}};
+        }
+      }
       if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
       if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something", "everything"}))
         return json{{"action_type", "DESTROY"}};
@@ -969,7 +1022,7 @@ class Parser {
       }
       if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
       if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
-      if (x == a) return std::nullopt;
+      if (x == a) return json{{"action_type", "FILL"}, {"schematic", schematic}};  // "fill with sand"
       auto ref = reference(a, x, "FILL");
       if (!ref) return std::nullopt;
       out = {{"action_type", "FILL"}, {"reference_object", *ref}};
@@ -1140,6 +1193,7 @@ class Parser {
       r += 2;
     }
     if (!dir.empty()) loc["relative_direction"] = dir;
+    if (!dir.empty() && r + 1 == e && t_[r] == "the") ++r;  // "move over the": the landmark was left out
     bool my = c->words.size() >= 2 && c->words[c->words.size() - 2] == "my";
     bool your = c->words.size() >= 2 && c->words[c->words.size() - 2] == "your";
     if (r >= e) {
@@ -1237,6 +1291,7 @@ class Parser {
         break;
       }
       if (seq(i, e, {"over", "there"}) || (t_[i] == "there" && i + 1 == e)) { k = i; break; }
+      if (seq(i, e, {"where", "i"}) || seq(i, e, {"where", "you"})) { k = i; break; }  // "the hole where I am"
       if ((seq(i, e, {"a", "little"}) || seq(i, e, {"a", "bit"})) && i + 2 < e && cue_at(i + 2, e) && cue_at(i + 2, e)->direction) {
         k = i;
         break;
@@ -1277,6 +1332,10 @@ class Parser {
       f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
       f["selector"]["same"] = counted_same(kind);
     };
+    if (at(i, e, "everything") && i + 1 == e && kind == Kind::kRef) {  // "tag everything as blue"
+      set_all();
+      return f;
+    }
     if (seq(i, e, {"all", "of", "the"}) || seq(i, e, {"each", "of", "the"}) || seq(i, e, {"every", "one", "of", "the"})) {
       set_all();
       i += t_[i] == "every" ? 4 : 3;
@@ -1319,8 +1378,10 @@ class Parser {
       coref = true;  // "each of that"
       i += 2;
     }
+    int pointed = -1;  // "that" / "this": the speaker points at one thing
     if (in(i, e, kDemonstratives)) {
       coref = true;
+      if (t_[i] == "that" || t_[i] == "this") pointed = i;
       ++i;
       if (i + 1 == e && is_count_word(t_[i])) {  // "these 76"
         f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
@@ -1475,6 +1536,14 @@ class Parser {
       }
     }
     if (!triples.empty()) f["triples"] = triples;
+    // "tag that creeper as nice", "follow that bat": droidlet's templates resolve a pointed-at
+    // mob by where the speaker looks, not by coreference with the conversation
+    if (coref && pointed >= 0 && kind == Kind::kRef && !f.contains("selector") && triples.size() == 1 &&
+        triples[0]["pred_text"] == "has_name" && triples[0]["obj_text"][1][0] == pointed + 1 &&
+        is_mob_end(triples[0]["obj_text"][1][1].get<int>() + 1)) {
+      f["selector"]["location"] = {{"reference_object", special("SPEAKER_LOOK")}};
+      coref = false;
+    }
     if (coref) f["contains_coreference"] = "yes";
     if (f.empty()) {
       // "the thing": a reference with no constraint, but only when a generic noun was said
