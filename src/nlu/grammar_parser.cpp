@@ -175,6 +175,42 @@ class Parser {
     if (b >= e || e - b > 30 || !cue_at(b, e)) return std::nullopt;
     return location(b, e, action_type);
   }
+  // What a follow-up turn adds to the last command, whose family is `type` (BUILD for anything
+  // built or copied, FILL, DIG, MOVE): a material ("use stone", "build using sand") or a
+  // location with its stop condition ("to the left of until you see sand"), after an optional
+  // verb restating that command ("replicate behind that"). Keys: block_type, location, stop_condition.
+  std::optional<json> as_addition(const std::string& type) {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    b = strip_prefix(b, e);
+    if (b >= e || e - b > 30) return std::nullopt;
+    if (seq(b, e, {"do", "the", "construction"})) {
+      b += 3;
+    } else if (auto v = verb_of(b, e); v && b + v->length < e) {
+      const bool same = v->type == type || (type == "BUILD" && v->type == "COPY");
+      if (!same) return std::nullopt;
+      b += v->length;
+    }
+    json out = json::object();
+    if (in(b, e, {"use", "using", "with"}) && (type == "BUILD" || type == "FILL")) {
+      int s = b + 1;
+      if (at(s, e, "some")) ++s;
+      if (s >= e) return std::nullopt;
+      for (int i = s; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+      out["block_type"] = triple("has_block_type", s, e - 1);
+      return out;
+    }
+    json stop;
+    int x = take_until(b, e, stop);
+    if (stop.is_null() && type == "MOVE") x = take_dig_target(b, x, stop);
+    if (b >= x || !cue_at(b, x)) return std::nullopt;
+    auto loc = location(b, x, type);
+    if (!loc) return std::nullopt;
+    out["location"] = *loc;
+    if (!stop.is_null()) out["stop_condition"] = stop;
+    return out;
+  }
   // The whole chat read as a clarifying description ("the medium green ones").
   std::optional<json> as_reference() {
     int b = 0, e = static_cast<int>(t_.size());
@@ -186,6 +222,8 @@ class Parser {
  private:
   std::vector<std::string> t_;
   bool helped_ = false;  // the clause being read began with "help me"
+  bool look_mobs_ = false;
+  int clause_b_ = 0;  // where the clause being read starts, politeness included  // a pointed-at mob resolves by the speaker's look (statements, following)
 
   // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
   static std::pair<int, int> name_span(const json& filters) {
@@ -260,10 +298,10 @@ class Parser {
         {"not", "what", "i", "asked", "for"}, {"that", "is", "not", "what", "i", "asked", "for"},
         {"that", "'s", "not", "what", "i", "asked", "for"}};
     for (const auto& p : kPos)
-      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"}, {"filters", json::object()},
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
     for (const auto& p : kNeg)
-      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"}, {"filters", json::object()},
+      if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "NEGATIVE"}}}}}};
     return std::nullopt;
   }
@@ -408,6 +446,12 @@ class Parser {
   }
 
   std::optional<json> put_memory(int b, int e) {
+    look_mobs_ = true;
+    auto r = put_memory_statement(b, e);
+    look_mobs_ = false;
+    return r;
+  }
+  std::optional<json> put_memory_statement(int b, int e) {
     // "that is fluffy", "this is a tower"
     int subj = b + 1;
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
@@ -444,6 +488,8 @@ class Parser {
         for (int i = s; i < e; ++i)
           if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
         json tr = value_triple(s, e, true);
+        // "the ocelot is crooked" says one thing of it; "the weather is nice today" is chat
+        if (t_[v] == "is" && !article && tr["pred_text"] == "has_tag" && e - s > 1) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
@@ -533,9 +579,11 @@ class Parser {
     json top_remove;
     for (auto [cb, ce] : clauses) {
       const int said = cb;
+      clause_b_ = said;
       cb = strip_prefix(cb, ce);
       helped_ = false;  // "help me build something": building together is FREEBUILD
-      for (int k = said; k + 1 < cb; ++k) helped_ = helped_ || seq(k, cb, {"help", "me"});
+      for (int k = said; k < cb; ++k)  // "let's build something" is building together too
+        helped_ = helped_ || seq(k, cb, {"help", "me"}) || seq(k, cb, {"let", "'s"}) || t_[k] == "lets";
       ce = strip_suffix(cb, ce);
       json removal;
       auto a = action(cb, ce, removal);
@@ -590,7 +638,7 @@ class Parser {
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
         {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
         {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
@@ -600,7 +648,7 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"get", "down", "from"}, "GETDOWN"},
+        {{"get", "down", "from"}, "GETDOWN"}, {{"get", "over"}, "MOVE"},
         {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
@@ -721,6 +769,16 @@ class Parser {
       if (f.contains("selector") && f["selector"].contains("return_quantity")) return std::nullopt;
       f["selector"]["return_quantity"] = {{"random", copies}};
       f["selector"]["same"] = "DISALLOWED";
+      // "make 5 copies of the tower behind that": droidlet's templates read the trailing "that"
+      // as the thing copied and the direction as the agent's own
+      const json no_location = json::object();
+      const json& loc = r->contains("location") ? (*r)["location"] : no_location;
+      if (loc.contains("relative_direction") && !loc.contains("steps") &&
+          loc.value("reference_object", json::object()) == json{{"filters", {{"contains_coreference", "yes"}}}} &&
+          at(e - 1, e, "that")) {
+        (*r)["location"]["reference_object"] = special("AGENT");
+        f["contains_coreference"] = "yes";
+      }
     }
     return r;
   }
@@ -765,6 +823,17 @@ class Parser {
       return out;
     }
     if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
+    if (type == "UNDO") {
+      // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
+      // the whole chat ("can you please undo the tag action")
+      if (exactly(a, e, {"last", "action"}) || exactly(a, e, {"the", "last", "action"}) ||
+          exactly(a, e, {"your", "last", "action"}))
+        return json{{"action_type", "UNDO"}};
+      for (int i = a; i < e; ++i)
+        if (in(i, e, {"tag", "tagged", "tagging", "tags"}))
+          return json{{"action_type", "UNDO"}, {"target_action_type", sp(clause_b_, e - 1)}};
+      if (t_[b] == "forget") return std::nullopt;  // "forget it" is not an undo
+    }
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
           exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
@@ -832,6 +901,7 @@ class Parser {
         if (!distance) ++a;
       }
       if (a >= e && t_[b] == "go") return std::nullopt;
+      if (a >= e && t_[b] == "keep") return json{{"action_type", "RESUME"}, {"target_action_type", sp(b + 1, b + 1)}};
       if (a + 1 == e && (t_[a] == "somewhere" || t_[a] == "anywhere")) return out;  // the agent picks
       if (a < e) {
         auto loc = location(a, e, "MOVE");
@@ -844,7 +914,9 @@ class Parser {
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
     } else if (type == "FOLLOW") {
       if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
+      look_mobs_ = true;
       auto ref = reference(a, e, "MOVE");
+      look_mobs_ = false;
       if (!ref) return std::nullopt;
       // "follow that bat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
       if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
@@ -882,8 +954,8 @@ class Parser {
           if (rot) (*loc)["relative_direction"] = rot;
           else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
           out["location"] = *loc;
-        } else if (rot) {
-          return std::nullopt;
+        } else if (rot) {  // "spin clockwise": around itself
+          out["location"] = {{"reference_object", special("AGENT")}, {"relative_direction", rot}};
         }
       }
     } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
@@ -900,6 +972,24 @@ class Parser {
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
+      }
+      // "something (you know | for me | together)": the agent picks the shape; a material may follow
+      int chosen_end = -1;
+      bool together = false;
+      if (type == "BUILD" && in(a, e, {"something", "anything"})) {
+        int j = a + 1;
+        for (bool more = true; more;) {
+          more = true;
+          if (seq(j, e, {"you", "know"}) || seq(j, e, {"you", "like"}) || seq(j, e, {"you", "want"}) ||
+              seq(j, e, {"for", "me"}))
+            j += 2;
+          else if (seq(j, e, {"with", "me"})) { j += 2; together = true; }
+          else if (at(j, e, "together")) { ++j; together = true; }
+          else if (at(j, e, "please")) ++j;
+          else more = false;
+        }
+        if (j + 1 < e && attribute_start(j, e)) a = j;  // "something of stone": only the material is said
+        else chosen_end = j;
       }
       int k = split_location(a, e);
       out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
@@ -920,12 +1010,11 @@ class Parser {
         } else {
           return std::nullopt;
         }
-      } else if (type == "BUILD" && k > a && in(a, k, {"something", "anything", "stuff"}) &&
-                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})) ||
-                  (a + 3 == k && seq(a + 1, k, {"with", "me"})))) {
+      } else if (type == "BUILD" && ((chosen_end >= 0 && chosen_end == k) ||
+                                     (k > a && in(a, k, {"stuff"}) && a + 1 == k))) {
         // "build something (you know)": the agent chooses what; with the speaker's help it
         // is a joint build
-        if (helped_ || (a + 3 == k && t_[a + 1] == "with")) out["action_type"] = "FREEBUILD";
+        if (helped_ || together) out["action_type"] = "FREEBUILD";
       } else if (k > a) {
         // "5 cubes in a row", "5 cubes next to each other": copies side by side
         int ke = k;
@@ -1538,7 +1627,7 @@ class Parser {
     if (!triples.empty()) f["triples"] = triples;
     // "tag that creeper as nice", "follow that bat": droidlet's templates resolve a pointed-at
     // mob by where the speaker looks, not by coreference with the conversation
-    if (coref && pointed >= 0 && kind == Kind::kRef && !f.contains("selector") && triples.size() == 1 &&
+    if (look_mobs_ && coref && pointed >= 0 && kind == Kind::kRef && !f.contains("selector") && triples.size() == 1 &&
         triples[0]["pred_text"] == "has_name" && triples[0]["obj_text"][1][0] == pointed + 1 &&
         is_mob_end(triples[0]["obj_text"][1][1].get<int>() + 1)) {
       f["selector"]["location"] = {{"reference_object", special("SPEAKER_LOOK")}};
@@ -1693,17 +1782,84 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
   return Parser(tokens).run();
 }
 
+namespace {
+// The family a follow-up is read against: anything built or copied is BUILD.
+std::string command_family(const json& act) {
+  const std::string type = act.value("action_type", "");
+  if (type == "FREEBUILD") return "BUILD";
+  return type;
+}
+bool has_name_triple(const json& filters) {
+  for (const auto& t : filters.value("triples", json::array()))
+    if (t.value("pred_text", "") == "has_name") return true;
+  return false;
+}
+void add_block_type(json& act, const json& triple) {
+  json& triples = act["schematic"]["filters"]["triples"];
+  if (!triples.is_array()) triples = json::array();
+  triples.push_back(triple);
+}
+// "build using gold ore" after "place 3 domes in a row", "fill with sand" after "fill the
+// holes": a command of the same family that names nothing new restates the last one with more
+// said. The merged command (the last one, replaced) or nothing.
+std::optional<json> restated(json act, const json& own) {
+  const std::string family = command_family(act);
+  if (command_family(own) != family) return std::nullopt;
+  if (family == "BUILD" || family == "FILL") {
+    if (own.contains("reference_object")) return std::nullopt;
+    if (own.contains("schematic")) {
+      const json& sf = own["schematic"].value("filters", json::object());
+      if (has_name_triple(sf) || sf.contains("selector")) return std::nullopt;
+      for (const auto& t : sf.value("triples", json::array())) add_block_type(act, t);
+    }
+    if (own.contains("location")) act["location"] = own["location"];
+    return act;
+  }
+  if (family == "DANCE" && !act.contains("location") && own.contains("location") && act.contains("dance_type") &&
+      own.contains("dance_type"))
+    return own;  // "jump" then "jump clockwise"
+  return std::nullopt;
+}
+}  // namespace
+
 nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
   json own = grammar_parse(tokens);
-  if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
+  if (history.empty()) return own;
+  const std::string own_type = own.value("dialogue_type", "");
   // A fragment answering the last turn: "come there" / "behind the spider".
   json before = grammar_parse(chat_tokens(history.back()));
   shift_sentence(before, 1);
   const std::string dt = before.value("dialogue_type", "");
-  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {
+  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1 && !before.contains("remove_condition")) {
     json& act = before["action_sequence"][0];
     const std::string type = act["action_type"];
+    if (own_type == "HUMAN_GIVE_COMMAND") {
+      if (own["action_sequence"].size() == 1 && !own.contains("remove_condition"))
+        if (auto merged = restated(act, own["action_sequence"][0])) {
+          act = *merged;
+          act["replace"] = true;
+          return before;
+        }
+      return own;
+    }
+    if (own_type != "NOOP") return own;
     Parser p(tokens);
+    const std::string family = command_family(act);
+    if (family == "BUILD" || family == "FILL" || family == "DIG" || family == "MOVE") {
+      if (auto add = p.as_addition(family)) {
+        if (add->contains("block_type")) {
+          add_block_type(act, (*add)["block_type"]);
+        } else if (family == "FILL") {
+          // "cover the holes" then "under the llama": the holes are the ones there
+          act["reference_object"]["filters"]["selector"]["location"] = (*add)["location"];
+        } else {
+          act["location"] = (*add)["location"];
+        }
+        if (add->contains("stop_condition")) act["stop_condition"] = (*add)["stop_condition"];
+        act["replace"] = true;
+        return before;
+      }
+    }
     if (type == "MOVE" || type == "BUILD" || type == "DIG" || type == "FREEBUILD" || type == "DANCE") {
       if (auto loc = p.as_location(type)) {
         act["location"] = *loc;
@@ -1719,7 +1875,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
         return before;
       }
     }
-  } else if (dt == "GET_MEMORY" || dt == "PUT_MEMORY") {
+  } else if (own_type == "NOOP" && (dt == "GET_MEMORY" || dt == "PUT_MEMORY")) {
     Parser p(tokens);
     if (auto f = p.as_reference()) {
       before["filters"] = narrow(before["filters"], *f);

@@ -106,8 +106,8 @@ TEST_CASE("grammar parser: commands of every action and dialogue type", "[nlu][g
       {"grab the key",
        R"({"action_sequence":[{"action_type":"GET","reference_object":{"filters":{"triples":[{"obj_text":"key","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // SCOUT
-      {"find the pig",
-       R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"pig","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"find the lantern",
+       R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"lantern","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"look for a diamond",
        R"({"action_sequence":[{"action_type":"SCOUT","reference_object":{"filters":{"triples":[{"obj_text":"diamond","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"search for the tower",
