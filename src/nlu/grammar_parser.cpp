@@ -39,7 +39,10 @@ const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "gl
 const Words kBlockStarters = {"dark", "polished", "smooth", "coarse", "wet", "flowing", "still", "mossy", "cracked",
                               "chiseled", "packed", "nether", "soul", "stained", "cut"};
 const Words kGeneric = {"thing", "things", "object", "objects", "structure", "structures", "shape", "shapes", "one",
-                        "ones", "stuff", "building", "buildings", "item", "items", "block", "blocks"};
+                        "ones", "stuff", "item", "items", "block", "blocks"};
+// Object names whose first word would otherwise read as a colour or a material ("iron farm").
+const std::set<std::pair<std::string, std::string>> kCompoundNames = {
+    {"red", "dwarf"}, {"iron", "farm"}, {"air", "balloon"}};
 const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens", "horse", "horses", "zombie",
                      "zombies", "skeleton", "skeletons", "creeper", "creepers", "spider", "spiders", "wolf", "wolves",
                      "cat", "cats", "rabbit", "rabbits", "llama", "llamas", "villager", "villagers", "bee", "bees",
@@ -351,7 +354,7 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 3])}};
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      if (kAttr.at(t_[b + 3]) != "NAME" || !described_only(filters)) filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is the pond to the left of the cow orange", "is the structure ... a station"
@@ -439,11 +442,50 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", "NAME"}};
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      if (!described_only(filters)) filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    // "where is the cup", "have you seen my keys", "show me to the kitchen": where it is
+    {
+      int s = -1;
+      if (seq(b, e, {"where", "is"}) || seq(b, e, {"where", "are"})) s = b + 2;
+      else if (seq(b, e, {"have", "you", "seen"})) s = b + 3;
+      else if (seq(b, e, {"show", "me", "to"})) s = b + 3;
+      if (s > 0 && s < e && e - s <= 6) {
+        if (in(s, e, {"my", "your"}) && s + 1 < e) ++s;  // "my keys": the speaker's, named as usual
+        for (int i = s; i < e; ++i) {
+          const std::string& w = t_[i];
+          if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;  // "where is this happening"
+        }
+        auto f = ref_filters(s, e);
+        if (!f || !f->contains("triples")) return std::nullopt;
+        json filters = *f;
+        filters["output"] = {{"attribute", "LOCATION"}};
+        return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+      }
+    }
+    // "is there anything red": does something so described exist
+    if (seq(b, e, {"is", "there", "anything"}) && b + 3 < e && e - b <= 6) {
+      json tr = value_triple(b + 3, e);
+      if (tr["pred_text"] == "has_tag") return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", {{"output", "MEMORY"}, {"triples", json::array({tr})}}}};
+    }
+    // "how tall is the blue cube": one of its measures
+    if (at(b, e, "how") && in(b + 1, e, {"tall", "high", "wide", "long", "deep", "big"}) && in(b + 2, e, {"is", "are"}) &&
+        b + 3 < e) {
+      static const std::unordered_map<std::string, std::string> kMeasure = {
+          {"tall", "HEIGHT"}, {"high", "HEIGHT"}, {"wide", "WIDTH"}, {"long", "LENGTH"}, {"deep", "DEPTH"}, {"big", "SIZE"}};
+      auto f = ref_filters(b + 3, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", kMeasure.at(t_[b + 1])}};
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     return std::nullopt;
   }
+  // droidlet's name questions carry the memory type unless the object is described by its
+  // properties alone ("what is that blue object", "what is the name of the yellow shape")
+  static bool described_only(const json& filters) { return filters.contains("triples") && !filters.contains("selector"); }
 
   std::optional<json> put_memory(int b, int e) {
     look_mobs_ = true;
@@ -664,7 +706,8 @@ class Parser {
   int take_times(int b, int e, json& removal) const {
     if (e - b >= 2 && t_[e - 1] == "times") {
       int k = e - 2;
-      while (k > b && is_count_word(t_[k - 1])) --k;
+      // "forty two times" is one count, "a 10 30 times" a size then a count: digits stand alone
+      while (k > b && !is_int(t_[k]) && is_count_word(t_[k - 1]) && !is_int(t_[k - 1])) --k;
       if (is_count_word(t_[k]) && k >= b) {
         removal = {{"condition_type", "COMPARATOR"},
                    {"condition", {{"comparison_type", "EQUAL"},
@@ -691,10 +734,10 @@ class Parser {
 
   // "dig for sand", "mine down to stone" at the end of [b, e): dig until that block is next to us.
   int take_dig_target(int b, int e, json& stop) const {
-    for (int k = e - 2; k > b; --k) {
+    for (int k = e - 2; k >= b; --k) {
       int s = -1;
       if (t_[k] == "for") s = k + 1;
-      else if (t_[k] == "to" && t_[k - 1] == "down" && k - 1 >= b) s = k + 1;
+      else if (k > b && t_[k] == "to" && t_[k - 1] == "down") s = k + 1;
       if (s < 0) continue;
       if (e - s > 4) return e;
       for (int i = s; i < e && t_[k] == "for"; ++i)
@@ -731,7 +774,7 @@ class Parser {
       bool hole = false;
       for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
       const bool described = in(a, e, {"the", "that", "this", "these", "those", "a", "an", "all", "every", "each", "some",
-                                       "few", "it"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
+                                       "few", "it", "everything"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
                              kSizes.count(t_[a]) || kIntensifiers.count(t_[a]);
       if (k > a && !hole && described) type = "DESTROY";
     }
@@ -1086,8 +1129,14 @@ class Parser {
         }
       }
       if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
-      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something", "everything"}))
-        return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something"})) return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && at(a, x, "everything")) {
+        // "destroy everything (around) (until I tell you to stop)": all there is
+        int y = a + 1;
+        if (at(y, x, "around")) ++y;
+        if (seq(y, x, {"until", "i", "tell", "you", "to", "stop"}) || seq(y, x, {"until", "i", "ask", "you", "to", "stop"})) y += 6;
+        if (y == x) return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"selector", {{"return_quantity", "ALL"}}}}}}}};
+      }
       if (type == "DESTROY" && (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
                                 seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"})))
         return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
@@ -1207,6 +1256,8 @@ class Parser {
       const bool weak = s == a && c && c->words.size() == 1 && in(s, e, {"up", "down", "in", "on", "by", "left", "right"});
       const bool compound = in(s, e, {"under", "below"}) && in(s + 1, e, {"ground", "grass", "water"});  // "under ground"
       if (c && c->direction && !weak && !compound && !seq(s, e, {"in", "a", "row"})) return a;
+      // "dig at location 5 6 7"
+      if (s == a && in(a, e, {"at", "to"}) && a + 1 < e && (is_coordinate_word(t_[a + 1]) || coordinates(a + 1, e))) return a;
     }
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
@@ -1543,6 +1594,23 @@ class Parser {
         const int s = i + ((w == "made" || w == "out") ? 2 : 1);
         if (s >= e) return std::nullopt;
         close_run(i);
+        if (kind == Kind::kDig && (w == "with" || w == "of") && in(s, e, {"size", "dimension", "dimensions"})) {
+          // "a tunnel of size (a) 6 by 21": a hole's numbers are its length, width and depth
+          int v = s + 1;
+          if (at(v, e, "a")) ++v;
+          std::vector<int> nums;
+          while (v < e && is_int(t_[v]) && nums.size() < 3) {
+            nums.push_back(v);
+            if (v + 2 < e && (t_[v + 1] == "by" || t_[v + 1] == "x") && is_int(t_[v + 2])) v += 2;
+            else break;
+          }
+          if (!nums.empty()) {
+            static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
+            for (std::size_t d = 0; d < nums.size(); ++d) triples.push_back(triple(kDigDims[d], nums[d], nums[d]));
+            i = nums.back();
+            continue;
+          }
+        }
         auto at_attr = kSchematicAttrs.find(t_[s]);
         if ((w == "with" || w == "of") && at_attr != kSchematicAttrs.end() && s + 1 < e) {
           int v = s + 1, x = v;
@@ -1565,6 +1633,11 @@ class Parser {
       }
       if ((kind == Kind::kSchematic) && w == "of" && i + 1 < e && run_start < 0 && unknown_runs.empty() && triples.empty()) {
         return std::nullopt;
+      }
+      if (i + 1 < e && kCompoundNames.count({w, dsl::lemmatize(t_[i + 1])})) {  // one name, two words
+        if (run_start < 0) run_start = i;
+        ++i;
+        continue;
       }
       if (kIntensifiers.count(w) && i + 1 < e && (kSizes.count(t_[i + 1]) || kColours.count(t_[i + 1]))) {
         close_run(i);
@@ -1752,6 +1825,7 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
     const char* who = tokens[2] == "you" ? "SELF" : "SPEAKER";
     return {{"dialogue_type", "GET_MEMORY"},
             {"filters", {{"output", {{"attribute", "LOCATION"}}},
+                         {"memory_type", "REFERENCE_OBJECT"},
                          {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", {{"fixed_value", who}}}}})}}}};
   }
   // "... for N seconds / minutes": a time limit on a move or a dance.
