@@ -1547,7 +1547,7 @@ class Parser {
       if (j + 2 < e && (t_[j + 1] == "x" || t_[j + 1] == "by") && is_int(t_[j + 2])) j += 2;
       else { ++j; break; }
     }
-    if (dims.size() >= 2 || (dims.size() == 1 && (kind == Kind::kDig) && j < e)) {
+    if (dims.size() >= 2 || (dims.size() == 1 && kind == Kind::kDig)) {  // "dig a 12": its length
       // droidlet: a hole's numbers are its length, width and depth; anything else built has
       // one has_size covering "5 x 3" (the interpreter splits it)
       static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};

@@ -208,3 +208,120 @@ TEST_CASE("grammar parser: tokens are dsl's, with droidlet's whole words", "[nlu
   CHECK(nlu::detail::chat_span_text({"two", "red", "cubes"}, 1, 2) == "red cube");
   CHECK(nlu::detail::chat_span_text({"two", "red", "cubes"}, 2, 9) == "cube");
 }
+
+TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nlu][grammar]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const Case cases[] = {
+      // statements: only the plain size scale is a size; "tall", "deep" are tags
+      {"tag the barn as tall",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"tall","pred_text":"has_tag"}]}}})"},
+      {"that looks purple",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"contains_coreference":"yes"},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"purple","pred_text":"has_colour"}]}}})"},
+      {"the barn looks medium sized",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"medium sized","pred_text":"has_size"}]}}})"},
+      {"the old barn near the lake is shiny",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"lake","pred_text":"has_name"}]}},"relative_direction":"NEAR"}},"triples":[{"obj_text":"old barn","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"shiny","pred_text":"has_tag"}]}}})"},
+      {"label everything as shiny",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"selector":{"return_quantity":"ALL"}},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"shiny","pred_text":"has_tag"}]}}})"},
+      // a pointed-at mob is where the speaker looks
+      {"that fox is sleepy",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER_LOOK"}}},"triples":[{"obj_text":"fox","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"sleepy","pred_text":"has_tag"}]}}})"},
+      {"follow that fox",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"fox","pred_text":"has_name"}]},"special_reference":"SPEAKER_LOOK"}},"stop_condition":{"condition_type":"NEVER"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"you did great",
+       R"({"dialogue_type":"PUT_MEMORY","upsert":{"memory_data":{"memory_type":"REWARD","reward_value":"POSITIVE"}}})"},
+      // questions
+      {"what colour is the lamp behind the tent",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":"COLOUR"},"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"tent","pred_text":"has_name"}]}},"relative_direction":"BACK"}},"triples":[{"obj_text":"lamp","pred_text":"has_name"}]}})"},
+      {"what colour is the lamp",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"COLOUR"},"triples":[{"obj_text":"lamp","pred_text":"has_name"}]}})"},
+      {"is that hut very tall",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","memory_type":"REFERENCE_OBJECT","output":"MEMORY","triples":[{"obj_text":"hut","pred_text":"has_name"},{"obj_text":"very tall","pred_text":"has_size"}]}})"},
+      {"what do you see near the well",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":"NAME"},"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"well","pred_text":"has_name"}]}},"relative_direction":"NEAR"}}}})"},
+      {"what is that green hut",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","output":{"attribute":"NAME"},"triples":[{"obj_text":"green","pred_text":"has_colour"},{"obj_text":"hut","pred_text":"has_name"}]}})"},
+      {"where is the lamp",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"LOCATION"},"triples":[{"obj_text":"lamp","pred_text":"has_name"}]}})"},
+      {"where am i",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":"LOCATION"},"triples":[{"obj_text":"SPEAKER","pred_text":"has_tag"}]}})"},
+      {"is there anything green",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":"MEMORY","triples":[{"obj_text":"green","pred_text":"has_colour"}]}})"},
+      {"how wide is the bridge",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"WIDTH"},"triples":[{"obj_text":"bridge","pred_text":"has_name"}]}})"},
+      // filling, moving, finding
+      {"fill the pit where I am with clay",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER"}}},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"fill with sand",
+       R"({"action_sequence":[{"action_type":"FILL","schematic":{"filters":{"triples":[{"obj_text":"sand","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"keep walking behind the barn until you see gravel",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}},"relative_direction":"BACK"},"stop_condition":{"block_type":"gravel","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"keep walking",
+       R"({"action_sequence":[{"action_type":"RESUME","target_action_type":"walk"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"find a wolf",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"wolf","pred_text":"has_name"}]}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"walk anywhere", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"move around", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"spin clockwise",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"spin","pred_text":"has_name"}]}},"location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"CLOCKWISE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // building, copying, destroying, digging
+      {"make something for me out of clay behind the tent",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tent","pred_text":"has_name"}]}},"relative_direction":"BACK"},"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"let 's build something near the tree",
+       R"({"action_sequence":[{"action_type":"FREEBUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tree","pred_text":"has_name"}]}},"relative_direction":"NEAR"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"make 3 copies of the hut behind that",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"BACK"},"reference_object":{"filters":{"contains_coreference":"yes","selector":{"return_quantity":{"random":"3"},"same":"DISALLOWED"},"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"clear everything",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"return_quantity":"ALL"}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"destroy the iron farm",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"iron farm","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"dig a pit of size 3 by 4",
+       R"({"action_sequence":[{"action_type":"DIG","schematic":{"filters":{"triples":[{"obj_text":"3","pred_text":"has_length"},{"obj_text":"4","pred_text":"has_width"},{"obj_text":"pit","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"dig a 5 2 times",
+       R"({"action_sequence":[{"action_type":"DIG","schematic":{"filters":{"selector":{"return_quantity":{"random":"2"},"same":"ALLOWED"},"triples":[{"obj_text":"5","pred_text":"has_length"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"dig for coal",
+       R"({"action_sequence":[{"action_type":"DIG","stop_condition":{"block_type":"coal","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // undoing a tagging is named by the whole clause; the last action is plain undo
+      {"please undo the tagging",
+       R"({"action_sequence":[{"action_type":"UNDO","target_action_type":"please undo the tag"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"undo the last action", R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+  }
+}
+
+TEST_CASE("grammar parser: a follow-up turn restates or completes the last command", "[nlu][grammar]") {
+  struct Case {
+    const char* before;
+    const char* text;
+    const char* lf;
+  };
+  const Case cases[] = {
+      // the same command with more said replaces the last one
+      {"hop", "hop clockwise",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"hop","pred_text":"has_name"}]}},"location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"CLOCKWISE"},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"build a wall behind the barn", "build using glass",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}},"relative_direction":"BACK"},"replace":true,"schematic":{"filters":{"triples":[{"obj_text":"glass","pred_text":"has_block_type"},{"obj_text":"wall","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a material alone, a location for the filled holes, a location with its stop condition
+      {"make something here", "use clay",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"contains_coreference":"yes"},"replace":true,"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"fill all the pits there", "behind the cow",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"cow","pred_text":"has_name"}]}},"relative_direction":"BACK"},"return_quantity":"ALL"},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"go to the left of", "to the left of until you find clay",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"LEFT"},"replace":true,"stop_condition":{"block_type":"clay","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"make a copy of the hut", "replicate near the tent",
+       R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tent","pred_text":"has_name"}]}},"relative_direction":"NEAR"},"reference_object":{"filters":{"triples":[{"obj_text":"hut","pred_text":"has_name"}]}},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a new command of the same kind is its own command
+      {"build a wall", "build a tower",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.before << " / " << c.text);
+    CHECK(parsed_key(c.text, {c.before}) == nlu::scoring_key(json::parse(c.lf)));
+  }
+}
