@@ -106,7 +106,13 @@ bool is_int(const std::string& w) {
     if (!std::isdigit(static_cast<unsigned char>(w[i]))) return false;
   return true;
 }
-bool is_count_word(const std::string& w) { return is_int(w) || kNumberWords.count(w) > 0; }
+// "0.2" (meters): a distance may be a decimal
+bool is_decimal(const std::string& w) {
+  const auto dot = w.find('.');
+  return dot != std::string::npos && dot > 0 && dot + 1 < w.size() && is_int(w.substr(0, dot)) &&
+         std::all_of(w.begin() + static_cast<long>(dot) + 1, w.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+bool is_count_word(const std::string& w) { return is_int(w) || is_decimal(w) || kNumberWords.count(w) > 0; }
 
 json sp(int s, int e) { return json::array({0, json::array({s, e})}); }
 json fixed(const std::string& v) { return {{"fixed_value", v}}; }
@@ -316,6 +322,14 @@ class Parser {
     else if (at(b, e, "what") && seq(b + 2, e, {"do", "you", "think"})) think = 2;
     if (seq(b, e, {"what", "can", "you", "do"}) || seq(b, e, {"what", "are", "your", "capabilities"}))
       return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
+    if (seq(b, e, {"how", "many", "blocks", "are", "in"}) && b + 5 < e) {  // the size of one object in blocks
+      auto f = ref_filters(b + 5, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", {{"num_blocks", {{"block_filters", json::object()}}}}}};
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
     if (seq(b, e, {"how", "many"})) {
       int s = b + 2, x = e;
       bool tail_found = false;
@@ -330,7 +344,7 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = "COUNT";
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      filters["memory_type"] = "REFERENCE_OBJECT";  // the scenarios' count question has it
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     static const std::unordered_map<std::string, std::string> kAttr = {
@@ -343,8 +357,8 @@ class Parser {
       filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
       // droidlet's templates add the memory type to every colour question about a located or
       // pointed-at object; the plain "what colour is the chair" (human data, scenarios) has none
-      if (kAttr.at(t_[b + 1]) != "COLOUR" || filters.contains("contains_coreference") || filters.contains("selector") ||
-          think)
+      if (kAttr.at(t_[b + 1]) == "NAME" ? !described_only(filters)
+                                         : (filters.contains("contains_coreference") || !described_only(filters) || think))
         filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
@@ -414,7 +428,16 @@ class Parser {
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
                                {"triples", extra}}}};
     }
-    if (exactly(b, e, {"what", "are", "you", "doing"}) || exactly(b, e, {"what", "are", "you", "building"})) {
+    if (exactly(b, e, {"what", "are", "you", "building"}) || exactly(b, e, {"where", "are", "you", "going"})) {
+      // what the running build makes, where the running move goes
+      const bool build = t_[b] == "what";
+      json output = {{"attribute", {{"task_info", {{"reference_object", {{"attribute", build ? "NAME" : "LOCATION"}}}}}}}};
+      json triples = json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}},
+                                  {{"pred_text", "has_name"}, {"obj_text", fixed(build ? "BUILD" : "MOVE")}}});
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "TASKS"}, {"triples", triples}, {"output", output}}}};
+    }
+    if (exactly(b, e, {"what", "are", "you", "doing"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
@@ -429,6 +452,13 @@ class Parser {
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
     const int what_is = think == 1 ? b + 4 : b + 1;
+    if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is where I am looking"
+      auto ref = reference(what_is + 1, e, "");
+      if (!ref || !ref->contains("special_reference")) return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}},
+                               {"selector", {{"location", {{"reference_object", *ref}}}}}}}};
+    }
     if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && cue_at(what_is + 1, e) &&
         cue_at(what_is + 1, e)->direction) {
       // "what is under the bedroom"
@@ -485,7 +515,13 @@ class Parser {
   }
   // droidlet's name questions carry the memory type unless the object is described by its
   // properties alone ("what is that blue object", "what is the name of the yellow shape")
-  static bool described_only(const json& filters) { return filters.contains("triples") && !filters.contains("selector"); }
+  static bool described_only(const json& filters) {
+    const bool located = filters.contains("selector") && filters["selector"].contains("location");
+    const bool ordered = filters.contains("selector") && filters["selector"].contains("return_quantity") &&
+                         filters["selector"]["return_quantity"].is_object() &&
+                         filters["selector"]["return_quantity"].contains("argval");
+    return !located && (filters.contains("triples") || ordered) && !(filters.contains("selector") && !ordered);
+  }
 
   std::optional<json> put_memory(int b, int e) {
     look_mobs_ = true;
@@ -690,7 +726,7 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"get", "down", "from"}, "GETDOWN"}, {{"get", "over"}, "MOVE"},
+        {{"get", "down", "from"}, "GETDOWN"}, {{"get", "over"}, "MOVE"}, {{"go", "get"}, "GET"}, {{"go", "fetch"}, "GET"},
         {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
@@ -1115,6 +1151,18 @@ class Parser {
         if (at(a, e, "me") && a + 1 < e) { receiver = {{"reference_object", special("SPEAKER")}}; ++a; }
         else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
         else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
+        else {
+          // "bring the cup to Mary": the last "to" names who receives it
+          for (int k = x - 2; k > a; --k)
+            if (t_[k] == "to" && !cue_at(k, x)->direction && !in(k - 1, x, {"next", "close", "up", "down"})) {
+              auto who = reference(k + 1, x, "GET");
+              if (who && k + 1 < x) {
+                receiver = {{"reference_object", *who}};
+                x = k;
+              }
+              break;
+            }
+        }
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
       if (type == "SCOUT" && t_[b] == "find") {
