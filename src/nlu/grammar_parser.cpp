@@ -1190,6 +1190,7 @@ class Parser {
         return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
       auto ref = reference(a, x, type);
       if (!ref) return std::nullopt;
+      if (type == "DESTROY") ref = looked_at(*ref);
       out = {{"action_type", type}, {"reference_object", *ref}};
       if (!receiver.is_null()) out["receiver"] = receiver;
     } else if (type == "FILL") {
@@ -1211,6 +1212,7 @@ class Parser {
       if (x == a) return json{{"action_type", "FILL"}, {"schematic", schematic}};  // "fill with sand"
       auto ref = reference(a, x, "FILL");
       if (!ref) return std::nullopt;
+      ref = looked_at(*ref);
       out = {{"action_type", "FILL"}, {"reference_object", *ref}};
       if (!schematic.is_null()) out["schematic"] = schematic;
     } else {
@@ -1218,6 +1220,12 @@ class Parser {
     }
     if (!stop.is_null()) out["stop_condition"] = stop;
     return out;
+  }
+
+  // "destroy where I am looking": whatever is at the spot the speaker looks at
+  static json looked_at(const json& ref) {
+    if (ref.value("special_reference", json()) != fixed("SPEAKER_LOOK")) return ref;
+    return {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
   }
 
   std::optional<json> spawn(int a, int e) {
@@ -1463,6 +1471,16 @@ class Parser {
 
   // Filters of a reference phrase, with a trailing location as selector location.
   std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
+    // "the thing closest to me": the first by distance from the speaker (or the agent)
+    if (e - a >= 4 && in(e - 3, e, {"closest", "nearest"}) && at(e - 2, e, "to") && in(e - 1, e, {"me", "you"})) {
+      auto f = noun_phrase(a, e - 3, Kind::kRef, action);
+      if (!f || f->contains("selector")) return std::nullopt;
+      json source = {{"reference_object", special(t_[e - 1] == "me" ? "SPEAKER" : "AGENT")}};
+      (*f)["selector"]["return_quantity"] = {
+          {"argval", {{"ordinal", fixed("FIRST")}, {"polarity", "MIN"},
+                      {"quantity", {{"attribute", {{"linear_extent", {{"source", source}}}}}}}}}};
+      return f;
+    }
     int k = e;
     for (int i = a + 1; i < e; ++i) {
       if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 #include "nlu/grammar.hpp"
 
@@ -268,6 +269,10 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"special_reference":"SPEAKER"}},"reference_object":{"filters":{"triples":[{"obj_text":"cookie","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"walk forward 0.5 meters",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"has_measure":"meter","reference_object":{"special_reference":"AGENT"},"relative_direction":"FRONT","steps":"0.5"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"what is the name of the thing closest to me",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"NAME"},"selector":{"return_quantity":{"argval":{"ordinal":"FIRST","polarity":"MIN","quantity":{"attribute":{"linear_extent":{"source":{"reference_object":{"special_reference":"SPEAKER"}}}}}}}}}})"},
+      {"destroy where I am looking",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER_LOOK"}}}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // filling, moving, finding
       {"fill the pit where I am with clay",
        R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER"}}},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
@@ -305,9 +310,13 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"UNDO","target_action_type":"please undo the tag"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"undo the last action", R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
   };
+  auto parser = nlu::make_grammar_parser();
   for (const auto& c : cases) {
     INFO(c.text);
     CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+    const json lf = parser->parse(c.text);
+    CHECK(nlu::check_logical_form(lf).empty());  // the DSL accepts it, typed reader included
+    CHECK_NOTHROW(dsl::parse_logical_form(lf));
   }
 }
 
@@ -339,5 +348,8 @@ TEST_CASE("grammar parser: a follow-up turn restates or completes the last comma
   for (const auto& c : cases) {
     INFO(c.before << " / " << c.text);
     CHECK(parsed_key(c.text, {c.before}) == nlu::scoring_key(json::parse(c.lf)));
+    const json lf = nlu::make_grammar_parser()->parse(c.text, {c.before});
+    CHECK(nlu::check_logical_form(lf).empty());
+    CHECK_NOTHROW(dsl::parse_logical_form(lf));
   }
 }
