@@ -646,7 +646,9 @@ class Parser {
       else if (seq(i, e, {"then"})) skip = 1;
       else if (seq(i, e, {"and"}) && i + 1 < e && starts_clause(i + 1, e)) skip = 1;
       else if (seq(i, e, {",", "and"}) && i + 2 < e) skip = 2;
-      if (skip && i + skip < e && starts_clause(i + skip, e)) {
+      // "move to 3 0 2 then 7 0 7": a bare point after "then" is the next stop of the same move
+      const bool next_point = skip == 1 && t_[i] == "then" && coordinates(i + 1, e);
+      if (skip && i + skip < e && (starts_clause(i + skip, e) || next_point)) {
         clauses.emplace_back(start, i);
         start = i + skip;
         i = start;
@@ -665,6 +667,10 @@ class Parser {
       ce = strip_suffix(cb, ce);
       json removal;
       auto a = action(cb, ce, removal);
+      if (!a && !actions.empty() && actions.back().value("action_type", "") == "MOVE" && coordinates(cb, ce)) {
+        auto point = reference(cb, ce, "MOVE");
+        if (point) a = json{{"action_type", "MOVE"}, {"location", {{"reference_object", *point}}}};
+      }
       if (!a) return noop();
       if (!removal.is_null()) {
         if (clauses.size() == 1) top_remove = removal;
