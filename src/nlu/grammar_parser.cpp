@@ -900,7 +900,12 @@ class Parser {
     if (type == "STOP_ANY") {
       // "do n't build anything", "stay excavating": everything after the verb names the task
       json out = {{"action_type", "STOP"}};
+      if (a >= e && t_[b] == "do") return std::nullopt;  // a bare "don't" answers, it commands nothing
       if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
+      // what follows names a task: an action verb, its -ing form, or "do"/"tag" ("do n't worry" is chat)
+      const std::string& w0 = t_[a];
+      const bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+      if (!ing && !verb_of(a, e) && !in(a, e, {"do", "tag", "label", "name", "any", "anything", "the"})) return std::nullopt;
       for (int i = a; i < e; ++i)
         if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
       if (e - a > 4) return std::nullopt;
@@ -922,7 +927,8 @@ class Parser {
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
           exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
-          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}))
+          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}) || exactly(a, e, {"task"}) ||
+          exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
         return json{{"action_type", type}};
       json out = {{"action_type", type}};
       int s = a;

@@ -275,6 +275,12 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER_LOOK"}}}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"walk to 1 2 3 then 4 5 6",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":{"coordinates_span":"1 2 3"}}}},{"action_type":"MOVE","location":{"reference_object":{"special_reference":{"coordinates_span":"4 5 6"}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // "don't" stops a task only when a task is named; otherwise it is chat
+      {"do n't worry about the rain", R"({"dialogue_type":"NOOP"})"},
+      {"do n't dig", R"({"action_sequence":[{"action_type":"STOP","target_action_type":"dig"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"stay the build action",
+       R"({"action_sequence":[{"action_type":"STOP","target_action_type":"the build action"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"stop task", R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // filling, moving, finding
       {"fill the pit where I am with clay",
        R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER"}}},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
