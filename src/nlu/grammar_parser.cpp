@@ -39,7 +39,10 @@ const Words kMaterials = {"gold", "stone", "wood", "wooden", "dirt", "iron", "gl
 const Words kBlockStarters = {"dark", "polished", "smooth", "coarse", "wet", "flowing", "still", "mossy", "cracked",
                               "chiseled", "packed", "nether", "soul", "stained", "cut"};
 const Words kGeneric = {"thing", "things", "object", "objects", "structure", "structures", "shape", "shapes", "one",
-                        "ones", "stuff", "building", "buildings", "item", "items", "block", "blocks"};
+                        "ones", "stuff", "item", "items", "block", "blocks"};
+// Object names whose first word would otherwise read as a colour or a material ("iron farm").
+const std::set<std::pair<std::string, std::string>> kCompoundNames = {
+    {"red", "dwarf"}, {"iron", "farm"}, {"air", "balloon"}};
 const Words kMobs = {"sheep", "pig", "pigs", "cow", "cows", "chicken", "chickens", "horse", "horses", "zombie",
                      "zombies", "skeleton", "skeletons", "creeper", "creepers", "spider", "spiders", "wolf", "wolves",
                      "cat", "cats", "rabbit", "rabbits", "llama", "llamas", "villager", "villagers", "bee", "bees",
@@ -103,7 +106,13 @@ bool is_int(const std::string& w) {
     if (!std::isdigit(static_cast<unsigned char>(w[i]))) return false;
   return true;
 }
-bool is_count_word(const std::string& w) { return is_int(w) || kNumberWords.count(w) > 0; }
+// "0.2" (meters): a distance may be a decimal
+bool is_decimal(const std::string& w) {
+  const auto dot = w.find('.');
+  return dot != std::string::npos && dot > 0 && dot + 1 < w.size() && is_int(w.substr(0, dot)) &&
+         std::all_of(w.begin() + static_cast<long>(dot) + 1, w.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+bool is_count_word(const std::string& w) { return is_int(w) || is_decimal(w) || kNumberWords.count(w) > 0; }
 
 json sp(int s, int e) { return json::array({0, json::array({s, e})}); }
 json fixed(const std::string& v) { return {{"fixed_value", v}}; }
@@ -175,6 +184,42 @@ class Parser {
     if (b >= e || e - b > 30 || !cue_at(b, e)) return std::nullopt;
     return location(b, e, action_type);
   }
+  // What a follow-up turn adds to the last command, whose family is `type` (BUILD for anything
+  // built or copied, FILL, DIG, MOVE): a material ("use stone", "build using sand") or a
+  // location with its stop condition ("to the left of until you see sand"), after an optional
+  // verb restating that command ("replicate behind that"). Keys: block_type, location, stop_condition.
+  std::optional<json> as_addition(const std::string& type) {
+    int b = 0, e = static_cast<int>(t_.size());
+    e = strip_suffix(b, e);
+    b = strip_prefix(b, e);
+    if (b >= e || e - b > 30) return std::nullopt;
+    if (seq(b, e, {"do", "the", "construction"})) {
+      b += 3;
+    } else if (auto v = verb_of(b, e); v && b + v->length < e) {
+      const bool same = v->type == type || (type == "BUILD" && v->type == "COPY");
+      if (!same) return std::nullopt;
+      b += v->length;
+    }
+    json out = json::object();
+    if (in(b, e, {"use", "using", "with"}) && (type == "BUILD" || type == "FILL")) {
+      int s = b + 1;
+      if (at(s, e, "some")) ++s;
+      if (s >= e) return std::nullopt;
+      for (int i = s; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+      out["block_type"] = triple("has_block_type", s, e - 1);
+      return out;
+    }
+    json stop;
+    int x = take_until(b, e, stop);
+    if (stop.is_null() && type == "MOVE") x = take_dig_target(b, x, stop);
+    if (b >= x || !cue_at(b, x)) return std::nullopt;
+    auto loc = location(b, x, type);
+    if (!loc) return std::nullopt;
+    out["location"] = *loc;
+    if (!stop.is_null()) out["stop_condition"] = stop;
+    return out;
+  }
   // The whole chat read as a clarifying description ("the medium green ones").
   std::optional<json> as_reference() {
     int b = 0, e = static_cast<int>(t_.size());
@@ -186,6 +231,8 @@ class Parser {
  private:
   std::vector<std::string> t_;
   bool helped_ = false;  // the clause being read began with "help me"
+  bool look_mobs_ = false;
+  int clause_b_ = 0;  // where the clause being read starts, politeness included  // a pointed-at mob resolves by the speaker's look (statements, following)
 
   // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
   static std::pair<int, int> name_span(const json& filters) {
@@ -250,10 +297,15 @@ class Parser {
     static const std::vector<std::vector<std::string>> kPos = {
         {"good", "job"}, {"great", "job"}, {"nice", "job"}, {"well", "done"}, {"good", "work"},
         {"great", "work"}, {"nice", "work"}, {"good", "bot"}, {"good", "boy"}, {"awesome"}, {"excellent"},
-        {"perfect"}, {"nicely", "done"}, {"that", "is", "good"}, {"that", "was", "good"}, {"good", "job", "bot"}};
+        {"perfect"}, {"nicely", "done"}, {"that", "is", "good"}, {"that", "was", "good"}, {"good", "job", "bot"},
+        {"nice"}, {"great"}, {"that", "is", "amazing"}, {"that", "was", "amazing"}, {"you", "did", "well"},
+        {"you", "did", "great"}, {"that", "is", "great"}};
     static const std::vector<std::vector<std::string>> kNeg = {
         {"bad", "job"}, {"bad", "bot"}, {"wrong"}, {"that", "is", "wrong"}, {"that", "'s", "wrong"},
-        {"that", "was", "wrong"}, {"terrible"}, {"not", "good"}, {"poor", "job"}, {"bad", "work"}};
+        {"that", "was", "wrong"}, {"terrible"}, {"not", "good"}, {"poor", "job"}, {"bad", "work"}, {"failure"},
+        {"you", "failed"}, {"not", "that"}, {"that", "was", "completely", "wrong"}, {"that", "is", "completely", "wrong"},
+        {"not", "what", "i", "asked", "for"}, {"that", "is", "not", "what", "i", "asked", "for"},
+        {"that", "'s", "not", "what", "i", "asked", "for"}};
     for (const auto& p : kPos)
       if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
@@ -270,6 +322,14 @@ class Parser {
     else if (at(b, e, "what") && seq(b + 2, e, {"do", "you", "think"})) think = 2;
     if (seq(b, e, {"what", "can", "you", "do"}) || seq(b, e, {"what", "are", "your", "capabilities"}))
       return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
+    if (seq(b, e, {"how", "many", "blocks", "are", "in"}) && b + 5 < e) {  // the size of one object in blocks
+      auto f = ref_filters(b + 5, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", {{"num_blocks", {{"block_filters", json::object()}}}}}};
+      filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
     if (seq(b, e, {"how", "many"})) {
       int s = b + 2, x = e;
       bool tail_found = false;
@@ -284,7 +344,7 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = "COUNT";
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      filters["memory_type"] = "REFERENCE_OBJECT";  // the scenarios' count question has it
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     static const std::unordered_map<std::string, std::string> kAttr = {
@@ -295,8 +355,11 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 1])}};
-      // droidlet's templates add the memory type; the scenarios' colour question has none
-      if (kAttr.at(t_[b + 1]) != "COLOUR" || filters.contains("contains_coreference")) filters["memory_type"] = "REFERENCE_OBJECT";
+      // droidlet's templates add the memory type to every colour question about a located or
+      // pointed-at object; the plain "what colour is the chair" (human data, scenarios) has none
+      if (kAttr.at(t_[b + 1]) == "NAME" ? !described_only(filters)
+                                         : (filters.contains("contains_coreference") || !described_only(filters) || think))
+        filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "what is the colour of X"
@@ -305,14 +368,16 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", kAttr.at(t_[b + 3])}};
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      if (kAttr.at(t_[b + 3]) != "NAME" || !described_only(filters)) filters["memory_type"] = "REFERENCE_OBJECT";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     // "is the pond to the left of the cow orange", "is the structure ... a station"
     if (at(b, e, "is") && in(b + 1, e, {"the", "each", "every", "all"}) && e - b >= 4) {
       int ys = e - 1;
-      bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]);
+      const bool sized = seq(e - 2, e, {"medium", "sized"});
+      bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]) || sized;
       if (adjective) {
+        if (sized) --ys;
         while (ys - 1 > b + 1 && kIntensifiers.count(t_[ys - 1])) --ys;
       } else {
         int art = -1;
@@ -338,29 +403,62 @@ class Parser {
       for (int i = s; i < e; ++i)
         if (kChatWords.count(t_[i]) || kChatValues.count(t_[i]) || t_[i] == "there" || t_[i] == "fact") return std::nullopt;
       json extra = json::array();
+      // "is this cemetery (very) large": the words before the size or colour name the object
+      int ys = e - 1;
+      const bool sized = seq(e - 2, e, {"medium", "sized"});
+      const bool adjective = kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]) || sized;
+      if (adjective) {
+        if (sized) --ys;
+        while (ys - 1 >= s && kIntensifiers.count(t_[ys - 1])) --ys;
+      }
       if (in(s, e, kGeneric)) ++s;
-      else if (s + 2 == e && (kColours.count(t_[e - 1]) || kSizes.count(t_[e - 1]))) {
-        extra.push_back(triple("has_name", s, s));  // "is this cemetery large"
-        ++s;
+      else if (adjective && ys > s && !at(s, e, "a") && !at(s, e, "an")) {
+        extra.push_back(triple("has_name", s, ys - 1));
+        s = ys;
       }
       if (at(s, e, "a") || at(s, e, "an")) ++s;
       if (s >= e || e - s > 3) return std::nullopt;
       for (int i = s; i < e; ++i)
         if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
       json tr = value_triple(s, e);
+      if (sized && tr["pred_text"] == "has_tag") tr["pred_text"] = "has_size";
       if (tr["pred_text"] == "has_tag") tr["pred_text"] = "has_name";
       extra.push_back(tr);
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
                                {"triples", extra}}}};
     }
-    if (exactly(b, e, {"what", "are", "you", "doing"}) || exactly(b, e, {"what", "are", "you", "building"})) {
+    if (exactly(b, e, {"what", "are", "you", "building"}) || exactly(b, e, {"where", "are", "you", "going"})) {
+      // what the running build makes, where the running move goes
+      const bool build = t_[b] == "what";
+      json output = {{"attribute", {{"task_info", {{"reference_object", {{"attribute", build ? "NAME" : "LOCATION"}}}}}}}};
+      json triples = json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}},
+                                  {{"pred_text", "has_name"}, {"obj_text", fixed(build ? "BUILD" : "MOVE")}}});
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "TASKS"}, {"triples", triples}, {"output", output}}}};
+    }
+    if (exactly(b, e, {"what", "are", "you", "doing"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
+    if (at(b, e, "what") && seq(b + 1, e, {"do", "you"}) && in(b + 3, e, {"see", "observe", "notice"}) && b + 4 < e &&
+        cue_at(b + 4, e) && cue_at(b + 4, e)->direction) {
+      // "what do you see behind the tree": the names of what is there
+      auto loc = location(b + 4, e, "");
+      if (!loc) return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
+    }
     const int what_is = think == 1 ? b + 4 : b + 1;
+    if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is where I am looking"
+      auto ref = reference(what_is + 1, e, "");
+      if (!ref || !ref->contains("special_reference")) return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}},
+                               {"selector", {{"location", {{"reference_object", *ref}}}}}}}};
+    }
     if (at(b, e, "what") && what_is + 1 < e && t_[what_is] == "is" && cue_at(what_is + 1, e) &&
         cue_at(what_is + 1, e)->direction) {
       // "what is under the bedroom"
@@ -374,23 +472,76 @@ class Parser {
       if (!f) return std::nullopt;
       json filters = *f;
       filters["output"] = {{"attribute", "NAME"}};
-      filters["memory_type"] = "REFERENCE_OBJECT";
+      if (!described_only(filters)) filters["memory_type"] = "REFERENCE_OBJECT";
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
+    // "where is the cup", "have you seen my keys", "show me to the kitchen": where it is
+    {
+      int s = -1;
+      if (seq(b, e, {"where", "is"}) || seq(b, e, {"where", "are"})) s = b + 2;
+      else if (seq(b, e, {"have", "you", "seen"})) s = b + 3;
+      else if (seq(b, e, {"show", "me", "to"})) s = b + 3;
+      if (s > 0 && s < e && e - s <= 6) {
+        if (in(s, e, {"my", "your"}) && s + 1 < e) ++s;  // "my keys": the speaker's, named as usual
+        for (int i = s; i < e; ++i) {
+          const std::string& w = t_[i];
+          if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;  // "where is this happening"
+        }
+        auto f = ref_filters(s, e);
+        if (!f || !f->contains("triples")) return std::nullopt;
+        json filters = *f;
+        filters["output"] = {{"attribute", "LOCATION"}};
+        return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+      }
+    }
+    // "is there anything red": does something so described exist
+    if (seq(b, e, {"is", "there", "anything"}) && b + 3 < e && e - b <= 6) {
+      json tr = value_triple(b + 3, e);
+      if (tr["pred_text"] == "has_tag") return std::nullopt;
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", {{"output", "MEMORY"}, {"triples", json::array({tr})}}}};
+    }
+    // "how tall is the blue cube": one of its measures
+    if (at(b, e, "how") && in(b + 1, e, {"tall", "high", "wide", "long", "deep", "big"}) && in(b + 2, e, {"is", "are"}) &&
+        b + 3 < e) {
+      static const std::unordered_map<std::string, std::string> kMeasure = {
+          {"tall", "HEIGHT"}, {"high", "HEIGHT"}, {"wide", "WIDTH"}, {"long", "LENGTH"}, {"deep", "DEPTH"}, {"big", "SIZE"}};
+      auto f = ref_filters(b + 3, e);
+      if (!f) return std::nullopt;
+      json filters = *f;
+      filters["output"] = {{"attribute", kMeasure.at(t_[b + 1])}};
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
     return std::nullopt;
   }
+  // droidlet's name questions carry the memory type unless the object is described by its
+  // properties alone ("what is that blue object", "what is the name of the yellow shape")
+  static bool described_only(const json& filters) {
+    const bool located = filters.contains("selector") && filters["selector"].contains("location");
+    const bool ordered = filters.contains("selector") && filters["selector"].contains("return_quantity") &&
+                         filters["selector"]["return_quantity"].is_object() &&
+                         filters["selector"]["return_quantity"].contains("argval");
+    return !located && (filters.contains("triples") || ordered) && !(filters.contains("selector") && !ordered);
+  }
 
   std::optional<json> put_memory(int b, int e) {
+    look_mobs_ = true;
+    auto r = put_memory_statement(b, e);
+    look_mobs_ = false;
+    return r;
+  }
+  std::optional<json> put_memory_statement(int b, int e) {
     // "that is fluffy", "this is a tower"
     int subj = b + 1;
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
     if (at(subj, e, "is")) verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
-    if (in(b, e, {"that", "this"}) && verb_len && subj + verb_len < e) {
+    else if (at(subj, e, "looks")) verb_len = 1;
+    if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
-      if (at(s, e, "a") || at(s, e, "an") || at(s, e, "the")) ++s;
-      if (s >= e || e - s > 2) return std::nullopt;
+      const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the");
+      if (article) ++s;
+      if (s >= e || e - s > (article ? 4 : 2)) return std::nullopt;
       for (int i = s; i < e; ++i) {
         const std::string& w = t_[i];
         if (!std::isalpha(static_cast<unsigned char>(w[0]))) return std::nullopt;
@@ -399,7 +550,7 @@ class Parser {
       }
       return json{{"dialogue_type", "PUT_MEMORY"},
                   {"filters", {{"contains_coreference", "yes"}}},
-                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
+                  {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e, true)})}}}}}};
     }
     // "the shape to the left of the mule is very gigantic", "the red thing looks like a ladder"
     if (in(b, e, {"the", "that", "this"})) {
@@ -409,13 +560,14 @@ class Parser {
         int s = v + len;
         bool article = at(s, e, "a") || at(s, e, "an");
         if (article) ++s;
-        if (s >= e || e - s > 3) return std::nullopt;
+        if (s >= e || e - s > (article ? 4 : 3)) return std::nullopt;
         for (int i = s; i < e; ++i)
           if (!std::isalpha(static_cast<unsigned char>(t_[i][0]))) return std::nullopt;
         for (int i = s; i < e; ++i)
           if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
-        json tr = value_triple(s, e);
-        if (t_[v] == "is" && tr["pred_text"] == "has_tag" && t_[b] == "the" && !article) return std::nullopt;
+        json tr = value_triple(s, e, true);
+        // "the ocelot is crooked" says one thing of it; "the weather is nice today" is chat
+        if (t_[v] == "is" && !article && tr["pred_text"] == "has_tag" && e - s > 1) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
@@ -434,19 +586,25 @@ class Parser {
           if (s >= e) return std::nullopt;
           return json{{"dialogue_type", "PUT_MEMORY"},
                       {"filters", *f},
-                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e)})}}}}}};
+                      {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({value_triple(s, e, true)})}}}}}};
         }
       }
     }
     return std::nullopt;
   }
 
-  // What a statement says of an object: a colour, a size, or else a tag.
-  json value_triple(int s, int e) const {
+  // What is said of an object: a colour, a size, or else a tag. In a statement ("tag it as
+  // tall") droidlet's templates count only the plain size scale (tiny .. gigantic, or any size
+  // word with an intensifier) as a size; "tall", "deep", "long" and, by majority, bare "large"
+  // are tags there, while a question ("is it tall") reads every size word as a size.
+  json value_triple(int s, int e, bool statement = false) const {
+    static const Words kScale = {"tiny", "small", "little", "medium", "big", "huge", "gigantic"};
     int k = s;
     while (k < e - 1 && kIntensifiers.count(t_[k])) ++k;
     if (k == e - 1 && kColours.count(t_[k])) return triple("has_colour", s, e - 1);
-    if (k == e - 1 && kSizes.count(t_[k])) return triple("has_size", s, e - 1);
+    if (k == e - 2 && t_[k] == "medium" && t_[k + 1] == "sized") return triple("has_size", s, e - 1);
+    if (k == e - 1 && kSizes.count(t_[k]) && (!statement || k > s || kScale.count(t_[k])))
+      return triple("has_size", s, e - 1);
     return triple("has_tag", s, e - 1);
   }
 
@@ -488,7 +646,9 @@ class Parser {
       else if (seq(i, e, {"then"})) skip = 1;
       else if (seq(i, e, {"and"}) && i + 1 < e && starts_clause(i + 1, e)) skip = 1;
       else if (seq(i, e, {",", "and"}) && i + 2 < e) skip = 2;
-      if (skip && i + skip < e && starts_clause(i + skip, e)) {
+      // "move to 3 0 2 then 7 0 7": a bare point after "then" is the next stop of the same move
+      const bool next_point = skip == 1 && t_[i] == "then" && coordinates(i + 1, e);
+      if (skip && i + skip < e && (starts_clause(i + skip, e) || next_point)) {
         clauses.emplace_back(start, i);
         start = i + skip;
         i = start;
@@ -499,12 +659,18 @@ class Parser {
     json top_remove;
     for (auto [cb, ce] : clauses) {
       const int said = cb;
+      clause_b_ = said;
       cb = strip_prefix(cb, ce);
       helped_ = false;  // "help me build something": building together is FREEBUILD
-      for (int k = said; k + 1 < cb; ++k) helped_ = helped_ || seq(k, cb, {"help", "me"});
+      for (int k = said; k < cb; ++k)  // "let's build something" is building together too
+        helped_ = helped_ || seq(k, cb, {"help", "me"}) || seq(k, cb, {"let", "'s"}) || t_[k] == "lets";
       ce = strip_suffix(cb, ce);
       json removal;
       auto a = action(cb, ce, removal);
+      if (!a && !actions.empty() && actions.back().value("action_type", "") == "MOVE" && coordinates(cb, ce)) {
+        auto point = reference(cb, ce, "MOVE");
+        if (point) a = json{{"action_type", "MOVE"}, {"location", {{"reference_object", *point}}}};
+      }
       if (!a) return noop();
       if (!removal.is_null()) {
         if (clauses.size() == 1) top_remove = removal;
@@ -551,11 +717,12 @@ class Parser {
         {{"install"}, "BUILD"}, {{"generate"}, "SPAWN"}, {{"show", "me", "a"}, "SHOWDANCE"}, {{"do", "a"}, "SHOWDANCE"}, {{"chop", "down"}, "DESTROY"}, {{"chop"}, "DESTROY"}, {{"look", "for"}, "SCOUT"}, {{"search", "for"}, "SCOUT"}, {{"find"}, "SCOUT"},
         {{"blow", "up"}, "DESTROY"}, {{"tear", "down"}, "DESTROY"}, {{"knock", "down"}, "DESTROY"},
         {{"take", "down"}, "DESTROY"}, {{"get", "rid", "of"}, "DESTROY"}, {{"cover", "up"}, "FILL"},
-        {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
+        {{"fill", "up"}, "FILL"}, {{"fill", "in"}, "FILL"}, {{"keep", "walking", "with"}, "FOLLOW"}, {{"keep", "moving", "with"}, "FOLLOW"},
+        {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"}, {{"keep", "going"}, "RESUME"}, {{"go", "on"}, "RESUME"},
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
         {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
         {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
@@ -565,7 +732,7 @@ class Parser {
         {{"explode"}, "DESTROY"}, {{"dismantle"}, "DESTROY"}, {{"erase"}, "DESTROY"}, {{"raze"}, "DESTROY"},
         {{"wreck"}, "DESTROY"}, {{"dig"}, "DIG"}, {{"clear"}, "DIG"}, {{"cover"}, "FILL"}, {{"excavate"}, "DIG"}, {{"mine"}, "DIG"}, {{"fill"}, "FILL"},
         {{"plug"}, "FILL"}, {{"complete"}, "FREEBUILD"}, {{"finish"}, "FREEBUILD"}, {{"follow"}, "FOLLOW"},
-        {{"get", "down", "from"}, "GETDOWN"}, {{"keep", "walking"}, "MOVE"}, {{"keep", "moving"}, "MOVE"},
+        {{"get", "down", "from"}, "GETDOWN"}, {{"get", "over"}, "MOVE"}, {{"go", "get"}, "GET"}, {{"go", "fetch"}, "GET"},
         {{"go", "stand"}, "MOVE"}, {{"stand"}, "MOVE"}, {{"climb"}, "MOVE"}, {{"catch"}, "FOLLOW"}, {{"go"}, "MOVE"}, {{"move"}, "MOVE"}, {{"walk"}, "MOVE"}, {{"come"}, "MOVE"}, {{"head"}, "MOVE"},
         {{"run"}, "MOVE"}, {{"travel"}, "MOVE"}, {{"step"}, "MOVE"}, {{"get"}, "GET"}, {{"bring"}, "GET"},
         {{"fetch"}, "GET"}, {{"grab"}, "GET"}, {{"give"}, "GET"}, {{"turn"}, "TURN"}, {{"rotate"}, "TURN"},
@@ -581,7 +748,8 @@ class Parser {
   int take_times(int b, int e, json& removal) const {
     if (e - b >= 2 && t_[e - 1] == "times") {
       int k = e - 2;
-      while (k > b && is_count_word(t_[k - 1])) --k;
+      // "forty two times" is one count, "a 10 30 times" a size then a count: digits stand alone
+      while (k > b && !is_int(t_[k]) && is_count_word(t_[k - 1]) && !is_int(t_[k - 1])) --k;
       if (is_count_word(t_[k]) && k >= b) {
         removal = {{"condition_type", "COMPARATOR"},
                    {"condition", {{"comparison_type", "EQUAL"},
@@ -608,10 +776,10 @@ class Parser {
 
   // "dig for sand", "mine down to stone" at the end of [b, e): dig until that block is next to us.
   int take_dig_target(int b, int e, json& stop) const {
-    for (int k = e - 2; k > b; --k) {
+    for (int k = e - 2; k >= b; --k) {
       int s = -1;
       if (t_[k] == "for") s = k + 1;
-      else if (t_[k] == "to" && t_[k - 1] == "down" && k - 1 >= b) s = k + 1;
+      else if (k > b && t_[k] == "to" && t_[k - 1] == "down") s = k + 1;
       if (s < 0) continue;
       if (e - s > 4) return e;
       for (int i = s; i < e && t_[k] == "for"; ++i)
@@ -648,7 +816,7 @@ class Parser {
       bool hole = false;
       for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
       const bool described = in(a, e, {"the", "that", "this", "these", "those", "a", "an", "all", "every", "each", "some",
-                                       "few", "it"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
+                                       "few", "it", "everything"}) || is_count_word(t_[a]) || kColours.count(t_[a]) ||
                              kSizes.count(t_[a]) || kIntensifiers.count(t_[a]);
       if (k > a && !hole && described) type = "DESTROY";
     }
@@ -686,6 +854,16 @@ class Parser {
       if (f.contains("selector") && f["selector"].contains("return_quantity")) return std::nullopt;
       f["selector"]["return_quantity"] = {{"random", copies}};
       f["selector"]["same"] = "DISALLOWED";
+      // "make 5 copies of the tower behind that": droidlet's templates read the trailing "that"
+      // as the thing copied and the direction as the agent's own
+      const json no_location = json::object();
+      const json& loc = r->contains("location") ? (*r)["location"] : no_location;
+      if (loc.contains("relative_direction") && !loc.contains("steps") &&
+          loc.value("reference_object", json::object()) == json{{"filters", {{"contains_coreference", "yes"}}}} &&
+          at(e - 1, e, "that")) {
+        (*r)["location"]["reference_object"] = special("AGENT");
+        f["contains_coreference"] = "yes";
+      }
     }
     return r;
   }
@@ -722,7 +900,12 @@ class Parser {
     if (type == "STOP_ANY") {
       // "do n't build anything", "stay excavating": everything after the verb names the task
       json out = {{"action_type", "STOP"}};
+      if (a >= e && t_[b] == "do") return std::nullopt;  // a bare "don't" answers, it commands nothing
       if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
+      // what follows names a task: an action verb, its -ing form, or "do"/"tag" ("do n't worry" is chat)
+      const std::string& w0 = t_[a];
+      const bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+      if (!ing && !verb_of(a, e) && !in(a, e, {"do", "tag", "label", "name", "any", "anything", "the"})) return std::nullopt;
       for (int i = a; i < e; ++i)
         if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
       if (e - a > 4) return std::nullopt;
@@ -730,10 +913,22 @@ class Parser {
       return out;
     }
     if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
+    if (type == "UNDO") {
+      // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
+      // the whole chat ("can you please undo the tag action")
+      if (exactly(a, e, {"last", "action"}) || exactly(a, e, {"the", "last", "action"}) ||
+          exactly(a, e, {"your", "last", "action"}))
+        return json{{"action_type", "UNDO"}};
+      for (int i = a; i < e; ++i)
+        if (in(i, e, {"tag", "tagged", "tagging", "tags"}))
+          return json{{"action_type", "UNDO"}, {"target_action_type", sp(clause_b_, e - 1)}};
+      if (t_[b] == "forget") return std::nullopt;  // "forget it" is not an undo
+    }
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
           exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
-          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}))
+          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}) || exactly(a, e, {"task"}) ||
+          exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
         return json{{"action_type", type}};
       json out = {{"action_type", type}};
       int s = a;
@@ -797,7 +992,8 @@ class Parser {
         if (!distance) ++a;
       }
       if (a >= e && t_[b] == "go") return std::nullopt;
-      if (a + 1 == e && t_[a] == "somewhere") return out;  // "move somewhere": the agent picks
+      if (a >= e && t_[b] == "keep") return json{{"action_type", "RESUME"}, {"target_action_type", sp(b + 1, b + 1)}};
+      if (a + 1 == e && (t_[a] == "somewhere" || t_[a] == "anywhere")) return out;  // the agent picks
       if (a < e) {
         auto loc = location(a, e, "MOVE");
         if (!loc) return std::nullopt;
@@ -809,10 +1005,19 @@ class Parser {
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
     } else if (type == "FOLLOW") {
       if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
+      look_mobs_ = true;
       auto ref = reference(a, e, "MOVE");
+      look_mobs_ = false;
       if (!ref) return std::nullopt;
+      // "follow that bat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
+      if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
+                                          json{{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}) {
+        (*ref)["filters"].erase("selector");
+        (*ref)["special_reference"] = fixed("SPEAKER_LOOK");
+      }
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
     } else if (type == "AROUND") {
+      if (a == e) return json{{"action_type", "MOVE"}};  // "move around": wander
       int x = e;
       std::string rot = "ANTICLOCKWISE";
       if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
@@ -840,8 +1045,8 @@ class Parser {
           if (rot) (*loc)["relative_direction"] = rot;
           else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
           out["location"] = *loc;
-        } else if (rot) {
-          return std::nullopt;
+        } else if (rot) {  // "spin clockwise": around itself
+          out["location"] = {{"reference_object", special("AGENT")}, {"relative_direction", rot}};
         }
       }
     } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
@@ -858,6 +1063,24 @@ class Parser {
       }
       if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
         // "build another one of that" handled as copy below
+      }
+      // "something (you know | for me | together)": the agent picks the shape; a material may follow
+      int chosen_end = -1;
+      bool together = false;
+      if (type == "BUILD" && in(a, e, {"something", "anything"})) {
+        int j = a + 1;
+        for (bool more = true; more;) {
+          more = true;
+          if (seq(j, e, {"you", "know"}) || seq(j, e, {"you", "like"}) || seq(j, e, {"you", "want"}) ||
+              seq(j, e, {"for", "me"}))
+            j += 2;
+          else if (seq(j, e, {"with", "me"})) { j += 2; together = true; }
+          else if (at(j, e, "together")) { ++j; together = true; }
+          else if (at(j, e, "please")) ++j;
+          else more = false;
+        }
+        if (j + 1 < e && attribute_start(j, e)) a = j;  // "something of stone": only the material is said
+        else chosen_end = j;
       }
       int k = split_location(a, e);
       out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
@@ -878,12 +1101,11 @@ class Parser {
         } else {
           return std::nullopt;
         }
-      } else if (type == "BUILD" && k > a && in(a, k, {"something", "anything", "stuff"}) &&
-                 (a + 1 == k || (a + 3 == k && at(a + 1, k, "you") && in(a + 2, k, {"know", "like", "want"})) ||
-                  (a + 3 == k && seq(a + 1, k, {"with", "me"})))) {
+      } else if (type == "BUILD" && ((chosen_end >= 0 && chosen_end == k) ||
+                                     (k > a && in(a, k, {"stuff"}) && a + 1 == k))) {
         // "build something (you know)": the agent chooses what; with the speaker's help it
         // is a joint build
-        if (helped_ || (a + 3 == k && t_[a + 1] == "with")) out["action_type"] = "FREEBUILD";
+        if (helped_ || together) out["action_type"] = "FREEBUILD";
       } else if (k > a) {
         // "5 cubes in a row", "5 cubes next to each other": copies side by side
         int ke = k;
@@ -941,16 +1163,46 @@ class Parser {
         if (at(a, e, "me") && a + 1 < e) { receiver = {{"reference_object", special("SPEAKER")}}; ++a; }
         else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
         else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
+        else {
+          // "bring the cup to Mary": the last "to" names who receives it
+          for (int k = x - 2; k > a; --k)
+            if (t_[k] == "to" && !cue_at(k, x)->direction && !in(k - 1, x, {"next", "close", "up", "down"})) {
+              auto who = reference(k + 1, x, "GET");
+              if (who && k + 1 < x) {
+                receiver = {{"reference_object", *who}};
+                x = k;
+              }
+              break;
+            }
+        }
       }
       if (type == "FREEBUILD" && at(a, e, "building")) ++a;
+      if (type == "SCOUT" && t_[b] == "find") {
+        // "find (me) the spider": a mob is found by going to it; anything else is searched for
+        const int s = at(a, e, "me") && a + 1 < e ? a + 1 : a;
+        int n = s;
+        if (in(n, e, {"the", "a", "an"})) ++n;
+        if (n < e && is_mob_end(e) && (n + 1 == e || (n + 2 == e && kMobPairs.count({t_[n], t_[n + 1]}) > 0))) {
+          auto mob = reference(s, e, "MOVE");
+          if (!mob) return std::nullopt;
+          return json{{"action_type", "MOVE"}, {"location", {{"reference_object", *mob}}}};
+        }
+      }
       if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
-      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something", "everything"}))
-        return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something"})) return json{{"action_type", "DESTROY"}};
+      if (type == "DESTROY" && at(a, x, "everything")) {
+        // "destroy everything (around) (until I tell you to stop)": all there is
+        int y = a + 1;
+        if (at(y, x, "around")) ++y;
+        if (seq(y, x, {"until", "i", "tell", "you", "to", "stop"}) || seq(y, x, {"until", "i", "ask", "you", "to", "stop"})) y += 6;
+        if (y == x) return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"selector", {{"return_quantity", "ALL"}}}}}}}};
+      }
       if (type == "DESTROY" && (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
                                 seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"})))
         return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
       auto ref = reference(a, x, type);
       if (!ref) return std::nullopt;
+      if (type == "DESTROY") ref = looked_at(*ref);
       out = {{"action_type", type}, {"reference_object", *ref}};
       if (!receiver.is_null()) out["receiver"] = receiver;
     } else if (type == "FILL") {
@@ -969,9 +1221,10 @@ class Parser {
       }
       if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
       if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
-      if (x == a) return std::nullopt;
+      if (x == a) return json{{"action_type", "FILL"}, {"schematic", schematic}};  // "fill with sand"
       auto ref = reference(a, x, "FILL");
       if (!ref) return std::nullopt;
+      ref = looked_at(*ref);
       out = {{"action_type", "FILL"}, {"reference_object", *ref}};
       if (!schematic.is_null()) out["schematic"] = schematic;
     } else {
@@ -979,6 +1232,12 @@ class Parser {
     }
     if (!stop.is_null()) out["stop_condition"] = stop;
     return out;
+  }
+
+  // "destroy where I am looking": whatever is at the spot the speaker looks at
+  static json looked_at(const json& ref) {
+    if (ref.value("special_reference", json()) != fixed("SPEAKER_LOOK")) return ref;
+    return {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
   }
 
   std::optional<json> spawn(int a, int e) {
@@ -1065,6 +1324,8 @@ class Parser {
       const bool weak = s == a && c && c->words.size() == 1 && in(s, e, {"up", "down", "in", "on", "by", "left", "right"});
       const bool compound = in(s, e, {"under", "below"}) && in(s + 1, e, {"ground", "grass", "water"});  // "under ground"
       if (c && c->direction && !weak && !compound && !seq(s, e, {"in", "a", "row"})) return a;
+      // "dig at location 5 6 7"
+      if (s == a && in(a, e, {"at", "to"}) && a + 1 < e && (is_coordinate_word(t_[a + 1]) || coordinates(a + 1, e))) return a;
     }
     for (int k = a; k < e; ++k) {
       if (seq(k, e, {"where", "i"})) return k;
@@ -1140,6 +1401,7 @@ class Parser {
       r += 2;
     }
     if (!dir.empty()) loc["relative_direction"] = dir;
+    if (!dir.empty() && r + 1 == e && t_[r] == "the") ++r;  // "move over the": the landmark was left out
     bool my = c->words.size() >= 2 && c->words[c->words.size() - 2] == "my";
     bool your = c->words.size() >= 2 && c->words[c->words.size() - 2] == "your";
     if (r >= e) {
@@ -1221,6 +1483,16 @@ class Parser {
 
   // Filters of a reference phrase, with a trailing location as selector location.
   std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
+    // "the thing closest to me": the first by distance from the speaker (or the agent)
+    if (e - a >= 4 && in(e - 3, e, {"closest", "nearest"}) && at(e - 2, e, "to") && in(e - 1, e, {"me", "you"})) {
+      auto f = noun_phrase(a, e - 3, Kind::kRef, action);
+      if (!f || f->contains("selector")) return std::nullopt;
+      json source = {{"reference_object", special(t_[e - 1] == "me" ? "SPEAKER" : "AGENT")}};
+      (*f)["selector"]["return_quantity"] = {
+          {"argval", {{"ordinal", fixed("FIRST")}, {"polarity", "MIN"},
+                      {"quantity", {{"attribute", {{"linear_extent", {{"source", source}}}}}}}}}};
+      return f;
+    }
     int k = e;
     for (int i = a + 1; i < e; ++i) {
       if (in(i, e, {"at", "to"}) && i + 1 < e && (is_coordinate_word(t_[i + 1]) || coordinates(i + 1, e))) { k = i; break; }
@@ -1237,6 +1509,7 @@ class Parser {
         break;
       }
       if (seq(i, e, {"over", "there"}) || (t_[i] == "there" && i + 1 == e)) { k = i; break; }
+      if (seq(i, e, {"where", "i"}) || seq(i, e, {"where", "you"})) { k = i; break; }  // "the hole where I am"
       if ((seq(i, e, {"a", "little"}) || seq(i, e, {"a", "bit"})) && i + 2 < e && cue_at(i + 2, e) && cue_at(i + 2, e)->direction) {
         k = i;
         break;
@@ -1277,6 +1550,10 @@ class Parser {
       f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
       f["selector"]["same"] = counted_same(kind);
     };
+    if (at(i, e, "everything") && i + 1 == e && kind == Kind::kRef) {  // "tag everything as blue"
+      set_all();
+      return f;
+    }
     if (seq(i, e, {"all", "of", "the"}) || seq(i, e, {"each", "of", "the"}) || seq(i, e, {"every", "one", "of", "the"})) {
       set_all();
       i += t_[i] == "every" ? 4 : 3;
@@ -1319,8 +1596,10 @@ class Parser {
       coref = true;  // "each of that"
       i += 2;
     }
+    int pointed = -1;  // "that" / "this": the speaker points at one thing
     if (in(i, e, kDemonstratives)) {
       coref = true;
+      if (t_[i] == "that" || t_[i] == "this") pointed = i;
       ++i;
       if (i + 1 == e && is_count_word(t_[i])) {  // "these 76"
         f["selector"]["return_quantity"] = {{"random", sp(i, i)}};
@@ -1346,7 +1625,7 @@ class Parser {
       if (j + 2 < e && (t_[j + 1] == "x" || t_[j + 1] == "by") && is_int(t_[j + 2])) j += 2;
       else { ++j; break; }
     }
-    if (dims.size() >= 2 || (dims.size() == 1 && (kind == Kind::kDig) && j < e)) {
+    if (dims.size() >= 2 || (dims.size() == 1 && kind == Kind::kDig)) {  // "dig a 12": its length
       // droidlet: a hole's numbers are its length, width and depth; anything else built has
       // one has_size covering "5 x 3" (the interpreter splits it)
       static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
@@ -1393,6 +1672,23 @@ class Parser {
         const int s = i + ((w == "made" || w == "out") ? 2 : 1);
         if (s >= e) return std::nullopt;
         close_run(i);
+        if (kind == Kind::kDig && (w == "with" || w == "of") && in(s, e, {"size", "dimension", "dimensions"})) {
+          // "a tunnel of size (a) 6 by 21": a hole's numbers are its length, width and depth
+          int v = s + 1;
+          if (at(v, e, "a")) ++v;
+          std::vector<int> nums;
+          while (v < e && is_int(t_[v]) && nums.size() < 3) {
+            nums.push_back(v);
+            if (v + 2 < e && (t_[v + 1] == "by" || t_[v + 1] == "x") && is_int(t_[v + 2])) v += 2;
+            else break;
+          }
+          if (!nums.empty()) {
+            static const char* kDigDims[] = {"has_length", "has_width", "has_depth"};
+            for (std::size_t d = 0; d < nums.size(); ++d) triples.push_back(triple(kDigDims[d], nums[d], nums[d]));
+            i = nums.back();
+            continue;
+          }
+        }
         auto at_attr = kSchematicAttrs.find(t_[s]);
         if ((w == "with" || w == "of") && at_attr != kSchematicAttrs.end() && s + 1 < e) {
           int v = s + 1, x = v;
@@ -1415,6 +1711,11 @@ class Parser {
       }
       if ((kind == Kind::kSchematic) && w == "of" && i + 1 < e && run_start < 0 && unknown_runs.empty() && triples.empty()) {
         return std::nullopt;
+      }
+      if (i + 1 < e && kCompoundNames.count({w, dsl::lemmatize(t_[i + 1])})) {  // one name, two words
+        if (run_start < 0) run_start = i;
+        ++i;
+        continue;
       }
       if (kIntensifiers.count(w) && i + 1 < e && (kSizes.count(t_[i + 1]) || kColours.count(t_[i + 1]))) {
         close_run(i);
@@ -1475,6 +1776,14 @@ class Parser {
       }
     }
     if (!triples.empty()) f["triples"] = triples;
+    // "tag that creeper as nice", "follow that bat": droidlet's templates resolve a pointed-at
+    // mob by where the speaker looks, not by coreference with the conversation
+    if (look_mobs_ && coref && pointed >= 0 && kind == Kind::kRef && !f.contains("selector") && triples.size() == 1 &&
+        triples[0]["pred_text"] == "has_name" && triples[0]["obj_text"][1][0] == pointed + 1 &&
+        is_mob_end(triples[0]["obj_text"][1][1].get<int>() + 1)) {
+      f["selector"]["location"] = {{"reference_object", special("SPEAKER_LOOK")}};
+      coref = false;
+    }
     if (coref) f["contains_coreference"] = "yes";
     if (f.empty()) {
       // "the thing": a reference with no constraint, but only when a generic noun was said
@@ -1594,6 +1903,7 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
     const char* who = tokens[2] == "you" ? "SELF" : "SPEAKER";
     return {{"dialogue_type", "GET_MEMORY"},
             {"filters", {{"output", {{"attribute", "LOCATION"}}},
+                         {"memory_type", "REFERENCE_OBJECT"},
                          {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", {{"fixed_value", who}}}}})}}}};
   }
   // "... for N seconds / minutes": a time limit on a move or a dance.
@@ -1624,17 +1934,84 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
   return Parser(tokens).run();
 }
 
+namespace {
+// The family a follow-up is read against: anything built or copied is BUILD.
+std::string command_family(const json& act) {
+  const std::string type = act.value("action_type", "");
+  if (type == "FREEBUILD") return "BUILD";
+  return type;
+}
+bool has_name_triple(const json& filters) {
+  for (const auto& t : filters.value("triples", json::array()))
+    if (t.value("pred_text", "") == "has_name") return true;
+  return false;
+}
+void add_block_type(json& act, const json& triple) {
+  json& triples = act["schematic"]["filters"]["triples"];
+  if (!triples.is_array()) triples = json::array();
+  triples.push_back(triple);
+}
+// "build using gold ore" after "place 3 domes in a row", "fill with sand" after "fill the
+// holes": a command of the same family that names nothing new restates the last one with more
+// said. The merged command (the last one, replaced) or nothing.
+std::optional<json> restated(json act, const json& own) {
+  const std::string family = command_family(act);
+  if (command_family(own) != family) return std::nullopt;
+  if (family == "BUILD" || family == "FILL") {
+    if (own.contains("reference_object")) return std::nullopt;
+    if (own.contains("schematic")) {
+      const json& sf = own["schematic"].value("filters", json::object());
+      if (has_name_triple(sf) || sf.contains("selector")) return std::nullopt;
+      for (const auto& t : sf.value("triples", json::array())) add_block_type(act, t);
+    }
+    if (own.contains("location")) act["location"] = own["location"];
+    return act;
+  }
+  if (family == "DANCE" && !act.contains("location") && own.contains("location") && act.contains("dance_type") &&
+      own.contains("dance_type"))
+    return own;  // "jump" then "jump clockwise"
+  return std::nullopt;
+}
+}  // namespace
+
 nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
   json own = grammar_parse(tokens);
-  if (own.value("dialogue_type", "") != "NOOP" || history.empty()) return own;
+  if (history.empty()) return own;
+  const std::string own_type = own.value("dialogue_type", "");
   // A fragment answering the last turn: "come there" / "behind the spider".
   json before = grammar_parse(chat_tokens(history.back()));
   shift_sentence(before, 1);
   const std::string dt = before.value("dialogue_type", "");
-  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1) {
+  if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1 && !before.contains("remove_condition")) {
     json& act = before["action_sequence"][0];
     const std::string type = act["action_type"];
+    if (own_type == "HUMAN_GIVE_COMMAND") {
+      if (own["action_sequence"].size() == 1 && !own.contains("remove_condition"))
+        if (auto merged = restated(act, own["action_sequence"][0])) {
+          act = *merged;
+          act["replace"] = true;
+          return before;
+        }
+      return own;
+    }
+    if (own_type != "NOOP") return own;
     Parser p(tokens);
+    const std::string family = command_family(act);
+    if (family == "BUILD" || family == "FILL" || family == "DIG" || family == "MOVE") {
+      if (auto add = p.as_addition(family)) {
+        if (add->contains("block_type")) {
+          add_block_type(act, (*add)["block_type"]);
+        } else if (family == "FILL") {
+          // "cover the holes" then "under the llama": the holes are the ones there
+          act["reference_object"]["filters"]["selector"]["location"] = (*add)["location"];
+        } else {
+          act["location"] = (*add)["location"];
+        }
+        if (add->contains("stop_condition")) act["stop_condition"] = (*add)["stop_condition"];
+        act["replace"] = true;
+        return before;
+      }
+    }
     if (type == "MOVE" || type == "BUILD" || type == "DIG" || type == "FREEBUILD" || type == "DANCE") {
       if (auto loc = p.as_location(type)) {
         act["location"] = *loc;
@@ -1650,7 +2027,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
         return before;
       }
     }
-  } else if (dt == "GET_MEMORY" || dt == "PUT_MEMORY") {
+  } else if (own_type == "NOOP" && (dt == "GET_MEMORY" || dt == "PUT_MEMORY")) {
     Parser p(tokens);
     if (auto f = p.as_reference()) {
       before["filters"] = narrow(before["filters"], *f);
