@@ -318,13 +318,14 @@ class DefaultParser final : public SemanticParser {
   struct Config {
     std::string ground_truth;  ///< optional `utterance|json` table checked first
     std::string model;         ///< optional learned-parser model file; default: the embedded one
-    /// On by default: on human commands the rule parser reads nothing in a fifth of the cases
-    /// and the learned parser gets half of those right (docs/nlu.md, "Measured").
+    /// On by default: it answers where the rule parser reads nothing (docs/nlu.md, "Measured").
     bool learned = true;
-    /// The least confidence a learned parse needs (the model's tuned threshold when higher).
-    /// Generated data cannot set it: the model reads all of the generator's chit-chat as NOOP,
-    /// but a fifth of unseen talk (the templated noop file) as commands, mostly below 5.
-    double min_confidence = 5.0;
+    /// The least confidence a learned parse needs (the model's tuned threshold when higher). A
+    /// fallback that acts wrongly is worse than one that asks, so it answers only where the
+    /// learned parser is as precise as the parser target (97%): on held-out generated commands
+    /// (`nlu generate --seed 7`, not trained on) it is right on 97.1% of parses with confidence
+    /// >= 30, 93% at >= 20, 85% at >= 10.
+    double min_confidence = 30.0;
     void load(ConfigReader& r) {
       r.get("ground_truth", ground_truth);
       r.get("model", model);
