@@ -131,13 +131,13 @@ void init_agent(py::module_& m) {
             else throw ConfigError("actions", "unknown action set '" + actions + "' (known: robot, voxel)");
             auto& dm = dialogue_manager(a);
             interpreter::install_handlers(dm, reg);
-            std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
+            std::shared_ptr<nlu::SemanticParser> parser = nlu::make_default_parser();
             dm.set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
               return parser->parse(text, history);
             });
           },
           py::arg("actions"),
-          "Makes chats commands: the grammar parser and the interpreter with the robot or voxel action handlers, "
+          "Makes chats commands: the default parser (nlu/default) and the interpreter with the robot or voxel action handlers, "
           "whose tasks drive the body's facets (a Python body's facet methods included)")
       .def("say", &Agent::say, py::arg("text"))
       .def_property_readonly("said", [](const Agent& a) {

@@ -12,13 +12,13 @@ void init_nlu(py::module_& m) {
         {
           py::gil_scoped_release release;
           // One parser per thread: parse() is not documented as thread-safe.
-          thread_local auto parser = nlu::make_grammar_parser();
+          thread_local auto parser = nlu::make_default_parser();
           lf = parser->parse(text, history);
         }
         return from_json(lf);
       },
       py::arg("text"), py::arg("history") = std::vector<std::string>{},
-      "Parses a chat into a droidlet logical form (dict) with the grammar parser; never raises on text");
+      "Parses a chat into a droidlet logical form (dict) with the default parser (nlu/default); never raises on text");
 }
 
 }  // namespace droidlet::python

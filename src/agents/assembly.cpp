@@ -37,7 +37,7 @@ void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManag
     if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
   });
   interpreter::install_handlers(*dialogue, actions);
-  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_grammar_parser();
+  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_default_parser();
   dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
     return parser->parse(text, history);
   });

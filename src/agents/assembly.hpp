@@ -1,6 +1,6 @@
 #pragma once
 // Assembly steps every example agent shares: the controller with the interpreter's handlers and
-// the grammar parser, chats and tasks mirrored in memory, scenario logical-form checks.
+// the default parser (nlu/default), chats and tasks mirrored in memory, scenario logical-form checks.
 #include <memory>
 #include <string>
 #include <utility>
@@ -25,7 +25,7 @@ namespace droidlet::agents {
 std::pair<std::unique_ptr<Agent>, std::shared_ptr<memory::SqliteMemory>> make_agent_core(const SimAgentConfig& config);
 
 /// Makes `dialogue` the agent's controller: interpreter handlers for `actions`, the grammar
-/// parser for chats without a logical form, every chat recorded in `memory`, and every task
+/// parser (nlu/default) for chats without a logical form, every chat recorded in `memory`, and every task
 /// mirrored there (so "what are you doing" is a memory query).
 void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManager>& dialogue,
                      const std::shared_ptr<interpreter::ActionRegistry>& actions,

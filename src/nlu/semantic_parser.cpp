@@ -369,6 +369,11 @@ class DefaultParser final : public SemanticParser {
 
 }  // namespace
 
+std::unique_ptr<SemanticParser> make_default_parser() {
+  static const ComponentArgs args;
+  return std::make_unique<DefaultParser>(args, DefaultParser::Config{});
+}
+
 void register_components(ComponentRegistry& registry) {
   auto& r = registry.of<SemanticParser>("semantic parser");
   r.add<GroundTruthParser>("nlu/ground_truth", "exact match of pre-processed chat against a table of utterance|json lines",

@@ -55,6 +55,10 @@ std::string check_logical_form(const nlohmann::json& lf);
 /// The rule parser used by "nlu/grammar" (exposed so tools and tests can use it without a registry).
 std::unique_ptr<SemanticParser> make_grammar_parser();
 
+/// "nlu/default" as configured by default (rule parser, the learned parser where it reads nothing
+/// and is confident, NOOP), for agents and tools assembled without a registry.
+std::unique_ptr<SemanticParser> make_default_parser();
+
 /// Registers "nlu/ground_truth", "nlu/grammar", "nlu/learned" and "nlu/default".
 void register_components(ComponentRegistry& registry);
 
