@@ -1606,7 +1606,10 @@ class Parser {
         f["selector"]["same"] = counted_same(kind);
         ++i;
       }
-      if (i < e && (is_count_word(t_[i]) || kVagueCounts.count(t_[i])) && i + 1 <= e &&
+      if (seq(i, e, {"a", "few"}) && i + 2 < e) {  // "those a few tunnels"
+        set_count(i, i + 1);
+        i += 2;
+      } else if (i < e && (is_count_word(t_[i]) || kVagueCounts.count(t_[i])) && i + 1 <= e &&
           (i + 1 < e || kVagueCounts.count(t_[i]))) {  // "these 40 structures", "these few"
         int s = i;
         while (i + 1 < e && is_count_word(t_[i + 1])) ++i;
@@ -1769,7 +1772,8 @@ class Parser {
           if (x > s) triples.push_back(triple("has_tag", s, x - 1));
           continue;
         }
-        if (action == "FILL" && coref && (t_[x] == "hole" || t_[x] == "holes") && s == x) continue;
+        // "fill that hole": the pointing says which (the scenarios' form); "these 5 holes" are named
+        if (action == "FILL" && coref && t_[x] == "hole" && s == x && !f.contains("selector")) continue;
         triples.push_back(triple("has_name", s, x));
       } else {
         triples.push_back(triple("has_tag", s, x));
@@ -1805,8 +1809,10 @@ class GrammarParser final : public SemanticParser {
 
 // "the red one" after "destroy the cube": the answer narrows the earlier description (its
 // triples join, its location is added, the earlier count, output and memory type stay).
-json narrow(json merged, const json& answer) {
-  merged.erase("contains_coreference");
+json narrow(json merged, const json& answer, bool same_ones) {
+  // a new description replaces the pointing ("this cube" / "the red ones", "the cube behind
+  // the cow"); "the one(s) behind the cow" only says which of the pointed-at ones
+  if (answer.contains("triples") || !same_ones) merged.erase("contains_coreference");
   if (answer.contains("triples")) {
     json tr = merged.value("triples", json::array());
     for (const auto& t : answer["triples"])
@@ -1978,6 +1984,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
   json own = grammar_parse(tokens);
   if (history.empty()) return own;
   const std::string own_type = own.value("dialogue_type", "");
+  const bool ones = tokens.size() > 1 && (tokens[1] == "one" || tokens[1] == "ones");
   // A fragment answering the last turn: "come there" / "behind the spider".
   json before = grammar_parse(chat_tokens(history.back()));
   shift_sentence(before, 1);
@@ -2021,7 +2028,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
     }
     if (act.contains("reference_object")) {
       if (auto f = p.as_reference()) {
-        json merged = narrow(act["reference_object"].value("filters", json::object()), *f);
+        json merged = narrow(act["reference_object"].value("filters", json::object()), *f, ones);
         act["reference_object"] = {{"filters", merged}};
         act["replace"] = true;
         return before;
@@ -2030,7 +2037,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
   } else if (own_type == "NOOP" && (dt == "GET_MEMORY" || dt == "PUT_MEMORY")) {
     Parser p(tokens);
     if (auto f = p.as_reference()) {
-      before["filters"] = narrow(before["filters"], *f);
+      before["filters"] = narrow(before["filters"], *f, ones);
       before["replace"] = true;
       return before;
     }

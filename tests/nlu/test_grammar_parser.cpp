@@ -349,6 +349,13 @@ TEST_CASE("grammar parser: a follow-up turn restates or completes the last comma
        R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"LEFT"},"replace":true,"stop_condition":{"block_type":"clay","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"make a copy of the hut", "replicate near the tent",
        R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tent","pred_text":"has_name"}]}},"relative_direction":"NEAR"},"reference_object":{"filters":{"triples":[{"obj_text":"hut","pred_text":"has_name"}]}},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // "the ones behind the cow" says which of the pointed-at ones; "the pond ..." describes anew
+      {"fill those a few pits", "the ones behind the cow",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"contains_coreference":"yes","selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"cow","pred_text":"has_name"}]}},"relative_direction":"BACK"},"return_quantity":{"random":"a few"},"same":"DISALLOWED"},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"destroy this structure", "the structure near the cow",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"cow","pred_text":"has_name"}]}},"relative_direction":"NEAR"}}}},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"fill these 4 holes", "use sand",
+       R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"contains_coreference":"yes","selector":{"return_quantity":{"random":"4"},"same":"DISALLOWED"},"triples":[{"obj_text":"hole","pred_text":"has_name"}]}},"replace":true,"schematic":{"filters":{"triples":[{"obj_text":"sand","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // a new command of the same kind is its own command
       {"build a wall", "build a tower",
        R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
