@@ -428,7 +428,8 @@ class Parser {
                   {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", "MEMORY"},
                                {"triples", extra}}}};
     }
-    if (exactly(b, e, {"what", "are", "you", "building"}) || exactly(b, e, {"where", "are", "you", "going"})) {
+    if (exactly(b, e, {"what", "are", "you", "building"}) || exactly(b, e, {"what", "are", "you", "making"}) ||
+        exactly(b, e, {"where", "are", "you", "going"}) || exactly(b, e, {"where", "are", "you", "heading"})) {
       // what the running build makes, where the running move goes
       const bool build = t_[b] == "what";
       json output = {{"attribute", {{"task_info", {{"reference_object", {{"attribute", build ? "NAME" : "LOCATION"}}}}}}}};

@@ -247,7 +247,7 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","output":{"attribute":"NAME"},"triples":[{"obj_text":"green","pred_text":"has_colour"},{"obj_text":"hut","pred_text":"has_name"}]}})"},
       {"where is the lamp",
        R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"LOCATION"},"triples":[{"obj_text":"lamp","pred_text":"has_name"}]}})"},
-      {"where am i",
+      {"where am i now",
        R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":"LOCATION"},"triples":[{"obj_text":"SPEAKER","pred_text":"has_tag"}]}})"},
       {"is there anything green",
        R"({"dialogue_type":"GET_MEMORY","filters":{"output":"MEMORY","triples":[{"obj_text":"green","pred_text":"has_colour"}]}})"},
@@ -257,11 +257,11 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"SIZE"},"triples":[{"obj_text":"lamp","pred_text":"has_name"}]}})"},
       {"how many blocks are in the red tower",
        R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":{"num_blocks":{"block_filters":{}}}},"triples":[{"obj_text":"red","pred_text":"has_colour"},{"obj_text":"tower","pred_text":"has_name"}]}})"},
-      {"what are you building",
+      {"what are you making",
        R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"TASKS","output":{"attribute":{"task_info":{"reference_object":{"attribute":"NAME"}}}},"triples":[{"obj_text":"BUILD","pred_text":"has_name"},{"obj_text":"CURRENTLY_RUNNING","pred_text":"has_tag"}]}})"},
-      {"where are you going",
+      {"where are you heading",
        R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"TASKS","output":{"attribute":{"task_info":{"reference_object":{"attribute":"LOCATION"}}}},"triples":[{"obj_text":"CURRENTLY_RUNNING","pred_text":"has_tag"},{"obj_text":"MOVE","pred_text":"has_name"}]}})"},
-      {"what is where I am looking",
+      {"what is where i 'm looking",
        R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":{"attribute":"NAME"},"selector":{"location":{"reference_object":{"special_reference":"SPEAKER_LOOK"}}}}})"},
       {"bring the ball to sam",
        R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"filters":{"triples":[{"obj_text":"sam","pred_text":"has_name"}]}}},"reference_object":{"filters":{"triples":[{"obj_text":"ball","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
@@ -269,18 +269,18 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"special_reference":"SPEAKER"}},"reference_object":{"filters":{"triples":[{"obj_text":"cookie","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"walk forward 0.5 meters",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"has_measure":"meter","reference_object":{"special_reference":"AGENT"},"relative_direction":"FRONT","steps":"0.5"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"what is the name of the thing closest to me",
+      {"what is the name of the object nearest to me",
        R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"NAME"},"selector":{"return_quantity":{"argval":{"ordinal":"FIRST","polarity":"MIN","quantity":{"attribute":{"linear_extent":{"source":{"reference_object":{"special_reference":"SPEAKER"}}}}}}}}}})"},
-      {"destroy where I am looking",
+      {"demolish where I am pointing",
        R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER_LOOK"}}}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"walk to 1 2 3 then 4 5 6",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":{"coordinates_span":"1 2 3"}}}},{"action_type":"MOVE","location":{"reference_object":{"special_reference":{"coordinates_span":"4 5 6"}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // "don't" stops a task only when a task is named; otherwise it is chat
       {"do n't worry about the rain", R"({"dialogue_type":"NOOP"})"},
-      {"do n't dig", R"({"action_sequence":[{"action_type":"STOP","target_action_type":"dig"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"do n't excavate", R"({"action_sequence":[{"action_type":"STOP","target_action_type":"excavate"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"stay the build action",
        R"({"action_sequence":[{"action_type":"STOP","target_action_type":"the build action"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"stop task", R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"stop your task", R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // filling, moving, finding
       {"fill the pit where I am with clay",
        R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"selector":{"location":{"reference_object":{"special_reference":"SPEAKER"}}},"triples":[{"obj_text":"pit","pred_text":"has_name"}]}},"schematic":{"filters":{"triples":[{"obj_text":"clay","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
@@ -288,12 +288,12 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"FILL","schematic":{"filters":{"triples":[{"obj_text":"sand","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"keep walking behind the barn until you see gravel",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}},"relative_direction":"BACK"},"stop_condition":{"block_type":"gravel","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"keep walking",
+      {"keep walking now",
        R"({"action_sequence":[{"action_type":"RESUME","target_action_type":"walk"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"find a wolf",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"wolf","pred_text":"has_name"}]}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"walk anywhere", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"move around", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"run anywhere", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"walk around now", R"({"action_sequence":[{"action_type":"MOVE"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"spin clockwise",
        R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"spin","pred_text":"has_name"}]}},"location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"CLOCKWISE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // building, copying, destroying, digging
@@ -303,7 +303,7 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"FREEBUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"tree","pred_text":"has_name"}]}},"relative_direction":"NEAR"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"make 3 copies of the hut behind that",
        R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"BACK"},"reference_object":{"filters":{"contains_coreference":"yes","selector":{"return_quantity":{"random":"3"},"same":"DISALLOWED"},"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"clear everything",
+      {"wreck everything",
        R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"return_quantity":"ALL"}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"destroy the iron farm",
        R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"iron farm","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
@@ -314,8 +314,8 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
       {"dig for coal",
        R"({"action_sequence":[{"action_type":"DIG","stop_condition":{"block_type":"coal","condition_type":"ADJACENT_TO_BLOCK_TYPE"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // undoing a tagging is named by the whole clause; the last action is plain undo
-      {"please undo the tagging",
-       R"({"action_sequence":[{"action_type":"UNDO","target_action_type":"please undo the tag"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"could you undo my tagging",
+       R"({"action_sequence":[{"action_type":"UNDO","target_action_type":"could you undo my tag"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"undo the last action", R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
   };
   auto parser = nlu::make_grammar_parser();
@@ -336,9 +336,9 @@ TEST_CASE("grammar parser: a follow-up turn restates or completes the last comma
   };
   const Case cases[] = {
       // the same command with more said replaces the last one
-      {"hop", "hop clockwise",
-       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"hop","pred_text":"has_name"}]}},"location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"CLOCKWISE"},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
-      {"build a wall behind the barn", "build using glass",
+      {"bounce", "bounce clockwise",
+       R"({"action_sequence":[{"action_type":"DANCE","dance_type":{"filters":{"triples":[{"obj_text":"bounce","pred_text":"has_name"}]}},"location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"CLOCKWISE"},"replace":true}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"build a wall behind the barn", "construct using glass",
        R"({"action_sequence":[{"action_type":"BUILD","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}},"relative_direction":"BACK"},"replace":true,"schematic":{"filters":{"triples":[{"obj_text":"glass","pred_text":"has_block_type"},{"obj_text":"wall","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // a material alone, a location for the filled holes, a location with its stop condition
       {"make something here", "use clay",
@@ -357,8 +357,8 @@ TEST_CASE("grammar parser: a follow-up turn restates or completes the last comma
       {"fill these 4 holes", "use sand",
        R"({"action_sequence":[{"action_type":"FILL","reference_object":{"filters":{"contains_coreference":"yes","selector":{"return_quantity":{"random":"4"},"same":"DISALLOWED"},"triples":[{"obj_text":"hole","pred_text":"has_name"}]}},"replace":true,"schematic":{"filters":{"triples":[{"obj_text":"sand","pred_text":"has_block_type"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       // a new command of the same kind is its own command
-      {"build a wall", "build a tower",
-       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"build a wall", "build a big tower",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"big","pred_text":"has_size"},{"obj_text":"tower","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
   };
   for (const auto& c : cases) {
     INFO(c.before << " / " << c.text);
