@@ -19,7 +19,7 @@ const std::vector<Command>& commands() {
       {"bench", "run a benchmark (droidlet bench --list)", cmd_bench},
       {"run", "run a scenario file and print its report", cmd_run},
       {"parse", "parse chat into a logical form (--spans, --jsonl)", cmd_parse},
-      {"nlu", "language tools: nlu generate --n N --seed S, nlu train [--n N] [--seed S] [--epochs E] [--out FILE]", cmd_nlu},
+      {"nlu", "language tools: nlu generate --n N --seed S, nlu train [--n N] [--seed S] [--epochs E] [--out FILE], nlu compare --data F [--format ..] [--dump R]", cmd_nlu},
       {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
       {"serve", "an example agent with the web dashboard: serve --agent voxel|locobot|habitat", cmd_serve},
   };
