@@ -12,6 +12,7 @@
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"
+#include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/learned_parser.hpp"
 #include "nlu/grammar.hpp"
@@ -311,6 +312,18 @@ class LearnedComponent final : public SemanticParser {
   std::unique_ptr<LearnedParser> learned_;
 };
 
+// The schema check of the combination: the structural check, then the typed DSL reader, which
+// knows every key and value of droidlet's HEAD DSL (dsl::parse_logical_form names what is wrong).
+bool well_formed(const json& lf) {
+  if (!check_logical_form(lf).empty()) return false;
+  try {
+    (void)dsl::parse_logical_form(lf);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 /// Table (when configured) → rule parser → where it gives NOOP, the learned parser when every
 /// word is one it was trained on or one its parse copies, and its confidence is high enough → NOOP.
 class DefaultParser final : public SemanticParser {
@@ -350,13 +363,14 @@ class DefaultParser final : public SemanticParser {
       if (it != table_.end()) return it->second;
     }
     json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
-    if (!check_logical_form(lf).empty()) lf = noop();
+    if (!well_formed(lf)) lf = noop();
     // The rule parser is sure of what it reads (the agents' scenarios rely on it); where it
     // reads nothing, the learned parser answers when it is confident enough.
     if (learned_ && lf == noop()) {
       ScoredParse p = learned_->parse_scored(text, history);
       // A word the model never saw that its parse does not copy means it did not read the chat.
-      if (p.valid && p.unexplained == 0 && p.confidence >= min_confidence_) return p.logical_form;
+      if (p.valid && p.unexplained == 0 && p.confidence >= min_confidence_ && well_formed(p.logical_form))
+        return p.logical_form;
     }
     return lf;
   }
