@@ -1,14 +1,17 @@
-// `droidlet bench dashboard [--steps N] [--probes N] [--browser PATH] [--json]`: how fast agent
+// `droidlet bench dashboard [--steps N] [--runs N] [--probes N] [--settle S] [--browser PATH] [--json]`: how fast agent
 // events reach a browser, and what a connected browser costs the agent loop.
 //
 // Latency: the agent thread broadcasts a probe in pump() like any event; the page (opened with
 // ?bench=1 in headless Chromium) echoes it over its WebSocket and the server's IO thread stamps
 // the echo: the round trip bounds event → browser delivery from above. Baseline in the same run:
 // the same probes echoed by a plain WebSocket client in this process (no browser).
-// Loop rate: the voxel agent given the same chats, stepped flat out for N steps, once with no
-// browser and once with the browser connected.
+// Loop rate: the voxel agent given the same chats, stepped flat out for N steps, with no browser
+// and with the browser connected, interleaved; beside it where the CPU went (the agent thread's
+// own time and its wait for a core, the server's IO thread, the Chromium processes).
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,7 +26,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "cli/bench.hpp"
@@ -50,6 +56,88 @@ struct Probes {
   }
 };
 
+// --- where the CPU goes: from /proc, per thread of this process and per Chromium process --
+
+// utime + stime (clock ticks) and the parent pid from a /proc/.../stat line; false if unreadable.
+bool read_stat(const std::string& path, long& ticks, long& ppid) {
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  auto close = line.rfind(')');  // the command name may hold spaces and parentheses
+  if (close == std::string::npos || close + 2 > line.size()) return false;
+  std::istringstream rest(line.substr(close + 2));
+  std::string field;
+  std::vector<std::string> f;
+  while (rest >> field) f.push_back(field);
+  if (f.size() < 13) return false;  // f[0] is the state (field 3), utime is field 14
+  ppid = std::stol(f[1]);
+  ticks = std::stol(f[11]) + std::stol(f[12]);
+  return true;
+}
+
+std::vector<long> numeric_entries(const std::string& dir) {
+  std::vector<long> out;
+  if (DIR* d = opendir(dir.c_str())) {
+    while (dirent* e = readdir(d))
+      if (e->d_name[0] >= '0' && e->d_name[0] <= '9') out.push_back(std::atol(e->d_name));
+    closedir(d);
+  }
+  return out;
+}
+
+// CPU seconds used so far by `root` and every process below it (Chromium's renderer, GPU, ...).
+double tree_cpu_s(pid_t root) {
+  if (root <= 0) return 0;
+  std::map<long, long> parent, ticks;
+  for (long pid : numeric_entries("/proc")) {
+    long t = 0, pp = 0;
+    if (read_stat("/proc/" + std::to_string(pid) + "/stat", t, pp)) parent[pid] = pp, ticks[pid] = t;
+  }
+  long sum = 0;
+  for (const auto& [pid, t] : ticks) {
+    for (long p = pid, hops = 0; p > 1 && hops < 64; p = parent.count(p) ? parent[p] : 0, ++hops)
+      if (p == root) {
+        sum += t;
+        break;
+      }
+  }
+  return static_cast<double>(sum) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// Time on a CPU and time runnable but waiting for one, of one thread (its schedstat).
+struct ThreadTime {
+  double cpu_s = 0, wait_s = 0;
+};
+
+// This process's threads by name (the agent is "agent (main)", the server's IO thread
+// "dashboard-io"); the wait time shows how much of the cores others took.
+std::map<std::string, ThreadTime> thread_times() {
+  std::map<std::string, ThreadTime> out;
+  for (long tid : numeric_entries("/proc/self/task")) {
+    std::string dir = "/proc/self/task/" + std::to_string(tid);
+    double run_ns = 0, wait_ns = 0;
+    std::ifstream in(dir + "/schedstat");
+    if (!(in >> run_ns >> wait_ns)) continue;
+    std::string name;
+    std::getline(std::ifstream(dir + "/comm"), name);
+    if (tid == getpid()) name = "agent (main)";
+    out[name].cpu_s += run_ns * 1e-9;
+    out[name].wait_s += wait_ns * 1e-9;
+  }
+  return out;
+}
+
+// One loop-rate run: the rate, and the CPU each party used during it.
+struct LoopRun {
+  double steps_per_s = 0;
+  double wall_s = 0;
+  double agent_cpu_s = 0;    // the agent thread
+  double agent_wait_s = 0;   // the agent thread runnable but without a core
+  double io_cpu_s = 0;       // the server's IO thread
+  double other_cpu_s = 0;    // the agent's other threads (perception workers, ...)
+  double browser_cpu_s = 0;  // every Chromium process
+};
+
 std::unique_ptr<dashboard::DashboardApp> make_app(const std::shared_ptr<Probes>& probes) {
   dashboard::DashboardConfig cfg;
   cfg.port = 0;
@@ -73,16 +161,35 @@ bool step_until(dashboard::DashboardApp& app, const std::function<bool()>& done,
   return done();
 }
 
-// The same workload for every loop-rate run: a build, then questions, then idling.
-double loop_rate(dashboard::DashboardApp& app, std::uint64_t steps) {
+// The same workload for every loop-rate run: a build, then questions, then idling; `browser` is
+// the Chromium whose processes' CPU is counted (0: none).
+LoopRun loop_rate(dashboard::DashboardApp& app, std::uint64_t steps, pid_t browser) {
   Agent& a = app.agent();
   const char* chats[] = {"build a red cube", "how many cubes are there", "that is a chair", "go left 3"};
+  const auto threads0 = thread_times();
+  const double browser0 = tree_cpu_s(browser);
   auto t0 = steady::now();
   for (std::uint64_t i = 0; i < steps; ++i) {
     if (i % (steps / 4 + 1) == 0) a.push_chat(Chat{"you", chats[(i / (steps / 4 + 1)) % 4], a.now(), a.step_count(), std::nullopt});
     app.step();
   }
-  return static_cast<double>(steps) / std::chrono::duration<double>(steady::now() - t0).count();
+  LoopRun r;
+  r.wall_s = std::chrono::duration<double>(steady::now() - t0).count();
+  r.browser_cpu_s = tree_cpu_s(browser) - browser0;
+  for (const auto& [name, t] : thread_times()) {
+    ThreadTime before = threads0.count(name) ? threads0.at(name) : ThreadTime{};
+    double used = t.cpu_s - before.cpu_s;
+    if (name == "agent (main)") {
+      r.agent_cpu_s = used;
+      r.agent_wait_s = t.wait_s - before.wait_s;
+    } else if (name == "dashboard-io") {
+      r.io_cpu_s += used;
+    } else {
+      r.other_cpu_s += used;
+    }
+  }
+  r.steps_per_s = static_cast<double>(steps) / r.wall_s;
+  return r;
 }
 
 // Sends `n` probes, one per agent step at 20 steps/s, and waits (bounded) for their echoes.
@@ -191,6 +298,7 @@ class Browser {
     std::filesystem::remove_all(dir_, ec);
   }
   bool started() const { return pid_ > 0; }
+  pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = -1;
@@ -208,7 +316,9 @@ std::string find_chromium(const std::string& flag) {
 }  // namespace
 
 int bench_dashboard(const std::vector<std::string>& args) {
-  std::uint64_t steps = 20000;  // at ~35,000 steps/s, shorter runs measure start-up noise
+  std::uint64_t steps = 60000;  // ~1.5 s at ~40,000 steps/s: shorter runs measure start-up noise
+  std::size_t runs = 3;
+  double settle_s = 2.0;
   std::size_t probes_n = 200;
   bool as_json = false;
   std::string chromium_flag;
@@ -219,20 +329,17 @@ int bench_dashboard(const std::vector<std::string>& args) {
       else if (a == "--steps" && i + 1 < args.size()) steps = std::stoull(args[++i]);
       else if (a == "--probes" && i + 1 < args.size()) probes_n = std::stoull(args[++i]);
       else if (a == "--browser" && i + 1 < args.size()) chromium_flag = args[++i];
-      else return usage_error("bench dashboard: unknown argument '" + a + "' (--steps N, --probes N, --browser PATH, --json)");
+      else if (a == "--runs" && i + 1 < args.size()) runs = std::stoull(args[++i]);
+      else if (a == "--settle" && i + 1 < args.size()) settle_s = std::stod(args[++i]);
+      else return usage_error("bench dashboard: unknown argument '" + a +
+                              "' (--steps N, --runs N, --probes N, --settle S, --browser PATH, --json)");
     } catch (const std::logic_error&) {
       return usage_error("bench dashboard: " + a + " needs a number");
     }
   }
-  if (steps < 8 || probes_n < 1) return usage_error("bench dashboard: --steps must be >= 8 and --probes >= 1");
+  if (steps < 8 || probes_n < 1 || runs < 1 || !(settle_s >= 0))
+    return usage_error("bench dashboard: --steps must be >= 8, --runs and --probes >= 1, --settle >= 0");
   auto probes = std::make_shared<Probes>();
-
-  // Loop rate with nobody connected.
-  double rate_alone = 0;
-  {
-    auto app = make_app(probes);
-    rate_alone = loop_rate(*app, steps);
-  }
 
   // Baseline latency: a plain WebSocket client echoes the probes.
   Stats base;
@@ -244,9 +351,8 @@ int bench_dashboard(const std::vector<std::string>& args) {
     base = stats(probes->rtt_ms);
   }
 
-  // The browser: latency of the page's echo, then the loop rate with the page connected.
+  // The browser's latency: the page echoes the probes.
   Stats browser;
-  double rate_browser = 0;
   std::string note;
   std::string chromium = find_chromium(chromium_flag);
   if (chromium.empty()) {
@@ -260,20 +366,70 @@ int bench_dashboard(const std::vector<std::string>& args) {
       step_until(*app, [] { return false; }, 1.0);  // let the page settle
       run_probes(*app, *probes, probes_n);
       browser = stats(probes->rtt_ms);
-      auto fresh = make_app(probes);  // same workload as the run without a browser
-      Browser b2(chromium, fresh->url() + "?bench=1");
-      if (step_until(*fresh, [&] { return fresh->server().client_count() > 0; }, 60))
-        rate_browser = loop_rate(*fresh, steps);
-      else
-        note = "the second browser did not connect within 60 s";
     }
   }
+
+  // Loop rate, without and with a browser, interleaved so that load from elsewhere on the
+  // machine falls on both alike. Each run is a fresh app stepped at 20 steps/s for the settle
+  // time first (with a browser: the page's first layout and the hello's drawing are start-up,
+  // not the steady cost), then flat out.
+  std::vector<LoopRun> alone_runs, with_runs;
+  for (std::size_t run = 0; run < runs; ++run) {
+    {
+      auto app = make_app(probes);
+      step_until(*app, [] { return false; }, settle_s);
+      alone_runs.push_back(loop_rate(*app, steps, 0));
+    }
+    if (!note.empty()) continue;
+    auto app = make_app(probes);
+    Browser b(chromium, app->url() + "?bench=1");
+    if (!step_until(*app, [&] { return app->server().client_count() > 0; }, 60)) {
+      note = "a browser did not connect within 60 s";
+      continue;
+    }
+    step_until(*app, [] { return false; }, settle_s);
+    with_runs.push_back(loop_rate(*app, steps, b.pid()));
+  }
+  // The median of each figure over the runs.
+  auto median_of = [](const std::vector<LoopRun>& v, double LoopRun::*field) {
+    if (v.empty()) return 0.0;
+    std::vector<double> xs;
+    for (const auto& r : v) xs.push_back(r.*field);
+    std::sort(xs.begin(), xs.end());
+    return xs[xs.size() / 2];
+  };
+  auto median_run = [&](const std::vector<LoopRun>& v) {
+    LoopRun m;
+    for (auto f : {&LoopRun::steps_per_s, &LoopRun::wall_s, &LoopRun::agent_cpu_s, &LoopRun::agent_wait_s,
+                   &LoopRun::io_cpu_s, &LoopRun::other_cpu_s, &LoopRun::browser_cpu_s})
+      m.*f = median_of(v, f);
+    return m;
+  };
+  const LoopRun alone = median_run(alone_runs), with = median_run(with_runs);
+  const double rate_alone = alone.steps_per_s, rate_browser = with.steps_per_s;
   const double slowdown = rate_alone > 0 && rate_browser > 0 ? 100.0 * (1.0 - rate_browser / rate_alone) : 0;
+  auto us_per_step = [&](double cpu_s) { return 1e6 * cpu_s / static_cast<double>(steps); };
+  auto pct = [](double cpu_s, double wall_s) { return wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0; };
+  auto rates = [](const std::vector<LoopRun>& v) {
+    json out = json::array();
+    for (const auto& r : v) out.push_back(r.steps_per_s);
+    return out;
+  };
 
   if (as_json) {
+    auto breakdown = [&](const LoopRun& r) {
+      return json{{"wall_s", r.wall_s},
+                  {"agent_thread_cpu_us_per_step", us_per_step(r.agent_cpu_s)},
+                  {"agent_thread_wait_us_per_step", us_per_step(r.agent_wait_s)},
+                  {"io_thread_cpu_percent", pct(r.io_cpu_s, r.wall_s)},
+                  {"other_threads_cpu_percent", pct(r.other_cpu_s, r.wall_s)},
+                  {"browser_cpu_percent", pct(r.browser_cpu_s, r.wall_s)}};
+    };
     json j = {{"bench", "dashboard"},
               {"probes", probes_n},
               {"steps", steps},
+              {"runs", runs},
+              {"settle_s", settle_s},
               {"browser_rtt_median_ms", browser.n ? json(browser.median) : json()},
               {"browser_rtt_p99_ms", browser.n ? json(browser.p99) : json()},
               {"browser_echoes", browser.n},
@@ -282,20 +438,37 @@ int bench_dashboard(const std::vector<std::string>& args) {
               {"baseline_echoes", base.n},
               {"steps_per_s_no_browser", rate_alone},
               {"steps_per_s_with_browser", rate_browser > 0 ? json(rate_browser) : json()},
-              {"slowdown_percent", rate_browser > 0 ? json(slowdown) : json()}};
+              {"slowdown_percent", rate_browser > 0 ? json(slowdown) : json()},
+              {"runs_steps_per_s_no_browser", rates(alone_runs)},
+              {"runs_steps_per_s_with_browser", rates(with_runs)},
+              {"no_browser", breakdown(alone)}};
+    if (rate_browser > 0) j["with_browser"] = breakdown(with);
     if (!note.empty()) j["note"] = note;
     std::printf("%s\n", j.dump().c_str());
     return 0;
   }
-  std::printf("dashboard bench: voxel agent on 127.0.0.1, %zu probes, %llu steps per loop-rate run\n\n", probes_n,
-              static_cast<unsigned long long>(steps));
-  std::printf("%-44s %14s %22s\n", "", "browser page", "plain WS client (base)");
-  std::printf("%-44s %11.2f ms %19.2f ms\n", "event -> echo round trip, median", browser.median, base.median);
-  std::printf("%-44s %11.2f ms %19.2f ms\n", "event -> echo round trip, p99", browser.p99, base.p99);
-  std::printf("%-44s %14zu %22zu\n", "echoes received", browser.n, base.n);
-  std::printf("\n%-44s %14s %22s\n", "", "browser open", "no browser (base)");
-  std::printf("%-44s %14.0f %22.0f\n", "agent loop, steps/s (flat out)", rate_browser, rate_alone);
-  std::printf("%-44s %13.1f%%\n", "slower with the browser", slowdown);
+  std::printf("dashboard bench: voxel agent on 127.0.0.1, %zu probes; loop rate: median of %zu runs of %llu steps\n\n",
+              probes_n, runs, static_cast<unsigned long long>(steps));
+  std::printf("%-46s %14s %22s\n", "", "browser page", "plain WS client (base)");
+  std::printf("%-46s %11.2f ms %19.2f ms\n", "event -> echo round trip, median", browser.median, base.median);
+  std::printf("%-46s %11.2f ms %19.2f ms\n", "event -> echo round trip, p99", browser.p99, base.p99);
+  std::printf("%-46s %14zu %22zu\n", "echoes received", browser.n, base.n);
+  std::printf("\n%-46s %14s %22s\n", "", "browser open", "no browser (base)");
+  std::printf("%-46s %14.0f %22.0f\n", "agent loop, steps/s (flat out)", rate_browser, rate_alone);
+  std::printf("%-46s %13.1f%%\n", "slower with the browser", slowdown);
+  std::printf("%-46s %14.2f %22.2f\n", "  agent thread CPU, us per step", us_per_step(with.agent_cpu_s),
+              us_per_step(alone.agent_cpu_s));
+  std::printf("%-46s %14.2f %22.2f\n", "  agent thread waiting for a core, us per step", us_per_step(with.agent_wait_s),
+              us_per_step(alone.agent_wait_s));
+  std::printf("%-46s %13.1f%% %21.1f%%\n", "  server IO thread CPU (of one core)", pct(with.io_cpu_s, with.wall_s),
+              pct(alone.io_cpu_s, alone.wall_s));
+  std::printf("%-46s %13.1f%% %21.1f%%\n", "  agent's other threads CPU", pct(with.other_cpu_s, with.wall_s),
+              pct(alone.other_cpu_s, alone.wall_s));
+  std::printf("%-46s %13.1f%% %22s\n", "  Chromium processes CPU", pct(with.browser_cpu_s, with.wall_s), "-");
+  std::printf("%-46s", "  each run, steps/s (with / without)");
+  for (std::size_t i = 0; i < alone_runs.size(); ++i)
+    std::printf(" %.0f/%.0f", i < with_runs.size() ? with_runs[i].steps_per_s : 0.0, alone_runs[i].steps_per_s);
+  std::printf("\n");
   if (!note.empty()) std::printf("\nnote: %s\n", note.c_str());
   return 0;
 }

@@ -2,6 +2,8 @@
 // is queued and run by pump() on the agent thread, whose results are posted back to the IO thread.
 #include "droidlet/dashboard/dashboard_server.hpp"
 
+#include <pthread.h>
+
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -533,6 +535,7 @@ void DashboardServer::start() {
   I.running = true;
   I.do_accept();
   I.thread = std::thread([impl = impl_] {
+    pthread_setname_np(pthread_self(), "dashboard-io");  // so profilers and `bench dashboard` can tell it apart
     for (;;) {
       try {
         impl->ioc.run();
