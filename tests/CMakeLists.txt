@@ -57,7 +57,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/dashboard/browser/browser_tests.cmake)
 add_test(NAME "cli: serve refuses a non-loopback host without a token" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/expect_serve_refused.cmake)
 set_tests_properties("cli: serve refuses a non-loopback host without a token" PROPERTIES ENVIRONMENT "DROIDLET_TOKEN=")
-add_test(NAME "cli: bench dashboard runs" COMMAND $<TARGET_FILE:droidlet_cli> bench dashboard --steps 200 --probes 20 --json)
+add_test(NAME "cli: bench dashboard runs" COMMAND $<TARGET_FILE:droidlet_cli> bench dashboard --steps 200 --runs 1 --settle 0.2 --probes 20 --json)
 set_tests_properties("cli: bench dashboard runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"baseline_rtt_median_ms\"" RUN_SERIAL TRUE TIMEOUT 300)
 
 # A consumer project built against the installed package, then run.

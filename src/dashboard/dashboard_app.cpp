@@ -81,15 +81,15 @@ class EventCollector : public AgentObserver {
           json m = {{"type", "logical_form"}, {"speaker", d.value("speaker", std::string())},
                     {"chat", d.value("chat", std::string())}, {"logical_form", d.value("logical_form", json())},
                     {"time", e.time}, {"step", e.step}};
-          push_bounded(logical_forms_, m, 50);
           server.broadcast(m);
+          push_bounded(logical_forms_, std::move(m), 50);
           break;
         }
         case EventKind::kTaskStatus: {
           json m = task_row(agent, d.value("id", std::int64_t{0}));
           if (m.is_null()) m = {{"id", d.value("id", 0)}, {"name", d.value("name", "")}, {"status", d.value("status", "")}};
           m["type"] = "task";
-          server.broadcast(m);
+          server.broadcast(std::move(m));
           break;
         }
         case EventKind::kDialogue:
@@ -100,8 +100,8 @@ class EventCollector : public AgentObserver {
       }
       json t = {{"type", "event"}, {"kind", to_string(e.kind)}, {"source", e.source},
                 {"time", e.time},  {"step", e.step},           {"summary", summary(e)}};
-      push_bounded(timeline_, t, 200);
       server.broadcast(t);
+      push_bounded(timeline_, std::move(t), 200);
     }
   }
 

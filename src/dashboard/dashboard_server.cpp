@@ -592,10 +592,16 @@ void DashboardServer::add_pump_hook(std::function<void()> hook, double min_inter
 }
 
 void DashboardServer::broadcast(const json& message) {
+  if (impl_->running && impl_->open_sessions > 0) broadcast(json(message));
+}
+
+void DashboardServer::broadcast(json&& message) {
   auto& I = *impl_;
   if (!I.running || I.open_sessions == 0) return;  // nobody listens: skip the serialisation
-  auto text = std::make_shared<const std::string>(message.dump(-1, ' ', false, json::error_handler_t::replace));
-  asio::post(I.ioc, [impl = impl_.get(), text] { impl->send_to_all(text); });
+  // Serialised on the IO thread: the agent thread only hands the value over.
+  asio::post(I.ioc, [impl = impl_.get(), message = std::move(message)] {
+    impl->send_to_all(std::make_shared<const std::string>(message.dump(-1, ' ', false, json::error_handler_t::replace)));
+  });
 }
 
 std::size_t DashboardServer::client_count() const { return impl_->clients; }

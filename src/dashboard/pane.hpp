@@ -48,7 +48,7 @@ struct PaneEntry {
 
 /// How often bulk updates (memory rows, blocks) reach the browser at most, in wall ms: often
 /// enough to look live, rarely enough that a flat-out agent loop does not feed a browser per step.
-inline constexpr double kBulkUpdateMs = 40;
+inline constexpr double kBulkUpdateMs = 100;
 /// How often the camera pane renders and sends a frame at most, in wall ms.
 inline constexpr double kFrameUpdateMs = 100;
 

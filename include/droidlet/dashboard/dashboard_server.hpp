@@ -95,8 +95,11 @@ class DashboardServer {
   /// loop stepping flat out would otherwise send a message per step and starve on the browser.
   void add_pump_hook(std::function<void()> hook, double min_interval_ms = 0);
 
-  /// Sends `message` to every connected browser that has had its hello; thread-safe.
+  /// Sends `message` to every connected browser that has had its hello; thread-safe. The message
+  /// is serialised on the IO thread, not the caller's; nothing is copied when nobody listens.
   void broadcast(const nlohmann::json& message);
+  /// As above, without a copy.
+  void broadcast(nlohmann::json&& message);
   /// Number of WebSocket connections that have had their hello; thread-safe.
   std::size_t client_count() const;
 

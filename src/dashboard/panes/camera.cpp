@@ -119,7 +119,7 @@ void install_camera_pane(PaneContext& ctx) {
                 {"height", f.rgb.height},
                 {"pose", {{"x", a.base.x}, {"z", a.base.z}, {"yaw", a.base.yaw}, {"pan", a.pan}, {"tilt", a.tilt}}},
                 {"detections", agent->memory() ? detections(*agent->memory(), f) : json::array()}};
-    server->broadcast(msg);
+    server->broadcast(std::move(msg));
   }, kFrameUpdateMs);
   ctx.server.add_route("GET", "/api/frame.png", [server](const HttpRequest&) {
     std::string png = server->latest_frame_png();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <set>
+#include <utility>
 
 #include "dashboard/pane.hpp"
 #include "droidlet/core/agent.hpp"
@@ -137,7 +138,11 @@ void install_memory_pane(PaneContext& ctx) {
     changes->changed.erase(changes->changed.begin(), it);
     json removed(std::vector<memory::NodeId>(changes->removed.begin(), changes->removed.end()));
     changes->removed.clear();
-    if (!rows.empty() || !removed.empty()) server->broadcast({{"type", "memory"}, {"nodes", rows}, {"removed", removed}});
+    if (rows.empty() && removed.empty()) return;
+    json msg = {{"type", "memory"}};
+    msg["nodes"] = std::move(rows);
+    msg["removed"] = std::move(removed);
+    server->broadcast(std::move(msg));
   }, kBulkUpdateMs);
   ctx.snapshot_part("memory", [mem] {
     json rows = json::array();

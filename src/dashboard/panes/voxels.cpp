@@ -18,7 +18,9 @@ void install_voxels_pane(PaneContext& ctx) {
     if (server->client_count() == 0 || changes.empty()) return;
     json blocks = json::array();
     for (const auto& c : changes) blocks.push_back({c.cell.x(), c.cell.y(), c.cell.z(), c.after});
-    server->broadcast({{"type", "voxels"}, {"blocks", blocks}});
+    json msg = {{"type", "voxels"}};
+    msg["blocks"] = std::move(blocks);
+    server->broadcast(std::move(msg));
   }, kBulkUpdateMs);
   ctx.snapshot_part("voxels", [world] {
     json blocks = json::array();

@@ -61,6 +61,21 @@ export async function start(token) {
     /** A URL of this server with the token (for <img src>). */
     url: withToken,
     /**
+     * Returns request(): draw() runs on an animation frame at most once every `minMs` however
+     * often it is requested. Bulk updates arrive many times a second from a flat-out agent, and
+     * a software-rendered canvas redrawn per message takes a core from the agent.
+     */
+    painter(draw, minMs = 150) {
+      let queued = false, last = -Infinity;
+      const run = () => { queued = false; last = performance.now(); draw(); };
+      return () => {
+        if (queued) return;
+        queued = true;
+        const wait = last + minMs - performance.now();
+        if (wait <= 0) requestAnimationFrame(run); else setTimeout(() => requestAnimationFrame(run), wait);
+      };
+    },
+    /**
      * Creates an element: el('div', {class: 'x', onclick: f, on: {input: g}, text: 't'}, child, ...).
      * Every pane builds its DOM with this one helper.
      */

@@ -38,7 +38,14 @@ await run('chat', async ({ browser, setPage }) => {
     redBefore, { timeout: 90000 });
   const redAfter = await page.evaluate(() => window.dashboard.panes.voxels.count((b) => /red/.test(b)));
   check(redAfter > redBefore, `new red blocks in the voxel view (${redBefore} -> ${redAfter})`);
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  // The view redraws a few times a second, not per message: wait (bounded) for the drawing.
+  await page.waitForFunction((before) => {
+    const c = document.getElementById('voxel-canvas');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] > 150 && d[i + 1] < 90 && d[i + 2] < 90) ++n;
+    return n > before;
+  }, pixelsBefore, { timeout: 10000 }).catch(() => {});
   const pixelsAfter = await redPixels(page);
   check(pixelsAfter > pixelsBefore, `more red pixels on the canvas (${pixelsBefore} -> ${pixelsAfter})`);
   check(isRed('red wool'), 'colour test sanity');

@@ -10,14 +10,14 @@ export default {
     el.append(canvas, details);
     const nodes = new Map();  // id -> row
     const ctx = canvas.getContext('2d');
-    let queued = false;
     let scale = 12, centre = [0, 0];
     const shown = (r) => r.position && r.kind !== 'location' && r.kind !== 'task' && r.kind !== 'time';
     const toScreen = (p) => [canvas.width / 2 + (p[0] - centre[0]) * scale, canvas.height / 2 + (p[2] - centre[1]) * scale];
+    // What of a row the map draws (not e.g. its update time).
+    const drawn = (r) => JSON.stringify([r.kind, r.name, r.position, r.yaw, r.tags, r.data && r.data.attender]);
     const label = (r) => r.name || (r.tags || []).filter((t) => !t.startsWith('_')).slice(0, 2).join(' ') || r.kind;
 
     function draw() {
-      queued = false;
       const rows = [...nodes.values()].filter(shown);
       const self = rows.find((r) => r.kind === 'self');
       if (self) centre = [self.position[0], self.position[2]];
@@ -59,7 +59,7 @@ export default {
         ctx.fillText(r.kind === 'self' ? 'agent' : label(r), x + 8, y + 4);
       }
     }
-    const redraw = () => { if (!queued) { queued = true; requestAnimationFrame(draw); } };
+    const redraw = dash.painter(draw);
 
     async function show(id) {
       try {
@@ -94,9 +94,20 @@ export default {
 
     dash.on('hello', (m) => { nodes.clear(); for (const r of m.memory || []) nodes.set(r.id, r); redraw(); });
     dash.on('memory', (m) => {
-      for (const r of m.nodes || []) if (r.kind !== 'chat' && r.kind !== 'program') nodes.set(r.id, r);
-      for (const id of m.removed || []) nodes.delete(id);
-      redraw();
+      // Redraw only when something drawn changed: most rows that change are not on the map.
+      let changed = false;
+      for (const r of m.nodes || []) {
+        if (r.kind === 'chat' || r.kind === 'program') continue;
+        const old = nodes.get(r.id);
+        if ((old && shown(old)) || shown(r)) changed = changed || !old || drawn(old) !== drawn(r);
+        nodes.set(r.id, r);
+      }
+      for (const id of m.removed || []) {
+        const old = nodes.get(id);
+        if (old && shown(old)) changed = true;
+        nodes.delete(id);
+      }
+      if (changed) redraw();
     });
     return {
       nodes: () => [...nodes.values()],

@@ -13,7 +13,9 @@ export default {
         dash.el('thead', {}, dash.el('tr', {}, ...['id', 'kind', 'name', 'position', 'tags'].map((h) => dash.el('th', {}, h)))), tbody));
     const rows = new Map();  // id -> <tr>
     const fmt = (p) => (p ? p.map((v) => v.toFixed(1)).join(', ') : '');
-    const render = (r) => dash.el('tr', { 'data-id': r.id },
+    // What a row shows: a row whose shown text is the same is left alone (not its update time).
+    const shownOf = (r) => JSON.stringify([r.kind, r.name, fmt(r.position), r.tags]);
+    const render = (r) => dash.el('tr', { 'data-id': r.id, 'data-shown': shownOf(r) },
       dash.el('td', {}, r.id), dash.el('td', {}, r.kind), dash.el('td', {}, r.name),
       dash.el('td', {}, fmt(r.position)), dash.el('td', {}, ...(r.tags || []).map((t) => dash.el('span', { class: 'tag' }, t))));
     let seq = 0;
@@ -28,16 +30,23 @@ export default {
     let timer = null;
     input.addEventListener('input', () => { clearTimeout(timer); timer = setTimeout(search, 150); });
     dash.on('hello', () => search());
-    dash.on('memory', (m) => {
-      for (const r of m.nodes || []) {
-        const old = rows.get(r.id);
-        if (!old) continue;
+    // Changed rows wait here and are applied a few times a second, not per message.
+    const pending = new Map();
+    const apply = dash.painter(() => {
+      for (const [id, r] of pending) {
+        const old = rows.get(id);
+        if (!old || old.dataset.shown === shownOf(r)) continue;
         const tr = render(r);
         tr.className = 'flash';
         old.replaceWith(tr);
-        rows.set(r.id, tr);
+        rows.set(id, tr);
       }
-      for (const id of m.removed || []) { rows.get(id)?.remove(); rows.delete(id); }
+      pending.clear();
+    });
+    dash.on('memory', (m) => {
+      for (const r of m.nodes || []) if (rows.has(r.id)) pending.set(r.id, r);
+      for (const id of m.removed || []) { rows.get(id)?.remove(); rows.delete(id); pending.delete(id); }
+      if (pending.size) apply();
     });
     return { search, rows: () => [...rows.keys()] };
   },

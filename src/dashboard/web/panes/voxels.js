@@ -32,10 +32,9 @@ export default {
     const rotate = (d) => { rotation = (rotation + d + 4) % 4; draw(); };
     el.append(canvas, dash.el('div', { class: 'row' },
       dash.el('button', { onclick: () => rotate(-1) }, '⟲'), dash.el('button', { onclick: () => rotate(1) }, '⟳'), label));
-    const blocks = new Map();  // "x,y,z" -> block name
+    const blocks = new Map();  // "x,y,z" -> {x, y, z, name}
     const people = new Map();  // node id -> {kind, position, name}
     let ground = 62;
-    let queued = false;
     const key = (x, y, z) => `${x},${y},${z}`;
     const ctx = canvas.getContext('2d');
 
@@ -48,12 +47,10 @@ export default {
       }
     };
     function draw() {
-      queued = false;
       const s = 12;  // half the width of a block's top face in pixels
       ctx.clearRect(0, 0, canvas.width, canvas.height);
       const items = [];
-      for (const [k, name] of blocks) {
-        const [x, y, z] = k.split(',').map(Number);
+      for (const { x, y, z, name } of blocks.values()) {
         const [vx, vz] = view(x, z);
         items.push({ vx, vz, y, name });
       }
@@ -83,11 +80,20 @@ export default {
       }
       label.textContent = `${blocks.size} blocks above ground`;
     }
-    const redraw = () => { if (!queued) { queued = true; requestAnimationFrame(draw); } };
+    const redraw = dash.painter(draw);
+    const put = (x, y, z, b) => {
+      if (b === 'air' || y <= ground) blocks.delete(key(x, y, z)); else blocks.set(key(x, y, z), { x, y, z, name: b });
+    };
+    // True when a person or the agent moved: other memory changes do not show in this view.
     const trackPeople = (rows) => {
+      let moved = false;
       for (const r of rows) {
-        if ((r.kind === 'self' || r.kind === 'player') && r.position) people.set(r.id, r);
+        if ((r.kind !== 'self' && r.kind !== 'player') || !r.position) continue;
+        const old = people.get(r.id);
+        if (!old || old.name !== r.name || old.position.some((v, i) => v !== r.position[i])) moved = true;
+        people.set(r.id, r);
       }
+      return moved;
     };
 
     dash.on('hello', (m) => {
@@ -95,25 +101,23 @@ export default {
       people.clear();
       if (m.voxels) {
         ground = m.voxels.ground;
-        for (const [x, y, z, b] of m.voxels.blocks) blocks.set(key(x, y, z), b);
+        for (const [x, y, z, b] of m.voxels.blocks) put(x, y, z, b);
       }
       trackPeople(m.memory || []);
       redraw();
     });
     dash.on('voxels', (m) => {
-      for (const [x, y, z, b] of m.blocks) {
-        if (b === 'air' || y <= ground) blocks.delete(key(x, y, z)); else blocks.set(key(x, y, z), b);
-      }
+      for (const [x, y, z, b] of m.blocks) put(x, y, z, b);
       redraw();
     });
     dash.on('memory', (m) => {
-      trackPeople(m.nodes || []);
-      for (const id of m.removed || []) people.delete(id);
-      redraw();
+      let moved = trackPeople(m.nodes || []);
+      for (const id of m.removed || []) moved = people.delete(id) || moved;
+      if (moved) redraw();
     });
     return {
-      blocks: () => [...blocks].map(([k, b]) => [...k.split(',').map(Number), b]),
-      count: (pred) => [...blocks.values()].filter(pred).length,
+      blocks: () => [...blocks.values()].map((b) => [b.x, b.y, b.z, b.name]),
+      count: (pred) => [...blocks.values()].filter((b) => pred(b.name)).length,
       canvas,
     };
   },
