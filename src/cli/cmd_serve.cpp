@@ -1,6 +1,6 @@
 // `droidlet serve --agent voxel|locobot|habitat [--scenario FILE] [--host H] [--port P]
-// [--token T] [--rate STEPS_PER_S] [--steps N] [--seconds S]`: an example agent with the
-// dashboard, stepped in real time until SIGINT/SIGTERM (or the step / time limit).
+// [--token T] [--annotation-db FILE] [--rate STEPS_PER_S] [--steps N] [--seconds S]`: an example
+// agent with the dashboard, stepped in real time until SIGINT/SIGTERM (or the step / time limit).
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -54,6 +54,8 @@ int cmd_serve(const std::vector<std::string>& args) {
   dashboard::DashboardAppOptions opt;
   dashboard::DashboardConfig cfg;
   if (const char* t = std::getenv("DROIDLET_TOKEN")) cfg.token = t;
+  // The flag wins over the variable; without either the annotations live in memory.
+  if (const char* db = std::getenv("DROIDLET_ANNOTATION_DB"); db && *db) cfg.annotation_db = db;
   double rate = 20, seconds = 0;
   std::uint64_t steps = 0;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -68,6 +70,7 @@ int cmd_serve(const std::vector<std::string>& args) {
       else if (a == "--host") cfg.host = value();
       else if (a == "--port") cfg.port = std::stoi(value());
       else if (a == "--token") cfg.token = value();
+      else if (a == "--annotation-db") cfg.annotation_db = value();
       else if (a == "--rate") rate = std::stod(value());
       else if (a == "--steps") steps = std::stoull(value());
       else if (a == "--seconds") seconds = std::stod(value());
@@ -77,6 +80,7 @@ int cmd_serve(const std::vector<std::string>& args) {
     }
   }
   if (!(rate > 0 && rate <= 1000)) return usage_error("serve: --rate must be in (0, 1000]");
+  if (cfg.annotation_db.empty()) return usage_error("serve: --annotation-db needs a file name");
   dashboard::DashboardApp app(opt, cfg);
   return run_dashboard_loop(app, rate, steps, seconds, {});
 }

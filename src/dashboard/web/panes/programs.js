@@ -98,7 +98,9 @@ export default {
       return res;
     }
     async function run(id) {
-      const res = await call('POST', `${API}/programs/${id}/run`, {});
+      // Run as the person the chat pane speaks for: the agent answers "I don't know who X is" to a stranger.
+      const speaker = dash.hello && dash.hello.speaker;
+      const res = await call('POST', `${API}/programs/${id}/run`, speaker ? { speaker } : {});
       if (res.error) return setStatus(`not run: ${res.error}`, true);
       setStatus(`running "${res.program.name}"`);
     }
