@@ -1,6 +1,7 @@
 // Camera pane (robot agents): every few steps a frame from the agent's camera is rendered at a
 // small size, encoded as PNG (RGB and a false-colour depth), and announced with a `frame`
-// message carrying the detection boxes and the pose; the browser fetches the images over HTTP.
+// message carrying the detection boxes, people's keypoints and the pose; the browser fetches the
+// images over HTTP.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -58,7 +59,50 @@ std::vector<Eigen::Vector3d> box_corners(const Eigen::AlignedBox3d& b) {
   return out;
 }
 
-json detections(const memory::Memory& mem, const RgbdFrame& f) {
+// A standing person's COCO-17 keypoints (nose, eyes, ears, shoulders, elbows, wrists, hips,
+// knees, ankles; left before right) as offsets from the feet: to the person's right, up, forward.
+constexpr double kSkeleton[17][3] = {
+    {0, 1.62, 0.10},     {-0.035, 1.66, 0.08}, {0.035, 1.66, 0.08}, {-0.08, 1.63, 0},   {0.08, 1.63, 0},
+    {-0.20, 1.42, 0},    {0.20, 1.42, 0},      {-0.25, 1.12, 0.02}, {0.25, 1.12, 0.02}, {-0.27, 0.85, 0.05},
+    {0.27, 0.85, 0.05},  {-0.12, 0.92, 0},     {0.12, 0.92, 0},     {-0.12, 0.50, 0.02}, {0.12, 0.50, 0.02},
+    {-0.12, 0.08, 0},    {0.12, 0.08, 0}};
+
+// The simulated person's pose in the image: its skeleton placed at the node's position and yaw
+// (0 faces +z) and projected; [x, y, score] per keypoint, score 0 when behind the camera.
+json person_keypoints(const RgbdFrame& f, const Eigen::Vector3d& feet, double yaw) {
+  const Eigen::Isometry3d cam_from_world = f.world_from_camera.inverse();
+  const auto& k = f.intrinsics;
+  const Eigen::Vector3d forward(std::sin(yaw), 0, std::cos(yaw)), up(0, 1, 0), right = forward.cross(up);
+  json out = json::array();
+  for (const auto& o : kSkeleton) {
+    Eigen::Vector3d c = cam_from_world * (feet + o[0] * right + o[1] * up + o[2] * forward);
+    if (c.z() < 0.05) {
+      out.push_back({0, 0, 0});
+      continue;
+    }
+    out.push_back({std::round(k.fx * c.x() / c.z() + k.cx), std::round(k.fy * c.y() / c.z() + k.cy), 1});
+  }
+  return out;
+}
+
+// Keypoints a pose module put in memory (image coordinates of the camera's frames), recent ones only.
+void add_pose_nodes(const memory::Memory& mem, double now, json& out) {
+  for (auto id : mem.nodes_of_kind(memory::NodeKind::kHumanPose)) {
+    auto n = mem.get_node(id);
+    if (!n || n->vec.size() < 3 || now - n->updated_time > 2.0) continue;
+    json kp = json::array();
+    for (Eigen::Index i = 0; i + 2 < n->vec.size(); i += 3) kp.push_back({n->vec[i], n->vec[i + 1], n->vec[i + 2]});
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (const auto& p : kp)
+      if (p[2].get<double>() > 0.2)
+        x0 = std::min(x0, p[0].get<double>()), y0 = std::min(y0, p[1].get<double>()),
+        x1 = std::max(x1, p[0].get<double>()), y1 = std::max(y1, p[1].get<double>());
+    if (x1 < x0) continue;
+    out.push_back({{"id", id}, {"label", "pose"}, {"box", {x0, y0, x1, y1}}, {"kind", "pose"}, {"keypoints", kp}});
+  }
+}
+
+json detections(const memory::Memory& mem, const RgbdFrame& f, double now) {
   json out = json::array();
   for (auto id : mem.nodes_of_kind(memory::NodeKind::kDetectedObject)) {
     auto n = mem.get_node(id);
@@ -79,8 +123,10 @@ json detections(const memory::Memory& mem, const RgbdFrame& f) {
     if (box.is_null()) continue;
     // The face is the top eighth of the person's box.
     json face = {box[0], box[1], box[2], box[1].get<double>() + (box[3].get<double>() - box[1].get<double>()) / 8};
-    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "person"}, {"face", face}});
+    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "person"}, {"face", face},
+                   {"keypoints", person_keypoints(f, *n->position, std::isfinite(n->yaw) ? n->yaw : 0.0)}});
   }
+  add_pose_nodes(mem, now, out);
   return out;
 }
 
@@ -118,7 +164,7 @@ void install_camera_pane(PaneContext& ctx) {
                 {"width", f.rgb.width},
                 {"height", f.rgb.height},
                 {"pose", {{"x", a.base.x}, {"z", a.base.z}, {"yaw", a.base.yaw}, {"pan", a.pan}, {"tilt", a.tilt}}},
-                {"detections", agent->memory() ? detections(*agent->memory(), f) : json::array()}};
+                {"detections", agent->memory() ? detections(*agent->memory(), f, agent->now()) : json::array()}};
     server->broadcast(std::move(msg));
   }, kFrameUpdateMs);
   ctx.server.add_route("GET", "/api/frame.png", [server](const HttpRequest&) {

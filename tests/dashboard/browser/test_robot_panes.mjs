@@ -15,6 +15,19 @@ await run('robot_panes', async ({ browser, setPage }) => {
   }, null, { timeout: 30000 });
   const frame = await page.evaluate(() => window.dashboard.panes.camera.last());
   check(frame.detections.length > 0, `detections are overlaid (${frame.detections.map((d) => d.label).join(', ')})`);
+  const person = frame.detections.find((d) => d.kind === 'person');
+  check(person && person.keypoints.length === 17, 'the person in view carries 17 keypoints');
+  const [bx0, by0, bx1, by1] = person.box;
+  const inside = person.keypoints.filter(([x, y, s]) => s > 0 && x >= bx0 - 2 && x <= bx1 + 2 && y >= by0 - 2 && y <= by1 + 2);
+  check(inside.length >= 15, `the keypoints lie in the person's box (${inside.length} of 17)`);
+  check(person.keypoints[0][1] < person.keypoints[15][1], 'the nose is above the ankles');
+  // The skeleton is drawn: the overlay has its keypoint colour where the nose is.
+  const [nx, ny] = person.keypoints[0];
+  const dot = await page.evaluate(([x, y]) => {
+    const c = document.querySelector('#pane-camera canvas');
+    return Array.from(c.getContext('2d').getImageData(Math.round(x), Math.round(y), 1, 1).data);
+  }, [nx, ny]);
+  check(dot[3] > 0 && dot[0] > 200 && dot[2] < 100, `a keypoint dot is drawn at the nose (rgba ${dot.join(',')})`);
   const x0 = frame.pose.x, yaw0 = frame.pose.yaw;
   await page.click('[data-command="turn_left"]');
   await page.waitForFunction((y) => { const f = window.dashboard.panes.camera.last(); return f && Math.abs(f.pose.yaw - y) > 0.1; },
