@@ -34,7 +34,8 @@ CREATE INDEX IF NOT EXISTS frames_by_source ON frames(source, id);
 CREATE TABLE IF NOT EXISTS vision_annotations (id INTEGER PRIMARY KEY AUTOINCREMENT,
   frame_id INTEGER NOT NULL REFERENCES frames(id), label TEXT NOT NULL,
   x0 REAL NOT NULL, y0 REAL NOT NULL, x1 REAL NOT NULL, y1 REAL NOT NULL,
-  polygon TEXT NOT NULL, properties TEXT NOT NULL, track_id INTEGER NOT NULL);
+  polygon TEXT NOT NULL, properties TEXT NOT NULL, track_id INTEGER NOT NULL,
+  keypoints TEXT NOT NULL DEFAULT '[]');
 CREATE INDEX IF NOT EXISTS vision_by_frame ON vision_annotations(frame_id, id);
 CREATE TABLE IF NOT EXISTS lf_annotations (id INTEGER PRIMARY KEY AUTOINCREMENT,
   utterance TEXT NOT NULL, logical_form TEXT NOT NULL, source TEXT NOT NULL);
@@ -85,6 +86,91 @@ std::optional<perception::Box2> follow(const cv::Mat& prev, const cv::Mat& next,
   return perception::Box2{box.x0 + dx, box.y0 + dy, box.x1 + dx, box.y1 + dy};
 }
 
+// Run lengths from COCO's compressed RLE string: each count in groups of 5 bits (character - 48;
+// 0x20: another group follows; 0x10 in the last group: negative), and from the third count on
+// as the difference to the count two before.
+std::vector<long> rle_counts_from_string(const std::string& s, const std::string& path) {
+  std::vector<long> counts;
+  std::size_t p = 0;
+  while (p < s.size()) {
+    long x = 0;
+    int k = 0;
+    bool more = true;
+    while (more) {
+      if (p >= s.size()) throw ParseError(path + ".counts: the compressed string ends inside a count");
+      int c = static_cast<unsigned char>(s[p]) - 48;
+      if (c < 0 || c > 63) throw ParseError(path + ".counts: bad character '" + std::string(1, s[p]) + "' in the compressed string");
+      if (k >= 12) throw ParseError(path + ".counts: a count of the compressed string is too long");
+      x |= static_cast<long>(c & 0x1f) << (5 * k);
+      more = (c & 0x20) != 0;
+      ++p;
+      ++k;
+      if (!more && (c & 0x10)) x |= static_cast<long>(~0UL << (5 * k));  // sign-extend
+    }
+    if (counts.size() > 2) x += counts[counts.size() - 2];
+    counts.push_back(x);
+  }
+  return counts;
+}
+
+// The binary mask (h x w, 255 inside) of a COCO RLE segmentation {"size": [h, w], "counts": [...] or
+// "..."}: runs alternate outside / inside, starting outside, down the columns (column-major).
+cv::Mat coco_rle_mask(const json& seg, int image_w, int image_h, const std::string& path) {
+  const auto& size = seg.contains("size") ? seg["size"] : json();
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
+    throw ParseError(path + ".size: expected [height, width]");
+  const long h = size[0].get<long>(), w = size[1].get<long>();
+  if (h <= 0 || w <= 0 || h > 16384 || w > 16384) throw ParseError(path + ".size: expected positive [height, width]");
+  if ((image_w > 0 && w != image_w) || (image_h > 0 && h != image_h))
+    throw ParseError(path + ".size: [" + std::to_string(h) + ", " + std::to_string(w) + "] is not the image's [" +
+                     std::to_string(image_h) + ", " + std::to_string(image_w) + "]");
+  std::vector<long> counts;
+  const json counts_json = seg.contains("counts") ? seg["counts"] : json();
+  if (counts_json.is_string()) {
+    counts = rle_counts_from_string(counts_json.get<std::string>(), path);
+  } else if (counts_json.is_array()) {
+    for (std::size_t i = 0; i < counts_json.size(); ++i) {
+      if (!counts_json[i].is_number_integer()) throw ParseError(path + ".counts[" + std::to_string(i) + "]: expected integer");
+      counts.push_back(counts_json[i].get<long>());
+    }
+  } else {
+    throw ParseError(path + ".counts: expected run lengths (array) or the compressed string");
+  }
+  long total = 0;
+  for (long c : counts) {
+    if (c < 0) throw ParseError(path + ".counts: negative run length");
+    total += c;
+    if (total > h * w) break;
+  }
+  if (total != h * w)
+    throw ParseError(path + ".counts: the runs cover " + std::to_string(total) + " pixels, the mask has " + std::to_string(h * w));
+  cv::Mat mask(static_cast<int>(h), static_cast<int>(w), CV_8U, cv::Scalar(0));
+  long at = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    if (r % 2 == 1)
+      for (long i = at; i < at + counts[r]; ++i) mask.at<uchar>(static_cast<int>(i % h), static_cast<int>(i / h)) = 255;
+    at += counts[r];
+  }
+  return mask;
+}
+
+// The outline of a mask's largest region as polygon points (pixel centres); empty when the
+// region is too thin to have an area (the box still holds it).
+std::vector<std::array<double, 2>> mask_outline(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const std::vector<cv::Point>* best = nullptr;
+  double best_area = 0;
+  for (const auto& c : contours) {
+    double area = cv::contourArea(c);
+    if (area > best_area) best = &c, best_area = area;
+  }
+  std::vector<std::array<double, 2>> out;
+  if (best && best->size() >= 3)
+    for (const auto& p : *best) out.push_back({static_cast<double>(p.x), static_cast<double>(p.y)});
+  return out;
+}
+
 }  // namespace
 
 struct AnnotationStore::Impl {
@@ -92,6 +178,10 @@ struct AnnotationStore::Impl {
     db->exec("PRAGMA foreign_keys = ON;");
     if (path != ":memory:") db->exec("PRAGMA journal_mode = WAL;");
     db->exec(kSchema);
+    // Files written before keypoints were kept lack the column: add it (existing rows get none).
+    bool has_keypoints = false;
+    for (Stmt s(*db, "PRAGMA table_info(vision_annotations)"); s.step();) has_keypoints = has_keypoints || s.text(1) == "keypoints";
+    if (!has_keypoints) db->exec("ALTER TABLE vision_annotations ADD COLUMN keypoints TEXT NOT NULL DEFAULT '[]';");
   }
   static std::unique_ptr<Db> open(const std::string& path) {
     try {
@@ -129,7 +219,7 @@ struct AnnotationStore::Impl {
     return f;
   }
   std::vector<VisionAnnotation> get_annotations(std::int64_t frame_id) const {
-    Stmt s(*db, "SELECT id, frame_id, label, x0, y0, x1, y1, polygon, properties, track_id FROM vision_annotations "
+    Stmt s(*db, "SELECT id, frame_id, label, x0, y0, x1, y1, polygon, properties, track_id, keypoints FROM vision_annotations "
                 "WHERE frame_id = ? ORDER BY id");
     s.bind(1, frame_id);
     std::vector<VisionAnnotation> out;
@@ -142,15 +232,16 @@ struct AnnotationStore::Impl {
       a.polygon = json::parse(s.text(7)).get<std::vector<std::array<double, 2>>>();
       a.properties = json::parse(s.text(8));
       a.track_id = s.i64(9);
+      a.keypoints = json::parse(s.text(10)).get<std::vector<std::array<double, 3>>>();
       out.push_back(std::move(a));
     }
     return out;
   }
   std::int64_t insert_annotation(const VisionAnnotation& a) {
-    Stmt s(*db, "INSERT INTO vision_annotations (frame_id, label, x0, y0, x1, y1, polygon, properties, track_id) "
-                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt s(*db, "INSERT INTO vision_annotations (frame_id, label, x0, y0, x1, y1, polygon, properties, track_id, keypoints) "
+                "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     s.bind(1, a.frame_id).bind(2, a.label).bind(3, a.box.x0).bind(4, a.box.y0).bind(5, a.box.x1).bind(6, a.box.y1);
-    s.bind(7, json(a.polygon).dump()).bind(8, a.properties.dump()).bind(9, a.track_id).run();
+    s.bind(7, json(a.polygon).dump()).bind(8, a.properties.dump()).bind(9, a.track_id).bind(10, json(a.keypoints).dump()).run();
     return db->last_id();
   }
   std::int64_t insert_lf(const LfAnnotation& a) {
@@ -192,6 +283,11 @@ static VisionAnnotation checked(VisionAnnotation a, const std::string& path) {
     for (double v : a.polygon[i])
       if (!std::isfinite(v)) throw ParseError(path + ".polygon[" + std::to_string(i) + "]: not a finite number");
   if (!a.polygon.empty() && a.polygon.size() < 3) throw ParseError(path + ".polygon: needs at least 3 points");
+  for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
+    const auto& k = a.keypoints[i];
+    if (!std::isfinite(k[0]) || !std::isfinite(k[1])) throw ParseError(path + ".keypoints[" + std::to_string(i) + "]: not a finite number");
+    if (k[2] != 0 && k[2] != 1 && k[2] != 2) throw ParseError(path + ".keypoints[" + std::to_string(i) + "]: visibility must be 0, 1 or 2");
+  }
   auto& b = a.box;
   if (!std::isfinite(b.x0) || !std::isfinite(b.y0) || !std::isfinite(b.x1) || !std::isfinite(b.y1))
     throw ParseError(path + ".box: not a finite number");
@@ -199,6 +295,15 @@ static VisionAnnotation checked(VisionAnnotation a, const std::string& path) {
     b = {a.polygon[0][0], a.polygon[0][1], a.polygon[0][0], a.polygon[0][1]};
     for (const auto& p : a.polygon)
       b = {std::min(b.x0, p[0]), std::min(b.y0, p[1]), std::max(b.x1, p[0]), std::max(b.y1, p[1])};
+  }
+  if (b.x1 == b.x0 && b.y1 == b.y0) {  // no box, no polygon: the labelled keypoints' bounds
+    bool any = false;
+    for (const auto& k : a.keypoints) {
+      if (k[2] == 0) continue;
+      b = any ? perception::Box2{std::min(b.x0, k[0]), std::min(b.y0, k[1]), std::max(b.x1, k[0]), std::max(b.y1, k[1])}
+              : perception::Box2{k[0], k[1], k[0], k[1]};
+      any = true;
+    }
   }
   if (b.x1 < b.x0 || b.y1 < b.y0) throw ParseError(path + ".box: expected x0 <= x1 and y0 <= y1");
   if (b.x1 - b.x0 <= 0 || b.y1 - b.y0 <= 0) throw ParseError(path + ".box: has no area");
@@ -218,13 +323,14 @@ static void check_utterance(const std::string& u) {
 
 json to_json(const VisionAnnotation& a) {
   json j = {{"id", a.id}, {"frame_id", a.frame_id}, {"label", a.label}, {"box", {a.box.x0, a.box.y0, a.box.x1, a.box.y1}},
-            {"polygon", a.polygon}, {"properties", a.properties}, {"track_id", a.track_id}};
+            {"polygon", a.polygon}, {"keypoints", a.keypoints}, {"properties", a.properties}, {"track_id", a.track_id}};
   return j;
 }
 
 VisionAnnotation annotation_from_json(const json& j, const std::string& path) {
   if (!j.is_object()) throw ParseError(path + ": expected object");
-  static const std::vector<std::string> kKeys = {"id", "frame_id", "label", "box", "polygon", "properties", "track_id"};
+  static const std::vector<std::string> kKeys = {"id",        "frame_id",   "label",   "box",
+                                                 "polygon",   "keypoints",  "properties", "track_id"};
   for (const auto& [k, _] : j.items())
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) throw ParseError(path + "." + k + ": unknown key");
   VisionAnnotation a;
@@ -253,7 +359,17 @@ VisionAnnotation annotation_from_json(const json& j, const std::string& path) {
       a.polygon.push_back({p[i][0].get<double>(), p[i][1].get<double>()});
     }
   }
-  if (!j.contains("box") && a.polygon.empty()) throw ParseError(path + ": needs a box or a polygon");
+  if (j.contains("keypoints")) {
+    const auto& k = j["keypoints"];
+    if (!k.is_array()) throw ParseError(path + ".keypoints: expected [[x, y, v], ...]");
+    for (std::size_t i = 0; i < k.size(); ++i) {
+      if (!k[i].is_array() || k[i].size() != 3 || !std::all_of(k[i].begin(), k[i].end(), [](const json& v) { return v.is_number(); }))
+        throw ParseError(path + ".keypoints[" + std::to_string(i) + "]: expected [x, y, v]");
+      a.keypoints.push_back({k[i][0].get<double>(), k[i][1].get<double>(), k[i][2].get<double>()});
+    }
+  }
+  if (!j.contains("box") && a.polygon.empty() && a.keypoints.empty())
+    throw ParseError(path + ": needs a box, a polygon or keypoints");
   if (j.contains("properties")) a.properties = j["properties"];
   return checked(std::move(a), path);
 }
@@ -403,6 +519,7 @@ std::vector<VisionAnnotation> AnnotationStore::propagate(std::int64_t frame_id, 
         double dx = dets[j].x0 - src.box.x0, dy = dets[j].y0 - src.box.y0;
         c.box = dets[j];
         for (auto& p : c.polygon) p = {p[0] + dx, p[1] + dy};
+        for (auto& k : c.keypoints) k = {k[0] + dx, k[1] + dy, k[2]};
         Stmt(*impl_->db, "DELETE FROM vision_annotations WHERE frame_id = ? AND track_id = ?").bind(1, id).bind(2, c.track_id).run();
         c.id = impl_->insert_annotation(c);
         current[i] = dets[j];
@@ -502,6 +619,13 @@ json AnnotationStore::export_coco() const {
       out["segmentation"] = json::array({flat});
       out["area"] = polygon_area(a.polygon);
     }
+    if (!a.keypoints.empty()) {
+      json flat = json::array();
+      int labelled = 0;
+      for (const auto& k : a.keypoints) flat.push_back(k[0]), flat.push_back(k[1]), flat.push_back(static_cast<int>(k[2])), labelled += k[2] > 0;
+      out["keypoints"] = flat;
+      out["num_keypoints"] = labelled;
+    }
   }
   coco["info"] = {{"description", "droidlet dashboard annotations"}};
   return coco;
@@ -521,35 +645,54 @@ std::string AnnotationStore::export_ground_truth() const {
 
 std::size_t AnnotationStore::import_coco(const json& coco) {
   auto images = perception::from_coco(coco);  // validates the structure, names the bad element
-  // Per image (COCO order), the raw non-keypoint annotations in file order: from_coco reads
-  // objects in that order, so the k-th object of an image is the k-th raw entry here.
   std::map<int, std::size_t> image_index;
   for (std::size_t i = 0; i < coco["images"].size(); ++i) image_index[coco["images"][i]["id"].get<int>()] = i;
-  std::vector<std::vector<const json*>> raw(images.size());
-  for (const auto& a : coco["annotations"])
-    if (!a.contains("keypoints")) raw[image_index[a["image_id"].get<int>()]].push_back(&a);
+  std::map<int, std::string> categories;
+  for (const auto& c : coco["categories"]) categories[c["id"].get<int>()] = c["name"].get<std::string>();
   std::vector<std::vector<VisionAnnotation>> per_image(images.size());
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    for (std::size_t k = 0; k < images[i].objects.size(); ++k) {
-      const auto& o = images[i].objects[k];
-      const json& r = *raw[i][k];
-      std::string path = "annotations[id " + r.value("id", json(0)).dump() + "]";
-      VisionAnnotation a;
-      a.label = o.label;
-      if (o.box) a.box = *o.box;
-      if (r.contains("attributes")) a.properties = r["attributes"];
-      if (r.contains("segmentation")) {
-        const auto& seg = r["segmentation"];
+  for (const auto& r : coco["annotations"]) {
+    const std::size_t i = image_index.at(r["image_id"].get<int>());
+    std::string path = "annotations[id " + r.value("id", json(0)).dump() + "]";
+    VisionAnnotation a;
+    a.label = categories.at(r["category_id"].get<int>());
+    if (r.contains("bbox")) {
+      const auto& b = r["bbox"];
+      if (!std::all_of(b.begin(), b.end(), [](const json& v) { return v.is_number(); }))
+        throw ParseError(path + ".bbox: expected [x, y, w, h] numbers");
+      a.box = {b[0].get<double>(), b[1].get<double>(), b[0].get<double>() + b[2].get<double>(),
+               b[1].get<double>() + b[3].get<double>()};
+    }
+    if (r.contains("attributes")) a.properties = r["attributes"];
+    if (r.contains("track_id") && r["track_id"].is_number_integer()) a.track_id = r["track_id"].get<std::int64_t>();
+    if (r.contains("segmentation")) {
+      const auto& seg = r["segmentation"];
+      if (seg.is_object()) {
+        cv::Mat mask = coco_rle_mask(seg, images[i].width, images[i].height, path + ".segmentation");
+        a.polygon = mask_outline(mask);
+        if (!r.contains("bbox")) {
+          cv::Rect bounds = cv::boundingRect(mask);
+          if (bounds.area() == 0) throw ParseError(path + ".segmentation: the mask is empty");
+          a.box = {double(bounds.x), double(bounds.y), double(bounds.x + bounds.width), double(bounds.y + bounds.height)};
+        }
+      } else {
         if (!seg.is_array() || seg.empty() || !seg[0].is_array() || seg[0].size() % 2 != 0)
-          throw ParseError(path + ".segmentation: expected polygons [[x0, y0, x1, y1, ...]] (RLE masks are not read)");
+          throw ParseError(path + ".segmentation: expected polygons [[x0, y0, x1, y1, ...]] or an RLE mask {size, counts}");
         for (std::size_t p = 0; p + 1 < seg[0].size(); p += 2) {
           if (!seg[0][p].is_number() || !seg[0][p + 1].is_number())
             throw ParseError(path + ".segmentation[0][" + std::to_string(p) + "]: expected number");
           a.polygon.push_back({seg[0][p].get<double>(), seg[0][p + 1].get<double>()});
         }
       }
-      per_image[i].push_back(checked(std::move(a), path));
     }
+    if (r.contains("keypoints")) {
+      const auto& kp = r["keypoints"];  // from_coco checked the count
+      for (std::size_t k = 0; k + 2 < kp.size(); k += 3) {
+        if (!kp[k].is_number() || !kp[k + 1].is_number() || !kp[k + 2].is_number())
+          throw ParseError(path + ".keypoints[" + std::to_string(k) + "]: expected number");
+        a.keypoints.push_back({kp[k].get<double>(), kp[k + 1].get<double>(), kp[k + 2].get<double>()});
+      }
+    }
+    per_image[i].push_back(checked(std::move(a), path));
   }
   std::lock_guard lock(impl_->mu);
   return impl_->transaction([&] {

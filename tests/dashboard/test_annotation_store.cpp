@@ -156,6 +156,109 @@ TEST_CASE("COCO export holds the boxes, polygons and properties, and imports bac
   REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("annotations[0]: unknown image_id"));
 }
 
+TEST_CASE("COCO import reads RLE masks, uncompressed and compressed, and keypoints", "[dashboard][annotation][coco]") {
+  // Masks written by hand, runs down the columns starting outside. Image 1 (6 wide, 5 high):
+  // a 3 x 2 rectangle at x 1..3, y 1..2 as plain counts; a plus-like region (x 1..3, y 1..4)
+  // as the compressed string, whose later counts are differences, two of them negative ("N").
+  // Image 2 (10 x 8): a 3 x 3 square at x 2..4, y 4..6, compressed with counts of two groups.
+  json coco = {
+      {"images", {{{"id", 1}, {"file_name", "a.png"}, {"width", 6}, {"height", 5}},
+                  {{"id", 2}, {"file_name", "b.png"}, {"width", 10}, {"height", 8}}}},
+      {"categories", {{{"id", 1}, {"name", "cup"}}, {{"id", 2}, {"name", "person"}}}},
+      {"annotations",
+       {{{"id", 1}, {"image_id", 1}, {"category_id", 1}, {"segmentation", {{"size", {5, 6}}, {"counts", {6, 2, 3, 2, 3, 2, 12}}}}},
+        {{"id", 2}, {"image_id", 1}, {"category_id", 1}, {"segmentation", {{"size", {5, 6}}, {"counts", "6232NN;"}}}},
+        {{"id", 3}, {"image_id", 2}, {"category_id", 1}, {"segmentation", {{"size", {8, 10}}, {"counts", "d035000T1"}}},
+         {"bbox", {2, 4, 3, 3}}},
+        {{"id", 4}, {"image_id", 2}, {"category_id", 2}, {"keypoints", json::array()}}}}};
+  // A person: 17 keypoints, labelled ones between (3, 1) and (7, 7); the last two not labelled.
+  json kp = json::array();
+  for (int k = 0; k < 17; ++k) {
+    int v = k >= 15 ? 0 : (k % 2 ? 1 : 2);
+    kp.push_back(v ? 3 + k % 5 : 0), kp.push_back(v ? 1 + k % 7 : 0), kp.push_back(v);
+  }
+  coco["annotations"][3]["keypoints"] = kp;
+
+  AnnotationStore store;
+  REQUIRE(store.import_coco(coco) == 4);
+  auto frames = store.frames("coco");
+  REQUIRE(frames.size() == 2);
+  auto a = store.annotations(frames[0].id);
+  REQUIRE(a.size() == 2);
+  auto bounds_of = [](const std::vector<std::array<double, 2>>& poly) {
+    perception::Box2 b{1e9, 1e9, -1e9, -1e9};
+    for (const auto& p : poly) b = {std::min(b.x0, p[0]), std::min(b.y0, p[1]), std::max(b.x1, p[0]), std::max(b.y1, p[1])};
+    return b;
+  };
+  // Plain counts: the rectangle; its box covers the pixels, its outline runs through their centres.
+  CHECK(a[0].label == "cup");
+  CHECK(a[0].box.x0 == 1);
+  CHECK(a[0].box.y0 == 1);
+  CHECK(a[0].box.x1 == 4);
+  CHECK(a[0].box.y1 == 3);
+  CHECK(a[0].polygon.size() == 4);
+  auto b0 = bounds_of(a[0].polygon);
+  CHECK((b0.x0 == 1 && b0.y0 == 1 && b0.x1 == 3 && b0.y1 == 2));
+  // The compressed string: the plus-like region.
+  CHECK(a[1].box.x0 == 1);
+  CHECK(a[1].box.y0 == 1);
+  CHECK(a[1].box.x1 == 4);
+  CHECK(a[1].box.y1 == 5);
+  auto b1 = bounds_of(a[1].polygon);
+  CHECK((b1.x0 == 1 && b1.y0 == 1 && b1.x1 == 3 && b1.y1 == 4));
+  CHECK(a[1].polygon.size() > 4);  // not a rectangle
+  auto b = store.annotations(frames[1].id);
+  REQUIRE(b.size() == 2);
+  auto b2 = bounds_of(b[0].polygon);
+  CHECK((b2.x0 == 2 && b2.y0 == 4 && b2.x1 == 4 && b2.y1 == 6));
+  CHECK(b[0].box.x1 == 5);  // the given bbox
+  // Keypoints: all 17 kept with their visibility; no bbox, so the labelled ones' bounds.
+  CHECK(b[1].label == "person");
+  REQUIRE(b[1].keypoints.size() == 17);
+  CHECK(b[1].keypoints[0] == std::array<double, 3>{3, 1, 2});
+  CHECK(b[1].keypoints[1] == std::array<double, 3>{4, 2, 1});
+  CHECK(b[1].keypoints[16][2] == 0);
+  CHECK(b[1].box.x0 == 3);
+  CHECK(b[1].box.y0 == 1);
+  CHECK(b[1].box.x1 == 7);
+  CHECK(b[1].box.y1 == 7);
+  // Keypoints go out again in the export and in the JSON the vision tool reads.
+  json out = store.export_coco();
+  json person;
+  for (const auto& o : out["annotations"])
+    if (o.contains("keypoints")) person = o;
+  REQUIRE(person.is_object());
+  CHECK(person["keypoints"] == kp);
+  CHECK(person["num_keypoints"] == 15);
+  CHECK(to_json(b[1])["keypoints"].size() == 17);
+  CHECK(annotation_from_json(to_json(b[1]), "a").keypoints == b[1].keypoints);
+  AnnotationStore again;
+  REQUIRE(again.import_coco(out) == 4);
+  CHECK(again.export_coco()["annotations"] == out["annotations"]);
+
+  // Bad masks name the annotation and what is wrong; nothing is added.
+  AnnotationStore other;
+  json bad = coco;
+  bad["annotations"][0]["segmentation"]["counts"] = {6, 2, 3};
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("annotations[id 1].segmentation.counts: the runs cover 11 pixels"));
+  bad = coco;
+  bad["annotations"][1]["segmentation"]["counts"] = "6232NN;~";
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("annotations[id 2].segmentation.counts: bad character"));
+  bad = coco;
+  bad["annotations"][1]["segmentation"]["counts"] = "6232NNd";  // ends inside a count
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("ends inside a count"));
+  bad = coco;
+  bad["annotations"][0]["segmentation"]["size"] = {6, 5};
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("annotations[id 1].segmentation.size: [6, 5] is not the image's [5, 6]"));
+  bad = coco;
+  bad["annotations"][0]["segmentation"]["counts"] = {30};
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("the mask is empty"));
+  bad = coco;
+  bad["annotations"][3]["keypoints"][2] = 5;
+  REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("keypoints[0]: visibility must be 0, 1 or 2"));
+  CHECK(other.frames().empty());
+}
+
 TEST_CASE("propagation follows a moving box onto the next frames of the same source", "[dashboard][annotation][tracking]") {
   AnnotationStore store;
   auto f1 = store.add_frame(square_png(10, 10), "rec");

@@ -34,6 +34,8 @@ struct VisionAnnotation {
   std::string label;          ///< category name ("chair")
   perception::Box2 box;       ///< image box; for a polygon, its bounds when not given
   std::vector<std::array<double, 2>> polygon;  ///< outline (x, y) points, empty for a plain box
+  /// COCO keypoints (x, y, v: 0 not labelled, 1 hidden, 2 visible), e.g. a person's 17; empty for none.
+  std::vector<std::array<double, 3>> keypoints;
   nlohmann::json properties = nlohmann::json::object();  ///< {"colour": "red", ...}
   std::int64_t track_id = -1;  ///< links copies made by propagation, -1 when never tracked
 };
@@ -54,10 +56,11 @@ struct Program {
   nlohmann::json logical_form;  ///< canonical HEAD JSON (HUMAN_GIVE_COMMAND with an action_sequence)
 };
 
-/// {"id", "frame_id", "label", "box": [x0, y0, x1, y1], "polygon": [[x, y], ...], "properties", "track_id"}.
+/// {"id", "frame_id", "label", "box": [x0, y0, x1, y1], "polygon": [[x, y], ...], "keypoints": [[x, y, v], ...],
+/// "properties", "track_id"}.
 nlohmann::json to_json(const VisionAnnotation& a);
-/// Reads the form to_json writes (id, frame_id, polygon, properties, track_id optional; a
-/// polygon without a box gets its bounds); ParseError naming `path`.
+/// Reads the form to_json writes (id, frame_id, polygon, keypoints, properties, track_id optional;
+/// a polygon or keypoints without a box give it their bounds); ParseError naming `path`.
 VisionAnnotation annotation_from_json(const nlohmann::json& j, const std::string& path);
 /// {"id", "source", "width", "height", "meta"} (never the pixels).
 nlohmann::json to_json(const StoredFrame& f);
@@ -113,8 +116,8 @@ class AnnotationStore {
   /// One program, or nullopt.
   std::optional<Program> program(std::int64_t id) const;
 
-  /// COCO JSON of every annotated frame: boxes, polygons as `segmentation`, properties as
-  /// `attributes`; images named `frame_<id>.png` (GET /api/annotations/frames/<id>.png).
+  /// COCO JSON of every annotated frame: boxes, polygons as `segmentation`, keypoints, properties
+  /// as `attributes`; images named `frame_<id>.png` (GET /api/annotations/frames/<id>.png).
   nlohmann::json export_coco() const;
   /// One {"utterance", "logical_form"} object per line.
   std::string export_jsonl() const;
@@ -122,7 +125,10 @@ class AnnotationStore {
   std::string export_ground_truth() const;
 
   /// Reads COCO JSON: an image named `frame_<id>.png` of a stored frame gets the annotations,
-  /// any other image becomes a frame of source "coco" without pixels. Returns annotations added.
+  /// any other image becomes a frame of source "coco" without pixels. Segmentations may be
+  /// polygons or RLE masks (uncompressed `counts` or the compressed string), a mask becoming the
+  /// outline of its largest region; keypoint annotations keep their keypoints. ParseError naming
+  /// the annotation; all or nothing. Returns annotations added.
   std::size_t import_coco(const nlohmann::json& coco);
   /// Reads JSONL pairs (as export_jsonl writes); ParseError naming `line N` and the JSON path.
   /// All or nothing. Returns pairs added.

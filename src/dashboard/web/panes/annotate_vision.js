@@ -206,7 +206,7 @@ export default {
     }
     async function save() {
       if (!state.frame) return fail('no frame');
-      const body = { annotations: state.anns.map(({ label: l, box, polygon, properties, track_id }) => ({ label: l, box, polygon, properties, track_id })) };
+      const body = { annotations: state.anns.map(({ label: l, box, polygon, keypoints, properties, track_id }) => ({ label: l, box, polygon, keypoints: keypoints || [], properties, track_id })) };
       const res = await call('PUT', `${API}/frames/${state.frame.id}/annotations`, body);
       if (res.error) return fail(res);
       state.anns = res.annotations;
