@@ -16,18 +16,32 @@ DashboardConfig any_port() {
   c.port = 0;
   return c;
 }
+
+int start(DashboardApp& app) {
+  app.start();
+  return app.server().port();
+}
+
+// An app of `options` on a free port, a thread stepping it, and a WebSocket that had its hello.
+struct Connected {
+  explicit Connected(DashboardAppOptions options = {}) : app(std::move(options), any_port()) {
+    REQUIRE(ws.ok());
+    hello = ws.read_until("hello");
+    REQUIRE(hello.is_object());
+  }
+  DashboardApp app;
+  int port = start(app);
+  AgentThread loop{[this] { app.step(); }};
+  WsClient ws{port};
+  json hello;
+};
 }  // namespace
 
 TEST_CASE("a voxel app's hello has the world, memory and conversation", "[dashboard]") {
-  DashboardApp app({}, any_port());
-  app.start();
-  CHECK(app.agent_kind() == "voxel");
-  CHECK(app.url() == "http://127.0.0.1:" + std::to_string(app.server().port()) + "/");
-  AgentThread loop([&] { app.step(); });
-  WsClient ws(app.server().port());
-  REQUIRE(ws.ok());
-  json hello = ws.read_until("hello");
-  REQUIRE(hello.is_object());
+  Connected c;
+  CHECK(c.app.agent_kind() == "voxel");
+  CHECK(c.app.url() == "http://127.0.0.1:" + std::to_string(c.port) + "/");
+  const json& hello = c.hello;
   CHECK(hello["agent"] == "voxel");
   CHECK(hello["speaker"] == "you");
   std::size_t red = 0;
@@ -45,12 +59,8 @@ TEST_CASE("a voxel app's hello has the world, memory and conversation", "[dashbo
 }
 
 TEST_CASE("a chat from the browser gets a reply, a logical form, tasks and new blocks", "[dashboard]") {
-  DashboardApp app({}, any_port());
-  app.start();
-  AgentThread loop([&] { app.step(); });
-  WsClient ws(app.server().port());
-  REQUIRE(ws.ok());
-  REQUIRE(ws.read_until("hello").is_object());
+  Connected c;
+  WsClient& ws = c.ws;
   ws.send(json{{"type", "chat"}, {"text", "build a red cube"}, {"id", 1}});
   json ack = ws.read_until("chat_reply");
   CHECK(ack["ok"] == true);
@@ -76,44 +86,36 @@ TEST_CASE("a chat from the browser gets a reply, a logical form, tasks and new b
 }
 
 TEST_CASE("memory changes arrive as rows; the memory API searches and shows a node's details", "[dashboard]") {
-  DashboardApp app({}, any_port());
-  app.start();
-  AgentThread loop([&] { app.step(); });
-  WsClient ws(app.server().port());
-  REQUIRE(ws.ok());
-  json hello = ws.read_until("hello");
-  REQUIRE(hello.is_object());
+  Connected c;
+  WsClient& ws = c.ws;
+  const int port = c.port;
   // The cow walks: its node's new position comes as a memory message with its row.
   json mem = ws.read_until("memory", 20000, [](const json& m) { return !m["nodes"].empty(); });
   REQUIRE(mem.is_object());
   CHECK(mem["nodes"][0].contains("kind"));
   CHECK(mem["nodes"][0].contains("tags"));
-  Reply found = http_request(app.server().port(), "GET", "/api/memory?q=cube");
+  Reply found = http_request(port, "GET", "/api/memory?q=cube");
   REQUIRE(found.status == 200);
   json rows = json::parse(found.body)["rows"];
   REQUIRE_FALSE(rows.empty());
   auto id = rows[0]["id"].get<std::int64_t>();
-  Reply d = http_request(app.server().port(), "GET", "/api/memory/node?id=" + std::to_string(id));
+  Reply d = http_request(port, "GET", "/api/memory/node?id=" + std::to_string(id));
   REQUIRE(d.status == 200);
   json details = json::parse(d.body);
   CHECK(details["node"]["id"] == id);
   CHECK(details["triples"].is_array());
   CHECK_FALSE(details["triples"].empty());
   CHECK(details["archives"].is_array());
-  CHECK(http_request(app.server().port(), "GET", "/api/memory/node?id=999999").status == 404);
-  CHECK(http_request(app.server().port(), "GET", "/api/memory/node?id=x").status == 400);
+  CHECK(http_request(port, "GET", "/api/memory/node?id=999999").status == 404);
+  CHECK(http_request(port, "GET", "/api/memory/node?id=x").status == 400);
   ws.send(json{{"type", "query_memory"}, {"q", "tower"}});
   json q = ws.read_until("query_memory_reply");
   CHECK(q["total"].get<int>() >= 1);
 }
 
 TEST_CASE("teleop moves the voxel body; stop and resume answer", "[dashboard]") {
-  DashboardApp app({}, any_port());
-  app.start();
-  AgentThread loop([&] { app.step(); });
-  WsClient ws(app.server().port());
-  REQUIRE(ws.ok());
-  REQUIRE(ws.read_until("hello").is_object());
+  Connected c;
+  WsClient& ws = c.ws;
   ws.send(json{{"type", "teleop"}, {"command", "forward"}});
   json r = ws.read_until("teleop_reply");
   CHECK(r["ok"] == true);
@@ -132,12 +134,10 @@ TEST_CASE("teleop moves the voxel body; stop and resume answer", "[dashboard]") 
 TEST_CASE("a robot app sends camera frames with detections; the PNG is served", "[dashboard]") {
   DashboardAppOptions o;
   o.agent = "locobot";
-  DashboardApp app(o, any_port());
-  app.start();
-  AgentThread loop([&] { app.step(); });
-  WsClient ws(app.server().port());
-  REQUIRE(ws.ok());
-  json hello = ws.read_until("hello");
+  Connected c(o);
+  WsClient& ws = c.ws;
+  const int port = c.port;
+  const json& hello = c.hello;
   CHECK(hello["camera"] == true);
   CHECK_FALSE(hello.contains("voxels"));
   json frame = ws.read_until("frame");
@@ -146,13 +146,17 @@ TEST_CASE("a robot app sends camera frames with detections; the PNG is served", 
   CHECK(frame["pose"].contains("yaw"));
   REQUIRE_FALSE(frame["detections"].empty());
   bool person = false;
-  for (const auto& d : frame["detections"]) person = person || d["kind"] == "person";
+  for (const auto& d : frame["detections"]) {
+    if (d["kind"] != "person") continue;
+    person = true;
+    CHECK(d["keypoints"].size() == 17);  // COCO-17, for the camera pane's skeleton
+  }
   CHECK(person);
-  Reply png = http_request(app.server().port(), "GET", "/api/frame.png?id=1");
+  Reply png = http_request(port, "GET", "/api/frame.png?id=1");
   REQUIRE(png.status == 200);
   CHECK(png.content_type == "image/png");
   CHECK(png.body.substr(1, 3) == "PNG");
-  CHECK(http_request(app.server().port(), "GET", "/api/depth.png").status == 200);
+  CHECK(http_request(port, "GET", "/api/depth.png").status == 200);
 }
 
 TEST_CASE("an unknown agent kind or a scenario for another agent is a configuration error", "[dashboard]") {
