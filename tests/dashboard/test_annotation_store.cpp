@@ -46,6 +46,15 @@ const json kBuildCube = json::parse(
         "schematic": {"filters": {"triples": [{"pred_text": "has_name", "obj_text": [0, [3, 3]]},
                                                {"pred_text": "has_colour", "obj_text": [0, [2, 2]]}]}}}]})");
 
+// Imports `coco` (which must add `added` annotations) and returns the annotations of each new
+// pixel-less "coco" frame, in frame order.
+std::vector<std::vector<VisionAnnotation>> import_coco_frames(AnnotationStore& store, const json& coco, std::size_t added) {
+  REQUIRE(store.import_coco(coco) == added);
+  std::vector<std::vector<VisionAnnotation>> out;
+  for (const auto& f : store.frames("coco")) out.push_back(store.annotations(f.id));
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("frames and their boxes and polygons survive a reopened database", "[dashboard][annotation]") {
@@ -135,10 +144,9 @@ TEST_CASE("COCO export holds the boxes, polygons and properties, and imports bac
 
   // Import into a fresh store: unknown images become pixel-less "coco" frames.
   AnnotationStore other;
-  CHECK(other.import_coco(coco) == 3);
-  auto frames = other.frames("coco");
-  REQUIRE(frames.size() == 2);
-  auto anns = other.annotations(frames[0].id);
+  auto imported = import_coco_frames(other, coco, 3);
+  REQUIRE(imported.size() == 2);
+  auto& anns = imported[0];
   REQUIRE(anns.size() == 2);
   CHECK(anns[1].polygon.size() == 4);
   CHECK(anns[1].properties["size"] == "small");
@@ -180,10 +188,9 @@ TEST_CASE("COCO import reads RLE masks, uncompressed and compressed, and keypoin
   coco["annotations"][3]["keypoints"] = kp;
 
   AnnotationStore store;
-  REQUIRE(store.import_coco(coco) == 4);
-  auto frames = store.frames("coco");
-  REQUIRE(frames.size() == 2);
-  auto a = store.annotations(frames[0].id);
+  auto imported = import_coco_frames(store, coco, 4);
+  REQUIRE(imported.size() == 2);
+  auto& a = imported[0];
   REQUIRE(a.size() == 2);
   auto bounds_of = [](const std::vector<std::array<double, 2>>& poly) {
     perception::Box2 b{1e9, 1e9, -1e9, -1e9};
@@ -207,7 +214,7 @@ TEST_CASE("COCO import reads RLE masks, uncompressed and compressed, and keypoin
   auto b1 = bounds_of(a[1].polygon);
   CHECK((b1.x0 == 1 && b1.y0 == 1 && b1.x1 == 3 && b1.y1 == 4));
   CHECK(a[1].polygon.size() > 4);  // not a rectangle
-  auto b = store.annotations(frames[1].id);
+  auto& b = imported[1];
   REQUIRE(b.size() == 2);
   auto b2 = bounds_of(b[0].polygon);
   CHECK((b2.x0 == 2 && b2.y0 == 4 && b2.x1 == 4 && b2.y1 == 6));
