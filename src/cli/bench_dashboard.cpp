@@ -281,8 +281,9 @@ class Browser {
     if (pid_ == 0) {
       int devnull = open("/dev/null", O_WRONLY);
       if (devnull >= 0) dup2(devnull, 2), dup2(devnull, 1);
-      execl(chromium.c_str(), chromium.c_str(), "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-quic",
-            "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+      // A window the size of the whole page (1400 x 2000 CSS px): every pane is on screen and drawn.
+      execl(chromium.c_str(), chromium.c_str(), "--headless=new", "--window-size=1400,2000", "--no-sandbox",
+            "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
             "--disable-background-timer-throttling", "--disable-renderer-backgrounding", profile.c_str(), url.c_str(),
             static_cast<char*>(nullptr));
       _exit(127);
@@ -369,16 +370,24 @@ int bench_dashboard(const std::vector<std::string>& args) {
     }
   }
 
-  // Loop rate, without and with a browser, interleaved so that load from elsewhere on the
-  // machine falls on both alike. Each run is a fresh app stepped at 20 steps/s for the settle
-  // time first (with a browser: the page's first layout and the hello's drawing are start-up,
-  // not the steady cost), then flat out.
-  std::vector<LoopRun> alone_runs, with_runs;
+  // Loop rate with no browser, with a plain WebSocket client (the server's share of the cost:
+  // every message built and sent, nothing drawn) and with the browser, interleaved so that load
+  // from elsewhere on the machine falls on all alike. Each run is a fresh app stepped at 20
+  // steps/s for the settle time first (with a browser: the page's first layout and the hello's
+  // drawing are start-up, not the steady cost), then flat out.
+  std::vector<LoopRun> alone_runs, ws_runs, with_runs;
   for (std::size_t run = 0; run < runs; ++run) {
     {
       auto app = make_app(probes);
       step_until(*app, [] { return false; }, settle_s);
       alone_runs.push_back(loop_rate(*app, steps, 0));
+    }
+    {
+      auto app = make_app(probes);
+      EchoClient client(app->server().port());
+      step_until(*app, [&] { return app->server().client_count() > 0; }, 10);
+      step_until(*app, [] { return false; }, settle_s);
+      ws_runs.push_back(loop_rate(*app, steps, 0));
     }
     if (!note.empty()) continue;
     auto app = make_app(probes);
@@ -405,7 +414,7 @@ int bench_dashboard(const std::vector<std::string>& args) {
       m.*f = median_of(v, f);
     return m;
   };
-  const LoopRun alone = median_run(alone_runs), with = median_run(with_runs);
+  const LoopRun alone = median_run(alone_runs), plain = median_run(ws_runs), with = median_run(with_runs);
   const double rate_alone = alone.steps_per_s, rate_browser = with.steps_per_s;
   const double slowdown = rate_alone > 0 && rate_browser > 0 ? 100.0 * (1.0 - rate_browser / rate_alone) : 0;
   auto us_per_step = [&](double cpu_s) { return 1e6 * cpu_s / static_cast<double>(steps); };
@@ -441,6 +450,9 @@ int bench_dashboard(const std::vector<std::string>& args) {
               {"slowdown_percent", rate_browser > 0 ? json(slowdown) : json()},
               {"runs_steps_per_s_no_browser", rates(alone_runs)},
               {"runs_steps_per_s_with_browser", rates(with_runs)},
+              {"steps_per_s_plain_ws_client", plain.steps_per_s},
+              {"runs_steps_per_s_plain_ws_client", rates(ws_runs)},
+              {"plain_ws_client", breakdown(plain)},
               {"no_browser", breakdown(alone)}};
     if (rate_browser > 0) j["with_browser"] = breakdown(with);
     if (!note.empty()) j["note"] = note;
@@ -453,21 +465,29 @@ int bench_dashboard(const std::vector<std::string>& args) {
   std::printf("%-46s %11.2f ms %19.2f ms\n", "event -> echo round trip, median", browser.median, base.median);
   std::printf("%-46s %11.2f ms %19.2f ms\n", "event -> echo round trip, p99", browser.p99, base.p99);
   std::printf("%-46s %14zu %22zu\n", "echoes received", browser.n, base.n);
-  std::printf("\n%-46s %14s %22s\n", "", "browser open", "no browser (base)");
-  std::printf("%-46s %14.0f %22.0f\n", "agent loop, steps/s (flat out)", rate_browser, rate_alone);
-  std::printf("%-46s %13.1f%%\n", "slower with the browser", slowdown);
-  std::printf("%-46s %14.2f %22.2f\n", "  agent thread CPU, us per step", us_per_step(with.agent_cpu_s),
-              us_per_step(alone.agent_cpu_s));
-  std::printf("%-46s %14.2f %22.2f\n", "  agent thread waiting for a core, us per step", us_per_step(with.agent_wait_s),
-              us_per_step(alone.agent_wait_s));
-  std::printf("%-46s %13.1f%% %21.1f%%\n", "  server IO thread CPU (of one core)", pct(with.io_cpu_s, with.wall_s),
-              pct(alone.io_cpu_s, alone.wall_s));
-  std::printf("%-46s %13.1f%% %21.1f%%\n", "  agent's other threads CPU", pct(with.other_cpu_s, with.wall_s),
-              pct(alone.other_cpu_s, alone.wall_s));
-  std::printf("%-46s %13.1f%% %22s\n", "  Chromium processes CPU", pct(with.browser_cpu_s, with.wall_s), "-");
-  std::printf("%-46s", "  each run, steps/s (with / without)");
+  std::printf("\n%-46s %14s %16s %18s\n", "", "browser open", "plain WS client", "no browser (base)");
+  auto row = [](const char* what, const char* fmt, double a, double b, double c) {
+    std::printf("%-46s ", what);
+    std::printf(fmt, a, b, c);
+    std::printf("\n");
+  };
+  row("agent loop, steps/s (flat out)", "%14.0f %16.0f %18.0f", rate_browser, plain.steps_per_s, rate_alone);
+  std::printf("%-46s %13.1f%% %15.1f%%\n", "slower than with no browser", slowdown,
+              rate_alone > 0 ? 100.0 * (1.0 - plain.steps_per_s / rate_alone) : 0.0);
+  row("  agent thread CPU, us per step", "%14.2f %16.2f %18.2f", us_per_step(with.agent_cpu_s),
+      us_per_step(plain.agent_cpu_s), us_per_step(alone.agent_cpu_s));
+  row("  agent thread waiting for a core, us per step", "%14.2f %16.2f %18.2f", us_per_step(with.agent_wait_s),
+      us_per_step(plain.agent_wait_s), us_per_step(alone.agent_wait_s));
+  row("  server IO thread CPU, % of a core", "%13.1f%% %15.1f%% %17.1f%%", pct(with.io_cpu_s, with.wall_s),
+      pct(plain.io_cpu_s, plain.wall_s), pct(alone.io_cpu_s, alone.wall_s));
+  row("  agent's other threads CPU, % of a core", "%13.1f%% %15.1f%% %17.1f%%", pct(with.other_cpu_s, with.wall_s),
+      pct(plain.other_cpu_s, plain.wall_s), pct(alone.other_cpu_s, alone.wall_s));
+  std::printf("%-46s %13.1f%% %16s %18s\n", "  Chromium processes CPU, % of a core", pct(with.browser_cpu_s, with.wall_s),
+              "-", "-");
+  std::printf("%-46s", "  each run, steps/s (browser / plain / none)");
   for (std::size_t i = 0; i < alone_runs.size(); ++i)
-    std::printf(" %.0f/%.0f", i < with_runs.size() ? with_runs[i].steps_per_s : 0.0, alone_runs[i].steps_per_s);
+    std::printf(" %.0f/%.0f/%.0f", i < with_runs.size() ? with_runs[i].steps_per_s : 0.0,
+                i < ws_runs.size() ? ws_runs[i].steps_per_s : 0.0, alone_runs[i].steps_per_s);
   std::printf("\n");
   if (!note.empty()) std::printf("\nnote: %s\n", note.c_str());
   return 0;

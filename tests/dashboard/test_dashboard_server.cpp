@@ -182,13 +182,15 @@ TEST_CASE("an oversized message closes the connection with 1009, an oversized bo
   WsClient ws(server.port());
   REQUIRE(ws.ok());
   REQUIRE(ws.read_json()["type"] == "hello");
-  ws.send(json{{"type", "ping"}, {"pad", std::string(4096, 'x')}}.dump());
+  const bool sent = ws.send(json{{"type", "ping"}, {"pad", std::string(4096, 'x')}}.dump());
   CHECK_FALSE(ws.read().has_value());
   // The server fails the connection with 1009 without reading the rest of the frame, so TCP may
-  // reset the socket before the client has read the close frame: either way it is closed, never
-  // left open or answered.
-  INFO("close code " << ws.close_code() << ", last error: " << ws.last_error().message());
-  CHECK((ws.close_code() == 1009 || ws.last_error() == boost::asio::error::connection_reset));
+  // reset the socket before the client has read the close frame, or even before the client's
+  // write finished (then the write fails and Beast aborts every later read): either way it is
+  // closed, never left open or answered.
+  INFO("sent " << sent << ", close code " << ws.close_code() << ", last error: " << ws.last_error().message());
+  CHECK((ws.close_code() == 1009 || ws.last_error() == boost::asio::error::connection_reset ||
+         (!sent && ws.last_error() == boost::asio::error::operation_aborted)));
   CHECK(http_request(server.port(), "POST", "/api/panes", std::string(4096, 'y')).status == 413);
   // Other browsers are unaffected.
   WsClient other(server.port());

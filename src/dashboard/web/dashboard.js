@@ -14,6 +14,20 @@ export async function start(token) {
     return path + (path.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token);
   };
 
+  // The shared paint frame of dash.painter: every pane that asked redraws in the same frame.
+  const paintMs = 150;
+  const dirty = new Set();
+  let frameQueued = false, lastFrame = -Infinity;
+  const paintFrame = () => {
+    frameQueued = false;
+    lastFrame = performance.now();
+    const draws = [...dirty];
+    dirty.clear();
+    for (const draw of draws) {
+      try { draw(); } catch (e) { console.error('pane drawing', e); }
+    }
+  };
+
   const dash = {
     token,
     agent: null,
@@ -61,18 +75,18 @@ export async function start(token) {
     /** A URL of this server with the token (for <img src>). */
     url: withToken,
     /**
-     * Returns request(): draw() runs on an animation frame at most once every `minMs` however
-     * often it is requested. Bulk updates arrive many times a second from a flat-out agent, and
-     * a software-rendered canvas redrawn per message takes a core from the agent.
+     * Returns request(): draw() runs on the page's next paint frame, and paint frames come at most
+     * once every `paintMs` for all panes together, however often they are requested. Bulk updates
+     * arrive many times a second from a flat-out agent; a software-rendered page redrawn (and
+     * composited) per message, pane by pane, takes a core from the agent.
      */
-    painter(draw, minMs = 150) {
-      let queued = false, last = -Infinity;
-      const run = () => { queued = false; last = performance.now(); draw(); };
+    painter(draw) {
       return () => {
-        if (queued) return;
-        queued = true;
-        const wait = last + minMs - performance.now();
-        if (wait <= 0) requestAnimationFrame(run); else setTimeout(() => requestAnimationFrame(run), wait);
+        dirty.add(draw);
+        if (frameQueued) return;
+        frameQueued = true;
+        const wait = lastFrame + paintMs - performance.now();
+        if (wait <= 0) requestAnimationFrame(paintFrame); else setTimeout(() => requestAnimationFrame(paintFrame), wait);
       };
     },
     /**

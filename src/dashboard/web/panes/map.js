@@ -25,10 +25,12 @@ export default {
       scale = Math.min(30, (Math.min(canvas.width, canvas.height) / 2 - 20) / far);
       ctx.clearRect(0, 0, canvas.width, canvas.height);
       ctx.strokeStyle = '#e0e0e0';
+      ctx.beginPath();  // the grid as one path: one stroke, not 41
       for (let i = -20; i <= 20; ++i) {
         const [x] = toScreen([centre[0] + i, 0, 0]); const [, y] = toScreen([0, 0, centre[1] + i]);
-        ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, canvas.height); ctx.moveTo(0, y); ctx.lineTo(canvas.width, y); ctx.stroke();
+        ctx.moveTo(x, 0); ctx.lineTo(x, canvas.height); ctx.moveTo(0, y); ctx.lineTo(canvas.width, y);
       }
+      ctx.stroke();
       // Where people look: a line from each person to its attention node's point.
       for (const a of rows.filter((r) => r.kind === 'attention')) {
         const who = nodes.get(a.data && a.data.attender);
