@@ -33,7 +33,9 @@ export default {
       render();
       showDialogue(m.dialogue);
     });
-    dash.on('task', (m) => { tasks.set(m.id, m); render(); });
+    // A build sends a burst of task changes: the table is rebuilt once per paint frame.
+    const rerender = dash.painter(render);
+    dash.on('task', (m) => { tasks.set(m.id, m); rerender(); });
     dash.on('dialogue', (m) => showDialogue(m.queue));
     return { tasks: () => [...tasks.values()] };
   },
