@@ -2,6 +2,8 @@
 // is queued and run by pump() on the agent thread, whose results are posted back to the IO thread.
 #include "droidlet/dashboard/dashboard_server.hpp"
 
+#include <pthread.h>
+
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -533,6 +535,7 @@ void DashboardServer::start() {
   I.running = true;
   I.do_accept();
   I.thread = std::thread([impl = impl_] {
+    pthread_setname_np(pthread_self(), "dashboard-io");  // so profilers and `bench dashboard` can tell it apart
     for (;;) {
       try {
         impl->ioc.run();
@@ -589,10 +592,16 @@ void DashboardServer::add_pump_hook(std::function<void()> hook, double min_inter
 }
 
 void DashboardServer::broadcast(const json& message) {
+  if (impl_->running && impl_->open_sessions > 0) broadcast(json(message));
+}
+
+void DashboardServer::broadcast(json&& message) {
   auto& I = *impl_;
   if (!I.running || I.open_sessions == 0) return;  // nobody listens: skip the serialisation
-  auto text = std::make_shared<const std::string>(message.dump(-1, ' ', false, json::error_handler_t::replace));
-  asio::post(I.ioc, [impl = impl_.get(), text] { impl->send_to_all(text); });
+  // Serialised on the IO thread: the agent thread only hands the value over.
+  asio::post(I.ioc, [impl = impl_.get(), message = std::move(message)] {
+    impl->send_to_all(std::make_shared<const std::string>(message.dump(-1, ' ', false, json::error_handler_t::replace)));
+  });
 }
 
 std::size_t DashboardServer::client_count() const { return impl_->clients; }

@@ -14,6 +14,20 @@ export async function start(token) {
     return path + (path.includes('?') ? '&' : '?') + 'token=' + encodeURIComponent(token);
   };
 
+  // The shared paint frame of dash.painter: every pane that asked redraws in the same frame.
+  const paintMs = 150;
+  const dirty = new Set();
+  let frameQueued = false, lastFrame = -Infinity;
+  const paintFrame = () => {
+    frameQueued = false;
+    lastFrame = performance.now();
+    const draws = [...dirty];
+    dirty.clear();
+    for (const draw of draws) {
+      try { draw(); } catch (e) { console.error('pane drawing', e); }
+    }
+  };
+
   const dash = {
     token,
     agent: null,
@@ -60,6 +74,21 @@ export async function start(token) {
     },
     /** A URL of this server with the token (for <img src>). */
     url: withToken,
+    /**
+     * Returns request(): draw() runs on the page's next paint frame, and paint frames come at most
+     * once every `paintMs` for all panes together, however often they are requested. Bulk updates
+     * arrive many times a second from a flat-out agent; a software-rendered page redrawn (and
+     * composited) per message, pane by pane, takes a core from the agent.
+     */
+    painter(draw) {
+      return () => {
+        dirty.add(draw);
+        if (frameQueued) return;
+        frameQueued = true;
+        const wait = lastFrame + paintMs - performance.now();
+        if (wait <= 0) requestAnimationFrame(paintFrame); else setTimeout(() => requestAnimationFrame(paintFrame), wait);
+      };
+    },
     /**
      * Creates an element: el('div', {class: 'x', onclick: f, on: {input: g}, text: 't'}, child, ...).
      * Every pane builds its DOM with this one helper.
