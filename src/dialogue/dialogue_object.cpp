@@ -23,7 +23,9 @@ DialogueStep DialogueObject::step(AgentContext& ctx, const std::optional<Chat>& 
     out.finished = true;
     return out;
   }
-  ++steps_;
+  // Waiting for the speaker is not running long: an object awaiting an answer keeps its own
+  // timeout on the agent clock (AwaitResponse: 60 s), which may be more steps than max_steps.
+  if (!awaiting_ || incoming) ++steps_;
   if (config_.max_steps > 0 && steps_ > config_.max_steps) {
     finished_ = true;
     awaiting_ = false;
@@ -48,7 +50,9 @@ DialogueStep DialogueObject::step(AgentContext& ctx, const std::optional<Chat>& 
 
 void DialogueObject::child_finished(AgentContext& ctx, const nlohmann::json& data) {
   try {
-    on_child_finished(ctx, data);
+    // A child ended without an answer (cancelled, ended for running long) hands over no data:
+    // subclasses always see an object, so `data.value(...)` is safe.
+    on_child_finished(ctx, data.is_object() ? data : nlohmann::json::object());
   } catch (const std::exception& e) {
     ctx.report_error("dialogue " + name_, e.what());
     finished_ = true;

@@ -1401,6 +1401,13 @@ class Parser {
       if (t_[r + 1] != "steps" && t_[r + 1] != "step") loc["has_measure"] = sp(r + 1, r + 1);
       r += 2;
     }
+    // "go left 3": a number that ends the phrase after a direction is a distance, not a thing
+    // called "3".
+    static const Words kAxes = {"LEFT", "RIGHT", "FRONT", "BACK", "UP", "DOWN"};
+    if (kAxes.count(dir) && r + 1 == e && is_count_word(t_[r]) && !loc.contains("steps")) {
+      loc["steps"] = sp(r, r);
+      ++r;
+    }
     if (!dir.empty()) loc["relative_direction"] = dir;
     if (!dir.empty() && r + 1 == e && t_[r] == "the") ++r;  // "move over the": the landmark was left out
     bool my = c->words.size() >= 2 && c->words[c->words.size() - 2] == "my";

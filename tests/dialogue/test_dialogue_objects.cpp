@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"
 #include "droidlet/task/task_scheduler.hpp"
@@ -82,4 +84,35 @@ TEST_CASE("capabilities list the actions", "[dialogue][capabilities]") {
   f.dm->push(std::make_shared<Capabilities>("ann", std::vector<std::string>{"move", "build", "dance"}));
   f.agent.run(1);
   REQUIRE_THAT(f.said().at(0), Catch::StartsWith("I can move, build and dance."));
+}
+
+TEST_CASE("a question unanswered for longer than max_steps ends by its own timeout, not as a failure", "[dialogue][await]") {
+  Fixture f;
+  auto clarify = std::make_shared<ClarifyReferenceObject>("ann", nlohmann::json(7), nullptr, "do you mean this?", 60.0);
+  nlohmann::json got;
+  struct Parent : DialogueObject {
+    std::shared_ptr<DialogueObject> child;
+    nlohmann::json* out;
+    bool pushed = false;
+    Parent(std::shared_ptr<DialogueObject> c, nlohmann::json* o) : DialogueObject("parent", "ann"), child(std::move(c)), out(o) {}
+    DialogueStep on_step(AgentContext&, const std::optional<Chat>&) override {
+      DialogueStep s;
+      if (!pushed) {
+        pushed = true;
+        s.push.push_back(child);
+        return s;
+      }
+      s.finished = true;
+      return s;
+    }
+    void on_child_finished(AgentContext&, const nlohmann::json& data) override { *out = data; }
+  };
+  f.dm->push(std::make_shared<Parent>(clarify, &got));
+  // 60 s at the agent's default 0.1 s per step is 600 steps: more than max_steps (500).
+  f.agent.run(700);
+  CHECK(f.agent.errors().empty());
+  CHECK(got.value("response", std::string()) == "unknown");
+  const auto said = f.said();
+  CHECK(std::find(said.begin(), said.end(), "Okay! I'll stop waiting for you to answer that.") != said.end());
+  CHECK(std::find(said.begin(), said.end(), "I'm giving up on that, sorry.") == said.end());
 }

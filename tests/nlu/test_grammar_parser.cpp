@@ -267,6 +267,8 @@ TEST_CASE("grammar parser: constructions of droidlet's templated commands", "[nl
        R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"filters":{"triples":[{"obj_text":"sam","pred_text":"has_name"}]}}},"reference_object":{"filters":{"triples":[{"obj_text":"ball","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"go get me a cookie",
        R"({"action_sequence":[{"action_type":"GET","receiver":{"reference_object":{"special_reference":"SPEAKER"}},"reference_object":{"filters":{"triples":[{"obj_text":"cookie","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"step right 4",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"special_reference":"AGENT"},"relative_direction":"RIGHT","steps":"4"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"walk forward 0.5 meters",
        R"({"action_sequence":[{"action_type":"MOVE","location":{"has_measure":"meter","reference_object":{"special_reference":"AGENT"},"relative_direction":"FRONT","steps":"0.5"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
       {"what is the name of the object nearest to me",

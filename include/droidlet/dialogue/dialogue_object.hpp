@@ -41,7 +41,7 @@ class DialogueObject {
   /// Options common to every dialogue object.
   struct Config {
     int priority = 0;     ///< higher is stepped first
-    int max_steps = 500;  ///< ended with a message after this many steps
+    int max_steps = 500;  ///< ended with a message after this many steps (steps spent awaiting an answer do not count)
     /// Reads `priority` and `max_steps`.
     void load(ConfigReader& r);
   };
@@ -69,7 +69,7 @@ class DialogueObject {
   bool finished() const noexcept { return finished_; }
   /// True while it waits for the speaker's next chat.
   bool awaiting_response() const noexcept { return awaiting_; }
-  /// Steps taken so far.
+  /// Steps taken so far (not counting those spent awaiting a response).
   int steps_taken() const noexcept { return steps_; }
   /// Agent time at which it started awaiting a response (for timeouts).
   double awaiting_since() const noexcept { return awaiting_since_; }
