@@ -11,6 +11,7 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
+#include "cli/parser_records.hpp"
 #include "cli/registry_all.hpp"
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/error.hpp"
@@ -18,19 +19,6 @@
 
 namespace droidlet::cli {
 namespace {
-
-std::vector<std::string> split_turns(const std::string& u) {
-  std::vector<std::string> out;
-  std::size_t pos = 0;
-  const std::string sep = " <SEP> ";
-  while (true) {
-    auto k = u.find(sep, pos);
-    if (k == std::string::npos) { out.push_back(u.substr(pos)); break; }
-    out.push_back(u.substr(pos, k - pos));
-    pos = k + sep.size();
-  }
-  return out;
-}
 
 struct Tally {
   int n = 0, hit = 0, base = 0;
@@ -45,17 +33,13 @@ int bench_parser(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--data" && i + 1 < args.size()) data = args[++i];
     else if (args[i] == "--parser" && i + 1 < args.size()) parser_type = args[++i];
-    else if (args[i] == "--format" && i + 1 < args.size()) {
-      std::stringstream ss(args[++i]);
-      std::string f;
-      while (std::getline(ss, f, ',')) formats.insert(f);
-    } else if (args[i] == "--mismatches" && i + 1 < args.size()) mismatch_path = args[++i];
+    else if (args[i] == "--format" && i + 1 < args.size()) formats = split_list(args[++i]);
+    else if (args[i] == "--mismatches" && i + 1 < args.size()) mismatch_path = args[++i];
     else if (args[i] == "--json") json_out = true;
     else return usage_error("bench parser: unknown argument '" + args[i] + "'");
   }
   if (data.empty()) return usage_error("bench parser: --data FILE.jsonl is required");
-  std::ifstream in(data);
-  if (!in) throw NotFoundError("bench parser: cannot open '" + data + "'");
+  ParserRecords records(data, formats, "bench parser");
 
   // One JSON line per miss (utterance, expected, got; both in the scored text form), so failure
   // categories can be counted without re-running the parser.
@@ -74,25 +58,11 @@ int bench_parser(const std::vector<std::string>& args) {
   std::map<std::string, Tally> by_dialogue, by_action;
   Tally all;
   std::vector<double> lat_us;
-  std::string line;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    auto rec = nlohmann::json::parse(line, nullptr, false);
-    if (rec.is_discarded() || !rec.contains("utterance") || !rec.contains("logical_form"))
-      throw ParseError(data + ":" + std::to_string(lineno) + ": expected a JSON object with utterance and logical_form");
-    if (!formats.empty()) {
-      const std::string fmt = rec.value("format", "");
-      bool keep = false;
-      for (const auto& f : formats) keep = keep || fmt.rfind(f, 0) == 0;  // prefix: head_resolved matches head_resolved_text
-      if (!keep) continue;
-    }
-    if (rec.value("kind", "command") != "command") continue;
-    const auto& gold = rec["logical_form"];
-    if (!gold.is_object()) continue;
-    auto turns = split_turns(rec["utterance"].get<std::string>());
-    std::vector<std::string> history(turns.begin(), turns.end() - 1);
+  while (auto r = records.next()) {
+    const auto& rec = r->json;
+    const auto& gold = r->gold();
+    const auto& turns = r->turns;
+    const auto history = r->history();
     auto t0 = std::chrono::steady_clock::now();
     nlohmann::json pred = parser->parse(turns.back(), history);
     lat_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/parser_records.hpp"
 #include "cli/registry_all.hpp"
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/error.hpp"
@@ -77,16 +78,6 @@ int cmd_train(const std::vector<std::string>& args) {
   return 0;
 }
 
-std::vector<std::string> split_turns(const std::string& u) {
-  std::vector<std::string> out;
-  const std::string sep = " <SEP> ";
-  std::size_t pos = 0;
-  for (auto k = u.find(sep); k != std::string::npos; pos = k + sep.size(), k = u.find(sep, pos))
-    out.push_back(u.substr(pos, k - pos));
-  out.push_back(u.substr(pos));
-  return out;
-}
-
 // Scores nlu/grammar, nlu/learned and nlu/default on the same records as `bench parser` does
 // and counts the records each gets right alone; `--dump` writes one line per record (keys,
 // learned confidence) so a combination rule can be studied without re-parsing.
@@ -97,14 +88,11 @@ int cmd_compare(const std::vector<std::string>& args) {
     if (args[i] == "--data" && i + 1 < args.size()) data = args[++i];
     else if (args[i] == "--dump" && i + 1 < args.size()) dump_path = args[++i];
     else if (args[i] == "--model" && i + 1 < args.size()) model = args[++i];
-    else if (args[i] == "--format" && i + 1 < args.size()) {
-      std::stringstream ss(args[++i]);
-      for (std::string f; std::getline(ss, f, ',');) formats.insert(f);
-    } else return usage_error("nlu compare: unknown argument '" + args[i] + "'");
+    else if (args[i] == "--format" && i + 1 < args.size()) formats = split_list(args[++i]);
+    else return usage_error("nlu compare: unknown argument '" + args[i] + "'");
   }
   if (data.empty()) return usage_error("nlu compare: --data FILE.jsonl is required");
-  std::ifstream in(data);
-  if (!in) throw NotFoundError("nlu compare: cannot open '" + data + "'");
+  ParserRecords records(data, formats, "nlu compare");
   std::ofstream dump;
   if (!dump_path.empty()) {
     dump.open(dump_path);
@@ -120,21 +108,10 @@ int cmd_compare(const std::vector<std::string>& args) {
   auto deflt = make("nlu/default", model.empty() ? nlohmann::json::object() : nlohmann::json{{"model", model}});
   auto learned = model.empty() ? nlu::LearnedParser::embedded() : nlu::LearnedParser::from_file(model);
   int n = 0, r_hit = 0, l_hit = 0, d_hit = 0, both = 0, either = 0, r_noop_l_hit = 0;
-  std::string line;
-  for (int lineno = 1; std::getline(in, line); ++lineno) {
-    if (line.empty()) continue;
-    auto rec = nlohmann::json::parse(line, nullptr, false);
-    if (rec.is_discarded() || !rec.contains("utterance") || !rec.contains("logical_form"))
-      throw ParseError(data + ":" + std::to_string(lineno) + ": expected a JSON object with utterance and logical_form");
-    if (!formats.empty()) {
-      const std::string fmt = rec.value("format", "");
-      bool keep = false;
-      for (const auto& f : formats) keep = keep || fmt.rfind(f, 0) == 0;
-      if (!keep) continue;
-    }
-    if (rec.value("kind", "command") != "command" || !rec["logical_form"].is_object()) continue;
-    auto turns = split_turns(rec["utterance"].get<std::string>());
-    std::vector<std::string> history(turns.begin(), turns.end() - 1);
+  while (auto record = records.next()) {
+    const auto& rec = record->json;
+    const auto& turns = record->turns;
+    const auto history = record->history();
     auto key = [&](const nlohmann::json& lf) { return nlu::scoring_key(nlu::to_text_form(lf, turns)); };
     auto gold = key(rec["logical_form"]);
     auto r = rule->parse(turns.back(), history);
