@@ -1,13 +1,59 @@
 // OpenCV views of the core image types, colour naming and depth back-projection.
 #include "perception/cv_util.hpp"
 
+#include <opencv2/dnn.hpp>
+#include <opencv2/dnn/layer.details.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <mutex>
 #include <vector>
 
 namespace droidlet::perception::detail {
+
+namespace {
+// y[n, c, ...] = x[n, c, ...] * s[n, c]: squeeze-excite's channel gate. OpenCV's TF importer turns
+// a multiply by a [1, C, 1, 1] tensor into a broadcasting Eltwise that costs ~10x this loop
+// (14 ms of CenterNet's head alone); the converter writes such multiplies as ChannelScale.
+class ChannelScaleLayer final : public cv::dnn::Layer {
+ public:
+  explicit ChannelScaleLayer(const cv::dnn::LayerParams& params) { setParamsFrom(params); }
+  static cv::Ptr<cv::dnn::Layer> create(cv::dnn::LayerParams& params) { return cv::makePtr<ChannelScaleLayer>(params); }
+  bool getMemoryShapes(const std::vector<cv::dnn::MatShape>& inputs, const int, std::vector<cv::dnn::MatShape>& outputs,
+                       std::vector<cv::dnn::MatShape>&) const override {
+    CV_Assert(inputs.size() == 2);
+    outputs.assign(1, inputs[0]);
+    return false;
+  }
+  void forward(cv::InputArrayOfArrays inputs_arr, cv::OutputArrayOfArrays outputs_arr, cv::OutputArrayOfArrays) override {
+    std::vector<cv::Mat> inputs, outputs;
+    inputs_arr.getMatVector(inputs);
+    outputs_arr.getMatVector(outputs);
+    const cv::Mat& x = inputs[0];
+    const cv::Mat& s = inputs[1];
+    cv::Mat& y = outputs[0];
+    CV_Assert(x.dims >= 2 && x.type() == CV_32F && s.type() == CV_32F && y.total() == x.total());
+    const std::size_t planes = static_cast<std::size_t>(x.size[0]) * static_cast<std::size_t>(x.size[1]);
+    CV_Assert(s.total() == planes);
+    const std::size_t plane = x.total() / planes;
+    const float* sp = s.ptr<float>();
+    const float* xp = x.ptr<float>();
+    float* yp = y.ptr<float>();
+    for (std::size_t k = 0; k < planes; ++k) {
+      const float g = sp[k];
+      const float* a = xp + k * plane;
+      float* b = yp + k * plane;
+      for (std::size_t i = 0; i < plane; ++i) b[i] = a[i] * g;
+    }
+  }
+};
+}  // namespace
+
+void register_dnn_layers() {
+  static std::once_flag once;
+  std::call_once(once, [] { cv::dnn::LayerFactory::registerLayer("ChannelScale", ChannelScaleLayer::create); });
+}
 
 cv::Mat as_mat(const Image& image, const char* what) {
   if (image.empty()) throw ParseError(std::string(what) + ": the image is empty");

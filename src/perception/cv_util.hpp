@@ -33,4 +33,9 @@ std::optional<double> median_depth(const Image& depth, const Box2& box);
 /// Intersection over union of two boxes.
 double iou(const Box2& a, const Box2& b);
 
+/// Registers the cv::dnn layers the zoo's converted models may use ("ChannelScale": a feature
+/// map times a per-channel vector, which OpenCV 4.6 runs as a slow broadcasting Eltwise). Call
+/// before reading a network; repeated calls do nothing.
+void register_dnn_layers();
+
 }  // namespace droidlet::perception::detail

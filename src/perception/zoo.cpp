@@ -11,6 +11,7 @@
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
+#include "perception/cv_util.hpp"
 
 namespace droidlet::perception {
 namespace fs = std::filesystem;
@@ -217,6 +218,7 @@ ZooStatus ModelZoo::verify(const std::string& id) const {
     return s;
   }
   try {
+    detail::register_dnn_layers();
     cv::dnn::Net net = cv::dnn::readNet(stored_path(id).string());
     if (net.empty()) {
       s.message = "OpenCV loaded an empty network";

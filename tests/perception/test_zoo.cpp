@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -38,4 +40,26 @@ TEST_CASE("a missing zoo model names the fetch command; a bad manifest names its
   CHECK(file_integrity(dir / "hello.txt") ==
         "sha512-58IrmUxZ2c8rSOVJseJGZmNgRZMNPafBrLKZ0cO3+TH5Sq5B7dosKyB6NuEPi8uNRSI+VIePWzFufOO2vAGWKQ==");
   fs::remove_all(dir);
+}
+
+TEST_CASE("ChannelScale multiplies each channel plane by its gate; CenterNet's gates use it") {
+  perception::detail::register_dnn_layers();
+  cv::dnn::LayerParams params;
+  params.type = "ChannelScale";
+  params.name = "gate";
+  cv::Ptr<cv::dnn::Layer> layer = cv::dnn::LayerFactory::createLayerInstance("ChannelScale", params);
+  REQUIRE(layer);
+  const int xs[] = {1, 3, 2, 2}, ss[] = {1, 3, 1, 1};
+  cv::Mat x(4, xs, CV_32F), s(4, ss, CV_32F), y(4, xs, CV_32F);
+  for (int i = 0; i < 12; ++i) x.ptr<float>()[i] = static_cast<float>(i + 1);
+  const float gates[] = {2.f, 0.f, -0.5f};
+  std::copy(gates, gates + 3, s.ptr<float>());
+  std::vector<cv::Mat> in{x, s}, out{y}, internals;
+  layer->forward(in, out, internals);
+  for (int i = 0; i < 12; ++i) CHECK(out[0].ptr<float>()[i] == Approx((i + 1) * gates[i / 4]));
+  REQUIRE_MODEL("centernet_mobilenetv3");
+  cv::dnn::Net net = cv::dnn::readNetFromTensorflow(ModelZoo::standard().path("centernet_mobilenetv3").string());
+  int gates_found = 0;
+  for (const auto& name : net.getLayerNames()) gates_found += net.getLayer(name)->type == "ChannelScale";
+  CHECK(gates_found == 9);  // eight squeeze-excite blocks and the head's
 }

@@ -12,6 +12,10 @@ Rewrites done (each is a known OpenCV 4.6 import failure, see docs/model_zoo.md)
   * binary ops with a constant first operand, or with the squeeze-excite vector first, are
     swapped so the broadcast operand is second;
   * Prelu -> relu(x) + alpha*(x - relu(x)); Maximum(x,0) -> Relu; Minimum(x,6) -> Relu6;
+  * with --channel-scale, a feature map times a per-channel vector computed from a Mean
+    (squeeze-excite's gate) becomes one ChannelScale node: OpenCV 4.6 imports that multiply as
+    a broadcasting Eltwise, 10-15% of CenterNet's time; libdroidlet registers a ChannelScale
+    layer with cv::dnn (perception/cv_util.cpp), so only its loaders can read such a graph;
   * the graph is pruned to the requested outputs; optionally an input prefix is replaced by a
     float placeholder feeding a given node.
 """
@@ -322,6 +326,41 @@ def rewrite_ops(g, se_hint):
     g.by_name = {m.name: m for m in g.nodes}
 
 
+def channel_scales(g):
+    """x * s, s a per-channel vector computed from a Mean (squeeze-excite) -> ChannelScale(x, s)."""
+    through = {"Mul", "Add", "AddV2", "Relu", "Relu6", "Sigmoid", "Conv2D", "BiasAdd"}
+
+    def from_mean(inp, depth=0):
+        n = g.producer(inp)
+        if n is None or depth > 8:
+            return False
+        if n.op == "Mean":
+            return True
+        if n.op not in through:
+            return False
+        return any(from_mean(i, depth + 1) for i in n.input if g.const_value(i) is None)
+
+    count = 0
+    for n in g.nodes:
+        if n.op != "Mul" or len(n.input) != 2:
+            continue
+        a, b = n.input[0], n.input[1]
+        if g.const_value(a) is not None or g.const_value(b) is not None:
+            continue
+        fa, fb = from_mean(a), from_mean(b)
+        if fa == fb:  # both or neither: not a gate on a feature map
+            continue
+        if fa:
+            a, b = b, a
+        n.op = "ChannelScale"
+        del n.input[:]
+        n.input.extend([a, b])
+        for k in [k for k in n.attr if k != "T"]:
+            del n.attr[k]
+        count += 1
+    return count
+
+
 def prune(g, outputs):
     keep, stack = set(), [o.split(":")[0] for o in outputs]
     while stack:
@@ -347,6 +386,8 @@ def main():
     ap.add_argument("output_pb")
     ap.add_argument("--outputs", required=True, help="comma-separated node names to keep")
     ap.add_argument("--se-hint", default="", help="name part of squeeze-excite scopes whose Mul operands are swapped")
+    ap.add_argument("--channel-scale", action="store_true",
+                    help="write squeeze-excite multiplies as ChannelScale nodes (libdroidlet's cv::dnn layer)")
     ap.add_argument("--feed", default="", help="NODE:INDEX - replace that input of NODE by a float placeholder")
     ap.add_argument("--input-name", default="input", help="name of the placeholder made by --feed")
     ap.add_argument("--input-shape", default="", help="placeholder shape for --feed, e.g. 1,192,192,3")
@@ -392,6 +433,7 @@ def main():
 
     split_fused(g)
     rewrite_ops(g, a.se_hint)
+    scales = channel_scales(g) if a.channel_scale else 0
     outputs = [o for o in a.outputs.split(",") if o]
     prune(g, outputs)
 
@@ -402,7 +444,7 @@ def main():
     with open(tmp, "wb") as f:
         f.write(out.SerializeToString())
     os.replace(tmp, a.output_pb)
-    print("wrote %s: %d nodes, outputs %s" % (a.output_pb, len(out.node), ",".join(outputs)))
+    print("wrote %s: %d nodes (%d channel scales), outputs %s" % (a.output_pb, len(out.node), scales, ",".join(outputs)))
 
 
 if __name__ == "__main__":
