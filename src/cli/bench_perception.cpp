@@ -112,16 +112,21 @@ int bench_perception(const std::vector<std::string>& args) {
   double loop_hz_cap = 60;  // a real agent paces its loop; 0 runs it flat out
   int pose_every = 6;       // pose at 10 Hz of a 60 Hz loop: flat out it takes a core from the detector
   int nice = 0;             // worker niceness (AsyncModule's default is 5)
+  // OpenCV threads while the agent loop runs: OpenCV's own default, every core; the async workers'
+  // inferences spread over them and the loop thread still gets its share (`--loop-threads 1`
+  // shows the cost of keeping each inference on one core).
+  int loop_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--loop-hz" && i + 1 < args.size()) loop_hz_cap = std::stod(args[++i]);
     else if (args[i] == "--seconds" && i + 1 < args.size()) seconds = std::stod(args[++i]);
     else if (args[i] == "--pose-every" && i + 1 < args.size()) pose_every = std::stoi(args[++i]);
     else if (args[i] == "--nice" && i + 1 < args.size()) nice = std::stoi(args[++i]);
+    else if (args[i] == "--loop-threads" && i + 1 < args.size()) loop_threads = std::stoi(args[++i]);
     else return usage_error("bench perception: unknown argument '" + args[i] + "'");
   }
-  if (pose_every < 1 || nice < 0 || nice > 19)
-    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19]");
+  if (pose_every < 1 || nice < 0 || nice > 19 || loop_threads < 1)
+    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19], --loop-threads >= 1");
   using namespace perception;
   cv::setNumThreads(1);  // the agent and the async worker share 2 cores
   RgbdFrame frame = bench_frame();
@@ -229,6 +234,7 @@ int bench_perception(const std::vector<std::string>& args) {
       a->wait_idle();
       (void)a->poll();
     }
+  cv::setNumThreads(loop_threads);
   const AsyncStats det0 = async_det ? async_det->stats() : AsyncStats{};
   const AsyncStats pose0 = async_pose ? async_pose->stats() : AsyncStats{};
   const double loop_cpu0 = thread_cpu_ms();
@@ -278,7 +284,7 @@ int bench_perception(const std::vector<std::string>& args) {
                          {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_target_ms", 200}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
                          {"pose_hz", pose_hz}, {"pose_every", pose_every},
                          {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
-                         {"worker_nice", nice},
+                         {"worker_nice", nice}, {"loop_opencv_threads", loop_threads},
                          {"async_modules", (async_det ? 1 : 0) + (async_pose ? 1 : 0)}};
     out["cores_online"] = std::thread::hardware_concurrency();
     std::printf("%s\n", out.dump().c_str());
@@ -294,7 +300,8 @@ int bench_perception(const std::vector<std::string>& args) {
     std::printf("agent loop, %.1f s, paced at %s: laser on the agent thread, %s asynchronous\n", elapsed,
                 loop_hz_cap > 0 ? fmt::format("{:g} Hz", loop_hz_cap).c_str() : "no limit",
                 async_det && async_pose ? "CenterNet + MoveNet" : async_det ? "CenterNet" : async_pose ? "MoveNet" : "no model");
-    std::printf("  (pose submitted every %d steps, workers at nice %d, %u cores online)\n", pose_every, nice, std::thread::hardware_concurrency());
+    std::printf("  (pose submitted every %d steps, workers at nice %d, OpenCV threads %d, %u cores online)\n", pose_every, nice,
+                loop_threads, std::thread::hardware_concurrency());
     auto per = [](const Rate& r) {
       return r.wall_ms < 0 ? std::string() : fmt::format("  {:.1f} ms wall, {:.1f} ms CPU per result", r.wall_ms, r.cpu_ms);
     };
