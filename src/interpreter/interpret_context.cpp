@@ -201,27 +201,39 @@ Result<Eigen::Vector3d> InterpretContext::position_of(NodeId id) const {
 
 void InterpretContext::confirm_referent(const json& ref, NodeId id) { confirmed_[ref.dump()] = id; }
 
-NodeId InterpretContext::guess_referent(const json& filters, const std::vector<std::string>& tags) {
+Eigen::Vector3d InterpretContext::attention_anchor() const {
   auto look = speaker_look();
-  const Eigen::Vector3d anchor = look ? *look : speaker_position();
+  return look ? *look : speaker_position();
+}
+
+NodeId InterpretContext::nearest_to(const std::vector<NodeId>& ids, const Eigen::Vector3d& anchor, double max_dist) const {
+  NodeId best = 0;
+  double best_d = max_dist * max_dist;
+  for (NodeId id : ids) {
+    auto p = position_of(id);
+    if (!p) continue;
+    double d = (*p - anchor).squaredNorm();
+    if (d < best_d || (!best && d <= best_d)) best_d = d, best = id;  // ties: the first
+  }
+  return best;
+}
+
+NodeId InterpretContext::guess_referent(const json& filters, const std::vector<std::string>& tags) {
+  const bool looking = static_cast<bool>(speaker_look());
+  const Eigen::Vector3d anchor = attention_anchor();
   const NodeId speaker = speaker_node();
   // Things a reference can mean; people, the agent, places and gazes are never offered.
   auto nearest = [&](const std::vector<NodeId>& ids, double max_dist) {
-    NodeId best = 0;
-    double best_d = max_dist * max_dist;
+    std::vector<NodeId> things;
     for (NodeId id : ids) {
       auto n = memory().get_node(id);
-      if (!n || id == speaker) continue;
       using memory::NodeKind;
-      if (n->kind != NodeKind::kReferenceObject && n->kind != NodeKind::kDetectedObject &&
-          n->kind != NodeKind::kVoxelObject && n->kind != NodeKind::kMob && n->kind != NodeKind::kItemStack)
-        continue;
-      auto p = position_of(id);
-      if (!p) continue;
-      double d = (*p - anchor).squaredNorm();
-      if (d <= best_d) best_d = d, best = id;
+      if (n && id != speaker &&
+          (n->kind == NodeKind::kReferenceObject || n->kind == NodeKind::kDetectedObject ||
+           n->kind == NodeKind::kVoxelObject || n->kind == NodeKind::kMob || n->kind == NodeKind::kItemStack))
+        things.push_back(id);
     }
-    return best;
+    return nearest_to(things, anchor, max_dist);
   };
   auto run = [&](const json& f) -> std::vector<NodeId> {
     try {
@@ -239,11 +251,11 @@ NodeId InterpretContext::guess_referent(const json& filters, const std::vector<s
       if (t.is_object() && t.value("pred_text", std::string()) == "has_name") names.push_back(t);
     if (!names.empty() && names.size() < filters["triples"].size()) {
       relaxed["triples"] = names;
-      if (NodeId id = nearest(run(relaxed), 1e9)) return id;
+      if (NodeId id = nearest(run(relaxed), 1e150)) return id;
     }
   }
   // Else what the speaker is looking at (droidlet's protocol), within a few units of the gaze.
-  if (!look) return 0;
+  if (!looking) return 0;
   relaxed.erase("triples");
   constexpr double kLookRadius = 3.0;
   return nearest(run(relaxed), kLookRadius * registry_.hooks.metres_per_unit);
@@ -315,8 +327,9 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
     }
     return fail(ErrorCode::kInvalidArgument, "I don't know the special reference '" + s + "'");
   }
-  if (auto it = confirmed_.find(ref.dump()); it != confirmed_.end() && memory().exists(it->second))
-    return std::vector<NodeId>{it->second};
+  if (!confirmed_.empty())
+    if (auto it = confirmed_.find(ref.dump()); it != confirmed_.end() && memory().exists(it->second))
+      return std::vector<NodeId>{it->second};
   json filters = ref.value("filters", json::object());
   bool coref = filters.is_object() && filters.value("contains_coreference", std::string()) == "yes";
   std::vector<std::string> tags = opt.extra_tags;
@@ -374,20 +387,8 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
   // Without a selector a reference means one thing; when several match, the one nearest to
   // where the speaker looks (else to the speaker) is meant, as droidlet's paper says.
   if (r.ids.size() > 1 && !filters.contains("selector") && !opt.ignore_selector) {
-    auto look = speaker_look();
-    Eigen::Vector3d anchor = look ? *look : speaker_position();
-    NodeId best = r.ids.front();
-    double best_d = 1e300;
-    for (NodeId id : r.ids) {
-      auto p = position_of(id);
-      if (!p) continue;
-      double d = (*p - anchor).squaredNorm();
-      if (d < best_d) {
-        best_d = d;
-        best = id;
-      }
-    }
-    return std::vector<NodeId>{best};
+    NodeId best = nearest_to(r.ids, attention_anchor());
+    return std::vector<NodeId>{best ? best : r.ids.front()};
   }
   return r.ids;
 }

@@ -55,6 +55,12 @@ void register_dnn_layers() {
   std::call_once(once, [] { cv::dnn::LayerFactory::registerLayer("ChannelScale", ChannelScaleLayer::create); });
 }
 
+cv::dnn::Net read_net(const std::string& path) {
+  register_dnn_layers();
+  const bool onnx = path.size() >= 5 && path.compare(path.size() - 5, 5, ".onnx") == 0;
+  return onnx ? cv::dnn::readNetFromONNX(path) : cv::dnn::readNetFromTensorflow(path);
+}
+
 cv::Mat as_mat(const Image& image, const char* what) {
   if (image.empty()) throw ParseError(std::string(what) + ": the image is empty");
   int depth = image.type == PixelType::kU8    ? CV_8U

@@ -2,6 +2,7 @@
 // Private OpenCV helpers: views of the core Image type as cv::Mat and back, colour naming,
 // back-projection. OpenCV never appears in a public header.
 #include <opencv2/core.hpp>
+#include <opencv2/dnn.hpp>
 
 #include <Eigen/Core>
 #include <optional>
@@ -34,8 +35,12 @@ std::optional<double> median_depth(const Image& depth, const Box2& box);
 double iou(const Box2& a, const Box2& b);
 
 /// Registers the cv::dnn layers the zoo's converted models may use ("ChannelScale": a feature
-/// map times a per-channel vector, which OpenCV 4.6 runs as a slow broadcasting Eltwise). Call
-/// before reading a network; repeated calls do nothing.
+/// map times a per-channel vector, which OpenCV 4.6 runs as a slow broadcasting Eltwise);
+/// repeated calls do nothing. read_net calls it.
 void register_dnn_layers();
+
+/// Reads a network for cv::dnn (`.onnx` as ONNX, anything else as a frozen TensorFlow graph)
+/// after registering the project's layers: every model load goes through here.
+cv::dnn::Net read_net(const std::string& path);
 
 }  // namespace droidlet::perception::detail

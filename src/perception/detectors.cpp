@@ -223,8 +223,7 @@ CenterNetDetector::CenterNetDetector(const ComponentArgs& args, Config config)
       impl_(std::make_unique<Impl>()) {
   impl_->config = config;
   std::string path = config.model_path.empty() ? ModelZoo::standard().path(config.model).string() : config.model_path;
-  detail::register_dnn_layers();
-  impl_->net = cv::dnn::readNetFromTensorflow(path);
+  impl_->net = detail::read_net(path);
   if (impl_->net.empty()) throw NotFoundError("centernet: cannot load " + path);
   impl_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   impl_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);

@@ -81,8 +81,7 @@ FaceDetector::FaceDetector(const ComponentArgs& args, Config config)
   bool use_net = config.backend == "blazeface" || (config.backend == "auto" && zoo.available(config.model));
   if (use_net) {
     m.backend = "blazeface";
-    detail::register_dnn_layers();
-    m.net = cv::dnn::readNetFromONNX(zoo.path(config.model).string());
+    m.net = detail::read_net(zoo.path(config.model).string());
     // Anchors of the short-range model: 16x16 cells x 2 at stride 8, 8x8 cells x 6 at stride 16.
     for (auto [grid, per] : {std::pair{16, 2}, std::pair{8, 6}})
       for (int y = 0; y < grid; ++y)
@@ -199,8 +198,7 @@ FaceRecognizer::FaceRecognizer(const ComponentArgs& args, Config config)
   bool use_net = config.backend == "faceres" || (config.backend == "auto" && zoo.available(config.model));
   if (use_net) {
     m.backend = "faceres";
-    detail::register_dnn_layers();
-    m.net = cv::dnn::readNetFromTensorflow(zoo.path(config.model).string());
+    m.net = detail::read_net(zoo.path(config.model).string());
     for (const auto& n : m.net.getLayerNames())
       if (n.rfind("global_pooling/Mean", 0) == 0) m.embed_layer = n;
     if (m.embed_layer.empty()) throw Error("face recognition: the faceres model has no global_pooling/Mean layer");

@@ -28,8 +28,7 @@ MoveNetPose::MoveNetPose(const ComponentArgs& args, Config config)
       impl_(std::make_unique<Impl>()) {
   impl_->config = config;
   std::string path = config.model_path.empty() ? ModelZoo::standard().path(config.model).string() : config.model_path;
-  detail::register_dnn_layers();
-  impl_->net = cv::dnn::readNetFromTensorflow(path);
+  impl_->net = detail::read_net(path);
   impl_->outputs = impl_->net.getUnconnectedOutLayersNames();
   if (impl_->outputs.size() != 4) throw Error("pose: expected 4 MoveNet outputs in " + path);
 }

@@ -218,8 +218,7 @@ ZooStatus ModelZoo::verify(const std::string& id) const {
     return s;
   }
   try {
-    detail::register_dnn_layers();
-    cv::dnn::Net net = cv::dnn::readNet(stored_path(id).string());
+    cv::dnn::Net net = detail::read_net(stored_path(id).string());
     if (net.empty()) {
       s.message = "OpenCV loaded an empty network";
       return s;

@@ -58,7 +58,7 @@ TEST_CASE("ChannelScale multiplies each channel plane by its gate; CenterNet's g
   layer->forward(in, out, internals);
   for (int i = 0; i < 12; ++i) CHECK(out[0].ptr<float>()[i] == Approx((i + 1) * gates[i / 4]));
   REQUIRE_MODEL("centernet_mobilenetv3");
-  cv::dnn::Net net = cv::dnn::readNetFromTensorflow(ModelZoo::standard().path("centernet_mobilenetv3").string());
+  cv::dnn::Net net = perception::detail::read_net(ModelZoo::standard().path("centernet_mobilenetv3").string());
   int gates_found = 0;
   for (const auto& name : net.getLayerNames()) gates_found += net.getLayer(name)->type == "ChannelScale";
   CHECK(gates_found == 9);  // eight squeeze-excite blocks and the head's

@@ -28,6 +28,18 @@ int differing_pixels(const droidlet::Image& a, const droidlet::Image& b) {
   return n;
 }
 
+// Renders `w` from the agent's camera the fast way and by brute force; every byte of depth,
+// segmentation and colour must agree. Returns the fast frame.
+auto render_checked(Renderer& r, const RobotWorld& w) {
+  const CameraModel cam = r.agent_camera(w);
+  auto fast = r.render(w, cam);
+  const auto ref = r.render_naive(w, cam);
+  CHECK(differing_pixels(fast.depth, ref.depth) == 0);
+  CHECK(differing_pixels(fast.segmentation, ref.segmentation) == 0);
+  CHECK(differing_pixels(fast.rgb, ref.rgb) == 0);
+  return fast;
+}
+
 // A cluttered random room: walls and furniture, small and thin objects (some right next to the
 // camera), people (one sometimes standing where the camera is), a random camera pose.
 RobotWorld random_room(std::mt19937& rng) {
@@ -177,12 +189,7 @@ TEST_CASE("renderer: the culled fast path is bit for bit the brute-force referen
     for (int threads : {1, 3}) {
       INFO("threads " << threads);
       Renderer r(RenderOptions{160, 120, 1.2, threads, 20});
-      const CameraModel cam = r.agent_camera(w);
-      const auto fast = r.render(w, cam);
-      const auto ref = r.render_naive(w, cam);
-      CHECK(differing_pixels(fast.depth, ref.depth) == 0);
-      CHECK(differing_pixels(fast.segmentation, ref.segmentation) == 0);
-      CHECK(differing_pixels(fast.rgb, ref.rgb) == 0);
+      const auto fast = render_checked(r, w);
       for (int y = 0; y < 120; y += 3)
         for (int x = 0; x < 160; x += 3) seen_boxes += fast.segmentation.at<std::int32_t>(x, y) != 0;
     }
@@ -191,10 +198,5 @@ TEST_CASE("renderer: the culled fast path is bit for bit the brute-force referen
   // Full size, once: the outlines' pixel margins are the same at any resolution.
   RobotWorld w = random_room(rng);
   Renderer r(RenderOptions{640, 480, 1.2, 2, 20});
-  const CameraModel cam = r.agent_camera(w);
-  const auto fast = r.render(w, cam);
-  const auto ref = r.render_naive(w, cam);
-  CHECK(differing_pixels(fast.depth, ref.depth) == 0);
-  CHECK(differing_pixels(fast.segmentation, ref.segmentation) == 0);
-  CHECK(differing_pixels(fast.rgb, ref.rgb) == 0);
+  (void)render_checked(r, w);
 }

@@ -155,6 +155,11 @@ class InterpretContext {
   // The object the speaker probably meant by `filters` that matched nothing: one that matches
   // the name alone (nearest to where they look, else to them), else the object they look at.
   memory::NodeId guess_referent(const nlohmann::json& filters, const std::vector<std::string>& tags);
+  // Where the speaker looks, else where they are: what "the one I mean" is nearest to.
+  Eigen::Vector3d attention_anchor() const;
+  // The node of `ids` nearest to `anchor` within `max_dist` (0 when none has a position there).
+  memory::NodeId nearest_to(const std::vector<memory::NodeId>& ids, const Eigen::Vector3d& anchor,
+                            double max_dist = 1e150) const;
 
   AgentContext& ctx_;
   const ActionRegistry& registry_;
