@@ -3,7 +3,6 @@
 #include "droidlet/nlu/semantic_parser.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -101,10 +100,7 @@ void normalise_text_leaves(json& v) {
       if (it.value().is_string() && kTextKeys.count(it.key())) {
         std::istringstream words(it.value().get<std::string>());
         std::string w, out;
-        while (words >> w) {
-          std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-          out += (out.empty() ? "" : " ") + dsl::lemmatize(w);
-        }
+        while (words >> w) out += (out.empty() ? "" : " ") + dsl::lemmatize(w);  // lower-cased too
         it.value() = out;
       } else {
         normalise_text_leaves(it.value());
