@@ -6,7 +6,7 @@
 #include "common.hpp"
 #include "droidlet/agents/robot_agent.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "common.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/observation.hpp"
 #include "droidlet/core/types.hpp"

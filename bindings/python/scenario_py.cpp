@@ -1,9 +1,8 @@
 // droidlet.run_scenario(path) -> report dict (the same report as `droidlet run`).
-#include <mutex>
 
 #include "common.hpp"
+#include "droidlet/agents/scenario_backends.hpp"
 #include "droidlet/scenario/scenario.hpp"
-#include "scenario/backends.hpp"
 
 namespace droidlet::python {
 
@@ -14,10 +13,9 @@ void init_scenario(py::module_& m) {
         nlohmann::json report;
         {
           py::gil_scoped_release release;
-          static std::once_flag once;
-          std::call_once(once, [] { scenario::register_builtin_backends(); });
+          static const scenario::BackendRegistry backends = agents::scenario_backends();
           auto scn = scenario::load_scenario(path);
-          report = scenario::run_scenario(scn);
+          report = scenario::run_scenario(scn, backends);
         }
         return from_json(report);
       },

@@ -6,7 +6,7 @@
 //   locobot_agent config/world.json [--speaker NAME] [--max-steps N] [--chat TEXT]...
 //   habitat_agent config/world.json ...  (the world may name a `scene` mesh)
 #include <droidlet/agents/robot_agent.hpp>
-#include <droidlet/core/agent.hpp>
+#include <droidlet/runtime/agent.hpp>
 #include <droidlet/core/error.hpp>
 #include <droidlet/sim/robot_world.hpp>
 

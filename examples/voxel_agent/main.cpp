@@ -2,7 +2,7 @@
 // per line from standard input and prints the agent's replies.
 //   voxel_agent [config.json] < chats.txt
 #include <droidlet/agents/voxel_agent.hpp>
-#include <droidlet/core/agent.hpp>
+#include <droidlet/runtime/agent.hpp>
 #include <droidlet/core/config.hpp>
 #include <droidlet/sim/voxel_world.hpp>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file Umbrella header: the core and the interfaces users extend.
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/clock.hpp"
 #include "droidlet/core/config.hpp"

@@ -1,7 +1,7 @@
 // Assembly steps shared by the example agents.
 #include "agents/assembly.hpp"
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/clock.hpp"
 #include "droidlet/core/config.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"

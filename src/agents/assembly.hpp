@@ -12,7 +12,10 @@
 #include "droidlet/interpreter/interpreter.hpp"
 
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 namespace memory {
 class SqliteMemory;
 }

@@ -12,10 +12,10 @@
 #include <limits>
 #include <unordered_map>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/config.hpp"
 #include "droidlet/dsl/logical_form.hpp"
-#include "droidlet/lowlevel/robot_sim_mover.hpp"
+#include "droidlet/sim/robot_sim_mover.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
@@ -461,7 +461,7 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
   reg.add("SCOUT", [](InterpretContext&, const json&) -> Result<HandlerResult> {
     HandlerResult r;
     r.tasks.push_back(body_task("scout", [](lowlevel::LowLevelMover& m) {
-      auto* sim = dynamic_cast<lowlevel::RobotSimMover*>(&m);
+      auto* sim = dynamic_cast<sim::RobotSimMover*>(&m);
       return sim ? sim->explore() : lowlevel::MoveHandle{};
     }));
     return r;
@@ -482,9 +482,9 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   auto& I = *impl_;
   I.world = std::move(world);
   std::tie(I.agent, I.memory) = make_agent_core(config);
-  lowlevel::RobotSimMover::Config bc;
+  sim::RobotSimMover::Config bc;
   bc.step_world = true;
-  I.agent->set_mover(std::make_shared<lowlevel::RobotSimMover>(I.world, bc));
+  I.agent->set_mover(std::make_shared<sim::RobotSimMover>(I.world, bc));
   const bool camera = I.world->perception() == sim::PerceptionMode::kCamera;
   if (camera)
     I.agent->add_perception(std::make_shared<CameraPerception>(I.world));
@@ -559,9 +559,9 @@ class RobotBackend : public scenario::Backend {
 };
 }  // namespace
 
-void register_robot_backends() {
-  scenario::register_backend("locobot", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, false); });
-  scenario::register_backend("habitat", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, true); });
+void register_robot_backends(scenario::BackendRegistry& registry) {
+  registry.add("locobot", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, false); });
+  registry.add("habitat", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, true); });
 }
 
 }  // namespace droidlet::agents

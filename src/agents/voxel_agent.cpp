@@ -12,18 +12,18 @@
 #include "agents/assembly.hpp"
 #include "agents/voxel_writer.hpp"
 #include "droidlet/agents/voxel_tasks.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/config.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/geometry/shapes.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
-#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 #include "droidlet/scenario/scenario.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 #include "droidlet/task/control.hpp"
 #include "droidlet/task/task_scheduler.hpp"
@@ -101,8 +101,8 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
   if (auto b = first(tr, "has_block_type")) block = *b;
   if (auto c = first(tr, "has_colour"); c && block.empty()) block = *c;
   if (!block.empty()) {
-    if (sim::is_colour(block)) block += " wool";
-    auto pb = sim::parse_block(block);
+    if (geometry::is_colour(block)) block += " wool";
+    auto pb = geometry::parse_block(block);
     if (!pb) return fail(ErrorCode::kNotFound, "I don't know the block '" + block + "'");
     block = pb->name();
   }
@@ -147,7 +147,7 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
   if (made) return std::make_pair(*made, shape);
   if (made.error().code != ErrorCode::kNotFound) return made.error();
   // A block name: one block of it.
-  if (auto pb = sim::parse_block(name); pb && pb->name() != "air")
+  if (auto pb = geometry::parse_block(name); pb && pb->name() != "air")
     return std::make_pair(geometry::Schematic({{Eigen::Vector3i::Zero(), pb->name()}}), name);
   // Something named in memory ("build another fluffy").
   memory::QueryResult r = ic.query({{"triples", {{{"pred_text", "has_name"}, {"obj_text", name}}}}}, {"VOXEL_OBJECT"});
@@ -241,7 +241,7 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
   h.conditions["ADJACENT_TO_BLOCK_TYPE"] = [](InterpretContext& ic, const json& c, const std::string& path) {
     std::string block = lower(leaf(c.value("block_type", json())));
     if (block.empty()) throw ParseError(json_path(path, "block_type") + ": a block type is needed");
-    if (sim::is_colour(block)) block += " wool";
+    if (geometry::is_colour(block)) block += " wool";
     return task::make_condition(
         [block](AgentContext& ctx) {
           auto* v = ctx.service<VoxelView>();
@@ -253,7 +253,7 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
               for (int dz = -1; dz <= 1; ++dz) {
                 if (!dx && !dy && !dz) continue;
                 std::string here = v->block_at(at + Eigen::Vector3i(dx, dy, dz));
-                if (here == block || sim::normalise_block_name(here).find(block) != std::string::npos) return true;
+                if (here == block || geometry::normalise_block_name(here).find(block) != std::string::npos) return true;
               }
           return false;
         },
@@ -368,8 +368,8 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
     if (auto b = first(tr, "has_block_type")) block = *b;
     else if (auto c = first(tr, "has_colour")) block = *c;
-    if (sim::is_colour(block)) block += " wool";
-    auto pb = sim::parse_block(block);
+    if (geometry::is_colour(block)) block += " wool";
+    auto pb = geometry::parse_block(block);
     if (!pb) return fail(ErrorCode::kNotFound, "I don't know the block '" + block + "'");
     Eigen::Vector3d near;
     // Holes are found in the world, not in memory: a reference that memory cannot resolve
@@ -468,7 +468,7 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   auto& I = *impl_;
   I.world = std::move(world);
   std::tie(I.agent, I.memory) = make_agent_core(config);
-  I.agent->set_mover(lowlevel::make_voxel_sim_mover(I.world, true));
+  I.agent->set_mover(sim::make_voxel_sim_mover(I.world, true));
   I.agent->provide<VoxelView>(std::static_pointer_cast<VoxelView>(I.world));
   auto access = std::make_shared<VoxelWorldAccess>();
   std::weak_ptr<sim::VoxelWorld> weak = I.world;
@@ -579,8 +579,8 @@ class VoxelBackend : public scenario::Backend {
 };
 }  // namespace
 
-void register_voxel_backend() {
-  scenario::register_backend("voxel", [](const scenario::Scenario& s) { return std::make_unique<VoxelBackend>(s); });
+void register_voxel_backend(scenario::BackendRegistry& registry) {
+  registry.add("voxel", [](const scenario::Scenario& s) { return std::make_unique<VoxelBackend>(s); });
 }
 
 }  // namespace droidlet::agents

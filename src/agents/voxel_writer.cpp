@@ -5,7 +5,7 @@
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/memory/nodes.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 namespace droidlet::agents {
 
@@ -62,7 +62,7 @@ void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& c
     v.player_placed = !agent_placed;
     NodeId id = m.add(v);
     for (const char* t : {"_block_object", "VOXEL_OBJECT", "_physical_object", "_destructible", "_not_location"}) m.tag(id, t);
-    std::string colour = sim::colour_of(after);
+    std::string colour = geometry::colour_of(after);
     if (!colour.empty()) m.add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(colour), 1.0});
     owner_[cell] = id;
     return;
@@ -86,7 +86,7 @@ void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& c
     m.remove_node(*it);
   }
   m.update(*v);
-  if (std::string colour = sim::colour_of(after); !colour.empty() && !m.has_colour(keep, colour))
+  if (std::string colour = geometry::colour_of(after); !colour.empty() && !m.has_colour(keep, colour))
     m.add_triple({0, memory::TripleTerm::of(keep), "has_colour", memory::TripleTerm::of(colour), 1.0});
 }
 

@@ -10,7 +10,7 @@
 #include "droidlet/agents/robot_agent.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
 #include "droidlet/agents/voxel_tasks.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/sim/robot_world.hpp"

@@ -34,7 +34,7 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/dashboard/dashboard_app.hpp"
 
 namespace droidlet::cli {

@@ -12,7 +12,7 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 

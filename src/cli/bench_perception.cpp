@@ -16,7 +16,7 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/testing/fake_mover.hpp"
 

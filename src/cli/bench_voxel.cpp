@@ -9,9 +9,9 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/geometry/voxel_path.hpp"
-#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 #include "droidlet/task/task_scheduler.hpp"
@@ -87,7 +87,7 @@ int bench_voxel(const std::vector<std::string>& args) {
   // 1. Agent loop with the voxel body and heuristic perception.
   auto world = bench_world();
   Agent agent;
-  agent.set_mover(std::make_shared<lowlevel::VoxelSimMover>(world));
+  agent.set_mover(std::make_shared<sim::VoxelSimMover>(world));
   agent.add_perception(std::make_shared<perception::VoxelHeuristicPerception>());
   agent.tasks().add(agent.context(), shuttle());
   auto t0 = std::chrono::steady_clock::now();
@@ -95,7 +95,7 @@ int bench_voxel(const std::vector<std::string>& args) {
   const double voxel_s = seconds_since(t0);
 
   Agent base;
-  base.set_mover(std::make_shared<lowlevel::VoxelSimMover>(bench_world()));
+  base.set_mover(std::make_shared<sim::VoxelSimMover>(bench_world()));
   base.tasks().add(base.context(), shuttle());
   t0 = std::chrono::steady_clock::now();
   base.run(steps);

@@ -3,7 +3,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/registry_all.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/perception/perception_module.hpp"

@@ -17,7 +17,7 @@
 #include "cli/serve_loop.hpp"
 #include "droidlet/dashboard/dashboard_app.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 

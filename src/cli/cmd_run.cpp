@@ -4,8 +4,8 @@
 
 #include "cli/commands.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/agents/scenario_backends.hpp"
 #include "droidlet/scenario/scenario.hpp"
-#include "scenario/backends.hpp"
 
 namespace droidlet::cli {
 
@@ -30,11 +30,10 @@ int cmd_run(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usage_error("run: no scenario file given (droidlet run SCENARIO.json)");
-  scenario::register_builtin_backends();
   nlohmann::json report;
   try {
     auto scn = scenario::load_scenario(file);
-    report = scenario::run_scenario(scn, opt);
+    report = scenario::run_scenario(scn, agents::scenario_backends(), opt);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "droidlet run: %s\n", e.what());
     return 2;

@@ -1,8 +1,6 @@
-// Registry helpers and the list of built-in components.
+// Registry helpers. The built-ins are the runtime's (src/runtime/builtins.cpp).
 #include "droidlet/core/registry.hpp"
 
-#include "droidlet/core/agent.hpp"
-#include "core/builtins.hpp"
 
 namespace droidlet {
 
@@ -33,12 +31,6 @@ std::string substitute_type(const nlohmann::json& substitutions, const std::stri
     if (glob_match(pattern, type) && replacement.is_string()) return replacement.get<std::string>();
   }
   return type;
-}
-
-ComponentRegistry ComponentRegistry::with_builtins() {
-  ComponentRegistry r;
-  detail::register_all_builtins(r);
-  return r;
 }
 
 }  // namespace droidlet

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <vector>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 

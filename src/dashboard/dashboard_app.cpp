@@ -7,7 +7,7 @@
 #include "dashboard/pane.hpp"
 #include "droidlet/agents/robot_agent.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/scenario/scenario.hpp"

@@ -17,7 +17,7 @@
 #include <set>
 #include <thread>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/logging.hpp"
 

@@ -11,7 +11,10 @@
 #include "droidlet/dashboard/dashboard_server.hpp"
 
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 namespace sim {
 class VoxelWorld;
 class RobotWorld;

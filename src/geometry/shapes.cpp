@@ -11,7 +11,7 @@
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 namespace droidlet::geometry {
 namespace {
@@ -140,7 +140,7 @@ std::vector<ShapeBlock> cuboid(int width, int height, int length, const std::str
   check_dim("cuboid", "width", width);
   check_dim("cuboid", "height", height);
   check_dim("cuboid", "length", length);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out;
   out.reserve(static_cast<std::size_t>(width) * height * length);
   for (int y = 0; y < height; ++y)
@@ -155,7 +155,7 @@ std::vector<ShapeBlock> ellipsoid(int rx, int ry, int rz, const std::string& blo
   check_dim("ellipsoid", "radius", rx);
   check_dim("ellipsoid", "radius", ry);
   check_dim("ellipsoid", "radius", rz);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   Grid g({-rx, -ry, -rz}, {rx, ry, rz});
   g.fill([&](const Eigen::Vector3i& c) {
     const double x = double(c.x()) / rx, y = double(c.y()) / ry, z = double(c.z()) / rz;
@@ -167,7 +167,7 @@ std::vector<ShapeBlock> ellipsoid(int rx, int ry, int rz, const std::string& blo
 std::vector<ShapeBlock> hollow_cube(int size, int thickness, const std::string& block) {
   check_dim("hollow cube", "size", size);
   check_dim("hollow cube", "thickness", thickness);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out;
   for (int y = 0; y < size; ++y)
     for (int z = 0; z < size; ++z)
@@ -181,7 +181,7 @@ std::vector<ShapeBlock> hollow_cube(int size, int thickness, const std::string& 
 std::vector<ShapeBlock> hollow_sphere(int radius, int thickness, const std::string& block) {
   check_dim("hollow sphere", "radius", radius);
   check_dim("hollow sphere", "thickness", thickness);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   Grid g({-radius, -radius, -radius}, {radius, radius, radius});
   const double r2 = double(radius) * radius + 1e-9;
   g.fill([&](const Eigen::Vector3i& c) { return c.cast<double>().squaredNorm() <= r2; });
@@ -191,20 +191,20 @@ std::vector<ShapeBlock> hollow_sphere(int radius, int thickness, const std::stri
 
 std::vector<ShapeBlock> square(int size, Orientation o, const std::string& block) {
   check_dim("square", "size", size);
-  return planar(0, size - 1, 1, o, sim::canonical_block(block), [](int, int) { return true; });
+  return planar(0, size - 1, 1, o, geometry::canonical_block(block), [](int, int) { return true; });
 }
 
 std::vector<ShapeBlock> disk(int radius, Orientation o, const std::string& block) {
   check_dim("disk", "radius", radius);
   const double r2 = double(radius) * radius + 1e-9;
-  return planar(-radius, radius, 1, o, sim::canonical_block(block),
+  return planar(-radius, radius, 1, o, geometry::canonical_block(block),
                 [&](int u, int v) { return double(u) * u + double(v) * v <= r2; });
 }
 
 std::vector<ShapeBlock> circle(int radius, int thickness, Orientation o, const std::string& block) {
   check_dim("circle", "radius", radius);
   check_dim("circle", "thickness", thickness);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   Grid g(in_plane(o, -radius, -radius, 0), in_plane(o, radius, radius, 0));
   const double r2 = double(radius) * radius + 1e-9;
   g.fill([&](const Eigen::Vector3i& c) { return c.cast<double>().squaredNorm() <= r2; });
@@ -216,7 +216,7 @@ std::vector<ShapeBlock> triangle(int size, int thickness, Orientation o, const s
   check_dim("triangle", "size", size);
   check_dim("triangle", "thickness", thickness);
   // Row v spans [v, size-1-v]: a base of `size` cells narrowing by one on each side per row.
-  return planar(0, size - 1, thickness, o, sim::canonical_block(block),
+  return planar(0, size - 1, thickness, o, geometry::canonical_block(block),
                 [&](int u, int v) { return u >= v && u <= size - 1 - v; });
 }
 
@@ -225,7 +225,7 @@ std::vector<ShapeBlock> wall(int height, int length, int thickness, Orientation 
   check_dim("wall", "length", length);
   check_dim("wall", "thickness", thickness);
   if (o == Orientation::kXZ) throw LogicError("wall: a wall stands upright; use orientation xy or yz");
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out;
   for (int v = 0; v < height; ++v)
     for (int u = 0; u < length; ++u)
@@ -241,7 +241,7 @@ std::vector<ShapeBlock> tower(int height, int base, const std::string& block) {
 
 std::vector<ShapeBlock> pyramid(int base, const std::string& block) {
   check_dim("pyramid", "base", base);
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out;
   for (int y = 0; 2 * y < base; ++y)
     for (int z = y; z < base - y; ++z)
@@ -253,7 +253,7 @@ std::vector<ShapeBlock> arch(int size, int distance, Orientation o, const std::s
   check_dim("arch", "size", size);
   check_dim("arch", "distance", distance);
   if (o == Orientation::kXZ) throw LogicError("arch: an arch stands upright; use orientation xy or yz");
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out;
   const int span = distance + 2;
   for (int v = 0; v < size; ++v) {
@@ -286,7 +286,7 @@ Schematic Schematic::from_cells(const std::vector<std::pair<Eigen::Vector3i, std
   for (const auto& c : cells) lo = lo.cwiseMin(c.first);
   std::vector<ShapeBlock> b;
   b.reserve(cells.size());
-  for (const auto& c : cells) b.push_back({c.first - lo, sim::canonical_block(c.second)});
+  for (const auto& c : cells) b.push_back({c.first - lo, geometry::canonical_block(c.second)});
   return Schematic(std::move(b), lo);
 }
 
@@ -314,7 +314,7 @@ Schematic Schematic::translated(const Eigen::Vector3i& delta) const { return Sch
 Schematic Schematic::placed_at(const Eigen::Vector3i& origin) const { return Schematic(blocks_, origin); }
 
 Schematic Schematic::with_block(const std::string& block) const {
-  const std::string b = sim::canonical_block(block);
+  const std::string b = geometry::canonical_block(block);
   std::vector<ShapeBlock> out = blocks_;
   for (auto& x : out) x.block = b;
   return Schematic(std::move(out), origin_);
@@ -355,7 +355,7 @@ Schematic Schematic::from_json(const nlohmann::json& j, const std::string& path)
       br.require("offset", off).require("block", block);
       br.finish();
       if (off.size() != 3) throw ConfigError(json_path(p, "offset"), "expected 3 integers");
-      auto bt = sim::parse_block(block);
+      auto bt = geometry::parse_block(block);
       if (!bt) throw ConfigError(json_path(p, "block"), bt.error().message);
       out.push_back({{off[0], off[1], off[2]}, bt->name()});
     }
@@ -376,7 +376,7 @@ Result<Schematic> make_shape(const std::string& name, const ShapeParams& p) {
   const std::string k = key_of(name);
   auto orient = parse_orientation(p.orientation);
   if (!orient) return orient.error();
-  auto block = sim::parse_block(p.block);
+  auto block = geometry::parse_block(p.block);
   if (!block) return fail(ErrorCode::kInvalidArgument, block.error().message);
   const std::string b = block->name();
   const int size = p.size.value_or(3);

@@ -6,7 +6,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/core/agent_context.hpp"
+#include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 #include "droidlet/memory/query.hpp"

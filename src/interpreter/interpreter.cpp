@@ -8,7 +8,8 @@
 #include <cmath>
 #include <set>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/core/agent_context.hpp"
+#include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"

@@ -11,7 +11,7 @@
 
 #include "droidlet/core/registry.hpp"
 #include "droidlet/core/types.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 namespace droidlet::perception {
 namespace {
@@ -134,7 +134,7 @@ ObjectPercept block_object_percept(const BlockObject& object) {
   o.bounds = Eigen::AlignedBox3d(object.min.cast<double>(), object.max.cast<double>());
   std::map<std::string, int> colours;
   for (const auto& b : object.blocks) {
-    const std::string c = sim::colour_of(b);
+    const std::string c = geometry::colour_of(b);
     if (!c.empty()) ++colours[c];
   }
   int best = 0;

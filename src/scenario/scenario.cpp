@@ -7,7 +7,7 @@
 #include <map>
 #include <mutex>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
@@ -64,15 +64,6 @@ Event read_event(const nlohmann::json& j, const std::string& path) {
   return e;
 }
 
-std::mutex& backends_mutex() {
-  static std::mutex m;
-  return m;
-}
-std::map<std::string, BackendFactory>& backends() {
-  static std::map<std::string, BackendFactory> b;
-  return b;
-}
-
 }  // namespace
 
 Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::path& dir) {
@@ -118,34 +109,17 @@ ConfigError nested_config_error(const std::string& path, const std::string& mess
   return ConfigError(path, message);
 }
 
-void register_backend(const std::string& agent, BackendFactory factory) {
-  std::lock_guard lock(backends_mutex());
-  backends()[agent] = std::move(factory);
-}
-
-std::vector<std::string> backend_names() {
-  std::lock_guard lock(backends_mutex());
-  std::vector<std::string> out;
-  for (const auto& [k, _] : backends()) out.push_back(k);
-  return out;
-}
-
-nlohmann::json run_scenario(const Scenario& scn_in, const RunOptions& opt) {
+nlohmann::json run_scenario(const Scenario& scn_in, const BackendRegistry& backends, const RunOptions& opt) {
   Scenario scn = scn_in;
   if (opt.seed) scn.seed = *opt.seed;
   if (opt.max_steps) scn.max_steps = *opt.max_steps;
-  BackendFactory factory;
-  {
-    std::lock_guard lock(backends_mutex());
-    auto it = backends().find(scn.agent);
-    if (it == backends().end()) {
-      std::string known;
-      for (const auto& [k, _] : backends()) known += (known.empty() ? "" : ", ") + k;
-      throw ConfigError("agent", "unknown agent \"" + scn.agent + "\"; known: " + (known.empty() ? "(none)" : known));
-    }
-    factory = it->second;
+  const BackendFactory* factory = backends.find(scn.agent);
+  if (!factory) {
+    std::string known;
+    for (const auto& k : backends.names()) known += (known.empty() ? "" : ", ") + k;
+    throw ConfigError("agent", "unknown agent \"" + scn.agent + "\"; known: " + (known.empty() ? "(none)" : known));
   }
-  std::unique_ptr<Backend> be = factory(scn);
+  std::unique_ptr<Backend> be = (*factory)(scn);
   Agent& agent = be->agent();
 
   // Validate everything before anything runs.

@@ -19,6 +19,8 @@
 
 namespace droidlet::sim {
 
+using namespace droidlet::geometry;  // block names
+
 namespace {
 
 using Vec3 = Eigen::Vector3f;

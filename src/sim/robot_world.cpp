@@ -13,6 +13,8 @@
 
 namespace droidlet::sim {
 
+using namespace droidlet::geometry;  // block names
+
 namespace {
 
 constexpr std::int64_t kSceneBody = -1;  // collision id of the scene mesh

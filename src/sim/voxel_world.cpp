@@ -12,6 +12,8 @@
 #include "droidlet/core/types.hpp"
 
 namespace droidlet::sim {
+
+using namespace droidlet::geometry;  // block names
 namespace {
 
 constexpr std::size_t kMaxCells = std::size_t{1} << 24;  // 16M cells: far beyond any scenario

@@ -8,7 +8,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cmake --install failed (${rc})")
 endif()
 foreach(f lib/cmake/droidlet/droidletConfig.cmake lib/cmake/droidlet/droidletConfigVersion.cmake
-          lib/cmake/droidlet/droidletTargets.cmake lib/pkgconfig/droidlet.pc include/droidlet/core/agent.hpp
+          lib/cmake/droidlet/droidletTargets.cmake lib/pkgconfig/droidlet.pc include/droidlet/runtime/agent.hpp
           include/droidlet/core/version.hpp)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "the install tree lacks ${f}")

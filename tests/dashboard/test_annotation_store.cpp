@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"

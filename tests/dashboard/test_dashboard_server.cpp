@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "dashboard/loopback_client.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dashboard/dashboard_server.hpp"
 

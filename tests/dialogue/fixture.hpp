@@ -1,7 +1,7 @@
 #pragma once
 // The dialogue tests' agent: a DialogueManager as controller with a stub parser ("wave" is a
 // DANCE command, everything else NOOP) that records what it was asked to parse.
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 
 namespace dialogue_test {

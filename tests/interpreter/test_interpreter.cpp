@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 #include "droidlet/memory/nodes.hpp"

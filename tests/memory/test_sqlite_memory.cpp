@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <random>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/perception/async_module.hpp"
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/testing/fake_mover.hpp"

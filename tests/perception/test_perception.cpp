@@ -2,7 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/testing/fake_mover.hpp"
 #include "test_support.hpp"

@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/registry.hpp"
-#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 
@@ -73,7 +73,7 @@ TEST_CASE("the heuristic module passes changes, entities and self, adds attentio
   world->set_block({1, 62, 1}, "air");
   world->mark_start();
   Agent agent;
-  lowlevel::VoxelSimMover mover(world);
+  sim::VoxelSimMover mover(world);
   mover.remove_block({1, 62, 2});
   Observation obs = mover.observe(agent.context());
 
@@ -136,7 +136,7 @@ TEST_CASE("the module reports block objects touched by this step's changes", "[p
   world->set_block({1, 63, 3}, "gold");
   world->mark_start();
   Agent agent;
-  lowlevel::VoxelSimMover mover(world);
+  sim::VoxelSimMover mover(world);
   VoxelHeuristicPerception::Config cfg;
   cfg.block_objects = true;
   VoxelHeuristicPerception module(ComponentArgs{"voxel/heuristic_perception", "vp", Logger("vp")}, cfg);

@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"
@@ -52,13 +52,13 @@ class LineBackend : public Backend {
   int world_steps_ = 0;
 };
 
-struct Register {
-  Register() {
-    register_backend("line", [](const Scenario& s) { return std::make_unique<LineBackend>(s); });
-  }
-} reg;
+BackendRegistry line_backend() {
+  BackendRegistry r;
+  r.add("line", [](const Scenario& s) { return std::make_unique<LineBackend>(s); });
+  return r;
+}
 
-nlohmann::json run(const char* text) { return run_scenario(parse_scenario(nlohmann::json::parse(text))); }
+nlohmann::json run(const char* text) { return run_scenario(parse_scenario(nlohmann::json::parse(text)), line_backend()); }
 }  // namespace
 
 TEST_CASE("events fire when idle and the run ends idle", "[scenario]") {

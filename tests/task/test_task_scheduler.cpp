@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/testing/capturing_log_sink.hpp"
 

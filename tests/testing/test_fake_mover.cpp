@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/testing/fake_mover.hpp"
 
 using namespace droidlet;

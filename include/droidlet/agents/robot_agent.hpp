@@ -12,8 +12,15 @@
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/task/task.hpp"
 
+namespace droidlet::scenario {
+class BackendRegistry;
+}
+
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 namespace sim {
 class RobotWorld;
 }
@@ -77,6 +84,6 @@ class BodyCommandTask : public task::Task {
 };
 
 /// Registers the "locobot" and "habitat" scenario backends.
-void register_robot_backends();
+void register_robot_backends(scenario::BackendRegistry& registry);
 
 }  // namespace droidlet::agents

@@ -11,8 +11,15 @@
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
 
+namespace droidlet::scenario {
+class BackendRegistry;
+}
+
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 namespace sim {
 class VoxelWorld;
 }
@@ -62,6 +69,6 @@ class VoxelAgent {
 void add_voxel_handlers(interpreter::ActionRegistry& registry);
 
 /// Registers the "voxel" scenario backend.
-void register_voxel_backend();
+void register_voxel_backend(scenario::BackendRegistry& registry);
 
 }  // namespace droidlet::agents

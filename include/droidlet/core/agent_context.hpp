@@ -15,7 +15,10 @@
 
 namespace droidlet {
 
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 class Controller;
 namespace memory {
 class Memory;
@@ -74,7 +77,7 @@ class AgentContext {
   }
 
  private:
-  friend class Agent;
+  friend class runtime::Agent;
   Agent* agent_ = nullptr;
   memory::Memory* memory_ = nullptr;
   lowlevel::LowLevelMover* mover_ = nullptr;

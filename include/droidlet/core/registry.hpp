@@ -135,7 +135,8 @@ class ComponentRegistry {
     return registries_.count(std::type_index(typeid(Base))) > 0;
   }
 
-  /// A registry with every built-in component of the library registered.
+  /// A registry with every built-in component of the library registered (defined by the
+  /// runtime module, which sits above every module it lists).
   static ComponentRegistry with_builtins();
 
  private:

@@ -10,7 +10,10 @@
 #include "droidlet/dashboard/dashboard_server.hpp"
 
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 }
 
 namespace droidlet::dashboard {

@@ -14,7 +14,10 @@
 #include <vector>
 
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 }
 
 namespace droidlet::dashboard {

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,7 +18,10 @@
 #include "droidlet/core/types.hpp"
 
 namespace droidlet {
+namespace runtime {
 class Agent;
+}
+using runtime::Agent;
 }
 
 namespace droidlet::scenario {
@@ -90,10 +94,27 @@ ConfigError nested_config_error(const std::string& path, const std::string& mess
 /// Builds the backend of one agent kind; throws ConfigError for an invalid world.
 using BackendFactory = std::function<std::unique_ptr<Backend>(const Scenario& scenario)>;
 
-/// Registers the backend for `agent` ("voxel", ...), replacing an earlier one.
-void register_backend(const std::string& agent, BackendFactory factory);
-/// The agent kinds that have a backend, sorted.
-std::vector<std::string> backend_names();
+/// The backends a run can choose from, by agent kind. A value the caller owns (no global
+/// table): the example agents fill one with agents::register_scenario_backends().
+class BackendRegistry {
+ public:
+  /// Adds the backend for `agent` ("voxel", ...), replacing an earlier one.
+  void add(const std::string& agent, BackendFactory factory) { factories_[agent] = std::move(factory); }
+  /// The factory for `agent`, or nullptr.
+  const BackendFactory* find(const std::string& agent) const {
+    auto it = factories_.find(agent);
+    return it == factories_.end() ? nullptr : &it->second;
+  }
+  /// The agent kinds that have a backend, sorted.
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& [k, _] : factories_) out.push_back(k);
+    return out;
+  }
+
+ private:
+  std::map<std::string, BackendFactory> factories_;
+};
 
 /// Overrides from the command line.
 struct RunOptions {
@@ -103,6 +124,7 @@ struct RunOptions {
 
 /// Builds the backend (validating everything first: nothing runs when the scenario is invalid),
 /// runs the events and returns the report. Throws ConfigError for invalid scenarios.
-nlohmann::json run_scenario(const Scenario& scenario, const RunOptions& options = {});
+nlohmann::json run_scenario(const Scenario& scenario, const BackendRegistry& backends,
+                            const RunOptions& options = {});
 
 }  // namespace droidlet::scenario

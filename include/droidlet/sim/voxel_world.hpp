@@ -14,9 +14,14 @@
 #include <vector>
 
 #include "droidlet/core/observation.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 namespace droidlet::sim {
+
+// Block names live in geometry (shapes and perception use them too); the world speaks them.
+using geometry::BlockId;
+using geometry::BlockType;
+using geometry::kAirId;
 
 /// A block given by name at one cell.
 struct PlacedBlock {

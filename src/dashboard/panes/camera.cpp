@@ -9,7 +9,7 @@
 #include <mutex>
 
 #include "dashboard/pane.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/sim/renderer.hpp"
 #include "droidlet/sim/robot_world.hpp"

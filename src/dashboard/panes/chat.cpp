@@ -1,7 +1,7 @@
 // Chat pane: a browser line becomes a chat from the world's person; replies arrive as `chat`
 // events; a new browser gets the recent conversation.
 #include "dashboard/pane.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/sim/robot_world.hpp"

@@ -7,7 +7,7 @@
 #include <utility>
 
 #include "dashboard/pane.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/memory/memory.hpp"
 

@@ -1,7 +1,7 @@
 // Task queue pane: stop pauses every task, resume continues them, cancel ends one; the queue
 // itself arrives as `task` and `dialogue` events.
 #include "dashboard/pane.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/task/task_scheduler.hpp"

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "dashboard/pane.hpp"
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 

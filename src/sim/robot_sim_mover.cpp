@@ -1,5 +1,5 @@
 // RobotSimMover: per-step command execution over a RobotWorld, planning on an occupancy map.
-#include "droidlet/lowlevel/robot_sim_mover.hpp"
+#include "droidlet/sim/robot_sim_mover.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,9 @@
 #include "droidlet/core/registry.hpp"
 #include "droidlet/geometry/camera.hpp"
 
-namespace droidlet::lowlevel {
+namespace droidlet::sim {
+
+using namespace droidlet::lowlevel;
 
 namespace {
 constexpr int kBase = 0, kCamera = 1, kArm = 2;
@@ -514,4 +516,4 @@ void register_robot_sim_mover(ComponentRegistry& registry) {
       std::move(info));
 }
 
-}  // namespace droidlet::lowlevel
+}  // namespace droidlet::sim

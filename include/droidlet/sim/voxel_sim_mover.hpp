@@ -19,16 +19,14 @@ namespace droidlet {
 class ComponentRegistry;
 }
 namespace droidlet::sim {
+
 class VoxelWorld;
-}
 
-namespace droidlet::lowlevel {
-
-/// A LowLevelMover with the VoxelActuator facet over a shared VoxelWorld. The world advances
+/// A lowlevel::LowLevelMover with the lowlevel::VoxelActuator facet over a shared VoxelWorld. The world advances
 /// one step per observe() (configurable), which carries out the queued commands first. The
 /// states of the last kKeptStates finished commands stay pollable; older handles read as
 /// failed ("unknown command handle").
-class VoxelSimMover : public LowLevelMover, public VoxelActuator {
+class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActuator {
  public:
   /// Options (registry config).
   struct Config {
@@ -58,22 +56,22 @@ class VoxelSimMover : public LowLevelMover, public VoxelActuator {
   /// Commands not yet carried out.
   std::size_t queued() const noexcept { return moves_.size() + edits_.size() + looks_.size(); }
 
-  VoxelActuator* voxel() override { return this; }
+  lowlevel::VoxelActuator* voxel() override { return this; }
 
-  // VoxelActuator
-  MoveHandle step_to(const Eigen::Vector3i& cell) override;
-  MoveHandle place_block(const Eigen::Vector3i& cell, const std::string& block) override;
-  MoveHandle remove_block(const Eigen::Vector3i& cell) override;
-  MoveHandle set_look(double yaw, double pitch) override;
-  MoveHandle look_at(const Eigen::Vector3d& target) override;
-  MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) override;
-  MoveHandle hold(const std::string& item) override;
+  // lowlevel::VoxelActuator
+  lowlevel::MoveHandle step_to(const Eigen::Vector3i& cell) override;
+  lowlevel::MoveHandle place_block(const Eigen::Vector3i& cell, const std::string& block) override;
+  lowlevel::MoveHandle remove_block(const Eigen::Vector3i& cell) override;
+  lowlevel::MoveHandle set_look(double yaw, double pitch) override;
+  lowlevel::MoveHandle look_at(const Eigen::Vector3d& target) override;
+  lowlevel::MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) override;
+  lowlevel::MoveHandle hold(const std::string& item) override;
   Eigen::Vector3i cell() const override;
   double yaw() const override;
   double pitch() const override;
 
  protected:
-  CommandState on_poll(MoveHandle handle) const override;
+  lowlevel::CommandState on_poll(lowlevel::MoveHandle handle) const override;
   void on_stop() override;
   Observation on_observe(AgentContext& ctx) override;
   void on_say(const std::string& text) override;
@@ -88,16 +86,16 @@ class VoxelSimMover : public LowLevelMover, public VoxelActuator {
     std::string block;
     double yaw = 0, pitch = 0;
   };
-  MoveHandle issue(Command c, std::deque<Command>& queue);
-  MoveHandle failed(const std::string& message);
-  void finish(const Command& c, CommandStatus status, std::string message = "");
+  lowlevel::MoveHandle issue(Command c, std::deque<Command>& queue);
+  lowlevel::MoveHandle failed(const std::string& message);
+  void finish(const Command& c, lowlevel::CommandStatus status, std::string message = "");
   void execute(const Command& c);
 
   std::shared_ptr<sim::VoxelWorld> world_;
   Config config_;
   std::uint64_t next_id_ = 1;
   std::deque<Command> moves_, edits_, looks_;
-  std::unordered_map<std::uint64_t, CommandState> states_;
+  std::unordered_map<std::uint64_t, lowlevel::CommandState> states_;
   std::deque<std::uint64_t> finished_;  // ids of done commands, oldest first, for pruning
   std::size_t change_cursor_ = 0;
   std::uint64_t frame_ = 0;
@@ -110,7 +108,7 @@ std::unique_ptr<VoxelSimMover> make_voxel_sim_mover(std::shared_ptr<sim::VoxelWo
 /// Registers "voxel/sim_mover" (called by register_components).
 void register_voxel_sim_mover(ComponentRegistry& registry);
 
-/// Registers this module's movers ("voxel/sim_mover", ...); defined in src/lowlevel/register.cpp.
+/// Registers the simulated bodies ("voxel/sim_mover", "robot/sim_mover"); src/sim/register.cpp.
 void register_components(ComponentRegistry& registry);
 
-}  // namespace droidlet::lowlevel
+}  // namespace droidlet::sim

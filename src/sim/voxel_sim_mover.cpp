@@ -1,5 +1,5 @@
 // VoxelSimMover: queued voxel commands carried out at world steps, with legality checks.
-#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 
 #include <cmath>
 
@@ -8,7 +8,9 @@
 #include "droidlet/core/types.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 
-namespace droidlet::lowlevel {
+namespace droidlet::sim {
+
+using namespace droidlet::lowlevel;
 namespace {
 
 std::string text(const Eigen::Vector3i& p) {
@@ -81,9 +83,9 @@ MoveHandle VoxelSimMover::step_to(const Eigen::Vector3i& cell) {
 
 MoveHandle VoxelSimMover::place_block(const Eigen::Vector3i& cell, const std::string& block) {
   if (!world_->in_bounds(cell)) return failed("place_block " + text(cell) + ": outside the world");
-  auto b = sim::parse_block(block);
+  auto b = geometry::parse_block(block);
   if (!b) return failed("place_block " + text(cell) + ": " + b.error().message);
-  if (b->id == sim::kAirId) return failed("place_block " + text(cell) + ": cannot place air; use remove_block");
+  if (b->id == geometry::kAirId) return failed("place_block " + text(cell) + ": cannot place air; use remove_block");
   Command c;
   c.kind = Kind::kPlace;
   c.cell = cell;
@@ -155,13 +157,13 @@ void VoxelSimMover::execute(const Command& c) {
       return finish(c, CommandStatus::kSucceeded);
     }
     case Kind::kRemove: {
-      const sim::BlockId id = world_->id_at(c.cell);
-      if (id == sim::kAirId)
+      const geometry::BlockId id = world_->id_at(c.cell);
+      if (id == geometry::kAirId)
         return finish(c, CommandStatus::kFailed, "remove_block " + text(c.cell) + ": there is no block (air)");
-      if (sim::is_unbreakable(id))
+      if (geometry::is_unbreakable(id))
         return finish(c, CommandStatus::kFailed,
-                      "remove_block " + text(c.cell) + ": " + sim::block_name(id) + " cannot be removed");
-      world_->set_block_id(c.cell, sim::kAirId, kAgentSpeaker);
+                      "remove_block " + text(c.cell) + ": " + geometry::block_name(id) + " cannot be removed");
+      world_->set_block_id(c.cell, geometry::kAirId, kAgentSpeaker);
       return finish(c, CommandStatus::kSucceeded);
     }
     case Kind::kLook:
@@ -265,4 +267,4 @@ void register_voxel_sim_mover(ComponentRegistry& registry) {
       {"sim", "voxel"});
 }
 
-}  // namespace droidlet::lowlevel
+}  // namespace droidlet::sim

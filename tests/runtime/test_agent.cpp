@@ -1,6 +1,6 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/perception/perception_module.hpp"
 #include "droidlet/task/task_scheduler.hpp"

@@ -20,10 +20,10 @@
 #include "droidlet/sim/renderer.hpp"
 #include "droidlet/sim/robot_world.hpp"
 
-namespace droidlet::lowlevel {
+namespace droidlet::sim {
 
-/// A LowLevelMover that drives a RobotWorld.
-class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet, public ArmFacet {
+/// A lowlevel::LowLevelMover that drives a RobotWorld.
+class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet, public lowlevel::CameraFacet, public lowlevel::ArmFacet {
  public:
   /// Options.
   struct Config {
@@ -46,36 +46,36 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
   RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config config);
   ~RobotSimMover() override;
 
-  BaseFacet* base() override { return this; }
-  CameraFacet* camera() override { return this; }
-  ArmFacet* arm() override { return this; }
+  lowlevel::BaseFacet* base() override { return this; }
+  lowlevel::CameraFacet* camera() override { return this; }
+  lowlevel::ArmFacet* arm() override { return this; }
 
-  // BaseFacet
+  // lowlevel::BaseFacet
   /// Plans on the occupancy map (ground truth: the known world) and drives there; fails at once
   /// with a message when the target is unreachable. A target the base cannot stand on (inside
   /// or too close to an obstacle) is driven towards as far as the nearest free cell within the
   /// base radius and a cell of it, and then the move fails saying what is in the way; farther
   /// from free space it fails at once. A NaN yaw keeps the arrival heading.
-  MoveHandle move_absolute(const Pose2& target) override;
+  lowlevel::MoveHandle move_absolute(const Pose2& target) override;
   /// Drives to a free spot as close as possible to `target` within `within` metres (negative:
   /// the config's goal_tolerance) and succeeds there: "go to the table" gives the table's
   /// position, and the robot stops next to it.
-  MoveHandle move_near(const Pose2& target, double within = -1) override;
+  lowlevel::MoveHandle move_near(const Pose2& target, double within = -1) override;
   /// Straight-line relative move (no planning); fails when blocked.
-  MoveHandle move_relative(double forward, double left, double dyaw) override;
+  lowlevel::MoveHandle move_relative(double forward, double left, double dyaw) override;
   /// Turns in place.
-  MoveHandle turn(double dyaw) override;
+  lowlevel::MoveHandle turn(double dyaw) override;
   /// Current base pose.
   Pose2 base_state() const override;
   /// Frontier exploration: spin to look around, drive to the nearest frontier, repeat until no
   /// reachable unknown space is left.
-  MoveHandle explore();
+  lowlevel::MoveHandle explore();
 
-  // CameraFacet
+  // lowlevel::CameraFacet
   /// Pans and tilts towards a point, turning the base when the pan range is not enough.
-  MoveHandle look_at(const Eigen::Vector3d& target) override;
+  lowlevel::MoveHandle look_at(const Eigen::Vector3d& target) override;
   /// Sets pan and tilt.
-  MoveHandle set_pan_tilt(double pan, double tilt) override;
+  lowlevel::MoveHandle set_pan_tilt(double pan, double tilt) override;
   /// Current pan.
   double pan() const override;
   /// Current tilt.
@@ -83,13 +83,13 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
   /// Renders the camera now.
   std::optional<RgbdFrame> get_rgb_depth() override;
 
-  // ArmFacet
+  // lowlevel::ArmFacet
   /// Points the arm at a point.
-  MoveHandle point_at(const Eigen::Vector3d& target) override;
+  lowlevel::MoveHandle point_at(const Eigen::Vector3d& target) override;
   /// Grasps the object at a point; fails when too far or not graspable.
-  MoveHandle grasp(const Eigen::Vector3d& target) override;
+  lowlevel::MoveHandle grasp(const Eigen::Vector3d& target) override;
   /// Puts the held object down in front of the base.
-  MoveHandle drop() override;
+  lowlevel::MoveHandle drop() override;
   /// Name of the held object, "" for nothing.
   std::string holding() const override;
 
@@ -105,18 +105,18 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
   std::uint64_t steps() const noexcept { return steps_; }
 
  protected:
-  CommandState on_poll(MoveHandle handle) const override;
+  lowlevel::CommandState on_poll(lowlevel::MoveHandle handle) const override;
   void on_stop() override;
   Observation on_observe(AgentContext& ctx) override;
 
  private:
   struct Command;
-  MoveHandle issue(std::unique_ptr<Command> command, int slot);
+  lowlevel::MoveHandle issue(std::unique_ptr<Command> command, int slot);
   bool drive_towards(Command& c, const Eigen::Vector2d& target, double tolerance);
   void step_base_command(Command& c);
   void step_camera_command(Command& c);
   void step_arm_command(Command& c);
-  void finish(Command& c, CommandStatus status, std::string message = "");
+  void finish(Command& c, lowlevel::CommandStatus status, std::string message = "");
   void integrate_frame(const RgbdFrame& frame);
   bool replan(Command& c);
 
@@ -125,7 +125,7 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
   sim::Renderer renderer_;
   geometry::OccupancyGrid map_;
   std::optional<geometry::OccupancyGrid> known_;
-  std::map<std::uint64_t, CommandState> states_;
+  std::map<std::uint64_t, lowlevel::CommandState> states_;
   std::unique_ptr<Command> slots_[3];  // base, camera, arm
   std::uint64_t next_id_ = 1;
   std::uint64_t steps_ = 0;
@@ -136,4 +136,4 @@ class RobotSimMover : public LowLevelMover, public BaseFacet, public CameraFacet
 /// Registers "robot/sim_mover" (called by lowlevel::register_components).
 void register_robot_sim_mover(ComponentRegistry& registry);
 
-}  // namespace droidlet::lowlevel
+}  // namespace droidlet::sim

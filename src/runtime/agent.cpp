@@ -1,6 +1,6 @@
 // The agent loop: perceive → controller → tasks → clock, with every hook isolated so one
 // failing component is recorded and the loop goes on.
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 
 #include <chrono>
 #include <deque>
@@ -12,7 +12,7 @@
 #include "droidlet/perception/perception_module.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 
-namespace droidlet {
+namespace droidlet::runtime {
 
 struct Agent::Impl {
   AgentConfig config;
@@ -39,8 +39,12 @@ void AgentConfig::load(ConfigReader& r) {
   r.get("name", name).get("seed", seed).get("rethrow_errors", rethrow_errors);
 }
 
+}  // namespace droidlet::runtime
+
 // ---------------------------------------------------------------------------------------------
-// AgentContext
+// AgentContext: declared in core, defined here, where the Agent it talks to is complete.
+
+namespace droidlet {
 
 memory::Memory& AgentContext::memory() const {
   if (!memory_) throw LogicError("this agent has no memory");
@@ -62,6 +66,10 @@ void AgentContext::say(const std::string& text) const { agent_->say(text); }
 void AgentContext::report_error(const std::string& component, const std::string& message) const {
   agent_->record_error(component, message);
 }
+
+}  // namespace droidlet
+
+namespace droidlet::runtime {
 
 // ---------------------------------------------------------------------------------------------
 // Agent
@@ -354,4 +362,4 @@ void register_components(ComponentRegistry& registry) {
   registry.of<Controller>("controller");
 }
 
-}  // namespace droidlet
+}  // namespace droidlet::runtime

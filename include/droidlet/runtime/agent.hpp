@@ -20,11 +20,13 @@
 #include "droidlet/core/types.hpp"
 
 namespace droidlet {
-
 namespace perception {
 class PerceptionModule;
 class OutputWriter;
 }  // namespace perception
+}  // namespace droidlet
+
+namespace droidlet::runtime {
 
 /// Agent-wide settings.
 struct AgentConfig {
@@ -143,7 +145,16 @@ class Agent {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Registers the core module's built-in components.
+/// Names the registries of the interfaces an agent is assembled from (memory, mover, perception
+/// module and writer, controller), so that error messages read well.
 void register_components(ComponentRegistry& registry);
 
+}  // namespace droidlet::runtime
+
+namespace droidlet {
+// The agent is the SDK's front door: users write droidlet::Agent.
+using runtime::Agent;
+using runtime::AgentConfig;
+using runtime::AgentError;
+using runtime::PhaseTimes;
 }  // namespace droidlet

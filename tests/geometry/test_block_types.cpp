@@ -3,10 +3,10 @@
 #include <set>
 
 #include "droidlet/core/error.hpp"
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 using namespace droidlet;
-using namespace droidlet::sim;
+using namespace droidlet::geometry;
 
 TEST_CASE("every required material and the 16 wool colours are blocks", "[sim][blocks]") {
   for (const char* m : {"air", "dirt", "grass", "stone", "cobblestone", "sand", "gravel", "wood", "planks", "glass",

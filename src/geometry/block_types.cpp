@@ -1,6 +1,6 @@
 // Block names: a fixed table of materials and colours, ids computed arithmetically so that
 // lookups in the world's dense storage never touch strings.
-#include "droidlet/sim/block_types.hpp"
+#include "droidlet/geometry/block_types.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -8,7 +8,7 @@
 
 #include "droidlet/core/error.hpp"
 
-namespace droidlet::sim {
+namespace droidlet::geometry {
 namespace {
 
 struct MaterialInfo {
@@ -178,4 +178,4 @@ bool is_unbreakable(BlockId id) { return id / kColourSlots == tables().material_
 
 std::size_t block_id_count() { return tables().names.size(); }
 
-}  // namespace droidlet::sim
+}  // namespace droidlet::geometry

@@ -9,7 +9,7 @@
 
 #include "droidlet/core/result.hpp"
 
-namespace droidlet::sim {
+namespace droidlet::geometry {
 
 /// A compact block id: 0 is air; `material * kColourSlots + colour` otherwise (colour 0 = none).
 using BlockId = std::uint16_t;
@@ -65,4 +65,4 @@ bool is_unbreakable(BlockId id);
 /// Number of ids in use (for dense tables indexed by id).
 std::size_t block_id_count();
 
-}  // namespace droidlet::sim
+}  // namespace droidlet::geometry

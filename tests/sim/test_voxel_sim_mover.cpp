@@ -1,12 +1,13 @@
 #include <catch2/catch.hpp>
 
-#include "droidlet/core/agent.hpp"
+#include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/registry.hpp"
-#include "droidlet/lowlevel/voxel_sim_mover.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/sim/voxel_world.hpp"
 
 using namespace droidlet;
 using namespace droidlet::lowlevel;
+using sim::VoxelSimMover;
 using V = Eigen::Vector3i;
 
 namespace {

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include "droidlet/core/agent.hpp"
-#include "droidlet/lowlevel/robot_sim_mover.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/sim/robot_sim_mover.hpp"
 
 using namespace droidlet;
 using lowlevel::CommandStatus;
-using lowlevel::RobotSimMover;
+using sim::RobotSimMover;
 
 namespace {
 std::shared_ptr<sim::RobotWorld> world_from(const char* text) {
