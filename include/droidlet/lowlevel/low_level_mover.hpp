@@ -7,8 +7,12 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "droidlet/core/observation.hpp"
 #include "droidlet/core/types.hpp"
@@ -114,6 +118,38 @@ class VoxelActuator {
   virtual MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) = 0;
   /// Holds an item in hand ("" = empty hand).
   virtual MoveHandle hold(const std::string& item) = 0;
+
+  // The world as this body sees it. Tasks and planners read blocks only through here, so the
+  // same agent runs on the simulator, a game server or a remote body.
+
+  /// The blocks the body knows (the simulator shares its world; a game body keeps a cache that
+  /// its observations fill). nullptr for a body that cannot see blocks.
+  virtual std::shared_ptr<const VoxelView> voxel_view() const { return nullptr; }
+  /// Non-air blocks in the box between two corners (inclusive), as `voxel_view()` sees them.
+  virtual std::vector<std::pair<Eigen::Vector3i, std::string>> read_box(const Eigen::Vector3i& lo,
+                                                                        const Eigen::Vector3i& hi) const;
+  /// Spawns a mob of `type` at `cell`; an invalid handle when this body cannot spawn.
+  virtual MoveHandle spawn_mob(const std::string& type, const Eigen::Vector3i& cell) {
+    (void)type;
+    (void)cell;
+    return {};
+  }
+  /// Mob types `spawn_mob` knows ("cow", "pig", ...); empty when it cannot spawn.
+  virtual std::vector<std::string> mob_types() const { return {}; }
+  /// Picks up the item stack lying at `cell` into the inventory; invalid when unsupported.
+  virtual MoveHandle pick_up(const Eigen::Vector3i& cell) {
+    (void)cell;
+    return {};
+  }
+  /// Drops `count` of `item` from the inventory at `cell`; invalid when unsupported.
+  virtual MoveHandle drop_item(const std::string& item, int count, const Eigen::Vector3i& cell) {
+    (void)item;
+    (void)count;
+    (void)cell;
+    return {};
+  }
+  /// What the body carries: item name → count.
+  virtual std::map<std::string, int> inventory() const { return {}; }
   /// The cell the agent stands in.
   virtual Eigen::Vector3i cell() const = 0;
   /// Body yaw.
