@@ -116,6 +116,14 @@ class PyLowLevelMover : public LowLevelMover,
         std::ref(ctx));
   }
   void on_say(const std::string& text) override { call_hook<LowLevelMover>(self(), "on_say", ignore_result, text); }
+  // Lifecycle: a Python body may define on_activate(ctx) / on_deactivate(ctx). on_shutdown is not
+  // forwarded: it runs from the agent's destructor, possibly while the interpreter is going away.
+  void on_activate(AgentContext& ctx) override {
+    call_hook<LowLevelMover>(self(), "on_activate", ignore_result, std::ref(ctx));
+  }
+  void on_deactivate(AgentContext& ctx) override {
+    call_hook<LowLevelMover>(self(), "on_deactivate", ignore_result, std::ref(ctx));
+  }
 
   BaseFacet* base() override { return defines(kBaseMethods) ? this : nullptr; }
   CameraFacet* camera() override { return defines(kCameraMethods) ? this : nullptr; }

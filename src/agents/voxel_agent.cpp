@@ -46,9 +46,11 @@ Eigen::Vector3i to_cell(const Eigen::Vector3d& p) {
   return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z()))};
 }
 
+// The blocks as the body sees them (the body keeps the view alive).
 const VoxelView& view_of(InterpretContext& ic) {
-  auto* v = ic.agent().service<VoxelView>();
-  if (!v) throw LogicError("the voxel agent has no VoxelView service");
+  auto* body = ic.agent().mover().voxel();
+  auto v = body ? body->voxel_view() : nullptr;
+  if (!v) throw LogicError("this body cannot see blocks");
   return *v;
 }
 
@@ -244,9 +246,9 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     if (geometry::is_colour(block)) block += " wool";
     return task::make_condition(
         [block](AgentContext& ctx) {
-          auto* v = ctx.service<VoxelView>();
-          auto* b = ctx.mover().voxel();
-          if (!v || !b) return false;
+          auto* b = ctx.has_mover() ? ctx.mover().voxel() : nullptr;
+          auto v = b ? b->voxel_view() : nullptr;
+          if (!v) return false;
           Eigen::Vector3i at = b->cell();
           for (int dx = -1; dx <= 1; ++dx)
             for (int dy = -1; dy <= 1; ++dy)
@@ -437,10 +439,11 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     json filters = a.value("reference_object", json::object()).value("filters", json::object());
     auto tr = triples_of(filters);
     std::string type = singular(first(tr, "has_name").value_or(first(tr, "has_tag").value_or("")));
-    auto* access = ic.agent().service<VoxelWorldAccess>();
-    if (!access) return fail(ErrorCode::kUnsupported, "I can't spawn anything here");
+    auto* body = ic.agent().mover().voxel();
+    const std::vector<std::string> known = body ? body->mob_types() : std::vector<std::string>{};
+    if (known.empty()) return fail(ErrorCode::kUnsupported, "I can't spawn anything here");
     if (type == "sheep" || type == "sheeps") type = "sheep";
-    if (std::find(access->mob_types.begin(), access->mob_types.end(), type) == access->mob_types.end())
+    if (std::find(known.begin(), known.end(), type) == known.end())
       return fail(ErrorCode::kNotFound, "I don't know how to spawn a " + (type.empty() ? std::string("that") : type) + ".");
     auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
     if (!p) return p.error();
@@ -468,21 +471,17 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   auto& I = *impl_;
   I.world = std::move(world);
   std::tie(I.agent, I.memory) = make_agent_core(config);
-  I.agent->set_mover(sim::make_voxel_sim_mover(I.world, true));
-  I.agent->provide<VoxelView>(std::static_pointer_cast<VoxelView>(I.world));
-  auto access = std::make_shared<VoxelWorldAccess>();
-  std::weak_ptr<sim::VoxelWorld> weak = I.world;
-  access->spawn_mob = [weak](const std::string& type, const Eigen::Vector3i& at) {
-    auto w = weak.lock();
-    if (!w || !w->in_bounds(at)) return false;
-    w->spawn_mob(type, at);
-    return true;
-  };
-  access->mob_types = {"cow", "sheep", "pig", "chicken", "horse", "rabbit", "wolf", "cat", "llama", "zombie", "skeleton", "spider", "creeper", "villager"};
-  I.agent->provide(access);
+  // The simulated world steps itself at the start of every agent step; the body only commands.
+  auto simulation = std::make_shared<sim::VoxelSimulation>(I.world);
+  I.agent->set_mover(std::make_shared<sim::VoxelSimMover>(simulation));
+  I.agent->add_world_step("world", [simulation] { simulation->step(); });
+  ComponentArgs perception_args;
+  perception_args.type = "voxel/heuristic_perception";
+  perception_args.name = "perception";
+  perception_args.logger = Logger("perception");
+  perception_args.seed = config.seed;
   I.agent->add_perception(std::make_shared<perception::VoxelHeuristicPerception>(
-      ComponentArgs{"voxel/heuristic_perception", "perception", Logger("perception"), config.seed, "", ""},
-      perception::VoxelHeuristicPerception::Config{}));
+      perception_args, perception::VoxelHeuristicPerception::Config{}));
   I.writer = std::make_shared<VoxelMemoryWriter>(I.world->ground_top());
   I.agent->set_perception_writer(I.writer);
 
@@ -563,7 +562,7 @@ class VoxelBackend : public scenario::Backend {
     if (e.move_to) world_->move_player(speaker, to_cell(*e.move_to));
     if (e.look_at) world_->set_player_look(speaker, to_cell(*e.look_at));
   }
-  void step_world() override {}  // the body steps the world in each observe()
+  void step_world() override {}  // the agent steps the simulation (Agent::add_world_step)
   json world_report() const override { return world_->report_json(); }
   json memory_report() const override { return agent_->memory_report(); }
   json report_logical_form(const json& lf, const Chat& chat) const override {

@@ -22,9 +22,10 @@ lowlevel::VoxelActuator& body(AgentContext& ctx) {
   return *v;
 }
 
+// The blocks as the body sees them; the body keeps the view alive.
 const VoxelView& view(AgentContext& ctx) {
-  auto* v = ctx.service<VoxelView>();
-  if (!v) throw LogicError("the voxel agent has no VoxelView service");
+  auto v = body(ctx).voxel_view();
+  if (!v) throw LogicError("this body cannot see blocks");
   return *v;
 }
 
@@ -200,8 +201,14 @@ VoxelSpawnTask::VoxelSpawnTask(std::string type, int count, Eigen::Vector3i at)
     : Task("spawn"), type_(std::move(type)), count_(count), at_(std::move(at)) {}
 
 StepStatus VoxelSpawnTask::on_step(AgentContext& ctx) {
-  auto* access = ctx.service<VoxelWorldAccess>();
-  if (!access || !access->spawn_mob) return fail("I can't spawn anything here");
+  auto& b = body(ctx);
+  if (pending_.valid()) {
+    auto s = ctx.mover().poll(pending_);
+    if (!s.done()) return StepStatus::kRunning;
+    pending_ = {};
+    if (s.status != CommandStatus::kSucceeded) return fail("I couldn't spawn a " + type_);
+    if (++spawned_ >= count_) return StepStatus::kFinished;
+  }
   const VoxelView& v = view(ctx);
   // Spread them on free cells around the point.
   static const int kOffsets[][2] = {{0, 0}, {1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1},
@@ -210,7 +217,13 @@ StepStatus VoxelSpawnTask::on_step(AgentContext& ctx) {
   Eigen::Vector3i c = at_ + Eigen::Vector3i(kOffsets[k][0], 0, kOffsets[k][1]);
   for (int dy = 0; dy < 4 && v.solid(c); ++dy) c.y() += 1;
   if (!v.in_bounds(c)) c = at_;
-  if (!access->spawn_mob(type_, c)) return fail("I couldn't spawn a " + type_);
+  pending_ = b.spawn_mob(type_, c);
+  if (!pending_.valid()) return fail("I can't spawn anything here");
+  // A body that spawns at once (the simulator, a game's summon) is done now: count it this step.
+  auto s = ctx.mover().poll(pending_);
+  if (!s.done()) return StepStatus::kRunning;
+  pending_ = {};
+  if (s.status != CommandStatus::kSucceeded) return fail("I couldn't spawn a " + type_);
   return ++spawned_ >= count_ ? StepStatus::kFinished : StepStatus::kRunning;
 }
 

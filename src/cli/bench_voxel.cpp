@@ -87,7 +87,9 @@ int bench_voxel(const std::vector<std::string>& args) {
   // 1. Agent loop with the voxel body and heuristic perception.
   auto world = bench_world();
   Agent agent;
-  agent.set_mover(std::make_shared<sim::VoxelSimMover>(world));
+  auto body = std::make_shared<sim::VoxelSimMover>(world);
+  agent.set_mover(body);
+  agent.add_world_step("world", [sim = body->simulation()] { sim->step(); });
   agent.add_perception(std::make_shared<perception::VoxelHeuristicPerception>());
   agent.tasks().add(agent.context(), shuttle());
   auto t0 = std::chrono::steady_clock::now();
@@ -95,7 +97,9 @@ int bench_voxel(const std::vector<std::string>& args) {
   const double voxel_s = seconds_since(t0);
 
   Agent base;
-  base.set_mover(std::make_shared<sim::VoxelSimMover>(bench_world()));
+  auto base_body = std::make_shared<sim::VoxelSimMover>(bench_world());
+  base.set_mover(base_body);
+  base.add_world_step("world", [sim = base_body->simulation()] { sim->step(); });
   base.tasks().add(base.context(), shuttle());
   t0 = std::chrono::steady_clock::now();
   base.run(steps);

@@ -28,4 +28,27 @@ Result<PerceptionOutput> PerceptionModule::perceive(const PerceptionContext& ctx
   }
 }
 
+namespace {
+// The module make_perception() returns.
+class FunctionModule : public PerceptionModule {
+ public:
+  FunctionModule(std::string name, std::function<PerceptionOutput(const PerceptionContext&)> fn, int every)
+      : PerceptionModule(std::move(name), Config{every}), fn_(std::move(fn)) {}
+
+ protected:
+  PerceptionOutput on_perceive(const PerceptionContext& ctx) override { return fn_(ctx); }
+
+ private:
+  std::function<PerceptionOutput(const PerceptionContext&)> fn_;
+};
+}  // namespace
+
+std::unique_ptr<PerceptionModule> make_perception(std::string name,
+                                                  std::function<PerceptionOutput(const PerceptionContext&)> fn,
+                                                  int every) {
+  if (!fn) throw LogicError("make_perception(" + name + "): empty function");
+  if (every < 1) throw LogicError("make_perception(" + name + "): every must be >= 1");
+  return std::make_unique<FunctionModule>(std::move(name), std::move(fn), every);
+}
+
 }  // namespace droidlet::perception

@@ -170,12 +170,22 @@ std::unique_ptr<PerceptionModule> make_inner_module(const nlohmann::json& spec, 
   nlohmann::json config = nlohmann::json::object();
   r.require("type", type).get("config", config);
   r.finish();
-  static const ComponentRegistry registry = ComponentRegistry::with_builtins();
+  // The registry and substitutions the wrapper was built with, never a global table: a user's
+  // module can be wrapped, and a substitution reaches the inner module as it reaches the outer.
+  if (!args.registry)
+    throw ConfigError(json_path(path, "type"),
+                      "cannot build the inner module: ComponentArgs::registry is not set (build " +
+                          (args.type.empty() ? std::string("the wrapper") : args.type) +
+                          " through Agent::from_json, or set args.registry)");
+  type = substitute_type(args.substitutions, type);
   ComponentArgs inner = args;
   inner.type = type;
   inner.name = args.name + "." + type.substr(type.find('/') + 1);
   inner.json_path = json_path(path, "config");
-  return registry.of<PerceptionModule>().create(type, inner, config, json_path(path, "type"));
+  if (!args.registry->has<PerceptionModule>())
+    throw ConfigError(json_path(path, "type"), "unknown perception module type '" + type +
+                                                   "'; no perception module types are registered");
+  return args.registry->of<PerceptionModule>().create(type, inner, config, json_path(path, "type"));
 }
 
 void TrackedModule::Config::load(ConfigReader& r) {

@@ -20,6 +20,7 @@ struct Agent::Impl {
   std::shared_ptr<Clock> clock = std::make_shared<SimulatedClock>(0.1);
   std::shared_ptr<memory::Memory> memory;
   std::shared_ptr<lowlevel::LowLevelMover> mover;
+  std::vector<std::pair<std::string, std::function<void()>>> world_steps;
   std::shared_ptr<Controller> controller;
   std::vector<std::shared_ptr<perception::PerceptionModule>> perception;
   std::shared_ptr<perception::OutputWriter> writer;
@@ -88,7 +89,16 @@ Agent::Agent(AgentConfig config) : impl_(std::make_unique<Impl>()) {
   c.services_ = &impl_->services;
 }
 
-Agent::~Agent() = default;
+Agent::~Agent() {
+  // The body's last call; never let it escape a destructor.
+  if (impl_ && impl_->mover) {
+    try {
+      impl_->mover->shutdown();
+    } catch (const std::exception& e) {
+      impl_->logger.error("mover shutdown failed: {}", e.what());
+    }
+  }
+}
 
 void Agent::set_clock(std::shared_ptr<Clock> clock) {
   if (!clock) throw LogicError("Agent::set_clock: null clock");
@@ -102,8 +112,33 @@ void Agent::set_memory(std::shared_ptr<memory::Memory> memory) {
 }
 
 void Agent::set_mover(std::shared_ptr<lowlevel::LowLevelMover> mover) {
-  impl_->mover = std::move(mover);
-  impl_->ctx.mover_ = impl_->mover.get();
+  auto& I = *impl_;
+  const bool rethrow = I.config.rethrow_errors;
+  if (I.mover && I.mover != mover) {
+    auto old = I.mover;
+    try {
+      old->deactivate(context());
+    } catch (const std::exception& e) {
+      if (rethrow) throw;
+      record_error("mover", std::string("deactivate: ") + e.what());
+    }
+  }
+  const bool fresh = mover && mover != I.mover;
+  I.mover = std::move(mover);
+  I.ctx.mover_ = I.mover.get();
+  if (fresh) {
+    try {
+      I.mover->activate(context());
+    } catch (const std::exception& e) {
+      if (rethrow) throw;
+      record_error("mover", std::string("activate: ") + e.what());
+    }
+  }
+}
+
+void Agent::add_world_step(std::string name, std::function<void()> step) {
+  if (!step) throw LogicError("Agent::add_world_step: empty function");
+  impl_->world_steps.emplace_back(std::move(name), std::move(step));
 }
 
 void Agent::set_controller(std::shared_ptr<Controller> controller) {
@@ -201,6 +236,9 @@ void Agent::step() {
   AgentContext& ctx = context();
   auto t0 = std::chrono::steady_clock::now();
 
+  // the world this process simulates moves on (its bodies' queued commands take effect)
+  for (auto& [name, fn] : I.world_steps) guarded(*this, rethrow, name, fn);
+
   // perceive
   Observation obs;
   obs.frame_id = I.step;
@@ -286,10 +324,21 @@ template <class Base>
 std::unique_ptr<Base> build_part(const ComponentRegistry& registry, const std::string& kind,
                                  const nlohmann::json& j, const std::string& path,
                                  const nlohmann::json& substitutions, std::uint64_t seed,
-                                 const std::string& base_dir) {
+                                 const std::string& base_dir, Agent& agent) {
   PartSpec p = read_part(j, path);
   std::string type = substitute_type(substitutions, p.type);
-  ComponentArgs args{type, p.name, Logger(p.name), seed, base_dir, json_path(path, "config")};
+  ComponentArgs args;
+  args.type = type;
+  args.name = p.name;
+  args.logger = Logger(p.name);
+  args.seed = seed;
+  args.base_dir = base_dir;
+  args.json_path = json_path(path, "config");
+  args.registry = &registry;
+  args.substitutions = substitutions;
+  args.add_world_step = [&agent](const std::string& name, std::function<void()> step) {
+    agent.add_world_step(name, std::move(step));
+  };
   if (!registry.has<Base>())
     throw ConfigError(json_path(path, "type"), "unknown " + kind + " type '" + type +
                                                    "'; no " + kind + " types are registered");
@@ -335,20 +384,20 @@ std::unique_ptr<Agent> Agent::from_json(const ComponentRegistry& registry,
     }
   }
   if (const auto* m = top.raw("memory"))
-    agent->set_memory(build_part<memory::Memory>(registry, "memory", *m, "memory", subs, seed++, base_dir));
+    agent->set_memory(build_part<memory::Memory>(registry, "memory", *m, "memory", subs, seed++, base_dir, *agent));
   if (const auto* m = top.raw("mover"))
-    agent->set_mover(build_part<lowlevel::LowLevelMover>(registry, "mover", *m, "mover", subs, seed++, base_dir));
+    agent->set_mover(build_part<lowlevel::LowLevelMover>(registry, "mover", *m, "mover", subs, seed++, base_dir, *agent));
   if (const auto* p = top.raw("perception")) {
     if (!p->is_array()) throw ConfigError("perception", "expected array, got " + json_type_name(*p));
     for (std::size_t i = 0; i < p->size(); ++i)
       agent->add_perception(build_part<perception::PerceptionModule>(
-          registry, "perception module", (*p)[i], json_path("perception", i), subs, seed++, base_dir));
+          registry, "perception module", (*p)[i], json_path("perception", i), subs, seed++, base_dir, *agent));
   }
   if (const auto* w = top.raw("perception_writer"))
     agent->set_perception_writer(build_part<perception::OutputWriter>(
-        registry, "perception writer", *w, "perception_writer", subs, seed++, base_dir));
+        registry, "perception writer", *w, "perception_writer", subs, seed++, base_dir, *agent));
   if (const auto* c = top.raw("controller"))
-    agent->set_controller(build_part<Controller>(registry, "controller", *c, "controller", subs, seed++, base_dir));
+    agent->set_controller(build_part<Controller>(registry, "controller", *c, "controller", subs, seed++, base_dir, *agent));
   top.finish();
   return agent;
 }

@@ -91,11 +91,13 @@ struct RobotSimMover::Command {
   double tolerance = 0;   // absolute: how far from a blocked target the path may end
   bool strict = false;    // absolute: ending short of the target is a failure (not move_near)
   std::string short_of;   // the failure message when the planned path ends short of the target
+  double speed = 1.0;     // fraction of the top speed (CommandOptions)
+  double timeout = 0;     // seconds of agent time it may run (0 = no limit)
+  double issued = 0;      // agent time when issued
 };
 
 void RobotSimMover::Config::load(ConfigReader& r) {
-  r.get("step_world", step_world)
-      .get("always_render", always_render)
+  r.get("always_render", always_render)
       .get("map_resolution", map_resolution)
       .get("render_threads", render_threads)
       .get("image_width", image_width)
@@ -112,10 +114,24 @@ void RobotSimMover::Config::load(ConfigReader& r) {
   if (explore_max_steps < 1) throw ConfigError(json_path(r.path(), "explore_max_steps"), "must be >= 1");
 }
 
+RobotSimulation::RobotSimulation(std::shared_ptr<RobotWorld> world) : world_(std::move(world)) {
+  if (!world_) throw LogicError("RobotSimulation: no world given");
+}
+
+void RobotSimulation::step() {
+  for (RobotSimMover* body : bodies_) body->advance();
+  world_->step();
+}
+
 RobotSimMover::RobotSimMover(std::shared_ptr<sim::RobotWorld> world) : RobotSimMover(std::move(world), Config{}) {}
 
 RobotSimMover::RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config config)
-    : world_(world ? std::move(world) : throw LogicError("RobotSimMover: no world")),
+    : RobotSimMover(std::make_shared<RobotSimulation>(world ? std::move(world) : throw LogicError("RobotSimMover: no world")),
+                    config) {}
+
+RobotSimMover::RobotSimMover(std::shared_ptr<RobotSimulation> simulation, Config config)
+    : simulation_(simulation ? std::move(simulation) : throw LogicError("RobotSimMover: no simulation")),
+      world_(simulation_->world()),
       config_(config),
       renderer_(sim::RenderOptions{config.image_width, config.image_height, 1.2, config.render_threads, 20}),
       map_(grid_config(*world_, config.map_resolution, config.image_width)) {
@@ -123,14 +139,16 @@ RobotSimMover::RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config conf
     known_ = rasterise(*world_, config_.map_resolution, world_->agent().holding);
   // Where the robot stands is floor.
   map_.mark_disc({world_->agent().base.x, world_->agent().base.z}, sim::kBaseRadius, geometry::CellState::kFree);
+  simulation_->bodies_.push_back(this);
 }
 
-RobotSimMover::~RobotSimMover() = default;
+RobotSimMover::~RobotSimMover() { std::erase(simulation_->bodies_, this); }
 
 const geometry::OccupancyGrid& RobotSimMover::planning_map() const noexcept { return known_ ? *known_ : map_; }
 
 MoveHandle RobotSimMover::issue(std::unique_ptr<Command> c, int slot) {
   c->id = next_id_++;
+  c->issued = now_;
   states_[c->id] = {CommandStatus::kRunning, ""};
   if (slots_[slot]) finish(*slots_[slot], CommandStatus::kCancelled, "superseded by a new command");
   const MoveHandle h{c->id};
@@ -165,6 +183,24 @@ MoveHandle RobotSimMover::move_absolute(const Pose2& target) {
   c->tolerance = sim::kBaseRadius + config_.map_resolution;
   const MoveHandle h = issue(std::move(c), kBase);
   replan(*slots_[kBase]);
+  return h;
+}
+
+MoveHandle RobotSimMover::move_absolute(const Pose2& target, const CommandOptions& options) {
+  if (!(options.speed > 0 && options.speed <= 1))
+    return issue_failed("move_absolute: speed must be in (0, 1], got " + std::to_string(options.speed));
+  if (!(options.timeout >= 0)) return issue_failed("move_absolute: timeout must be >= 0");
+  const MoveHandle h = move_absolute(target);
+  if (slots_[kBase] && slots_[kBase]->id == h.id) {
+    slots_[kBase]->speed = options.speed;
+    slots_[kBase]->timeout = options.timeout;
+  }
+  return h;
+}
+
+MoveHandle RobotSimMover::issue_failed(const std::string& message) {
+  const MoveHandle h{next_id_++};
+  states_[h.id] = {CommandStatus::kFailed, message};
   return h;
 }
 
@@ -289,10 +325,11 @@ bool RobotSimMover::drive_towards(Command& c, const Eigen::Vector2d& target, dou
   if (dist <= tolerance) return true;
   double turn = 0;
   if (dist > 0.05) turn = wrap_angle(yaw_towards(d.x(), d.y()) - b.yaw);
-  const double turn_now = std::clamp(turn, -sim::kMaxStepTurn, sim::kMaxStepTurn);
+  const double max_turn = sim::kMaxStepTurn * c.speed;
+  const double turn_now = std::clamp(turn, -max_turn, max_turn);
   double fwd = 0, left = 0;
   if (std::abs(turn - turn_now) < 1e-12 && std::abs(turn) < 0.5) {
-    const double len = std::min(dist, sim::kMaxStepDistance);
+    const double len = std::min(dist, sim::kMaxStepDistance * c.speed);
     const Eigen::Vector3d disp = Eigen::Vector3d(d.x(), 0, d.y()) * (len / dist);
     const double yaw = b.yaw + turn_now;
     fwd = disp.dot(forward_of(yaw));
@@ -440,6 +477,8 @@ void RobotSimMover::advance() {
   for (int slot : order) {
     auto& c = slots_[slot];
     if (!c) continue;
+    if (states_[c->id].status == CommandStatus::kRunning && c->timeout > 0 && now_ - c->issued > c->timeout + 1e-9)
+      finish(*c, CommandStatus::kFailed, fmt::format("timed out after {:g} s", c->timeout));
     if (states_[c->id].status == CommandStatus::kRunning) {
       if (slot == kBase) step_base_command(*c);
       else if (slot == kCamera) step_camera_command(*c);
@@ -450,8 +489,7 @@ void RobotSimMover::advance() {
 }
 
 Observation RobotSimMover::on_observe(AgentContext& ctx) {
-  advance();
-  if (config_.step_world) world_->step();
+  now_ = ctx.now();
   Observation obs;
   obs.frame_id = ++frame_id_;
   obs.time = ctx.now();
@@ -511,7 +549,14 @@ void register_robot_sim_mover(ComponentRegistry& registry) {
         r.finish();
         auto w = std::make_shared<sim::RobotWorld>(
             sim::RobotWorld::from_json(world, json_path(args.json_path, "world"), args.base_dir, true));
-        return std::make_unique<RobotSimMover>(std::move(w), c);
+        auto body = std::make_unique<RobotSimMover>(std::move(w), c);
+        if (args.add_world_step) {  // the body owns its world: the agent steps it
+          std::weak_ptr<RobotSimulation> weak = body->simulation();
+          args.add_world_step(args.name + ".world", [weak] {
+            if (auto s = weak.lock()) s->step();
+          });
+        }
+        return body;
       },
       std::move(info));
 }

@@ -1,6 +1,7 @@
 // VoxelSimMover: queued voxel commands carried out at world steps, with legality checks.
 #include "droidlet/sim/voxel_sim_mover.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "droidlet/core/agent_context.hpp"
@@ -28,23 +29,62 @@ std::pair<double, double> aim(const Eigen::Vector3i& at, const Eigen::Vector3d& 
 
 }  // namespace
 
-void VoxelSimMover::Config::load(ConfigReader& r) { r.get("world", world).get("step_world", step_world); }
+void VoxelSimMover::Config::load(ConfigReader& r) { r.get("world", world); }
 
-VoxelSimMover::VoxelSimMover(std::shared_ptr<sim::VoxelWorld> world)
-    : VoxelSimMover(std::move(world), Config{}) {}
-
-VoxelSimMover::VoxelSimMover(std::shared_ptr<sim::VoxelWorld> world, Config config)
-    : world_(std::move(world)), config_(std::move(config)) {
-  if (!world_) throw LogicError("VoxelSimMover: no world given");
-  change_cursor_ = world_->change_log().size();
+const std::vector<std::string>& VoxelSimMover::known_mob_types() {
+  static const std::vector<std::string> kTypes = {"cow",    "sheep",  "pig",      "chicken", "horse",
+                                                  "rabbit", "wolf",   "cat",      "llama",   "zombie",
+                                                  "skeleton", "spider", "creeper", "villager"};
+  return kTypes;
 }
 
-VoxelSimMover::VoxelSimMover(const ComponentArgs& args, Config config)
-    : VoxelSimMover(std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(
-                        config.world, json_path(args.json_path, "world"))),
-                    config) {}
+VoxelSimulation::VoxelSimulation(std::shared_ptr<VoxelWorld> world) : world_(std::move(world)) {
+  if (!world_) throw LogicError("VoxelSimulation: no world given");
+}
 
-VoxelSimMover::~VoxelSimMover() = default;
+void VoxelSimulation::step() {
+  for (VoxelSimMover* body : bodies_) body->carry_out();
+  world_->step();
+}
+
+VoxelSimMover::VoxelSimMover(std::shared_ptr<VoxelSimulation> simulation)
+    : simulation_(simulation ? std::move(simulation) : throw LogicError("VoxelSimMover: no simulation given")),
+      world_(simulation_->world()) {
+  change_cursor_ = world_->change_log().size();
+  simulation_->bodies_.push_back(this);
+}
+
+VoxelSimMover::VoxelSimMover(std::shared_ptr<sim::VoxelWorld> world)
+    : VoxelSimMover(std::make_shared<VoxelSimulation>(world ? std::move(world)
+                                                            : throw LogicError("VoxelSimMover: no world given"))) {}
+
+VoxelSimMover::VoxelSimMover(const ComponentArgs& args, Config config)
+    : VoxelSimMover(std::make_shared<sim::VoxelWorld>(
+          sim::VoxelWorld::from_json(config.world, json_path(args.json_path, "world")))) {
+  // This body owns its world: the agent steps it (weakly: the body may be replaced).
+  if (args.add_world_step) {
+    std::weak_ptr<VoxelSimulation> weak = simulation_;
+    args.add_world_step(args.name + ".world", [weak] {
+      if (auto s = weak.lock()) s->step();
+    });
+  }
+}
+
+VoxelSimMover::~VoxelSimMover() { std::erase(simulation_->bodies_, this); }
+
+std::shared_ptr<const VoxelView> VoxelSimMover::voxel_view() const { return world_; }
+
+MoveHandle VoxelSimMover::spawn_mob(const std::string& type, const Eigen::Vector3i& cell) {
+  const auto& known = known_mob_types();
+  if (std::find(known.begin(), known.end(), type) == known.end())
+    return failed("spawn_mob: unknown mob type '" + type + "'");
+  if (!world_->in_bounds(cell)) return failed("spawn_mob " + text(cell) + ": outside the world");
+  world_->spawn_mob(type, cell);
+  Command c;
+  c.id = next_id_++;
+  finish(c, CommandStatus::kSucceeded);
+  return MoveHandle{c.id};
+}
 
 Eigen::Vector3i VoxelSimMover::cell() const { return world_->agent().at; }
 double VoxelSimMover::yaw() const { return world_->agent().yaw; }
@@ -183,7 +223,7 @@ void VoxelSimMover::execute(const Command& c) {
   }
 }
 
-void VoxelSimMover::advance() {
+void VoxelSimMover::carry_out() {
   if (!moves_.empty()) {
     Command c = std::move(moves_.front());
     moves_.pop_front();
@@ -199,7 +239,6 @@ void VoxelSimMover::advance() {
     looks_.pop_front();
     execute(c);
   }
-  world_->step();
 }
 
 CommandState VoxelSimMover::on_poll(MoveHandle handle) const {
@@ -216,7 +255,6 @@ void VoxelSimMover::on_stop() {
 }
 
 Observation VoxelSimMover::on_observe(AgentContext& ctx) {
-  if (config_.step_world) advance();
   Observation obs;
   obs.frame_id = ++frame_;
   obs.time = ctx.now();
@@ -253,12 +291,6 @@ Observation VoxelSimMover::on_observe(AgentContext& ctx) {
 }
 
 void VoxelSimMover::on_say(const std::string& text) { world_->add_agent_chat(text); }
-
-std::unique_ptr<VoxelSimMover> make_voxel_sim_mover(std::shared_ptr<sim::VoxelWorld> world, bool step_world) {
-  VoxelSimMover::Config config;
-  config.step_world = step_world;
-  return std::make_unique<VoxelSimMover>(std::move(world), std::move(config));
-}
 
 void register_voxel_sim_mover(ComponentRegistry& registry) {
   registry.of<LowLevelMover>("mover").add<VoxelSimMover>(

@@ -13,13 +13,26 @@ using lowlevel::CommandState;
 using lowlevel::CommandStatus;
 using lowlevel::MoveHandle;
 
+// The blocks the fake body placed, as a voxel view; shared so a view outlives a step.
+class FakeMover::View : public VoxelView {
+ public:
+  std::map<std::tuple<int, int, int>, std::string> blocks;
+  std::string block_at(const Eigen::Vector3i& c) const override {
+    auto it = blocks.find({c.x(), c.y(), c.z()});
+    return it == blocks.end() ? "air" : it->second;
+  }
+  Eigen::Vector3i bounds_min() const override { return Eigen::Vector3i::Constant(-kViewRadius); }
+  Eigen::Vector3i bounds_max() const override { return Eigen::Vector3i::Constant(kViewRadius - 1); }
+  int ground_top() const override { return -kViewRadius - 1; }
+};
+
 void FakeMover::Config::load(ConfigReader& r) {
-  r.get("command_seconds", command_seconds).get("fail_commands", fail_commands);
+  r.get("command_seconds", command_seconds).get("fail_commands", fail_commands).get("mob_types", mob_types);
   if (command_seconds < 0) throw ConfigError(json_path(r.path(), "command_seconds"), "must be >= 0");
 }
 
 FakeMover::FakeMover() : FakeMover(Config{}) {}
-FakeMover::FakeMover(Config config) : config_(std::move(config)) {}
+FakeMover::FakeMover(Config config) : config_(std::move(config)), view_(std::make_shared<View>()) {}
 FakeMover::FakeMover(const ComponentArgs&, Config config) : FakeMover(std::move(config)) {}
 
 std::vector<std::string> FakeMover::command_names() const {
@@ -42,14 +55,23 @@ MoveHandle FakeMover::issue(const std::string& name, nlohmann::json args) {
       config_.fail_commands.end()) {
     p.state = {CommandStatus::kFailed, name + " is configured to fail"};
   } else if (config_.command_seconds <= 0) {
-    apply(p);
-    p.state = {CommandStatus::kSucceeded, ""};
+    std::string why = apply(p);
+    p.state = {why.empty() ? CommandStatus::kSucceeded : CommandStatus::kFailed, why};
   }
   pending_.emplace(id, std::move(p));
   return MoveHandle{id};
 }
 
-void FakeMover::apply(const Pending& p) {
+const std::map<std::tuple<int, int, int>, std::string>& FakeMover::blocks() const noexcept { return view_->blocks; }
+
+void FakeMover::set_item_stack(const Eigen::Vector3i& c, const std::string& item, int count) {
+  if (count <= 0) items_.erase({c.x(), c.y(), c.z()});
+  else items_[{c.x(), c.y(), c.z()}] = {item, count};
+}
+
+std::shared_ptr<const VoxelView> FakeMover::voxel_view() const { return view_; }
+
+std::string FakeMover::apply(const Pending& p) {
   const auto& a = p.args;
   auto vec3i = [](const nlohmann::json& j) { return Eigen::Vector3i(j[0], j[1], j[2]); };
   if (p.name == "move_absolute") {
@@ -73,16 +95,39 @@ void FakeMover::apply(const Pending& p) {
     cell_ = vec3i(a["cell"]);
   } else if (p.name == "place_block") {
     auto c = vec3i(a["cell"]);
-    blocks_[{c.x(), c.y(), c.z()}] = a["block"];
+    view_->blocks[{c.x(), c.y(), c.z()}] = a["block"];
   } else if (p.name == "remove_block") {
     auto c = vec3i(a["cell"]);
-    blocks_.erase({c.x(), c.y(), c.z()});
+    view_->blocks.erase({c.x(), c.y(), c.z()});
   } else if (p.name == "set_look") {
     pose_.yaw = a["yaw"];
     pitch_ = a["pitch"];
   } else if (p.name == "hold") {
     holding_ = a["item"];
+  } else if (p.name == "spawn_mob") {
+    const std::string type = a["type"];
+    if (std::find(config_.mob_types.begin(), config_.mob_types.end(), type) == config_.mob_types.end())
+      return "spawn_mob: unknown mob type '" + type + "'";
+    spawned_.emplace_back(type, vec3i(a["cell"]));
+  } else if (p.name == "pick_up") {
+    auto c = vec3i(a["cell"]);
+    auto it = items_.find({c.x(), c.y(), c.z()});
+    if (it == items_.end()) return "pick_up: no item stack there";
+    inventory_[it->second.first] += it->second.second;
+    items_.erase(it);
+  } else if (p.name == "drop_item") {
+    const std::string item = a["item"];
+    const int count = a["count"];
+    auto it = inventory_.find(item);
+    if (count <= 0) return "drop_item: count must be positive";
+    if (it == inventory_.end() || it->second < count) return "drop_item: not carrying " + std::to_string(count) + " " + item;
+    if ((it->second -= count) == 0) inventory_.erase(it);
+    auto c = vec3i(a["cell"]);
+    auto& stack = items_[{c.x(), c.y(), c.z()}];
+    if (stack.first != item) stack = {item, 0};
+    stack.second += count;
   }
+  return "";
 }
 
 MoveHandle FakeMover::move_absolute(const Pose2& t) {
@@ -121,6 +166,13 @@ MoveHandle FakeMover::point_at(const Eigen::Vector3i& a, const Eigen::Vector3i& 
   return issue("point_at_box", {{"from", {a.x(), a.y(), a.z()}}, {"to", {b.x(), b.y(), b.z()}}});
 }
 MoveHandle FakeMover::hold(const std::string& item) { return issue("hold", {{"item", item}}); }
+MoveHandle FakeMover::spawn_mob(const std::string& type, const Eigen::Vector3i& c) {
+  return issue("spawn_mob", {{"type", type}, {"cell", {c.x(), c.y(), c.z()}}});
+}
+MoveHandle FakeMover::pick_up(const Eigen::Vector3i& c) { return issue("pick_up", {{"cell", {c.x(), c.y(), c.z()}}}); }
+MoveHandle FakeMover::drop_item(const std::string& item, int count, const Eigen::Vector3i& c) {
+  return issue("drop_item", {{"item", item}, {"count", count}, {"cell", {c.x(), c.y(), c.z()}}});
+}
 
 CommandState FakeMover::on_poll(MoveHandle h) const {
   auto it = pending_.find(h.id);
@@ -138,8 +190,8 @@ Observation FakeMover::on_observe(AgentContext& ctx) {
   now_ = ctx.now();
   for (auto& [_, p] : pending_) {
     if (p.state.status == CommandStatus::kRunning && now_ - p.start >= config_.command_seconds - 1e-9) {
-      apply(p);
-      p.state = {CommandStatus::kSucceeded, ""};
+      std::string why = apply(p);
+      p.state = {why.empty() ? CommandStatus::kSucceeded : CommandStatus::kFailed, why};
     }
   }
   Observation obs;

@@ -111,3 +111,72 @@ TEST_CASE("the async wrapper computes on a worker and hands results back by fram
   REQUIRE(r);
   CHECK(r->frame_id == 11);
 }
+
+namespace {
+// A user's module, unknown to the library: it labels one object with its own instance name.
+class Tagger : public PerceptionModule {
+ public:
+  struct Config {
+    std::string label = "tagged";
+    void load(ConfigReader& r) { r.get("label", label); }
+  };
+  Tagger(const ComponentArgs& args, Config config) : PerceptionModule(args.name), label_(std::move(config.label)) {}
+
+ protected:
+  PerceptionOutput on_perceive(const PerceptionContext&) override {
+    PerceptionOutput out;
+    ObjectPercept o;
+    o.label = label_;
+    out.objects.push_back(o);
+    return out;
+  }
+
+ private:
+  std::string label_;
+};
+
+// The label the async module's inner module gives the first frame.
+std::string first_label(Agent& agent) {
+  auto* async = dynamic_cast<AsyncModule*>(agent.perception().at(0).get());
+  REQUIRE(async);
+  Observation o;
+  o.frame_id = 1;
+  REQUIRE(async->submit(o));
+  async->wait_idle();
+  auto r = async->poll();
+  REQUIRE(r);
+  REQUIRE(r->output.ok());
+  REQUIRE(r->output.value().objects.size() == 1);
+  return r->output.value().objects[0].label;
+}
+}  // namespace
+
+TEST_CASE("perception/async wraps a user's module from the agent's own registry") {
+  auto registry = ComponentRegistry::with_builtins();
+  registry.of<PerceptionModule>().add<Tagger>("user/tagger", "labels everything");
+  auto agent = Agent::from_json(registry, nlohmann::json::parse(R"({
+    "perception": [{"type": "perception/async", "name": "slow",
+                    "config": {"inner": {"type": "user/tagger", "config": {"label": "mine"}}}}]})"));
+  CHECK(first_label(*agent) == "mine");
+  // Without the user's type the same config names what is missing, with the JSON path.
+  auto plain = ComponentRegistry::with_builtins();
+  CHECK_THROWS_WITH(Agent::from_json(plain, nlohmann::json::parse(R"({
+    "perception": [{"type": "perception/async", "config": {"inner": {"type": "user/tagger"}}}]})")),
+                    Catch::Contains("perception[0].config.inner.type") && Catch::Contains("user/tagger"));
+}
+
+TEST_CASE("substitutions reach the module a wrapper builds inside") {
+  auto registry = ComponentRegistry::with_builtins();
+  registry.of<PerceptionModule>().add<Tagger>("user/tagger", "labels everything");
+  // The inner type has no model on this machine: the substitution swaps it, as for a top-level part.
+  auto agent = Agent::from_json(registry, nlohmann::json::parse(R"({
+    "perception": [{"type": "perception/async", "config": {"inner": {"type": "locobot/learned_detector"}}}],
+    "substitutions": {"locobot/learned_*": "user/tagger"}})"));
+  CHECK(first_label(*agent) == "tagged");
+  // Built by hand without a registry, a wrapper says what it needs instead of using a global one.
+  ComponentArgs bare;
+  bare.type = "perception/async";
+  CHECK_THROWS_WITH(registry.of<PerceptionModule>().create("perception/async", bare,
+                                                           {{"inner", {{"type", "user/tagger"}}}}, "perception[0]"),
+                    Catch::Contains("ComponentArgs::registry is not set"));
+}

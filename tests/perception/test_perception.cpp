@@ -47,6 +47,7 @@ TEST_CASE("an agent runs an async detector beside a tracker; results carry their
   auto& r = registry.of<PerceptionModule>();
   ComponentArgs args;
   args.name = "slow";
+  args.registry = &registry;  // composites build their inner parts from it
   auto built = r.create("perception/async", args, {{"inner", {{"type", "perception/colour_blobs"}}}}, "perception[0]");
   std::shared_ptr<AsyncModule> async(dynamic_cast<AsyncModule*>(built.release()));
   REQUIRE(async);

@@ -24,6 +24,7 @@ TEST_CASE("wrappers and modules build from the registry; bad inner types name th
   ComponentArgs args;
   args.name = "blobs";
   args.json_path = "perception[0].config";
+  args.registry = &reg;  // composites build their inner parts from it
   nlohmann::json cfg = {{"inner", {{"type", "perception/colour_blobs"}}}};
   auto tracked = r.create("perception/tracked", args, cfg, "perception[0]");
   Observation obs;
@@ -37,4 +38,33 @@ TEST_CASE("wrappers and modules build from the registry; bad inner types name th
   nlohmann::json bad = {{"inner", {{"type", "perception/nope"}}}};
   CHECK_THROWS_WITH(r.create("perception/async", args, bad, "perception[0]"),
                     Catch::Contains("perception[0].config.inner.type") && Catch::Contains("perception/nope"));
+}
+
+TEST_CASE("make_perception turns a function into a module that runs at its own rate") {
+  int calls = 0;
+  auto m = perception::make_perception(
+      "counter",
+      [&calls](const PerceptionContext& ctx) {
+        ++calls;
+        PerceptionOutput out;
+        ObjectPercept o;
+        o.label = "seen at " + std::to_string(ctx.step);
+        out.objects.push_back(o);
+        return out;
+      },
+      2);
+  CHECK(m->name() == "counter");
+  CHECK(m->due(0));
+  CHECK_FALSE(m->due(1));
+  Observation obs;
+  obs.frame_id = 7;
+  auto out = m->perceive({obs, nullptr, 0.0, 4});
+  REQUIRE(out.ok());
+  CHECK(out.value().objects.at(0).label == "seen at 4");
+  CHECK(out.value().source == "counter");
+  CHECK(out.value().frame_id == 7);
+  auto bad = perception::make_perception("bad", [](const PerceptionContext&) -> PerceptionOutput { throw std::runtime_error("no"); });
+  CHECK_FALSE(bad->perceive({obs}).ok());
+  CHECK(calls == 1);
+  CHECK_THROWS_AS(perception::make_perception("none", {}), LogicError);
 }

@@ -75,6 +75,7 @@ TEST_CASE("the heuristic module passes changes, entities and self, adds attentio
   Agent agent;
   sim::VoxelSimMover mover(world);
   mover.remove_block({1, 62, 2});
+  mover.simulation()->step();  // the world carries out the command; observe only senses
   Observation obs = mover.observe(agent.context());
 
   VoxelHeuristicPerception::Config cfg;
@@ -142,6 +143,7 @@ TEST_CASE("the module reports block objects touched by this step's changes", "[p
   VoxelHeuristicPerception module(ComponentArgs{"voxel/heuristic_perception", "vp", Logger("vp")}, cfg);
   VoxelHeuristicPerception plain;  // off by default
   mover.place_block({1, 64, 1}, "iron");
+  mover.simulation()->step();  // the world carries out the command; observe only senses
   const Observation first = mover.observe(agent.context());
   REQUIRE(plain.perceive({first, nullptr, 0.0, 1})->objects.empty());
   auto out = module.perceive({first, nullptr, 0.0, 1});
@@ -149,12 +151,14 @@ TEST_CASE("the module reports block objects touched by this step's changes", "[p
   REQUIRE(out->extra["block_objects"][0]["cells"].size() == 4);
   // Removing the middle block splits the row: both pieces are reported.
   mover.remove_block({1, 63, 2});
+  mover.simulation()->step();
   auto split = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 2});
   REQUIRE(world->block_at({1, 63, 2}) == "air");
   REQUIRE(split->objects.size() == 2);
   REQUIRE(split->extra["block_objects"][0]["cells"].size() == 2);
   REQUIRE(split->extra["block_objects"][1]["cells"].size() == 1);
   // Nothing changed: nothing reported.
+  mover.simulation()->step();
   auto quiet = module.perceive({mover.observe(agent.context()), nullptr, 0.0, 3});
   REQUIRE(quiet->objects.empty());
 }

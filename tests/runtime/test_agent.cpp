@@ -198,3 +198,53 @@ TEST_CASE("services registered with provide() are found by type", "[core][agent]
   agent.provide(std::make_shared<Weather>());
   REQUIRE(agent.context().service<Weather>()->today == "sunny");
 }
+
+namespace {
+// A body that logs its lifecycle and its observations into the shared log.
+class LifecycleMover : public testing::FakeMover {
+ public:
+  LifecycleMover(std::string name, Log& log) : name_(std::move(name)), log_(log) {}
+
+ protected:
+  void on_activate(AgentContext&) override { log_.lines.push_back(name_ + " activate"); }
+  void on_deactivate(AgentContext&) override { log_.lines.push_back(name_ + " deactivate"); }
+  void on_shutdown() override { log_.lines.push_back(name_ + " shutdown"); }
+  Observation on_observe(AgentContext& ctx) override {
+    log_.lines.push_back(name_ + " observe " + std::to_string(ctx.step()));
+    return FakeMover::on_observe(ctx);
+  }
+
+ private:
+  std::string name_;
+  Log& log_;
+};
+}  // namespace
+
+TEST_CASE("the world steps at the start of every step, before the body observes", "[core][agent]") {
+  Log log;
+  Agent agent;
+  agent.set_mover(std::make_shared<LifecycleMover>("body", log));
+  agent.add_world_step("world", [&log] { log.lines.push_back("world"); });
+  agent.add_world_step("weather", [] { throw std::runtime_error("storm"); });
+  agent.run(2);
+  CHECK(log.lines == std::vector<std::string>{"body activate", "world", "body observe 0", "world", "body observe 1"});
+  // A failing world step is recorded like any hook, and the loop goes on.
+  REQUIRE(agent.errors().size() == 2);
+  CHECK(agent.errors()[0].component == "weather");
+  CHECK(agent.errors()[0].message == "storm");
+  CHECK_THROWS_AS(agent.add_world_step("none", {}), LogicError);
+}
+
+TEST_CASE("the agent activates a new body, deactivates the one it replaces, shuts down the last", "[core][agent]") {
+  Log log;
+  {
+    Agent agent;
+    auto first = std::make_shared<LifecycleMover>("first", log);
+    agent.set_mover(first);
+    agent.set_mover(first);  // the same body again: no churn
+    agent.set_mover(std::make_shared<LifecycleMover>("second", log));
+    agent.step();
+  }
+  CHECK(log.lines == std::vector<std::string>{"first activate", "first deactivate", "second activate",
+                                              "second observe 0", "second shutdown"});
+}

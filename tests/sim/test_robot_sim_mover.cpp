@@ -5,6 +5,7 @@
 
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/robot_sim_mover.hpp"
+#include "droidlet/testing/fake_mover.hpp"
 
 using namespace droidlet;
 using lowlevel::CommandStatus;
@@ -168,6 +169,7 @@ TEST_CASE("robot_sim_mover: in camera mode move_absolute maps the wall it sees a
   auto h = mover->move_absolute({0, 4, 0});
   int steps = 0;
   for (; steps < 600 && !mover->poll(h).done(); ++steps) {
+    mover->simulation()->step();  // the world steps itself; observe only senses
     const Observation obs = mover->observe(agent.context());
     REQUIRE(obs.rgbd);
     REQUIRE(w->base_free(w->agent().base.x, w->agent().base.z));
@@ -237,4 +239,39 @@ TEST_CASE("robot_sim_mover: move_absolute into a wall stops in front of it and f
   run(m, deep, 5);
   CHECK(m.base_state().x == before.x);
   CHECK(m.base_state().z == before.z);
+}
+
+TEST_CASE("robot_sim_mover: command options slow a move down or give up after a time") {
+  auto w = world_from(R"({"agent": {"at": [0, 0, 0], "yaw": 0}})");
+  RobotSimMover fast(w);
+  const int full = run(fast, fast.move_absolute({0, 3, 0}));
+  auto w2 = world_from(R"({"agent": {"at": [0, 0, 0], "yaw": 0}})");
+  RobotSimMover slow(w2);
+  lowlevel::CommandOptions half;
+  half.speed = 0.5;
+  auto h = slow.move_absolute({0, 3, 0}, half);
+  const int steps = run(slow, h);
+  REQUIRE(slow.poll(h).status == CommandStatus::kSucceeded);
+  CHECK(steps >= 2 * full - 2);  // half the top speed: about twice the steps
+  CHECK(std::hypot(slow.base_state().x, slow.base_state().z - 3) < 0.01);
+  // A timeout is agent time: the simulation stepped by the agent, which observes the clock.
+  auto w3 = world_from(R"({"agent": {"at": [0, 0, 0], "yaw": 0}})");
+  auto body = std::make_shared<RobotSimMover>(w3);
+  Agent agent;  // dt 0.1
+  agent.set_mover(body);
+  agent.add_world_step("world", [s = body->simulation()] { s->step(); });
+  lowlevel::CommandOptions brief;
+  brief.timeout = 0.5;
+  lowlevel::BaseFacet& base = *body;  // the facet as tasks see it
+  auto t = base.move_absolute({0, 8, 0}, brief);
+  agent.run(20);
+  CHECK(body->poll(t).status == CommandStatus::kFailed);
+  CHECK(body->poll(t).message == "timed out after 0.5 s");
+  CHECK(body->base_state().z < 8);
+  lowlevel::CommandOptions bad;
+  bad.speed = 0;
+  CHECK(body->poll(body->move_absolute({0, 1, 0}, bad)).status == CommandStatus::kFailed);
+  // A body that ignores options (the facet's default) just moves.
+  testing::FakeMover fake;
+  CHECK(fake.poll(static_cast<lowlevel::BaseFacet&>(fake).move_absolute({1, 1, 0}, brief)).status == CommandStatus::kSucceeded);
 }

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/sim/voxel_sim_mover.hpp"
@@ -15,7 +17,11 @@ struct Rig {
   std::shared_ptr<sim::VoxelWorld> world = std::make_shared<sim::VoxelWorld>();
   Agent agent;
   std::shared_ptr<VoxelSimMover> mover = std::make_shared<VoxelSimMover>(world);
-  Observation observe() { return mover->observe(agent.context()); }
+  // One agent step as the agent runs it: the simulation steps the world, then the body senses.
+  Observation observe() {
+    mover->simulation()->step();
+    return mover->observe(agent.context());
+  }
   CommandState poll(MoveHandle h) const { return mover->poll(h); }
 };
 }  // namespace
@@ -162,17 +168,46 @@ TEST_CASE("say records the agent's chat in the world", "[lowlevel][voxel_mover]"
   REQUIRE(r.world->agent_chats()[0].text == "hello there");
 }
 
-TEST_CASE("with step_world off the caller advances the world", "[lowlevel][voxel_mover]") {
+TEST_CASE("observe only senses: the simulation carries out commands and steps the world", "[lowlevel][voxel_mover]") {
   auto world = std::make_shared<sim::VoxelWorld>();
   Agent agent;
-  auto mover = make_voxel_sim_mover(world, false);
+  auto simulation = std::make_shared<sim::VoxelSimulation>(world);
+  auto mover = std::make_unique<VoxelSimMover>(simulation);
+  REQUIRE(simulation->bodies() == 1);
   auto h = mover->step_to({0, 63, 1});
   mover->observe(agent.context());
   REQUIRE(mover->poll(h).status == CommandStatus::kRunning);
   REQUIRE(world->steps() == 0);
-  mover->advance();
+  simulation->step();
   REQUIRE(mover->poll(h).status == CommandStatus::kSucceeded);
   REQUIRE(world->steps() == 1);
+  mover.reset();  // a body that goes away leaves the world running without it
+  REQUIRE(simulation->bodies() == 0);
+  simulation->step();
+  REQUIRE(world->steps() == 2);
+}
+
+TEST_CASE("the voxel facet's view is the shared world; spawning goes through the body", "[lowlevel][voxel_mover]") {
+  Rig r;
+  auto view = r.mover->voxel_view();
+  REQUIRE(view.get() == static_cast<const VoxelView*>(r.world.get()));
+  r.world->set_block({2, 63, 2}, "gold");
+  auto box = r.mover->read_box({3, 64, 3}, {1, 62, 1});  // corners in any order
+  REQUIRE(std::count_if(box.begin(), box.end(), [](const auto& b) { return b.second == "gold"; }) == 1);
+  const auto types = r.mover->mob_types();
+  REQUIRE(std::find(types.begin(), types.end(), "cow") != types.end());
+  auto h = r.mover->spawn_mob("cow", {4, 63, 4});
+  REQUIRE(h.valid());
+  REQUIRE(r.poll(h).status == CommandStatus::kSucceeded);
+  REQUIRE(r.world->mobs().size() == 1);
+  REQUIRE(r.world->mobs()[0].at == V(4, 63, 4));
+  REQUIRE(r.poll(r.mover->spawn_mob("dragon", {4, 63, 4})).message == "spawn_mob: unknown mob type 'dragon'");
+  REQUIRE(r.poll(r.mover->spawn_mob("cow", {400, 63, 4})).status == CommandStatus::kFailed);
+  REQUIRE(r.world->mobs().size() == 1);
+  // The simulated world has no item stacks: honestly unsupported.
+  REQUIRE_FALSE(r.mover->pick_up({4, 63, 4}).valid());
+  REQUIRE_FALSE(r.mover->drop_item("dirt", 1, {4, 63, 4}).valid());
+  REQUIRE(r.mover->inventory().empty());
 }
 
 TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lowlevel][voxel_mover]") {
@@ -182,7 +217,7 @@ TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lo
     "mover": {"type": "voxel/sim_mover", "config": {"world": {"agent": {"at": [3, 63, 3]}}}}})"));
   REQUIRE(agent->mover()->voxel()->cell() == V(3, 63, 3));
   agent->mover()->voxel()->step_to({3, 64, 3});
-  agent->step();
+  agent->step();  // the body handed its world's step to the assembly
   REQUIRE(agent->mover()->voxel()->cell() == V(3, 64, 3));
   REQUIRE_THROWS_WITH(
       Agent::from_json(reg, nlohmann::json::parse(R"({

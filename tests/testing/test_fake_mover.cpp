@@ -37,3 +37,25 @@ TEST_CASE("instant commands take effect at once; voxel blocks are tracked", "[te
   m.move_relative(1, 0, 0);  // forward along +z at yaw 0
   REQUIRE(m.base_state().z == Approx(1.0));
 }
+
+TEST_CASE("the fake voxel facet: its own blocks as a view, spawning, items and inventory", "[testing][fake_mover]") {
+  testing::FakeMover m;
+  auto view = m.voxel_view();
+  REQUIRE(view);
+  REQUIRE(view->block_at({1, 2, 3}) == "air");
+  REQUIRE(m.poll(m.place_block({1, 2, 3}, "gold")).status == CommandStatus::kSucceeded);
+  REQUIRE(view->block_at({1, 2, 3}) == "gold");  // the view is live, not a copy
+  REQUIRE(m.read_box({0, 0, 0}, {2, 3, 4}).size() == 1);
+  REQUIRE(m.poll(m.spawn_mob("cow", {2, 0, 0})).status == CommandStatus::kSucceeded);
+  REQUIRE(m.spawned().size() == 1);
+  REQUIRE(m.poll(m.spawn_mob("dragon", {2, 0, 0})).message == "spawn_mob: unknown mob type 'dragon'");
+  REQUIRE(m.poll(m.pick_up({5, 0, 5})).message == "pick_up: no item stack there");
+  m.set_item_stack({5, 0, 5}, "apple", 3);
+  REQUIRE(m.poll(m.pick_up({5, 0, 5})).status == CommandStatus::kSucceeded);
+  REQUIRE(m.inventory() == std::map<std::string, int>{{"apple", 3}});
+  REQUIRE(m.poll(m.drop_item("apple", 5, {6, 0, 6})).status == CommandStatus::kFailed);
+  REQUIRE(m.poll(m.drop_item("apple", 2, {6, 0, 6})).status == CommandStatus::kSucceeded);
+  REQUIRE(m.inventory() == std::map<std::string, int>{{"apple", 1}});
+  REQUIRE(m.poll(m.pick_up({6, 0, 6})).status == CommandStatus::kSucceeded);
+  REQUIRE(m.inventory() == std::map<std::string, int>{{"apple", 3}});
+}

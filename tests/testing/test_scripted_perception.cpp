@@ -11,7 +11,11 @@ TEST_CASE("scripted perception returns canned outputs by step", "[testing][scrip
   testing::register_components(reg);
   auto cfg = nlohmann::json::parse(R"({"script": [{"step": 2, "objects": [{"label": "cup", "position": [1, 0, 2], "colour": "red"}],
                                                    "entities": [{"kind": "human", "name": "ann"}]}]})");
-  ComponentArgs args{"testing/scripted_perception", "eyes", Logger("eyes"), 0, "", "perception[0].config"};
+  ComponentArgs args;
+  args.type = "testing/scripted_perception";
+  args.name = "eyes";
+  args.logger = Logger("eyes");
+  args.json_path = "perception[0].config";
   auto m = reg.of<perception::PerceptionModule>().create("testing/scripted_perception", args, cfg, "perception[0].type");
   Observation obs;
   for (std::uint64_t s = 0; s < 4; ++s) {

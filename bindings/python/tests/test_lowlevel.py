@@ -358,3 +358,23 @@ def test_body_lives_while_cpp_holds_it():
 def test_unknown_action_set_is_a_config_error(agent):
     with pytest.raises(droidlet.ConfigError, match="unknown action set 'nope'"):
         agent.install_actions("nope")
+
+
+def test_the_agent_activates_and_deactivates_a_python_body():
+    events = []
+
+    class Tracked(droidlet.LowLevelMover):
+        def __init__(self, name):
+            super().__init__()
+            self.name = name
+
+        def on_activate(self, ctx):
+            events.append(("activate", self.name))
+
+        def on_deactivate(self, ctx):
+            events.append(("deactivate", self.name))
+
+    agent = droidlet.Agent(AGENT_CONFIG)
+    agent.set_mover(Tracked("first"))
+    agent.set_mover(Tracked("second"))
+    assert events == [("activate", "first"), ("deactivate", "first"), ("activate", "second")]

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The voxel agent's tasks: move (3-D paths), turn/look/point, build, destroy, dig, fill,
-/// spawn, dance. Each drives the VoxelActuator facet with non-blocking commands and polls them.
+/// spawn, dance. Each drives the VoxelActuator facet with non-blocking commands and polls them,
+/// and reads blocks only through the facet's voxel_view(), so they run on any voxel body.
 
 #include <Eigen/Core>
 
@@ -19,14 +20,6 @@ namespace droidlet::agents {
 
 /// A block to place: cell → block name.
 using BlockList = std::vector<std::pair<Eigen::Vector3i, std::string>>;
-
-/// World-side abilities a voxel body lacks (the simulator provides them; a game server would too).
-struct VoxelWorldAccess {
-  /// Spawns a mob of `type` at `cell`; returns false when it cannot.
-  std::function<bool(const std::string& type, const Eigen::Vector3i& cell)> spawn_mob;
-  /// Mob types that exist ("cow", "sheep", ...).
-  std::vector<std::string> mob_types;
-};
 
 /// Walks to `target` along a 3-D path, one neighbouring cell per step, replanning when blocked.
 /// Ends on the target cell (or within `tolerance` cells when it is occupied).
@@ -97,7 +90,8 @@ class VoxelEditTask : public task::Task {
   std::vector<std::pair<std::string, std::string>> restore_, result_;
 };
 
-/// Spawns `count` mobs of a type around a cell, one per step.
+/// Spawns `count` mobs of a type around a cell through the body's spawn_mob, one at a time
+/// (the next once the body reports the last one done).
 class VoxelSpawnTask : public task::Task {
  public:
   /// Spawns `count` × `type` near `at`.
@@ -111,6 +105,7 @@ class VoxelSpawnTask : public task::Task {
   int count_;
   int spawned_ = 0;
   Eigen::Vector3i at_;
+  lowlevel::MoveHandle pending_;
 };
 
 }  // namespace droidlet::agents

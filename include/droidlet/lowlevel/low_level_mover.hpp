@@ -49,12 +49,27 @@ struct CommandState {
   bool done() const noexcept { return status != CommandStatus::kRunning; }
 };
 
+/// How to carry out one command. The defaults are what a command without options does, so a
+/// body that ignores options behaves as before.
+struct CommandOptions {
+  /// Seconds of agent time after which a still-running command fails ("timed out"); 0 = none.
+  double timeout = 0;
+  /// Fraction of the body's top speed, in (0, 1].
+  double speed = 1.0;
+};
+
 /// Mobile base (robots).
 class BaseFacet {
  public:
   virtual ~BaseFacet() = default;
   /// Drives to a world pose (position and final yaw).
   virtual MoveHandle move_absolute(const Pose2& target) = 0;
+  /// Drives to a world pose with options (slower, or giving up after a time); default: the
+  /// plain move, options ignored (bodies that can honour them override).
+  virtual MoveHandle move_absolute(const Pose2& target, const CommandOptions& options) {
+    (void)options;
+    return move_absolute(target);
+  }
   /// Drives to a free spot next to `target` (an object, a person): ending within `within` metres
   /// of it (negative: the body's own tolerance) is arrival. Bodies without such a notion drive
   /// to the target itself.
@@ -182,6 +197,12 @@ class LowLevelMover {
   Observation observe(AgentContext& ctx) { return on_observe(ctx); }
   /// Says a line of chat in the world.
   void say(const std::string& text) { on_say(text); }
+  /// The agent made this its body (Agent::set_mover, from_json): connect, power on, subscribe.
+  void activate(AgentContext& ctx) { on_activate(ctx); }
+  /// The agent let go of this body (another replaced it): stop, release what activate took.
+  void deactivate(AgentContext& ctx) { on_deactivate(ctx); }
+  /// The agent holding this body is being destroyed: the last call, for closing connections.
+  void shutdown() { on_shutdown(); }
   /// What the body can do.
   MoverCapabilities capabilities() const {
     return {base() != nullptr, camera() != nullptr, arm() != nullptr, voxel() != nullptr};
@@ -213,6 +234,12 @@ class LowLevelMover {
   virtual Observation on_observe(AgentContext& ctx);
   /// Sends a chat line; default: nothing (the agent keeps its own record).
   virtual void on_say(const std::string& text) {}
+  /// Becomes the agent's body; default: nothing.
+  virtual void on_activate(AgentContext& ctx) { (void)ctx; }
+  /// Stops being the agent's body; default: nothing (running commands are left as they are).
+  virtual void on_deactivate(AgentContext& ctx) { (void)ctx; }
+  /// The agent is going away; default: nothing. Must not throw.
+  virtual void on_shutdown() {}
 };
 
 }  // namespace droidlet::lowlevel

@@ -40,7 +40,7 @@ class AsyncModule : public PerceptionModule {
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
-  /// Builds the inner module from the built-in registry and starts the worker.
+  /// Builds the inner module from `args.registry` (substitutions applied) and starts the worker.
   AsyncModule(const ComponentArgs& args, Config config);
   /// Runs `inner` on a worker thread, submitting at most every `every` agent steps.
   AsyncModule(std::string name, std::unique_ptr<PerceptionModule> inner, int every = 1, int nice = 5);

@@ -3,6 +3,7 @@
 /// outputs. Users subclass it and write on_perceive(); the agent commits outputs to memory.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -68,6 +69,13 @@ class PerceptionModule {
   Config config_;
   std::uint64_t runs_ = 0;
 };
+
+/// A module from a function, for small ones that need no class:
+/// `make_perception("red", [](const PerceptionContext& c) { PerceptionOutput o; ...; return o; })`.
+/// It runs every `every` agent steps; a throw becomes a failed Result, as for any module.
+std::unique_ptr<PerceptionModule> make_perception(std::string name,
+                                                  std::function<PerceptionOutput(const PerceptionContext&)> fn,
+                                                  int every = 1);
 
 /// Commits perception outputs to memory on the agent thread; the one place perception writes.
 class OutputWriter {

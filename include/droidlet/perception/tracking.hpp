@@ -67,7 +67,7 @@ class TrackedModule : public PerceptionModule {
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
-  /// Builds the inner module from the built-in registry.
+  /// Builds the inner module from `args.registry` (substitutions applied).
   TrackedModule(const ComponentArgs& args, Config config);
   /// Tracks the objects of `inner`.
   TrackedModule(std::string name, std::unique_ptr<PerceptionModule> inner, SortTracker::Config tracker = {});
@@ -80,7 +80,8 @@ class TrackedModule : public PerceptionModule {
   SortTracker tracker_;
 };
 
-/// Builds {"type", "config"} from the built-in registry at JSON path `path` (for wrappers).
+/// Builds {"type", "config"} at JSON path `path` from `args.registry`, after `args.substitutions`
+/// (for wrappers); a ConfigError when the registry is not set.
 std::unique_ptr<PerceptionModule> make_inner_module(const nlohmann::json& spec, const ComponentArgs& args,
                                                     const std::string& path);
 

@@ -74,8 +74,13 @@ class Agent {
   void set_clock(std::shared_ptr<Clock> clock);
   /// Sets the memory.
   void set_memory(std::shared_ptr<memory::Memory> memory);
-  /// Sets the body.
+  /// Sets the body: the old one (if any) is deactivated, the new one activated.
   void set_mover(std::shared_ptr<lowlevel::LowLevelMover> mover);
+  /// Adds a function that steps a world this process simulates. Every step runs them first, in
+  /// the order added and before observing: the world moves on its own clock (and carries out the
+  /// commands its bodies queued), so bodies only command and observe. A throw is recorded
+  /// against `name`, like any hook's.
+  void add_world_step(std::string name, std::function<void()> step);
   /// Sets the controller.
   void set_controller(std::shared_ptr<Controller> controller);
   /// Adds a perception module; it runs when `module.due(step)`.

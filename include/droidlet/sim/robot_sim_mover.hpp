@@ -1,7 +1,8 @@
 #pragma once
 /// @file The simulated robot body (locobot / habitat-like): base, pan/tilt camera and arm facets
-/// over a shared sim::RobotWorld. Commands are non-blocking; each observe() advances every
-/// running command by one world step, so the spec's per-step speed limits hold.
+/// over a shared sim::RobotWorld, and RobotSimulation, which steps that world. Commands are
+/// non-blocking; each simulation step advances every running command by one world step, so the
+/// spec's per-step speed limits hold; observe() only senses.
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/config.hpp"
@@ -22,12 +24,33 @@
 
 namespace droidlet::sim {
 
+class RobotSimMover;
+
+/// Steps a simulated robot world on its own clock: every body in it advances its running
+/// commands by one step, then the world moves on (people walk). Whoever owns the world calls
+/// step() once per agent step (Agent::add_world_step); a real robot needs none.
+class RobotSimulation {
+ public:
+  /// A simulation of `world` (shared with whoever reports it).
+  explicit RobotSimulation(std::shared_ptr<RobotWorld> world);
+  RobotSimulation(const RobotSimulation&) = delete;
+  RobotSimulation& operator=(const RobotSimulation&) = delete;
+  /// The world.
+  const std::shared_ptr<RobotWorld>& world() const noexcept { return world_; }
+  /// One world step: RobotSimMover::advance() for every body, then RobotWorld::step().
+  void step();
+
+ private:
+  friend class RobotSimMover;
+  std::shared_ptr<RobotWorld> world_;
+  std::vector<RobotSimMover*> bodies_;  // attached by their constructors, detached by destructors
+};
+
 /// A lowlevel::LowLevelMover that drives a RobotWorld.
 class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet, public lowlevel::CameraFacet, public lowlevel::ArmFacet {
  public:
   /// Options.
   struct Config {
-    bool step_world = true;       ///< observe() also calls world.step() (false: the caller does)
     bool always_render = false;   ///< render a frame every step even in ground-truth mode
     double map_resolution = 0.05; ///< occupancy map cell size, metres
     int render_threads = 2;       ///< renderer threads
@@ -40,9 +63,11 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
     void load(ConfigReader& r);
   };
 
-  /// A body for `world` (shared with whoever owns the scenario).
+  /// A body in the world of `simulation`, which advances its commands.
+  RobotSimMover(std::shared_ptr<RobotSimulation> simulation, Config config);
+  /// A body for `world` with a simulation of its own (see simulation()).
   explicit RobotSimMover(std::shared_ptr<sim::RobotWorld> world);
-  /// A body for `world` with options.
+  /// A body for `world` with options and a simulation of its own.
   RobotSimMover(std::shared_ptr<sim::RobotWorld> world, Config config);
   ~RobotSimMover() override;
 
@@ -57,6 +82,9 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
   /// base radius and a cell of it, and then the move fails saying what is in the way; farther
   /// from free space it fails at once. A NaN yaw keeps the arrival heading.
   lowlevel::MoveHandle move_absolute(const Pose2& target) override;
+  /// As move_absolute(target), at `options.speed` of the top speed, failing "timed out" once
+  /// `options.timeout` seconds of agent time passed.
+  lowlevel::MoveHandle move_absolute(const Pose2& target, const lowlevel::CommandOptions& options) override;
   /// Drives to a free spot as close as possible to `target` within `within` metres (negative:
   /// the config's goal_tolerance) and succeeds there: "go to the table" gives the table's
   /// position, and the robot stops next to it.
@@ -93,8 +121,11 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
   /// Name of the held object, "" for nothing.
   std::string holding() const override;
 
-  /// Advances every running command by one world step (observe() calls this).
+  /// This body's part of a simulation step: advances every running command by one world step
+  /// (RobotSimulation::step() calls it before stepping the world).
   void advance();
+  /// The simulation that steps the world.
+  const std::shared_ptr<RobotSimulation>& simulation() const noexcept { return simulation_; }
   /// The shared world.
   sim::RobotWorld& world() noexcept { return *world_; }
   /// The occupancy map built from the depth images seen so far.
@@ -112,6 +143,7 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
  private:
   struct Command;
   lowlevel::MoveHandle issue(std::unique_ptr<Command> command, int slot);
+  lowlevel::MoveHandle issue_failed(const std::string& message);
   bool drive_towards(Command& c, const Eigen::Vector2d& target, double tolerance);
   void step_base_command(Command& c);
   void step_camera_command(Command& c);
@@ -120,6 +152,7 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
   void integrate_frame(const RgbdFrame& frame);
   bool replan(Command& c);
 
+  std::shared_ptr<RobotSimulation> simulation_;
   std::shared_ptr<sim::RobotWorld> world_;
   Config config_;
   sim::Renderer renderer_;
@@ -130,10 +163,11 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
   std::uint64_t next_id_ = 1;
   std::uint64_t steps_ = 0;
   std::uint64_t frame_id_ = 0;
+  double now_ = 0;  // agent time at the last observe (for command timeouts)
 };
 
-/// Registers "robot/sim_mover" (config: `world` = a robot world object, plus Config's keys).
-/// Registers "robot/sim_mover" (called by lowlevel::register_components).
+/// Registers "robot/sim_mover" (config: `world` = a robot world object, plus Config's keys); the
+/// body owns that world and hands its simulation's step to the agent assembly.
 void register_robot_sim_mover(ComponentRegistry& registry);
 
 }  // namespace droidlet::sim

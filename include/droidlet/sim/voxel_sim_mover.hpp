@@ -1,15 +1,18 @@
 #pragma once
-/// @file VoxelSimMover: the voxel agent's body in a simulated VoxelWorld. Commands are queued
-/// and carried out at the next world step (at most one move and one block change per step), so
-/// tasks poll handles exactly as with a real game connection.
+/// @file VoxelSimMover: the voxel agent's body in a simulated VoxelWorld, and VoxelSimulation,
+/// which steps that world. Commands are queued and carried out at the next world step (at most
+/// one move and one block change per step), so tasks poll handles exactly as with a real game
+/// connection; the body never steps the world itself.
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
 #include <deque>
-#include <unordered_map>
+#include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "droidlet/core/component.hpp"
 #include "droidlet/core/config.hpp"
@@ -21,28 +24,55 @@ class ComponentRegistry;
 namespace droidlet::sim {
 
 class VoxelWorld;
+class VoxelSimMover;
 
-/// A lowlevel::LowLevelMover with the lowlevel::VoxelActuator facet over a shared VoxelWorld. The world advances
-/// one step per observe() (configurable), which carries out the queued commands first. The
-/// states of the last kKeptStates finished commands stay pollable; older handles read as
-/// failed ("unknown command handle").
+/// Steps a simulated voxel world on its own clock: every body in it carries out its queued
+/// commands (one move, one block change each), then the world moves on (mobs walk). Whoever
+/// owns the world calls step() once per agent step (Agent::add_world_step); a game server or a
+/// remote body has its own clock and needs none.
+class VoxelSimulation {
+ public:
+  /// A simulation of `world` (shared with whoever reports it).
+  explicit VoxelSimulation(std::shared_ptr<VoxelWorld> world);
+  VoxelSimulation(const VoxelSimulation&) = delete;
+  VoxelSimulation& operator=(const VoxelSimulation&) = delete;
+  /// The world.
+  const std::shared_ptr<VoxelWorld>& world() const noexcept { return world_; }
+  /// One world step: the bodies' queued commands, then VoxelWorld::step().
+  void step();
+  /// Bodies living in the world.
+  std::size_t bodies() const noexcept { return bodies_.size(); }
+
+ private:
+  friend class VoxelSimMover;
+  std::shared_ptr<VoxelWorld> world_;
+  std::vector<VoxelSimMover*> bodies_;  // attached by their constructors, detached by destructors
+};
+
+/// A lowlevel::LowLevelMover with the lowlevel::VoxelActuator facet over a shared VoxelWorld.
+/// Commands wait for the simulation's next step; observe() only senses. The states of the last
+/// kKeptStates finished commands stay pollable; older handles read as failed ("unknown command
+/// handle"). Spawning is carried out at once (the game's summon command); the world has no
+/// item stacks, so pick_up / drop_item are unsupported (invalid handles).
 class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActuator {
  public:
   /// Options (registry config).
   struct Config {
     /// The world, as a scenario's `world` object (used only by the registry constructor).
     nlohmann::json world = nlohmann::json::object();
-    /// Advance the world one step in every observe(); off when the caller steps it.
-    bool step_world = true;
-    /// Reads `world`, `step_world`.
+    /// Reads `world`.
     void load(ConfigReader& r);
   };
 
-  /// A body in `world` (shared with whoever runs and reports it).
+  /// Mob types spawn_mob() knows.
+  static const std::vector<std::string>& known_mob_types();
+
+  /// A body in the world of `simulation`, which carries out its commands.
+  explicit VoxelSimMover(std::shared_ptr<VoxelSimulation> simulation);
+  /// A body in `world` with a simulation of its own (see simulation()).
   explicit VoxelSimMover(std::shared_ptr<sim::VoxelWorld> world);
-  /// A body in `world` with options.
-  VoxelSimMover(std::shared_ptr<sim::VoxelWorld> world, Config config);
-  /// Registry constructor: builds its own world from `config.world`.
+  /// Registry constructor: builds its own world from `config.world` and hands its simulation's
+  /// step to the agent assembly (ComponentArgs::add_world_step).
   VoxelSimMover(const ComponentArgs& args, Config config);
   ~VoxelSimMover() override;
 
@@ -50,9 +80,8 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   static constexpr std::size_t kKeptStates = 65536;
   /// The world this body lives in.
   const std::shared_ptr<sim::VoxelWorld>& world() const noexcept { return world_; }
-  /// Carries out queued commands (one move, one block change), then steps the world. observe()
-  /// calls this when `step_world` is on.
-  void advance();
+  /// The simulation that steps the world and carries out this body's commands.
+  const std::shared_ptr<VoxelSimulation>& simulation() const noexcept { return simulation_; }
   /// Commands not yet carried out.
   std::size_t queued() const noexcept { return moves_.size() + edits_.size() + looks_.size(); }
 
@@ -66,6 +95,11 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   lowlevel::MoveHandle look_at(const Eigen::Vector3d& target) override;
   lowlevel::MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) override;
   lowlevel::MoveHandle hold(const std::string& item) override;
+  /// The shared world itself (no copy).
+  std::shared_ptr<const VoxelView> voxel_view() const override;
+  /// Spawns at once; fails outside the world or for an unknown type.
+  lowlevel::MoveHandle spawn_mob(const std::string& type, const Eigen::Vector3i& cell) override;
+  std::vector<std::string> mob_types() const override { return known_mob_types(); }
   Eigen::Vector3i cell() const override;
   double yaw() const override;
   double pitch() const override;
@@ -86,13 +120,15 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
     std::string block;
     double yaw = 0, pitch = 0;
   };
+  friend class VoxelSimulation;
+  void carry_out();  // the simulation's part for this body: one move, one edit, every look
   lowlevel::MoveHandle issue(Command c, std::deque<Command>& queue);
   lowlevel::MoveHandle failed(const std::string& message);
   void finish(const Command& c, lowlevel::CommandStatus status, std::string message = "");
   void execute(const Command& c);
 
+  std::shared_ptr<VoxelSimulation> simulation_;
   std::shared_ptr<sim::VoxelWorld> world_;
-  Config config_;
   std::uint64_t next_id_ = 1;
   std::deque<Command> moves_, edits_, looks_;
   std::unordered_map<std::uint64_t, lowlevel::CommandState> states_;
@@ -101,9 +137,6 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   std::uint64_t frame_ = 0;
 };
 
-/// A voxel body over `world`, for code that owns the world (the scenario runner).
-std::unique_ptr<VoxelSimMover> make_voxel_sim_mover(std::shared_ptr<sim::VoxelWorld> world,
-                                                    bool step_world = true);
 
 /// Registers "voxel/sim_mover" (called by register_components).
 void register_voxel_sim_mover(ComponentRegistry& registry);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <map>
+#include <memory>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -24,7 +25,9 @@ struct RecordedCommand {
 
 /// A body with base, camera, arm and voxel facets. Each command takes `command_seconds` of
 /// agent time (0 = done at the next observe) and then takes effect; stop() cancels the running
-/// ones. Pose changes are applied when a command completes.
+/// ones. Pose changes are applied when a command completes. Its voxel facet sees only the
+/// blocks its own commands placed (voxel_view()), spawns any of `mob_types`, and picks up the
+/// item stacks a test lays down with set_item_stack().
 class FakeMover : public lowlevel::LowLevelMover,
                   public lowlevel::BaseFacet,
                   public lowlevel::CameraFacet,
@@ -35,7 +38,8 @@ class FakeMover : public lowlevel::LowLevelMover,
   struct Config {
     double command_seconds = 0.0;  ///< how long every command takes
     std::vector<std::string> fail_commands;  ///< command names that always fail
-    /// Reads `command_seconds`, `fail_commands`.
+    std::vector<std::string> mob_types = {"cow", "pig", "sheep"};  ///< what spawn_mob accepts
+    /// Reads `command_seconds`, `fail_commands`, `mob_types`.
     void load(ConfigReader& r);
   };
 
@@ -59,7 +63,13 @@ class FakeMover : public lowlevel::LowLevelMover,
   /// Places the voxel body directly.
   void set_cell(const Eigen::Vector3i& cell) noexcept { cell_ = cell; }
   /// Blocks placed (cell → block) by completed place_block commands, minus removed ones.
-  const std::map<std::tuple<int, int, int>, std::string>& blocks() const noexcept { return blocks_; }
+  const std::map<std::tuple<int, int, int>, std::string>& blocks() const noexcept;
+  /// Lays an item stack on the ground at `cell` for pick_up().
+  void set_item_stack(const Eigen::Vector3i& cell, const std::string& item, int count);
+  /// Mobs spawned by completed spawn_mob commands: (type, cell).
+  const std::vector<std::pair<std::string, Eigen::Vector3i>>& spawned() const noexcept { return spawned_; }
+  /// Extent of the fake voxel view (inclusive corners); it has no ground.
+  static constexpr int kViewRadius = 64;
 
   lowlevel::BaseFacet* base() override { return this; }
   lowlevel::CameraFacet* camera() override { return this; }
@@ -67,6 +77,7 @@ class FakeMover : public lowlevel::LowLevelMover,
   lowlevel::VoxelActuator* voxel() override { return this; }
 
   // BaseFacet
+  using lowlevel::BaseFacet::move_absolute;
   lowlevel::MoveHandle move_absolute(const Pose2& target) override;
   lowlevel::MoveHandle move_relative(double forward, double left, double dyaw) override;
   lowlevel::MoveHandle turn(double dyaw) override;
@@ -89,6 +100,12 @@ class FakeMover : public lowlevel::LowLevelMover,
   lowlevel::MoveHandle set_look(double yaw, double pitch) override;
   lowlevel::MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) override;
   lowlevel::MoveHandle hold(const std::string& item) override;
+  std::shared_ptr<const VoxelView> voxel_view() const override;
+  lowlevel::MoveHandle spawn_mob(const std::string& type, const Eigen::Vector3i& cell) override;
+  std::vector<std::string> mob_types() const override { return config_.mob_types; }
+  lowlevel::MoveHandle pick_up(const Eigen::Vector3i& cell) override;
+  lowlevel::MoveHandle drop_item(const std::string& item, int count, const Eigen::Vector3i& cell) override;
+  std::map<std::string, int> inventory() const override { return inventory_; }
   Eigen::Vector3i cell() const override { return cell_; }
   double yaw() const override { return pose_.yaw; }
   double pitch() const override { return pitch_; }
@@ -106,8 +123,9 @@ class FakeMover : public lowlevel::LowLevelMover,
     double start = 0;
     lowlevel::CommandState state;
   };
+  class View;
   lowlevel::MoveHandle issue(const std::string& name, nlohmann::json args);
-  void apply(const Pending& p);
+  std::string apply(const Pending& p);  // "" or why the command failed
 
   Config config_;
   double now_ = 0;
@@ -119,7 +137,10 @@ class FakeMover : public lowlevel::LowLevelMover,
   Eigen::Vector3i cell_ = Eigen::Vector3i::Zero();
   double pan_ = 0, tilt_ = 0, pitch_ = 0;
   std::string holding_;
-  std::map<std::tuple<int, int, int>, std::string> blocks_;
+  std::shared_ptr<View> view_;
+  std::map<std::tuple<int, int, int>, std::pair<std::string, int>> items_;
+  std::map<std::string, int> inventory_;
+  std::vector<std::pair<std::string, Eigen::Vector3i>> spawned_;
 };
 
 }  // namespace droidlet::testing

@@ -1,0 +1,55 @@
+// The "locobot" and "habitat" scenario backends: a robot world from the scenario, the robot
+// agent in it, and the world's and memory's report.
+#include "agents/assembly.hpp"
+#include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/scenario/scenario.hpp"
+#include "droidlet/sim/robot_world.hpp"
+
+namespace droidlet::agents {
+
+using nlohmann::json;
+
+namespace {
+class RobotBackend : public scenario::Backend {
+ public:
+  RobotBackend(const scenario::Scenario& s, bool habitat) {
+    world_ = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(s.world, "world", s.dir, habitat));
+    RobotAgentConfig c;
+    c.name = habitat ? "habitat" : "locobot";
+    c.seed = s.seed;
+    c.dt = s.dt;
+    agent_ = std::make_unique<RobotAgent>(world_, c);
+  }
+  Agent& agent() override { return agent_->agent(); }
+  std::vector<std::string> speakers() const override {
+    std::vector<std::string> out;
+    for (const auto& h : world_->humans()) out.push_back(h.name);
+    return out;
+  }
+  void apply(const scenario::Event& e, const std::string& speaker) override {
+    if (e.move_to) world_->move_human(speaker, *e.move_to);
+    if (e.look_at) world_->set_human_look(speaker, *e.look_at);
+  }
+  void step_world() override {}
+  json world_report() const override { return world_->report_json(); }
+  json memory_report() const override { return agent_->memory_report(); }
+  json report_logical_form(const json& lf, const Chat& chat) const override {
+    return interpreter::text_leaves(lf, chat, false);
+  }
+  void validate_logical_form(const json& lf, const std::string& path) const override {
+    check_scenario_logical_form(lf, path);
+  }
+
+ private:
+  std::shared_ptr<sim::RobotWorld> world_;
+  std::unique_ptr<RobotAgent> agent_;
+};
+}  // namespace
+
+void register_robot_backends(scenario::BackendRegistry& registry) {
+  registry.add("locobot", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, false); });
+  registry.add("habitat", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, true); });
+}
+
+}  // namespace droidlet::agents
