@@ -134,6 +134,26 @@ std::vector<std::string> check_memory_contract(Memory& m) {
   tq.triples.push_back({"has_tag", std::string("FINISHED"), nullptr, std::nullopt, nullptr});
   expect(m.execute(tq, ctx).ids == std::vector<NodeId>{tn}, "memory_type TASKS finds the task");
 
+  // Players, attention, abstractions: one node each, found again by key.
+  PlayerNode bob;
+  bob.name = "bob";
+  bob.eid = 77;
+  bob.position = {0, 0, 1};
+  NodeId b = m.add(bob);
+  expect(m.player_by_name("bob") == b && m.player_by_eid(77) == b, "player_by_name / player_by_eid find the player");
+  NodeId look = m.set_attention(b, {1, 2, 3});
+  expect(m.set_attention(b, {3, 2, 1}) == look && m.attention_of(b) == look, "one attention node per attender");
+  expect(m.named_abstraction("idea") == m.named_abstraction("idea"), "named_abstraction is get-or-create");
+  m.set_time(30);
+  bob.id = b;
+  bob.name = "robert";
+  m.update(bob);
+  auto bob_back = m.get<PlayerNode>(b);
+  expect(bob_back && bob_back->create_time == 20 && bob_back->updated_time == 30, "update keeps create_time, stamps updated_time");
+  expect(m.has_name(b, "robert") && !m.has_triple(b, "has_name", "bob"), "update re-writes has_name");
+  std::size_t live = m.node_count();
+  expect(m.nodes_of_kind(NodeKind::kPlayer) == std::vector<NodeId>{b}, "nodes_of_kind lists live nodes of the kind");
+
   // Deleting removes triples and archives.
   expect(m.remove_node(c), "remove_node returns true");
   expect(!m.exists(c) && !m.exists(a), "removed node and its archives are gone");
@@ -141,6 +161,7 @@ std::vector<std::string> check_memory_contract(Memory& m) {
   expect(!m.has_tag(c, hostile), "a removed node's tags are gone");
   expect(saw(MemoryEventKind::kDelete), "subscriber sees deletes");
   expect(!m.remove_node(c), "removing twice returns false");
+  expect(m.node_count() == live - 1, "node_count drops by one (archives are not counted)");
 
   expect(m.unsubscribe(handle), "unsubscribe returns true");
   std::size_t before = seen.size();

@@ -4,6 +4,7 @@
 #include <random>
 #include <set>
 
+#include "droidlet/memory/in_memory_memory.hpp"
 #include "droidlet/memory/query.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 
@@ -16,9 +17,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // A small world: the agent at the origin facing +z, alice at (10,0,0) facing +x looking at the
-// blue cube, a red cube, a blue cube and a tall sphere.
+// blue cube, a red cube, a blue cube and a tall sphere. Every test runs on both backends: the
+// SQL engine of SqliteMemory and the generic engine InMemoryMemory gets from the drivers.
+template <class M>
 struct World {
-  SqliteMemory m;
+  M m;
   NodeId self = 0, alice = 0, red = 0, blue = 0, sphere = 0;
   QueryContext ctx;
   World() {
@@ -58,8 +61,8 @@ json triples(std::initializer_list<json> ts) { return {{"triples", json(ts)}}; }
 
 }  // namespace
 
-TEST_CASE("triples: tags, has_* convention, intersection as a set") {
-  World w;
+TEMPLATE_TEST_CASE("triples: tags, has_* convention, intersection as a set", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   CHECK(w.set(triples({tag("cube")})) == std::set<NodeId>{w.red, w.blue});
   CHECK(w.ids(triples({{{"pred_text", "has_colour"}, {"obj_text", "red"}}})) == std::vector<NodeId>{w.red});
   CHECK(w.ids(triples({{{"pred_text", "has_name"}, {"obj_text", "sphere"}}})) == std::vector<NodeId>{w.sphere});
@@ -70,8 +73,8 @@ TEST_CASE("triples: tags, has_* convention, intersection as a set") {
   CHECK(w.ids(triples({tag("sphere")})).empty());
 }
 
-TEST_CASE("SELF and SPEAKER") {
-  World w;
+TEMPLATE_TEST_CASE("SELF and SPEAKER", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto all = w.ids(json::object());
   CHECK(std::find(all.begin(), all.end(), w.self) == all.end());
   CHECK(std::find(all.begin(), all.end(), w.alice) != all.end());
@@ -89,8 +92,8 @@ TEST_CASE("SELF and SPEAKER") {
   CHECK(std::find(everything.begin(), everything.end(), w.self) != everything.end());
 }
 
-TEST_CASE("nested obj / subj filters and text subjects") {
-  World w;
+TEMPLATE_TEST_CASE("nested obj / subj filters and text subjects", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   w.m.add_triple({0, TripleTerm::of(w.red), "near", TripleTerm::of(w.sphere), 1});
   w.m.add_triple({0, TripleTerm::of(std::string("alice")), "owns", TripleTerm::of(w.blue), 1});
   json nested = triples({{{"pred_text", "near"}, {"obj", {{"filters", triples({{{"pred_text", "has_name"}, {"obj_text", "sphere"}}})}}}}});
@@ -100,8 +103,8 @@ TEST_CASE("nested obj / subj filters and text subjects") {
   CHECK(w.ids(by_subj) == std::vector<NodeId>{w.sphere});
 }
 
-TEST_CASE("output MEMORY, COUNT and attributes") {
-  World w;
+TEMPLATE_TEST_CASE("output MEMORY, COUNT and attributes", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto r = w.run({{"output", "COUNT"}, {"triples", {tag("cube")}}});
   CHECK(r.count == 2);
   r = w.run({{"output", {{"attribute", "X"}}}, {"triples", {tag("blue")}}});
@@ -120,8 +123,8 @@ TEST_CASE("output MEMORY, COUNT and attributes") {
   CHECK(w.run({{"output", "COUNT"}, {"triples", {tag("nothing")}}}).count == 0);
 }
 
-TEST_CASE("memory_type CHAT, PROGRAM, TASKS, ALL") {
-  World w;
+TEMPLATE_TEST_CASE("memory_type CHAT, PROGRAM, TASKS, ALL", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   w.m.add_chat("alice", "build a house", 1);
   NodeId mine = w.m.add_chat(kAgentSpeaker, "ok", 2);
   ProgramNode p;
@@ -160,8 +163,8 @@ TEST_CASE("memory_type CHAT, PROGRAM, TASKS, ALL") {
   CHECK(r.values[0].is_number());
 }
 
-TEST_CASE("selector: random with same, argval with ordinal") {
-  World w;
+TEMPLATE_TEST_CASE("selector: random with same, argval with ordinal", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   json cubes = {tag("cube")};
   auto one = w.ids({{"triples", cubes}, {"selector", {{"return_quantity", {{"random", "1"}}}, {"same", "DISALLOWED"}}}});
   REQUIRE(one.size() == 1);
@@ -187,8 +190,8 @@ TEST_CASE("selector: random with same, argval with ordinal") {
   CHECK(w.ids({{"triples", cubes}, {"selector", {{"return_quantity", "ALL"}}}}).size() == 2);
 }
 
-TEST_CASE("selector location: AGENT, SPEAKER, SPEAKER_LOOK, coordinates, filters, directions") {
-  World w;
+TEMPLATE_TEST_CASE("selector location: AGENT, SPEAKER, SPEAKER_LOOK, coordinates, filters, directions", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto nearest = [&](const json& ro) {
     return w.ids({{"triples", {tag("cube")}}, {"selector", {{"location", {{"reference_object", ro}}}}}});
   };
@@ -226,8 +229,8 @@ TEST_CASE("selector location: AGENT, SPEAKER, SPEAKER_LOOK, coordinates, filters
   CHECK(all_right == std::vector<NodeId>{right});
 }
 
-TEST_CASE("spatial nearest-with-tag agrees with brute force") {
-  SqliteMemory m;
+TEMPLATE_TEST_CASE("spatial nearest-with-tag agrees with brute force", "", SqliteMemory, InMemoryMemory) {
+  TestType m;
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-100, 100);
   std::vector<std::pair<NodeId, Eigen::Vector3d>> pts;
@@ -260,8 +263,8 @@ TEST_CASE("spatial nearest-with-tag agrees with brute force") {
   }
 }
 
-TEST_CASE("comparators: every comparison type, tolerance, modulus, units, nested values") {
-  World w;
+TEMPLATE_TEST_CASE("comparators: every comparison type, tolerance, modulus, units, nested values", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto cmp = [&](json left, json type, json right, json extra = json::object()) {
     json c = {{"input_left", {{"value_extractor", left}}}, {"input_right", {{"value_extractor", right}}}, {"comparison_type", type}};
     c.update(extra);
@@ -298,8 +301,8 @@ TEST_CASE("comparators: every comparison type, tolerance, modulus, units, nested
   CHECK(w.set(both) == std::set<NodeId>{w.blue});
 }
 
-TEST_CASE("attributes: linear_extent in frames, num_blocks, times, colour") {
-  World w;
+TEMPLATE_TEST_CASE("attributes: linear_extent in frames, num_blocks, times, colour", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto argmax = [&](json quantity, const char* pol = "MAX", json filters = json::array()) {
     if (filters.empty()) filters = json::array({tag("cube")});
     return w.ids({{"triples", filters},
@@ -354,8 +357,8 @@ TEST_CASE("attributes: linear_extent in frames, num_blocks, times, colour") {
   CHECK(r.values[0] == "crimson");
 }
 
-TEST_CASE("bad queries name the part that is wrong") {
-  World w;
+TEMPLATE_TEST_CASE("bad queries name the part that is wrong", "", SqliteMemory, InMemoryMemory) {
+  World<TestType> w;
   auto err = [&](const json& f) {
     try {
       w.run(f);

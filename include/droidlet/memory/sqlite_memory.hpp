@@ -13,7 +13,8 @@
 namespace droidlet::memory {
 
 /// Memory over SQLite with prepared statements, triples indexed on subject, predicate and
-/// object, and an R*Tree on positions.
+/// object, and an R*Tree on positions. Implements the storage hooks plus the acceleration
+/// hooks its indexes make faster (queries, nearest, moves, recent chats).
 class SqliteMemory : public Memory {
  public:
   /// Component configuration.
@@ -34,53 +35,6 @@ class SqliteMemory : public Memory {
   SqliteMemory(const ComponentArgs& args, Config config);
   ~SqliteMemory() override;
 
-  void set_time(double now) override;
-  double time() const override;
-  NodeId add_node(const Node& node) override;
-  void update_node(const Node& node) override;
-  std::optional<Node> get_node(NodeId id) const override;
-  std::optional<NodeKind> kind_of(NodeId id) const override;
-  bool remove_node(NodeId id) override;
-  void set_position(NodeId id, const Eigen::Vector3d& position) override;
-  void set_positions(const std::vector<std::pair<NodeId, Eigen::Vector3d>>& moves) override;
-  void attend(NodeId id) override;
-  std::vector<NodeId> nodes_of_kind(NodeKind kind) const override;
-  std::size_t node_count() const override;
-  NodeId self_id() const override;
-  void transaction(const std::function<void()>& fn) override;
-  NodeId archive(NodeId id) override;
-  std::vector<NodeId> archives_of(NodeId id) const override;
-  std::vector<std::string> archived_tags(NodeId archive) const override;
-  std::int64_t add_triple(const Triple& triple) override;
-  std::vector<Triple> get_triples(const TripleFilter& filter) const override;
-  std::size_t remove_triples(const TripleFilter& filter) override;
-  void tag(NodeId node, const std::string& tag) override;
-  bool untag(NodeId node, const std::string& tag) override;
-  bool has_triple(NodeId node, const std::string& predicate, const std::string& text) const override;
-  std::vector<std::string> tags_of(NodeId node) const override;
-  std::vector<NodeId> nodes_with_tag(const std::string& tag) const override;
-  NodeId named_abstraction(const std::string& name) override;
-  NodeId add_chat(const std::string& speaker, const std::string& text, double time) override;
-  std::vector<ChatNode> recent_chats(std::size_t n) const override;
-  std::optional<ChatNode> most_recent_incoming_chat(double after = -1e300) const override;
-  NodeId upsert_task(const TaskNode& task) override;
-  NodeId task_node(std::int64_t task_id) const override;
-  NodeId player_by_name(const std::string& name) const override;
-  NodeId player_by_eid(std::int64_t eid) const override;
-  NodeId set_attention(NodeId attender, const Eigen::Vector3d& target, const std::string& how = "look") override;
-  NodeId attention_of(NodeId attender) const override;
-  std::vector<NodeId> nearest(const Eigen::Vector3d& p, std::size_t k,
-                              const std::vector<NodeKind>& kinds = {}) const override;
-  std::vector<NodeId> within_radius(const Eigen::Vector3d& p, double radius,
-                                    const std::vector<NodeKind>& kinds = {}) const override;
-  std::vector<NodeId> within_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                                 const std::vector<NodeKind>& kinds = {}) const override;
-  QueryResult execute(const Query& query, const QueryContext& ctx) const override;
-  int subscribe(MemorySubscriber subscriber) override;
-  bool unsubscribe(int handle) override;
-  void set_forget_policy(const ForgetPolicy& policy) override;
-  std::size_t apply_forget_policy() override;
-
   /// The database path this memory was opened with.
   const std::string& path() const noexcept;
 
@@ -88,7 +42,37 @@ class SqliteMemory : public Memory {
   struct Impl;
 
  protected:
-  void on_housekeeping(AgentContext& ctx) override;
+  NodeId on_insert(const Node& node) override;
+  void on_replace(const Node& node) override;
+  std::optional<Node> on_get(NodeId id) const override;
+  std::optional<NodeInfo> on_info(NodeId id) const override;
+  void on_erase(NodeId id) override;
+  std::vector<NodeId> on_find(const NodeFilter& filter) const override;
+  std::size_t on_count() const override;
+  std::int64_t on_add_triple(const Triple& triple) override;
+  std::vector<Triple> on_triples(const TripleFilter& filter) const override;
+  std::size_t on_remove_triples(const TripleFilter& filter) override;
+  void on_store_archived_tags(NodeId archive, const std::vector<std::string>& tags) override;
+  std::vector<std::string> on_archived_tags(NodeId archive) const override;
+  std::vector<std::pair<NodeId, Eigen::Vector3d>> on_in_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) const override;
+  /// Compiles FILTERS to parameterised SQL; nearest-with-tag runs on the R*Tree.
+  QueryResult on_execute(const Query& query, const QueryContext& ctx) const override;
+  /// Expanding R*Tree boxes, exact after at most one extra box.
+  std::vector<NodeId> on_nearest(const Eigen::Vector3d& p, std::size_t k, const std::vector<NodeKind>& kinds) const override;
+  /// One UPDATE of the position columns and the R*Tree row.
+  void on_move(NodeId id, const Eigen::Vector3d& p) override;
+  /// One UPDATE of attended_time.
+  void on_attend(NodeId id) override;
+  /// The chat-time index, newest first.
+  std::vector<Node> on_recent_chats(std::size_t n, double after, const std::string& skip_speaker) const override;
+  /// One SELECT over the time columns.
+  std::vector<NodeId> on_stale(double cutoff) const override;
+  /// BEGIN.
+  void on_begin() override;
+  /// COMMIT.
+  void on_commit() override;
+  /// ROLLBACK, then the in-process index is reloaded from the tables.
+  void on_rollback() override;
 
  private:
   std::unique_ptr<Impl> impl_;
