@@ -196,11 +196,13 @@ NodeId Memory::add_node(const Node& node) {
   n.id = 0;
   n.archive_of = 0;  // a new node is never an archive
   n.create_time = n.updated_time = n.attended_time = now_;
-  Batch b(*this);
+  auto implied = implied_triples(n);
+  // A node with nothing implied is one write (chats, unnamed objects): no transaction needed.
+  std::optional<Batch> b;
+  if (!implied.empty() || n.position) b.emplace(*this);
   NodeId id = on_insert(n);
-  for (const auto& [pred, obj] : implied_triples(n))
-    on_add_triple({0, TripleTerm::of(id), pred, TripleTerm::of(obj), 1.0});
-  b.commit();
+  for (const auto& [pred, obj] : implied) on_add_triple({0, TripleTerm::of(id), pred, TripleTerm::of(obj), 1.0});
+  if (b) b->commit();
   if (has_subscribers()) notify({MemoryEventKind::kInsert, id, n.kind, now_, std::nullopt, 0});
   return id;
 }

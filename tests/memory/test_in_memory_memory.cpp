@@ -90,39 +90,39 @@ TEST_CASE("the generic engine agrees with SqliteMemory's SQL engine") {
     m->upsert_task(t);
     m->add_chat("alice", "hello", 1);
   }
-  auto tag = [](const std::string& t) { return json{{"pred_text", "has_tag"}, {"obj_text", t}}; };
-  auto coords = [](double x, double y, double z) {
-    return json{{"reference_object", {{"special_reference", {{"coordinates_span", fmt::format("{} {} {}", x, y, z)}}}}}};
-  };
-  std::vector<json> queries = {
-      {{"triples", {tag("red")}}},
-      {{"triples", {tag("red"), tag("cube")}}},
-      {{"triples", {{{"pred_text", "has_colour"}, {"obj_text", "blue"}}}}},
-      {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "thing3"}}}}},
-      {{"triples", {tag("SELF")}}},
-      {{"memory_type", "TASKS"}, {"triples", {tag("CURRENTLY_RUNNING")}}},
-      {{"memory_type", "ALL"}, {"triples", {tag("ball")}}},
-      {{"output", "COUNT"}, {"triples", {tag("tall")}}},
-      {{"output", {{"attribute", "HEIGHT"}}}, {"triples", {tag("ball")}}},
-      {{"triples", {tag("cube")}}, {"selector", {{"location", coords(1, 2, 3)}}}},
-      {{"triples", {tag("cube")}}, {"selector", {{"location", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}}}},
-      {{"triples", {tag("cube")}}, {"selector", {{"location", {{"reference_object", {{"special_reference", "SPEAKER_LOOK"}}}}}}}}},
-      {{"triples", {tag("cube")}},
-       {"selector", {{"return_quantity", {{"argval", {{"polarity", "MAX"}, {"quantity", {{"attribute", "HEIGHT"}}}, {"ordinal", "THIRD"}}}}}}}}},
-      {{"triples", {tag("blue")}}, {"selector", {{"return_quantity", {{"random", "3"}}}, {"same", "ALLOWED"}}}}},
-      {{"triples", {tag("red")}},
-       {"comparator",
-        {{"input_left", {{"value_extractor", {{"attribute", "X"}}}}}, {"comparison_type", "GREATER_THAN"},
-         {"input_right", {{"value_extractor", "0"}}}}}},
-      {{"triples", {{{"pred_text", "has_tag"}, {"obj", {{"triples", {tag("nothing")}}}}}}}},
+  const char* queries[] = {
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "red"}]})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "red"}, {"pred_text": "has_tag", "obj_text": "cube"}]})",
+      R"({"triples": [{"pred_text": "has_colour", "obj_text": "blue"}]})",
+      R"({"triples": [{"pred_text": "has_name", "obj_text": "thing3"}]})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "SELF"}]})",
+      R"({"memory_type": "TASKS", "triples": [{"pred_text": "has_tag", "obj_text": "CURRENTLY_RUNNING"}]})",
+      R"({"memory_type": "ALL", "triples": [{"pred_text": "has_tag", "obj_text": "ball"}]})",
+      R"({"output": "COUNT", "triples": [{"pred_text": "has_tag", "obj_text": "tall"}]})",
+      R"({"output": {"attribute": "HEIGHT"}, "triples": [{"pred_text": "has_tag", "obj_text": "ball"}]})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "cube"}],
+          "selector": {"location": {"reference_object": {"special_reference": {"coordinates_span": "1 2 3"}}}}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "cube"}],
+          "selector": {"location": {"reference_object": {"special_reference": "SPEAKER"}}}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "cube"}],
+          "selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}, "relative_direction": "LEFT"}}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "cube"}],
+          "selector": {"return_quantity": {"argval": {"polarity": "MAX", "quantity": "HEIGHT", "ordinal": "THIRD"}}}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "blue"}],
+          "selector": {"return_quantity": {"random": "3"}, "same": "ALLOWED"}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj_text": "red"}],
+          "comparator": {"input_left": {"value_extractor": {"attribute": "X"}}, "comparison_type": "GREATER_THAN",
+                         "input_right": {"value_extractor": "0"}}})",
+      R"({"triples": [{"pred_text": "has_tag", "obj": {"triples": [{"pred_text": "has_tag", "obj_text": "nothing"}]}}]})",
+      R"({"memory_type": "CHAT", "author": "alice"})",
   };
   QueryContext ctx;
   ctx.speaker = "alice";
   ctx.now = 300;
   ctx.seed = 9;
-  for (const auto& q : queries) {
-    INFO(q.dump());
-    Query parsed = parse_filters(q);
+  for (const char* text : queries) {
+    INFO(text);
+    Query parsed = parse_filters(json::parse(text));
     auto a = sql.execute(parsed, ctx), b = mem.execute(parsed, ctx);
     CHECK(a.ids == b.ids);
     CHECK(a.count == b.count);
