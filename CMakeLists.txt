@@ -47,33 +47,28 @@ include(DroidletWarnings)
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/droidlet/core/version.hpp @ONLY)
 
 # ---------------------------------------------------------------------------------------------
-# The library: every module's sources under src/<module>/ (src/cli is the command-line program,
-# src/testing the installed test kit).
+# The core library, droidlet::droidlet: every module whose code needs only Eigen, SQLite,
+# nlohmann-json and fmt. Components (below) hold what needs a heavy library; docs/architecture.md
+# ("Libraries and components") says which file goes where and why.
+include(DroidletComponents)
 file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing)/")
-# The dashboard's web page (src/dashboard/web/) is compiled into the library as one generated file.
-file(GLOB_RECURSE DROIDLET_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dashboard/web/*)
-set(DROIDLET_WEB_CPP ${PROJECT_BINARY_DIR}/generated/dashboard_web_assets.cpp)
-add_custom_command(OUTPUT ${DROIDLET_WEB_CPP}
-  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${PROJECT_SOURCE_DIR}/src/dashboard/web -DOUT=${DROIDLET_WEB_CPP}
-          -P ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
-  DEPENDS ${DROIDLET_WEB_ASSETS} ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
-  COMMENT "Embedding the dashboard's web assets")
-add_library(droidlet ${DROIDLET_LIB_SOURCES} ${DROIDLET_WEB_CPP})
+# src/cli is the command-line program; the rest are components.
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing|sim|agents|scenario|dashboard)/")
+# Perception's interface (PerceptionModule, the output types) is driven by the Agent, so it is in
+# the core; the modules themselves (OpenCV) are droidlet::perception.
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/perception/(.*/)?[^/]+\\.cpp$")
+list(APPEND DROIDLET_LIB_SOURCES ${PROJECT_SOURCE_DIR}/src/perception/perception_module.cpp)
+# Geometry's mesh loading (Assimp) and collision world (FCL) serve the simulated scenes: they are
+# compiled into droidlet::sim (the folder and namespace stay geometry).
+set(DROIDLET_GEOMETRY_HEAVY src/geometry/collision_world.cpp src/geometry/mesh.cpp)
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/geometry/(collision_world|mesh)\\.cpp$")
+add_library(droidlet ${DROIDLET_LIB_SOURCES})
 add_library(droidlet::droidlet ALIAS droidlet)
-target_include_directories(droidlet
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-         $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_features(droidlet PUBLIC cxx_std_20)
+droidlet_library_defaults(droidlet)
 target_link_libraries(droidlet
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS} ${CMAKE_DL_LIBS})
+  PRIVATE SQLite::SQLite3 Threads::Threads ${CMAKE_DL_LIBS})
 droidlet_source_dir_define(${DROIDLET_LIB_SOURCES})
-set_target_properties(droidlet PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-droidlet_set_warnings(droidlet)
-droidlet_precompile(droidlet)
 
 # The learned parser's committed model is embedded in the library (src/nlu/learned_model.cpp), so
 # a fresh clone and an install tree need no file next to them; `droidlet nlu train` rewrites it.
@@ -87,22 +82,59 @@ if(EXISTS ${DROIDLET_NLU_MODEL})
     OBJECT_DEPENDS ${DROIDLET_NLU_MODEL})
 endif()
 
-# The installed test kit: fakes and contract checks for users' own tests.
-file(GLOB_RECURSE DROIDLET_TESTING_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/testing/*.cpp)
-add_library(droidlet_testing ${DROIDLET_TESTING_SOURCES})
-add_library(droidlet::testing ALIAS droidlet_testing)
-set_target_properties(droidlet_testing PROPERTIES EXPORT_NAME testing VERSION ${PROJECT_VERSION})
-target_link_libraries(droidlet_testing PUBLIC droidlet PRIVATE SQLite::SQLite3)
-target_include_directories(droidlet_testing PRIVATE ${PROJECT_SOURCE_DIR}/src)
-droidlet_set_warnings(droidlet_testing)
-droidlet_precompile(droidlet_testing)
+# ---------------------------------------------------------------------------------------------
+# Components, in dependency order (cmake/DroidletComponents.cmake explains the keywords).
+droidlet_add_component(testing
+  SUMMARY "fakes and contract checks for users' tests"
+  SOURCES src/testing/*.cpp
+  LIBS SQLite::SQLite3)
+droidlet_add_component(sim
+  SUMMARY "headless worlds and their bodies; geometry's meshes and collision world"
+  SOURCES src/sim/*.cpp ${DROIDLET_GEOMETRY_HEAVY}
+  # FCL brings libccd itself (its target links ccd); droidlet calls no libccd function.
+  PACKAGES "fcl" "assimp"
+  LIBS fcl assimp::assimp
+  PKGCONFIG fcl assimp)
+droidlet_add_component(perception
+  SUMMARY "perception modules: detectors, faces, pose, tracking, laser, grasp, voxel heuristics, model zoo"
+  SOURCES src/perception/*.cpp
+  EXCLUDE "/src/perception/perception_module\\.cpp$"  # the interface, in the core
+  PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs dnn video objdetect face"
+  LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_video opencv_objdetect opencv_face
+  PKGCONFIG opencv4)
+droidlet_add_component(agents
+  SUMMARY "the voxel and robot example agents, scenario files and their runner"
+  SOURCES src/agents/*.cpp src/scenario/*.cpp
+  COMPONENTS sim perception)
+# The dashboard's web page (src/dashboard/web/) is compiled into the library as one generated file.
+file(GLOB_RECURSE DROIDLET_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dashboard/web/*)
+set(DROIDLET_WEB_CPP ${PROJECT_BINARY_DIR}/generated/dashboard_web_assets.cpp)
+add_custom_command(OUTPUT ${DROIDLET_WEB_CPP}
+  COMMAND ${CMAKE_COMMAND} -DWEB_DIR=${PROJECT_SOURCE_DIR}/src/dashboard/web -DOUT=${DROIDLET_WEB_CPP}
+          -P ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
+  DEPENDS ${DROIDLET_WEB_ASSETS} ${PROJECT_SOURCE_DIR}/src/dashboard/embed_web.cmake
+  COMMENT "Embedding the dashboard's web assets")
+droidlet_add_component(dashboard
+  SUMMARY "the web dashboard: HTTP + WebSocket server, panes, annotation tools"
+  SOURCES src/dashboard/*.cpp
+  EXTRA_SOURCES ${DROIDLET_WEB_CPP}
+  COMPONENTS agents
+  # Boost.Beast and Asio are header-only and stay in the .cpp files: users never need Boost.
+  BUILD_PACKAGES "Boost 1.74"
+  PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs"
+  LIBS opencv_core opencv_imgproc opencv_imgcodecs
+  PKGCONFIG opencv4)
+droidlet_components_done()
 
 if(DROIDLET_BUILD_CLI)
   file(GLOB DROIDLET_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
   add_executable(droidlet_cli ${DROIDLET_CLI_SOURCES})
   set_target_properties(droidlet_cli PROPERTIES OUTPUT_NAME droidlet)
   target_include_directories(droidlet_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(droidlet_cli PRIVATE droidlet droidlet_testing SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS})
+  target_link_libraries(droidlet_cli PRIVATE droidlet ${DROIDLET_COMPONENT_TARGETS} SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS})
+  # Installed, it finds the libraries in <prefix>/<libdir> wherever the prefix is.
+  file(RELATIVE_PATH _lib_from_bin /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+  set_target_properties(droidlet_cli PROPERTIES INSTALL_RPATH "$ORIGIN/${_lib_from_bin}")
   droidlet_source_dir_define(${DROIDLET_CLI_SOURCES})
   droidlet_set_warnings(droidlet_cli)
   droidlet_precompile(droidlet_cli)

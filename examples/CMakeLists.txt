@@ -19,7 +19,7 @@ endforeach()
 
 # The voxel-world example agent: a config file and chats on standard input.
 add_executable(voxel_agent voxel_agent/main.cpp)
-target_link_libraries(voxel_agent PRIVATE droidlet::droidlet)
+target_link_libraries(voxel_agent PRIVATE droidlet::agents)
 target_include_directories(voxel_agent PRIVATE ${PROJECT_SOURCE_DIR}/include)
 droidlet_set_warnings(voxel_agent)
 if(DROIDLET_BUILD_TESTS)
@@ -32,7 +32,7 @@ endif()
 # The robot example agents: a world JSON file on the command line, chats from stdin or --chat.
 foreach(robot locobot habitat)
   add_executable(${robot}_agent locobot_agent/main.cpp)
-  target_link_libraries(${robot}_agent PRIVATE droidlet::droidlet)
+  target_link_libraries(${robot}_agent PRIVATE droidlet::agents)
   droidlet_set_warnings(${robot}_agent)
 endforeach()
 target_compile_definitions(habitat_agent PRIVATE DROIDLET_HABITAT=1)

@@ -12,8 +12,10 @@ foreach(module ${DROIDLET_TEST_MODULES})
     continue()
   endif()
   add_executable(droidlet_test_${module} ${sources})
-  target_link_libraries(droidlet_test_${module} PRIVATE droidlet droidlet_testing Catch2::Catch2WithMain
-                        SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
+  # Tests depend on everything: the core, every component, and the private libraries of the
+  # private headers (src/) some of them include.
+  target_link_libraries(droidlet_test_${module} PRIVATE droidlet droidlet_testing ${DROIDLET_COMPONENT_TARGETS}
+                        Catch2::Catch2WithMain SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
   target_include_directories(droidlet_test_${module} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   droidlet_source_dir_define(${sources})
   droidlet_set_warnings(droidlet_test_${module})
@@ -60,14 +62,64 @@ set_tests_properties("cli: serve refuses a non-loopback host without a token" PR
 add_test(NAME "cli: bench dashboard runs" COMMAND $<TARGET_FILE:droidlet_cli> bench dashboard --steps 200 --runs 1 --settle 0.2 --probes 20 --json)
 set_tests_properties("cli: bench dashboard runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"baseline_rtt_median_ms\"" RUN_SERIAL TRUE TIMEOUT 300)
 
-# A consumer project built against the installed package, then run.
-add_test(NAME "install: consumer project builds and runs against the install tree"
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+# ---- install, components, module graph, style (owner: build) --------------------------------
+# The install tree in a non-default prefix (fixture), then one consumer project per component
+# that asks only for that component, a pkg-config consumer, and the installed program.
+set(DROIDLET_INSTALL_PREFIX ${PROJECT_BINARY_DIR}/consumer_test/prefix)
+add_test(NAME "install: into a non-default prefix"
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${DROIDLET_INSTALL_PREFIX}
+                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR} "-DCOMPONENTS=${DROIDLET_COMPONENTS}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_tree.cmake)
+set_tests_properties("install: into a non-default prefix" PROPERTIES FIXTURES_SETUP droidlet_install RUN_SERIAL TRUE)
+# Which components must stay unloaded when a consumer asks for one (the others minus what it builds on).
+set(_consumer_cases "core|sim,perception,agents,dashboard" "testing|sim,perception,agents,dashboard"
+                    "perception|sim,agents,dashboard" "sim|perception,agents,dashboard" "agents|dashboard" "dashboard|")
+foreach(entry ${_consumer_cases})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(POP_FRONT parts component)
+  string(REPLACE "," ";" parts "${parts}")
+  if(NOT component STREQUAL "core" AND NOT component IN_LIST DROIDLET_COMPONENTS)
+    continue()
+  endif()
+  add_test(NAME "install: consumer of droidlet::${component} builds and runs"
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX}
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/${component} -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCOMPONENT=${component} "-DABSENT=${parts}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
+  set_tests_properties("install: consumer of droidlet::${component} builds and runs" PROPERTIES
+                       FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
+endforeach()
+add_test(NAME "install: pkg-config consumer builds and runs"
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
-                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/consumer_test.cmake)
-set_tests_properties("install: consumer project builds and runs against the install tree"
-                     PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/pkgconfig -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/pkgconfig_consumer.cmake)
+set_tests_properties("install: pkg-config consumer builds and runs" PROPERTIES FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
+if(TARGET droidlet_cli)
+  file(RELATIVE_PATH _bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+  add_test(NAME "install: installed droidlet help runs through its RUNPATH"
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DBIN_TO_LIB=${_bin_to_lib}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/installed_cli.cmake)
+  set_tests_properties("install: installed droidlet help runs through its RUNPATH" PROPERTIES
+                       FIXTURES_REQUIRED droidlet_install PASS_REGULAR_EXPRESSION "usage: droidlet COMMAND")
+endif()
+
+# The module graph: no cycles, core includes nothing, interface modules include no body or
+# assembly module, no include points up the layers (tools/check_module_graph.py; the graph it
+# writes is build/module_graph.dot). The self-test breaks each rule on purpose.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME "modules: the include graph follows the layers"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_module_graph.py
+                   --root ${PROJECT_SOURCE_DIR} --dot ${PROJECT_BINARY_DIR}/module_graph.dot)
+  add_test(NAME "modules: the graph check fails on each broken rule"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_module_graph.py --self-test)
+  # Every tracked .cpp/.hpp is clang-format clean (.clang-format); `./droidlet format` fixes it.
+  add_test(NAME "style: clang-format"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/clang_format.py --check --root ${PROJECT_SOURCE_DIR})
+endif()
+# ---- end of the build block ------------------------------------------------------------------
 
 # The dsl module's logical forms against droidlet's JSON schema (DROIDLET_DSL_SCHEMA_DIR, read in
 # place, never copied); prints a skip line and passes when the variable is unset.

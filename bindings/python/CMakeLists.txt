@@ -11,7 +11,8 @@ set_target_properties(droidlet_python PROPERTIES
   # Installed in <prefix>/lib/python3/dist-packages: libdroidlet is in <prefix>/<libdir>.
   INSTALL_RPATH "$ORIGIN/../../../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..")
 target_include_directories(droidlet_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(droidlet_python PRIVATE droidlet droidlet_testing)
+# The module offers every part of the library, so it links the core and every component.
+target_link_libraries(droidlet_python PRIVATE droidlet ${DROIDLET_COMPONENT_TARGETS})
 droidlet_set_warnings(droidlet_python)
 
 if(DROIDLET_INSTALL)

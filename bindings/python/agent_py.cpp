@@ -13,7 +13,9 @@
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
+#include "droidlet/perception/perception.hpp"
 #include "droidlet/perception/perception_module.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/task/task.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/testing/scripted_perception.hpp"
@@ -25,6 +27,8 @@ namespace {
 const ComponentRegistry& registry() {
   static const ComponentRegistry reg = [] {
     auto r = ComponentRegistry::with_builtins();
+    perception::register_components(r);
+    sim::register_components(r);
     testing::register_components(r);
     return r;
   }();

@@ -1,13 +1,18 @@
 #pragma once
-// The registry the command-line program uses: the library's built-ins plus the testing kit.
+// The registry the command-line program uses: the core's built-ins, every component's types and
+// the testing kit.
 #include "droidlet/core/registry.hpp"
+#include "droidlet/perception/perception.hpp"
+#include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/testing/scripted_perception.hpp"
 
 namespace droidlet::cli {
 
-/// Built-in components and the testing kit's fakes.
+/// Built-in components, the perception modules, the simulated bodies and the testing kit's fakes.
 inline ComponentRegistry full_registry() {
   ComponentRegistry r = ComponentRegistry::with_builtins();
+  perception::register_components(r);
+  sim::register_components(r);
   testing::register_components(r);
   return r;
 }

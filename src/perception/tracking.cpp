@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "droidlet/core/config.hpp"
+#include "droidlet/perception/perception.hpp"
 #include "perception/cv_util.hpp"
 
 namespace droidlet::perception {
@@ -170,7 +171,12 @@ std::unique_ptr<PerceptionModule> make_inner_module(const nlohmann::json& spec, 
   nlohmann::json config = nlohmann::json::object();
   r.require("type", type).get("config", config);
   r.finish();
-  static const ComponentRegistry registry = ComponentRegistry::with_builtins();
+  // The core's built-ins and this component's modules (the registry the inner type is from).
+  static const ComponentRegistry registry = [] {
+    ComponentRegistry r = ComponentRegistry::with_builtins();
+    register_components(r);
+    return r;
+  }();
   ComponentArgs inner = args;
   inner.type = type;
   inner.name = args.name + "." + type.substr(type.find('/') + 1);

@@ -158,6 +158,7 @@ TEST_CASE("the mask method is chosen by config; unknown methods name the path") 
                     Catch::Contains("perception[0].config.mask") && Catch::Contains("unknown mask method 'snake'") &&
                         Catch::Contains("grabcut"));
   auto registry = ComponentRegistry::with_builtins();
+  register_components(registry);
   auto& r = registry.of<PerceptionModule>();
   ComponentArgs args;
   CHECK_THROWS_WITH(r.create("perception/centernet", args, {{"mask", "snake"}}, "perception[2]"),

@@ -44,6 +44,7 @@ struct Capture : OutputWriter {
 
 TEST_CASE("an agent runs an async detector beside a tracker; results carry their frame ids") {
   auto registry = ComponentRegistry::with_builtins();
+  register_components(registry);
   auto& r = registry.of<PerceptionModule>();
   ComponentArgs args;
   args.name = "slow";
@@ -80,6 +81,7 @@ TEST_CASE("an agent runs an async detector beside a tracker; results carry their
 
 TEST_CASE("a substitution puts a heuristic module in place of a model-backed one") {
   auto registry = ComponentRegistry::with_builtins();
+  register_components(registry);
   nlohmann::json top = {{"substitutions", {{"perception/centernet", "perception/colour_blobs"}}},
                         {"perception", {{{"type", "perception/centernet"}, {"config", {{"min_area", 10}}}}}}};
   auto agent = Agent::from_json(registry, top);  // builds without the zoo model

@@ -17,6 +17,7 @@ using namespace test_support;
 
 TEST_CASE("wrappers and modules build from the registry; bad inner types name their path") {
   auto reg = ComponentRegistry::with_builtins();
+  register_components(reg);
   auto& r = reg.of<PerceptionModule>();
   for (const char* t : {"perception/centernet", "perception/laser", "perception/grasp", "perception/async", "perception/tracked",
                         "perception/faces", "perception/face_recognition", "perception/pose", "perception/segmentation"})

@@ -101,6 +101,7 @@ TEST_CASE("the heuristic module passes changes, entities and self, adds attentio
 
 TEST_CASE("voxel/heuristic_perception is registered with strict config", "[perception][voxel]") {
   auto reg = ComponentRegistry::with_builtins();
+  register_components(reg);
   REQUIRE(reg.of<PerceptionModule>().contains("voxel/heuristic_perception"));
   auto agent = Agent::from_json(reg, nlohmann::json::parse(R"({
     "perception": [{"type": "voxel/heuristic_perception", "config": {"hole_radius": 3, "every": 2}}]})"));

@@ -177,6 +177,7 @@ TEST_CASE("with step_world off the caller advances the world", "[lowlevel][voxel
 
 TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lowlevel][voxel_mover]") {
   auto reg = ComponentRegistry::with_builtins();
+  sim::register_components(reg);
   REQUIRE(reg.of<LowLevelMover>().contains("voxel/sim_mover"));
   auto agent = Agent::from_json(reg, nlohmann::json::parse(R"({
     "mover": {"type": "voxel/sim_mover", "config": {"world": {"agent": {"at": [3, 63, 3]}}}}})"));

@@ -135,8 +135,8 @@ class ComponentRegistry {
     return registries_.count(std::type_index(typeid(Base))) > 0;
   }
 
-  /// A registry with every built-in component of the library registered (defined by the
-  /// runtime module, which sits above every module it lists).
+  /// A registry with the core library's built-ins (runtime, dialogue, memory, nlu; defined by
+  /// the runtime module); a component adds its own with `<module>::register_components(r)`.
   static ComponentRegistry with_builtins();
 
  private:
