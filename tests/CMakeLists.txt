@@ -90,6 +90,11 @@ foreach(entry ${_consumer_cases})
   set_tests_properties("install: consumer of droidlet::${component} builds and runs" PROPERTIES
                        FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
 endforeach()
+add_test(NAME "install: README's example builds and runs"
+         COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DPREFIX=${DROIDLET_INSTALL_PREFIX}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/readme -DGENERATOR=${CMAKE_GENERATOR}
+                 "-DEXPECT=agent: hello from my robot" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_consumer.cmake)
+set_tests_properties("install: README's example builds and runs" PROPERTIES FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
 add_test(NAME "install: pkg-config consumer builds and runs"
          COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
