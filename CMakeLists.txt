@@ -121,9 +121,10 @@ droidlet_add_component(dashboard
   COMPONENTS agents
   # Boost.Beast and Asio are header-only and stay in the .cpp files: users never need Boost.
   BUILD_PACKAGES "Boost 1.74"
-  PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs"
-  LIBS opencv_core opencv_imgproc opencv_imgcodecs
-  PKGCONFIG opencv4)
+  # The annotation tools keep their own SQLite database (found with the core's dependencies).
+  PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs" "SQLite3"
+  LIBS opencv_core opencv_imgproc opencv_imgcodecs SQLite::SQLite3
+  PKGCONFIG opencv4 sqlite3)
 droidlet_components_done()
 
 if(DROIDLET_BUILD_CLI)

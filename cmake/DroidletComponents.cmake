@@ -49,6 +49,12 @@ function(droidlet_library_defaults target)
   set_target_properties(${target} PROPERTIES
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
     INSTALL_RPATH "$ORIGIN")
+  # A library that uses a symbol of a library it does not link (the core calling a component)
+  # fails here, at its own link, not in a consumer's.
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "SHARED_LIBRARY")
+    target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  endif()
   droidlet_set_warnings(${target})
   droidlet_precompile(${target})
 endfunction()

@@ -1,13 +1,13 @@
 // A user's program on droidlet::agents: the voxel example agent in a default world answers a chat.
+#include <cstdio>
 #include <droidlet/agents/voxel_agent.hpp>
 #include <droidlet/runtime/agent.hpp>
 #include <droidlet/sim/voxel_world.hpp>
 
-#include <cstdio>
-
 int main() {
   using namespace droidlet;
-  auto world = std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(nlohmann::json::parse(R"({
+  auto world =
+      std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(nlohmann::json::parse(R"({
     "players": [{"name": "you", "at": [2, 63, 2]}]})")));
   agents::VoxelAgent voxel(world);
   Agent& agent = voxel.agent();

@@ -1,9 +1,8 @@
 // A user's program on droidlet::dashboard: the voxel agent with its dashboard on a free loopback
 // port, started, stepped and stopped.
+#include <cstdio>
 #include <droidlet/dashboard/dashboard_app.hpp>
 #include <droidlet/runtime/agent.hpp>
-
-#include <cstdio>
 
 int main() {
   using namespace droidlet;
@@ -16,7 +15,7 @@ int main() {
   std::uint64_t steps = app.agent().step_count();
   app.stop();
   bool ok = url.rfind("http://127.0.0.1:", 0) == 0 && steps == 3;
-  std::printf("%s (served at %s, %llu steps)\n", ok ? "consumer ok" : "consumer FAILED", url.c_str(),
-              static_cast<unsigned long long>(steps));
+  std::printf("%s (served at %s, %llu steps)\n", ok ? "consumer ok" : "consumer FAILED",
+              url.c_str(), static_cast<unsigned long long>(steps));
   return ok ? 0 : 1;
 }

@@ -1,9 +1,8 @@
 // A user's program on droidlet::sim alone: an agent built from JSON on the simulated voxel body
 // steps up one block.
+#include <cstdio>
 #include <droidlet/droidlet.hpp>
 #include <droidlet/sim/voxel_sim_mover.hpp>
-
-#include <cstdio>
 
 int main() {
   using namespace droidlet;
@@ -16,6 +15,7 @@ int main() {
   agent->run(3);
   Eigen::Vector3i at = voxel->cell();
   bool ok = at == Eigen::Vector3i(3, 64, 3);
-  std::printf("%s (the body is at %d %d %d)\n", ok ? "consumer ok" : "consumer FAILED", at.x(), at.y(), at.z());
+  std::printf("%s (the body is at %d %d %d)\n", ok ? "consumer ok" : "consumer FAILED", at.x(),
+              at.y(), at.z());
   return ok ? 0 : 1;
 }
