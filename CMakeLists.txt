@@ -91,10 +91,12 @@ droidlet_add_component(testing
 droidlet_add_component(sim
   SUMMARY "headless worlds and their bodies; geometry's meshes and collision world"
   SOURCES src/sim/*.cpp ${DROIDLET_GEOMETRY_HEAVY}
-  # FCL brings libccd itself (its target links ccd); droidlet calls no libccd function.
+  # FCL brings libccd itself (its target links ccd); droidlet calls no libccd function. fcl.pc
+  # is not in Requires.private because its Cflags say -std=c++11, which would come after ours.
   PACKAGES "fcl" "assimp"
   LIBS fcl assimp::assimp
-  PKGCONFIG fcl assimp)
+  PKGCONFIG assimp
+  PKGCONFIG_LIBS -lfcl -lccd)
 droidlet_add_component(perception
   SUMMARY "perception modules: detectors, faces, pose, tracking, laser, grasp, voxel heuristics, model zoo"
   SOURCES src/perception/*.cpp

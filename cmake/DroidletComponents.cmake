@@ -12,7 +12,8 @@
 #     PKGCONFIG CycloneDDS                      # pkg-config modules of PACKAGES (Requires.private)
 #     OPTIONAL)                                 # skipped with a message when a package is missing
 #
-# Other keywords: BUILD_PACKAGES (header-only packages needed to compile it, never by its users),
+# Other keywords: PKGCONFIG_LIBS (Libs.private flags for packages without a usable .pc file),
+# BUILD_PACKAGES (header-only packages needed to compile it, never by its users),
 # EXTRA_SOURCES (generated files), EXCLUDE (regexes on the matched paths), SUMMARY (one line for `droidlet --version`-like listings).
 # Without OPTIONAL every package is REQUIRED. DROIDLET_WITH_<NAME>=OFF leaves a component out.
 # After the calls, DROIDLET_COMPONENTS lists the components built and DROIDLET_PRIVATE_LIBS
@@ -61,7 +62,7 @@ endfunction()
 
 function(droidlet_add_component name)
   cmake_parse_arguments(PARSE_ARGV 1 C "OPTIONAL"
-    "SUMMARY" "SOURCES;EXCLUDE;EXTRA_SOURCES;COMPONENTS;PACKAGES;BUILD_PACKAGES;LIBS;PKGCONFIG")
+    "SUMMARY" "SOURCES;EXCLUDE;EXTRA_SOURCES;COMPONENTS;PACKAGES;BUILD_PACKAGES;LIBS;PKGCONFIG;PKGCONFIG_LIBS")
   string(TOUPPER ${name} upper)
   option(DROIDLET_WITH_${upper} "Build the droidlet::${name} component" ON)
   if(NOT DROIDLET_WITH_${upper})
@@ -122,6 +123,7 @@ function(droidlet_add_component name)
   endforeach()
   set_property(GLOBAL PROPERTY DROIDLET_COMPONENT_${name}_PACKAGES "${packages}")
   set_property(GLOBAL PROPERTY DROIDLET_COMPONENT_${name}_PKGCONFIG "${C_PKGCONFIG}")
+  set_property(GLOBAL PROPERTY DROIDLET_COMPONENT_${name}_PKGCONFIG_LIBS "${C_PKGCONFIG_LIBS}")
   set_property(GLOBAL PROPERTY DROIDLET_COMPONENT_${name}_SUMMARY "${C_SUMMARY}")
 endfunction()
 

@@ -95,12 +95,20 @@ add_test(NAME "install: README's example builds and runs"
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/readme -DGENERATOR=${CMAKE_GENERATOR}
                  "-DEXPECT=agent: hello from my robot" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/readme_consumer.cmake)
 set_tests_properties("install: README's example builds and runs" PROPERTIES FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
-add_test(NAME "install: pkg-config consumer builds and runs"
-         COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
-                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer
-                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/pkgconfig -DCXX=${CMAKE_CXX_COMPILER}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/pkgconfig_consumer.cmake)
-set_tests_properties("install: pkg-config consumer builds and runs" PROPERTIES FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
+# pkg-config consumers: the core with the testing kit, and one component (droidlet-sim).
+foreach(entry "core|main.cpp|droidlet,droidlet-testing" "sim|sim.cpp|droidlet-sim")
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 source)
+  list(GET parts 2 modules)
+  add_test(NAME "install: pkg-config consumer of ${name} builds and runs"
+           COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
+                   -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/cmake_consumer -DSOURCE=${source} -DMODULES=${modules}
+                   -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/pkgconfig_${name} -DCXX=${CMAKE_CXX_COMPILER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/pkgconfig_consumer.cmake)
+  set_tests_properties("install: pkg-config consumer of ${name} builds and runs" PROPERTIES
+                       FIXTURES_REQUIRED droidlet_install TIMEOUT 600)
+endforeach()
 if(TARGET droidlet_cli)
   file(RELATIVE_PATH _bin_to_lib /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
   add_test(NAME "install: installed droidlet help runs through its RUNPATH"
