@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "droidlet/core/config.hpp"
+#include "droidlet/perception/perception.hpp"
 #include "perception/cv_util.hpp"
 
 namespace droidlet::perception {

@@ -212,6 +212,7 @@ TEST_CASE("the voxel facet's view is the shared world; spawning goes through the
 
 TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lowlevel][voxel_mover]") {
   auto reg = ComponentRegistry::with_builtins();
+  sim::register_components(reg);
   REQUIRE(reg.of<LowLevelMover>().contains("voxel/sim_mover"));
   auto agent = Agent::from_json(reg, nlohmann::json::parse(R"({
     "mover": {"type": "voxel/sim_mover", "config": {"world": {"agent": {"at": [3, 63, 3]}}}}})"));
