@@ -132,3 +132,17 @@ foreach(bad "unknown_block|world.blocks[0].block" "outside|world.blocks[0].at" "
            COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:droidlet_cli> -DFILE=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scenario_${name}.json
                    "-DEXPECT=${expect}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_run_error.cmake)
 endforeach()
+
+# The voxel scenarios with the agent in a real Minetest server (tests/minetest/): inside a private
+# network namespace (loopback only); each run starts and stops its own server. Needs root for
+# unshare, minetest-server and lua-socket (./droidlet's PACKAGES).
+find_program(DROIDLET_UNSHARE unshare)
+if(Python3_Interpreter_FOUND AND DROIDLET_UNSHARE)
+  add_test(NAME "minetest: shared voxel scenarios pass in the game"
+           COMMAND ${DROIDLET_UNSHARE} -n sh -c "ip link set lo up && exec \"$0\" \"$@\"" ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/minetest/run_game_scenarios.py
+                   --shared-dir ${PROJECT_SOURCE_DIR}/../shared --scenarios scenarios/voxel
+                   --droidlet $<TARGET_FILE:droidlet_cli> --min-pass 0.9 --jobs 2)
+  set_tests_properties("minetest: shared voxel scenarios pass in the game"
+                       PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "^SKIP: ")
+endif()

@@ -464,21 +464,36 @@ struct VoxelAgent::Impl {
   std::shared_ptr<VoxelMemoryWriter> writer;
 };
 
-VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config) : impl_(std::make_unique<Impl>()) {
+VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config)
+    : VoxelAgent(std::move(world), std::move(config), nullptr) {}
+
+VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config,
+                       std::unique_ptr<lowlevel::LowLevelMover> body)
+    : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.world = std::move(world);
   std::tie(I.agent, I.memory) = make_agent_core(config);
-  I.agent->set_mover(sim::make_voxel_sim_mover(I.world, true));
-  I.agent->provide<VoxelView>(std::static_pointer_cast<VoxelView>(I.world));
   auto access = std::make_shared<VoxelWorldAccess>();
-  std::weak_ptr<sim::VoxelWorld> weak = I.world;
-  access->spawn_mob = [weak](const std::string& type, const Eigen::Vector3i& at) {
-    auto w = weak.lock();
-    if (!w || !w->in_bounds(at)) return false;
-    w->spawn_mob(type, at);
-    return true;
-  };
-  access->mob_types = {"cow", "sheep", "pig", "chicken", "horse", "rabbit", "wolf", "cat", "llama", "zombie", "skeleton", "spider", "creeper", "villager"};
+  if (body) {
+    // Another body (a game server): blocks and spawning go through its facet.
+    lowlevel::VoxelActuator* facet = body->voxel();
+    if (!facet || !facet->voxel_view()) throw LogicError("VoxelAgent: the body has no voxel facet with a voxel_view()");
+    I.agent->provide<VoxelView>(std::const_pointer_cast<VoxelView>(facet->voxel_view()));
+    access->spawn_mob = [facet](const std::string& type, const Eigen::Vector3i& at) { return facet->spawn_mob(type, at).valid(); };
+    access->mob_types = facet->mob_types();
+    I.agent->set_mover(std::move(body));
+  } else {
+    I.agent->set_mover(sim::make_voxel_sim_mover(I.world, true));
+    I.agent->provide<VoxelView>(std::static_pointer_cast<VoxelView>(I.world));
+    std::weak_ptr<sim::VoxelWorld> weak = I.world;
+    access->spawn_mob = [weak](const std::string& type, const Eigen::Vector3i& at) {
+      auto w = weak.lock();
+      if (!w || !w->in_bounds(at)) return false;
+      w->spawn_mob(type, at);
+      return true;
+    };
+    access->mob_types = {"cow", "sheep", "pig", "chicken", "horse", "rabbit", "wolf", "cat", "llama", "zombie", "skeleton", "spider", "creeper", "villager"};
+  }
   I.agent->provide(access);
   I.agent->add_perception(std::make_shared<perception::VoxelHeuristicPerception>(
       ComponentArgs{"voxel/heuristic_perception", "perception", Logger("perception"), config.seed, "", ""},

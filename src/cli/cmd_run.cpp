@@ -1,16 +1,18 @@
-// `droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]`.
+// `droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N] [--backend sim|minetest]`.
 #include <cstdio>
 #include <fstream>
 
 #include "cli/commands.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/agents/minetest_backend.hpp"
 #include "droidlet/agents/scenario_backends.hpp"
 #include "droidlet/scenario/scenario.hpp"
 
 namespace droidlet::cli {
 
 int cmd_run(const std::vector<std::string>& args) {
-  std::string file, report_path;
+  std::string file, report_path, backend = "sim";
+  agents::MinetestBackendOptions game;
   scenario::RunOptions opt;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -19,9 +21,18 @@ int cmd_run(const std::vector<std::string>& args) {
       return args[++i];
     };
     try {
+      if (a == "--help" || a == "-h") {
+        std::printf("usage: droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]\n"
+                    "                    [--backend sim|minetest] [--bridge-port P]\n"
+                    "--backend minetest runs a voxel scenario in a Minetest server started for the run\n"
+                    "(or the bridge already listening on 127.0.0.1:P).\n");
+        return 0;
+      }
       if (a == "--report") report_path = value("--report");
       else if (a == "--seed") opt.seed = std::stoull(value("--seed"));
       else if (a == "--max-steps") opt.max_steps = std::stoull(value("--max-steps"));
+      else if (a == "--backend") backend = value("--backend");
+      else if (a == "--bridge-port") game.bridge_port = std::stoi(value("--bridge-port"));
       else if (!a.empty() && a[0] == '-') return usage_error("run: unknown flag '" + a + "'");
       else if (file.empty()) file = a;
       else return usage_error("run: one scenario file at a time");
@@ -30,10 +41,17 @@ int cmd_run(const std::vector<std::string>& args) {
     }
   }
   if (file.empty()) return usage_error("run: no scenario file given (droidlet run SCENARIO.json)");
+  if (backend != "sim" && backend != "minetest") return usage_error("run: --backend is sim or minetest, not '" + backend + "'");
   nlohmann::json report;
   try {
     auto scn = scenario::load_scenario(file);
-    report = scenario::run_scenario(scn, agents::scenario_backends(), opt);
+    scenario::BackendRegistry backends = agents::scenario_backends();
+    if (backend == "minetest") {
+      if (scn.agent != "voxel")
+        throw ConfigError("agent", "--backend minetest runs voxel scenarios; this one is for the " + scn.agent + " agent");
+      agents::register_minetest_backend(backends, game);  // replaces the simulated voxel world
+    }
+    report = scenario::run_scenario(scn, backends, opt);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "droidlet run: %s\n", e.what());
     return 2;

@@ -30,5 +30,6 @@ int cmd_parse(const std::vector<std::string>& args);
 int cmd_nlu(const std::vector<std::string>& args);
 int cmd_zoo(const std::vector<std::string>& args);
 int cmd_serve(const std::vector<std::string>& args);
+int cmd_play(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

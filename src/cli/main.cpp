@@ -22,6 +22,7 @@ const std::vector<Command>& commands() {
       {"nlu", "language tools: nlu generate --n N --seed S, nlu train [--n N] [--seed S] [--epochs E] [--out FILE], nlu compare --data F [--format ..] [--dump R]", cmd_nlu},
       {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
       {"serve", "an example agent with the web dashboard: serve --agent voxel|locobot|habitat", cmd_serve},
+      {"play", "the voxel agent in a real game people join: play minetest (--help)", cmd_play},
   };
   return kCommands;
 }

@@ -2,6 +2,8 @@
 // turns agent events into incremental browser messages.
 #include "droidlet/dashboard/dashboard_app.hpp"
 
+#include "droidlet/lowlevel/low_level_mover.hpp"
+
 #include <deque>
 
 #include "dashboard/pane.hpp"
@@ -182,7 +184,10 @@ DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) 
     agents::VoxelAgentConfig c;
     c.seed = seed;
     c.dt = dt;
-    I.voxel = std::make_unique<agents::VoxelAgent>(I.voxel_world, c);
+    if (I.options.voxel_body)
+      I.voxel = std::make_unique<agents::VoxelAgent>(I.voxel_world, c, I.options.voxel_body(world));
+    else
+      I.voxel = std::make_unique<agents::VoxelAgent>(I.voxel_world, c);
     I.agent = &I.voxel->agent();
     dm = &I.voxel->dialogue();
   } else {

@@ -26,6 +26,9 @@ class VoxelWorld;
 namespace memory {
 class Memory;
 }
+namespace lowlevel {
+class LowLevelMover;
+}
 }  // namespace droidlet
 
 namespace droidlet::agents {
@@ -40,6 +43,10 @@ class VoxelAgent {
  public:
   /// Builds the agent in `world` (the world's known objects go into memory as block objects).
   VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config = {});
+  /// Builds the agent with another body (a game server's): `world` describes the start (objects
+  /// and blocks for memory), `body` acts and sees through its voxel facet (voxel_view, spawn_mob).
+  VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config,
+             std::unique_ptr<lowlevel::LowLevelMover> body);
   ~VoxelAgent();
   VoxelAgent(const VoxelAgent&) = delete;
   VoxelAgent& operator=(const VoxelAgent&) = delete;

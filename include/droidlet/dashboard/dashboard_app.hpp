@@ -3,11 +3,16 @@
 /// server showing it: what `droidlet serve`, `droidlet demo` and `droidlet bench dashboard` run.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "droidlet/dashboard/dashboard_server.hpp"
+
+namespace droidlet::lowlevel {
+class LowLevelMover;
+}
 
 namespace droidlet::dashboard {
 
@@ -15,6 +20,9 @@ namespace droidlet::dashboard {
 struct DashboardAppOptions {
   std::string agent = "voxel";  ///< "voxel" | "locobot" | "habitat"
   std::string scenario;         ///< scenario file whose world (seed, dt) is used; "" = a built-in world
+  /// The voxel agent's body when it is not the simulated one (a game server's), given the start
+  /// world; the world then only seeds memory and the panes that draw it.
+  std::function<std::unique_ptr<lowlevel::LowLevelMover>(const nlohmann::json& world)> voxel_body;
 };
 
 /// The voxel world `serve` and `demo` start in when no scenario is given: a red cube, a blue

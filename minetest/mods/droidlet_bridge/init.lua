@@ -243,6 +243,37 @@ function ops.fill(c)
   return {count = vol}
 end
 
+-- Writes a box given as read_box answers it (palette + one index per node, x fastest), through a
+-- VoxelManip: a whole scenario world in one command (world setup; not reported as changes).
+function ops.write_box(c)
+  local p1, p2 = vec(c.p1, "p1"), vec(c.p2, "p2")
+  local vol = (p2.x - p1.x + 1) * (p2.y - p1.y + 1) * (p2.z - p1.z + 1)
+  if vol <= 0 or vol > max_box then error("write_box: box of " .. vol .. " nodes (at most " .. max_box .. ")") end
+  if type(c.palette) ~= "table" or type(c.data) ~= "table" or #c.data ~= vol then
+    error("write_box: expected a palette and " .. vol .. " indices")
+  end
+  local cids = {}
+  for i, b in ipairs(c.palette) do cids[i - 1] = core.get_content_id(node_of(b)) end
+  local vm = core.get_voxel_manip()
+  local e1, e2 = vm:read_from_map(p1, p2)
+  local area = VoxelArea:new({MinEdge = e1, MaxEdge = e2})
+  local data = vm:get_data()
+  local n = 0
+  for z = p1.z, p2.z do
+    for y = p1.y, p2.y do
+      for x = p1.x, p2.x do
+        n = n + 1
+        local cid = cids[c.data[n]]
+        if not cid then error("write_box: data[" .. (n - 1) .. "]: no palette entry " .. tostring(c.data[n])) end
+        data[area:index(x, y, z)] = cid
+      end
+    end
+  end
+  vm:set_data(data)
+  vm:write_to_map(true)
+  return {count = vol}
+end
+
 -- Sets listed nodes without reporting them (world setup): nodes = [[x, y, z, block], ...].
 function ops.set_many(c)
   if type(c.nodes) ~= "table" then error("set_many: nodes: expected an array") end
@@ -371,6 +402,26 @@ function ops.drop_item(c)
   return {}
 end
 
+-- Puts an item stack on the ground, as a player's drop would (world setup, tests).
+function ops.add_item(c)
+  local item = block_to_node[c.item] or c.item
+  if not core.add_item(vec(c.pos), ItemStack(item .. " " .. (c.count or 1))) then error("could not add the item there") end
+  return {}
+end
+
+-- Item stacks lying within a cell's reach: [[block, count, pos], ...].
+function ops.items(c)
+  local out = {}
+  for _, obj in ipairs(core.get_objects_inside_radius(vec(c.pos), c.r or 1)) do
+    local le = obj:get_luaentity()
+    if le and le.name == "__builtin:item" and le.itemstring and le.itemstring ~= "" then
+      local stack = ItemStack(le.itemstring)
+      out[#out + 1] = {block_of(stack:get_name()), stack:get_count(), arr(obj:get_pos())}
+    end
+  end
+  return {items = out}
+end
+
 function ops.say(c)
   core.chat_send_all("<" .. (c.as or "agent") .. "> " .. tostring(c.text))
   return {}
@@ -426,10 +477,9 @@ function ops.move_mob(c)
   return {}
 end
 
--- Removes every entity this mod made (a scenario's fresh start) and forgets the events.
+-- Removes the players' stand-ins and the mobs (a scenario's fresh start; the agent's body stays,
+-- spawn_agent replaces it) and forgets the events.
 function ops.reset()
-  if valid(agent_obj) then agent_obj:remove() end
-  agent_obj = nil
   for _, o in pairs(fakes) do if valid(o) then o:remove() end end
   for _, o in pairs(mobs) do if valid(o) then o:remove() end end
   fakes, mobs = {}, {}
