@@ -26,11 +26,8 @@ std::string text(const Eigen::Vector3i& p) {
 Eigen::Vector3i round_cell(const Eigen::Vector3d& p) {
   return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z()))};
 }
-// The mod writes empty Lua tables as null.
-const json& array_or_empty(const json& j) {
-  static const json kEmpty = json::array();
-  return j.is_array() ? j : kEmpty;
-}
+// The mod writes empty Lua tables as null. By value: callers pass temporaries (json::value()).
+json array_or_empty(json j) { return j.is_array() ? std::move(j) : json::array(); }
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -113,7 +110,7 @@ json MinetestMover::request(const json& cmds, double timeout) {
     if (r->contains("error")) throw Error("minetest: the bridge refused the request: " + (*r)["error"].dump());
     if (r->value("id", json()) != json(id)) continue;  // a late reply to an abandoned request
     if (r->contains("events")) apply_events((*r)["events"]);
-    const json& results = array_or_empty(r->value("results", json()));
+    const json results = array_or_empty(r->value("results", json()));
     for (std::size_t i = 0; i < results.size() && i < cmds.size(); ++i)
       if (!results[i].value("ok", false))
         throw Error("minetest: " + cmds[i].value("op", std::string("?")) + ": " + results[i].value("error", std::string("failed")));
@@ -163,7 +160,7 @@ void MinetestMover::refresh_cache() {
     const Eigen::Vector3i g1(-hi.x(), lo.y(), z0), g2(-lo.x(), hi.y(), z1);
     json r = request(json::array({{{"op", "read_box"}, {"p1", game_point(g1)}, {"p2", game_point(g2)}}}), 10.0);
     const json& palette = r[0]["palette"];
-    const json& data = array_or_empty(r[0]["data"]);
+    const json data = array_or_empty(r[0]["data"]);
     std::vector<std::string> names;
     for (const auto& p : array_or_empty(palette)) names.push_back(p.is_string() ? p.get<std::string>() : "air");
     std::size_t i = 0;
@@ -479,7 +476,7 @@ void MinetestMover::apply_reply(const json& reply) {
     return;
   }
   if (reply.contains("events")) apply_events(reply["events"]);
-  const json& results = array_or_empty(reply.value("results", json()));
+  const json results = array_or_empty(reply.value("results", json()));
   for (std::size_t i = 0; i < in_flight_.size(); ++i) {
     const Command& c = in_flight_[i];
     const json r = i < results.size() ? results[i] : json{{"ok", false}, {"error", "no result"}};

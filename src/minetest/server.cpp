@@ -97,7 +97,7 @@ void MinetestServer::prepare() {
     << "dedicated_server_step = " << config_.step << "\n"
     << "secure.trusted_mods = droidlet_bridge\n"
     << "droidlet_bridge.port = " << config_.bridge_port << "\n"
-    << "max_forceloaded_blocks = 256\ncreative_mode = true\nenable_damage = false\n"
+    << "max_forceloaded_blocks = 256\ncreative_mode = true\nenable_damage = false\nserver_map_save_interval = 1\n"
     << "mg_name = singlenode\nstatic_spawnpoint = 0,63,0\ndisallow_empty_password = false\n"
     << "default_privs = interact, shout, fly, fast, teleport\n";
   prepared_ = true;
