@@ -173,7 +173,8 @@ class MinetestBackend : public scenario::Backend {
   }
   void step_world() override { game_->step(); }
   json world_report() const override {
-    // Read back from the game: its map, its entities.
+    // Read back from the game: its map, its entities (after what the last step issued is done).
+    body_->settle();
     body_->refresh_cache();
     const mt::BlockCache& now = body_->cache();
     json blocks = json::array(), changes = json::array(), players = json::array(), mobs = json::array();

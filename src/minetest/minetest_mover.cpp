@@ -176,6 +176,21 @@ void MinetestMover::refresh_cache() {
   }
 }
 
+void MinetestMover::settle(double timeout) {
+  const auto deadline = Clock::now() + std::chrono::microseconds(static_cast<long long>(timeout * 1e6));
+  while (conn_.connected() && Clock::now() < deadline && (in_flight_request_ != 0 || queued() > 0 || !world_.empty())) {
+    if (in_flight_request_ == 0) send_batch();
+    if (in_flight_request_ == 0) break;
+    double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    auto r = conn_.receive(std::max(0.0, std::min(left, config_.reply_timeout)));
+    if (!r) {
+      lose_connection(nullptr, conn_.connected() ? "no reply" : conn_.last_error());
+      break;
+    }
+    if (r->value("id", json()) == json(in_flight_request_) || r->contains("error")) apply_reply(*r);
+  }
+}
+
 void MinetestMover::lose_connection(AgentContext* ctx, const std::string& why) {
   conn_.close();
   ++disconnects_;

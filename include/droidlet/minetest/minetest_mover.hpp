@@ -105,6 +105,9 @@ class MinetestMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   const BlockTable& blocks() const noexcept { return table_; }
   /// The last players/entities the game reported.
   const std::vector<EntityState>& entities() const noexcept { return entities_; }
+  /// Carries out every queued command now (batch after batch, waiting for each reply) for up to
+  /// `timeout` seconds: what a run issued in its last step takes effect before it is reported.
+  void settle(double timeout = 5.0);
   /// Re-reads the whole box from the game into the cache.
   void refresh_cache();
   /// Steps in which the server did not answer in time (lost connections).

@@ -84,17 +84,21 @@ node_to_block["air"] = "air"
 ------------------------------------------------------------------------------------------------
 -- Events since the last reply: node changes by anyone, chats. Bounded, oldest dropped.
 
+-- Each connected client has its own queue, so every agent hears about every change.
 local max_events = 10000
-local events = {nodes = {}, chats = {}, dropped = 0}
-local function push_event(list, e)
-  if #list >= max_events then
-    table.remove(list, 1)
-    events.dropped = events.dropped + 1
+local clients = {}
+local function push_event(key, e)
+  for _, c in ipairs(clients) do
+    local list = c.events[key]
+    if #list >= max_events then
+      table.remove(list, 1)
+      c.events.dropped = c.events.dropped + 1
+    end
+    list[#list + 1] = e
   end
-  list[#list + 1] = e
 end
 local function node_event(pos, before, after, cause)
-  push_event(events.nodes, {pos = {pos.x, pos.y, pos.z}, before = before, after = after, cause = cause})
+  push_event("nodes", {pos = {pos.x, pos.y, pos.z}, before = before, after = after, cause = cause})
 end
 
 core.register_on_placenode(function(pos, newnode, placer, oldnode)
@@ -106,7 +110,7 @@ core.register_on_dignode(function(pos, oldnode, digger)
   node_event(pos, oldnode.name, "air", who)
 end)
 core.register_on_chat_message(function(name, message)
-  push_event(events.chats, {name = name, text = message})
+  push_event("chats", {name = name, text = message})
   return false  -- everybody still sees it
 end)
 
@@ -478,14 +482,13 @@ function ops.move_mob(c)
 end
 
 -- Removes the players' stand-ins and the mobs (a scenario's fresh start; the agent's body stays,
--- spawn_agent replaces it) and forgets the events.
+-- spawn_agent replaces it).
 function ops.reset()
   for _, o in pairs(fakes) do if valid(o) then o:remove() end end
   for _, o in pairs(mobs) do if valid(o) then o:remove() end end
   fakes, mobs = {}, {}
   agent_state.inventory = {}
   agent_state.holding = ""
-  events.nodes, events.chats = {}, {}
   return {}
 end
 
@@ -528,8 +531,6 @@ if not server then error("droidlet_bridge: cannot listen on 127.0.0.1:" .. port 
 server:settimeout(0)
 log("action", "listening on 127.0.0.1:" .. port)
 
-local clients = {}
-
 local function reply(client, t)
   local ok, text = pcall(core.write_json, t)
   if not ok or not text then
@@ -565,12 +566,13 @@ local function handle(client, line)
       end
     end
   end
-  local ev = {nodes = events.nodes, chats = events.chats, dropped = events.dropped}
-  events.nodes, events.chats, events.dropped = {}, {}, 0
-  for _, e in ipairs(ev.nodes) do
-    e.before = block_of(e.before)
-    e.after = block_of(e.after)
+  local ev = client.events
+  client.events = {nodes = {}, chats = {}, dropped = 0}
+  local nodes = {}
+  for i, e in ipairs(ev.nodes) do
+    nodes[i] = {pos = e.pos, before = block_of(e.before), after = block_of(e.after), cause = e.cause}
   end
+  ev.nodes = nodes
   reply(client, {id = req.id, results = results, events = ev})
 end
 
@@ -580,7 +582,7 @@ core.register_globalstep(function()
     if not s then break end
     s:settimeout(0)
     s:setoption("tcp-nodelay", true)
-    clients[#clients + 1] = {sock = s, buf = "", out = "", skipping = false}
+    clients[#clients + 1] = {sock = s, buf = "", out = "", skipping = false, events = {nodes = {}, chats = {}, dropped = 0}}
     log("action", "agent connected")
   end
   for i = #clients, 1, -1 do
