@@ -145,4 +145,12 @@ if(Python3_Interpreter_FOUND AND DROIDLET_UNSHARE)
                    --droidlet $<TARGET_FILE:droidlet_cli> --min-pass 0.9 --jobs 2)
   set_tests_properties("minetest: shared voxel scenarios pass in the game"
                        PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "^SKIP: ")
+  # The real Minetest client under Xvfb joins `droidlet play minetest`, chats a command, and the
+  # game's map is checked; the client's screenshot goes to build/artifacts/.
+  add_test(NAME "minetest: a real client chats 'build a red cube' and the agent builds it in the game"
+           COMMAND ${DROIDLET_UNSHARE} -n sh -c "ip link set lo up && exec \"$0\" \"$@\"" ${Python3_EXECUTABLE}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/minetest/real_client.py --droidlet $<TARGET_FILE:droidlet_cli>
+                   --artifacts ${PROJECT_BINARY_DIR}/artifacts)
+  set_tests_properties("minetest: a real client chats 'build a red cube' and the agent builds it in the game"
+                       PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE PASS_REGULAR_EXPRESSION "^PASS|\nPASS")
 endif()

@@ -24,7 +24,7 @@ os.makedirs(os.path.join(home, ".minetest"))
 os.makedirs(shots)
 with open(os.path.join(home, ".minetest", "minetest.conf"), "w") as f:
     f.write("screenshot_path = %s\nscreenshot_format = png\nenable_sound = false\nmenu_last_game = minetest\n"
-            "viewing_range = 60\nenable_shaders = false\n" % shots)
+            "viewing_range = 60\nenable_shaders = false\nscreen_w = 1024\nscreen_h = 768\n" % shots)
 procs = []
 def start(cmd, **kw):
     p = subprocess.Popen(cmd, **kw)
@@ -41,9 +41,10 @@ def bridge(cmds):
 env = dict(os.environ, HOME=home, DISPLAY=args.display, LIBGL_ALWAYS_SOFTWARE="1")
 ok = False
 try:
-    play = start([args.droidlet, "play", "minetest", "--seconds", "120", "--dashboard-port", "8077"],
+    play = start([args.droidlet, "play", "minetest", "--seconds", "120", "--dashboard-port", "8077",
+                  "--world-dir", os.path.join(home, "world")],
                  stdout=open(os.path.join(home, "play.log"), "w"), stderr=subprocess.STDOUT)
-    start(["Xvfb", args.display, "-screen", "0", "800x600x24", "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
+    start(["Xvfb", args.display, "-screen", "0", "1024x768x24", "-nolisten", "tcp"], stderr=subprocess.DEVNULL)
     for _ in range(100):
         try:
             bridge([{"op": "ping"}])
@@ -67,6 +68,10 @@ try:
     bridge([{"op": "set_player", "name": "alice", "pos": [0, 62.5, 6], "yaw": 3.14159, "pitch": -0.5}])
     time.sleep(1)
     xd = dict(os.environ, DISPLAY=args.display)
+    # no window manager under Xvfb: give the client's window the keyboard focus ourselves
+    win = subprocess.run(["xdotool", "search", "--name", "Minetest"], env=xd, capture_output=True, text=True).stdout.split()
+    if win:
+        subprocess.run(["xdotool", "windowfocus", "--sync", win[-1]], env=xd)
     subprocess.run(["xdotool", "key", "t"], env=xd)
     time.sleep(0.8)
     subprocess.run(["xdotool", "type", "--delay", "40", "build a red cube"], env=xd)
@@ -99,7 +104,7 @@ finally:
             p.wait(timeout=10)
         except subprocess.TimeoutExpired:
             p.kill()
-    for log in ("play.log", "client.log"):
+    for log in ("play.log", "client.log", "world/server.log"):
         path = os.path.join(home, log)
         if not ok and os.path.exists(path):
             print("--- %s (last lines)" % log)
