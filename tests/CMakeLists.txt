@@ -145,6 +145,11 @@ if(Python3_Interpreter_FOUND AND DROIDLET_UNSHARE)
                    --droidlet $<TARGET_FILE:droidlet_cli> --min-pass 0.9 --jobs 2)
   set_tests_properties("minetest: shared voxel scenarios pass in the game"
                        PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE SKIP_REGULAR_EXPRESSION "^SKIP: ")
+  add_test(NAME "minetest: bench minetest runs"
+           COMMAND ${DROIDLET_UNSHARE} -n sh -c "ip link set lo up && exec \"$0\" \"$@\"" $<TARGET_FILE:droidlet_cli>
+                   bench minetest --pings 5 --blocks 50 --seconds 0.5 --json)
+  set_tests_properties("minetest: bench minetest runs" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                       PASS_REGULAR_EXPRESSION "\"baseline_sim_build_s\"")
   # The real Minetest client under Xvfb joins `droidlet play minetest`, chats a command, and the
   # game's map is checked; the client's screenshot goes to build/artifacts/.
   add_test(NAME "minetest: a real client chats 'build a red cube' and the agent builds it in the game"

@@ -19,8 +19,7 @@ namespace droidlet::cli {
 namespace {
 const char* kPlayUsage =
     "usage: droidlet play minetest [--world-dir DIR] [--game minetest|devtest] [--port 30000]\n"
-    "                              [--bridge-port 30100] [--dashboard-port 8000] [--rate 10] [--seconds S]\n"
-    "                              [--edits-per-step 1]\n\n"
+    "                              [--bridge-port 30100] [--dashboard-port 8000] [--rate 10] [--seconds S]\n\n"
     "Starts a headless minetestserver on 127.0.0.1 (a fresh world, or DIR kept between runs) with the\n"
     "droidlet_bridge mod, lays out the voxel agent's default world, and runs the agent with its dashboard\n"
     "until Ctrl-C; the server stops with it (and is restarted if it dies meanwhile).\n";
@@ -35,7 +34,6 @@ int cmd_play(const std::vector<std::string>& args) {
   minetest::MinetestServer::Config sc;
   dashboard::DashboardConfig dc;
   double rate = 10, seconds = 0;
-  int edits = 1;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -50,7 +48,6 @@ int cmd_play(const std::vector<std::string>& args) {
       else if (a == "--dashboard-port") dc.port = std::stoi(value());
       else if (a == "--rate") rate = std::stod(value());
       else if (a == "--seconds") seconds = std::stod(value());
-      else if (a == "--edits-per-step") edits = std::stoi(value());
       else if (a == "--help" || a == "-h") {
         std::fputs(kPlayUsage, stdout);
         return 0;
@@ -60,7 +57,6 @@ int cmd_play(const std::vector<std::string>& args) {
     }
   }
   if (!(rate > 0 && rate <= 100)) return usage_error("play: --rate must be in (0, 100]");
-  if (edits < 1) return usage_error("play: --edits-per-step must be at least 1");
 
   minetest::MinetestServer server(sc);
   server.start();
@@ -84,7 +80,6 @@ int cmd_play(const std::vector<std::string>& args) {
     mc.start = start.agent().at;
     mc.start_yaw = start.agent().yaw;
     mc.wait_for_reply = false;  // the loop never waits on the server; replies arrive a step later
-    mc.edits_per_step = edits;
     auto b = std::make_unique<minetest::MinetestMover>(mc);
     body = b.get();
     game = std::make_unique<agents::GameWorld>(*b, start);

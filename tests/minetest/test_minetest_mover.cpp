@@ -85,7 +85,7 @@ TEST_CASE("mover: a place is carried out in the next step's batch and is in the 
   CHECK(r.game_node({2, 63, 1}) == "air");
 }
 
-TEST_CASE("mover: steps to neighbouring free cells only; the game's entity follows", "[minetest][server]") {
+TEST_CASE("mover: steps to neighbouring free cells only, and the game entity follows", "[minetest][server]") {
   Rig r;
   r.body->place_block({1, 63, 0}, "stone");
   r.observe();

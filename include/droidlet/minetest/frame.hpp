@@ -24,7 +24,7 @@ inline Eigen::Vector3d from_game_position(const Eigen::Vector3d& p) { return {-p
 nlohmann::json game_point(const Eigen::Vector3d& p);
 /// A game node as the JSON array the mod reads.
 nlohmann::json game_point(const Eigen::Vector3i& p);
-/// Reads the mod's [x, y, z] (numbers); throws ProtocolError-like ConfigError at `path`.
+/// Reads the mod's [x, y, z] (numbers); throws ConfigError at `path` for anything else.
 Eigen::Vector3d read_game_point(const nlohmann::json& j, const char* path);
 
 }  // namespace droidlet::minetest
