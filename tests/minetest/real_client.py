@@ -88,6 +88,8 @@ try:
     subprocess.run(["xdotool", "key", "F12"], env=xd)
     time.sleep(2)
     os.makedirs(args.artifacts, exist_ok=True)
+    # NOTE: under Xvfb with software GL this picture has come out black so far; the map check
+    # above is the evidence, the picture is kept for whoever runs this with a working GL.
     pngs = sorted(glob.glob(os.path.join(shots, "*.png")))
     if pngs:
         shutil.copy(pngs[-1], os.path.join(args.artifacts, "minetest_client.png"))
@@ -109,5 +111,8 @@ finally:
         if not ok and os.path.exists(path):
             print("--- %s (last lines)" % log)
             print("".join(open(path, errors="replace").readlines()[-15:]))
-    shutil.rmtree(home, ignore_errors=True)
+    if os.environ.get("DROIDLET_KEEP_CLIENT_HOME"):
+        print("kept %s" % home)
+    else:
+        shutil.rmtree(home, ignore_errors=True)
 sys.exit(0 if ok else 1)
