@@ -198,7 +198,13 @@ class MinetestBackend : public scenario::Backend {
             {"mobs", mobs},
             {"blocks", blocks},
             {"changes", changes},
-            {"backend", {{"name", "minetest"}, {"disconnects", v.disconnects()}}}};
+            {"backend",
+             {{"name", "minetest"},
+              {"disconnects", v.disconnects()},
+              // What the game holds in place of what the scenario names (nothing is skipped).
+              {"substitutes",
+               {"players: named stand-in entities of the bridge mod (not game clients); they look where the scenario says",
+                "mobs: the bridge mod's entities (minetest_game has no animals), walking their paths as the backend moves them"}}}}};
   }
   json memory_report() const override { return agent_->memory_report(); }
   json report_logical_form(const json& lf, const Chat& chat) const override { return interpreter::text_leaves(lf, chat, false); }
