@@ -467,14 +467,26 @@ struct VoxelAgent::Impl {
   std::shared_ptr<VoxelMemoryWriter> writer;
 };
 
-VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config) : impl_(std::make_unique<Impl>()) {
+VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config)
+    : VoxelAgent(std::move(world), std::move(config), nullptr) {}
+
+VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig config,
+                       std::unique_ptr<lowlevel::LowLevelMover> body)
+    : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.world = std::move(world);
   std::tie(I.agent, I.memory) = make_agent_core(config);
-  // The simulated world steps itself at the start of every agent step; the body only commands.
-  auto simulation = std::make_shared<sim::VoxelSimulation>(I.world);
-  I.agent->set_mover(std::make_shared<sim::VoxelSimMover>(simulation));
-  I.agent->add_world_step("world", [simulation] { simulation->step(); });
+  if (body) {
+    // Another body (a game server): the agent reads blocks and spawns only through its facet.
+    lowlevel::VoxelActuator* facet = body->voxel();
+    if (!facet || !facet->voxel_view()) throw LogicError("VoxelAgent: the body has no voxel facet with a voxel_view()");
+    I.agent->set_mover(std::move(body));
+  } else {
+    // The simulated world steps itself at the start of every agent step; the body only commands.
+    auto simulation = std::make_shared<sim::VoxelSimulation>(I.world);
+    I.agent->set_mover(std::make_shared<sim::VoxelSimMover>(simulation));
+    I.agent->add_world_step("world", [simulation] { simulation->step(); });
+  }
   ComponentArgs perception_args;
   perception_args.type = "voxel/heuristic_perception";
   perception_args.name = "perception";
