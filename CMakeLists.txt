@@ -50,7 +50,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/droidlet/core/
 # The library: every module's sources under src/<module>/ (src/cli is the command-line program,
 # src/testing the installed test kit).
 file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing)/")
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing|transport)/")
 # The dashboard's web page (src/dashboard/web/) is compiled into the library as one generated file.
 file(GLOB_RECURSE DROIDLET_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dashboard/web/*)
 set(DROIDLET_WEB_CPP ${PROJECT_BINARY_DIR}/generated/dashboard_web_assets.cpp)
@@ -87,6 +87,36 @@ if(EXISTS ${DROIDLET_NLU_MODEL})
     OBJECT_DEPENDS ${DROIDLET_NLU_MODEL})
 endif()
 
+# ---------------------------------------------------------------------------------------------
+# Transport (optional part): droidlet_transport, libdroidlet over Cyclone DDS speaking ROS 2
+# topics (src/transport, include/droidlet/transport). The ROS 2 message types are IDL in the tree
+# (src/transport/idl) compiled by Cyclone's idlc into C in the build dir; dds/dds.h stays inside
+# src/transport. On by default when Cyclone DDS (Debian cyclonedds-dev + cyclonedds-tools) is found.
+find_package(CycloneDDS QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(DROIDLET_WITH_TRANSPORT "Build droidlet_transport (Cyclone DDS, ROS 2 topics)" ON "CycloneDDS_FOUND" OFF)
+if(DROIDLET_WITH_TRANSPORT)
+  enable_language(C)
+  find_program(DROIDLET_IDLC idlc REQUIRED)
+  set(DROIDLET_TRANSPORT_GEN ${PROJECT_BINARY_DIR}/generated/transport)
+  set(DROIDLET_TRANSPORT_IDL ${PROJECT_SOURCE_DIR}/src/transport/idl/ros2.idl)
+  # -x final: XCDR1 as ROS 2 writes it; -t: no XTypes type information (ROS 2 sends none).
+  add_custom_command(OUTPUT ${DROIDLET_TRANSPORT_GEN}/ros2.c ${DROIDLET_TRANSPORT_GEN}/ros2.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${DROIDLET_TRANSPORT_GEN}
+    COMMAND ${DROIDLET_IDLC} -x final -t -o ${DROIDLET_TRANSPORT_GEN} ${DROIDLET_TRANSPORT_IDL}
+    DEPENDS ${DROIDLET_TRANSPORT_IDL}
+    COMMENT "Compiling the ROS 2 message IDL with idlc")
+  file(GLOB DROIDLET_TRANSPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/transport/*.cpp)
+  set_source_files_properties(${DROIDLET_TRANSPORT_GEN}/ros2.c PROPERTIES COMPILE_OPTIONS "-w")
+  add_library(droidlet_transport ${DROIDLET_TRANSPORT_SOURCES} ${DROIDLET_TRANSPORT_GEN}/ros2.c)
+  add_library(droidlet::transport ALIAS droidlet_transport)
+  target_include_directories(droidlet_transport PRIVATE ${PROJECT_SOURCE_DIR}/src ${DROIDLET_TRANSPORT_GEN})
+  target_link_libraries(droidlet_transport PUBLIC droidlet PRIVATE CycloneDDS::ddsc Threads::Threads ${DROIDLET_PRIVATE_LIBS})
+  set_target_properties(droidlet_transport PROPERTIES VERSION ${PROJECT_VERSION})
+  droidlet_source_dir_define(${DROIDLET_TRANSPORT_SOURCES})
+  droidlet_set_warnings(droidlet_transport)
+endif()
+
 # The installed test kit: fakes and contract checks for users' own tests.
 file(GLOB_RECURSE DROIDLET_TESTING_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/testing/*.cpp)
 add_library(droidlet_testing ${DROIDLET_TESTING_SOURCES})
@@ -99,7 +129,14 @@ droidlet_precompile(droidlet_testing)
 
 if(DROIDLET_BUILD_CLI)
   file(GLOB DROIDLET_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+  if(NOT DROIDLET_WITH_TRANSPORT)
+    list(FILTER DROIDLET_CLI_SOURCES EXCLUDE REGEX "/src/cli/(cmd_robot_server|bench_transport)\\.cpp$")
+  endif()
   add_executable(droidlet_cli ${DROIDLET_CLI_SOURCES})
+  if(DROIDLET_WITH_TRANSPORT)
+    target_link_libraries(droidlet_cli PRIVATE droidlet_transport)
+    target_compile_definitions(droidlet_cli PRIVATE DROIDLET_WITH_TRANSPORT=1)
+  endif()
   set_target_properties(droidlet_cli PROPERTIES OUTPUT_NAME droidlet)
   target_include_directories(droidlet_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(droidlet_cli PRIVATE droidlet droidlet_testing SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS})
