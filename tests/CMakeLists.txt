@@ -28,6 +28,7 @@ foreach(module ${DROIDLET_TEST_MODULES})
     target_link_libraries(droidlet_test_transport PRIVATE droidlet_transport CycloneDDS::ddsc)
     target_include_directories(droidlet_test_transport PRIVATE ${DROIDLET_TRANSPORT_GEN})
     target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_CLI_PATH="$<TARGET_FILE:droidlet_cli>")
+    add_dependencies(droidlet_test_transport droidlet_cli)  # the mover tests run `droidlet robot-server`
     set(extra_properties TIMEOUT 120)
   endif()
   if(module STREQUAL "perception")

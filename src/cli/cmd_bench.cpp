@@ -6,6 +6,10 @@
 
 namespace droidlet::cli {
 
+#ifdef DROIDLET_WITH_TRANSPORT
+int bench_transport(const std::vector<std::string>& args);  // bench_transport.cpp (transport)
+#endif
+
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},
@@ -15,6 +19,9 @@ const std::vector<Bench>& benches() {
       {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
       {"memory", "memory workload (insert, tag search, nearest, chats, tags, idle step) vs raw SQLite", bench_memory},
       {"dashboard", "event -> browser latency and agent loop rate with and without a browser", bench_dashboard},
+#ifdef DROIDLET_WITH_TRANSPORT
+      {"transport", "DDS Twist round trip and 640x480 RGB-D at 30 Hz between processes vs plain sockets", bench_transport},
+#endif
   };
   return kBenches;
 }

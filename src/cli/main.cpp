@@ -10,6 +10,10 @@
 
 namespace droidlet::cli {
 
+#ifdef DROIDLET_WITH_TRANSPORT
+int cmd_robot_server(const std::vector<std::string>& args);  // cmd_robot_server.cpp (transport)
+#endif
+
 const std::vector<Command>& commands() {
   static const std::vector<Command> kCommands = {
       {"help", "show this help", cmd_help},
@@ -22,6 +26,9 @@ const std::vector<Command>& commands() {
       {"nlu", "language tools: nlu generate --n N --seed S, nlu train [--n N] [--seed S] [--epochs E] [--out FILE], nlu compare --data F [--format ..] [--dump R]", cmd_nlu},
       {"zoo", "model zoo: list, fetch [ID...], verify [ID...]", cmd_zoo},
       {"serve", "an example agent with the web dashboard: serve --agent voxel|locobot|habitat", cmd_serve},
+#ifdef DROIDLET_WITH_TRANSPORT
+      {"robot-server", "the simulated robot served on ROS 2 topics over DDS: robot-server --world FILE", cmd_robot_server},
+#endif
   };
   return kCommands;
 }

@@ -89,7 +89,7 @@ TEST_CASE("a Twist goes from one process to another and an answer comes back") {
   CHECK(wait_child(child) == 0);
 }
 
-TEST_CASE("QoS: a reliable reader does not match a best-effort writer; best effort matches both") {
+TEST_CASE("QoS: a reliable reader does not match a best-effort writer, best effort matches both") {
   test::enter_private_network();
   Participant p(test::loopback(22));
   Publisher<msg::String> best_effort(p, "/scan_like", Qos::sensor_data());
@@ -109,7 +109,7 @@ TEST_CASE("QoS: a reliable reader does not match a best-effort writer; best effo
   REQUIRE(reliable_writer.wait_for_readers(2, 5));  // a reliable writer serves both kinds
 }
 
-TEST_CASE("QoS: keep-last depth bounds what a slow reader finds; take_latest keeps the newest") {
+TEST_CASE("QoS: keep-last depth bounds what a slow reader finds and take_latest keeps the newest") {
   test::enter_private_network();
   Participant p(test::loopback(23));
   Qos q = Qos::ros_default();
@@ -190,7 +190,7 @@ TEST_CASE("frames: 640x480 RGB arrives whole, and taking into the same Image reu
   }
 }
 
-TEST_CASE("malformed samples on a ROS topic are dropped; the reader keeps working") {
+TEST_CASE("malformed samples on a ROS topic are dropped and the reader keeps working") {
   test::enter_private_network();
   Participant p(test::loopback(26));
   Subscriber<msg::Twist> sub(p, "/cmd_vel");

@@ -1,0 +1,304 @@
+// `droidlet bench transport`: the DDS transport between two processes on loopback, beside the
+// same traffic over plain sockets measured in the same run.
+//   small: round trip of a Twist (52 bytes on the wire) vs a 52-byte UDP datagram ping-pong.
+//   frames: a 640x480 rgb8 Image + 32FC1 depth Image at 30 Hz, one way; latency from the
+//           sender's stamp to the receiver's copy, vs the same bytes over a UNIX stream socket.
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <netinet/in.h>
+#include <arpa/inet.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/bench.hpp"
+#include "cli/commands.hpp"
+#include "droidlet/transport/transport.hpp"
+
+namespace droidlet::cli {
+
+namespace {
+
+namespace msg = transport::msg;
+using Clock = std::chrono::steady_clock;
+
+double now_us() { return std::chrono::duration<double, std::micro>(Clock::now().time_since_epoch()).count(); }
+
+struct Stats {
+  double median = 0, p90 = 0, max = 0;
+};
+Stats stats(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.median = v[v.size() / 2];
+  s.p90 = v[std::min(v.size() - 1, v.size() * 9 / 10)];
+  s.max = v.back();
+  return s;
+}
+
+bool read_all(int fd, void* buf, std::size_t n) {
+  auto* p = static_cast<char*>(buf);
+  while (n) {
+    ssize_t r = ::read(fd, p, n);
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<std::size_t>(r);
+  }
+  return true;
+}
+bool write_all(int fd, const void* buf, std::size_t n) {
+  auto* p = static_cast<const char*>(buf);
+  while (n) {
+    ssize_t r = ::write(fd, p, n);
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+transport::ParticipantConfig participant(int domain) {
+  transport::ParticipantConfig c;
+  c.domain = domain;
+  return c;
+}
+
+// --- small messages --------------------------------------------------------------------------
+
+std::vector<double> dds_small_rtt(int domain, int n) {
+  pid_t child = ::fork();
+  if (child == 0) {  // echo
+    transport::Participant p(participant(domain));
+    transport::Subscriber<msg::Twist> in(p, "/bench/ping");
+    transport::Publisher<msg::Twist> out(p, "/bench/pong");
+    msg::Twist t;
+    const auto end = Clock::now() + std::chrono::seconds(60);
+    int echoed = 0;
+    while (echoed < n && Clock::now() < end)
+      if (in.wait(0.5))
+        while (in.take(t)) {
+          out.write(t);
+          ++echoed;
+        }
+    ::_exit(0);
+  }
+  std::vector<double> rtt;
+  {
+    transport::Participant p(participant(domain));
+    transport::Publisher<msg::Twist> out(p, "/bench/ping");
+    transport::Subscriber<msg::Twist> in(p, "/bench/pong");
+    if (out.wait_for_readers(1, 10) && in.wait_for_writers(1, 10)) {
+      msg::Twist t, back;
+      for (int i = 0; i < n; ++i) {
+        t.linear.x = i;
+        const double t0 = now_us();
+        out.write(t);
+        bool got = false;
+        while (!got && in.wait(2.0)) got = in.take(back);
+        if (!got) break;
+        if (i >= n / 10) rtt.push_back(now_us() - t0);  // 10 % warm-up
+      }
+    }
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return rtt;
+}
+
+std::vector<double> udp_small_rtt(int n) {
+  int a = ::socket(AF_INET, SOCK_DGRAM, 0), b = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof addr;
+  ::bind(b, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  ::getsockname(b, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::connect(a, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  std::vector<double> rtt;
+  pid_t child = ::fork();
+  if (child == 0) {
+    char buf[64];
+    sockaddr_in from{};
+    for (int i = 0; i < n; ++i) {
+      socklen_t fl = sizeof from;
+      ssize_t r = ::recvfrom(b, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &fl);
+      if (r <= 0) break;
+      ::sendto(b, buf, static_cast<std::size_t>(r), 0, reinterpret_cast<sockaddr*>(&from), fl);
+    }
+    ::_exit(0);
+  }
+  char buf[52] = {};
+  for (int i = 0; i < n; ++i) {
+    const double t0 = now_us();
+    if (::send(a, buf, sizeof buf, 0) != sizeof buf) break;
+    if (::recv(a, buf, sizeof buf, 0) <= 0) break;
+    if (i >= n / 10) rtt.push_back(now_us() - t0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ::close(a);
+  ::close(b);
+  return rtt;
+}
+
+// --- frames ----------------------------------------------------------------------------------
+
+constexpr int kW = 640, kH = 480;
+
+void fill_frames(msg::Image& rgb, msg::Image& depth) {
+  rgb.width = depth.width = kW;
+  rgb.height = depth.height = kH;
+  rgb.encoding = "rgb8";
+  rgb.step = kW * 3;
+  rgb.data.assign(static_cast<std::size_t>(kW) * kH * 3, 0);
+  depth.encoding = "32FC1";
+  depth.step = kW * 4;
+  depth.data.assign(static_cast<std::size_t>(kW) * kH * 4, 0);
+  for (std::size_t i = 0; i < rgb.data.size(); ++i) rgb.data[i] = static_cast<std::uint8_t>(i * 31);
+}
+
+// Latency (µs) of each rgb+depth pair: sender stamp to the receiver having both copied out.
+std::vector<double> dds_frames(int domain, int frames, double hz, int* received) {
+  pid_t child = ::fork();
+  if (child == 0) {  // the camera
+    transport::Participant p(participant(domain));
+    transport::Publisher<msg::Image> rgb(p, "/bench/color");
+    transport::Publisher<msg::Image> depth(p, "/bench/depth");
+    if (!rgb.wait_for_readers(1, 10) || !depth.wait_for_readers(1, 10)) ::_exit(1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    msg::Image r, d;
+    fill_frames(r, d);
+    auto next = Clock::now();
+    for (int i = 0; i < frames; ++i) {
+      const double t = now_us();
+      r.header.stamp.sec = static_cast<std::int32_t>(t / 1e6);
+      r.header.stamp.nanosec = static_cast<std::uint32_t>((t - r.header.stamp.sec * 1e6) * 1e3);
+      r.header.frame_id = std::to_string(i);
+      d.header = r.header;
+      rgb.write(r);
+      depth.write(d);
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
+      std::this_thread::sleep_until(next);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ::_exit(0);
+  }
+  std::vector<double> lat;
+  {
+    transport::Participant p(participant(domain));
+    transport::Subscriber<msg::Image> rgb(p, "/bench/color");
+    transport::Subscriber<msg::Image> depth(p, "/bench/depth");
+    msg::Image r, d;
+    int got = 0;
+    const auto end = Clock::now() + std::chrono::duration<double>(frames / hz + 15);
+    while (got < frames && Clock::now() < end) {
+      if (!rgb.wait(0.5) || !rgb.take(r)) continue;
+      while (!depth.take(d) && Clock::now() < end) depth.wait(0.5);
+      const double t = now_us();
+      const double sent = r.header.stamp.sec * 1e6 + r.header.stamp.nanosec / 1e3;
+      if (got >= frames / 10) lat.push_back(t - sent);
+      ++got;
+    }
+    *received = got;
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return lat;
+}
+
+std::vector<double> socket_frames(int frames, double hz) {
+  int sv[2];
+  if (::socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0) return {};
+  const std::size_t bytes = static_cast<std::size_t>(kW) * kH * 7;  // rgb8 + 32FC1
+  pid_t child = ::fork();
+  if (child == 0) {
+    ::close(sv[0]);
+    std::vector<std::uint8_t> buf(bytes + sizeof(double), 1);
+    auto next = Clock::now();
+    for (int i = 0; i < frames; ++i) {
+      const double t = now_us();
+      std::memcpy(buf.data(), &t, sizeof t);
+      if (!write_all(sv[1], buf.data(), buf.size())) break;
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / hz));
+      std::this_thread::sleep_until(next);
+    }
+    ::_exit(0);
+  }
+  ::close(sv[1]);
+  std::vector<std::uint8_t> buf(bytes + sizeof(double));
+  std::vector<double> lat;
+  for (int i = 0; i < frames; ++i) {
+    if (!read_all(sv[0], buf.data(), buf.size())) break;
+    double sent = 0;
+    std::memcpy(&sent, buf.data(), sizeof sent);
+    if (i >= frames / 10) lat.push_back(now_us() - sent);
+  }
+  ::close(sv[0]);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return lat;
+}
+
+}  // namespace
+
+int bench_transport(const std::vector<std::string>& args) {
+  int n = 2000, frames = 150, domain = 77;
+  bool json = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto number = [&](int lo, int hi) {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a);
+      int v = std::stoi(args[++i]);
+      if (v < lo || v > hi) throw std::invalid_argument(a);
+      return v;
+    };
+    try {
+      if (a == "--help" || a == "-h") {
+        std::printf(
+            "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--json]\n"
+            "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
+            "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket.\n");
+        return 0;
+      } else if (a == "--json") json = true;
+      else if (a == "--n") n = number(20, 1000000);
+      else if (a == "--frames") frames = number(10, 100000);
+      else if (a == "--domain") domain = number(0, 232);
+      else return usage_error("bench transport: unknown argument '" + a + "'");
+    } catch (const std::logic_error&) {
+      return usage_error("bench transport: " + a + " needs a number in range");
+    }
+  }
+  const Stats dds = stats(dds_small_rtt(domain, n));
+  const Stats udp = stats(udp_small_rtt(n));
+  int received = 0;
+  const Stats df = stats(dds_frames(domain, frames, 30, &received));
+  const Stats sf = stats(socket_frames(frames, 30));
+  if (json) {
+    nlohmann::json j = {{"small_rtt_us", {{"dds_median", dds.median}, {"dds_p90", dds.p90}, {"udp_median", udp.median}, {"udp_p90", udp.p90}}},
+                        {"frame_latency_us",
+                         {{"dds_median", df.median}, {"dds_p90", df.p90}, {"dds_max", df.max}, {"socket_median", sf.median},
+                          {"socket_p90", sf.p90}, {"added_median", df.median - sf.median}}},
+                        {"frames_sent", frames},
+                        {"frames_received", received}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("transport bench (two processes, loopback)\n");
+    std::printf("  Twist round trip      DDS median %7.1f us  p90 %7.1f   | UDP ping-pong median %7.1f us  p90 %7.1f\n",
+                dds.median, dds.p90, udp.median, udp.p90);
+    std::printf("  640x480 rgb+depth 30Hz DDS median %7.2f ms  p90 %7.2f  max %6.2f | UNIX socket median %6.2f ms  p90 %6.2f\n",
+                df.median / 1e3, df.p90 / 1e3, df.max / 1e3, sf.median / 1e3, sf.p90 / 1e3);
+    std::printf("  added by DDS over the socket (median): %.2f ms; frames received %d of %d\n", (df.median - sf.median) / 1e3,
+                received, frames);
+  }
+  return 0;
+}
+
+}  // namespace droidlet::cli

@@ -1,0 +1,281 @@
+// `droidlet robot-server --world FILE`: the simulated robot world served as a ROS 2 robot:
+// subscribes cmd_vel and a pan/tilt command, publishes odom, tf, joint_states and (with
+// --camera) colour + depth images and camera_info. With --lockstep it advances only when an
+// agent sends a droidlet step message, and answers after that step's messages went out, so a
+// run stepped from the agent is deterministic.
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/types.hpp"
+#include "droidlet/sim/renderer.hpp"
+#include "droidlet/sim/robot_world.hpp"
+#include "droidlet/transport/ros2_mover.hpp"
+#include "droidlet/transport/transport.hpp"
+
+namespace droidlet::cli {
+
+int cmd_robot_server(const std::vector<std::string>& args);
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;  // set by SIGTERM/SIGINT: leave the loop and exit
+void on_signal(int) { g_stop = 1; }
+
+const char* kUsage =
+    "usage: droidlet robot-server --world FILE [--habitat] [--domain N] [--lockstep] [--rate HZ]\n"
+    "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
+    "  FILE is a robot world (JSON) or a scenario whose \"world\" is one. Topics: cmd_vel and\n"
+    "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
+    "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n";
+
+namespace msg = transport::msg;
+
+struct Server {
+  sim::RobotWorld world;
+  std::optional<sim::Renderer> renderer;
+  transport::Participant participant;
+  transport::Publisher<msg::Odometry> odom;
+  transport::Publisher<msg::TFMessage> tf;
+  transport::Publisher<msg::JointState> joints;
+  transport::Publisher<msg::Image> rgb, depth;
+  transport::Publisher<msg::CameraInfo> info;
+  transport::Subscriber<msg::Twist> cmd_vel;
+  transport::Subscriber<msg::JointState> pan_tilt;
+  transport::Subscriber<msg::Step> step_in;
+  transport::Publisher<msg::StepDone> step_out;
+  double time = 0;
+  msg::Twist velocity;
+  double last_cmd_time = -1e9;
+  msg::Image rgb_msg, depth_msg;  // reused: no fresh frame buffers per step
+
+  Server(sim::RobotWorld w, transport::ParticipantConfig pc, double lease, bool camera, int width, int height)
+      : world(std::move(w)),
+        participant(std::move(pc)),
+        odom(participant, "/odom", transport::Qos::ros_default().with_lease(lease)),
+        tf(participant, "/tf"),
+        joints(participant, "/joint_states"),
+        rgb(participant, "/camera/color/image_raw", transport::Qos::ros_default()),
+        depth(participant, "/camera/depth/image_raw", transport::Qos::ros_default()),
+        info(participant, "/camera/color/camera_info"),
+        cmd_vel(participant, "/cmd_vel"),
+        pan_tilt(participant, "/pan_tilt_command"),
+        step_in(participant, "/droidlet/step"),
+        step_out(participant, "/droidlet/step_done") {
+    if (camera) {
+      sim::RenderOptions ro;
+      ro.width = width;
+      ro.height = height;
+      renderer.emplace(ro);
+    }
+  }
+
+  void apply_pan_tilt(const msg::JointState& js) {
+    double pan = world.agent().pan, tilt = world.agent().tilt;
+    for (std::size_t i = 0; i < js.name.size() && i < js.position.size(); ++i) {
+      if (js.name[i] == "pan") pan = js.position[i];
+      if (js.name[i] == "tilt") tilt = js.position[i];
+    }
+    world.set_pan_tilt(pan, tilt);
+  }
+
+  // Advances the world by dt at `velocity` (blocked motion stops, as a bumper would).
+  void advance(double dt) {
+    const auto r = world.step_base(velocity.linear.x * dt, 0, velocity.angular.z * dt);
+    if (r.blocked) velocity.linear.x = 0;
+    world.step();
+    time += dt;
+  }
+
+  void publish() {
+    const auto& a = world.agent();
+    msg::Header h;
+    h.stamp = msg::Time::from_seconds(time);
+    h.frame_id = "odom";
+    msg::Odometry o;
+    o.header = h;
+    o.child_frame_id = "base_link";
+    o.pose.pose.position = {a.base.z, a.base.x, 0};  // ROS X forward = world z, Y left = world x
+    o.pose.pose.orientation = transport::quaternion_of_yaw(a.base.yaw);
+    o.twist.twist = velocity;
+    msg::TFMessage t;
+    msg::TransformStamped base;
+    base.header = h;
+    base.child_frame_id = "base_link";
+    base.transform.translation = {a.base.z, a.base.x, 0};
+    base.transform.rotation = o.pose.pose.orientation;
+    t.transforms.push_back(base);
+    msg::JointState js;
+    js.header = h;
+    js.name = {"pan", "tilt"};
+    js.position = {a.pan, a.tilt};
+    if (renderer) publish_camera(h);
+    tf.write(t);
+    joints.write(js);
+    odom.write(o);  // last: an agent that has the odometry of a step has the rest of it
+  }
+
+  void publish_camera(msg::Header h) {
+    RgbdFrame f = renderer->render(world);
+    h.frame_id = "camera_color_optical_frame";
+    const auto fill = [&](msg::Image& m, const Image& im, const char* encoding, int bpp) {
+      m.header = h;
+      m.width = static_cast<std::uint32_t>(im.width);
+      m.height = static_cast<std::uint32_t>(im.height);
+      m.encoding = encoding;
+      m.is_bigendian = 0;
+      m.step = m.width * static_cast<std::uint32_t>(bpp);
+      m.data.assign(im.data->begin(), im.data->end());
+    };
+    fill(rgb_msg, f.rgb, "rgb8", 3);
+    fill(depth_msg, f.depth, "32FC1", 4);
+    msg::CameraInfo ci;
+    ci.header = h;
+    ci.width = rgb_msg.width;
+    ci.height = rgb_msg.height;
+    ci.distortion_model = "plumb_bob";
+    ci.d = {0, 0, 0, 0, 0};
+    const auto& k = f.intrinsics;
+    ci.k = {k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1};
+    ci.r = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    ci.p = {k.fx, 0, k.cx, 0, 0, k.fy, k.cy, 0, 0, 0, 1, 0};
+    rgb.write(rgb_msg);
+    depth.write(depth_msg);
+    info.write(ci);
+  }
+};
+
+std::optional<std::pair<int, int>> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 16 || h < 16 || w > 4096 || h > 4096) return std::nullopt;
+  return std::make_pair(w, h);
+}
+
+}  // namespace
+
+int cmd_robot_server(const std::vector<std::string>& args) {
+  std::string world_file;
+  bool habitat = false, lockstep = false, camera = false;
+  double rate = 30, max_seconds = 0, lease = 0.5;
+  int width = 640, height = 480;
+  transport::ParticipantConfig pc;
+  std::vector<std::string> peers;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw ConfigError("", a + " needs a value");
+      return args[++i];
+    };
+    try {
+      if (a == "--help" || a == "-h") {
+        std::fputs(kUsage, stdout);
+        return 0;
+      } else if (a == "--world") world_file = value();
+      else if (a == "--habitat") habitat = true;
+      else if (a == "--lockstep") lockstep = true;
+      else if (a == "--camera") camera = true;
+      else if (a == "--domain") pc.domain = std::stoi(value());
+      else if (a == "--rate") rate = std::stod(value());
+      else if (a == "--max-seconds") max_seconds = std::stod(value());
+      else if (a == "--lease") lease = std::stod(value());
+      else if (a == "--peer") peers.push_back(value());
+      else if (a == "--size") {
+        auto s = parse_size(value());
+        if (!s) return usage_error("robot-server: --size wants WxH, e.g. 640x480");
+        std::tie(width, height) = *s;
+      } else
+        return usage_error("robot-server: unknown argument '" + a + "'\n" + kUsage);
+    } catch (const std::logic_error&) {
+      return usage_error("robot-server: " + a + " needs a number");
+    }
+  }
+  if (world_file.empty()) return usage_error(std::string("robot-server: --world FILE is required\n") + kUsage);
+  if (!(rate > 0) || rate > 1000) return usage_error("robot-server: --rate must be in (0, 1000]");
+  if (!(lease > 0)) return usage_error("robot-server: --lease must be > 0");
+  if (pc.domain < 0 || pc.domain > 232) return usage_error("robot-server: --domain must be 0..232");
+  if (!peers.empty()) pc.peers = peers;
+
+  std::ifstream in(world_file);
+  if (!in) {
+    std::fprintf(stderr, "droidlet robot-server: cannot read %s\n", world_file.c_str());
+    return 2;
+  }
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    std::fprintf(stderr, "droidlet robot-server: %s is not JSON: %s\n", world_file.c_str(), e.what());
+    return 2;
+  }
+  std::string path = "world";
+  if (doc.is_object() && doc.contains("world")) {
+    if (doc.contains("agent") && doc["agent"] == "habitat") habitat = true;
+    doc = doc["world"];
+  } else {
+    path = "";
+  }
+  const auto dir = std::filesystem::path(world_file).parent_path();
+  Server server(sim::RobotWorld::from_json(doc, path, dir, habitat), pc, lease, camera, width, height);
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  std::fprintf(stderr, "droidlet robot-server: serving on DDS domain %d (%s)\n", pc.domain, lockstep ? "lock-step" : "free-running");
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  server.publish();
+  msg::Twist twist;
+  msg::JointState js;
+  msg::Step step;
+  auto next = std::chrono::steady_clock::now();
+  while (!g_stop && (max_seconds <= 0 || elapsed() < max_seconds)) {
+    if (lockstep) {
+      if (!server.step_in.wait(0.05) || !server.step_in.take(step)) continue;
+      if (!(step.dt > 0) || step.dt > 10) {
+        std::fprintf(stderr, "droidlet robot-server: ignoring step %llu with dt %g (must be in (0, 10] s)\n",
+                     static_cast<unsigned long long>(step.seq), step.dt);
+        continue;
+      }
+      msg::StepDone done;
+      done.seq = step.seq;
+      try {
+        auto c = step.command.empty() ? nlohmann::json::object() : nlohmann::json::parse(step.command);
+        server.velocity = {};
+        if (c.contains("linear")) server.velocity.linear.x = c.at("linear").get<double>();
+        if (c.contains("angular")) server.velocity.angular.z = c.at("angular").get<double>();
+        if (c.contains("pan_tilt")) server.world.set_pan_tilt(c["pan_tilt"].at(0).get<double>(), c["pan_tilt"].at(1).get<double>());
+      } catch (const nlohmann::json::exception& e) {
+        done.status = nlohmann::json{{"error", std::string("step.command: ") + e.what()}}.dump();
+      }
+      while (server.pan_tilt.take(js)) server.apply_pan_tilt(js);
+      server.advance(step.dt);
+      server.publish();
+      done.time = msg::Time::from_seconds(server.time).seconds();
+      server.step_out.write(done);
+    } else {
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate));
+      std::this_thread::sleep_until(next);
+      while (server.cmd_vel.take(twist)) {
+        server.velocity = twist;
+        server.last_cmd_time = server.time;
+      }
+      // A base that hears nothing for half a second stops, as real bases do.
+      if (server.time - server.last_cmd_time > 0.5) server.velocity = {};
+      while (server.pan_tilt.take(js)) server.apply_pan_tilt(js);
+      server.advance(1.0 / rate);
+      server.publish();
+    }
+  }
+  std::fprintf(stderr, "droidlet robot-server: stopped after %.1f s of world time\n", server.time);
+  return 0;
+}
+
+}  // namespace droidlet::cli

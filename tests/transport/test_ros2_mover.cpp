@@ -1,0 +1,237 @@
+// Ros2Mover against a real `droidlet robot-server` child process over DDS (loopback, private
+// network namespace): lock-step moves and turns, stop, camera frames, liveliness loss when the
+// server is killed with SIGKILL, bad images and bad configuration.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "droidlet/core/error.hpp"
+#include "droidlet/core/registry.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/transport/ros2_mover.hpp"
+#include "netns.hpp"
+
+using namespace droidlet;
+using namespace droidlet::transport;
+using lowlevel::CommandStatus;
+using WallClock = std::chrono::steady_clock;
+
+namespace {
+
+// A robot-server child on `domain`; killed (SIGKILL) and reaped when the object goes.
+struct ServerProcess {
+  pid_t pid = -1;
+  ServerProcess(int domain, std::vector<std::string> extra) {
+    const auto dir = std::filesystem::temp_directory_path() / ("droidlet_ros2_mover_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const auto world = dir / ("world_" + std::to_string(domain) + ".json");
+    std::ofstream(world) << R"({"agent": {"at": [0, 0, 0], "yaw": 0},
+                               "objects": [{"name": "cube", "at": [0, 0, 3], "size": [1, 2, 1], "colour": "red"}]})";
+    std::vector<std::string> argv = {DROIDLET_CLI_PATH, "robot-server", "--world", world.string(), "--domain",
+                                     std::to_string(domain), "--max-seconds", "60"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      std::vector<char*> c;
+      for (auto& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      ::execv(c[0], c.data());
+      ::_exit(127);
+    }
+  }
+  int kill9() {
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    pid = -1;
+    return status;
+  }
+  ~ServerProcess() {
+    if (pid > 0) kill9();
+  }
+};
+
+Ros2Mover::Config config(int domain, bool lockstep) {
+  Ros2Mover::Config c;
+  c.participant.domain = domain;
+  c.lockstep = lockstep;
+  c.odom_lease = 0.3;
+  return c;
+}
+
+// Steps the agent until the command ends (bounded); the number of steps.
+int run(runtime::Agent& agent, Ros2Mover& m, lowlevel::MoveHandle h, int max_steps = 400) {
+  for (int i = 1; i <= max_steps; ++i) {
+    agent.step();
+    if (m.poll(h).done()) return i;
+  }
+  return -1;
+}
+
+bool wait_alive(Ros2Mover& m, double timeout) {
+  auto start = WallClock::now();
+  while (!m.body_alive()) {
+    if (std::chrono::duration<double>(WallClock::now() - start).count() > timeout) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("lock-step: a relative move and a turn arrive within tolerance, stop sends zero") {
+  test::enter_private_network();
+  ServerProcess server(31, {"--lockstep", "--lease", "0.3"});
+  auto mover = std::make_shared<Ros2Mover>(config(31, true));
+  runtime::Agent agent;
+  agent.set_mover(mover);
+  agent.step();  // the first step waits for the server and reads its first odometry
+  REQUIRE(wait_alive(*mover, 10));
+  auto h = mover->move_relative(1.0, 0.5, 0);
+  const int steps = run(agent, *mover, h);
+  INFO(mover->poll(h).message);
+  REQUIRE(mover->poll(h).status == CommandStatus::kSucceeded);
+  // Pose2: x is the left of yaw 0, z its forward.
+  CHECK(std::hypot(mover->base_state().z - 1.0, mover->base_state().x - 0.5) < 0.06);
+  CHECK(steps > 10);  // 1.1 m at <= 0.5 m/s and 0.1 s steps needs more than 20 steps
+  auto t = mover->turn(M_PI / 2);
+  const double yaw0 = mover->base_state().yaw;
+  REQUIRE(run(agent, *mover, t) > 0);
+  CHECK(mover->poll(t).status == CommandStatus::kSucceeded);
+  CHECK(std::abs(std::remainder(mover->base_state().yaw - yaw0 - M_PI / 2, 2 * M_PI)) < 0.06);
+  CHECK(mover->last_command().angular.z == 0);
+
+  auto far = mover->move_relative(5, 0, 0);
+  for (int i = 0; i < 5; ++i) agent.step();
+  CHECK(mover->last_command().linear.x > 0);
+  mover->stop();
+  CHECK(mover->poll(far).status == CommandStatus::kCancelled);
+  CHECK(mover->last_command().linear.x == 0);
+  const Pose2 before = mover->base_state();
+  agent.step();
+  agent.step();
+  CHECK(std::abs(mover->base_state().z - before.z) < 1e-9);
+}
+
+TEST_CASE("lock-step camera: RGB + depth frames with the server's intrinsics") {
+  test::enter_private_network();
+  ServerProcess server(32, {"--lockstep", "--camera", "--size", "64x48"});
+  auto mover = std::make_shared<Ros2Mover>(config(32, true));
+  runtime::Agent agent;
+  agent.set_mover(mover);
+  REQUIRE(mover->camera() != nullptr);
+  std::optional<RgbdFrame> f;
+  for (int i = 0; i < 50 && !f; ++i) {
+    agent.step();
+    f = mover->get_rgb_depth();
+  }
+  INFO(mover->image_error());
+  REQUIRE(f);
+  CHECK(f->rgb.width == 64);
+  CHECK(f->rgb.height == 48);
+  REQUIRE(!f->depth.empty());
+  CHECK(f->intrinsics.fx > 0);
+  // The red box (front face 2.5 m ahead, 2 m tall) fills the image centre.
+  const int r = f->rgb.at<std::uint8_t>(32, 24, 0), g = f->rgb.at<std::uint8_t>(32, 24, 1), b = f->rgb.at<std::uint8_t>(32, 24, 2);
+  INFO("centre pixel " << r << " " << g << " " << b);
+  CHECK(r > g + 40);
+  CHECK(r > b + 40);
+  CHECK(f->depth.at<float>(32, 24) == Approx(2.5).margin(0.15));
+}
+
+TEST_CASE("liveliness: killing the robot-server during a move zeroes velocity within a second") {
+  test::enter_private_network();
+  ServerProcess server(33, {"--rate", "50", "--lease", "0.3"});
+  auto mover = std::make_shared<Ros2Mover>(config(33, false));
+  runtime::Agent agent;
+  agent.set_mover(mover);
+  REQUIRE(wait_alive(*mover, 10));
+  auto h = mover->move_relative(10, 0, 0);
+  for (int i = 0; i < 200 && mover->last_command().linear.x <= 0; ++i) {
+    agent.step();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  REQUIRE(mover->last_command().linear.x > 0);
+  server.kill9();
+  const auto killed = WallClock::now();
+  while (mover->last_command().linear.x != 0 && std::chrono::duration<double>(WallClock::now() - killed).count() < 5)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double noticed = std::chrono::duration<double>(WallClock::now() - killed).count();
+  INFO("zero velocity after " << noticed << " s");
+  CHECK(mover->last_command().linear.x == 0);
+  CHECK(noticed < 1.0);
+  CHECK_FALSE(mover->body_alive());
+  agent.step();
+  CHECK(mover->poll(h).status == CommandStatus::kFailed);
+  CHECK_THAT(mover->poll(h).message, Catch::Contains("lost the body"));
+  CHECK(mover->body_lost_count() == 1);
+}
+
+TEST_CASE("a malformed image is refused with the reason and the mover keeps running") {
+  test::enter_private_network();
+  Ros2Mover::Config c = config(34, false);
+  c.sensor_best_effort = false;
+  auto mover = std::make_shared<Ros2Mover>(c);
+  Participant p(test::loopback(34));
+  Publisher<msg::Image> bad(p, c.rgb);
+  REQUIRE(bad.wait_for_readers(1, 5));
+  msg::Image im;
+  im.width = 4;
+  im.height = 4;
+  im.encoding = "rgb8";
+  im.step = 6;  // less than 4 * 3
+  im.data.resize(24);
+  REQUIRE(bad.write(im));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CHECK_FALSE(mover->get_rgb_depth());
+  CHECK_THAT(mover->image_error(), Catch::Contains("step 6"));
+  im.step = 12;
+  im.data.resize(10);  // shorter than step * height
+  REQUIRE(bad.write(im));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CHECK_FALSE(mover->get_rgb_depth());
+  CHECK_THAT(mover->image_error(), Catch::Contains("data has 10 bytes"));
+  im.encoding = "yuv422";
+  im.data.resize(48);
+  REQUIRE(bad.write(im));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  CHECK_FALSE(mover->get_rgb_depth());
+  CHECK_THAT(mover->image_error(), Catch::Contains("'yuv422'"));
+  im.encoding = "bgr8";
+  for (std::size_t i = 0; i < im.data.size(); ++i) im.data[i] = static_cast<std::uint8_t>(i);
+  REQUIRE(bad.write(im));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  auto f = mover->get_rgb_depth();
+  REQUIRE(f);
+  CHECK(f->rgb.at<std::uint8_t>(0, 0, 0) == 2);  // bgr8 → rgb
+  CHECK(f->rgb.at<std::uint8_t>(0, 0, 2) == 0);
+}
+
+TEST_CASE("ros2/mover is registered and its config is strict, with JSON paths") {
+  test::enter_private_network();
+  ComponentRegistry reg;
+  register_components(reg);
+  ComponentArgs args;
+  args.json_path = "mover.config";
+  auto& movers = reg.of<lowlevel::LowLevelMover>("mover");
+  CHECK_THROWS_WITH(movers.create("ros2/mover", args, nlohmann::json{{"max_linar", 1}}, "mover.type"), Catch::Contains("mover.config.max_linar"));
+  CHECK_THROWS_WITH(movers.create("ros2/mover", args, nlohmann::json{{"odom", "odo m"}}, "mover.type"), Catch::Contains("mover.config.odom"));
+  CHECK_THROWS_WITH(movers.create("ros2/mover", args, nlohmann::json{{"max_linear", -1}}, "mover.type"), Catch::Contains("must be > 0"));
+  CHECK_THROWS_WITH(movers.create("ros2/mover", args, nlohmann::json{{"participant", {{"domain", 999}}}}, "mover.type"),
+                    Catch::Contains("mover.config.participant.domain"));
+  auto m = movers.create("ros2/mover", args, nlohmann::json{{"participant", {{"domain", 35}}}, {"rgb", ""}}, "mover.type");
+  REQUIRE(m);
+  CHECK(m->base() != nullptr);
+  CHECK(m->camera() == nullptr);
+}
