@@ -65,8 +65,11 @@ bool write_all(int fd, const void* buf, std::size_t n) {
   return true;
 }
 
+// The loopback config every process of the bench uses (--socket-buffer, --fragment change it).
+transport::ParticipantConfig g_config;
+
 transport::ParticipantConfig participant(int domain) {
-  transport::ParticipantConfig c;
+  transport::ParticipantConfig c = g_config;
   c.domain = domain;
   return c;
 }
@@ -263,7 +266,8 @@ int bench_transport(const std::vector<std::string>& args) {
     try {
       if (a == "--help" || a == "-h") {
         std::printf(
-            "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--json]\n"
+            "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--fragment BYTES]\n"
+            "                                [--socket-buffer SIZE] [--json]\n"
             "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
             "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket.\n");
         return 0;
@@ -271,6 +275,11 @@ int bench_transport(const std::vector<std::string>& args) {
       else if (a == "--n") n = number(20, 1000000);
       else if (a == "--frames") frames = number(10, 100000);
       else if (a == "--domain") domain = number(0, 232);
+      else if (a == "--fragment") g_config.fragment_size = static_cast<std::uint32_t>(number(1024, 65000));
+      else if (a == "--socket-buffer") {
+        if (i + 1 >= args.size()) throw std::invalid_argument(a);
+        g_config.socket_buffer = args[++i];
+      }
       else return usage_error("bench transport: unknown argument '" + a + "'");
     } catch (const std::logic_error&) {
       return usage_error("bench transport: " + a + " needs a number in range");
