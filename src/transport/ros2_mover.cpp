@@ -52,7 +52,7 @@ void Ros2Mover::Config::load(ConfigReader& r) {
   r.get("max_linear_accel", max_linear_accel).get("max_angular_accel", max_angular_accel);
   r.get("position_tolerance", position_tolerance).get("yaw_tolerance", yaw_tolerance);
   r.get("heading_gain", heading_gain).get("distance_gain", distance_gain);
-  r.get("move_timeout", move_timeout).get("odom_lease", odom_lease).get("depth_scale", depth_scale);
+  r.get("move_timeout", move_timeout).get("odom_timeout", odom_timeout).get("depth_scale", depth_scale);
   r.get("lockstep", lockstep).get("step_timeout", step_timeout);
   if (!r.described().empty()) return;  // describe mode
   auto positive = [&](const char* key, double v) {
@@ -67,7 +67,7 @@ void Ros2Mover::Config::load(ConfigReader& r) {
   positive("heading_gain", heading_gain);
   positive("distance_gain", distance_gain);
   positive("move_timeout", move_timeout);
-  positive("odom_lease", odom_lease);
+  positive("odom_timeout", odom_timeout);
   positive("depth_scale", depth_scale);
   positive("step_timeout", step_timeout);
   if (cmd_vel.empty()) throw ConfigError(json_path(r.path(), "cmd_vel"), "must name the velocity topic");
@@ -113,6 +113,7 @@ struct Ros2Mover::Impl {
   std::atomic<bool> lost{false};
   std::atomic<std::uint64_t> lost_count{0};
   bool had_odom = false;
+  std::chrono::steady_clock::time_point last_odom_wall;
 
   msg::Odometry last_odom;
   Pose2 pose;
@@ -185,6 +186,7 @@ struct Ros2Mover::Impl {
   void read_sensors() {
     if (odom.take_latest(last_odom)) {
       had_odom = true;
+      last_odom_wall = std::chrono::steady_clock::now();
       const auto& p = last_odom.pose.pose;
       pose = pose_from_ros(p.position.x, p.position.y, yaw_of(p.orientation));
     }
@@ -284,7 +286,10 @@ struct Ros2Mover::Impl {
     nlohmann::json c = {{"linear", t.linear.x}, {"angular", t.angular.z}};
     if (camera_cmd) c["pan_tilt"] = {camera_cmd->pan, camera_cmd->tilt};
     s.command = c.dump();
-    if (step_seq == 1) step_out->wait_for_readers(1, cfg.step_timeout);
+    if (step_seq == 1) {  // both directions matched, or the first answer could be missed
+      step_out->wait_for_readers(1, cfg.step_timeout);
+      step_in->wait_for_writers(1, cfg.step_timeout);
+    }
     step_out->write(s);
     msg::StepDone done;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(cfg.step_timeout);
@@ -521,9 +526,18 @@ Observation Ros2Mover::on_observe(AgentContext& ctx) {
     I.lost = true;
     ++I.lost_count;
   }
+  // Odometry that stopped coming during a move (a writer without a liveliness lease).
+  if (!I.cfg.lockstep && I.had_odom && I.base_cmd && !I.lost &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - I.last_odom_wall).count() > I.cfg.odom_timeout) {
+    I.lost = true;
+    ++I.lost_count;
+  }
   if (I.lost) {
     I.body_lost();
-    if (I.odom.alive_writers() > 0) I.lost = false;  // it came back: new commands may run
+    // It came back (alive and sending): new commands may run.
+    if (I.odom.alive_writers() > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - I.last_odom_wall).count() <= I.cfg.odom_timeout)
+      I.lost = false;
   } else {
     // A paused task issues nothing: with no command the controller sends zero once.
     msg::Twist t = I.control(now, dt);

@@ -4,6 +4,10 @@
 // that includes the terminating NUL, sequences as a uint32 count then the elements.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstring>
 
 #include "droidlet/transport/messages.hpp"
@@ -312,4 +316,150 @@ TEST_CASE("Time::from_seconds splits seconds and nanoseconds") {
   CHECK(t.nanosec == 250000000u);
   CHECK(msg::Time::from_seconds(-3).sec == 0);
   CHECK(t.seconds() == Approx(12.25));
+}
+
+// --- interop with a second DDS implementation ------------------------------------------------
+
+namespace {
+
+const char* fastdds_peer() {
+#ifdef DROIDLET_FASTDDS_PEER
+  return DROIDLET_FASTDDS_PEER;
+#else
+  return nullptr;
+#endif
+}
+
+// The Twist and Image the Fast DDS peer encodes, encoded here from the same values.
+Bytes peer_twist() {
+  Cdr c;
+  c.xyz(0.5, -0.25, 0);
+  c.xyz(0, 0, 1.5);
+  return c.b;
+}
+Bytes peer_image() {
+  Cdr c;
+  c.i32(42);
+  c.u32(7);
+  c.str("camera");
+  c.u32(2);
+  c.u32(3);
+  c.str("rgb8");
+  c.u8(0);
+  c.u32(9);
+  c.u32(18);
+  for (int i = 0; i < 18; ++i) c.u8(static_cast<std::uint8_t>(i * 13));
+  return c.b;
+}
+
+Bytes from_hex(const std::string& hex) {
+  Bytes out;
+  for (std::size_t i = 0; i + 1 < hex.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(hex.substr(i, 2), nullptr, 16)));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("interop: Twist and Image from Fast DDS arrive with every field and the same bytes") {
+  const char* peer = fastdds_peer();
+  if (!peer) FAIL("the Fast DDS peer was not built: install libfastrtps-dev (Debian) and re-run cmake");
+  test::enter_private_network();
+  pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::execl(peer, peer, "pub", "41", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  {
+    Participant p(test::loopback(41));
+    Subscriber<msg::Twist> twist(p, "/cmd_vel");
+    Subscriber<msg::Image> image(p, "/camera/image_raw");
+    RawSubscriber<msg::Twist> twist_raw(p, "/cmd_vel");
+    RawSubscriber<msg::Image> image_raw(p, "/camera/image_raw");
+    msg::Twist t;
+    msg::Image im;
+    Bytes tb, ib;
+    REQUIRE(twist.wait(15));
+    REQUIRE(twist.take(t));
+    REQUIRE(image.wait(15));
+    REQUIRE(image.take(im));
+    REQUIRE(twist_raw.wait(5));
+    REQUIRE(twist_raw.take(tb));
+    REQUIRE(image_raw.wait(5));
+    REQUIRE(image_raw.take(ib));
+    CHECK(t.linear.x == 0.5);
+    CHECK(t.linear.y == -0.25);
+    CHECK(t.angular.z == 1.5);
+    CHECK(im.header.stamp.sec == 42);
+    CHECK(im.header.stamp.nanosec == 7u);
+    CHECK(im.header.frame_id == "camera");
+    CHECK(im.encoding == "rgb8");
+    CHECK(im.step == 9u);
+    REQUIRE(im.data.size() == 18);
+    CHECK(im.data[17] == static_cast<std::uint8_t>(17 * 13));
+    CHECK(tb == peer_twist());
+    // RTPS carries serialized data in 4-byte units: Fast DDS pads the 66-byte image payload
+    // with two zero bytes and, unlike Cyclone, leaves the options byte at 0.
+    const Bytes expected = peer_image();
+    REQUIRE(ib.size() == (expected.size() + 3) / 4 * 4);
+    CHECK(Bytes(ib.begin(), ib.begin() + static_cast<long>(expected.size())) == expected);
+    for (std::size_t i = expected.size(); i < ib.size(); ++i) CHECK(ib[i] == 0);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+TEST_CASE("interop: Fast DDS receives libdroidlet's Twist and Image, byte for byte as encoded from the .msg") {
+  const char* peer = fastdds_peer();
+  if (!peer) FAIL("the Fast DDS peer was not built: install libfastrtps-dev (Debian) and re-run cmake");
+  test::enter_private_network();
+  int out[2];
+  REQUIRE(::pipe(out) == 0);
+  pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::dup2(out[1], 1);
+    ::close(out[0]);
+    ::execl(peer, peer, "sub", "42", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  std::string text;
+  {
+    Participant p(test::loopback(42));
+    Publisher<msg::Twist> twist(p, "/cmd_vel");
+    Publisher<msg::Image> image(p, "/camera/image_raw");
+    REQUIRE(twist.wait_for_readers(1, 15));
+    REQUIRE(image.wait_for_readers(1, 15));
+    msg::Twist t;
+    t.linear = {0.5, -0.25, 0};
+    t.angular = {0, 0, 1.5};
+    msg::Image im;
+    im.header.stamp = {42, 7};
+    im.header.frame_id = "camera";
+    im.height = 2;
+    im.width = 3;
+    im.encoding = "rgb8";
+    im.step = 9;
+    for (int i = 0; i < 18; ++i) im.data.push_back(static_cast<std::uint8_t>(i * 13));
+    REQUIRE(twist.write(t));
+    REQUIRE(image.write(im));
+    char buf[4096];
+    ssize_t n;
+    while ((n = ::read(out[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  INFO(text);
+  auto line = [&](const std::string& name) {
+    auto at = text.find(name + " ");
+    if (at == std::string::npos) return Bytes{};
+    auto end = text.find('\n', at);
+    return from_hex(text.substr(at + name.size() + 1, end - at - name.size() - 1));
+  };
+  check_same(line("cmd_vel"), peer_twist());
+  check_same(line("image_raw"), peer_image());
 }

@@ -66,7 +66,6 @@ Ros2Mover::Config config(int domain, bool lockstep) {
   Ros2Mover::Config c;
   c.participant.domain = domain;
   c.lockstep = lockstep;
-  c.odom_lease = 0.3;
   return c;
 }
 
@@ -234,4 +233,47 @@ TEST_CASE("ros2/mover is registered and its config is strict, with JSON paths") 
   REQUIRE(m);
   CHECK(m->base() != nullptr);
   CHECK(m->camera() == nullptr);
+}
+
+TEST_CASE("the ros2_robot example drives the example world's robot (docs/distributed.md)") {
+  test::enter_private_network();
+  const std::filesystem::path dir = std::filesystem::path(DROIDLET_SOURCE_DIR) / "examples" / "ros2_robot";
+  std::ifstream in(dir / "agent.json");
+  REQUIRE(in);  // the example's config is part of the checkout
+  nlohmann::json config = nlohmann::json::parse(in);
+  config["mover"]["config"]["participant"]["domain"] = 36;  // this test's own domain
+  ComponentRegistry reg = ComponentRegistry::with_builtins();
+  register_components(reg);
+  auto agent = runtime::Agent::from_json(reg, config, dir.string());
+  auto* mover = dynamic_cast<Ros2Mover*>(&agent->context().mover());
+  REQUIRE(mover);
+
+  pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const std::string world = (dir / "world.json").string();
+    ::execl(DROIDLET_CLI_PATH, DROIDLET_CLI_PATH, "robot-server", "--world", world.c_str(), "--domain", "36", "--camera",
+            "--size", "160x120", "--max-seconds", "60", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  REQUIRE(wait_alive(*mover, 10));
+  for (int i = 0; i < 10; ++i) agent->step();
+  auto h = mover->move_relative(0.5, 0, 0);
+  const auto start = WallClock::now();
+  while (!mover->poll(h).done() && std::chrono::duration<double>(WallClock::now() - start).count() < 20) {
+    agent->step();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  INFO(mover->poll(h).message);
+  CHECK(mover->poll(h).status == CommandStatus::kSucceeded);
+  CHECK(mover->base_state().z == Approx(0.5).margin(0.08));
+  auto f = mover->get_rgb_depth();
+  INFO(mover->image_error());
+  REQUIRE(f);
+  CHECK(f->rgb.width == 160);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
 }

@@ -9,6 +9,8 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -247,4 +249,19 @@ TEST_CASE("a bad topic name is a ParseError naming the name, before anything is 
   Participant p(test::loopback(27));
   CHECK_THROWS_AS(Publisher<msg::Twist>(p, "cmd vel"), droidlet::ParseError);
   CHECK_THROWS_WITH(Subscriber<msg::Twist>(p, "/a//b"), Catch::Contains("'/a//b'"));
+}
+
+TEST_CASE("the LAN participant config in docs/distributed.md loads") {
+  std::ifstream in(std::string(DROIDLET_SOURCE_DIR) + "/docs/distributed.md");
+  REQUIRE(in);  // the docs are part of the checkout
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto start = text.find("```json\n");
+  REQUIRE(start != std::string::npos);
+  const auto end = text.find("```", start + 8);
+  REQUIRE(end != std::string::npos);
+  auto doc = nlohmann::json::parse(text.substr(start + 8, end - start - 8));
+  auto c = droidlet::load_config<ParticipantConfig>(doc.at("participant"), "participant");
+  CHECK(c.domain == 7);
+  CHECK(c.peers.size() == 2);
+  CHECK(c.to_xml().find("<Peer Address=\"192.168.1.22\"/>") != std::string::npos);
 }

@@ -51,7 +51,9 @@ class Ros2Mover : public lowlevel::LowLevelMover,
     double heading_gain = 2.0;              ///< angular speed per radian of heading error
     double distance_gain = 1.0;             ///< linear speed per metre to go
     double move_timeout = 60;               ///< s of agent time before a base command fails
-    double odom_lease = 0.5;                ///< s: liveliness lease expected of the odometry writer
+    /// s without odometry during a move (wall time) after which the body counts as lost, for
+    /// robots whose odometry writer has no liveliness lease (ROS 2's default is infinite).
+    double odom_timeout = 1.0;
     double depth_scale = 0.001;             ///< metres per unit of 16UC1 depth
     bool lockstep = false;                  ///< step a `robot-server --lockstep` body once per agent step
     double step_timeout = 5;                ///< s to wait for a lock-step answer
