@@ -72,6 +72,20 @@ set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGU
 add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
 set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"voxel_agent_steps_per_s\"")
 
+# The transport's command-line parts (DDS ones inside a private network namespace).
+if(DROIDLET_WITH_TRANSPORT)
+  add_test(NAME "cli: robot-server --help" COMMAND $<TARGET_FILE:droidlet_cli> robot-server --help)
+  set_tests_properties("cli: robot-server --help" PROPERTIES PASS_REGULAR_EXPRESSION "--world FILE")
+  add_test(NAME "cli: robot-server without --world exits 2" COMMAND ${CMAKE_COMMAND}
+           -DCMD=$<TARGET_FILE:droidlet_cli> "-DARGS=robot-server;--lockstep" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
+  add_test(NAME "cli: robot-server names a bad world key"
+           COMMAND $<TARGET_FILE:droidlet_cli> robot-server --world ${CMAKE_CURRENT_SOURCE_DIR}/transport/bad_world.json)
+  set_tests_properties("cli: robot-server names a bad world key" PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.color: unknown key")
+  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --json"
+           $<TARGET_FILE:droidlet_cli>)
+  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+endif()
+
 # The dashboard in a real browser (headless Chromium through playwright-core).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dashboard/browser/browser_tests.cmake)
 add_test(NAME "cli: serve refuses a non-loopback host without a token" COMMAND ${CMAKE_COMMAND}
