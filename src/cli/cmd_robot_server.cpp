@@ -33,9 +33,11 @@ void on_signal(int) { g_stop = 1; }
 const char* kUsage =
     "usage: droidlet robot-server --world FILE [--habitat] [--domain N] [--lockstep] [--rate HZ]\n"
     "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
+    "                             [--secure DIR]\n"
     "  FILE is a robot world (JSON) or a scenario whose \"world\" is one. Topics: cmd_vel and\n"
     "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
-    "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n";
+    "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n"
+    "  --secure DIR: DDS Security with the `robot` identity of a `droidlet dds-keys DIR` setup.\n";
 
 namespace msg = transport::msg;
 
@@ -188,6 +190,7 @@ int cmd_robot_server(const std::vector<std::string>& args) {
       else if (a == "--max-seconds") max_seconds = std::stod(value());
       else if (a == "--lease") lease = std::stod(value());
       else if (a == "--peer") peers.push_back(value());
+      else if (a == "--secure") pc.security_dir = value();
       else if (a == "--size") {
         auto s = parse_size(value());
         if (!s) return usage_error("robot-server: --size wants WxH, e.g. 640x480");
@@ -203,6 +206,11 @@ int cmd_robot_server(const std::vector<std::string>& args) {
   if (!(lease > 0)) return usage_error("robot-server: --lease must be > 0");
   if (pc.domain < 0 || pc.domain > 232) return usage_error("robot-server: --domain must be 0..232");
   if (!peers.empty()) pc.peers = peers;
+  if (!pc.security_dir.empty()) {
+    pc.security_identity = "robot";
+    for (const auto& f : pc.security_files())
+      if (!std::filesystem::exists(f)) return usage_error("robot-server: --secure " + pc.security_dir + " has no " + f + " (droidlet dds-keys DIR)");
+  }
 
   std::ifstream in(world_file);
   if (!in) {

@@ -12,6 +12,7 @@ namespace droidlet::cli {
 
 #ifdef DROIDLET_WITH_TRANSPORT
 int cmd_robot_server(const std::vector<std::string>& args);  // cmd_robot_server.cpp (transport)
+int cmd_dds_keys(const std::vector<std::string>& args);      // cmd_dds_keys.cpp (transport)
 #endif
 
 const std::vector<Command>& commands() {
@@ -28,6 +29,7 @@ const std::vector<Command>& commands() {
       {"serve", "an example agent with the web dashboard: serve --agent voxel|locobot|habitat", cmd_serve},
 #ifdef DROIDLET_WITH_TRANSPORT
       {"robot-server", "the simulated robot served on ROS 2 topics over DDS: robot-server --world FILE", cmd_robot_server},
+      {"dds-keys", "DDS Security files (CA, identities, signed governance and permissions): dds-keys DIR", cmd_dds_keys},
 #endif
   };
   return kCommands;

@@ -82,6 +82,8 @@ void ParticipantConfig::load(ConfigReader& r) {
   r.get("max_message_size", max_message_size);
   r.get("socket_buffer", socket_buffer);
   r.get("lease_duration", lease_duration);
+  r.get("security_dir", security_dir);
+  r.get("security_identity", security_identity);
   if (r.described().size()) return;  // describe mode: nothing was read
   if (domain < 0 || domain > 232) throw ConfigError(json_path(r.path(), "domain"), "must be 0..232 (DDS port mapping), got " + std::to_string(domain));
   if (!allow_multicast && peers.empty())
@@ -95,6 +97,21 @@ void ParticipantConfig::load(ConfigReader& r) {
   if (max_message_size > 65500) throw ConfigError(json_path(r.path(), "max_message_size"), "must be at most 65500 (UDP)");
   if (!(lease_duration > 0)) throw ConfigError(json_path(r.path(), "lease_duration"), "must be > 0 seconds");
   if (!xml_safe(socket_buffer) || socket_buffer.empty()) throw ConfigError(json_path(r.path(), "socket_buffer"), "is not a size such as \"8MB\"");
+  if (!security_dir.empty()) {
+    if (!xml_safe(security_dir)) throw ConfigError(json_path(r.path(), "security_dir"), "has a character XML cannot carry");
+    if (!xml_safe(security_identity) || security_identity.empty() || security_identity.find('/') != std::string::npos)
+      throw ConfigError(json_path(r.path(), "security_identity"), "is not an identity name");
+    for (const auto& f : security_files()) {
+      std::FILE* fp = std::fopen(f.c_str(), "rb");
+      if (!fp) throw ConfigError(json_path(r.path(), "security_dir"), "has no " + f + " (make it with `droidlet dds-keys DIR`)");
+      std::fclose(fp);
+    }
+  }
+}
+
+std::vector<std::string> ParticipantConfig::security_files() const {
+  const std::string d = security_dir + "/", id = security_identity;
+  return {d + "ca.pem", d + id + ".pem", d + id + ".key", d + "governance.p7s", d + id + "_permissions.p7s"};
 }
 
 std::string ParticipantConfig::to_xml() const {
@@ -112,7 +129,19 @@ std::string ParticipantConfig::to_xml() const {
     x += "</Peers>";
   }
   x += "<LeaseDuration>" + std::to_string(static_cast<long long>(lease_duration * 1000)) + "ms</LeaseDuration>";
-  x += "</Discovery><Internal><SocketReceiveBufferSize min=\"" + socket_buffer + "\"/><SocketSendBufferSize min=\"" +
+  x += "</Discovery>";
+  if (!security_dir.empty()) {
+    const auto f = security_files();
+    x += "<Security><Authentication><Library initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\" "
+         "path=\"dds_security_auth\"/><IdentityCA>file:" + f[0] + "</IdentityCA><IdentityCertificate>file:" + f[1] +
+         "</IdentityCertificate><PrivateKey>file:" + f[2] + "</PrivateKey></Authentication>"
+         "<AccessControl><Library initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\" "
+         "path=\"dds_security_ac\"/><PermissionsCA>file:" + f[0] + "</PermissionsCA><Governance>file:" + f[3] +
+         "</Governance><Permissions>file:" + f[4] + "</Permissions></AccessControl>"
+         "<Cryptographic><Library initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\" path=\"dds_security_crypto\"/>"
+         "</Cryptographic></Security>";
+  }
+  x += "<Internal><SocketReceiveBufferSize min=\"" + socket_buffer + "\"/><SocketSendBufferSize min=\"" +
        socket_buffer + "\"/></Internal></Domain></CycloneDDS>";
   return x;
 }

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <thread>
@@ -264,4 +265,57 @@ TEST_CASE("the LAN participant config in docs/distributed.md loads") {
   CHECK(c.domain == 7);
   CHECK(c.peers.size() == 2);
   CHECK(c.to_xml().find("<Peer Address=\"192.168.1.22\"/>") != std::string::npos);
+}
+
+TEST_CASE("security: dds-keys files let two secure processes talk and keep an unsecured one out") {
+  test::enter_private_network();
+  const std::string dir = (std::filesystem::temp_directory_path() / ("droidlet_dds_keys_" + std::to_string(::getpid()))).string();
+  pid_t keys = spawn([&] {
+    ::execl(DROIDLET_CLI_PATH, DROIDLET_CLI_PATH, "dds-keys", dir.c_str(), static_cast<char*>(nullptr));
+    return 127;
+  });
+  REQUIRE(wait_child(keys) == 0);
+  ParticipantConfig secure = test::loopback(28);
+  secure.security_dir = dir;
+  secure.security_identity = "robot";
+  pid_t robot = spawn([&] {
+    Participant p(secure);
+    Publisher<msg::String> out(p, "/secret");
+    for (int i = 0; i < 200; ++i) {
+      out.write(msg::String{"secret"});
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return 0;
+  });
+  pid_t plain = spawn([&] {
+    Participant p(test::loopback(28));
+    Publisher<msg::String> out(p, "/secret");
+    for (int i = 0; i < 200; ++i) {
+      out.write(msg::String{"plain"});
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return 0;
+  });
+  ParticipantConfig agent = secure;
+  agent.security_identity = "agent";
+  {
+    Participant p(agent);
+    Subscriber<msg::String> in(p, "/secret");
+    int secret = 0, other = 0;
+    const auto start = Clock::now();
+    msg::String s;
+    while (seconds_since(start) < 6 && secret < 10) {
+      if (!in.wait(0.2)) continue;
+      while (in.take(s)) (s.data == "secret" ? secret : other)++;
+    }
+    CHECK(secret >= 10);
+    CHECK(other == 0);
+  }
+  ::kill(robot, SIGKILL);
+  ::kill(plain, SIGKILL);
+  wait_child(robot);
+  wait_child(plain);
+  std::filesystem::remove_all(dir);
+  CHECK_THROWS_WITH(droidlet::load_config<ParticipantConfig>(nlohmann::json{{"security_dir", dir}}, "transport"),
+                    Catch::Contains("transport.security_dir") && Catch::Contains("dds-keys"));
 }

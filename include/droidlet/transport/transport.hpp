@@ -33,10 +33,16 @@ struct ParticipantConfig {
   std::uint32_t max_message_size = 65500;   ///< largest UDP payload
   std::string socket_buffer = "8MB";        ///< socket send/receive buffer requested
   double lease_duration = 10;  ///< seconds a silent participant is kept (crash detection of a whole process)
+  /// A `droidlet dds-keys` directory: DDS Security on (authentication, access control,
+  /// encryption); "" = off. A secure participant only talks to participants of the same CA.
+  std::string security_dir;
+  std::string security_identity = "agent";  ///< whose certificate in security_dir
   /// Reads the keys above (strict: unknown keys are ConfigErrors).
   void load(ConfigReader& r);
   /// The Cyclone DDS XML configuration this stands for.
   std::string to_xml() const;
+  /// The files security needs: CA, certificate, key, governance, permissions.
+  std::vector<std::string> security_files() const;
 };
 
 /// Delivery guarantee.
