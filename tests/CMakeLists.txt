@@ -76,6 +76,8 @@ set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION 
 if(DROIDLET_WITH_TRANSPORT)
   add_test(NAME "cli: robot-server --help" COMMAND $<TARGET_FILE:droidlet_cli> robot-server --help)
   set_tests_properties("cli: robot-server --help" PROPERTIES PASS_REGULAR_EXPRESSION "--world FILE")
+  add_test(NAME "cli: dds-keys --help" COMMAND $<TARGET_FILE:droidlet_cli> dds-keys --help)
+  set_tests_properties("cli: dds-keys --help" PROPERTIES PASS_REGULAR_EXPRESSION "governance.p7s")
   add_test(NAME "cli: robot-server without --world exits 2" COMMAND ${CMAKE_COMMAND}
            -DCMD=$<TARGET_FILE:droidlet_cli> "-DARGS=robot-server;--lockstep" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
   add_test(NAME "cli: robot-server names a bad world key"
