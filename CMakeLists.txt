@@ -53,7 +53,7 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/droidlet/core/
 include(DroidletComponents)
 file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 # src/cli is the command-line program; the rest are components.
-list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing|sim|agents|scenario|dashboard)/")
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing|sim|agents|scenario|dashboard|minetest|transport)/")
 # Perception's interface (PerceptionModule, the output types) is driven by the Agent, so it is in
 # the core; the modules themselves (OpenCV) are droidlet::perception.
 list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/perception/(.*/)?[^/]+\\.cpp$")
@@ -104,10 +104,42 @@ droidlet_add_component(perception
   PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs dnn video objdetect face"
   LIBS opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn opencv_video opencv_objdetect opencv_face
   PKGCONFIG opencv4)
+droidlet_add_component(minetest
+  SUMMARY "the voxel body in a real Minetest game: the bridge mod's protocol, block table, server launcher"
+  SOURCES src/minetest/*.cpp)
+# Transport: Cyclone DDS speaking ROS 2 topics. The message types are IDL in the tree
+# (src/transport/idl), compiled by Cyclone's idlc into C in the build dir; dds/dds.h stays inside
+# src/transport. Optional: left out with a message when Cyclone DDS is not installed.
+find_package(CycloneDDS QUIET)
+find_program(DROIDLET_IDLC idlc)
+if(CycloneDDS_FOUND AND DROIDLET_IDLC)
+  enable_language(C)
+  set(DROIDLET_TRANSPORT_GEN ${PROJECT_BINARY_DIR}/generated/transport)
+  set(DROIDLET_TRANSPORT_IDL ${PROJECT_SOURCE_DIR}/src/transport/idl/ros2.idl)
+  # -x final: XCDR1 as ROS 2 writes it; -t: no XTypes type information (ROS 2 sends none).
+  add_custom_command(OUTPUT ${DROIDLET_TRANSPORT_GEN}/ros2.c ${DROIDLET_TRANSPORT_GEN}/ros2.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${DROIDLET_TRANSPORT_GEN}
+    COMMAND ${DROIDLET_IDLC} -x final -t -o ${DROIDLET_TRANSPORT_GEN} ${DROIDLET_TRANSPORT_IDL}
+    DEPENDS ${DROIDLET_TRANSPORT_IDL}
+    COMMENT "Compiling the ROS 2 message IDL with idlc")
+  set_source_files_properties(${DROIDLET_TRANSPORT_GEN}/ros2.c PROPERTIES COMPILE_OPTIONS "-w")
+  droidlet_add_component(transport
+    SUMMARY "messages between processes and machines over Cyclone DDS, with ROS 2 topic names and types; the ros2 body"
+    SOURCES src/transport/*.cpp
+    EXTRA_SOURCES ${DROIDLET_TRANSPORT_GEN}/ros2.c
+    PACKAGES "CycloneDDS"
+    LIBS CycloneDDS::ddsc
+    OPTIONAL)
+  if(TARGET droidlet_transport)
+    target_include_directories(droidlet_transport PRIVATE ${DROIDLET_TRANSPORT_GEN})
+  endif()
+else()
+  message(STATUS "droidlet: component transport skipped: Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found")
+endif()
 droidlet_add_component(agents
   SUMMARY "the voxel and robot example agents, scenario files and their runner"
   SOURCES src/agents/*.cpp src/scenario/*.cpp
-  COMPONENTS sim perception)
+  COMPONENTS sim perception minetest)
 # The dashboard's web page (src/dashboard/web/) is compiled into the library as one generated file.
 file(GLOB_RECURSE DROIDLET_WEB_ASSETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/dashboard/web/*)
 set(DROIDLET_WEB_CPP ${PROJECT_BINARY_DIR}/generated/dashboard_web_assets.cpp)
@@ -131,7 +163,13 @@ droidlet_components_done()
 
 if(DROIDLET_BUILD_CLI)
   file(GLOB DROIDLET_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
+  if(NOT TARGET droidlet_transport)
+    list(FILTER DROIDLET_CLI_SOURCES EXCLUDE REGEX "/src/cli/(cmd_robot_server|cmd_dds_keys|bench_transport)\\.cpp$")
+  endif()
   add_executable(droidlet_cli ${DROIDLET_CLI_SOURCES})
+  if(TARGET droidlet_transport)
+    target_compile_definitions(droidlet_cli PRIVATE DROIDLET_WITH_TRANSPORT=1)
+  endif()
   set_target_properties(droidlet_cli PROPERTIES OUTPUT_NAME droidlet)
   target_include_directories(droidlet_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(droidlet_cli PRIVATE droidlet ${DROIDLET_COMPONENT_TARGETS} SQLite::SQLite3 Threads::Threads ${DROIDLET_PRIVATE_LIBS})

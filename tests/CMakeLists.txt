@@ -7,6 +7,9 @@ foreach(module ${DROIDLET_TEST_MODULES})
   if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module} OR module STREQUAL "cmake_consumer" OR module STREQUAL "scenarios")
     continue()
   endif()
+  if(module STREQUAL "transport" AND NOT TARGET droidlet_transport)
+    continue()
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
   if(NOT sources)
     continue()
@@ -21,6 +24,23 @@ foreach(module ${DROIDLET_TEST_MODULES})
   droidlet_set_warnings(droidlet_test_${module})
   droidlet_precompile(droidlet_test_${module})
   set(extra_properties "")
+  if(module STREQUAL "transport")
+    # DDS tests: each test process enters its own network namespace (tests/transport/netns.hpp)
+    # and also drives Cyclone directly to send malformed samples.
+    target_link_libraries(droidlet_test_transport PRIVATE droidlet_transport CycloneDDS::ddsc)
+    target_include_directories(droidlet_test_transport PRIVATE ${DROIDLET_TRANSPORT_GEN})
+    target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_CLI_PATH="$<TARGET_FILE:droidlet_cli>")
+    add_dependencies(droidlet_test_transport droidlet_cli)  # the mover tests run `droidlet robot-server`
+    # The interop peer: Fast DDS (libfastrtps-dev, test only) with hand-written ROS 2 types.
+    find_package(fastrtps QUIET)
+    if(fastrtps_FOUND)
+      add_executable(droidlet_fastdds_peer transport/fastdds_peer.cpp)
+      target_link_libraries(droidlet_fastdds_peer PRIVATE fastrtps fastcdr)
+      add_dependencies(droidlet_test_transport droidlet_fastdds_peer)
+      target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_FASTDDS_PEER="$<TARGET_FILE:droidlet_fastdds_peer>")
+    endif()
+    set(extra_properties TIMEOUT 120)
+  endif()
   if(module STREQUAL "perception")
     # Tests on pretrained networks need the zoo: fetched and converted once by the fixture below.
     set(extra_properties FIXTURES_REQUIRED droidlet_zoo)
@@ -53,6 +73,22 @@ add_test(NAME "cli: components lists the fake mover" COMMAND $<TARGET_FILE:droid
 set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGULAR_EXPRESSION "testing/fake_mover")
 add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
 set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"voxel_agent_steps_per_s\"")
+
+# The transport's command-line parts (DDS ones inside a private network namespace).
+if(TARGET droidlet_transport)
+  add_test(NAME "cli: robot-server --help" COMMAND $<TARGET_FILE:droidlet_cli> robot-server --help)
+  set_tests_properties("cli: robot-server --help" PROPERTIES PASS_REGULAR_EXPRESSION "--world FILE")
+  add_test(NAME "cli: dds-keys --help" COMMAND $<TARGET_FILE:droidlet_cli> dds-keys --help)
+  set_tests_properties("cli: dds-keys --help" PROPERTIES PASS_REGULAR_EXPRESSION "governance.p7s")
+  add_test(NAME "cli: robot-server without --world exits 2" COMMAND ${CMAKE_COMMAND}
+           -DCMD=$<TARGET_FILE:droidlet_cli> "-DARGS=robot-server;--lockstep" -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
+  add_test(NAME "cli: robot-server names a bad world key"
+           COMMAND $<TARGET_FILE:droidlet_cli> robot-server --world ${CMAKE_CURRENT_SOURCE_DIR}/transport/bad_world.json)
+  set_tests_properties("cli: robot-server names a bad world key" PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.color: unknown key")
+  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --json"
+           $<TARGET_FILE:droidlet_cli>)
+  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+endif()
 
 # The dashboard in a real browser (headless Chromium through playwright-core).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dashboard/browser/browser_tests.cmake)

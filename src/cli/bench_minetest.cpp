@@ -130,11 +130,12 @@ int bench_minetest(const std::vector<std::string>& args) {
   }
   {
     auto w = std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(world_j, "world"));
-    auto body = sim::make_voxel_sim_mover(w, false);
+    auto simulation = std::make_shared<sim::VoxelSimulation>(w);
+    auto body = std::make_shared<sim::VoxelSimMover>(simulation);
     for (int i = 0; i < pings; ++i) {
       const auto t0 = Clock::now();
       auto h = body->place_block({i % 30 - 15, 63, 0}, "stone");
-      body->advance();
+      simulation->step();
       (void)body->poll(h);
       sim_rt.push_back(since(t0) * 1e3);
     }
@@ -163,8 +164,9 @@ int bench_minetest(const std::vector<std::string>& args) {
   }
   {
     auto w = std::make_shared<sim::VoxelWorld>(sim::VoxelWorld::from_json(world_j, "world"));
-    auto body = sim::make_voxel_sim_mover(w, false);
-    sim_one = build(*body, [&] { body->advance(); }, blocks);
+    auto simulation = std::make_shared<sim::VoxelSimulation>(w);
+    auto body = std::make_shared<sim::VoxelSimMover>(simulation);
+    sim_one = build(*body, [&] { simulation->step(); }, blocks);
   }
 
   // 3. The voxel agent's loop rate while connected (pipelined: the loop never waits on the server).

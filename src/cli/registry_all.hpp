@@ -5,6 +5,9 @@
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/sim/voxel_sim_mover.hpp"
 #include "droidlet/testing/scripted_perception.hpp"
+#ifdef DROIDLET_WITH_TRANSPORT
+#include "droidlet/transport/ros2_mover.hpp"
+#endif
 
 namespace droidlet::cli {
 
@@ -14,6 +17,9 @@ inline ComponentRegistry full_registry() {
   perception::register_components(r);
   sim::register_components(r);
   testing::register_components(r);
+#ifdef DROIDLET_WITH_TRANSPORT
+  transport::register_components(r);  // ros2/mover
+#endif
   return r;
 }
 
