@@ -458,12 +458,16 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
     if (r.tasks.size() > 1) r.tasks = {std::make_shared<task::Sequence>(r.tasks, "drop")};
     return r;
   });
-  reg.add("SCOUT", [](InterpretContext&, const json&) -> Result<HandlerResult> {
+  reg.add("SCOUT", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     HandlerResult r;
-    r.tasks.push_back(body_task("scout", [](lowlevel::LowLevelMover& m) {
+    auto explore = body_task("scout", [](lowlevel::LowLevelMover& m) {
       auto* sim = dynamic_cast<sim::RobotSimMover*>(&m);
       return sim ? sim->explore() : lowlevel::MoveHandle{};
-    }));
+    });
+    // "find the cup": explore until it is known, then say where it is
+    auto t = interpreter::scout_for(ic, a.value("reference_object", json()), explore);
+    if (!t) return t.error();
+    r.tasks.push_back(*t);
     return r;
   });
 }

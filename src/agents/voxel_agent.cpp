@@ -93,10 +93,114 @@ Result<geometry::Schematic> object_schematic(memory::Memory& m, NodeId id) {
   return s.placed_at(Eigen::Vector3i::Zero());
 }
 
+// The whole numbers of a size phrase: "5 x 3", "1 by 1 by 1", "2 by 3", "4".
+std::vector<int> dims_of(const std::string& text) {
+  std::vector<int> dims;
+  std::istringstream words(lower(text));
+  std::string word;
+  while (words >> word) {
+    if (word == "by" || word == "x" || word == "*" || word == "times" || word == "a" || word == "an") continue;
+    // "2x3" is two numbers; "six" is one word
+    std::vector<std::string> parts;
+    bool digits_x = word.find('x') != std::string::npos && std::isdigit(static_cast<unsigned char>(word.front()));
+    if (digits_x) {
+      std::string cur;
+      for (char c : word) {
+        if (c == 'x') parts.push_back(cur), cur.clear();
+        else cur += c;
+      }
+      parts.push_back(cur);
+    } else {
+      parts.push_back(word);
+    }
+    for (const auto& part : parts)
+      if (auto n = interpreter::parse_number(part)) dims.push_back(static_cast<int>(std::lround(*n)));
+  }
+  return dims;
+}
+
+// A size leaf ("3", "three", "big", "5 by 3") as a whole number of cells; kInvalidArgument for
+// a size no world can hold, so "a cube of size 1000000000" is refused, not attempted.
+constexpr int kMaxSize = 64;
+Result<int> size_value(InterpretContext& ic, const std::string& text) {
+  double v = 0;
+  if (auto n = interpreter::parse_number(text)) {
+    v = *n;
+  } else {
+    auto d = dims_of(text);
+    if (d.size() == 1) {
+      v = d[0];
+    } else {
+      auto w = geometry::size_from_words(text, ic.agent().step());
+      if (!w) return fail(ErrorCode::kInvalidArgument, "how big is '" + text + "'?");
+      v = *w;
+    }
+  }
+  if (!(v >= 1)) return fail(ErrorCode::kInvalidArgument, "a size must be at least 1, not '" + text + "'");
+  if (v > kMaxSize) return fail(ErrorCode::kInvalidArgument, fmt::format("'{}' is too big: I can make things at most {} blocks across", text, kMaxSize));
+  return static_cast<int>(std::lround(v));
+}
+
+// Size words left inside a name ("cube 2 tall", "hole 3 deep", "square of height 1",
+// "sphere with radius 4", "wall 5 by 2"): moved into size triples, the rest is the name.
+std::string absorb_size_words(const std::string& name, std::multimap<std::string, std::string>& tr) {
+  std::vector<std::string> w;
+  {
+    std::istringstream in(name);
+    std::string t;
+    while (in >> t) w.push_back(t);
+  }
+  auto is_num = [](const std::string& t) { return interpreter::parse_number(t).has_value() && t != "a" && t != "an"; };
+  auto put = [&](const char* key, const std::string& v) {
+    if (!tr.count(key)) tr.emplace(key, v);
+  };
+  static const std::map<std::string, const char*> kAdj = {{"tall", "has_height"}, {"high", "has_height"}, {"deep", "has_depth"},
+                                                          {"wide", "has_width"}, {"long", "has_length"}, {"thick", "has_thickness"}};
+  static const std::map<std::string, const char*> kNoun = {{"height", "has_height"}, {"size", "has_size"}, {"radius", "has_radius"},
+                                                           {"width", "has_width"}, {"length", "has_length"}, {"depth", "has_depth"},
+                                                           {"thickness", "has_thickness"}};
+  std::vector<std::string> rest;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    // N by M (by K)
+    if (is_num(w[i]) && i + 2 < w.size() && (w[i + 1] == "by" || w[i + 1] == "x") && is_num(w[i + 2])) {
+      std::string dims = w[i] + " by " + w[i + 2];
+      i += 2;
+      while (i + 2 < w.size() && (w[i + 1] == "by" || w[i + 1] == "x") && is_num(w[i + 2])) {
+        dims += " by " + w[i + 2];
+        i += 2;
+      }
+      put("has_size", dims);
+      continue;
+    }
+    // N (blocks) tall
+    if (is_num(w[i])) {
+      std::size_t j = i + 1;
+      if (j < w.size() && (w[j] == "blocks" || w[j] == "block")) ++j;
+      if (j < w.size() && kAdj.count(w[j])) {
+        put(kAdj.at(w[j]), w[i]);
+        i = j;
+        continue;
+      }
+    }
+    // (of|with) height N
+    std::size_t j = i;
+    if ((w[j] == "of" || w[j] == "with") && j + 1 < w.size() && kNoun.count(w[j + 1])) ++j;
+    if (kNoun.count(w[j]) && j + 1 < w.size() && is_num(w[j + 1])) {
+      put(kNoun.at(w[j]), w[j + 1]);
+      i = j + 1;
+      continue;
+    }
+    rest.push_back(w[i]);
+  }
+  std::string out;
+  for (const auto& t : rest) out += (out.empty() ? "" : " ") + t;
+  return out.empty() ? name : out;
+}
+
 // A schematic from a `schematic` dict: a shape, a single block, or a named thing in memory.
 Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(InterpretContext& ic, const json& schematic) {
   auto tr = triples_of(schematic.value("filters", json::object()));
-  std::string name = first(tr, "has_name").value_or("cube");
+  std::string name = absorb_size_words(first(tr, "has_name").value_or("cube"), tr);
   std::string block;
   if (auto b = first(tr, "has_block_type")) block = *b;
   if (auto c = first(tr, "has_colour"); c && block.empty()) block = *c;
@@ -111,19 +215,16 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
   auto num = [&](const char* key) -> Result<std::optional<int>> {
     auto v = first(tr, key);
     if (!v) return std::optional<int>();
-    if (auto n = interpreter::parse_number(*v)) return std::optional<int>(std::max(1, static_cast<int>(std::lround(*n))));
-    auto w = geometry::size_from_words(*v, ic.agent().step());
-    if (!w) return fail(ErrorCode::kInvalidArgument, "how big is '" + *v + "'?");
-    return std::optional<int>(*w);
+    auto n = size_value(ic, *v);
+    if (!n) return n.error();
+    return std::optional<int>(*n);
   };
   // droidlet writes "a 5 x 3 wall" as one has_size "5 x 3": the numbers are length, width, height
+  bool explicit_dims = false;
   if (auto sz = first(tr, "has_size")) {
-    std::vector<int> dims;
-    std::string word;
-    std::istringstream words(*sz);
-    while (words >> word)
-      if (auto n = interpreter::parse_number(word)) dims.push_back(std::max(1, static_cast<int>(std::lround(*n))));
+    std::vector<int> dims = dims_of(*sz);
     if (dims.size() >= 2) {
+      explicit_dims = true;
       tr.erase("has_size");
       tr.emplace("has_length", std::to_string(dims[0]));
       tr.emplace("has_width", std::to_string(dims[1]));
@@ -143,7 +244,27 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
       {"box", "cuboid"}, {"rectanguloid", "cuboid"}, {"block", "cube"}, {"ball", "sphere"}, {"shell", "hollow sphere"},
       {"ring", "circle"}, {"column", "tower"}, {"pillar", "tower"}, {"platform", "square"}, {"floor", "square"}, {"slab", "square"}};
   if (auto it = kAlias.find(shape); it != kAlias.end()) shape = it->second;
-  auto made = geometry::make_shape(shape, p);
+  std::string made_as = shape;
+  if (shape == "cube" && (p.width || p.height || p.length || p.depth)) {
+    // "a 1 by 1 by 1 cube", "a cube 4 tall": the given extents; a lone extent is every side.
+    const int side = p.size.value_or(p.height.value_or(p.width.value_or(p.length.value_or(p.depth.value_or(3)))));
+    const int n_given = int(p.width.has_value()) + int(p.height.has_value()) + int(p.length.has_value()) + int(p.depth.has_value());
+    if (!explicit_dims && !p.size && n_given == 1) {
+      p.size = side;
+    } else {
+      made_as = "cuboid";
+      p.width = p.width.value_or(side);
+      p.height = p.height.value_or(side);
+      p.length = p.length.value_or(p.depth.value_or(side));
+    }
+  }
+  if ((shape == "square" || shape == "circle" || shape == "disk" || shape == "triangle") && p.height &&
+      p.orientation.empty()) {
+    // A flat shape "of height 1" lies on the ground; one "5 tall" stands up, that tall.
+    if (*p.height <= 1) p.orientation = "xz";
+    else if (!p.size && !p.radius) p.size = *p.height;
+  }
+  auto made = geometry::make_shape(made_as, p);
   if (made) return std::make_pair(*made, shape);
   if (made.error().code != ErrorCode::kNotFound) return made.error();
   // A block name: one block of it.
@@ -174,6 +295,17 @@ Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, c
     return (c.array() >= lo.array()).all() && (c.array() <= hi.array()).all();
   };
   for (int i = 0; i < 20 && (covers(o, agent) || covers(o, speaker)); ++i) o.x() += 1;
+  // Never on top of what is there or of what an earlier action of the same command builds:
+  // shift along x until every cell is free.
+  auto overlaps = [&](const Eigen::Vector3i& origin) {
+    Eigen::Vector3i hi = origin + dims - Eigen::Vector3i::Ones();
+    for (const auto& [clo, chi] : ic.claimed())
+      if ((origin.array() <= chi.array()).all() && (hi.array() >= clo.array()).all()) return true;
+    for (const auto& [c, b] : s.placed_at(origin).world_blocks())
+      if (b != "air" && v.in_bounds(c) && v.solid(c)) return true;
+    return false;
+  };
+  for (int i = 0; i < 40 && overlaps(o); ++i) o.x() += 1;
   return o;
 }
 
@@ -184,6 +316,185 @@ void object_edits(memory::Memory& m, NodeId id, BlockList& edits, std::vector<st
   for (const auto& [c, b] : v->blocks) edits.push_back({Eigen::Vector3i(c[0], c[1], c[2]), "air"});
   for (const auto& t : m.get_triples({memory::TripleTerm::of(id), std::nullopt, std::nullopt}))
     if (!t.object.is_node()) triples.push_back({t.predicate, t.object.text});
+}
+
+// A block description of MODIFY (new_block / old_block): has_colour / has_block_type given
+// directly, as triples, or as filters with triples. "" when it names none.
+Result<std::string> modify_block(const json& b, const std::string& path) {
+  if (!b.is_object()) return fail(ErrorCode::kInvalidArgument, path + ": expected a block description");
+  std::multimap<std::string, std::string> tr;
+  for (const char* k : {"has_colour", "has_block_type", "has_name"})
+    if (b.contains(k)) tr.emplace(k, lower(leaf(b[k])));
+  for (const auto& [k, v] : triples_of(b)) tr.emplace(k, v);
+  if (b.contains("filters"))
+    for (const auto& [k, v] : triples_of(b["filters"])) tr.emplace(k, v);
+  std::string block = first(tr, "has_block_type").value_or(first(tr, "has_name").value_or(""));
+  std::string colour = first(tr, "has_colour").value_or("");
+  if (block.empty() && colour.empty()) return fail(ErrorCode::kInvalidArgument, path + ": names no colour or block type");
+  std::string name = block.empty() ? colour + " wool" : (colour.empty() || block.find(colour) == 0 ? block : colour + " " + block);
+  if (geometry::is_colour(name)) name += " wool";
+  auto pb = geometry::parse_block(name);
+  if (!pb) return fail(ErrorCode::kNotFound, path + ": I don't know the block '" + name + "'");
+  return pb->name();
+}
+
+using CellMap = std::map<std::tuple<int, int, int>, std::string>;
+
+// The new cells of an object under a MODIFY dict (droidlet's modify spec: REPLACE, FILL, HOLLOW,
+// SCALE, RIGIDMOTION, THICKER, THINNER). Errors name the part of the dict by JSON path.
+Result<CellMap> modified_cells(const CellMap& cur, const json& md) {
+  const std::string path = "modify_dict";
+  if (!md.is_object() || !md.contains("modify_type"))
+    return fail(ErrorCode::kInvalidArgument, path + ".modify_type: required (REPLACE, FILL, HOLLOW, SCALE, RIGIDMOTION, THICKER, THINNER)");
+  std::string type = leaf(md["modify_type"]);
+  std::transform(type.begin(), type.end(), type.begin(), [](unsigned char c) { return std::toupper(c); });
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 20), hi = Eigen::Vector3i::Constant(-(1 << 20));
+  std::map<std::string, int> counts;
+  for (const auto& [c, b] : cur) {
+    Eigen::Vector3i v(std::get<0>(c), std::get<1>(c), std::get<2>(c));
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+    ++counts[b];
+  }
+  const std::string main_block = std::max_element(counts.begin(), counts.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
+  auto key = [](int x, int y, int z) { return std::make_tuple(x, y, z); };
+  CellMap out;
+  if (type == "REPLACE") {
+    if (!md.contains("new_block")) return fail(ErrorCode::kInvalidArgument, path + ".new_block: REPLACE needs the new block");
+    auto nb = modify_block(md["new_block"], path + ".new_block");
+    if (!nb) return nb.error();
+    std::string old;
+    if (md.contains("old_block")) {
+      auto ob = modify_block(md["old_block"], path + ".old_block");
+      if (!ob) return ob.error();
+      old = *ob;
+    }
+    // replace_geometry: only the TOP / BOTTOM / LEFT / RIGHT / FRONT / BACK half or quarter
+    std::function<bool(int, int, int)> part = [](int, int, int) { return true; };
+    if (md.contains("replace_geometry")) {
+      const json& g = md["replace_geometry"];
+      std::string dir = g.is_object() ? leaf(g.value("relative_direction", json())) : "";
+      std::string amount = g.is_object() ? leaf(g.value("amount", json("HALF"))) : "HALF";
+      double frac = amount == "QUARTER" ? 0.25 : 0.5;
+      if (amount != "QUARTER" && amount != "HALF")
+        return fail(ErrorCode::kUnsupported, path + ".replace_geometry.amount: '" + amount + "' (HALF or QUARTER)");
+      auto span = [&](int a, int b) { return std::max(1, static_cast<int>(std::lround((b - a + 1) * frac))); };
+      if (dir == "TOP") part = [=](int, int y, int) { return y > hi.y() - span(lo.y(), hi.y()); };
+      else if (dir == "BOTTOM") part = [=](int, int y, int) { return y < lo.y() + span(lo.y(), hi.y()); };
+      else if (dir == "LEFT") part = [=](int x, int, int) { return x > hi.x() - span(lo.x(), hi.x()); };  // +x is left facing +z
+      else if (dir == "RIGHT") part = [=](int x, int, int) { return x < lo.x() + span(lo.x(), hi.x()); };
+      else if (dir == "FRONT") part = [=](int, int, int z) { return z > hi.z() - span(lo.z(), hi.z()); };
+      else if (dir == "BACK") part = [=](int, int, int z) { return z < lo.z() + span(lo.z(), hi.z()); };
+      else return fail(ErrorCode::kUnsupported, path + ".replace_geometry.relative_direction: '" + dir + "' (TOP, BOTTOM, LEFT, RIGHT, FRONT, BACK)");
+    }
+    for (const auto& [c, b] : cur) {
+      bool hit = (old.empty() || b == old) && part(std::get<0>(c), std::get<1>(c), std::get<2>(c));
+      out[c] = hit ? *nb : b;
+    }
+    return out;
+  }
+  if (type == "FILL" || type == "HOLLOW") {
+    std::string nb = main_block;
+    if (md.contains("new_block")) {
+      auto r = modify_block(md["new_block"], path + ".new_block");
+      if (!r) return r.error();
+      nb = *r;
+    }
+    out = cur;
+    for (int x = lo.x(); x <= hi.x(); ++x)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int z = lo.z(); z <= hi.z(); ++z) {
+          bool inner = x > lo.x() && x < hi.x() && y > lo.y() && y < hi.y() && z > lo.z() && z < hi.z();
+          if (!inner) continue;
+          if (type == "FILL" && !cur.count(key(x, y, z))) out[key(x, y, z)] = nb;
+          if (type == "HOLLOW") out.erase(key(x, y, z));
+        }
+    return out;
+  }
+  if (type == "SCALE") {
+    double fx = 1, fy = 1, fz = 1;
+    if (md.contains("categorical_scale_factor")) {
+      std::string f = leaf(md["categorical_scale_factor"]);
+      if (f == "BIGGER") fx = fy = fz = 2;
+      else if (f == "SMALLER") fx = fy = fz = 0.5;
+      else if (f == "TALLER") fy = 2;
+      else if (f == "SHORTER") fy = 0.5;
+      else if (f == "WIDER" || f == "FATTER") fx = fz = 2;
+      else if (f == "NARROWER" || f == "SKINNIER") fx = fz = 0.5;
+      else return fail(ErrorCode::kUnsupported, path + ".categorical_scale_factor: '" + f + "' (BIGGER, SMALLER, TALLER, SHORTER, WIDER, NARROWER, FATTER, SKINNIER)");
+    } else {
+      const char* k = md.contains("numerical_scale_factor") ? "numerical_scale_factor" : "text_scale_factor";
+      if (!md.contains(k)) return fail(ErrorCode::kInvalidArgument, path + ".categorical_scale_factor: SCALE needs a factor");
+      auto n = interpreter::parse_number(leaf(md[k]));
+      if (!n || *n <= 0) return fail(ErrorCode::kInvalidArgument, path + "." + k + ": '" + leaf(md[k]) + "' is not a scale factor");
+      fx = fy = fz = *n;
+    }
+    Eigen::Vector3i dims = hi - lo + Eigen::Vector3i::Ones();
+    Eigen::Vector3i nd(std::max(1, static_cast<int>(std::lround(dims.x() * fx))), std::max(1, static_cast<int>(std::lround(dims.y() * fy))),
+                       std::max(1, static_cast<int>(std::lround(dims.z() * fz))));
+    if (static_cast<long long>(nd.x()) * nd.y() * nd.z() > 64LL * 64 * 64)
+      return fail(ErrorCode::kInvalidArgument, path + ": that would be too big for me to build");
+    // Nearest-neighbour resampling; the base stays on the ground, centred where it was.
+    Eigen::Vector3i o(lo.x() + (dims.x() - nd.x()) / 2, lo.y(), lo.z() + (dims.z() - nd.z()) / 2);
+    for (int x = 0; x < nd.x(); ++x)
+      for (int y = 0; y < nd.y(); ++y)
+        for (int z = 0; z < nd.z(); ++z) {
+          int sx = lo.x() + std::min(dims.x() - 1, x * dims.x() / nd.x());
+          int sy = lo.y() + std::min(dims.y() - 1, y * dims.y() / nd.y());
+          int sz = lo.z() + std::min(dims.z() - 1, z * dims.z() / nd.z());
+          auto it = cur.find(key(sx, sy, sz));
+          if (it != cur.end()) out[key(o.x() + x, o.y() + y, o.z() + z)] = it->second;
+        }
+    return out;
+  }
+  if (type == "RIGIDMOTION") {
+    std::string angle = md.contains("categorical_angle") ? leaf(md["categorical_angle"]) : "";
+    bool mirror = md.contains("mirror") && leaf(md["mirror"]) != "" && leaf(md["mirror"]) != "false" && leaf(md["mirror"]) != "False";
+    if (angle.empty() && !mirror) return fail(ErrorCode::kInvalidArgument, path + ".categorical_angle: RIGIDMOTION needs an angle (LEFT, RIGHT, AROUND) or mirror");
+    int quarter = angle == "LEFT" ? 1 : angle == "RIGHT" ? 3 : angle == "AROUND" ? 2 : 0;
+    if (!angle.empty() && quarter == 0) return fail(ErrorCode::kUnsupported, path + ".categorical_angle: '" + angle + "' (LEFT, RIGHT, AROUND)");
+    // Turn about the vertical axis through the footprint's centre (counter-clockwise seen from
+    // above is LEFT), then put the footprint's low corner back where it was.
+    std::vector<std::pair<Eigen::Vector3i, std::string>> moved;
+    Eigen::Vector3i mlo = Eigen::Vector3i::Constant(1 << 20);
+    for (const auto& [c, b] : cur) {
+      int x = std::get<0>(c) - lo.x(), y = std::get<1>(c), z = std::get<2>(c) - lo.z();
+      if (mirror) x = (hi.x() - lo.x()) - x;
+      for (int q = 0; q < quarter; ++q) {  // left turn: (x, z) -> (z, -x)
+        int nx = z, nz = -x;
+        x = nx;
+        z = nz;
+      }
+      moved.push_back({Eigen::Vector3i(x, y, z), b});
+      mlo = mlo.cwiseMin(Eigen::Vector3i(x, y, z));
+    }
+    for (const auto& [c, b] : moved) out[key(c.x() - mlo.x() + lo.x(), c.y(), c.z() - mlo.z() + lo.z())] = b;
+    return out;
+  }
+  if (type == "THICKER" || type == "THINNER") {
+    int n = 1;
+    if (md.contains("num_blocks")) {
+      auto v = interpreter::parse_number(leaf(md["num_blocks"]));
+      if (!v || *v < 1 || *v > 8) return fail(ErrorCode::kInvalidArgument, path + ".num_blocks: '" + leaf(md["num_blocks"]) + "' (1 to 8)");
+      n = static_cast<int>(*v);
+    }
+    out = cur;
+    for (int i = 0; i < n; ++i) {
+      CellMap next = out;
+      for (const auto& [c, b] : out) {
+        auto [x, y, z] = c;
+        for (auto [dx, dz] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          auto nb = key(x + dx, y, z + dz);
+          if (type == "THICKER" && !out.count(nb)) next[nb] = b;
+          if (type == "THINNER" && !out.count(nb)) next.erase(c);
+        }
+      }
+      if (next.empty()) return fail(ErrorCode::kInvalidArgument, path + ": it is too thin to make thinner");
+      out.swap(next);
+    }
+    return out;
+  }
+  return fail(ErrorCode::kUnsupported, path + ".modify_type: '" + type + "' is not supported (REPLACE, FILL, HOLLOW, SCALE, RIGIDMOTION, THICKER, THINNER)");
 }
 
 std::shared_ptr<task::Task> command(std::string name, std::function<lowlevel::MoveHandle(lowlevel::VoxelActuator&)> fn) {
@@ -197,8 +508,20 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
   h.default_steps = 5;
   h.metres_per_unit = 1;
   h.integer_cells = true;
-  h.move_to = [](InterpretContext&, const Eigen::Vector3d& target, bool near) -> std::shared_ptr<task::Task> {
-    return std::make_shared<VoxelMoveTask>(target, near ? 2.5 : 1.0);
+  h.move_to = [](InterpretContext& ic, const Eigen::Vector3d& target, bool near) -> std::shared_ptr<task::Task> {
+    Eigen::Vector3d goal = target;
+    if (!near) {
+      // The agent walks: a point in the air ("between the two cubes", whose centres float) is
+      // reached on the ground below it; a point inside blocks, on top of them.
+      const VoxelView& v = view_of(ic);
+      Eigen::Vector3i c = to_cell(target);
+      if (v.in_bounds(c)) {
+        for (int i = 0; i < 64 && v.solid(c) && c.y() < v.bounds_max().y(); ++i) ++c.y();
+        for (int i = 0; i < 64 && c.y() > v.bounds_min().y() && !v.solid(c - Eigen::Vector3i(0, 1, 0)); ++i) --c.y();
+        goal = c.cast<double>();
+      }
+    }
+    return std::make_shared<VoxelMoveTask>(goal, near ? 2.5 : 1.0);
   };
   h.turn = [](InterpretContext& ic, double dyaw) {
     double yaw = ic.agent().mover().voxel()->yaw() + dyaw;
@@ -289,8 +612,17 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     }
     auto origin = build_origin(ic, a, s);
     if (!origin) return origin.error();
+    if (a.contains("reference_object")) {
+      auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
+      if (objs) r.target = objs->front();
+    } else {
+      memory::SchematicNode plan;  // what is being built, for "what are you building"
+      plan.name = name;
+      r.target = ic.memory().add(plan);
+    }
     for (int i = 0; i < count; ++i) {
       Eigen::Vector3i o = *origin + Eigen::Vector3i((s.dims().x() + 1) * i, 0, 0);
+      ic.claimed().push_back({o, o + s.dims() - Eigen::Vector3i::Ones()});
       BlockList edits = s.placed_at(o).world_blocks();
       auto t = std::make_shared<VoxelEditTask>("build", std::move(edits));
       t->set_result_tags(tags);
@@ -313,6 +645,7 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
       return objs.error();
     }
     HandlerResult r;
+    r.target = objs->front();
     for (NodeId id : *objs) {
       BlockList edits;
       std::vector<std::pair<std::string, std::string>> triples;
@@ -328,16 +661,26 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
 
   reg.add("DIG", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
+    if (auto n = first(tr, "has_name")) absorb_size_words(*n, tr);  // "hole 3 deep"
+    // "a 2 by 3 by 4 hole": length, width, depth (as droidlet reads a hole's numbers)
+    if (auto sz = first(tr, "has_size")) {
+      std::vector<int> dims = dims_of(*sz);
+      if (dims.size() >= 2) {
+        tr.erase("has_size");
+        tr.emplace("has_length", std::to_string(dims[0]));
+        tr.emplace("has_width", std::to_string(dims[1]));
+        tr.emplace("has_depth", std::to_string(dims.size() >= 3 ? dims[2] : 1));
+      }
+    }
     auto dim = [&](const char* key, int def) -> Result<int> {
       auto v = first(tr, key);
       if (!v) return def;
-      if (auto n = interpreter::parse_number(*v)) return std::max(1, static_cast<int>(std::lround(*n)));
-      auto w = geometry::size_from_words(*v, ic.agent().step());
-      if (!w) return fail(ErrorCode::kInvalidArgument, "how big is '" + *v + "'?");
-      return *w;
+      return size_value(ic, *v);
     };
     auto size = dim("has_size", 1);
     if (!size) return size.error();
+    if (!first(tr, "has_depth"))
+      if (auto h = first(tr, "has_height")) tr.emplace("has_depth", *h);  // "a hole 3 high" means its depth
     auto length = dim("has_length", *size), width = dim("has_width", *size), depth = dim("has_depth", first(tr, "has_size") ? *size : 1);
     if (!length) return length.error();
     if (!width) return width.error();
@@ -430,6 +773,69 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     if (edits.empty()) return fail(ErrorCode::kNotFound, "that looks finished to me.");
     HandlerResult r;
     r.tasks.push_back(std::make_shared<VoxelEditTask>("freebuild", std::move(edits)));
+    return r;
+  });
+
+  reg.add("MODIFY", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    // Change an object in place; the edit is one undoable task.
+    static const json kLooked = json::parse(
+        R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
+    json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
+    auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
+    if (!objs) {
+      auto any = ic.resolve_reference_objects(ref);
+      if (any && !any->empty()) {
+        auto k = ic.memory().kind_of(any->front());
+        if (k == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
+        if (k == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
+        if (k == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
+      }
+      return objs.error();
+    }
+    NodeId id = objs->front();
+    auto kind = ic.memory().kind_of(id);
+    if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
+    if (kind == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
+    if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
+    auto v = ic.memory().get<memory::VoxelObjectNode>(id);
+    if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only change things made of blocks.");
+    CellMap cur;
+    for (const auto& [c, b] : v->blocks) cur[std::make_tuple(c[0], c[1], c[2])] = b;
+    auto next = modified_cells(cur, a.value("modify_dict", json::object()));
+    if (!next) return next.error();
+    const VoxelView& view = view_of(ic);
+    BlockList edits;
+    for (const auto& [c, b] : cur)
+      if (!next->count(c)) edits.push_back({Eigen::Vector3i(std::get<0>(c), std::get<1>(c), std::get<2>(c)), "air"});
+    for (const auto& [c, b] : *next) {
+      Eigen::Vector3i cell(std::get<0>(c), std::get<1>(c), std::get<2>(c));
+      if (!view.in_bounds(cell)) return fail(ErrorCode::kOutOfReach, "that would reach outside the world.");
+      auto it = cur.find(c);
+      if (it == cur.end() || it->second != b) edits.push_back({cell, b});
+    }
+    if (edits.empty()) return fail(ErrorCode::kNotFound, "it is like that already.");
+    std::vector<std::pair<std::string, std::string>> keep;
+    for (const auto& t : ic.memory().get_triples({memory::TripleTerm::of(id), std::nullopt, std::nullopt}))
+      if (!t.object.is_node() && !t.object.text.empty() && t.object.text[0] != '_' && t.object.text != "VOXEL_OBJECT")
+        keep.push_back({t.predicate, t.object.text});
+    if (!v->name.empty()) keep.push_back({"has_name", v->name});
+    const auto restore = keep;  // undo gives the old colour back
+    const json& md = a.value("modify_dict", json::object());
+    if (leaf(md.value("modify_type", json())) == "REPLACE" && !md.contains("old_block") && !md.contains("replace_geometry")) {
+      // the whole object changed colour: it no longer has the old one
+      auto nb = modify_block(md["new_block"], "modify_dict.new_block");
+      std::string colour = nb ? nb->substr(0, nb->find(' ')) : "";
+      if (nb && nb->rfind("light ", 0) == 0) colour = nb->substr(0, nb->find(' ', 6));
+      keep.erase(std::remove_if(keep.begin(), keep.end(), [](const auto& p) { return p.first == "has_colour"; }), keep.end());
+      if (geometry::is_colour(colour)) keep.push_back({"has_colour", colour});
+      ic.memory().remove_triples({memory::TripleTerm::of(id), std::string("has_colour"), std::nullopt});
+    }
+    auto t = std::make_shared<VoxelEditTask>("modify", std::move(edits));
+    t->set_result_tags(keep);
+    t->set_restore(restore);
+    HandlerResult r;
+    r.tasks.push_back(t);
+    ic.remember_referent(id);
     return r;
   });
 

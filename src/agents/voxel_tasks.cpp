@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <tuple>
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/geometry/voxel_path.hpp"
@@ -145,16 +148,22 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
     pending_ = {};
     if (s.status == CommandStatus::kSucceeded) {
       done_.push_back({edits_[next_].first, pending_before_});
-      ++next_;
+      if (!clearing_) ++next_;  // a cleared cell still wants its new block
+      clearing_ = false;
       tries_ = 0;
     } else if (++tries_ >= 3) {
+      clearing_ = false;
       ctx.logger().info("skipping {}: {}", cell_text(edits_[next_].first), s.message);
       ++next_;
       tries_ = 0;
     }
   }
   while (next_ < edits_.size() && v.block_at(edits_[next_].first) == edits_[next_].second) ++next_;
+  if (next_ >= edits_.size() && !out_of_reach_.empty() && done_.empty())
+    return fail(fmt::format("I can't reach {}: no way leads within {} blocks of it", out_of_reach_.front(), kReach));
   if (next_ >= edits_.size()) {
+    if (!out_of_reach_.empty())
+      ctx.logger().info("{}: {} blocks were out of reach, first {}", name(), out_of_reach_.size(), out_of_reach_.front());
     if (!result_.empty() && ctx.has_memory() && !edits_.empty()) {
       for (const auto& [cell, block] : edits_) {
         if (block == "air") continue;
@@ -169,6 +178,24 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
     return StepStatus::kFinished;
   }
   const auto& [cell, block] = edits_[next_];
+  {
+    // Reach: from the feet or the head; beyond it, walk closer first (a child task), and give
+    // the cell up when two walks did not bring it within reach.
+    const Eigen::Vector3i feet = b.cell(), head = feet + Eigen::Vector3i(0, 1, 0);
+    const double d = std::min((cell - feet).cast<double>().norm(), (cell - head).cast<double>().norm());
+    if (d > kReach + 1e-9) {
+      if (walks_ < 2) {
+        ++walks_;
+        ctx.tasks().add(ctx, std::make_shared<VoxelMoveTask>(cell.cast<double>(), kReach - 0.5), id());
+        return StepStatus::kRunning;
+      }
+      out_of_reach_.push_back(cell_text(cell));
+      ++next_;
+      walks_ = 0;
+      return StepStatus::kRunning;
+    }
+    walks_ = 0;
+  }
   if (block != "air" && b.cell() == cell) {
     // We stand where the block goes: step up out of the way first.
     Eigen::Vector3i up = cell + Eigen::Vector3i(0, 1, 0);
@@ -180,13 +207,23 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
     }
   }
   pending_before_ = v.block_at(cell);
+  if (block != "air" && v.solid(cell)) {
+    // another block is there (a repaint, a modify): remove it, then place this one
+    clearing_ = true;
+    pending_ = b.remove_block(cell);
+    return StepStatus::kRunning;
+  }
   pending_ = block == "air" ? b.remove_block(cell) : b.place_block(cell, block);
   return StepStatus::kRunning;
 }
 
 Result<void> VoxelEditTask::on_undo(AgentContext& ctx) {
+  // Each cell goes back to what it held first (a repainted cell was cleared, then placed).
   BlockList back;
-  for (auto it = done_.rbegin(); it != done_.rend(); ++it) back.push_back(*it);
+  std::set<std::tuple<int, int, int>> seen;
+  for (const auto& [cell, before] : done_)
+    if (seen.insert({cell.x(), cell.y(), cell.z()}).second) back.push_back({cell, before});
+  std::reverse(back.begin(), back.end());
   auto restore = std::make_shared<VoxelEditTask>("undo " + name(), std::move(back));
   restore->set_result_tags(restore_);
   ctx.tasks().add(ctx, restore);

@@ -332,6 +332,25 @@ Result<std::vector<NodeId>> InterpretContext::resolve_reference_objects(const js
     if (auto it = confirmed_.find(ref.dump()); it != confirmed_.end() && memory().exists(it->second))
       return std::vector<NodeId>{it->second};
   json filters = ref.value("filters", json::object());
+  if (filters.is_object() && filters.contains("triples") && filters["triples"].is_array()) {
+    // "one of the three cubes": the partitive words are not part of the name
+    for (auto& t : filters["triples"]) {
+      if (!t.is_object() || t.value("pred_text", std::string()) != "has_name" || !t.contains("obj_text")) continue;
+      std::string n = leaf_text(t["obj_text"]);
+      std::istringstream in(n);
+      std::vector<std::string> w;
+      std::string x;
+      while (in >> x) w.push_back(x);
+      std::size_t k = 0;
+      if (k < w.size() && lower_case(w[k]) == "of") ++k;
+      if (k > 0 && k < w.size() && (lower_case(w[k]) == "the" || lower_case(w[k]) == "those" || lower_case(w[k]) == "these")) ++k;
+      if (k > 0 && k < w.size() && parse_number(w[k])) ++k;
+      if (k == 0 || k >= w.size()) continue;
+      std::string rest;
+      for (std::size_t i = k; i < w.size(); ++i) rest += (rest.empty() ? "" : " ") + w[i];
+      t["obj_text"] = rest;
+    }
+  }
   bool coref = filters.is_object() && filters.value("contains_coreference", std::string()) == "yes";
   std::vector<std::string> tags = opt.extra_tags;
   if (coref) {
@@ -402,14 +421,38 @@ Result<Eigen::Vector3d> InterpretContext::resolve_location(const json& loc, cons
   Eigen::Vector3d base;
   double frame_yaw = speaker_yaw();
   if (reldir == "BETWEEN") {
-    if (!loc.contains("reference_object_1") || !loc.contains("reference_object_2"))
+    std::vector<NodeId> two;
+    if (loc.contains("reference_object_1") && loc.contains("reference_object_2")) {
+      auto a = resolve_reference_objects(loc["reference_object_1"]);
+      if (!a) return a.error();
+      auto b = resolve_reference_objects(loc["reference_object_2"]);
+      if (!b) return b.error();
+      two = {a->front(), b->front()};
+    } else if (!ref.is_null()) {
+      // "between the two cubes": one reference naming two things; when it names more, the
+      // two nearest to where the speaker looks.
+      auto all = resolve_reference_objects(ref);
+      if (!all) return all.error();
+      std::vector<NodeId> ids = *all;
+      if (ids.size() < 2) {
+        ResolveOptions every;
+        every.ignore_selector = true;
+        auto more = resolve_reference_objects(ref, every);
+        if (more) ids = *more;
+      }
+      std::vector<NodeId> pool = ids;
+      for (int k = 0; k < 2 && !pool.empty(); ++k) {
+        NodeId best = ids.size() > 2 ? nearest_to(pool, attention_anchor()) : pool.front();
+        if (!best) best = pool.front();
+        two.push_back(best);
+        pool.erase(std::find(pool.begin(), pool.end(), best));
+      }
+      if (two.size() < 2) return fail(ErrorCode::kNotFound, "I only know one of those; between it and what?");
+    } else {
       return fail(ErrorCode::kInvalidArgument, "between what and what?");
-    auto a = resolve_reference_objects(loc["reference_object_1"]);
-    if (!a) return a.error();
-    auto b = resolve_reference_objects(loc["reference_object_2"]);
-    if (!b) return b.error();
-    auto pa = position_of(a->front());
-    auto pb = position_of(b->front());
+    }
+    auto pa = position_of(two[0]);
+    auto pb = position_of(two[1]);
     if (!pa) return pa.error();
     if (!pb) return pb.error();
     base = 0.5 * (*pa + *pb);

@@ -70,7 +70,9 @@ std::shared_ptr<task::Task> follow_task(InterpretContext& ic, const json& locati
         InterpretContext inner(ctx, *reg, speaker, "");
         auto p = inner.resolve_location(location);
         if (!p) return nullptr;
-        return reg->hooks.move_to(inner, *p, true);
+        // Following ends on the target's own cell in a voxel world (people and mobs do not
+        // block), next to it in a robot world (within 1 cell / 1.5 m either way).
+        return reg->hooks.move_to(inner, *p, !reg->hooks.integer_cells);
       },
       -1);
   rep->set_stop_condition(std::move(stop));
@@ -103,6 +105,9 @@ void add_common_handlers(ActionRegistry& reg) {
     if (!p) return p.error();
     HandlerResult r;
     r.tasks.push_back(hooks.move_to(ic, *p, refers_to_object(loc)));
+    memory::LocationNode where;
+    where.position = ic.registry().hooks.integer_cells ? Eigen::Vector3d(p->array().round()) : *p;
+    r.target = ic.memory().add(where);
     return r;
   });
   reg.add("STOP", [](InterpretContext& ic, const json&) -> Result<HandlerResult> {
@@ -126,8 +131,13 @@ void add_common_handlers(ActionRegistry& reg) {
     r.confirm = "do you want me to undo the last " + t->name() + "?";
     return r;
   });
-  reg.add("OTHERACTION", [](InterpretContext&, const json&) -> Result<HandlerResult> {
-    return fail(ErrorCode::kUnsupported, "I don't know how to do that yet.");
+  reg.add("OTHERACTION", [](InterpretContext& ic, const json&) -> Result<HandlerResult> {
+    // An action outside the DSL: say so, and what can be done instead.
+    std::string known;
+    for (const auto& n : ic.registry().names())
+      if (n != "otheraction") known += (known.empty() ? "" : ", ") + n;
+    std::string what = ic.chat().empty() ? std::string("that") : "\"" + ic.chat() + "\"";
+    return fail(ErrorCode::kUnsupported, "I can't do " + what + ": it is not one of my actions (I can " + known + ").");
   });
   reg.add("DANCE", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     const auto& hooks = ic.registry().hooks;
@@ -190,6 +200,64 @@ void add_common_handlers(ActionRegistry& reg) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// SCOUT
+
+namespace {
+std::string describe_reference(const json& ref) {
+  std::vector<std::string> name, other;
+  for (const auto& t : ref.value("filters", json::object()).value("triples", json::array())) {
+    if (!t.is_object() || !t.contains("obj_text")) continue;
+    std::string w = leaf(t["obj_text"]);
+    if (w.empty() || w[0] == '_') continue;
+    (t.value("pred_text", std::string()) == "has_name" ? name : other).push_back(w);
+  }
+  std::string out;
+  for (const auto* part : {&other, &name})
+    for (const auto& w : *part) out += (out.empty() ? "" : " ") + w;
+  return out.empty() ? "it" : "the " + out;
+}
+
+// Says where the scouted thing is, or that it was not found.
+class ScoutReportTask : public task::Task {
+ public:
+  ScoutReportTask(const ActionRegistry* reg, std::string speaker, json ref)
+      : Task("scout"), reg_(reg), speaker_(std::move(speaker)), ref_(std::move(ref)) {}
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override {
+    InterpretContext ic(ctx, *reg_, speaker_, "");
+    std::string what = describe_reference(ref_);
+    auto found = ic.resolve_reference_objects(ref_);
+    if (!found || found->empty()) {
+      ctx.say("I looked around but I didn't find " + what + ".");
+      return fail("not found: " + what);
+    }
+    auto p = ic.position_of(found->front());
+    ic.remember_referent(found->front());
+    ctx.say(p ? "I found " + what + " at " + fmt_point(*p) + "." : "I found " + what + ".");
+    return task::StepStatus::kFinished;
+  }
+
+ private:
+  const ActionRegistry* reg_;
+  std::string speaker_;
+  json ref_;
+};
+}  // namespace
+
+Result<std::shared_ptr<task::Task>> scout_for(InterpretContext& ic, const json& ref, std::shared_ptr<task::Task> explore) {
+  if (!explore) return fail(ErrorCode::kUnsupported, "I can't explore here");
+  if (!ref.is_object() || !ref.contains("filters")) return explore;
+  json filters = ref["filters"];
+  if (!filters.is_object()) return fail(ErrorCode::kInvalidArgument, "reference_object.filters: expected an object");
+  filters.erase("selector");
+  json cond = {{"condition_type", "MEMORY"}, {"condition", {{"memory_exists", filters}}}};
+  explore->set_stop_condition(ic.resolve_condition(cond, "reference_object"));
+  auto report = std::make_shared<ScoutReportTask>(&ic.registry(), ic.speaker(), ref);
+  return std::shared_ptr<task::Task>(std::make_shared<task::Sequence>(std::vector<std::shared_ptr<task::Task>>{explore, report}, "scout"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Interpreter
 
 Interpreter::Interpreter(std::string speaker, json lf, std::string chat, std::shared_ptr<const ActionRegistry> registry)
@@ -215,6 +283,26 @@ Result<std::vector<HandlerResult>> run_handlers(InterpretContext& ic, const json
     out.push_back(std::move(*r));
   }
   return out;
+}
+
+// Links the task's memory node to what it acts on (task_reference_object) once the task is
+// scheduled and mirrored: the link rides on the init condition, checked after mirroring.
+void link_target(task::Task& t, NodeId target) {
+  if (t.init_condition()) return;  // a task with its own init condition keeps it, unlinked
+  auto done = std::make_shared<bool>(false);
+  task::Task* raw = &t;
+  t.set_init_condition(task::make_condition(
+      [done, raw, target](AgentContext& ctx) {
+        if (!*done && ctx.has_memory() && raw->id()) {
+          NodeId tn = ctx.memory().task_node(static_cast<std::int64_t>(raw->id()));
+          if (tn && ctx.memory().exists(target)) {
+            ctx.memory().add_triple({0, memory::TripleTerm::of(tn), "task_reference_object", memory::TripleTerm::of(target), 1.0});
+            *done = true;
+          }
+        }
+        return true;
+      },
+      "linked"));
 }
 
 std::optional<int> repeat_count(const json& lf) {
@@ -273,6 +361,9 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
   }
   std::vector<std::shared_ptr<task::Task>> tasks;
   std::string reply, confirm;
+  for (auto& r : *results)
+    if (r.target)
+      for (auto& t : r.tasks) link_target(*t, r.target);
   for (auto& r : *results) {
     for (auto& t : r.tasks) tasks.push_back(std::move(t));
     if (!r.reply.empty()) reply = r.reply;
@@ -350,7 +441,8 @@ std::string ing(const std::string& verb) {
       {"move", "moving"}, {"build", "building"}, {"destroy", "destroying"}, {"dig", "digging"},
       {"fill", "filling"}, {"spawn", "spawning"}, {"dance", "dancing"}, {"get", "getting"},
       {"drop", "dropping"}, {"undo", "undoing"}, {"point", "pointing"}, {"turn", "turning"},
-      {"look", "looking"}, {"copy", "copying"}, {"scout", "scouting"}, {"freebuild", "building"}};
+      {"look", "looking"}, {"copy", "copying"}, {"scout", "scouting"}, {"freebuild", "building"},
+      {"modify", "modifying"}};
   auto it = kIng.find(verb);
   return it == kIng.end() ? verb : it->second;
 }

@@ -250,12 +250,21 @@ Comparator parse_comparator(const nlohmann::json& c, const std::string& path) {
   }
   if (const auto it = c.find("comparison_measure"); it != c.end())
     out.measure = upper(leaf_text(*it, json_path(path, "comparison_measure")));
+  if (const auto it = c.find("set_comparison"); it != c.end()) {
+    std::string s = upper(leaf_text(*it, json_path(path, "set_comparison")));
+    if (s != "ANY" && s != "ALL") bad(json_path(path, "set_comparison"), "expected ANY or ALL, got '" + s + "'");
+    out.set_all = s == "ALL";
+  }
   return out;
 }
 
 }  // namespace
 
 Attribute parse_attribute(const nlohmann::json& a, const std::string& path) {
+  // droidlet wraps an attribute as {"attribute": ATTRIBUTE} in argval.quantity and
+  // task_info.reference_object (the typed DSL writer emits that form too).
+  if (a.is_object() && a.size() == 1 && a.contains("attribute"))
+    return parse_attribute(a["attribute"], json_path(path, "attribute"));
   Attribute out;
   if (a.is_object() && !a.contains("fixed_value")) {
     if (a.size() != 1) bad(path, "expected one of linear_extent, num_blocks, task_info");
@@ -321,13 +330,21 @@ Attribute parse_attribute(const nlohmann::json& a, const std::string& path) {
 }
 
 LocationRef parse_location(const nlohmann::json& loc, const std::string& path) {
-  check_keys(loc, path, {"reference_object", "relative_direction", "steps", "has_measure", "contains_coreference", "text_span", "frame"});
+  check_keys(loc, path, {"reference_object", "reference_object_1", "reference_object_2", "relative_direction", "steps",
+                         "has_measure", "contains_coreference", "text_span", "frame"});
   LocationRef out;
   if (loc.contains("reference_object")) parse_reference_object(loc["reference_object"], json_path(path, "reference_object"), out);
+  else if (loc.contains("reference_object_1")) parse_reference_object(loc["reference_object_1"], json_path(path, "reference_object_1"), out);
   else out.kind = LocationRef::Kind::kSpeakerLook;
+  if (loc.contains("reference_object_2")) {
+    out.second = std::make_shared<LocationRef>();
+    parse_reference_object(loc["reference_object_2"], json_path(path, "reference_object_2"), *out.second);
+  }
   if (loc.contains("relative_direction")) out.relative_direction = parse_direction(loc["relative_direction"], json_path(path, "relative_direction"));
   if (loc.contains("steps")) out.steps = leaf_number(loc["steps"], json_path(path, "steps"));
   if (loc.contains("frame")) out.frame = parse_frame(loc["frame"], json_path(path, "frame"));
+  if (out.relative_direction == "BETWEEN" && !out.second)
+    bad(path, "BETWEEN needs reference_object_1 and reference_object_2");
   return out;
 }
 

@@ -165,8 +165,16 @@ class Engine {
     return *n->position;
   }
 
-  // The reference point of a location, before any steps offset.
+  // The reference point of a location, before any steps offset (BETWEEN: the midpoint).
   std::optional<Eigen::Vector3d> reference_point(const LocationRef& l, const std::string& path) {
+    if (l.second) {
+      LocationRef first = l;
+      first.second.reset();
+      auto a = reference_point(first, path + ".reference_object_1");
+      auto b = reference_point(*l.second, path + ".reference_object_2");
+      if (!a || !b) return std::nullopt;
+      return Eigen::Vector3d(0.5 * (*a + *b));
+    }
     switch (l.kind) {
       case LocationRef::Kind::kSpeaker: {
         NodeId s = speaker_id();
@@ -437,10 +445,31 @@ class Engine {
     nlohmann::json l = value(c.left, id, scale, path + ".input_left");
     nlohmann::json r = value(c.right, id, scale, path + ".input_right");
     if (l.is_null() || r.is_null()) return false;
-    if (l.is_array() && !r.is_array()) {
-      bool contains = std::find(l.begin(), l.end(), r) != l.end();
-      if (c.op == CompareOp::kEqual) return contains;
-      if (c.op == CompareOp::kNotEqual) return !contains;
+    if (c.set_all && (l.is_array() || r.is_array())) {
+      // ALL: every element of the list side compares true against the other side.
+      Comparator each = c;
+      each.set_all = false;
+      const nlohmann::json& list = l.is_array() ? l : r;
+      if (list.empty()) return false;
+      for (const auto& e : list)
+        if (!compare_values(each, l.is_array() ? e : l, l.is_array() ? r : e)) return false;
+      return true;
+    }
+    return compare_values(c, l, r);
+  }
+
+  bool compare_values(const Comparator& c, const nlohmann::json& l, const nlohmann::json& r) {
+    if (l.is_null() || r.is_null()) return false;
+    if (l.is_array() != r.is_array()) {
+      // ANY (the default) over a list side: EQUAL is membership, NOT_EQUAL its absence, an
+      // order comparison holds when it holds for some element.
+      const nlohmann::json& list = l.is_array() ? l : r;
+      const nlohmann::json& one = l.is_array() ? r : l;
+      bool contains = std::find(list.begin(), list.end(), one) != list.end();
+      if (c.op == CompareOp::kEqual && !c.close_tolerance && !c.modulus) return contains;
+      if (c.op == CompareOp::kNotEqual && !c.close_tolerance && !c.modulus) return !contains;
+      for (const auto& e : list)
+        if (compare_values(c, l.is_array() ? e : l, l.is_array() ? r : e)) return true;
       return false;
     }
     if (l.is_number() && r.is_number()) {
@@ -477,12 +506,68 @@ class Engine {
   }
 
   // ---- selector ------------------------------------------------------------------------
-  bool direction_ok(const LocationRef& l, const Eigen::Vector3d& ref, NodeId id) {
-    auto dir = direction_of(l.relative_direction, frame_yaw(l.frame));
-    if (!dir) return true;
-    auto p = position_of(id);
-    return p && (*p - ref).dot(*dir) > 1e-9;
+  // The box a location's reference occupies: the bounds of the node a nested query names, or
+  // the unit cell around its point.
+  std::optional<Eigen::AlignedBox3d> reference_box(const LocationRef& l, const std::string& path) {
+    if (l.kind == LocationRef::Kind::kFilters && l.filters) {
+      Query sub = *l.filters;
+      sub.output = Output{};
+      QueryResult r = Engine(mem_, I_, ctx_).run(sub, path + ".reference_object.filters");
+      for (NodeId id : r.ids) {
+        const Node* n = node(id);
+        if (n && n->bounds) return *n->bounds;
+        if (n && n->position) return Eigen::AlignedBox3d(*n->position - Eigen::Vector3d::Constant(0.5), *n->position + Eigen::Vector3d::Constant(0.5));
+      }
+      return std::nullopt;
+    }
+    auto p = reference_point(l, path);
+    if (!p) return std::nullopt;
+    return Eigen::AlignedBox3d(*p - Eigen::Vector3d::Constant(0.5), *p + Eigen::Vector3d::Constant(0.5));
   }
+
+  // Whether a candidate lies where a selector's relative_direction says: a side of the
+  // reference (FRONT ... DOWN, in the location's frame), NEAR / AROUND it (within
+  // kNearDistance), INSIDE / OUTSIDE its box, or BETWEEN the two references.
+  bool direction_ok(const LocationRef& l, const Eigen::Vector3d& ref, NodeId id, const std::string& path = "selector.location") {
+    auto p = position_of(id);
+    const std::string& d = l.relative_direction;
+    if (d.empty() || d == "AWAY") return true;
+    if (!p) return false;
+    if (auto dir = direction_of(d, frame_yaw(l.frame))) return (*p - ref).dot(*dir) > 1e-9;
+    if (d == "NEAR" || d == "AROUND") {
+      // the gap between the two boxes (a big object is near what touches its side)
+      auto box = reference_box(l, path);
+      const Node* n = node(id);
+      if (!box || !n) return (*p - ref).norm() <= kNearDistance;
+      Eigen::AlignedBox3d mine = n->bounds ? *n->bounds : Eigen::AlignedBox3d(*p, *p);
+      Eigen::Vector3d gap = (box->min() - mine.max()).cwiseMax(mine.min() - box->max()).cwiseMax(0.0);
+      return gap.norm() <= kNearDistance;
+    }
+    if (d == "INSIDE" || d == "OUTSIDE") {
+      auto box = reference_box(l, path);
+      if (!box) return false;
+      Eigen::AlignedBox3d grown(box->min() - Eigen::Vector3d::Constant(0.5), box->max() + Eigen::Vector3d::Constant(0.5));
+      return grown.contains(*p) == (d == "INSIDE");
+    }
+    if (d == "BETWEEN" && l.second) {
+      LocationRef first = l;
+      first.second.reset();
+      auto a = reference_point(first, path);
+      auto b = reference_point(*l.second, path);
+      if (!a || !b) return false;
+      Eigen::Vector3d ab = *b - *a;
+      double len2 = ab.squaredNorm();
+      if (len2 < 1e-12) return false;
+      double t = (*p - *a).dot(ab) / len2;
+      if (t <= 0 || t >= 1) return false;
+      double off = (*p - (*a + t * ab)).norm();
+      return off <= 0.5 * std::sqrt(len2) + 1.0;
+    }
+    return true;
+  }
+  static constexpr double kNearDistance = 3.0;  ///< NEAR / AROUND: within this many units
+
+  static bool restricting(const std::string& d) { return !d.empty() && d != "AWAY"; }
 
   std::vector<NodeId> select(const Query& q, std::vector<NodeId> ids, const std::string& path) {
     if (!q.selector) return ids;
@@ -493,7 +578,7 @@ class Engine {
       if (!ref) return {};
       std::vector<NodeId> kept;
       for (NodeId id : ids)
-        if (position_of(id) && direction_ok(*s.location, *ref, id)) kept.push_back(id);
+        if (position_of(id) && direction_ok(*s.location, *ref, id, sp + ".location")) kept.push_back(id);
       ids.swap(kept);
       if (s.quantity == Selector::Quantity::kAll) {
         auto p = location_point(*s.location, sp + ".location");
@@ -551,6 +636,8 @@ class Engine {
         src.relative_direction != loc.relative_direction || src.steps != loc.steps || src.frame != loc.frame)
       return false;
     if (q.memory_type != MemoryType::kReferenceObject) return false;
+    if (restricting(loc.relative_direction) && !direction_of(loc.relative_direction, 0)) return false;  // NEAR, INSIDE, ...
+    if (loc.second) return false;
     for (const auto& t : q.triples)
       if (!t.obj_text || is_special_tag(t)) return false;
     return true;

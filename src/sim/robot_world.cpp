@@ -95,7 +95,7 @@ std::int32_t RobotWorld::add_obstacle(const Eigen::Vector2d& from, const Eigen::
 
 std::int32_t RobotWorld::add_object(RobotObject object) {
   if (object.name.empty()) throw ConfigError("name", "must not be empty");
-  if (this->object(object.name)) throw ConfigError("name", "duplicate object name '" + object.name + "'");
+  // Names are labels, not keys: two objects may both be "cube" (each has its own id).
   check_inside({object.at.x(), object.at.z()}, "at");
   if (object.at.y() < 0) throw ConfigError("at", "below the floor (y < 0)");
   if (object.size.minCoeff() <= 0) throw ConfigError("size", "every extent must be > 0");

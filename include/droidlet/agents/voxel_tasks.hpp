@@ -73,6 +73,9 @@ class VoxelEditTask : public task::Task {
   /// A task called `name` ("build", "destroy", "dig", "fill") that makes each listed cell hold
   /// its block ("air" removes). `restore_tags` are re-applied to the object rebuilt by undo.
   VoxelEditTask(std::string name, BlockList edits);
+  /// How far (cells, from the agent's feet and head) a block can be placed or broken; the agent
+  /// walks within this distance first (droidlet's reach).
+  static constexpr double kReach = 4.0;
   bool can_undo() const override { return !done_.empty(); }
   /// Cells changed so far with their previous blocks.
   const BlockList& previous() const noexcept { return done_; }
@@ -91,6 +94,9 @@ class VoxelEditTask : public task::Task {
   BlockList edits_;
   std::size_t next_ = 0;
   int tries_ = 0;
+  int walks_ = 0;                 // walks toward the current cell (reach)
+  bool clearing_ = false;         // removing another block first, to put this one in its place
+  std::vector<std::string> out_of_reach_;  // cells skipped because no walk brought them in reach
   lowlevel::MoveHandle pending_;
   std::string pending_before_;
   BlockList done_;

@@ -32,6 +32,9 @@ struct HandlerResult {
   std::string reply;             ///< said when the tasks are scheduled ("" = say nothing)
   std::string confirm;           ///< when set: ask this first; the tasks run only after yes
   std::shared_ptr<dialogue::DialogueObject> dialogue;  ///< a dialogue object to push instead
+  /// What the tasks act on (a schematic, an object, a location node); linked to each task's
+  /// memory node as `task_reference_object`, so "what are you building" is a memory query.
+  memory::NodeId target = 0;
 };
 
 /// Handles one action dict (`{"action_type": "BUILD", ...}`). Expected failures (nothing found,
@@ -83,6 +86,12 @@ class ActionRegistry {
 /// Adds the handlers every agent shares: MOVE (incl. follow), STOP, RESUME, UNDO, DANCE,
 /// OTHERACTION.
 void add_common_handlers(ActionRegistry& registry);
+
+/// SCOUT with a target: `explore` runs until memory knows something matching `reference_object`
+/// (a stop condition), then the agent says where it found it, or that it did not. Without a
+/// filters target, `explore` alone. The registry must outlive the task.
+Result<std::shared_ptr<task::Task>> scout_for(InterpretContext& ic, const nlohmann::json& reference_object,
+                                              std::shared_ptr<task::Task> explore);
 
 /// Options of reference-object resolution.
 struct ResolveOptions {
@@ -150,6 +159,9 @@ class InterpretContext {
   void confirm_referent(const nlohmann::json& ref, memory::NodeId id);
   /// The guess of the last reference that matched nothing, if there was one.
   const std::optional<Provisional>& provisional() const { return provisional_; }
+  /// Cell boxes (lowest, highest corner) that earlier actions of this interpretation will fill,
+  /// so that "copy this and build a cube" does not put the cube on the copy.
+  std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>>& claimed() { return claimed_; }
 
  private:
   // The object the speaker probably meant by `filters` that matched nothing: one that matches
@@ -167,6 +179,7 @@ class InterpretContext {
   std::string chat_;
   std::map<std::string, memory::NodeId> confirmed_;
   std::optional<Provisional> provisional_;
+  std::vector<std::pair<Eigen::Vector3i, Eigen::Vector3i>> claimed_;
 };
 
 /// The text of a leaf of a text-form logical form (a string, a number, or a wrapped fixed value).

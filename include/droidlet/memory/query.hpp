@@ -40,6 +40,8 @@ struct LocationRef {
   std::string relative_direction;  ///< LEFT, RIGHT, FRONT, BACK, UP, DOWN, AWAY, NEAR, ... or ""
   double steps = 0;                ///< distance moved in relative_direction (0: none given)
   Frame frame = Frame::kSpeaker;   ///< frame of relative_direction
+  /// BETWEEN: the second reference (this one is the first); the point is their midpoint.
+  std::shared_ptr<LocationRef> second;
 };
 
 /// An attribute of a candidate node (FILTERS ATTRIBUTE).
@@ -100,6 +102,8 @@ struct Comparator {
   std::optional<double> close_tolerance;  ///< |l - r| <= tol counts as equal
   std::optional<double> modulus;          ///< compare l mod m with r
   std::string measure;         ///< comparison_measure unit ("seconds", "minutes", "hours", ...)
+  /// set_comparison ALL: every element of a list-valued side must compare true (ANY: one).
+  bool set_all = false;
 };
 
 /// FILTERS selector.
