@@ -551,8 +551,9 @@ TEST_CASE("error paths are answered, never thrown", "[interpreter][errors]") {
   REQUIRE(f.last_said() == "I don't know how to juggle yet.");
   f.say("do something", json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", json::array()}});
   REQUIRE(f.last_said() == "I thought you wanted me to do something, but now I don't know what.");
-  f.say("other", cmd({{"action_type", "OTHERACTION"}}));
-  REQUIRE(f.last_said() == "I don't know how to do that yet.");
+  // An action outside the DSL: said plainly, with what the agent can do instead.
+  f.say("sing a song", cmd({{"action_type", "OTHERACTION"}}));
+  REQUIRE(f.last_said() == "I can't do \"sing a song\": it is not one of my actions (I can build, dance, move).");
   f.say("remember this", json{{"dialogue_type", "PUT_MEMORY"}, {"upsert", {{"memory_data", {{"memory_type", "SET"}}}}}});
   REQUIRE(f.last_said() == "I don't know how to remember that.");
   // No hook for a capability the agent lacks: a clear refusal.

@@ -226,6 +226,76 @@ TEST_CASE("selector location: AGENT, SPEAKER, SPEAKER_LOOK, coordinates, filters
   CHECK(all_right == std::vector<NodeId>{right});
 }
 
+TEST_CASE("selector location: NEAR, AROUND, INSIDE, OUTSIDE, BETWEEN restrict the candidates") {
+  World w;
+  ReferenceObjectNode a;
+  a.position = {0, 0, 8};  // 2 beyond the sphere's far side
+  NodeId by_sphere = w.m.add(a);
+  w.m.tag(by_sphere, "cube");
+  a.position = {0, 2, 5};  // within the sphere's box
+  NodeId in_sphere = w.m.add(a);
+  w.m.tag(in_sphere, "cube");
+  a.position = {-0.5, 0, 0.5};  // on the way from red to blue
+  NodeId middle = w.m.add(a);
+  w.m.tag(middle, "cube");
+  json sphere = {{"filters", triples({{{"pred_text", "has_name"}, {"obj_text", "sphere"}}})}};
+  auto where = [&](const char* d) {
+    return w.set({{"triples", {tag("cube")}},
+                  {"selector", {{"return_quantity", "ALL"}, {"location", {{"reference_object", sphere}, {"relative_direction", d}}}}}});
+  };
+  CHECK(where("NEAR") == std::set<NodeId>{by_sphere, in_sphere});
+  CHECK(where("AROUND") == where("NEAR"));
+  CHECK(where("INSIDE") == std::set<NodeId>{in_sphere});
+  CHECK(where("OUTSIDE") == std::set<NodeId>{w.red, w.blue, by_sphere, middle});
+  // Without return_quantity, NEAR is the nearest of those near.
+  CHECK(w.ids({{"triples", {tag("cube")}}, {"selector", {{"location", {{"reference_object", sphere}, {"relative_direction", "NEAR"}}}}}}) ==
+        std::vector<NodeId>{in_sphere});
+  json between = {{"relative_direction", "BETWEEN"},
+                  {"reference_object_1", {{"filters", triples({tag("red")})}}},
+                  {"reference_object_2", {{"filters", triples({tag("blue")})}}}};
+  CHECK(w.set({{"triples", {tag("cube")}}, {"selector", {{"return_quantity", "ALL"}, {"location", between}}}}) == std::set<NodeId>{middle});
+  CHECK_THROWS_WITH(parse_filters({{"selector", {{"location", {{"relative_direction", "BETWEEN"}}}}}}),
+                    Catch::Contains("filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2"));
+}
+
+TEST_CASE("set_comparison ALL over a list-valued attribute; ANY by default") {
+  World w;
+  auto cmp = [&](const char* op, const char* value, const char* set) {
+    json c = {{"input_left", {{"value_extractor", {{"attribute", "TAG"}}}}}, {"comparison_type", op}, {"input_right", {{"value_extractor", value}}}};
+    if (set) c["set_comparison"] = set;
+    return w.set({{"triples", {tag("cube")}}, {"comparator", {c}}});
+  };
+  CHECK(cmp("EQUAL", "red", nullptr) == std::set<NodeId>{w.red});
+  CHECK(cmp("EQUAL", "cube", "ALL").empty());          // red also has the tag "red"
+  CHECK(cmp("NOT_EQUAL", "green", "ALL") == std::set<NodeId>{w.red, w.blue});
+  CHECK(cmp("NOT_EQUAL", "red", "ALL") == std::set<NodeId>{w.blue});
+  CHECK(cmp("NOT_EQUAL", "red", "ANY") == std::set<NodeId>{w.blue});
+  CHECK_THROWS_WITH(cmp("EQUAL", "red", "SOME"), Catch::Contains("comparator[0].set_comparison: expected ANY or ALL"));
+}
+
+TEST_CASE("attributes wrapped as droidlet writes them: {attribute: ...} in argval.quantity and task_info") {
+  World w;
+  json closest = {{"return_quantity",
+                   {{"argval", {{"polarity", "MIN"}, {"ordinal", "FIRST"},
+                                {"quantity", {{"attribute", {{"linear_extent", {{"source", {{"reference_object", {{"special_reference", "AGENT"}}}}}}}}}}}}}}}};
+  CHECK(w.ids({{"triples", {tag("cube")}}, {"selector", closest}}) == std::vector<NodeId>{w.red});
+  Query q = parse_filters({{"memory_type", "TASKS"},
+                           {"output", {{"attribute", {{"task_info", {{"reference_object", {{"attribute", "NAME"}}}}}}}}}});
+  REQUIRE(q.output.attribute.kind == Attribute::Kind::kTaskInfo);
+  REQUIRE(q.output.attribute.inner);
+  CHECK(q.output.attribute.inner->kind == Attribute::Kind::kName);
+  // a task node linked to what it acts on answers with that node's attribute
+  TaskNode t;
+  t.task_id = 1;
+  t.name = "build";
+  t.status = "running";
+  NodeId tn = w.m.upsert_task(t);
+  w.m.add_triple({0, TripleTerm::of(tn), "task_reference_object", TripleTerm::of(w.sphere), 1.0});
+  auto r = w.m.execute(q, w.ctx);
+  REQUIRE(r.values.size() == 1);
+  CHECK(r.values[0] == "sphere");
+}
+
 TEST_CASE("spatial nearest-with-tag agrees with brute force") {
   SqliteMemory m;
   std::mt19937 rng(3);
