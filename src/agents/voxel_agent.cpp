@@ -839,6 +839,91 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     return r;
   });
 
+  // GET / DROP: item stacks through the body's inventory (VoxelActuator::pick_up, drop_item);
+  // a body without an inventory answers that it cannot.
+  reg.add("GET", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    auto objs = ic.resolve_reference_objects(a.value("reference_object", json::object()));
+    if (!objs) return objs.error();
+    NodeId id = objs->front();
+    auto kind = ic.memory().kind_of(id);
+    if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't pick up a person.");
+    if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't pick up animals.");
+    if (kind != memory::NodeKind::kItemStack)
+      return fail(ErrorCode::kUnsupported, "I can only pick up items lying on the ground, not blocks or buildings.");
+    auto item = ic.memory().get<memory::ItemStackNode>(id);
+    if (!item) return fail(ErrorCode::kNotFound, "that is gone");
+    Eigen::Vector3i cell = to_cell(item->position);
+    HandlerResult r;
+    r.target = id;
+    std::vector<std::shared_ptr<task::Task>> parts;
+    parts.push_back(std::make_shared<VoxelMoveTask>(item->position, 1.0));
+    parts.push_back(command("get", [cell](lowlevel::VoxelActuator& b) { return b.pick_up(cell); }));
+    if (a.contains("receiver")) {
+      const json& rc = a["receiver"];
+      Result<Eigen::Vector3d> to = fail(ErrorCode::kInvalidArgument, "receiver: needs a reference_object or a location");
+      if (rc.contains("reference_object")) {
+        auto who = ic.resolve_reference_objects(rc["reference_object"]);
+        if (!who) return who.error();
+        to = ic.position_of(who->front());
+      } else if (rc.contains("location")) {
+        to = ic.resolve_location(rc["location"], "SPEAKER");
+      }
+      if (!to) return to.error();
+      std::string type = item->type_name;
+      int count = item->count;
+      Eigen::Vector3i at = to_cell(*to);
+      parts.push_back(std::make_shared<VoxelMoveTask>(*to, 2.5));
+      parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
+    }
+    r.tasks.push_back(std::make_shared<task::Sequence>(parts, "get"));
+    return r;
+  });
+
+  reg.add("DROP", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    auto* body = ic.agent().mover().voxel();
+    if (!body) return fail(ErrorCode::kUnsupported, "I have no hands here.");
+    auto inv = body->inventory();
+    if (inv.empty()) return fail(ErrorCode::kNotFound, "I'm not carrying anything.");
+    std::string type = inv.begin()->first;
+    if (a.contains("reference_object")) {  // "drop the wool": the named item
+      auto tr = triples_of(a["reference_object"].value("filters", json::object()));
+      std::string want = first(tr, "has_name").value_or(first(tr, "has_tag").value_or(""));
+      if (!want.empty()) {
+        auto it = std::find_if(inv.begin(), inv.end(), [&](const auto& e) { return e.first.find(singular(want)) != std::string::npos; });
+        if (it == inv.end()) return fail(ErrorCode::kNotFound, "I'm not carrying any " + want + ".");
+        type = it->first;
+      }
+    }
+    int count = inv[type];
+    std::vector<std::shared_ptr<task::Task>> parts;
+    Eigen::Vector3i at = body->cell();
+    if (a.contains("location")) {
+      auto p = ic.resolve_location(a["location"], "SPEAKER");
+      if (!p) return p.error();
+      parts.push_back(std::make_shared<VoxelMoveTask>(*p, 1.0));
+      at = to_cell(*p);
+    }
+    parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
+    HandlerResult r;
+    r.tasks.push_back(parts.size() == 1 ? parts.front() : std::make_shared<task::Sequence>(parts, "drop"));
+    return r;
+  });
+
+  reg.add("SCOUT", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+    // Walk a square around where the agent stands (8 blocks out), looking as it goes; with a
+    // target, until memory knows it, then say where it is.
+    Eigen::Vector3d at = ic.agent_position();
+    std::vector<std::shared_ptr<task::Task>> legs;
+    for (auto [dx, dz] : {std::pair{8, 0}, {8, 8}, {-8, 8}, {-8, -8}, {8, -8}, {0, 0}})
+      legs.push_back(std::make_shared<VoxelMoveTask>(at + Eigen::Vector3d(dx, 0, dz), 2.5));
+    auto explore = std::make_shared<task::Sequence>(legs, "scout");
+    auto t = interpreter::scout_for(ic, a.value("reference_object", json()), explore);
+    if (!t) return t.error();
+    HandlerResult r;
+    r.tasks.push_back(*t);
+    return r;
+  });
+
   reg.add("SPAWN", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     json filters = a.value("reference_object", json::object()).value("filters", json::object());
     auto tr = triples_of(filters);
