@@ -430,10 +430,11 @@ Result<CellMap> modified_cells(const CellMap& cur, const json& md) {
       fx = fy = fz = *n;
     }
     Eigen::Vector3i dims = hi - lo + Eigen::Vector3i::Ones();
-    Eigen::Vector3i nd(std::max(1, static_cast<int>(std::lround(dims.x() * fx))), std::max(1, static_cast<int>(std::lround(dims.y() * fy))),
-                       std::max(1, static_cast<int>(std::lround(dims.z() * fz))));
-    if (static_cast<long long>(nd.x()) * nd.y() * nd.z() > 64LL * 64 * 64)
-      return fail(ErrorCode::kInvalidArgument, path + ": that would be too big for me to build");
+    const Eigen::Vector3d want(dims.x() * fx, dims.y() * fy, dims.z() * fz);
+    if (!(want.maxCoeff() <= kMaxSize))
+      return fail(ErrorCode::kInvalidArgument, fmt::format("{}: that would be too big: I can make things at most {} blocks across", path, kMaxSize));
+    Eigen::Vector3i nd(std::max(1, static_cast<int>(std::lround(want.x()))), std::max(1, static_cast<int>(std::lround(want.y()))),
+                       std::max(1, static_cast<int>(std::lround(want.z()))));
     // Nearest-neighbour resampling; the base stays on the ground, centred where it was.
     Eigen::Vector3i o(lo.x() + (dims.x() - nd.x()) / 2, lo.y(), lo.z() + (dims.z() - nd.z()) / 2);
     for (int x = 0; x < nd.x(); ++x)
