@@ -287,7 +287,8 @@ Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, c
   if (!p) return p.error();
   const VoxelView& v = view_of(ic);
   Eigen::Vector3i o = to_cell(*p);
-  if (v.solid(o)) o.y() += 1;  // looking at a block: build on top of it
+  // looking at a block: build on top of it (of the whole column, not inside a tall thing)
+  for (int i = 0; i < 64 && v.solid(o) && o.y() < v.bounds_max().y(); ++i) o.y() += 1;
   Eigen::Vector3i dims = s.dims();
   Eigen::Vector3i agent = to_cell(ic.agent_position()), speaker = to_cell(ic.speaker_position());
   auto covers = [&](const Eigen::Vector3i& origin, const Eigen::Vector3i& c) {
