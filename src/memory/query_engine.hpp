@@ -69,6 +69,10 @@ class QueryEngine {
   bool in_range(NodeId id, KindRange range);
   bool passes(const Query& q, NodeId id, const std::string& path);
   static bool wants_self(const Query& q);
+  /// NEAR / AROUND: within this many units (between bounding boxes).
+  static constexpr double kNearDistance = 3.0;
+  /// True for a relative direction that restricts candidates (anything but none and AWAY).
+  static bool restricting(const std::string& d) { return !d.empty() && d != "AWAY"; }
   QueryResult output(const Query& q, std::vector<NodeId>& ids, const std::string& path);
 
   const Memory& mem_;      ///< the memory searched
@@ -87,7 +91,9 @@ class QueryEngine {
   nlohmann::json attribute(const Attribute& a, NodeId id, const std::string& path);
   nlohmann::json value(const ValueExpr& v, NodeId id, double scale, const std::string& path);
   bool compare(const Comparator& c, NodeId id, const std::string& path);
-  bool direction_ok(const LocationRef& l, const Eigen::Vector3d& ref, NodeId id);
+  bool compare_values(const Comparator& c, const nlohmann::json& l, const nlohmann::json& r);
+  std::optional<Eigen::AlignedBox3d> reference_box(const LocationRef& l, const std::string& path);
+  bool direction_ok(const LocationRef& l, const Eigen::Vector3d& ref, NodeId id, const std::string& path);
   std::vector<NodeId> select(const Query& q, std::vector<NodeId> ids, const std::string& path);
 
   std::unordered_map<NodeId, Node> cache_;

@@ -121,6 +121,8 @@ class SqliteEngine : public detail::QueryEngine {
         src.relative_direction != loc.relative_direction || src.steps != loc.steps || src.frame != loc.frame)
       return false;
     if (q.memory_type != MemoryType::kReferenceObject) return false;
+    if (restricting(loc.relative_direction) && !direction_of(loc.relative_direction, 0)) return false;  // NEAR, INSIDE, ...
+    if (loc.second) return false;
     for (const auto& t : q.triples)
       if (!t.obj_text || is_special_tag(t)) return false;
     return true;
