@@ -331,7 +331,10 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     auto dim = [&](const char* key, int def) -> Result<int> {
       auto v = first(tr, key);
       if (!v) return def;
-      if (auto n = interpreter::parse_number(*v)) return std::max(1, static_cast<int>(std::lround(*n)));
+      if (auto n = interpreter::parse_number(*v)) {
+        if (!(*n <= 1e6)) return fail(ErrorCode::kInvalidArgument, "I can't dig a hole " + *v + " blocks across.");
+        return std::max(1, static_cast<int>(std::lround(*n)));
+      }
       auto w = geometry::size_from_words(*v, ic.agent().step());
       if (!w) return fail(ErrorCode::kInvalidArgument, "how big is '" + *v + "'?");
       return *w;
@@ -342,6 +345,13 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     if (!length) return length.error();
     if (!width) return width.error();
     if (!depth) return depth.error();
+    // A hole is dug block by block; one of a billion cells would never end (and its edit list
+    // would not fit in memory), so the request is refused before any cell is visited.
+    constexpr std::int64_t kMaxDigCells = std::int64_t{1} << 16;
+    const std::int64_t cells = std::int64_t{*length} * *width * *depth;
+    if (cells > kMaxDigCells)
+      return fail(ErrorCode::kInvalidArgument, "That hole is too big for me: " + std::to_string(cells) +
+                                                   " blocks; I dig at most " + std::to_string(kMaxDigCells) + " at a time.");
     auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
     if (!p) return p.error();
     const VoxelView& v = view_of(ic);

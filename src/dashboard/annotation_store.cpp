@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/perception/coco_export.hpp"
 #include "droidlet/perception/tracking.hpp"
@@ -728,8 +729,11 @@ std::size_t AnnotationStore::import_jsonl(const std::string& text) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::string where = "line " + std::to_string(n) + ": ";
-    json j = json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw ParseError(where + "expected a JSON object");
+    std::string bad;
+    auto parsed = try_parse_json(line, bad);
+    if (!parsed) throw ParseError(where + "invalid JSON " + bad);
+    json j = std::move(*parsed);
+    if (!j.is_object()) throw ParseError(where + "expected a JSON object");
     if (!j.contains("utterance") || !j["utterance"].is_string()) throw ParseError(where + "utterance: expected string");
     if (!j.contains("logical_form")) throw ParseError(where + "logical_form: missing");
     try {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 
 namespace droidlet::dsl {
@@ -894,19 +895,20 @@ MemoryData read_memory_data(const json& j, const std::string& path) {
 }  // namespace
 
 LogicalForm read_logical_form(std::string_view json_text) {
-  json j;
-  try {
-    j = json::parse(json_text.begin(), json_text.end());
-  } catch (const json::parse_error& e) {
-    throw ParseError("invalid JSON at byte " + std::to_string(e.byte) + ": " + e.what());
-  }
-  return parse_logical_form(j);
+  std::string error;
+  auto j = try_parse_json(json_text, error);
+  if (!j) throw ParseError("invalid JSON" + std::string(error.rfind("at byte ", 0) == 0 ? " " : ": ") + error);
+  return parse_logical_form(*j);
 }
 
-Filters parse_filters(const nlohmann::json& json, const std::string& path) { return read_filters(json, path, "DISALLOWED"); }
+Filters parse_filters(const nlohmann::json& json, const std::string& path) {
+  check_json_depth(json, path);  // the reader recurses once per level
+  return read_filters(json, path, "DISALLOWED");
+}
 
 LogicalForm parse_logical_form(const nlohmann::json& j) {
   expect_object(j, "");
+  check_json_depth(j, "");  // the reader recurses once per level: a tree built elsewhere is bounded here
   if (!j.contains("dialogue_type")) fail("dialogue_type", "missing");
   const std::string dt = enum_value(j["dialogue_type"], "dialogue_type",
                                     {"HUMAN_GIVE_COMMAND", "GET_MEMORY", "PUT_MEMORY", "NOOP", "GET_CAPABILITIES",

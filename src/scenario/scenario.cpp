@@ -3,6 +3,7 @@
 #include "droidlet/scenario/scenario.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -10,6 +11,7 @@
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 
@@ -20,7 +22,11 @@ namespace {
 Eigen::Vector3d read_point(const nlohmann::json& j, const std::string& path) {
   if (!j.is_array() || j.size() != 3 || !std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_number(); }))
     throw ConfigError(path, "expected 3 numbers, got " + j.dump());
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+  // Far beyond any world (the worlds bound themselves more tightly), near enough that no
+  // arithmetic on it overflows an int cell index.
+  constexpr double kFar = 1e6;
+  return {json_number_in(j[0], json_path(path, 0), -kFar, kFar), json_number_in(j[1], json_path(path, 1), -kFar, kFar),
+          json_number_in(j[2], json_path(path, 2), -kFar, kFar)};
 }
 
 Event read_event(const nlohmann::json& j, const std::string& path) {
@@ -64,6 +70,53 @@ Event read_event(const nlohmann::json& j, const std::string& path) {
   return e;
 }
 
+// The chat's words as spans of an attached logical form count them: split on white space (what
+// the interpreter resolves such spans against).
+std::vector<std::string> chat_words(const std::string& text) {
+  std::vector<std::string> words;
+  std::string w;
+  for (char c : text) {
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      if (!w.empty()) words.push_back(std::move(w));
+      w.clear();
+    } else {
+      w.push_back(c);
+    }
+  }
+  if (!w.empty()) words.push_back(std::move(w));
+  return words;
+}
+
+bool small_int(const nlohmann::json& v) { return v.is_number_integer(); }
+
+// Every span [sentence, [start, end]] of `lf` must lie inside the chat: a span past its end would
+// otherwise be clamped onto other words and the scenario would run a command nobody gave.
+void check_spans(const nlohmann::json& lf, const std::vector<std::string>& words, const std::string& path) {
+  std::vector<std::pair<const nlohmann::json*, std::string>> todo{{&lf, path}};  // iterative walk
+  while (!todo.empty()) {
+    auto [j, p] = todo.back();
+    todo.pop_back();
+    if (j->is_array() && j->size() == 2 && small_int((*j)[0]) && (*j)[1].is_array() && (*j)[1].size() == 2 &&
+        small_int((*j)[1][0]) && small_int((*j)[1][1])) {
+      const auto sentence = (*j)[0].get<std::int64_t>(), a = (*j)[1][0].get<std::int64_t>(),
+                 b = (*j)[1][1].get<std::int64_t>();
+      const auto n = static_cast<std::int64_t>(words.size());
+      if (sentence != 0)
+        throw ConfigError(p, "span " + j->dump() + " refers to sentence " + std::to_string(sentence) +
+                                 "; an event's logical form has only its own chat (sentence 0)");
+      if (a < 0 || b < a || b >= n)
+        throw ConfigError(p, "span " + j->dump() + " is outside the chat's " + std::to_string(n) +
+                                 " words (indices 0 ... " + std::to_string(n - 1) + ")");
+      continue;
+    }
+    if (j->is_object()) {
+      for (auto it = j->begin(); it != j->end(); ++it) todo.emplace_back(&it.value(), json_path(p, it.key()));
+    } else if (j->is_array()) {
+      for (std::size_t i = 0; i < j->size(); ++i) todo.emplace_back(&(*j)[i], json_path(p, i));
+    }
+  }
+}
+
 }  // namespace
 
 Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::path& dir) {
@@ -87,14 +140,9 @@ Scenario parse_scenario(const nlohmann::json& doc, const std::filesystem::path& 
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError("", "cannot read scenario file " + file.string());
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("", "invalid JSON in " + file.filename().string() + ": " + e.what());
-  }
+  if (!std::filesystem::is_regular_file(file)) throw ConfigError("", "cannot read scenario file " + file.string());
+  // Bounded nesting and numbers: a mutated file gets exit 2 and a path, never a crash.
+  nlohmann::json doc = read_json_file(file);
   Scenario s = parse_scenario(doc, file.parent_path());
   if (s.name.empty()) s.name = file.stem().string();
   return s;
@@ -142,7 +190,10 @@ nlohmann::json run_scenario(const Scenario& scn_in, const BackendRegistry& backe
       }
       speaker_of[i] = e.speaker;
     }
-    if (e.logical_form) be->validate_logical_form(*e.logical_form, json_path(path, "logical_form"));
+    if (e.logical_form) {
+      be->validate_logical_form(*e.logical_form, json_path(path, "logical_form"));
+      check_spans(*e.logical_form, chat_words(*e.chat), json_path(path, "logical_form"));
+    }
   }
 
   nlohmann::json chats = nlohmann::json::array();

@@ -18,6 +18,12 @@ using namespace droidlet::geometry;  // block names
 namespace {
 
 constexpr std::int64_t kSceneBody = -1;  // collision id of the scene mesh
+// A floor world is a room or a building, not a city: the occupancy map covers the bounds at
+// centimetre resolution, so 1 km of bounds would ask for gigabytes before anything moves.
+constexpr double kMaxExtent = 200.0;        // metres per side of the bounds
+constexpr double kMaxCoordinate = 10000.0;  // metres from the origin, any point
+constexpr double kMinSize = 1e-3;           // metres: a millimetre, no less (refuses subnormals)
+constexpr double kMaxSize = 50.0;           // metres per extent of an object or obstacle height
 
 Eigen::VectorXd read_numbers(const nlohmann::json& j, std::size_t n, const std::string& path) {
   if (!j.is_array() || j.size() != n)
@@ -27,6 +33,8 @@ Eigen::VectorXd read_numbers(const nlohmann::json& j, std::size_t n, const std::
     if (!j[i].is_number()) throw ConfigError(json_path(path, i), "expected a number, got " + json_type_name(j[i]));
     v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
     if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) throw ConfigError(json_path(path, i), "not a finite number");
+    if (std::abs(v[static_cast<Eigen::Index>(i)]) > kMaxCoordinate)
+      throw ConfigError(json_path(path, i), fmt::format("{} is farther than {} m from the origin", j[i].dump(), kMaxCoordinate));
   }
   return v;
 }
@@ -77,6 +85,8 @@ void RobotWorld::check_inside(const Eigen::Vector2d& p, const std::string& path)
 
 void RobotWorld::set_bounds(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
   if (!(hi.x() > lo.x() && hi.y() > lo.y())) throw ConfigError("bounds", "the upper corner must exceed the lower one");
+  if (hi.x() - lo.x() > kMaxExtent || hi.y() - lo.y() > kMaxExtent)
+    throw ConfigError("bounds", fmt::format("{} x {} m; at most {} m per side", hi.x() - lo.x(), hi.y() - lo.y(), kMaxExtent));
   min_ = lo;
   max_ = hi;
 }
@@ -84,7 +94,8 @@ void RobotWorld::set_bounds(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi
 std::int32_t RobotWorld::add_obstacle(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double height) {
   check_inside(from, "from");
   check_inside(to, "to");
-  if (!(height > 0)) throw ConfigError("height", "must be > 0");
+  if (!(height >= kMinSize && height <= kMaxSize))
+    throw ConfigError("height", fmt::format("must be {} ... {} m, got {}", kMinSize, kMaxSize, height));
   if (std::abs(from.x() - to.x()) < 1e-6 || std::abs(from.y() - to.y()) < 1e-6)
     throw ConfigError("to", "the obstacle has no area (from and to share an x or z)");
   RobotObstacle o{next_id_++, from, to, height};
@@ -99,6 +110,9 @@ std::int32_t RobotWorld::add_object(RobotObject object) {
   check_inside({object.at.x(), object.at.z()}, "at");
   if (object.at.y() < 0) throw ConfigError("at", "below the floor (y < 0)");
   if (object.size.minCoeff() <= 0) throw ConfigError("size", "every extent must be > 0");
+  if (object.size.minCoeff() < kMinSize || object.size.maxCoeff() > kMaxSize)
+    throw ConfigError("size", fmt::format("every extent must be {} ... {} m, got [{}, {}, {}]", kMinSize, kMaxSize,
+                                          object.size.x(), object.size.y(), object.size.z()));
   object.id = next_id_++;
   collision_->set_box(object.id, object.box());
   objects_.push_back(std::move(object));

@@ -9,6 +9,7 @@
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/core/types.hpp"
 
 namespace droidlet::sim {
@@ -22,16 +23,24 @@ std::string point_text(const Eigen::Vector3i& p) {
   return "[" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + "]";
 }
 
+// Cells of one {from, to} box and of all listed blocks together: a scenario lists what it
+// builds, it does not fill the world (the ground does that).
+constexpr std::int64_t kMaxBoxCells = std::int64_t{1} << 18;
+constexpr std::size_t kMaxListedBlocks = std::size_t{1} << 20;
+// Coordinates beyond this are refused before any arithmetic on them can overflow an int.
+constexpr std::int64_t kMaxCoordinate = 1'000'000;
+
 Eigen::Vector3i read_point(const nlohmann::json& v, const std::string& path) {
   bool ok = v.is_array() && v.size() == 3;
   if (ok)
     for (const auto& e : v)
-      ok = ok && (e.is_number_integer() ||
-                  (e.is_number_float() && std::floor(e.get<double>()) == e.get<double>() &&
-                   std::abs(e.get<double>()) < 1e9));
+      ok = ok && (e.is_number_integer() || (e.is_number_float() && std::floor(e.get<double>()) == e.get<double>()));
   if (!ok) throw ConfigError(path, "expected 3 integers, got " + v.dump());
-  return {static_cast<int>(v[0].get<double>()), static_cast<int>(v[1].get<double>()),
-          static_cast<int>(v[2].get<double>())};
+  Eigen::Vector3i p;
+  for (int i = 0; i < 3; ++i)
+    p[i] = static_cast<int>(json_int_in(v[static_cast<std::size_t>(i)], json_path(path, static_cast<std::size_t>(i)),
+                                        -kMaxCoordinate, kMaxCoordinate));
+  return p;
 }
 
 std::string read_block_name(const nlohmann::json& v, const std::string& path) {
@@ -75,6 +84,11 @@ struct Builder {
       throw ConfigError(path, std::string("required key is missing: ") + (from ? "to" : to ? "from" : "at (or from and to)"));
     Eigen::Vector3i a = point(*from, json_path(path, "from")), b = point(*to, json_path(path, "to"));
     Eigen::Vector3i lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+    const Eigen::Matrix<std::int64_t, 3, 1> extent = (hi - lo).cast<std::int64_t>() + Eigen::Matrix<std::int64_t, 3, 1>::Ones();
+    if (extent.prod() > kMaxBoxCells)
+      throw ConfigError(path, "the box holds " + std::to_string(extent.prod()) + " cells; at most " +
+                                  std::to_string(kMaxBoxCells) + " per box");
+    out.reserve(static_cast<std::size_t>(extent.prod()));
     for (int x = lo.x(); x <= hi.x(); ++x)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int z = lo.z(); z <= hi.z(); ++z) out.push_back({{x, y, z}, name});
@@ -85,6 +99,8 @@ struct Builder {
     const auto& arr = array(v, path);
     for (std::size_t i = 0; i < arr.size(); ++i) {
       auto part = block_entry(arr[i], json_path(path, i));
+      if (out.size() + part.size() > kMaxListedBlocks)
+        throw ConfigError(json_path(path, i), "more than " + std::to_string(kMaxListedBlocks) + " blocks listed");
       out.insert(out.end(), part.begin(), part.end());
     }
     return out;
@@ -361,7 +377,9 @@ VoxelWorld VoxelWorld::from_json(const nlohmann::json& world, const std::string&
   if (const auto* g = ground_j) {
     const std::string gp = json_path(path, "ground");
     ConfigReader r(*g, gp);
-    r.get("top", top_y);
+    // Read as a 64-bit value first: 2^31 must be refused, not wrap into a world without ground.
+    if (const auto* t = r.raw("top"))
+      top_y = static_cast<int>(json_int_in(*t, json_path(gp, "top"), -kMaxCoordinate, kMaxCoordinate));
     if (const auto* v = r.raw("block")) fill = read_block_name(*v, json_path(gp, "block"));
     if (const auto* v = r.raw("surface")) surface = read_block_name(*v, json_path(gp, "surface"));
     r.finish();

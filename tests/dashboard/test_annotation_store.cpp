@@ -467,6 +467,23 @@ struct LfRecorder : AgentObserver {
 };
 }  // namespace
 
+TEST_CASE("annotation routes refuse bodies nested too deep with 400, naming the path", "[dashboard][annotation][routes][reliability]") {
+  AnnotationStore store(":memory:");
+  // filters nested 5,000 deep: read by the bounded reader, never walked recursively.
+  std::string lf = R"({"dialogue_type":"GET_MEMORY","filters":)";
+  for (int i = 0; i < 5000; ++i) lf += R"({"filters":)";
+  lf += "{}";
+  for (int i = 0; i < 5000; ++i) lf += "}";
+  lf += "}";
+  auto r = call(store, "POST", "/api/annotations/validate", R"({"logical_form":)" + lf + "}");
+  CHECK(r.status == 400);
+  CHECK_THAT(body_of(r)["error"].get<std::string>(), Catch::Contains("nested deeper than 64 levels") &&
+                                                         Catch::Contains("logical_form.filters.filters"));
+  CHECK(call(store, "POST", "/api/annotations/import/coco", std::string(100000, '[') + std::string(100000, ']')).status == 400);
+  CHECK(call(store, "POST", "/api/annotations/import/jsonl", std::string(100000, '[') + std::string(100000, ']')).status == 400);
+  CHECK(call(store, "POST", "/api/annotations/validate", R"({"logical_form": {"dialogue_type": 1e400}})").status == 400);
+}
+
 TEST_CASE("running a program hands its logical form to the controller without parsing", "[dashboard][annotation][program]") {
   AnnotationStore store;
   Agent agent;
