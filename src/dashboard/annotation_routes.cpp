@@ -6,6 +6,7 @@
 
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 
 namespace droidlet::dashboard {
@@ -52,8 +53,7 @@ std::optional<std::int64_t> to_id(std::string_view s) {
 
 // The body as a JSON object; ParseError naming the problem otherwise.
 json object_body(const HttpRequest& r) {
-  json j = json::parse(r.body, nullptr, false);
-  if (j.is_discarded()) throw ParseError("body: invalid JSON");
+  json j = parse_json(r.body, "body");
   if (!j.is_object()) throw ParseError("body: expected a JSON object");
   return j;
 }
@@ -236,8 +236,8 @@ HttpResponse handle_annotation_request(AnnotationStore& store, const HttpRequest
     }
     if (head == "import" && parts.size() == 2 && r.method == "POST") {
       if (parts[1] == "coco") {
-        json coco = json::parse(r.body, nullptr, false);
-        if (coco.is_discarded() || !coco.is_object()) throw ParseError("body: expected a COCO JSON object");
+        json coco = parse_json(r.body, "body");
+        if (!coco.is_object()) throw ParseError("body: expected a COCO JSON object");
         return json_response({{"added", store.import_coco(coco)}});
       }
       if (parts[1] == "jsonl") return json_response({{"added", store.import_jsonl(r.body)}});

@@ -19,6 +19,7 @@
 
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/core/logging.hpp"
 
 namespace droidlet::dashboard {
@@ -98,7 +99,91 @@ std::string mime_type(const std::string& path) {
 
 json error_message(const std::string& text) { return {{"type", "error"}, {"error", text}}; }
 
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (auto& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::string trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return std::string(s);
+}
+
+// The host part of a Host header value ("name:port", "[::1]:port", "name"), lower case.
+std::string host_of(std::string_view value) {
+  std::string v = lower(trim(value));
+  if (!v.empty() && v[0] == '[') return v.substr(0, v.find(']') == std::string::npos ? v.size() : v.find(']') + 1);
+  const auto colon = v.find(':');
+  if (colon != std::string::npos && v.find(':', colon + 1) == std::string::npos) return v.substr(0, colon);
+  return v;
+}
+
+bool unspecified_address(const std::string& host) {
+  boost::system::error_code ec;
+  auto addr = asio::ip::make_address(host, ec);
+  return !ec && addr.is_unspecified();
+}
+
+// The names a Host header may carry for a server bound to `config.host`.
+std::set<std::string> host_names(const DashboardConfig& config) {
+  std::set<std::string> names;
+  std::string bound = lower(config.host);
+  names.insert(bound.find(':') != std::string::npos && bound[0] != '[' ? "[" + bound + "]" : bound);
+  if (is_loopback_host(config.host)) names.insert({"localhost", "127.0.0.1", "[::1]"});
+  for (const auto& h : config.allowed_hosts) names.insert(host_of(h));
+  return names;
+}
+
+const std::string* header(const HttpRequest& r, const std::string& name) {
+  auto it = r.headers.find(name);
+  return it == r.headers.end() ? nullptr : &it->second;
+}
+
 }  // namespace
+
+std::string browser_guard(const DashboardConfig& config, const HttpRequest& req, bool upgrade, int& status) {
+  status = 403;
+  const std::string* host = header(req, "host");
+  // A server bound to every address (with a token) cannot know its names; elsewhere the Host
+  // must be one of them: a page on evil.example whose name was re-bound to 127.0.0.1 sends its own.
+  if (!unspecified_address(config.host)) {
+    if (!host) return "a Host header is required";
+    const auto names = host_names(config);
+    const std::string h = host_of(*host);
+    if (!names.count(h)) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      return "Host '" + h + "' is not an address of this dashboard (known: " + known +
+             "); a request through another name is refused (DNS rebinding)";
+    }
+  }
+  const bool changes = upgrade || req.method == "POST" || req.method == "PUT" || req.method == "DELETE" ||
+                       req.method == "PATCH";
+  if (!changes) return {};
+  // Browsers send Origin on every WebSocket upgrade and on cross-origin (and same-origin) POSTs;
+  // other clients (curl, tests, bots) send none and are judged by the token and Content-Type alone.
+  if (const std::string* origin = header(req, "origin")) {
+    const std::string o = lower(trim(*origin));
+    bool ok = host && (o == "http://" + lower(trim(*host)) || o == "https://" + lower(trim(*host)));
+    for (const auto& a : config.allowed_origins) ok = ok || o == lower(trim(a));
+    if (!ok)
+      return "Origin '" + *origin + "' may not " + (upgrade ? std::string("open the WebSocket") : "send " + req.method + " requests") +
+             " (only the dashboard's own page may; see allowed_origins)";
+  }
+  if (!upgrade && (req.method == "POST" || req.method == "PUT")) {
+    const std::string* ct = header(req, "content-type");
+    std::string type = ct ? lower(trim(std::string_view(*ct).substr(0, ct->find(';')))) : "";
+    status = 415;
+    if (type.empty()) return "a " + req.method + " needs a Content-Type (application/json for a JSON body)";
+    // The types a cross-site form or a no-cors fetch may send without a CORS preflight.
+    if (type == "text/plain" || type == "application/x-www-form-urlencoded" || type == "multipart/form-data")
+      return "Content-Type " + type + " is refused for " + req.method +
+             " (a page of another site could send it); use application/json";
+  }
+  return {};
+}
 
 bool is_loopback_host(const std::string& host) {
   if (host == "localhost" || host == "::1" || host == "[::1]") return true;
@@ -122,7 +207,8 @@ std::string query_param(const std::string& query, const std::string& key) {
 }
 
 HttpResponse json_response(const json& body, int status) {
-  return HttpResponse{status, "application/json", body.dump()};
+  // Replace, never throw: an answer may quote a request's bytes that are not UTF-8.
+  return HttpResponse{status, "application/json", body.dump(-1, ' ', false, json::error_handler_t::replace)};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -175,7 +261,9 @@ struct DashboardServer::Impl {
   bool authorised(const HttpRequest& req) const {
     if (config.token.empty()) return true;
     auto it = req.headers.find("authorization");
-    if (it != req.headers.end() && it->second.rfind("Bearer ", 0) == 0 && same_token(it->second.substr(7), config.token))
+    // The scheme is case-insensitive (RFC 9110): "bearer T" and "BEARER T" work too.
+    if (it != req.headers.end() && it->second.size() > 7 && lower(std::string_view(it->second).substr(0, 7)) == "bearer " &&
+        same_token(trim(std::string_view(it->second).substr(7)), config.token))
       return true;
     return same_token(query_param(req.query, "token"), config.token);
   }
@@ -296,8 +384,10 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
 
   void handle(const std::string& text) {
-    json msg = json::parse(text, nullptr, false);
-    if (msg.is_discarded()) return send_json(error_message("bad JSON"));
+    std::string bad;
+    auto parsed = try_parse_json(text, bad);  // bounded depth: the handlers copy and print it
+    if (!parsed) return send_json(error_message("bad JSON: " + bad));
+    json msg = std::move(*parsed);
     if (!msg.is_object()) return send_json(error_message("a message must be a JSON object"));
     auto t = msg.find("type");
     if (t == msg.end() || !t->is_string()) return send_json(error_message("a message needs a string 'type'"));
@@ -404,11 +494,17 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     }
     hr.body = std::move(req.body());
     keep_alive_ = req.keep_alive();
+    if (!is_valid_utf8(hr.path))
+      return send({400, "application/json", R"({"error":"bad path: not UTF-8 after percent-decoding"})"});
+    const bool upgrade = websocket::is_upgrade(req);
+    int refused = 0;
+    if (std::string why = browser_guard(impl_.config, hr, upgrade, refused); !why.empty())
+      return send(json_response({{"error", why}}, refused));
     if (!impl_.authorised(hr))
       return send({401, "application/json", R"x({"error":"missing or wrong token (Authorization: Bearer T or ?token=T)"})x"});
     if (unsafe_path(hr.path) || unsafe_path(raw_path))
       return send({400, "application/json", R"({"error":"bad path"})"});
-    if (websocket::is_upgrade(req)) {
+    if (upgrade) {
       if (hr.path != "/ws") return send({404, "application/json", R"({"error":"WebSocket is at /ws"})"});
       auto ws = std::make_shared<WsSession>(stream_.release_socket(), impl_);
       ws->accept(std::move(req));
@@ -434,7 +530,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     std::string name = hr.path == "/" ? "index.html" : hr.path.substr(1);
     const auto& assets = web_assets();
     auto it = assets.find(name);
-    if (it == assets.end()) return {404, "application/json", json{{"error", "not found: " + hr.path}}.dump()};
+    if (it == assets.end()) return json_response({{"error", "not found: " + hr.path}}, 404);
     return {200, mime_type(name), it->second};
   }
 

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
@@ -35,15 +36,21 @@ struct Reply {
   std::string body;
 };
 
-/// Sends one request with a raw target (so "/../x" reaches the server unnormalised).
-inline Reply http_request(int port, const std::string& method, const std::string& target, const std::string& body = "",
-                          const std::string& authorization = "") {
+/// Sends one request with a raw target (so "/../x" reaches the server unnormalised) and the
+/// given headers (Host defaults to 127.0.0.1; an empty value removes a header).
+inline Reply http_request_with(int port, const std::string& method, const std::string& target, const std::string& body,
+                               const std::map<std::string, std::string>& headers) {
   asio::io_context ioc;
   beast::tcp_stream stream(ioc);
   Reply out;
   http::request<http::string_body> req(http::string_to_verb(method), target, 11);
   req.set(http::field::host, "127.0.0.1");
-  if (!authorization.empty()) req.set(http::field::authorization, authorization);
+  for (const auto& [k, v] : headers) {
+    if (v.empty())
+      req.erase(k);
+    else
+      req.set(k, v);
+  }
   req.body() = body;
   req.prepare_payload();
   beast::flat_buffer buffer;
@@ -65,16 +72,30 @@ inline Reply http_request(int port, const std::string& method, const std::string
   return out;
 }
 
+/// Sends one request; a body goes as application/json (what the dashboard's page sends).
+inline Reply http_request(int port, const std::string& method, const std::string& target, const std::string& body = "",
+                          const std::string& authorization = "") {
+  std::map<std::string, std::string> headers;
+  if (!authorization.empty()) headers["Authorization"] = authorization;
+  if (!body.empty()) headers["Content-Type"] = "application/json";
+  return http_request_with(port, method, target, body, headers);
+}
+
 /// One WebSocket connection to /ws.
 class WsClient {
  public:
   /// Connects; `ok()` tells whether the handshake succeeded, `handshake_status()` the HTTP
   /// status the server answered a refused upgrade with.
-  WsClient(int port, const std::string& target = "/ws") {
+  /// `origin` (when given) is sent as a browser would; `host` is the Host header.
+  WsClient(int port, const std::string& target = "/ws", const std::string& origin = "",
+           const std::string& host = "127.0.0.1") {
     tcp::endpoint ep(asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port));
-    ws_.next_layer().async_connect(ep, [&](beast::error_code ec) {
+    if (!origin.empty())
+      ws_.set_option(websocket::stream_base::decorator(
+          [origin](websocket::request_type& r) { r.set(http::field::origin, origin); }));
+    ws_.next_layer().async_connect(ep, [&, host, target](beast::error_code ec) {
       if (ec) return;
-      ws_.async_handshake(response_, "127.0.0.1", target, [&](beast::error_code ec2) { ok_ = !ec2; });
+      ws_.async_handshake(response_, host, target, [&](beast::error_code ec2) { ok_ = !ec2; });
     });
     run();
   }

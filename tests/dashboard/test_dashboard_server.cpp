@@ -117,7 +117,7 @@ TEST_CASE("bad JSON, a missing type and an unknown type get errors and the conne
   ws.send(std::string("{not json"));
   json e1 = ws.read_json();
   CHECK(e1["type"] == "error");
-  CHECK(e1["error"] == "bad JSON");
+  CHECK_THAT(e1["error"].get<std::string>(), Catch::StartsWith("bad JSON: at byte"));
   ws.send(json::array({1, 2}));
   CHECK(ws.read_json()["error"] == "a message must be a JSON object");
   ws.send(json{{"text", "no type"}});
@@ -196,6 +196,96 @@ TEST_CASE("an oversized message closes the connection with 1009, an oversized bo
   WsClient other(server.port());
   REQUIRE(other.ok());
   CHECK(other.read_json()["type"] == "hello");
+}
+
+TEST_CASE("a message nested 150,000 deep gets an error naming the depth, and the server stays up", "[dashboard][reliability]") {
+  Agent agent;
+  DashboardServer server(agent, any_port());
+  server.start();
+  AgentThread pump([&] { server.pump(); });
+  WsClient ws(server.port());
+  REQUIRE(ws.ok());
+  REQUIRE(ws.read_json()["type"] == "hello");
+  const std::size_t depth = 150000;
+  ws.send(R"({"type":"ping","id":)" + std::string(depth, '[') + std::string(depth, ']') + "}");
+  json e = ws.read_json();
+  CHECK(e["type"] == "error");
+  CHECK_THAT(e["error"].get<std::string>(), Catch::Contains("id") && Catch::Contains("nested deeper than 64 levels"));
+  ws.send(json{{"type", "ping"}, {"id", json::array({json::array({1})})}});
+  CHECK(ws.read_json()["type"] == "pong");
+  // Deeper than the limit, but well inside it, is fine.
+  CHECK(http_request(server.port(), "GET", "/api/panes").status == 200);
+}
+
+TEST_CASE("a page of another origin cannot open the WebSocket or change state", "[dashboard][reliability]") {
+  Agent agent;
+  DashboardServer server(agent, any_port());
+  int posts = 0;
+  server.add_route("POST", "/api/act", [&](const HttpRequest&) {
+    ++posts;
+    return json_response({{"done", true}});
+  });
+  server.start();
+  AgentThread pump([&] { server.pump(); });
+  const std::string self = "http://127.0.0.1:" + std::to_string(server.port());
+  const std::string host = "127.0.0.1:" + std::to_string(server.port());
+  WsClient foreign(server.port(), "/ws", "http://evil.example");
+  CHECK_FALSE(foreign.ok());
+  CHECK(foreign.handshake_status() == 403);
+  WsClient null_origin(server.port(), "/ws", "null");
+  CHECK_FALSE(null_origin.ok());
+  WsClient own(server.port(), "/ws", self, host);
+  REQUIRE(own.ok());
+  CHECK(own.read_json()["type"] == "hello");
+  // A cross-site form's POST (text/plain, no preflight) and a foreign Origin are refused.
+  CHECK(http_request_with(server.port(), "POST", "/api/act", "{}", {{"Content-Type", "text/plain"}}).status == 415);
+  CHECK(http_request_with(server.port(), "POST", "/api/act", "a=1", {{"Content-Type", "application/x-www-form-urlencoded"}}).status == 415);
+  CHECK(http_request_with(server.port(), "POST", "/api/act", "", {}).status == 415);
+  CHECK(http_request_with(server.port(), "POST", "/api/act", "{}",
+                          {{"Content-Type", "application/json"}, {"Origin", "http://evil.example"}})
+            .status == 403);
+  CHECK(posts == 0);
+  CHECK(http_request_with(server.port(), "POST", "/api/act", "{}",
+                          {{"Content-Type", "application/json; charset=utf-8"}, {"Origin", self}, {"Host", host}})
+            .status == 200);
+  CHECK(http_request(server.port(), "POST", "/api/act", "{}").status == 200);  // curl-like: no Origin
+  CHECK(posts == 2);
+}
+
+TEST_CASE("only the bound host names are accepted in Host (no DNS rebinding)", "[dashboard][reliability]") {
+  Agent agent;
+  DashboardConfig c = any_port();
+  c.allowed_hosts = {"robot.local"};
+  DashboardServer server(agent, c);
+  server.start();
+  const std::string port = ":" + std::to_string(server.port());
+  auto get = [&](const std::string& host) { return http_request_with(server.port(), "GET", "/api/panes", "", {{"Host", host}}).status; };
+  CHECK(get("127.0.0.1" + port) == 200);
+  CHECK(get("localhost" + port) == 200);
+  CHECK(get("LOCALHOST") == 200);
+  CHECK(get("[::1]" + port) == 200);
+  CHECK(get("robot.local" + port) == 200);
+  CHECK(get("evil.example" + port) == 403);
+  CHECK(get("127.0.0.1.evil.example") == 403);
+  Reply r = http_request_with(server.port(), "GET", "/api/panes", "", {{"Host", "evil.example"}});
+  CHECK_THAT(r.body, Catch::Contains("DNS rebinding"));
+  WsClient ws(server.port(), "/ws", "", "evil.example" + port);
+  CHECK_FALSE(ws.ok());
+}
+
+TEST_CASE("the bearer scheme is case-insensitive and a non-UTF-8 path gets 400", "[dashboard][reliability]") {
+  Agent agent;
+  DashboardServer server(agent, any_port("s3cret"));
+  server.start();
+  CHECK(http_request(server.port(), "GET", "/api/panes", "", "bearer s3cret").status == 200);
+  CHECK(http_request(server.port(), "GET", "/api/panes", "", "BEARER s3cret").status == 200);
+  CHECK(http_request(server.port(), "GET", "/api/panes", "", "Basic s3cret").status == 401);
+  Reply bad = http_request(server.port(), "GET", "/%FF?token=s3cret");
+  CHECK(bad.status == 400);
+  CHECK_NOTHROW(json::parse(bad.body));
+  Reply missing = http_request(server.port(), "GET", "/%C3%A9t%C3%A9?token=s3cret");  // valid UTF-8, unknown
+  CHECK(missing.status == 404);
+  CHECK_NOTHROW(json::parse(missing.body));
 }
 
 TEST_CASE("query_param decodes and finds keys", "[dashboard]") {

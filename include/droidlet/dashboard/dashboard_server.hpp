@@ -48,7 +48,20 @@ struct DashboardConfig {
   std::string token;               ///< when set, every request must carry it
   std::size_t max_message_bytes = 1 << 20;  ///< largest WebSocket message / request body
   std::string annotation_db = ":memory:";   ///< SQLite file of the annotation tools
+  /// Host names (besides the bound address, and localhost on loopback) a request's Host header
+  /// may carry; any other name is refused, so a DNS-rebound page cannot reach the server.
+  std::vector<std::string> allowed_hosts;
+  /// Origins ("http://host:port") besides the dashboard's own that may open the WebSocket or
+  /// send state-changing requests; a page from any other origin is refused.
+  std::vector<std::string> allowed_origins;
 };
+
+/// Why a request from a browser is refused before any handler sees it (empty = allowed): a Host
+/// that is not this server's (DNS rebinding), a foreign Origin on a WebSocket upgrade or a
+/// state-changing request, or a POST/PUT whose Content-Type a cross-origin form could send
+/// without a CORS preflight (text/plain, form encodings, none). `status` gets 403 or 415.
+std::string browser_guard(const DashboardConfig& config, const HttpRequest& request, bool websocket_upgrade,
+                          int& status);
 
 /// True for addresses only this machine can reach ("127.x.x.x", "::1", "localhost").
 bool is_loopback_host(const std::string& host);

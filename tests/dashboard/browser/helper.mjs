@@ -65,13 +65,13 @@ export async function stopServer(server) {
   return code;
 }
 
-/** Headless Chromium with a fresh profile. */
-export function launchBrowser() {
+/** Headless Chromium with a fresh profile (`args`: extra command-line switches). */
+export function launchBrowser({ args = [] } = {}) {
   return chromium.launch({
     executablePath: chromiumPath,
     headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync'],
+      '--disable-component-update', '--disable-sync', ...args],
   });
 }
 
