@@ -58,7 +58,9 @@ int bench_parser(const std::vector<std::string>& args) {
   std::map<std::string, Tally> by_dialogue, by_action;
   Tally all;
   std::vector<double> lat_us;
+  std::size_t failed = 0;
   while (auto r = records.next()) {
+   try {
     const auto& rec = r->json;
     const auto& gold = r->gold();
     const auto& turns = r->turns;
@@ -70,7 +72,9 @@ int bench_parser(const std::vector<std::string>& args) {
     auto pk = nlu::scoring_key(nlu::to_text_form(pred, turns));
     bool hit = gk == pk, base = gk == noop_key;
     if (!hit && mismatches.is_open())
-      mismatches << nlohmann::json{{"utterance", rec["utterance"]}, {"expected", gk}, {"got", pk}}.dump() << '\n';
+      mismatches << nlohmann::json{{"utterance", rec["utterance"]}, {"expected", gk}, {"got", pk}}
+                            .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
+                     << '\n';
     auto add = [&](Tally& t) { ++t.n; t.hit += hit; t.base += base; };
     add(all);
     add(by_dialogue[gold.value("dialogue_type", "?")]);
@@ -79,6 +83,11 @@ int bench_parser(const std::vector<std::string>& args) {
       for (const auto& a : gold["action_sequence"])
         if (a.is_object() && a.contains("action_type") && a["action_type"].is_string()) types.insert(a["action_type"]);
     for (const auto& t : types) add(by_action[t]);
+   } catch (const std::exception& e) {
+    // One record that breaks the parser or the scorer is reported and counted, never fatal.
+    ++failed;
+    std::fprintf(stderr, "bench parser: %s: record failed: %s\n", data.c_str(), e.what());
+   }
   }
   std::sort(lat_us.begin(), lat_us.end());
   auto pct = [&](double p) {
@@ -89,6 +98,8 @@ int bench_parser(const std::vector<std::string>& args) {
   nlohmann::json out = {{"data", data},
                         {"parser", parser_type},
                         {"records", all.n},
+                        {"skipped_lines", records.skipped()},
+                        {"failed_records", failed},
                         {"exact_match", rate(all.hit, all.n)},
                         {"baseline_noop_exact_match", rate(all.base, all.n)},
                         {"latency_median_ms", pct(0.5) / 1000},
@@ -107,6 +118,8 @@ int bench_parser(const std::vector<std::string>& args) {
   row("overall", all);
   for (auto& [k, t] : by_dialogue) row("dialogue " + k, t);
   for (auto& [k, t] : by_action) row("action " + k, t);
+  if (records.skipped() + failed > 0)
+    std::printf("  %zu lines skipped (not records), %zu records failed (reported above)\n", records.skipped(), failed);
   std::printf("  latency: median %.3f ms, p99 %.3f ms\n", pct(0.5) / 1000, pct(0.99) / 1000);
   return 0;
 }

@@ -108,7 +108,9 @@ int cmd_compare(const std::vector<std::string>& args) {
   auto deflt = make("nlu/default", model.empty() ? nlohmann::json::object() : nlohmann::json{{"model", model}});
   auto learned = model.empty() ? nlu::LearnedParser::embedded() : nlu::LearnedParser::from_file(model);
   int n = 0, r_hit = 0, l_hit = 0, d_hit = 0, both = 0, either = 0, r_noop_l_hit = 0;
+  std::size_t failed = 0;
   while (auto record = records.next()) {
+   try {
     const auto& rec = record->json;
     const auto& turns = record->turns;
     const auto history = record->history();
@@ -129,8 +131,13 @@ int cmd_compare(const std::vector<std::string>& args) {
     if (dump.is_open())
       dump << nlohmann::json{{"utterance", rec["utterance"]}, {"expected", gold}, {"rule", rk}, {"learned", lk},
                              {"default", d}, {"confidence", l.confidence}, {"valid", l.valid}, {"unexplained", l.unexplained}}
-                  .dump()
+                  .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
            << '\n';
+   } catch (const std::exception& e) {
+    // One record that breaks a parser or the scorer is reported and counted, never fatal.
+    ++failed;
+    std::fprintf(stderr, "nlu compare: %s: record failed: %s\n", data.c_str(), e.what());
+   }
   }
   auto pc = [&](int k) { return n ? 100.0 * k / n : 0.0; };
   std::printf("%d records of %s (learned model's nlu/default threshold %.3f)\n", n, data.c_str(),
@@ -138,6 +145,8 @@ int cmd_compare(const std::vector<std::string>& args) {
   std::printf("  nlu/grammar %.1f%%, nlu/learned %.1f%%, nlu/default %.1f%%\n", pc(r_hit), pc(l_hit), pc(d_hit));
   std::printf("  both right %.1f%%, either right (oracle) %.1f%%, learned right where the rule parser gives NOOP %.1f%%\n",
               pc(both), pc(either), pc(r_noop_l_hit));
+  if (records.skipped() + failed > 0)
+    std::printf("  %zu lines skipped (not records), %zu records failed (reported above)\n", records.skipped(), failed);
   return 0;
 }
 

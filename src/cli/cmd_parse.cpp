@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "cli/registry_all.hpp"
 #include "droidlet/core/component.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 
 namespace droidlet::cli {
@@ -28,19 +29,35 @@ int cmd_parse(const std::vector<std::string>& args) {
   cargs.type = parser_type;
   cargs.name = parser_type;
   auto parser = registry.of<nlu::SemanticParser>().create(parser_type, cargs, nlohmann::json::object(), "parser");
-  auto emit = [&](const std::string& text) {
+  // Invalid UTF-8 is repaired (U+FFFD) before parsing, so every word can be printed as JSON.
+  auto emit = [&](const std::string& raw) {
+    const std::string text = is_valid_utf8(raw) ? raw : repair_utf8(raw);
     nlohmann::json lf = parser->parse(text);
     if (!spans) lf = nlu::to_text_form(lf, {text});
-    std::printf("%s\n", lf.dump().c_str());
+    std::printf("%s\n", lf.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   };
   if (!jsonl) {
     emit(texts[0]);
     return 0;
   }
+  // One output line per input line; a line that fails prints {"error", "line"} in its place and
+  // is reported on stderr, and the lines after it are still parsed.
   std::string line;
-  while (std::getline(std::cin, line)) emit(line);
+  std::size_t lineno = 0, failed = 0;
+  while (std::getline(std::cin, line)) {
+    ++lineno;
+    if (!is_valid_utf8(line)) std::fprintf(stderr, "parse: line %zu: invalid UTF-8 replaced by U+FFFD\n", lineno);
+    try {
+      emit(line);
+    } catch (const std::exception& e) {
+      ++failed;
+      std::fprintf(stderr, "parse: line %zu: %s\n", lineno, e.what());
+      nlohmann::json err = {{"error", e.what()}, {"line", lineno}};
+      std::printf("%s\n", err.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+    }
+  }
   std::fflush(stdout);
-  return 0;
+  return failed == 0 ? 0 : 1;
 }
 
 }  // namespace droidlet::cli

@@ -3,6 +3,7 @@
 // reader, so both count the same records the same way.
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "droidlet/core/error.hpp"
+#include "droidlet/core/json_limits.hpp"
 
 namespace droidlet::cli {
 
@@ -33,7 +35,7 @@ struct ParserRecord {
 };
 
 // Reads `path` line by line; keeps commands whose `format` starts with one of `formats` (all when
-// empty). A line that is not a record is an error naming the file and line.
+// empty). A line that is not a record is reported on stderr with its file and line, and skipped.
 class ParserRecords {
  public:
   ParserRecords(const std::string& path, std::set<std::string> formats, const std::string& who)
@@ -45,10 +47,19 @@ class ParserRecords {
     while (std::getline(in_, line)) {
       ++lineno_;
       if (line.empty()) continue;
-      auto rec = nlohmann::json::parse(line, nullptr, false);
-      if (rec.is_discarded() || !rec.is_object() || !rec.contains("utterance") || !rec["utterance"].is_string() ||
-          !rec.contains("logical_form"))
-        throw ParseError(path_ + ":" + std::to_string(lineno_) + ": expected a JSON object with utterance and logical_form");
+      // A bad record is reported (file:line: reason) and skipped: one line never costs the rest.
+      std::string error;
+      auto parsed = try_parse_json(line, error);
+      if (!parsed) {
+        skip("invalid JSON " + error);
+        continue;
+      }
+      nlohmann::json rec = std::move(*parsed);
+      if (!rec.is_object() || !rec.contains("utterance") || !rec["utterance"].is_string() ||
+          !rec.contains("logical_form")) {
+        skip("expected a JSON object with utterance and logical_form");
+        continue;
+      }
       if (!formats_.empty()) {
         const std::string fmt = rec.value("format", "");
         bool keep = false;
@@ -63,8 +74,15 @@ class ParserRecords {
     }
     return std::nullopt;
   }
+  // Lines skipped as not being records (each reported on stderr when read).
+  std::size_t skipped() const { return skipped_; }
 
  private:
+  void skip(const std::string& why) {
+    ++skipped_;
+    std::fprintf(stderr, "%s:%d: skipped: %s\n", path_.c_str(), lineno_, why.c_str());
+  }
+
   static std::vector<std::string> split_turns(const std::string& u) {
     std::vector<std::string> out;
     const std::string sep = " <SEP> ";
@@ -79,6 +97,7 @@ class ParserRecords {
   std::set<std::string> formats_;
   std::ifstream in_;
   int lineno_ = 0;
+  std::size_t skipped_ = 0;
 };
 
 }  // namespace droidlet::cli
