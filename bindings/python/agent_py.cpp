@@ -152,6 +152,8 @@ void init_agent(py::module_& m) {
           d["step"] = e.step;
           d["component"] = e.component;
           d["message"] = e.message;
+          d["count"] = e.count;
+          d["last_step"] = e.last_step;
           out.append(d);
         }
         return out;

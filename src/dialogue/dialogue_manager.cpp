@@ -5,6 +5,7 @@
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/config.hpp"
+#include "droidlet/core/json_limits.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"
 #include "droidlet/dialogue/word_lists.hpp"
@@ -82,6 +83,14 @@ std::string DialogueManager::pick(const std::vector<std::string>& options) {
 }
 
 void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
+  // A chat no person types (a megabyte of text) is answered politely, not parsed or stored.
+  if (chat.text.size() > kMaxChatBytes && !chat.logical_form) {
+    ctx.logger().info("refused a chat of {} bytes from {}", chat.text.size(), chat.speaker);
+    push(std::make_shared<Say>(chat.speaker, "That message is too long for me (" + std::to_string(chat.text.size()) +
+                                                 " characters); please say it in at most " +
+                                                 std::to_string(kMaxChatBytes) + "."));
+    return;
+  }
   if (recorder_) recorder_(ctx, chat);
   // An answer to a waiting question goes to the question.
   auto t = top();
@@ -142,7 +151,7 @@ void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
     obj = h->second(ctx, chat, lf);
   } catch (const std::exception& e) {
     ctx.report_error("dialogue handler " + type, e.what());
-    obj = std::make_shared<Say>(chat.speaker, std::string("Sorry, I could not handle that: ") + e.what());
+    obj = std::make_shared<Say>(chat.speaker, "Sorry, I could not handle that: " + spoken_reason(e.what()));
   }
   if (obj) push(std::move(obj));
 }

@@ -3,6 +3,7 @@
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/config.hpp"
+#include "droidlet/core/json_limits.hpp"
 
 namespace droidlet::dialogue {
 
@@ -39,7 +40,7 @@ DialogueStep DialogueObject::step(AgentContext& ctx, const std::optional<Chat>& 
     ctx.report_error("dialogue " + name_, e.what());
     out = DialogueStep{};
     out.finished = true;
-    out.say.push_back(std::string("Sorry, I ran into a problem: ") + e.what());
+    out.say.push_back("Sorry, I ran into a problem: " + spoken_reason(e.what()));
   }
   finished_ = out.finished;
   bool was_awaiting = awaiting_;

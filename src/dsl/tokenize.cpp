@@ -198,19 +198,25 @@ class Specials {
   }
 
   // The piece lengths if `s` is a special case, else empty.
+  // Called once per affix peeled off a chunk, so it must not cost the chunk's length: only the
+  // table's longest key is ever lower-cased, and the clitic rule looks at the tail first.
   std::vector<std::size_t> match(std::string_view s) const {
-    const std::string lower = ascii_lower(s);
-    if (auto it = table_.find(lower); it != table_.end()) return it->second;
+    if (s.size() <= longest_) {
+      if (auto it = table_.find(ascii_lower(s)); it != table_.end()) return it->second;
+    }
     // A word followed by a clitic ('ll, 're, 've, 'd, 'm) splits before the apostrophe, as
     // spaCy's exception table does for the pronouns and question words.
+    auto lower_char = [](char ch) { return ch >= 'A' && ch <= 'Z' ? static_cast<char>(ch - 'A' + 'a') : ch; };
     for (const char* ap : {"'", "\xE2\x80\x99"}) {
       for (const char* clitic : {"ll", "re", "ve", "d", "m"}) {
         const std::string tail = std::string(ap) + clitic;
-        if (lower.size() > tail.size() && lower.compare(lower.size() - tail.size(), tail.size(), tail) == 0) {
-          const std::string_view head(lower.data(), lower.size() - tail.size());
-          if (std::all_of(head.begin(), head.end(), [](char ch) { return ch >= 'a' && ch <= 'z'; }))
-            return {head.size(), tail.size()};
-        }
+        if (s.size() <= tail.size()) continue;
+        const std::string_view end = s.substr(s.size() - tail.size());
+        if (!std::equal(end.begin(), end.end(), tail.begin(), [&](char a, char b) { return lower_char(a) == b; }))
+          continue;
+        const std::string_view head = s.substr(0, s.size() - tail.size());
+        if (std::all_of(head.begin(), head.end(), [&](char ch) { return lower_char(ch) >= 'a' && lower_char(ch) <= 'z'; }))
+          return {head.size(), tail.size()};
       }
     }
     return {};
@@ -221,8 +227,10 @@ class Specials {
     std::vector<std::size_t> lengths;
     for (const auto& p : pieces) lengths.push_back(p.size());
     table_[key] = lengths;
+    longest_ = std::max(longest_, key.size());
   }
   std::unordered_map<std::string, std::vector<std::size_t>> table_;
+  std::size_t longest_ = 0;
 };
 
 const Specials& specials() {

@@ -3,7 +3,9 @@
 #include "droidlet/runtime/agent.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <deque>
+#include <unordered_map>
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
@@ -29,7 +31,16 @@ struct Agent::Impl {
   std::mt19937_64 rng;
   std::deque<Chat> inbound;
   std::vector<Chat> said;
-  std::vector<AgentError> errors;
+  std::vector<AgentError> errors;  // bounded: see record_error
+  std::uint64_t errors_dropped = 0;
+  // A perception module failing step after step is backed off: after kBackoffAfter failures in a
+  // row it is skipped for 1, 2, 4 ... (at most kMaxBackoff) steps, so a broken module costs
+  // neither the loop's time nor the log's space.
+  struct Backoff {
+    std::uint32_t failures = 0;
+    std::uint64_t skip_until = 0;
+  };
+  std::unordered_map<const perception::PerceptionModule*, Backoff> backoff;
   PhaseTimes times;
   std::uint64_t step = 0;
   AgentContext ctx;
@@ -142,6 +153,7 @@ const AgentConfig& Agent::config() const { return impl_->config; }
 std::uint64_t Agent::step_count() const noexcept { return impl_->step; }
 double Agent::now() const { return impl_->clock->now(); }
 const std::vector<AgentError>& Agent::errors() const { return impl_->errors; }
+std::uint64_t Agent::errors_dropped() const { return impl_->errors_dropped; }
 const PhaseTimes& Agent::phase_times() const { return impl_->times; }
 const std::vector<Chat>& Agent::said() const { return impl_->said; }
 
@@ -157,10 +169,32 @@ void Agent::push_chat(Chat chat) {
 }
 
 void Agent::record_error(const std::string& component, const std::string& message) {
-  impl_->errors.push_back({impl_->step, component, message});
-  impl_->logger.error("{} failed: {}", component, message);
-  impl_->ctx.publish(EventKind::kComponentError, component,
-                     {{"component", component}, {"message", message}});
+  auto& I = *impl_;
+  std::string kept = message.size() > kMaxErrorMessage ? message.substr(0, kMaxErrorMessage) + " [...]" : message;
+  // The same failure again (the latest one of this component): counted, not stored again.
+  for (auto it = I.errors.rbegin(); it != I.errors.rend(); ++it) {
+    if (it->component != component) continue;
+    if (it->message == kept) {
+      ++it->count;
+      it->last_step = I.step;
+      // Logged and published at 1, 2, 4, 8 ... repeats only: a module failing every step must
+      // not flood the log or the dashboard.
+      if ((it->count & (it->count - 1)) == 0) {
+        I.logger.error("{} failed again ({} times since step {}): {}", component, it->count, it->step, message);
+        I.ctx.publish(EventKind::kComponentError, component,
+                      {{"component", component}, {"message", kept}, {"count", it->count}});
+      }
+      return;
+    }
+    break;
+  }
+  if (I.errors.size() >= kMaxErrors) {
+    I.errors.erase(I.errors.begin());
+    ++I.errors_dropped;
+  }
+  I.errors.push_back({I.step, component, kept, 1, I.step});
+  I.logger.error("{} failed: {}", component, message);
+  I.ctx.publish(EventKind::kComponentError, component, {{"component", component}, {"message", kept}});
 }
 
 void Agent::say(const std::string& text) {
@@ -209,13 +243,18 @@ void Agent::step() {
   if (!I.perception.empty()) {
     perception::PerceptionContext pctx{obs, I.memory.get(), now(), I.step};
     for (auto& module : I.perception) {
-      if (!module->due(I.step)) continue;
+      auto& back = I.backoff[module.get()];
+      if (I.step < back.skip_until || !module->due(I.step)) continue;
       auto out = module->perceive(pctx);
       if (!out.ok()) {
         if (rethrow) throw ComponentError(module->name(), out.error().message);
         record_error(module->name(), out.error().message);
+        constexpr std::uint32_t kBackoffAfter = 3, kMaxShift = 8;  // at most 256 steps
+        if (++back.failures >= kBackoffAfter)
+          back.skip_until = I.step + 1 + (std::uint64_t{1} << std::min(back.failures - kBackoffAfter, kMaxShift));
         continue;
       }
+      back.failures = 0;
       if (I.writer && !out->empty())
         guarded(*this, rethrow, "perception_writer", [&] { I.writer->commit(ctx, *out); });
     }

@@ -135,10 +135,40 @@ TEST_CASE("a throwing perception module is recorded and the loop goes on", "[cor
   agent.add_perception(std::make_shared<ThrowingPerception>());
   agent.set_controller(std::make_shared<RecordingController>(log));
   agent.run(3);
-  REQUIRE(agent.errors().size() == 3);
+  REQUIRE(agent.errors().size() == 1);  // the same failure again is counted, not stored again
   REQUIRE(agent.errors()[0].component == "bad_eyes");
   REQUIRE(agent.errors()[0].message == "lens cracked");
+  REQUIRE(agent.errors()[0].count == 3);
+  REQUIRE(agent.errors()[0].last_step == 2);
   REQUIRE(log.lines.size() == 3);  // the controller ran every step
+}
+
+TEST_CASE("a module failing every step is backed off and its errors stay bounded", "[core][agent]") {
+  testing::CapturingLogSink sink(LogLevel::kOff);
+  Agent agent;
+  auto eyes = std::make_shared<ThrowingPerception>();
+  agent.add_perception(eyes);
+  agent.run(2000);
+  REQUIRE(agent.errors().size() == 1);
+  // 3 failures in a row, then skipped for 1, 2, 4 ... 256 steps: far fewer than 2000 calls.
+  REQUIRE(agent.errors()[0].count < 30);
+  REQUIRE(agent.errors()[0].count > 5);
+}
+
+TEST_CASE("errors are a bounded ring of distinct failures with long messages cut", "[core][agent]") {
+  testing::CapturingLogSink sink(LogLevel::kOff);
+  Agent agent;
+  for (std::size_t i = 0; i < Agent::kMaxErrors + 10; ++i) agent.record_error("c" + std::to_string(i), "boom");
+  REQUIRE(agent.errors().size() == Agent::kMaxErrors);
+  REQUIRE(agent.errors_dropped() == 10);
+  REQUIRE(agent.errors().front().component == "c10");
+  agent.record_error("big", std::string(1 << 20, 'x'));
+  REQUIRE(agent.errors().back().message.size() < Agent::kMaxErrorMessage + 16);
+  // A different message from the same component is a new entry; the same one again is counted.
+  agent.record_error("big", "other");
+  agent.record_error("big", "other");
+  REQUIRE(agent.errors().back().message == "other");
+  REQUIRE(agent.errors().back().count == 2);
 }
 
 TEST_CASE("rethrow_errors turns recorded failures into exceptions for debugging", "[core][agent]") {

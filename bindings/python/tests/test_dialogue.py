@@ -45,6 +45,7 @@ def test_exception_in_dialogue_object_is_reported_and_agent_goes_on(agent):
     assert len(errs) == 1  # finished after the failure, not stepped again
     assert "KeyError" in errs[0]["message"] and "no such thing" in errs[0]["message"]
     assert any(t.startswith("Sorry, I ran into a problem: python: KeyError") for t in texts(agent))
+    assert not any("At:" in t or "\n" in t for t in texts(agent))  # the traceback goes to the log only
 
 
 def test_push_dialogue_without_manager_raises():

@@ -50,10 +50,10 @@ def test_run_scenario_bad_file_raises(tmp_path):
 def test_shared_scenario():
     shared = os.environ.get("DROIDLET_SHARED_DIR")
     if not shared:
-        pytest.skip("DROIDLET_SHARED_DIR is not set")
+        pytest.fail("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, default ../shared beside the checkout)")
     path = pathlib.Path(shared) / "scenarios" / "voxel" / "move-to-coordinates-chat.json"
     if not path.exists():
-        pytest.skip(f"{path} is missing")
+        pytest.fail(f"{path} is missing: DROIDLET_SHARED_DIR does not point at the shared project data")
     report = droidlet.run_scenario(str(path))
     assert report["scenario"] == "move-to-coordinates-chat"
     assert report["finished"] is True

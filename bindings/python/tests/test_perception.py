@@ -57,7 +57,7 @@ def test_exception_in_perception_module_is_recorded(agent):
     agent.run(3)
     assert agent.step_count == 3
     errs = agent.errors
-    assert len(errs) == 3
+    assert len(errs) == 1 and errs[0]["count"] == 3  # the same failure again is counted, not stored
     assert errs[0]["component"] == "broken"
     assert "RuntimeError: camera on fire" in errs[0]["message"]
 

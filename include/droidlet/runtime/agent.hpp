@@ -40,9 +40,11 @@ struct AgentConfig {
 
 /// A failure that the agent caught and recorded instead of dying.
 struct AgentError {
-  std::uint64_t step = 0;  ///< agent step
+  std::uint64_t step = 0;  ///< agent step of the first occurrence
   std::string component;   ///< instance name of the failing component
-  std::string message;     ///< what it threw
+  std::string message;     ///< what it threw (cut at Agent::kMaxErrorMessage bytes)
+  std::uint64_t count = 1;      ///< occurrences folded into this entry (same component and message)
+  std::uint64_t last_step = 0;  ///< agent step of the latest occurrence
 };
 
 /// Wall time spent per loop phase, accumulated over all steps (seconds).
@@ -129,8 +131,15 @@ class Agent {
   double now() const;
   /// True when no task is running or waiting, no chat is queued and the controller is idle.
   bool idle() const;
-  /// Failures caught so far.
+  /// Failures caught so far, oldest first: a bounded ring of kMaxErrors distinct failures, a
+  /// failure that repeats the latest one of its component counted there instead of stored again.
   const std::vector<AgentError>& errors() const;
+  /// Distinct failures kept by errors(); older ones are dropped (and counted in errors_dropped()).
+  static constexpr std::size_t kMaxErrors = 256;
+  /// Longest message kept per failure; the full text still goes to the log.
+  static constexpr std::size_t kMaxErrorMessage = 4096;
+  /// Failures dropped from the ring because it was full.
+  std::uint64_t errors_dropped() const;
   /// Wall time per loop phase.
   const PhaseTimes& phase_times() const;
   /// A context for calling hooks from outside the loop (tests, tools).
