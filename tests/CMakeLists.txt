@@ -52,6 +52,9 @@ set_tests_properties("cli: components lists the fake mover" PROPERTIES PASS_REGU
 add_test(NAME "cli: bench voxel runs" COMMAND $<TARGET_FILE:droidlet_cli> bench voxel --steps 200 --paths 3 --json)
 set_tests_properties("cli: bench voxel runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"voxel_agent_steps_per_s\"")
 
+# Fuzz harnesses: libFuzzer binaries in a clang fuzz build, corpus replays in this one.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cmake)
+
 # The dashboard in a real browser (headless Chromium through playwright-core).
 include(${CMAKE_CURRENT_SOURCE_DIR}/dashboard/browser/browser_tests.cmake)
 add_test(NAME "cli: serve refuses a non-loopback host without a token" COMMAND ${CMAKE_COMMAND}
@@ -70,7 +73,7 @@ set_tests_properties("install: consumer project builds and runs against the inst
                      PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 
 # The dsl module's logical forms against droidlet's JSON schema (DROIDLET_DSL_SCHEMA_DIR, read in
-# place, never copied); prints a skip line and passes when the variable is unset.
+# place, never copied); fails naming the variable when it is unset (./droidlet test sets it).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND AND TARGET droidlet_test_dsl)
   add_test(NAME "dsl: logical forms validate against droidlet's schema"
@@ -80,7 +83,7 @@ endif()
 
 # Acceptance scenarios through the shared checker (read in place from DROIDLET_SHARED_DIR, default
 # ../shared next to the checkout); each case prints the checker's failures and summary, and
-# prints a skip line (ctest: Skipped) when the checker is missing.
+# fails naming DROIDLET_SHARED_DIR when the checker is missing.
 if(Python3_Interpreter_FOUND)
   set(DROIDLET_DEFAULT_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
   set(run_scenarios ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_scenarios.cmake)
@@ -112,14 +115,6 @@ if(Python3_Interpreter_FOUND)
                        "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
                        "scenarios: own habitat scenarios"
                        PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
-  # Without the checker the case reports "Skipped" (not "Passed"), so a run without ../shared
-  # cannot look green by accident.
-  set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
-                       "scenarios: own voxel expectations pass the self-test"
-                       "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
-                       "scenarios: own locobot expectations pass the self-test"
-                       "scenarios: own habitat scenarios" "scenarios: own habitat expectations pass the self-test"
-                       PROPERTIES SKIP_REGULAR_EXPRESSION "^SKIP: ")
 endif()
 
 # Bad scenario files exit 2 with the JSON path of the problem; nothing runs.

@@ -25,5 +25,7 @@ int bench_perception(const std::vector<std::string>& args);
 int bench_memory(const std::vector<std::string>& args);
 /// `droidlet bench dashboard`: event → browser latency and the agent loop rate with a browser open.
 int bench_dashboard(const std::vector<std::string>& args);
+/// `droidlet bench soak`: RSS and memory node count over a long run with chats and tasks.
+int bench_soak(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

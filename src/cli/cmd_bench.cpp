@@ -15,6 +15,7 @@ const std::vector<Bench>& benches() {
       {"perception", "ms per frame per perception module and the agent loop rate with async models", bench_perception},
       {"memory", "memory workload (insert, tag search, nearest, chats, tags, idle step) vs raw SQLite", bench_memory},
       {"dashboard", "event -> browser latency and agent loop rate with and without a browser", bench_dashboard},
+      {"soak", "voxel agent with chats and tasks for N steps: RSS and memory nodes over time", bench_soak},
   };
   return kBenches;
 }

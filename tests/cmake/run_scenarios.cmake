@@ -1,18 +1,17 @@
-# Runs the shared scenario checker on a directory of scenarios; prints a skip line and passes when
-# the checker is not there (DROIDLET_SHARED_DIR unset and no ../shared next to the checkout).
+# Runs the shared scenario checker on a directory of scenarios; fails naming DROIDLET_SHARED_DIR
+# when the checker is not there (missing data is a failure, never a pass or a skip).
 #   -DPYTHON=... -DSHARED_DIR=... -DSCEN_DIR=... [-DDROIDLET=path] [-DSELF_TEST=ON] [-DJOBS=2]
 if(DEFINED ENV{DROIDLET_SHARED_DIR} AND NOT "$ENV{DROIDLET_SHARED_DIR}" STREQUAL "")
   set(SHARED_DIR "$ENV{DROIDLET_SHARED_DIR}")
 endif()
 set(checker "${SHARED_DIR}/scenarios/check_scenarios.py")
 if(NOT EXISTS "${checker}")
-  message("SKIP: no scenario checker at ${checker} (set DROIDLET_SHARED_DIR)")
-  return()
+  message(FATAL_ERROR "no scenario checker at ${checker}: set DROIDLET_SHARED_DIR to the shared project data "
+                      "(./droidlet test sets it, default ../shared beside the checkout)")
 endif()
 string(REPLACE "@SHARED@" "${SHARED_DIR}" SCEN_DIR "${SCEN_DIR}")
 if(NOT IS_DIRECTORY "${SCEN_DIR}")
-  message("SKIP: no scenario directory ${SCEN_DIR}")
-  return()
+  message(FATAL_ERROR "no scenario directory ${SCEN_DIR} (DROIDLET_SHARED_DIR=${SHARED_DIR})")
 endif()
 if(NOT JOBS)
   set(JOBS 2)

@@ -204,8 +204,8 @@ TEST_CASE("malformed logical forms fail with the JSON path") {
 TEST_CASE("every HEAD-format record of droidlet's data parses and round-trips") {
   const char* dir = std::getenv("DROIDLET_NSP_DATA_DIR");
   if (!dir) {
-    SUCCEED("DROIDLET_NSP_DATA_DIR is not set; skipping the data check");
-    return;
+    FAIL("DROIDLET_NSP_DATA_DIR is not set: export it to the shared data/nsp directory (./droidlet test sets it from "
+         "DROIDLET_SHARED_DIR)");
   }
   namespace fs = std::filesystem;
   std::vector<fs::path> files;

@@ -3,7 +3,7 @@
 
 The schema files are read from DROIDLET_DSL_SCHEMA_DIR (never copied into the project); the
 span definition registered is array_and_string_span, as droidlet's parser does. Without the
-variable the test prints a skip line and passes.
+variable (./droidlet test sets it) the test fails, naming it.
 
 usage: test_schema.py DSL_TEST_EXECUTABLE FORMS_JSONL
 """
@@ -17,8 +17,12 @@ import warnings
 def main():
     schema_dir = os.environ.get("DROIDLET_DSL_SCHEMA_DIR")
     if not schema_dir:
-        print("SKIP: DROIDLET_DSL_SCHEMA_DIR is not set; the schema check did not run")
-        return 0
+        print("FAIL: DROIDLET_DSL_SCHEMA_DIR is not set: export it to the shared dsl-schema directory "
+              "(./droidlet test sets it from DROIDLET_SHARED_DIR)")
+        return 1
+    if not os.path.isdir(schema_dir):
+        print(f"FAIL: DROIDLET_DSL_SCHEMA_DIR={schema_dir} is not a directory")
+        return 1
     if len(sys.argv) != 3:
         print(__doc__)
         return 2

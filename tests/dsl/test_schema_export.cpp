@@ -36,7 +36,11 @@ TEST_CASE("canonical forms of every example, both styles, for the schema check",
   }
   CHECK(lines.size() == 2 * dsl_test::examples().size() + dsl_test::legacy_examples().size());
   // A sample of droidlet's own HEAD records: canonicalising must never make a valid form invalid.
-  if (const char* dir = std::getenv("DROIDLET_NSP_DATA_DIR")) {
+  const char* dir = std::getenv("DROIDLET_NSP_DATA_DIR");
+  if (!dir)
+    FAIL("DROIDLET_NSP_DATA_DIR is not set: export it to the shared data/nsp directory (./droidlet test sets it from "
+         "DROIDLET_SHARED_DIR)");
+  {
     namespace fs = std::filesystem;
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(fs::path(dir) / "templated"))
@@ -46,6 +50,7 @@ TEST_CASE("canonical forms of every example, both styles, for the schema check",
     std::size_t index = 0;
     for (const auto& path : files) {
       std::ifstream in(path);
+      if (!in) FAIL(path.string() + " is missing: DROIDLET_NSP_DATA_DIR does not point at the shared data/nsp");
       std::string line;
       while (std::getline(in, line)) {
         const json r = json::parse(line);

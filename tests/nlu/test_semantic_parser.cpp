@@ -112,8 +112,7 @@ TEST_CASE("bad input is NOOP, never a crash", "[nlu][parser]") {
 TEST_CASE("the scenario commands parse to the scenario logical forms", "[nlu][parser][scenarios]") {
   const char* shared = std::getenv("DROIDLET_SHARED_DIR");
   if (!shared) {
-    SUCCEED("DROIDLET_SHARED_DIR is not set; scenario commands not checked");
-    return;
+    FAIL("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, default ../shared beside the checkout)");
   }
   auto parser = nlu::make_grammar_parser();
   int checked = 0;

@@ -167,8 +167,7 @@ TEST_CASE("robot_world: report_json lists agent, humans and objects") {
 TEST_CASE("robot_world: every shared locobot scenario world loads") {
   const char* shared = std::getenv("DROIDLET_SHARED_DIR");
   if (!shared) {
-    SUCCEED("DROIDLET_SHARED_DIR is not set; skipped");
-    return;
+    FAIL("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, default ../shared beside the checkout)");
   }
   const std::filesystem::path dir = std::filesystem::path(shared) / "scenarios" / "locobot";
   int loaded = 0;

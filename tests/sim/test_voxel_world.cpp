@@ -265,8 +265,7 @@ TEST_CASE("a ray finds the first block on a line of sight", "[sim][world]") {
 TEST_CASE("every shared voxel scenario world loads and starts unchanged", "[sim][world][scenarios]") {
   const char* shared = std::getenv("DROIDLET_SHARED_DIR");
   if (!shared) {
-    SUCCEED("DROIDLET_SHARED_DIR is not set; skipped");
-    return;
+    FAIL("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, default ../shared beside the checkout)");
   }
   const std::filesystem::path dir = std::filesystem::path(shared) / "scenarios" / "voxel";
   if (!std::filesystem::is_directory(dir)) {

@@ -1,0 +1,41 @@
+# Fuzz harnesses (tests/fuzz/fuzz_NAME.cpp). With -DDROIDLET_FUZZ=ON (clang; `./droidlet fuzz`
+# configures build-fuzz so) each is a libFuzzer binary fuzz_NAME. In every other build they form
+# one program, droidlet_fuzz_replay, and each harness replays its corpus (seeds plus every crash
+# input kept in corpus/NAME/) as a ctest case.
+set(DROIDLET_FUZZ_NAMES dsl_reader semantic_parser filters_query scenario agent_config annotation_routes
+    coco_import json_message model_file)
+option(DROIDLET_FUZZ "build the libFuzzer harnesses (needs clang)" OFF)
+set(fuzz_libs droidlet droidlet_testing SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
+if(DROIDLET_FUZZ)
+  foreach(name ${DROIDLET_FUZZ_NAMES})
+    add_executable(fuzz_${name} ${CMAKE_CURRENT_LIST_DIR}/fuzz_${name}.cpp)
+    target_compile_definitions(fuzz_${name} PRIVATE DROIDLET_LIBFUZZER)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${name} PRIVATE ${fuzz_libs})
+    target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  endforeach()
+else()
+  set(fuzz_sources ${CMAKE_CURRENT_LIST_DIR}/replay_main.cpp)
+  foreach(name ${DROIDLET_FUZZ_NAMES})
+    list(APPEND fuzz_sources ${CMAKE_CURRENT_LIST_DIR}/fuzz_${name}.cpp)
+  endforeach()
+  add_executable(droidlet_fuzz_replay ${fuzz_sources})
+  target_link_libraries(droidlet_fuzz_replay PRIVATE ${fuzz_libs})
+  target_include_directories(droidlet_fuzz_replay PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
+  droidlet_set_warnings(droidlet_fuzz_replay)
+  foreach(name ${DROIDLET_FUZZ_NAMES})
+    add_test(NAME "fuzz: ${name} corpus replays" COMMAND droidlet_fuzz_replay ${name} ${CMAKE_CURRENT_LIST_DIR}/corpus/${name})
+    set_tests_properties("fuzz: ${name} corpus replays" PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "inputs replayed")
+  endforeach()
+endif()
+
+# Crash safety of a file memory under kill -9 (not a fuzzer, but the same kind of hostile test).
+if(NOT DROIDLET_FUZZ)
+  add_executable(droidlet_crash_safety ${CMAKE_CURRENT_LIST_DIR}/crash_safety.cpp)
+  target_link_libraries(droidlet_crash_safety PRIVATE droidlet SQLite::SQLite3 Threads::Threads)
+  droidlet_set_warnings(droidlet_crash_safety)
+  add_test(NAME "reliability: a file memory keeps every reported write through 24 kill -9s" COMMAND droidlet_crash_safety 24)
+  set_tests_properties("reliability: a file memory keeps every reported write through 24 kill -9s" PROPERTIES
+    TIMEOUT 300 PASS_REGULAR_EXPRESSION "every reported write survived")
+endif()
