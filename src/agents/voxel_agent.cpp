@@ -510,7 +510,8 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
       I.writer->adopt(*I.memory, id);
     }
     for (const auto& b : I.world->blocks_above_ground())
-      if (!I.writer->owner(b.at)) I.writer->apply_change(*I.memory, b.at, "air", b.block, false);
+      if (!I.writer->owner(b.at)) I.writer->change(*I.memory, b.at, "air", b.block, false);
+    I.writer->flush(*I.memory);  // each object written once, however many blocks it has
   });
 
   I.actions = std::make_shared<interpreter::ActionRegistry>();

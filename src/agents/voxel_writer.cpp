@@ -31,18 +31,40 @@ void VoxelMemoryWriter::adopt(memory::Memory& m, NodeId object) {
   for (const auto& [c, _] : v->blocks) owner_[Eigen::Vector3i(c[0], c[1], c[2])] = object;
 }
 
+memory::VoxelObjectNode* VoxelMemoryWriter::pending(memory::Memory& m, NodeId id) {
+  if (auto it = pending_.find(id); it != pending_.end()) return &it->second;
+  auto v = m.get<memory::VoxelObjectNode>(id);
+  if (!v) return nullptr;
+  return &pending_.emplace(id, std::move(*v)).first->second;
+}
+
+void VoxelMemoryWriter::drop(memory::Memory& m, NodeId id) {
+  pending_.erase(id);
+  m.remove_node(id);
+}
+
+void VoxelMemoryWriter::flush(memory::Memory& m) {
+  for (auto& [id, v] : pending_) m.update(v);
+  pending_.clear();
+}
+
 void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before,
                                      const std::string& after, bool agent_placed) {
+  change(m, cell, before, after, agent_placed);
+  flush(m);
+}
+
+// One change, with the objects it touches kept in pending_ until flush(): an object growing by one
+// block per change is read and written once per batch, not once per block (which made loading a
+// box of n blocks cost n^2).
+void VoxelMemoryWriter::change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before,
+                               const std::string& after, bool agent_placed) {
   if (before != "air") {
     if (NodeId o = owner(cell)) {
       owner_.erase(cell);
-      auto v = m.get<memory::VoxelObjectNode>(o);
-      if (v) {
+      if (auto* v = pending(m, o)) {
         v->blocks.erase(cell_key(cell));
-        if (v->blocks.empty())
-          m.remove_node(o);
-        else
-          m.update(*v);
+        if (v->blocks.empty()) drop(m, o);
       }
     }
   }
@@ -68,13 +90,13 @@ void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& c
     return;
   }
   NodeId keep = *near.begin();
-  auto v = m.get<memory::VoxelObjectNode>(keep);
+  auto* v = pending(m, keep);
   if (!v) return;
   v->blocks[cell_key(cell)] = after;
   owner_[cell] = keep;
   for (auto it = std::next(near.begin()); it != near.end(); ++it) {
     // Two objects joined: one object with every block and every tag of both.
-    auto other = m.get<memory::VoxelObjectNode>(*it);
+    auto* other = pending(m, *it);
     if (!other) continue;
     for (const auto& [c, b] : other->blocks) {
       v->blocks[c] = b;
@@ -83,9 +105,9 @@ void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& c
     for (const auto& t : m.get_triples({memory::TripleTerm::of(*it), std::nullopt, std::nullopt}))
       m.add_triple({0, memory::TripleTerm::of(keep), t.predicate, t.object, t.confidence});
     if (v->name.empty()) v->name = other->name;
-    m.remove_node(*it);
+    drop(m, *it);
+    v = pending(m, keep);  // the map may have rehashed
   }
-  m.update(*v);
   if (std::string colour = geometry::colour_of(after); !colour.empty() && !m.has_colour(keep, colour))
     m.add_triple({0, memory::TripleTerm::of(keep), "has_colour", memory::TripleTerm::of(colour), 1.0});
 }
@@ -97,7 +119,8 @@ void VoxelMemoryWriter::on_commit(AgentContext& ctx, const perception::Perceptio
     return (s.position - p).squaredNorm() > 1e-12 || std::abs(s.yaw - yaw) > 1e-9 || std::abs(s.pitch - pitch) > 1e-9;
   };
   m.transaction([&] {
-    for (const auto& c : out.voxel_changes) apply_change(m, c.cell, c.before, c.after, c.cause == kAgentSpeaker);
+    for (const auto& c : out.voxel_changes) change(m, c.cell, c.before, c.after, c.cause == kAgentSpeaker);
+    flush(m);
     for (const auto& e : out.entities) {
       if (e.kind == "player" || e.kind == "human") {
         Seen& s = players_[e.name];

@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "droidlet/memory/memory.hpp"
+#include "droidlet/memory/nodes.hpp"
 #include "droidlet/perception/perception_module.hpp"
 
 namespace droidlet::agents {
@@ -15,9 +16,15 @@ class VoxelMemoryWriter : public perception::OutputWriter {
   explicit VoxelMemoryWriter(int ground_top) : ground_top_(ground_top) {}
   /// Indexes the cells of an existing voxel object (scenario objects).
   void adopt(memory::Memory& m, memory::NodeId object);
-  /// Applies one block change (also used to seed plain blocks at the start).
+  /// Applies one block change and writes the objects it touched.
   void apply_change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before,
                     const std::string& after, bool agent_placed);
+  /// Applies one block change, keeping the objects it touches until flush() (for batches:
+  /// seeding a world's blocks, one step's changes).
+  void change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before, const std::string& after,
+              bool agent_placed);
+  /// Writes every object changed since the last flush.
+  void flush(memory::Memory& m);
   /// The object owning `cell`, or 0.
   memory::NodeId owner(const Eigen::Vector3i& cell) const;
 
@@ -36,7 +43,10 @@ class VoxelMemoryWriter : public perception::OutputWriter {
     Eigen::Vector3d position = Eigen::Vector3d::Constant(1e300);
     double yaw = 1e300, pitch = 1e300;
   };
+  memory::VoxelObjectNode* pending(memory::Memory& m, memory::NodeId id);
+  void drop(memory::Memory& m, memory::NodeId id);
   int ground_top_;
+  std::unordered_map<memory::NodeId, memory::VoxelObjectNode> pending_;  // changed, not yet written
   std::unordered_map<Eigen::Vector3i, memory::NodeId, CellHash> owner_;
   std::unordered_map<std::string, Seen> players_;
   std::unordered_map<std::int64_t, Seen> mobs_;
