@@ -41,6 +41,8 @@ struct Sample {
   double rss;
   std::size_t nodes;
   std::size_t errors;
+  std::size_t said;   // agent utterances so far
+  std::size_t tasks;  // tasks the scheduler holds
 };
 
 std::vector<Sample> soak(std::uint64_t steps, std::uint64_t every, std::uint64_t chat_every, bool talk) {
@@ -60,7 +62,9 @@ std::vector<Sample> soak(std::uint64_t steps, std::uint64_t every, std::uint64_t
       world->move_player("speaker", corners[k]);
     }
     agent.step();
-    if ((s + 1) % every == 0) out.push_back({s + 1, rss_mb(), va.memory().node_count(), agent.errors().size()});
+    if ((s + 1) % every == 0)
+      out.push_back({s + 1, rss_mb(), va.memory().node_count(), agent.errors().size(), agent.said().size(),
+                     agent.tasks().all().size()});
   }
   return out;
 }
@@ -68,16 +72,19 @@ std::vector<Sample> soak(std::uint64_t steps, std::uint64_t every, std::uint64_t
 }  // namespace
 
 int bench_soak(const std::vector<std::string>& args) {
-  bool json = false;
+  bool json = false, check = false;
   std::uint64_t steps = 20000, every = 0, chat_every = 30;  // dt 0.1 s: a chat every 3 s
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       if (args[i] == "--json") json = true;
+      else if (args[i] == "--check") check = true;
       else if (args[i] == "--steps" && i + 1 < args.size()) steps = std::stoull(args[++i]);
       else if (args[i] == "--every" && i + 1 < args.size()) every = std::stoull(args[++i]);
       else if (args[i] == "--chat-every" && i + 1 < args.size()) chat_every = std::stoull(args[++i]);
       else if (args[i] == "--help") {
-        std::printf("usage: droidlet bench soak [--steps N] [--every N] [--chat-every N] [--json]\n");
+        std::printf("usage: droidlet bench soak [--steps N] [--every N] [--chat-every N] [--json] [--check]\n"
+                    "  --check: exit 1 unless RSS and memory nodes level off (second-half growth at most\n"
+                    "           the first half's and RSS growth under 16 MB)\n");
         return 0;
       } else return usage_error("bench soak: unknown argument '" + args[i] + "'");
     }
@@ -113,9 +120,26 @@ int bench_soak(const std::vector<std::string>& args) {
     series.push_back({{"step", busy[i].step}, {"rss_mb", busy[i].rss}, {"nodes", busy[i].nodes},
                       {"baseline_rss_mb", base[i].rss}, {"baseline_nodes", base[i].nodes}});
   out["series"] = series;
+  // Levelling off: RSS grows no more in the second half than in the first (warm-up included
+  // there) and by less than 16 MB. Memory keeps every chat and task it was given, so its node
+  // count grows with the chats; it must not grow faster than that (at most 10 nodes a chat, and
+  // no faster late than early).
+  auto first_half_growth = [](const std::vector<Sample>& v, auto field) {
+    return static_cast<double>(field(v[v.size() / 2])) - static_cast<double>(field(v.front()));
+  };
+  const double chats_second_half = static_cast<double>(steps - busy[busy.size() / 2].step) / static_cast<double>(chat_every);
+  const double nodes_per_chat = half_growth(busy, nodes) / std::max(1.0, chats_second_half);
+  const bool rss_level = half_growth(busy, rss) < 16.0 && half_growth(busy, rss) <= std::max(1.0, first_half_growth(busy, rss));
+  const bool nodes_bounded = nodes_per_chat <= 10.0 && half_growth(busy, nodes) <= 1.25 * first_half_growth(busy, nodes) + 10.0;
+  const bool level = rss_level && nodes_bounded;
+  out["nodes_per_chat_second_half"] = nodes_per_chat;
+  out["agent_utterances"] = busy.back().said;
+  out["tasks"] = busy.back().tasks;
+  out["levels_off"] = level;
+  const int status = check && !level ? 1 : 0;
   if (json) {
     std::printf("%s\n", out.dump().c_str());
-    return 0;
+    return status;
   }
   std::printf("soak: voxel agent, %llu steps, a chat every %llu steps (%.1f s)\n", static_cast<unsigned long long>(steps),
               static_cast<unsigned long long>(chat_every), secs);
@@ -126,7 +150,10 @@ int bench_soak(const std::vector<std::string>& args) {
   std::printf("  second-half growth: RSS %+.1f MB (baseline %+.1f), nodes %+.0f (baseline %+.0f); %zu errors\n",
               half_growth(busy, rss), half_growth(base, rss), half_growth(busy, nodes), half_growth(base, nodes),
               busy.back().errors);
-  return 0;
+  std::printf("  %zu agent utterances, %zu tasks; memory grows %.1f nodes per chat (it keeps chats and tasks)\n",
+              busy.back().said, busy.back().tasks, nodes_per_chat);
+  std::printf("  %s\n", level ? "RSS levels off, nodes bounded by the chats" : "does NOT level off");
+  return status;
 }
 
 }  // namespace droidlet::cli

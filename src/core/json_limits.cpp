@@ -18,6 +18,30 @@ using nlohmann::json;
 
 namespace {
 
+// Joins path segments ("key" or "[i]"); a path through dozens of levels keeps its first four and
+// last two segments, so an error about nesting stays one readable line.
+std::string join_path(const std::vector<std::string>& segments) {
+  auto add = [](std::string& p, const std::string& seg) {
+    if (seg.empty() || seg[0] == '[') p += seg;
+    else p = p.empty() ? seg : p + "." + seg;
+  };
+  std::string p;
+  const std::size_t n = segments.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (n > 8 && i == 4) {
+      p += " ... (" + std::to_string(n - 6) + " more levels) ... ";
+      i = n - 3;
+      continue;
+    }
+    if (n > 8 && i == n - 2 && segments[i][0] != '[') {
+      p += segments[i];  // right after the elision: no leading dot
+      continue;
+    }
+    add(p, segments[i]);
+  }
+  return p;
+}
+
 class BoundedSax {
  public:
   BoundedSax(json& out, const JsonLimits& limits) : dom_(out, false), limits_(limits) {}
@@ -82,15 +106,15 @@ class BoundedSax {
     return false;
   }
   std::string where() const {
-    std::string p;
+    std::vector<std::string> segments;
     for (const auto& f : frames_) {
       if (f.array) {
-        if (f.count > 0) p = json_path(p, f.count - 1);
-      } else if (!f.key.empty() || !p.empty()) {
-        p = json_path(p, f.key);
+        if (f.count > 0) segments.push_back("[" + std::to_string(f.count - 1) + "]");
+      } else if (!f.key.empty()) {
+        segments.push_back(f.key);
       }
     }
-    return p;
+    return join_path(segments);
   }
 
   struct Frame {
@@ -163,16 +187,15 @@ std::optional<std::string> find_too_deep(const json& value, std::size_t max_dept
   if (max_depth == 0) return std::string();
   std::vector<Item> stack{{&value, 0, value.cbegin()}};
   auto path = [&] {
-    std::string p;
+    std::vector<std::string> segments;
     for (std::size_t d = 0; d + 1 < stack.size(); ++d) {
       const Item& parent = stack[d];
-      auto it = parent.it;
       if (parent.node->is_array())
-        p = json_path(p, parent.next - 1);
+        segments.push_back("[" + std::to_string(parent.next - 1) + "]");
       else
-        p = json_path(p, std::prev(it).key());
+        segments.push_back(std::prev(parent.it).key());
     }
-    return p;
+    return join_path(segments);
   };
   while (!stack.empty()) {
     Item& top = stack.back();

@@ -34,7 +34,7 @@ Eigen::VectorXd read_numbers(const nlohmann::json& j, std::size_t n, const std::
     v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
     if (!std::isfinite(v[static_cast<Eigen::Index>(i)])) throw ConfigError(json_path(path, i), "not a finite number");
     if (std::abs(v[static_cast<Eigen::Index>(i)]) > kMaxCoordinate)
-      throw ConfigError(json_path(path, i), fmt::format("{} is farther than {} m from the origin", j[i].dump(), kMaxCoordinate));
+      throw ConfigError(json_path(path, i), fmt::format("{} m is beyond +-{} m (no floor world is that large)", j[i].dump(), kMaxCoordinate));
   }
   return v;
 }

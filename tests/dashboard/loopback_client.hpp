@@ -93,7 +93,7 @@ class WsClient {
     if (!origin.empty())
       ws_.set_option(websocket::stream_base::decorator(
           [origin](websocket::request_type& r) { r.set(http::field::origin, origin); }));
-    ws_.next_layer().async_connect(ep, [&, host, target](beast::error_code ec) {
+    ws_.next_layer().async_connect(ep, [&](beast::error_code ec) {  // run() below keeps host and target alive
       if (ec) return;
       ws_.async_handshake(response_, host, target, [&](beast::error_code ec2) { ok_ = !ec2; });
     });
