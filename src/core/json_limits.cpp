@@ -18,6 +18,14 @@ using nlohmann::json;
 
 namespace {
 
+// "[i]" (built by appending: GCC 12 warns falsely about "[" + std::to_string(i) + "]").
+std::string index_segment(std::size_t i) {
+  std::string seg(1, '[');
+  seg += std::to_string(i);
+  seg += ']';
+  return seg;
+}
+
 // Joins path segments ("key" or "[i]"); a path through dozens of levels keeps its first four and
 // last two segments, so an error about nesting stays one readable line.
 std::string join_path(const std::vector<std::string>& segments) {
@@ -29,7 +37,9 @@ std::string join_path(const std::vector<std::string>& segments) {
   const std::size_t n = segments.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (n > 8 && i == 4) {
-      p += " ... (" + std::to_string(n - 6) + " more levels) ... ";
+      p += " ... (";
+      p += std::to_string(n - 6);
+      p += " more levels) ... ";
       i = n - 3;
       continue;
     }
@@ -81,7 +91,7 @@ class BoundedSax {
       if (auto close = what.find("] "); what.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
         what = what.substr(close + 2);
       error_ = "at byte " + std::to_string(byte) + ": " + what;
-      if (!frames_.empty()) error_ += " (in " + where() + ")";
+      if (const std::string at = where(); !at.empty()) error_ += " (in " + at + ")";
     }
     return false;
   }
@@ -109,7 +119,7 @@ class BoundedSax {
     std::vector<std::string> segments;
     for (const auto& f : frames_) {
       if (f.array) {
-        if (f.count > 0) segments.push_back("[" + std::to_string(f.count - 1) + "]");
+        if (f.count > 0) segments.push_back(index_segment(f.count - 1));
       } else if (!f.key.empty()) {
         segments.push_back(f.key);
       }
@@ -191,7 +201,7 @@ std::optional<std::string> find_too_deep(const json& value, std::size_t max_dept
     for (std::size_t d = 0; d + 1 < stack.size(); ++d) {
       const Item& parent = stack[d];
       if (parent.node->is_array())
-        segments.push_back("[" + std::to_string(parent.next - 1) + "]");
+        segments.push_back(index_segment(parent.next - 1));
       else
         segments.push_back(std::prev(parent.it).key());
     }

@@ -51,9 +51,18 @@ std::optional<std::int64_t> to_id(std::string_view s) {
   return v;
 }
 
+// The body as JSON (bounded depth and size); ParseError "body: invalid JSON at byte N: ..." or
+// "body: invalid JSON: a.b: nested deeper than 64 levels" otherwise.
+json json_body(const HttpRequest& r) {
+  std::string bad;
+  auto j = try_parse_json(r.body, bad);
+  if (!j) throw ParseError("body: invalid JSON" + std::string(bad.rfind("at byte ", 0) == 0 ? " " : ": ") + bad);
+  return std::move(*j);
+}
+
 // The body as a JSON object; ParseError naming the problem otherwise.
 json object_body(const HttpRequest& r) {
-  json j = parse_json(r.body, "body");
+  json j = json_body(r);
   if (!j.is_object()) throw ParseError("body: expected a JSON object");
   return j;
 }
@@ -236,7 +245,7 @@ HttpResponse handle_annotation_request(AnnotationStore& store, const HttpRequest
     }
     if (head == "import" && parts.size() == 2 && r.method == "POST") {
       if (parts[1] == "coco") {
-        json coco = parse_json(r.body, "body");
+        json coco = json_body(r);
         if (!coco.is_object()) throw ParseError("body: expected a COCO JSON object");
         return json_response({{"added", store.import_coco(coco)}});
       }

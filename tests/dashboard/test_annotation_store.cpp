@@ -406,7 +406,7 @@ TEST_CASE("annotation routes: JSON in and out, 400 naming what is wrong", "[dash
   // Bad bodies: 400 with the problem named; nothing changes.
   auto bad_json = call(store, "PUT", path, "{not json");
   CHECK(bad_json.status == 400);
-  CHECK(body_of(bad_json)["error"] == "body: invalid JSON");
+  CHECK_THAT(body_of(bad_json)["error"].get<std::string>(), Catch::StartsWith("body: invalid JSON at byte 3: "));
   auto bad_box = call(store, "PUT", path, R"({"annotations": [{"label": "cube", "box": [9, 9]}]})");
   CHECK(bad_box.status == 400);
   CHECK(body_of(bad_box)["path"] == "body.annotations[0].box");

@@ -75,12 +75,10 @@ int main(int argc, char** argv) {
       std::_Exit(127);
     }
     ::close(out[1]);
-    // Kill after a random 20 ... 400 ms: sometimes while opening, mostly mid-transaction.
-    const int ms = std::uniform_int_distribution<int>(20, 400)(rng);
-    std::thread killer([child, ms] {
-      std::this_thread::sleep_for(std::chrono::milliseconds(ms));
-      ::kill(child, SIGKILL);
-    });
+    // The clock starts at the writer's first reported commit (opening the file may take long on
+    // a busy machine); the kill comes 0 ... 300 ms later, mid-transaction most of the time.
+    const int ms = std::uniform_int_distribution<int>(0, 300)(rng);
+    std::thread killer;
     FILE* in = ::fdopen(out[0], "r");
     long i = 0;
     long long id = 0;
@@ -88,10 +86,21 @@ int main(int argc, char** argv) {
     while (std::fscanf(in, "%ld %lld", &i, &id) == 2) {
       committed[i] = id;
       next = i + 1;
-      ++seen;
+      if (++seen == 1)
+        killer = std::thread([child, ms] {
+          std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+          ::kill(child, SIGKILL);
+        });
     }
     std::fclose(in);
-    killer.join();
+    if (killer.joinable()) killer.join();
+    if (seen == 0) {
+      ::kill(child, SIGKILL);
+      ::waitpid(child, nullptr, 0);
+      std::printf("round %d: the writer died before its first commit\n", round);
+      ++failures;
+      break;
+    }
     int status = 0;
     ::waitpid(child, &status, 0);
     if (!WIFSIGNALED(status) || WTERMSIG(status) != SIGKILL) {
