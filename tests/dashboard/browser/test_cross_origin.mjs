@@ -6,19 +6,23 @@
 import { createServer } from 'node:http';
 import { run, startServer, stopServer, openDashboard, check, launchBrowser } from './helper.mjs';
 
+// A valid program (the server would save it): what the other origin tries to plant.
+const PROGRAM = { dialogue_type: 'HUMAN_GIVE_COMMAND', action_sequence: [{ action_type: 'BUILD',
+  schematic: { filters: { triples: [{ pred_text: 'has_name', obj_text: 'cube' }] } } }] };
+
 const attackerPage = (target) => `<!doctype html><html><body><script>
 window.results = (async () => {
   const out = {};
   try {
     await fetch('${target}/api/annotations/programs', { method: 'POST', mode: 'no-cors',
       headers: { 'Content-Type': 'text/plain' },
-      body: JSON.stringify({ name: 'evil', logical_form: { dialogue_type: 'NOOP' } }) });
+      body: JSON.stringify({ name: 'evil', logical_form: ${JSON.stringify(PROGRAM)} }) });
     out.noCorsSent = true;
   } catch (e) { out.noCorsSent = false; }
   try {
     const r = await fetch('${target}/api/annotations/programs', { method: 'POST',
       headers: { 'Content-Type': 'application/json' },
-      body: JSON.stringify({ name: 'evil2', logical_form: { dialogue_type: 'NOOP' } }) });
+      body: JSON.stringify({ name: 'evil2', logical_form: ${JSON.stringify(PROGRAM)} }) });
     out.corsStatus = r.status;
   } catch (e) { out.corsStatus = 'blocked'; }
   out.ws = await new Promise((resolve) => {
@@ -50,7 +54,7 @@ await run('cross_origin', async ({ browser, setPage }) => {
   check(!programs.programs.some((p) => /evil/.test(p.name)), 'no program was saved by the other origin');
 
   const direct = await fetch(`${target}/api/annotations/programs`, { method: 'POST',
-    headers: { 'Content-Type': 'text/plain' }, body: '{"name":"x","logical_form":{"dialogue_type":"NOOP"}}' });
+    headers: { 'Content-Type': 'text/plain' }, body: JSON.stringify({ name: 'x', logical_form: PROGRAM }) });
   check(direct.status === 415, `a text/plain POST gets 415 (got ${direct.status})`);
 
   // DNS rebinding: the browser resolves evil.example to 127.0.0.1 and sends Host: evil.example.
@@ -66,9 +70,11 @@ await run('cross_origin', async ({ browser, setPage }) => {
   // The control: the dashboard's own page still loads, talks over its WebSocket and saves.
   const own = await openDashboard(browser, server.url);
   setPage(own);
-  const saved = await own.evaluate(() => window.dashboard.api('POST', '/api/annotations/programs',
-    { name: 'mine', logical_form: { dialogue_type: 'NOOP' } }).then((r) => r.name));
+  const saved = await own.evaluate((lf) => window.dashboard.api('POST', '/api/annotations/programs',
+    { name: 'mine', logical_form: lf }).then((r) => r.name), PROGRAM);
   check(saved === 'mine', 'the dashboard\'s own page still saves a program');
+  const after = await (await fetch(`${target}/api/annotations/programs`)).json();
+  check(after.programs.length === 1 && after.programs[0].name === 'mine', 'and it is the only program saved');
   check(own.problems.length === 0, 'no errors in the page: ' + own.problems.join('; '));
   attacker.close();
   await stopServer(server);
