@@ -16,6 +16,7 @@
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/voxel_world.hpp"
+#include "droidlet/task/task_scheduler.hpp"
 
 namespace droidlet::cli {
 namespace {
