@@ -44,9 +44,9 @@ endif()
 # word), three JSON lines out and exit 0.
 if(NOT DROIDLET_FUZZ AND TARGET droidlet_cli)
   add_test(NAME "reliability: parse --jsonl goes on after a line with invalid UTF-8"
-           COMMAND sh -c "printf 'build a red cube\\nmove to the b\\377\\376x now\\ncome here\\n' | \"$<TARGET_FILE:droidlet_cli>\" parse --jsonl | grep -c dialogue_type")
+           COMMAND sh -c "printf 'build a red cube\\nmove to the b\\377\\376x now\\ncome here\\n' | \"$<TARGET_FILE:droidlet_cli>\" parse --jsonl 2>/dev/null | grep -c dialogue_type | sed 's/^/records out: /'")
   set_tests_properties("reliability: parse --jsonl goes on after a line with invalid UTF-8" PROPERTIES
-    PASS_REGULAR_EXPRESSION "^3")
+    PASS_REGULAR_EXPRESSION "records out: 3")
   # A short soak: RSS and memory nodes level off while chats and tasks keep coming.
   add_test(NAME "reliability: bench soak levels off" COMMAND droidlet_cli bench soak --steps 3000 --check)
   set_tests_properties("reliability: bench soak levels off" PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "RSS levels off")

@@ -268,10 +268,8 @@ TEST_CASE("every shared voxel scenario world loads and starts unchanged", "[sim]
     FAIL("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, default ../shared beside the checkout)");
   }
   const std::filesystem::path dir = std::filesystem::path(shared) / "scenarios" / "voxel";
-  if (!std::filesystem::is_directory(dir)) {
-    SUCCEED("no shared voxel scenarios; skipped");
-    return;
-  }
+  if (!std::filesystem::is_directory(dir))
+    FAIL(dir.string() + " is missing: DROIDLET_SHARED_DIR does not point at the shared project data");
   int loaded = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
