@@ -247,12 +247,12 @@ std::int64_t json_int_in(const json& v, const std::string& path, std::int64_t lo
   }
   if (v.is_number_float()) {
     const double d = v.get<double>();
-    if (!std::isfinite(d) || std::floor(d) != d) throw ConfigError(path, "expected an integer, got " + v.dump());
+    if (!std::isfinite(d) || std::floor(d) != d) throw ConfigError(path, "expected integer, got " + v.dump());
     if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
       throw ConfigError(path, "integer " + v.dump() + " is out of range" + range);
     return static_cast<std::int64_t>(d);
   }
-  throw ConfigError(path, "expected an integer, got " + json_type_name(v));
+  throw ConfigError(path, "expected integer, got " + json_type_name(v));
 }
 
 double json_number_in(const json& v, const std::string& path, double lo, double hi) {
