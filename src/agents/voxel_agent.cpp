@@ -689,6 +689,13 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
     if (!length) return length.error();
     if (!width) return width.error();
     if (!depth) return depth.error();
+    // A hole is dug block by block; one of a billion cells would never end (and its edit list
+    // would not fit in memory), so the request is refused before any cell is visited.
+    constexpr std::int64_t kMaxDigCells = std::int64_t{1} << 16;
+    const std::int64_t cells = std::int64_t{*length} * *width * *depth;
+    if (cells > kMaxDigCells)
+      return fail(ErrorCode::kInvalidArgument, "That hole is too big for me: " + std::to_string(cells) +
+                                                   " blocks; I dig at most " + std::to_string(kMaxDigCells) + " at a time.");
     auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
     if (!p) return p.error();
     const VoxelView& v = view_of(ic);
@@ -1004,7 +1011,8 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
       I.writer->adopt(*I.memory, id);
     }
     for (const auto& b : I.world->blocks_above_ground())
-      if (!I.writer->owner(b.at)) I.writer->apply_change(*I.memory, b.at, "air", b.block, false);
+      if (!I.writer->owner(b.at)) I.writer->change(*I.memory, b.at, "air", b.block, false);
+    I.writer->flush(*I.memory);  // each object written once, however many blocks it has
   });
 
   I.actions = std::make_shared<interpreter::ActionRegistry>();

@@ -27,5 +27,7 @@ int bench_memory(const std::vector<std::string>& args);
 int bench_dashboard(const std::vector<std::string>& args);
 /// `droidlet bench minetest`: the game body's round trip, build time and agent loop rate vs the simulated body.
 int bench_minetest(const std::vector<std::string>& args);
+/// `droidlet bench soak`: RSS and memory node count over a long run with chats and tasks.
+int bench_soak(const std::vector<std::string>& args);
 
 }  // namespace droidlet::cli

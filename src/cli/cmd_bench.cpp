@@ -23,6 +23,7 @@ const std::vector<Bench>& benches() {
 #ifdef DROIDLET_WITH_TRANSPORT
       {"transport", "DDS Twist round trip and 640x480 RGB-D at 30 Hz between processes vs plain sockets", bench_transport},
 #endif
+      {"soak", "voxel agent with chats and tasks for N steps: RSS and memory nodes over time", bench_soak},
   };
   return kBenches;
 }

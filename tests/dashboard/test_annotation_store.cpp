@@ -406,7 +406,7 @@ TEST_CASE("annotation routes: JSON in and out, 400 naming what is wrong", "[dash
   // Bad bodies: 400 with the problem named; nothing changes.
   auto bad_json = call(store, "PUT", path, "{not json");
   CHECK(bad_json.status == 400);
-  CHECK(body_of(bad_json)["error"] == "body: invalid JSON");
+  CHECK_THAT(body_of(bad_json)["error"].get<std::string>(), Catch::StartsWith("body: invalid JSON at byte 3: "));
   auto bad_box = call(store, "PUT", path, R"({"annotations": [{"label": "cube", "box": [9, 9]}]})");
   CHECK(bad_box.status == 400);
   CHECK(body_of(bad_box)["path"] == "body.annotations[0].box");
@@ -466,6 +466,23 @@ struct LfRecorder : AgentObserver {
   }
 };
 }  // namespace
+
+TEST_CASE("annotation routes refuse bodies nested too deep with 400, naming the path", "[dashboard][annotation][routes][reliability]") {
+  AnnotationStore store(":memory:");
+  // filters nested 5,000 deep: read by the bounded reader, never walked recursively.
+  std::string lf = R"({"dialogue_type":"GET_MEMORY","filters":)";
+  for (int i = 0; i < 5000; ++i) lf += R"({"filters":)";
+  lf += "{}";
+  for (int i = 0; i < 5000; ++i) lf += "}";
+  lf += "}";
+  auto r = call(store, "POST", "/api/annotations/validate", R"({"logical_form":)" + lf + "}");
+  CHECK(r.status == 400);
+  CHECK_THAT(body_of(r)["error"].get<std::string>(), Catch::Contains("nested deeper than 64 levels") &&
+                                                         Catch::Contains("logical_form.filters.filters"));
+  CHECK(call(store, "POST", "/api/annotations/import/coco", std::string(100000, '[') + std::string(100000, ']')).status == 400);
+  CHECK(call(store, "POST", "/api/annotations/import/jsonl", std::string(100000, '[') + std::string(100000, ']')).status == 400);
+  CHECK(call(store, "POST", "/api/annotations/validate", R"({"logical_form": {"dialogue_type": 1e400}})").status == 400);
+}
 
 TEST_CASE("running a program hands its logical form to the controller without parsing", "[dashboard][annotation][program]") {
   AnnotationStore store;
