@@ -4,6 +4,8 @@
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/dashboard/dashboard_app.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/memory/nodes.hpp"
 
 using namespace droidlet;
 using namespace droidlet::dashboard;
@@ -145,18 +147,73 @@ TEST_CASE("a robot app sends camera frames with detections; the PNG is served", 
   CHECK(frame["width"] == 320);
   CHECK(frame["pose"].contains("yaw"));
   REQUIRE_FALSE(frame["detections"].empty());
-  bool person = false;
   for (const auto& d : frame["detections"]) {
-    if (d["kind"] != "person") continue;
-    person = true;
-    CHECK(d["keypoints"].size() == 17);  // COCO-17, for the camera pane's skeleton
+    CHECK(d["label"].get<std::string>().rfind(d["kind"].get<std::string>(), 0) == 0);  // names its kind
+    CHECK((d["kind"] == "detected_object" || d["kind"] == "attention" || d["kind"] == "human_pose"));
   }
-  CHECK(person);
   Reply png = http_request(port, "GET", "/api/frame.png?id=1");
   REQUIRE(png.status == 200);
   CHECK(png.content_type == "image/png");
   CHECK(png.body.substr(1, 3) == "PNG");
   CHECK(http_request(port, "GET", "/api/depth.png").status == 200);
+}
+
+// The locobot world has a person in view; no pose or face module runs, so the pane must not show
+// a skeleton or a face for them (the simulator's body is not a percept). A pose node that a pose
+// module would write does show, with its stored keypoints.
+TEST_CASE("the camera pane draws only what perception wrote into memory", "[dashboard]") {
+  DashboardAppOptions o;
+  o.agent = "locobot";
+  DashboardApp app(std::move(o), any_port());
+  Agent& agent = app.agent();
+  REQUIRE(agent.memory());
+  memory::Memory& mem = *agent.memory();
+  bool pose_written = GENERATE(false, true);
+  memory::NodeId pose_id = 0;
+  if (pose_written) {
+    memory::HumanPoseNode pose;
+    pose.keypoints.resize(17, 3);
+    for (int r = 0; r < 17; ++r) pose.keypoints.row(r) << 100.0f + 3.0f * r, 50.0f + 8.0f * r, 0.9f;
+    mem.set_time(agent.now());
+    pose_id = mem.add(pose);
+  }
+  const int port = start(app);
+  // A pose module rewrites its node every step; so does this loop (on the agent thread).
+  json people;
+  {
+    AgentThread loop{[&] {
+      if (pose_id) {
+        mem.set_time(agent.now());
+        mem.update_node(*mem.get_node(pose_id));
+      }
+      app.step();
+    }};
+    WsClient ws{port};
+    REQUIRE(ws.ok());
+    REQUIRE(ws.read_until("hello").is_object());
+    json frame = ws.read_until("frame");
+    REQUIRE(frame.is_object());
+    people = ws.read_until("frame");  // a later frame: the simulated person is perceived by now
+  }  // the loop stops: memory may be read here
+  bool person = false;
+  for (auto id : mem.nodes_of_kind(memory::NodeKind::kPlayer))
+    if (auto n = mem.get_node(id); n && n->ref_type == "human") person = true;
+  CHECK(person);  // the person was perceived (a player node), so their absence below is not vacuous
+  std::size_t poses = 0;
+  for (const auto& d : people["detections"]) {
+    CHECK_FALSE(d.contains("face"));
+    if (d["kind"] != "human_pose") {
+      CHECK_FALSE(d.contains("keypoints"));
+      continue;
+    }
+    ++poses;
+    REQUIRE(d["keypoints"].size() == 17);
+    CHECK(d["keypoints"][0][0].get<double>() == Approx(100));
+    CHECK(d["keypoints"][16][1].get<double>() == Approx(178));
+    CHECK(d["keypoints"][0][2].get<double>() == Approx(0.9));
+    CHECK(d["box"] == json::array({100.0, 50.0, 148.0, 178.0}));
+  }
+  CHECK(poses == (pose_written ? 1u : 0u));
 }
 
 TEST_CASE("an unknown agent kind or a scenario for another agent is a configuration error", "[dashboard]") {

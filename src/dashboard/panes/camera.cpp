@@ -1,7 +1,7 @@
 // Camera pane (robot agents): every few steps a frame from the agent's camera is rendered at a
 // small size, encoded as PNG (RGB and a false-colour depth), and announced with a `frame`
-// message carrying the detection boxes, people's keypoints and the pose; the browser fetches the
-// images over HTTP.
+// message carrying what perception wrote into memory (detected objects, human poses, attention
+// points; never the simulator's ground truth) and the pose; the browser fetches the images over HTTP.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +11,7 @@
 #include "dashboard/pane.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/memory/memory.hpp"
+#include "droidlet/memory/nodes.hpp"
 #include "droidlet/sim/renderer.hpp"
 #include "droidlet/sim/robot_world.hpp"
 
@@ -59,30 +60,14 @@ std::vector<Eigen::Vector3d> box_corners(const Eigen::AlignedBox3d& b) {
   return out;
 }
 
-// A standing person's COCO-17 keypoints (nose, eyes, ears, shoulders, elbows, wrists, hips,
-// knees, ankles; left before right) as offsets from the feet: to the person's right, up, forward.
-constexpr double kSkeleton[17][3] = {
-    {0, 1.62, 0.10},     {-0.035, 1.66, 0.08}, {0.035, 1.66, 0.08}, {-0.08, 1.63, 0},   {0.08, 1.63, 0},
-    {-0.20, 1.42, 0},    {0.20, 1.42, 0},      {-0.25, 1.12, 0.02}, {0.25, 1.12, 0.02}, {-0.27, 0.85, 0.05},
-    {0.27, 0.85, 0.05},  {-0.12, 0.92, 0},     {0.12, 0.92, 0},     {-0.12, 0.50, 0.02}, {0.12, 0.50, 0.02},
-    {-0.12, 0.08, 0},    {0.12, 0.08, 0}};
-
-// The simulated person's pose in the image: its skeleton placed at the node's position and yaw
-// (0 faces +z) and projected; [x, y, score] per keypoint, score 0 when behind the camera.
-json person_keypoints(const RgbdFrame& f, const Eigen::Vector3d& feet, double yaw) {
-  const Eigen::Isometry3d cam_from_world = f.world_from_camera.inverse();
+// The point `p` in pixels, or null when it is behind the camera or off screen.
+json project_point(const RgbdFrame& f, const Eigen::Vector3d& p) {
+  Eigen::Vector3d c = f.world_from_camera.inverse() * p;
+  if (c.z() < 0.05) return nullptr;
   const auto& k = f.intrinsics;
-  const Eigen::Vector3d forward(std::sin(yaw), 0, std::cos(yaw)), up(0, 1, 0), right = forward.cross(up);
-  json out = json::array();
-  for (const auto& o : kSkeleton) {
-    Eigen::Vector3d c = cam_from_world * (feet + o[0] * right + o[1] * up + o[2] * forward);
-    if (c.z() < 0.05) {
-      out.push_back({0, 0, 0});
-      continue;
-    }
-    out.push_back({std::round(k.fx * c.x() / c.z() + k.cx), std::round(k.fy * c.y() / c.z() + k.cy), 1});
-  }
-  return out;
+  double u = k.fx * c.x() / c.z() + k.cx, v = k.fy * c.y() / c.z() + k.cy;
+  if (u < 0 || v < 0 || u > k.width || v > k.height) return nullptr;
+  return {std::round(u), std::round(v)};
 }
 
 // Keypoints a pose module put in memory (image coordinates of the camera's frames), recent ones only.
@@ -90,18 +75,24 @@ void add_pose_nodes(const memory::Memory& mem, double now, json& out) {
   for (auto id : mem.nodes_of_kind(memory::NodeKind::kHumanPose)) {
     auto n = mem.get_node(id);
     if (!n || n->vec.size() < 3 || now - n->updated_time > 2.0) continue;
+    const auto pose = memory::HumanPoseNode::from_node(*n);
     json kp = json::array();
-    for (Eigen::Index i = 0; i + 2 < n->vec.size(); i += 3) kp.push_back({n->vec[i], n->vec[i + 1], n->vec[i + 2]});
     double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
-    for (const auto& p : kp)
-      if (p[2].get<double>() > 0.2)
-        x0 = std::min(x0, p[0].get<double>()), y0 = std::min(y0, p[1].get<double>()),
-        x1 = std::max(x1, p[0].get<double>()), y1 = std::max(y1, p[1].get<double>());
+    for (Eigen::Index r = 0; r < pose.keypoints.rows(); ++r) {
+      const double x = pose.keypoints(r, 0), y = pose.keypoints(r, 1), score = pose.keypoints(r, 2);
+      kp.push_back({x, y, score});
+      if (score > 0.2) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+    }
     if (x1 < x0) continue;
-    out.push_back({{"id", id}, {"label", "pose"}, {"box", {x0, y0, x1, y1}}, {"kind", "pose"}, {"keypoints", kp}});
+    out.push_back({{"id", id}, {"kind", "human_pose"}, {"label", "human_pose"}, {"box", {x0, y0, x1, y1}},
+                   {"keypoints", kp}});
   }
 }
 
+// What perception wrote into memory, placed in the image: detected-object nodes (their stored
+// bounds projected), human-pose nodes (their stored keypoints) and attention nodes (the attended
+// point: a look, a point or a laser dot). Each entry names the memory kind that holds it; nothing
+// comes from the simulator, so a person no pose module saw has no keypoints and no face here.
 json detections(const memory::Memory& mem, const RgbdFrame& f, double now) {
   json out = json::array();
   for (auto id : mem.nodes_of_kind(memory::NodeKind::kDetectedObject)) {
@@ -113,20 +104,20 @@ json detections(const memory::Memory& mem, const RgbdFrame& f, double now) {
                                                       *n->position + Eigen::Vector3d(0.1, 0.2, 0.1));
     json box = project_box(f, box_corners(b));
     if (box.is_null()) continue;
-    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "object"}});
-  }
-  for (auto id : mem.nodes_of_kind(memory::NodeKind::kPlayer)) {
-    auto n = mem.get_node(id);
-    if (!n || !n->position || n->ref_type != "human") continue;
-    Eigen::AlignedBox3d b(*n->position - Eigen::Vector3d(0.25, 0, 0.25), *n->position + Eigen::Vector3d(0.25, 1.75, 0.25));
-    json box = project_box(f, box_corners(b));
-    if (box.is_null()) continue;
-    // The face is the top eighth of the person's box.
-    json face = {box[0], box[1], box[2], box[1].get<double>() + (box[3].get<double>() - box[1].get<double>()) / 8};
-    out.push_back({{"id", id}, {"label", n->name}, {"box", box}, {"kind", "person"}, {"face", face},
-                   {"keypoints", person_keypoints(f, *n->position, std::isfinite(n->yaw) ? n->yaw : 0.0)}});
+    out.push_back({{"id", id}, {"kind", "detected_object"}, {"label", "detected_object: " + n->name}, {"box", box}});
   }
   add_pose_nodes(mem, now, out);
+  for (auto id : mem.nodes_of_kind(memory::NodeKind::kAttention)) {
+    auto n = mem.get_node(id);
+    if (!n) continue;
+    const auto a = memory::AttentionNode::from_node(*n);
+    json point = project_point(f, a.target);
+    if (point.is_null()) continue;
+    std::string who;
+    if (auto attender = mem.get_node(a.attender)) who = attender->name;
+    out.push_back({{"id", id}, {"kind", "attention"}, {"how", a.how},
+                   {"label", "attention: " + a.how + (who.empty() ? "" : " of " + who)}, {"point", point}});
+  }
   return out;
 }
 

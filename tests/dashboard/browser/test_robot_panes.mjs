@@ -1,5 +1,6 @@
-// The locobot agent's dashboard: the camera pane shows frames with detection boxes and the
-// pose, teleop moves the base, and stop / resume reach the task queue.
+// The locobot agent's dashboard: the camera pane shows frames with what perception wrote into
+// memory (never the simulator's people: no face or skeleton without a module) and the pose,
+// teleop moves the base, and stop / resume reach the task queue.
 import { run, startServer, stopServer, openDashboard, screenshot, check } from './helper.mjs';
 
 await run('robot_panes', async ({ browser, setPage }) => {
@@ -14,20 +15,22 @@ await run('robot_panes', async ({ browser, setPage }) => {
     return f && img.complete && img.naturalWidth === f.width;
   }, null, { timeout: 30000 });
   const frame = await page.evaluate(() => window.dashboard.panes.camera.last());
-  check(frame.detections.length > 0, `detections are overlaid (${frame.detections.map((d) => d.label).join(', ')})`);
-  const person = frame.detections.find((d) => d.kind === 'person');
-  check(person && person.keypoints.length === 17, 'the person in view carries 17 keypoints');
-  const [bx0, by0, bx1, by1] = person.box;
-  const inside = person.keypoints.filter(([x, y, s]) => s > 0 && x >= bx0 - 2 && x <= bx1 + 2 && y >= by0 - 2 && y <= by1 + 2);
-  check(inside.length >= 15, `the keypoints lie in the person's box (${inside.length} of 17)`);
-  check(person.keypoints[0][1] < person.keypoints[15][1], 'the nose is above the ankles');
-  // The skeleton is drawn: the overlay has its keypoint colour where the nose is.
-  const [nx, ny] = person.keypoints[0];
-  const dot = await page.evaluate(([x, y]) => {
+  check(frame.detections.length > 0, `memory's percepts are overlaid (${frame.detections.map((d) => d.label).join(', ')})`);
+  check(frame.detections.every((d) => ['detected_object', 'human_pose', 'attention'].includes(d.kind) && d.label.startsWith(d.kind)),
+    'every overlay names the memory kind that holds it');
+  // The world has a person in view but no pose or face module runs: nothing may be drawn for them.
+  check(frame.detections.every((d) => !('face' in d) && (d.kind === 'human_pose' || !('keypoints' in d))),
+    'no face and no keypoints without a module that wrote them');
+  check(!frame.detections.some((d) => d.kind === 'human_pose'), 'no pose module, so no skeleton');
+  // A detected object's box is drawn: the overlay has the box colour on its left edge.
+  const obj = frame.detections.find((d) => d.kind === 'detected_object');
+  check(obj, 'a detected object is in view');
+  const [bx0, by0, , by1] = obj.box;
+  const edge = await page.evaluate(([x, y]) => {
     const c = document.querySelector('#pane-camera canvas');
     return Array.from(c.getContext('2d').getImageData(Math.round(x), Math.round(y), 1, 1).data);
-  }, [nx, ny]);
-  check(dot[3] > 0 && dot[0] > 200 && dot[2] < 100, `a keypoint dot is drawn at the nose (rgba ${dot.join(',')})`);
+  }, [bx0, (by0 + by1) / 2]);
+  check(edge[3] > 0 && edge[0] > 200 && edge[1] > 200 && edge[2] < 100, `the object's box is drawn (rgba ${edge.join(',')})`);
   const x0 = frame.pose.x, yaw0 = frame.pose.yaw;
   await page.click('[data-command="turn_left"]');
   await page.waitForFunction((y) => { const f = window.dashboard.panes.camera.last(); return f && Math.abs(f.pose.yaw - y) > 0.1; },

@@ -1,6 +1,7 @@
-// The robot's camera: RGB and depth side by side, detection boxes (objects and people, faces),
-// people's keypoints (COCO-17, as a skeleton) and the pose on top; images are fetched when a
-// `frame` message announces one.
+// The robot's camera: RGB and depth side by side with what perception wrote into memory on top
+// (detected-object boxes, human-pose skeletons (COCO-17), attention points such as a laser dot),
+// each labelled with the memory kind that holds it, and the pose; images are fetched when a
+// `frame` message announces one. The simulator's ground truth is never drawn.
 
 // COCO-17 limbs: pairs of keypoint indices.
 const LIMBS = [[0, 1], [0, 2], [1, 3], [2, 4], [5, 6], [5, 7], [7, 9], [6, 8], [8, 10], [5, 11], [6, 12],
@@ -37,16 +38,22 @@ export default {
       overlay.width = m.width; overlay.height = m.height;
       ctx.clearRect(0, 0, m.width, m.height);
       ctx.font = '11px sans-serif';
+      const label = (text, x, y) => {
+        ctx.fillStyle = '#000a'; ctx.fillRect(x, Math.max(0, y - 13), ctx.measureText(text).width + 6, 13);
+        ctx.fillStyle = '#fff'; ctx.fillText(text, x + 3, Math.max(10, y - 3));
+      };
       for (const d of m.detections || []) {
-        if (d.kind === 'pose') { drawKeypoints(ctx, d.keypoints || []); continue; }  // a pose module's: no box
+        if (d.kind === 'attention') {  // a point: a look, a point or a laser dot
+          const [u, v] = d.point;
+          ctx.strokeStyle = d.how === 'laser' ? '#ff1744' : '#e040fb'; ctx.lineWidth = 2;
+          ctx.beginPath(); ctx.arc(u, v, 5, 0, 2 * Math.PI); ctx.stroke();
+          label(d.label, u + 6, v);
+          continue;
+        }
         const [x0, y0, x1, y1] = d.box;
-        ctx.strokeStyle = d.kind === 'person' ? '#00e676' : '#ffeb3b';
-        ctx.lineWidth = 2;
-        ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
-        if (d.keypoints) drawKeypoints(ctx, d.keypoints);
-        if (d.face) { ctx.strokeStyle = '#ff4081'; ctx.strokeRect(d.face[0], d.face[1], d.face[2] - d.face[0], d.face[3] - d.face[1]); }
-        ctx.fillStyle = '#000a'; ctx.fillRect(x0, Math.max(0, y0 - 13), ctx.measureText(d.label).width + 6, 13);
-        ctx.fillStyle = '#fff'; ctx.fillText(d.label, x0 + 3, Math.max(10, y0 - 3));
+        if (d.kind === 'human_pose') drawKeypoints(ctx, d.keypoints || []);  // a pose module's: no box
+        else { ctx.strokeStyle = '#ffeb3b'; ctx.lineWidth = 2; ctx.strokeRect(x0, y0, x1 - x0, y1 - y0); }
+        label(d.label, x0, y0);
       }
       const p = m.pose;
       pose.textContent = `frame ${m.id}: x=${p.x.toFixed(2)} z=${p.z.toFixed(2)} yaw=${p.yaw.toFixed(2)} pan=${p.pan.toFixed(2)} tilt=${p.tilt.toFixed(2)}, ${m.detections.length} detections`;
