@@ -19,9 +19,17 @@ int cmd_zoo(const std::vector<std::string>& args) {
   if (sub == "list") {
     if (args.size() > 1) return usage_error("zoo list takes no arguments");
     std::printf("cache: %s\n", zoo.cache_dir().string().c_str());
-    for (const auto& e : zoo.entries())
-      std::printf("%-22s %-8s %s@%s  %s\n    licence: %s\n", e.id.c_str(), zoo.available(e.id) ? "fetched" : "missing",
-                  e.package.c_str(), e.version.c_str(), e.summary.c_str(), e.licence.c_str());
+    for (const auto& e : zoo.entries()) {
+      std::printf("%-22s %-8s %s@%s  %s\n", e.id.c_str(), zoo.available(e.id) ? "fetched" : "missing",
+                  e.package.c_str(), e.version.c_str(), e.summary.c_str());
+      // The licence question is stated per model, so nobody ships weights of unknown terms unawares.
+      if (e.licence == "unclear")
+        std::printf("    licence: UNCLEAR (check before shipping the weights)\n");
+      else
+        std::printf("    licence: %s\n", e.licence.c_str());
+      if (!e.licence_known.empty()) std::printf("      known: %s\n", e.licence_known.c_str());
+      if (!e.licence_unknown.empty()) std::printf("      not known: %s\n", e.licence_unknown.c_str());
+    }
     return 0;
   }
   if (sub == "fetch") {

@@ -103,11 +103,15 @@ ModelZoo::ModelZoo(const fs::path& manifest, fs::path cache_dir) : manifest_dir_
     r.require("id", e.id).get("summary", e.summary).require("package", e.package).require("version", e.version);
     r.require("integrity", e.integrity).require("files", e.files).require("converter", e.converter);
     r.get("converter_args", e.converter_args).require("output", e.output).get("input", e.input).get("licence", e.licence);
+    r.get("licence_known", e.licence_known).get("licence_unknown", e.licence_unknown);
     r.finish();
     if (e.converter != "tfjs_graph" && e.converter != "copy")
       throw ConfigError(json_path(p, "converter"), "unknown converter '" + e.converter + "' (known: tfjs_graph, copy)");
     if (e.integrity.rfind("sha512-", 0) != 0) throw ConfigError(json_path(p, "integrity"), "must start with sha512-");
     if (e.files.empty()) throw ConfigError(json_path(p, "files"), "needs at least one file");
+    if (e.licence.empty()) throw ConfigError(json_path(p, "licence"), "must be an SPDX id or \"unclear\"");
+    if (e.licence == "unclear" && e.licence_unknown.empty())
+      throw ConfigError(json_path(p, "licence_unknown"), "must say what is not known when the licence is \"unclear\"");
     for (const auto& other : entries_)
       if (other.id == e.id) throw ConfigError(json_path(p, "id"), "duplicate model id '" + e.id + "'");
     entries_.push_back(std::move(e));

@@ -42,6 +42,27 @@ TEST_CASE("a missing zoo model names the fetch command; a bad manifest names its
   fs::remove_all(dir);
 }
 
+TEST_CASE("every zoo model states its licence question: what is known and, when unclear, what is not") {
+  auto zoo = ModelZoo::standard();
+  for (const auto& e : zoo.entries()) {
+    INFO(e.id);
+    CHECK_FALSE(e.licence_known.empty());
+    if (e.licence == "unclear") CHECK_FALSE(e.licence_unknown.empty());
+  }
+  CHECK(zoo.entry("centernet_mobilenetv3").licence == "unclear");
+  CHECK(zoo.entry("faceres").licence == "unclear");
+  CHECK(zoo.entry("movenet_lightning").licence == "Apache-2.0");
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "droidlet_perception_zoo_licence_test";
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "m.json") << R"({"version": 1, "models": [{"id": "x", "package": "p", "version": "1",
+      "integrity": "sha512-AA", "files": ["a"], "converter": "copy", "output": "x.onnx", "licence": "unclear"}]})";
+  }
+  CHECK_THROWS_WITH(ModelZoo(dir / "m.json", dir), Catch::Contains("models[0].licence_unknown"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("ChannelScale multiplies each channel plane by its gate; CenterNet's gates use it") {
   perception::detail::register_dnn_layers();
   cv::dnn::LayerParams params;

@@ -23,7 +23,9 @@ struct ZooEntry {
   std::vector<std::string> converter_args;  ///< extra converter arguments
   std::string output;      ///< file name of the stored result
   std::string input;       ///< input format, for humans
-  std::string licence;     ///< licence note
+  std::string licence = "unclear";  ///< SPDX id, or "unclear" when the terms are not known
+  std::string licence_known;    ///< what is known of where the weights come from and their terms
+  std::string licence_unknown;  ///< what is not known (required when `licence` is "unclear")
 };
 
 /// Fetch / verify status of one model.
