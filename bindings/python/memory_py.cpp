@@ -88,7 +88,9 @@ bool term_matches(const std::optional<memory::TripleTerm>& want, const memory::T
 }
 
 /// Forwards Memory's storage hooks to a Python subclass; the drivers, the generic FILTERS
-/// engine and the default acceleration hooks stay in C++.
+/// engine and the default acceleration hooks stay in C++. Arguments are handed to call_hook as
+/// C++ values: they become Python objects (copies) only under the GIL it takes, since queries
+/// run with the GIL released.
 class PyMemory : public Memory {
  public:
   using Memory::Memory;
@@ -98,12 +100,12 @@ class PyMemory : public Memory {
     return call_hook<Memory>(this, "on_insert", [](const py::object& r, bool found) {
       if (!found) missing("on_insert");
       return r.cast<NodeId>();
-    }, py::cast(node, py::return_value_policy::copy));
+    }, node);
   }
   void on_replace(const memory::Node& node) override {
     call_hook<Memory>(this, "on_replace", [](const py::object&, bool found) {
       if (!found) missing("on_replace");
-    }, py::cast(node, py::return_value_policy::copy));
+    }, node);
   }
   std::optional<memory::Node> on_get(NodeId id) const override {
     return call_hook<Memory>(this, "on_get", [](const py::object& r, bool found) -> std::optional<memory::Node> {
@@ -133,7 +135,7 @@ class PyMemory : public Memory {
     return call_hook<Memory>(this, "on_find", [](const py::object& r, bool found) {
       if (!found) missing("on_find");
       return r.cast<std::vector<NodeId>>();
-    }, py::cast(f, py::return_value_policy::copy));
+    }, f);
   }
   std::size_t on_count() const override {
     return call_hook<Memory>(this, "on_count", [](const py::object& r, bool found) {
@@ -145,19 +147,19 @@ class PyMemory : public Memory {
     return call_hook<Memory>(this, "on_add_triple", [](const py::object& r, bool found) {
       if (!found) missing("on_add_triple");
       return r.cast<std::int64_t>();
-    }, py::cast(t, py::return_value_policy::copy));
+    }, t);
   }
   std::vector<memory::Triple> on_triples(const memory::TripleFilter& f) const override {
     return call_hook<Memory>(this, "on_triples", [](const py::object& r, bool found) {
       if (!found) missing("on_triples");
       return r.cast<std::vector<memory::Triple>>();
-    }, py::cast(f, py::return_value_policy::copy));
+    }, f);
   }
   std::size_t on_remove_triples(const memory::TripleFilter& f) override {
     return call_hook<Memory>(this, "on_remove_triples", [](const py::object& r, bool found) {
       if (!found) missing("on_remove_triples");
       return r.cast<std::size_t>();
-    }, py::cast(f, py::return_value_policy::copy));
+    }, f);
   }
   void on_store_archived_tags(NodeId archive, const std::vector<std::string>& tags) override {
     call_hook<Memory>(this, "on_store_archived_tags", [](const py::object&, bool found) {

@@ -328,6 +328,8 @@ std::int64_t Memory::add_triple(const Triple& t) {
   if (t.object.is_node() && !on_info(t.object.node))
     throw NotFoundError("memory: triple object " + std::to_string(t.object.node) + " does not exist");
   if (!t.object.is_node() && t.object.text.empty()) throw LogicError("memory: a triple needs an object node or text");
+  bool stray_text = (t.subject.is_node() && !t.subject.text.empty()) || (t.object.is_node() && !t.object.text.empty());
+  if (!stray_text && !has_subscribers()) return on_add_triple(t);  // the tag hot path: no copy
   Triple stored = t;
   if (stored.subject.is_node()) stored.subject.text.clear();
   if (stored.object.is_node()) stored.object.text.clear();
@@ -391,11 +393,16 @@ NodeId Memory::named_abstraction(const std::string& name) {
 // ---- chats --------------------------------------------------------------------------------
 
 NodeId Memory::add_chat(const std::string& speaker, const std::string& text, double time) {
-  ChatNode c;
-  c.speaker = speaker;
-  c.text = text;
-  c.time = time;
-  return add(c);
+  // A chat implies no triples and has no position: one stamped insert, built in place (the
+  // stored form of ChatNode: speaker in name, text and time in data).
+  Node n;
+  n.kind = NodeKind::kChat;
+  n.name = speaker;
+  n.data = nlohmann::json::object({{"text", text}, {"time", time}});
+  n.create_time = n.updated_time = n.attended_time = now_;
+  NodeId id = on_insert(n);
+  if (has_subscribers()) notify({MemoryEventKind::kInsert, id, NodeKind::kChat, now_, std::nullopt, 0});
+  return id;
 }
 
 std::vector<ChatNode> Memory::recent_chats(std::size_t n) const {

@@ -224,6 +224,22 @@ void put_position(SqliteMemory::Impl& I, NodeId id, const Eigen::Vector3d& p) {
 NodeId SqliteMemory::on_insert(const Node& node) {
   auto& I = *impl_;
   NodeId id;
+  if (is_chat(node.kind) && node.archive_of == 0 && !node.position && !node.bounds && node.vec.size() == 0 &&
+      node.eid == -1 && node.ref_type.empty() && node.yaw == 0 && node.pitch == 0 && node.data.is_object()) {
+    // Chats are the most frequent insert: their own short statement.
+    Stmt s(I.db,
+           "INSERT INTO nodes(kind, create_time, updated_time, attended_time, name, text, num) VALUES(32, ?1, ?2, ?3, ?4, ?5, ?6)");
+    const auto text = node.data.find("text");
+    const auto time = node.data.find("time");
+    s.bind(1, node.create_time).bind(2, node.updated_time).bind(3, node.attended_time).bind(4, node.name);
+    s.bind(5, text != node.data.end() && text->is_string() ? text->get_ref<const std::string&>() : std::string());
+    s.bind(6, time != node.data.end() && time->is_number() ? time->get<double>() : 0.0);
+    s.run();
+    id = I.db.last_id();
+    I.meta.emplace(id, NodeMeta{NodeKind::kChat, 0, false});
+    ++I.live_count;
+    return id;
+  }
   {
     Stmt s(I.db,
            "INSERT INTO nodes(kind, create_time, updated_time, attended_time, archive_of, name, eid, ref_type, has_pos, "
@@ -451,20 +467,34 @@ std::size_t SqliteMemory::on_remove_triples(const TripleFilter& f) {
 // ---- chats --------------------------------------------------------------------------------
 
 std::vector<Node> SqliteMemory::on_recent_chats(std::size_t n, double after, const std::string& skip_speaker) const {
+  // Only the chat columns, by the chat-time index.
   std::vector<Node> out;
   auto limit = n == 0 ? std::int64_t{-1} : static_cast<std::int64_t>(n);
+  auto read = [&](Stmt& s) {
+    while (s.step()) {
+      Node c;
+      c.id = s.i64(0);
+      c.kind = NodeKind::kChat;
+      c.create_time = s.f64(1);
+      c.updated_time = s.f64(2);
+      c.attended_time = s.f64(3);
+      c.name = s.text(4);
+      c.data = nlohmann::json::object({{"text", s.text(5)}, {"time", s.f64(6)}});
+      out.push_back(std::move(c));
+    }
+  };
   if (skip_speaker.empty()) {
-    Stmt s(impl_->db, std::string("SELECT ") + kNodeColumns +
-                          " FROM nodes INDEXED BY nodes_chat_time WHERE kind = 32 AND archive_of = 0 AND num >= ?1 "
-                          "ORDER BY num DESC, id DESC LIMIT ?2");
+    Stmt s(impl_->db,
+           "SELECT id, create_time, updated_time, attended_time, name, text, num FROM nodes INDEXED BY nodes_chat_time "
+           "WHERE kind = 32 AND archive_of = 0 AND num >= ?1 ORDER BY num DESC, id DESC LIMIT ?2");
     s.bind(1, after).bind(2, limit);
-    while (s.step()) out.push_back(read_node(s));
+    read(s);
   } else {
-    Stmt s(impl_->db, std::string("SELECT ") + kNodeColumns +
-                          " FROM nodes INDEXED BY nodes_chat_time WHERE kind = 32 AND archive_of = 0 AND num >= ?1 "
-                          "AND name != ?2 ORDER BY num DESC, id DESC LIMIT ?3");
+    Stmt s(impl_->db,
+           "SELECT id, create_time, updated_time, attended_time, name, text, num FROM nodes INDEXED BY nodes_chat_time "
+           "WHERE kind = 32 AND archive_of = 0 AND num >= ?1 AND name != ?2 ORDER BY num DESC, id DESC LIMIT ?3");
     s.bind(1, after).bind(2, skip_speaker).bind(3, limit);
-    while (s.step()) out.push_back(read_node(s));
+    read(s);
   }
   return out;
 }

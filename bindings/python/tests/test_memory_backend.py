@@ -110,7 +110,7 @@ def test_python_backend_stores_and_queries_through_the_drivers():
     assert m.query({"triples": [{"pred_text": "has_name", "obj_text": "box"}]})["ids"] == [red]
     assert m.query({"triples": [tag("red")], "output": "COUNT"})["count"] == 1
     nearest = m.query({"selector": {"location": {"reference_object": {"special_reference": {"coordinates_span": "-2 0 0"}}}}})
-    assert nearest["ids"] == [blue, red]  # every match, nearest first
+    assert nearest["ids"] == [blue]  # a location selector alone picks the nearest
     assert m.nearest([1.5, 0, 0], 1) == [red]
 
     a = m.archive(red)
