@@ -97,6 +97,8 @@ def L(ref=None, d=None, steps=None, coref=False, ref2=None):
         loc["reference_object_2"] = ref2
     elif ref is not None:
         loc["reference_object"] = ref
+    elif d and not coref:
+        loc["reference_object"] = {"special_reference": "AGENT"}  # a bare direction is the agent's
     if d:
         loc["relative_direction"] = d
     if steps:
