@@ -14,6 +14,7 @@
 #include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/semantic_parser.hpp"
 #include "nlu/grammar.hpp"
+#include "nlu/lexicon.hpp"
 
 namespace droidlet::nlu {
 namespace {
@@ -163,7 +164,8 @@ const std::vector<Cue>& cues() {
 
 class Parser {
  public:
-  explicit Parser(std::vector<std::string> tokens) : t_(std::move(tokens)) {}
+  explicit Parser(std::vector<std::string> tokens, detail::Lexicon* lexicon = nullptr)
+      : t_(std::move(tokens)), lex_(lexicon) {}
 
   json run() {
     int b = 0, e = static_cast<int>(t_.size());
@@ -171,9 +173,16 @@ class Parser {
     while (b < e && is_punct(t_[b])) ++b;
     if (b >= e || e - b > 60) return noop();
     if (auto r = reward(b, e)) return *r;
+    if (auto c = control_idiom(b, e)) return *c;
     if (auto q = question(b, e)) return *q;
     if (auto p = put_memory(strip_prefix(b, e), e)) return *p;
     return command(b, e);
+  }
+
+  // The action type of the verb (the tables' or WordNet's) at token i, or "".
+  std::string verb_type_at(int i) const {
+    auto v = verb_of(i, static_cast<int>(t_.size()), true);
+    return v ? v->type : "";
   }
 
   // The whole chat read as a clarifying location ("behind the spider") for `action_type`.
@@ -230,6 +239,7 @@ class Parser {
 
  private:
   std::vector<std::string> t_;
+  detail::Lexicon* lex_ = nullptr;  // WordNet: verbs outside the tables below (may be absent)
   bool helped_ = false;  // the clause being read began with "help me"
   bool look_mobs_ = false;
   int clause_b_ = 0;  // where the clause being read starts, politeness included  // a pointed-at mob resolves by the speaker's look (statements, following)
@@ -292,6 +302,49 @@ class Parser {
     return {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", std::move(actions)}};
   }
 
+  // ---- idioms of control ---------------------------------------------------------------------
+  // Fixed English phrasings of stop / resume / undo whose words are not the action's verb
+  // ("cut it out", "pick up where you left off", "take that back"): idioms, not synonyms.
+  std::optional<json> control_idiom(int b, int e) const {
+    static const std::vector<std::pair<std::vector<std::string>, const char*>> kIdioms = {
+        {{"hold", "it"}, "STOP"}, {{"cut", "it", "out"}, "STOP"}, {{"knock", "it", "off"}, "STOP"},
+        {{"that", "is", "enough"}, "STOP"}, {{"that", "'s", "enough"}, "STOP"}, {{"enough"}, "STOP"},
+        {{"stop", "right", "there"}, "STOP"}, {{"stop", "there"}, "STOP"}, {{"stop", "right", "now"}, "STOP"},
+        {{"hang", "on"}, "STOP"}, {{"stay", "put"}, "STOP"}, {{"stay", "still"}, "STOP"}, {{"that", "will", "do"}, "STOP"},
+        {{"stop", "what", "you", "are", "doing"}, "STOP"}, {{"stop", "what", "you", "'re", "doing"}, "STOP"},
+        {{"pick", "up", "where", "you", "left", "off"}, "RESUME"}, {{"continue", "where", "you", "left", "off"}, "RESUME"},
+        {{"carry", "on", "where", "you", "left", "off"}, "RESUME"}, {{"as", "you", "were"}, "RESUME"},
+        {{"get", "back", "to", "work"}, "RESUME"}, {{"back", "to", "work"}, "RESUME"}, {{"keep", "at", "it"}, "RESUME"},
+        {{"take", "that", "back"}, "UNDO"}, {{"take", "it", "back"}, "UNDO"}, {{"reverse", "that"}, "UNDO"},
+        {{"reverse", "it"}, "UNDO"}, {{"undo", "the", "last", "thing"}, "UNDO"}, {{"undo", "your", "last", "change"}, "UNDO"},
+        {{"undo", "what", "you", "did"}, "UNDO"}, {{"undo", "what", "you", "just", "did"}, "UNDO"}};
+    for (const auto& [ws, type] : kIdioms)
+      if (exactly(b, e, ws)) return hgc(json::array({{{"action_type", type}}}));
+    return std::nullopt;
+  }
+
+  // "what can you do" and the ways English asks it.
+  bool capability_question(int b, int e) const {
+    static const std::vector<std::vector<std::string>> kAsks = {
+        {"what", "can", "you", "do"}, {"what", "are", "your", "capabilities"}, {"what", "are", "your", "abilities"},
+        {"what", "are", "your", "skills"}, {"what", "are", "your", "functions"}, {"what", "are", "you", "able", "to", "do"},
+        {"what", "are", "you", "capable", "of"}, {"what", "do", "you", "know", "how", "to", "do"},
+        {"what", "else", "can", "you", "do"}, {"what", "things", "can", "you", "do"}, {"how", "can", "you", "help"},
+        {"what", "can", "you", "help", "with"}, {"what", "can", "you", "help", "me", "with"}};
+    int s = b;
+    if (seq(s, e, {"tell", "me"})) s += 2;  // "tell me what you can do"
+    if (exactly(s, e, {"what", "you", "can", "do"}) || exactly(s, e, {"what", "you", "are", "able", "to", "do"})) return true;
+    // "what sort of things can you do", "what kinds of stuff are you able to do"
+    if (at(s, e, "what") && in(s + 1, e, {"sort", "sorts", "kind", "kinds", "type", "types"}) && at(s + 2, e, "of")) {
+      s += 3;
+      if (in(s, e, {"things", "stuff", "tasks", "jobs", "actions"})) ++s;
+      return exactly(s, e, {"can", "you", "do"}) || exactly(s, e, {"are", "you", "able", "to", "do"});
+    }
+    for (const auto& a : kAsks)
+      if (seq(s, e, a)) return true;
+    return false;
+  }
+
   // ---- rewards, questions, statements ------------------------------------------------------
   std::optional<json> reward(int b, int e) const {
     static const std::vector<std::vector<std::string>> kPos = {
@@ -320,8 +373,7 @@ class Parser {
     int think = 0;
     if (at(b, e, "what") && seq(b + 1, e, {"do", "you", "think"})) think = 1;
     else if (at(b, e, "what") && seq(b + 2, e, {"do", "you", "think"})) think = 2;
-    if (seq(b, e, {"what", "can", "you", "do"}) || seq(b, e, {"what", "are", "your", "capabilities"}))
-      return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
+    if (capability_question(b, e)) return json{{"dialogue_type", "GET_CAPABILITIES"}, {"action_type", "ANY"}};
     if (seq(b, e, {"how", "many", "blocks", "are", "in"}) && b + 5 < e) {  // the size of one object in blocks
       auto f = ref_filters(b + 5, e);
       if (!f) return std::nullopt;
@@ -438,7 +490,10 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"}, {"triples", triples}, {"output", output}}}};
     }
-    if (exactly(b, e, {"what", "are", "you", "doing"})) {
+    if (exactly(b, e, {"what", "are", "you", "doing"}) || exactly(b, e, {"what", "are", "you", "doing", "now"}) ||
+        exactly(b, e, {"what", "are", "you", "doing", "right", "now"}) ||
+        exactly(b, e, {"what", "are", "you", "doing", "at", "the", "moment"}) || exactly(b, e, {"what", "are", "you", "up", "to"}) ||
+        exactly(b, e, {"what", "'re", "you", "doing"})) {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "TASKS"},
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
@@ -479,6 +534,26 @@ class Parser {
     // "where is the cup", "have you seen my keys", "show me to the kitchen": where it is
     {
       int s = -1;
+      int w = b;  // "do you know where ...", "can you tell me where ...": the question asked
+      for (const auto& frame : std::vector<std::vector<std::string>>{
+               {"do", "you", "know"}, {"can", "you", "tell", "me"}, {"could", "you", "tell", "me"}, {"tell", "me"}, {"i", "wonder"}})
+        if (seq(w, e, frame) && at(w + static_cast<int>(frame.size()), e, "where")) { w += static_cast<int>(frame.size()); break; }
+      if (at(w, e, "where") && e - w >= 3 && in(e - 1, e, {"is", "are"}) && !in(w + 1, e, {"is", "are"})) {
+        // "where the remote is", "where my keys are": the embedded question
+        int x = w + 1;
+        if (in(x, e, {"my", "your"}) && x + 1 < e - 1) ++x;
+        auto f = ref_filters(x, e - 1);
+        if (f && f->contains("triples")) {
+          json filters = *f;
+          filters["output"] = {{"attribute", "LOCATION"}};
+          return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+        }
+      }
+      // "where did I leave my glasses", "where did you put the cup"
+      if (seq(w, e, {"where", "did"}) && in(w + 2, e, {"i", "you", "we"}) && in(w + 3, e, {"leave", "put", "see", "drop"}) &&
+          w + 4 < e)
+        s = w + 4;
+      if (s < 0) b = w;
       if (seq(b, e, {"where", "is"}) || seq(b, e, {"where", "are"})) s = b + 2;
       else if (seq(b, e, {"have", "you", "seen"})) s = b + 3;
       else if (seq(b, e, {"show", "me", "to"})) s = b + 3;
@@ -540,7 +615,8 @@ class Parser {
     else if (at(subj, e, "looks")) verb_len = 1;
     if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
-      const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the");
+      // "that is my mug": a possessive names the thing as an article does
+      const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the") || in(s, e, {"my", "our", "your"});
       if (article) ++s;
       if (s >= e || e - s > (article ? 4 : 2)) return std::nullopt;
       for (int i = s; i < e; ++i) {
@@ -576,8 +652,22 @@ class Parser {
                     {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({tr})}}}}}};
       }
     }
-    // "tag that as fluffy", "label the cube with red"
-    if (in(b, e, {"tag", "label", "call", "name"})) {
+    // "call that the fortress", "name it bob": a pointed-at thing and its name, with no "as"
+    if (in(b, e, {"call", "name"}) && in(b + 1, e, {"that", "this", "it"}) && b + 2 < e) {
+      bool as = false;
+      for (int k = b + 2; k < e; ++k) as = as || in(k, e, {"as", "with"});
+      int s = b + 2;
+      if (in(s, e, {"the", "a", "an"})) ++s;
+      if (!as && s < e && e - s <= 2) {
+        for (int i = s; i < e; ++i)
+          if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+        return json{{"dialogue_type", "PUT_MEMORY"},
+                    {"filters", {{"contains_coreference", "yes"}}},
+                    {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({triple("has_tag", s, e - 1)})}}}}}};
+      }
+    }
+    // "tag that as fluffy", "label the cube with red", "mark that as mine"
+    if (in(b, e, {"tag", "label", "call", "name", "mark"})) {
       for (int k = b + 2; k < e; ++k) {
         if (t_[k] == "as" || t_[k] == "with") {
           auto f = ref_filters(b + 1, k);
@@ -702,7 +792,9 @@ class Parser {
     std::string type;  // action type, or COPY
     int length;
   };
-  std::optional<Verb> verb_of(int i, int e) const {
+  // `lexicon`: also WordNet's verbs (only where a clause's verb must stand, never while looking
+  // for clause boundaries, where a noun that is also a verb would split a phrase)
+  std::optional<Verb> verb_of(int i, int e, bool lexicon = false) const {
     static const std::vector<std::pair<std::vector<std::string>, std::string>> kVerbs = {
         {{"drop"}, "DROP"}, {{"put", "down"}, "DROP"}, {{"let", "go", "of"}, "DROP"}, {{"release"}, "DROP"},
         {{"make", "me", "a", "copy", "of"}, "COPY"}, {{"make", "me", "copies", "of"}, "COPY"},
@@ -742,6 +834,25 @@ class Parser {
         {{"shake"}, "DANCE"}, {{"bounce"}, "DANCE"}, {{"wiggle"}, "DANCE"}, {{"wobble"}, "DANCE"}};
     for (const auto& [ws, type] : kVerbs)
       if (seq(i, e, ws)) return Verb{type, static_cast<int>(ws.size())};
+    if (lexicon && lex_ && i < e) return lexicon_verb(i, e);
+    return std::nullopt;
+  }
+
+  // A verb outside the table: its class through WordNet's senses and hypernyms ("wander" is a
+  // kind of travelling, "raze" of destroying); a collocation first ("pull down", "hollow out").
+  std::optional<Verb> lexicon_verb(int i, int e) const {
+    static const std::unordered_map<std::string, std::string> kTypes = {
+        {"MOVE", "MOVE"}, {"FOLLOW", "FOLLOW"}, {"DESTROY", "DESTROY"}, {"BUILD", "BUILD"}, {"DIG", "DIG"}, {"FILL", "FILL"},
+        {"COPY", "COPY"}, {"LOOK", "LOOK"}, {"SCOUT", "SCOUT"}, {"GET", "GET"}, {"STOP", "STOP"}, {"DANCE", "DANCE"}};
+    const std::string& w = t_[i];
+    if (w.empty() || !std::isalpha(static_cast<unsigned char>(w[0])) || kChatWords.count(w) || kDemonstratives.count(w))
+      return std::nullopt;
+    // a command's verb is in its base form and has something to act on ("jumped where", "well"
+    // are not commands); the front end puts an inflected verb after "if you" back in base form
+    if (i + 1 >= e || lex_->verb_base(w) != w) return std::nullopt;
+    if (i + 1 < e && std::isalpha(static_cast<unsigned char>(t_[i + 1][0])))
+      if (auto c = lex_->verb_action(w + "_" + t_[i + 1]); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 2};
+    if (auto c = lex_->verb_action(w); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 1};
     return std::nullopt;
   }
 
@@ -807,7 +918,7 @@ class Parser {
         }
       }
     }
-    auto v = verb_of(b, e);
+    auto v = verb_of(b, e, true);
     if (!v) return fronted(b, e, removal);
     int a = b + v->length;
     std::string type = v->type;
@@ -1491,11 +1602,15 @@ class Parser {
 
   // Filters of a reference phrase, with a trailing location as selector location.
   std::optional<json> ref_filters(int a, int e, const std::string& action = "") {
-    // "the thing closest to me": the first by distance from the speaker (or the agent)
-    if (e - a >= 4 && in(e - 3, e, {"closest", "nearest"}) && at(e - 2, e, "to") && in(e - 1, e, {"me", "you"})) {
-      auto f = noun_phrase(a, e - 3, Kind::kRef, action);
-      if (!f || f->contains("selector")) return std::nullopt;
-      json source = {{"reference_object", special(t_[e - 1] == "me" ? "SPEAKER" : "AGENT")}};
+    // "the thing closest to me", "the chair nearest the door": the first by distance from a source
+    for (int i = a + 1; i + 1 < e; ++i) {
+      if (!in(i, e, {"closest", "nearest"})) continue;
+      const int src = at(i + 1, e, "to") ? i + 2 : i + 1;
+      if (src >= e) break;
+      auto f = noun_phrase(a, i, Kind::kRef, action);
+      auto from = reference(src, e, "");
+      if (!f || f->contains("selector") || !from) return std::nullopt;
+      json source = {{"reference_object", *from}};
       (*f)["selector"]["return_quantity"] = {
           {"argval", {{"ordinal", fixed("FIRST")}, {"polarity", "MIN"},
                       {"quantity", {{"attribute", {{"linear_extent", {{"source", source}}}}}}}}}};
@@ -1811,8 +1926,11 @@ class Parser {
 class GrammarParser final : public SemanticParser {
  protected:
   json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::chat_tokens(text), history);
+    return detail::grammar_parse_dialogue(detail::chat_tokens(text), history, &lexicon_);
   }
+
+ private:
+  detail::Lexicon lexicon_;
 };
 
 // "the red one" after "destroy the cube": the answer narrows the earlier description (its
@@ -1908,7 +2026,241 @@ std::string chat_span_text(const std::vector<std::string>& tokens, long i, long 
   return out;
 }
 
-nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
+namespace {
+// ---- the front end -----------------------------------------------------------------------------
+// People wrap a command in more words than any template: an address ("robot, ..."), politeness
+// and indirect requests ("could you", "I'd love it if you ..."), a reason or hedge after it
+// (", it's in the way", "when you get a chance"), a relative clause ("the lamp that's next to
+// the bed"), a partitive ("two of the pillars"), "go V". The front end rewrites the tokens into
+// the plain command (deleting words, or replacing one word by another form of it) and keeps, for
+// every token left, the index of the chat token it stands for, so spans map back to the chat.
+struct Reduced {
+  std::vector<std::string> t;
+  std::vector<int> at;  // at[k]: the chat token t[k] stands for
+  bool inflected = false;  // the verb after the frame may be inflected ("if you built ...")
+};
+
+Reduced identity(const std::vector<std::string>& tokens) {
+  Reduced r{tokens, {}};
+  for (std::size_t i = 0; i < tokens.size(); ++i) r.at.push_back(static_cast<int>(i));
+  return r;
+}
+void erase(Reduced& r, std::size_t i, std::size_t n) {
+  n = std::min(n, r.t.size() - std::min(i, r.t.size()));
+  r.t.erase(r.t.begin() + static_cast<long>(i), r.t.begin() + static_cast<long>(i + n));
+  r.at.erase(r.at.begin() + static_cast<long>(i), r.at.begin() + static_cast<long>(i + n));
+}
+bool starts(const Reduced& r, std::size_t i, const std::vector<std::string>& ws) {
+  if (i + ws.size() > r.t.size()) return false;
+  for (std::size_t k = 0; k < ws.size(); ++k)
+    if (r.t[i + k] != ws[k]) return false;
+  return true;
+}
+bool ends(const Reduced& r, const std::vector<std::string>& ws) {
+  return r.t.size() >= ws.size() && starts(r, r.t.size() - ws.size(), ws);
+}
+Reduced slice(const Reduced& r, std::size_t b, std::size_t e) {
+  Reduced out;
+  out.t.assign(r.t.begin() + static_cast<long>(b), r.t.begin() + static_cast<long>(e));
+  out.at.assign(r.at.begin() + static_cast<long>(b), r.at.begin() + static_cast<long>(e));
+  return out;
+}
+const std::set<std::string>& cue_starts() {
+  static const std::set<std::string> k = [] {
+    std::set<std::string> s;
+    for (const auto& c : cues()) s.insert(c.words[0]);
+    return s;
+  }();
+  return k;
+}
+// What addresses the agent rather than describing anything.
+const Words kAgentNames = {"robot", "bot", "droid", "assistant", "buddy", "agent", "dude", "pal", "mate"};
+const Words kInterjections = {"hey", "hi", "hello", "ok", "okay", "alright", "so", "well", "um", "uh", "oh", "yo",
+                              "listen", "please", "kindly", "just", "now", "maybe", "perhaps"};
+
+// Rewrites that hold in any sentence: a relative clause that only restates the object ("the
+// cube that is behind the tree" is "the cube behind the tree"), a partitive ("two of the
+// pillars" is "two pillars").
+Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) {
+  Reduced r = identity(tokens);
+  static const Words kNotNouns = {"is", "are", "was", "were", "think", "know", "say", "said", "sure", "so", "like",
+                                  "believe", "hope", "guess", "and", "or", "but", "of", "than"};
+  for (std::size_t i = 1; i + 2 < r.t.size(); ++i) {
+    const std::string& w = r.t[i];
+    if ((w == "that" || w == "which" || w == "who") && (r.t[i + 1] == "is" || r.t[i + 1] == "are" || r.t[i + 1] == "'s") &&
+        std::isalpha(static_cast<unsigned char>(r.t[i - 1][0])) && !kNotNouns.count(r.t[i - 1]) &&
+        (cue_starts().count(r.t[i + 2]) || r.t[i + 2] == "nearest" || r.t[i + 2] == "closest")) {
+      erase(r, i, 2);
+    }
+  }
+  // a partitive; after a verb of making, "make 5 of the towers" is droidlet's copy and stays
+  static const Words kQuantifiers = {"some", "few", "several", "many", "each", "both", "couple"};
+  const Parser probe(r.t, lexicon);
+  for (std::size_t i = 0; i + 3 < r.t.size(); ++i) {
+    if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && r.t[i] != "one" && r.t[i] != "a" &&
+        r.t[i + 1] == "of" && r.t[i + 2] == "the") {
+      bool making = false;
+      for (std::size_t j = 0; j < i && !making; ++j) {
+        const std::string type = probe.verb_type_at(static_cast<int>(j));
+        making = type == "BUILD" || type == "COPY" || type == "SPAWN" || type == "FREEBUILD";
+      }
+      if (!making) {
+        erase(r, i + 1, 2);
+        break;
+      }
+    }
+  }
+  // "go V X", "go and V X", "come V X": the verb is the command ("go get" is in the tables)
+  for (std::size_t i = 0; i + 2 < r.t.size(); ++i) {
+    if (r.t[i] != "go" && r.t[i] != "come") continue;
+    if (i > 0 && !(r.t[i - 1] == "please" || r.t[i - 1] == "," || r.t[i - 1] == "and" || r.t[i - 1] == "then" ||
+                   r.t[i - 1] == "to" || r.t[i - 1] == "you" || r.t[i - 1] == "just" || r.t[i - 1] == "now"))
+      continue;
+    const std::size_t v = r.t[i + 1] == "and" ? i + 2 : i + 1;
+    if (v >= r.t.size() || cue_starts().count(r.t[v]) || r.t[v] == "go" || r.t[v] == "come") continue;
+    const Parser p(r.t, lexicon);
+    const std::string type = p.verb_type_at(static_cast<int>(v));
+    if (!type.empty() && type != "MOVE" && type != "GET" && type != "RESUME" && type != "STOP" && type != "STOP_ANY")
+      erase(r, i, v - i);
+    break;
+  }
+  // "wander over to X": "over" before "to" is no direction
+  for (std::size_t i = 1; i + 1 < r.t.size(); ++i)
+    if (r.t[i] == "over" && (r.t[i + 1] == "to" || r.t[i + 1] == "towards" || r.t[i + 1] == "toward")) erase(r, i, 1);
+  return r;
+}
+
+// The readings of a chat the direct parse gave up on, most faithful first.
+std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
+  Reduced r = in;
+  // contractions as the words they stand for ("you're" → "you are", "what's" → "what is")
+  // ("that's" stays: "that 's the main idea" is talk, and the statement rules read "is" only)
+  static const Words kIsHosts = {"what", "where"};
+  for (std::size_t i = 1; i < r.t.size(); ++i) {
+    std::string& w = r.t[i];
+    if (w == "'re") w = "are";
+    else if (w == "'m") w = "am";
+    else if (w == "'d") w = "would";
+    else if (w == "'ll") w = "will";
+    else if (w == "'s" && kIsHosts.count(r.t[i - 1])) {
+      // "where's the remote" asks about a thing; "where's clifford" about someone the agent
+      // does not keep in memory: the last word must be a common noun
+      // "what's that" asks about the pointed-at thing; "what's the matter" is talk
+      if (r.t[i - 1] == "where" ? (lexicon && lexicon->is_noun(r.t.back()))
+                                : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])))
+        w = "is";
+    }
+  }
+  // the frames of a request, and the address, before the command
+  struct Frame {
+    std::vector<std::string> words;
+    bool inflected;  // the verb after it is not in its base form ("if you built", "mind coming")
+  };
+  static const std::vector<Frame> kFrames = {
+      {{"i", "would", "really", "like", "you", "to"}, false}, {{"i", "would", "like", "you", "to"}, false},
+      {{"i", "would", "love", "you", "to"}, false},           {{"i", "would", "want", "you", "to"}, false},
+      {{"i", "would", "love", "it", "if", "you", "could"}, false}, {{"i", "would", "love", "it", "if", "you", "would"}, false},
+      {{"i", "would", "really", "love", "it", "if", "you", "could"}, false}, {{"i", "would", "love", "it", "if", "you"}, true},
+      {{"i", "would", "really", "love", "it", "if", "you"}, true}, {{"i", "would", "like", "it", "if", "you", "could"}, false},
+      {{"i", "would", "like", "it", "if", "you"}, true},      {{"i", "would", "appreciate", "it", "if", "you", "could"}, false},
+      {{"i", "would", "appreciate", "it", "if", "you"}, true}, {{"it", "would", "be", "great", "if", "you", "could"}, false},
+      {{"it", "would", "be", "nice", "if", "you", "could"}, false}, {{"i", "want", "you", "to"}, false},
+      {{"i", "really", "want", "you", "to"}, false},           {{"i", "need", "you", "to"}, false},
+      {{"i", "really", "need", "you", "to"}, false},           {{"i", "would", "like", "for", "you", "to"}, false},
+      {{"do", "me", "a", "favor", "and"}, false},             {{"do", "me", "a", "favour", "and"}, false},
+      {{"be", "a", "dear", "and"}, false},                     {{"why", "do", "n't", "you"}, false},
+      {{"how", "about", "you"}, true},                         {{"would", "you", "mind"}, true},
+      {{"do", "you", "mind"}, true},                           {{"could", "you"}, false},
+      {{"can", "you"}, false},                                 {{"would", "you"}, false},
+      {{"will", "you"}, false},                                {{"you", "can"}, false},
+      {{"you", "could"}, false},                               {{"you", "may"}, false},
+      {{"you", "should"}, false},                              {{"go", "ahead", "and"}, false},
+      {{"try", "to"}, false},
+      {{"hey", "there"}, false},                               {{"if", "you", "could"}, false}};
+  for (bool changed = true; changed && !r.t.empty();) {
+    changed = false;
+    while (!r.t.empty() && (r.t[0] == "," || r.t[0] == "!" || r.t[0] == ".")) { erase(r, 0, 1); changed = true; }
+    if (r.t.size() > 1 && (kInterjections.count(r.t[0]) || kAgentNames.count(r.t[0]))) { erase(r, 0, 1); changed = true; continue; }
+    for (const auto& f : kFrames)
+      if (r.t.size() > f.words.size() && starts(r, 0, f.words)) {
+        erase(r, 0, f.words.size());
+        r.inflected = f.inflected;
+        changed = true;
+        break;
+      }
+    // "when you get a chance, ...", "if you can, ...": a leading condition up to its comma
+    if (!changed && !r.t.empty() && (r.t[0] == "when" || r.t[0] == "if" || r.t[0] == "once"))
+      for (std::size_t k = 1; k + 1 < r.t.size() && k < 10; ++k)
+        if (r.t[k] == ",") { erase(r, 0, k + 1); changed = true; break; }
+  }
+  if (r.t.empty()) return {};
+  if (r.inflected && lexicon) r.t[0] = lexicon->verb_base(r.t[0]);
+  // "make your way to X" is going there
+  if (starts(r, 0, {"make", "your", "way"}) && r.t.size() > 3) { erase(r, 0, 2); r.t[0] = "go"; }
+  // "go V X", "go and V X", "come V X": the verb is the command
+  if (r.t.size() > 2 && (r.t[0] == "go" || r.t[0] == "come")) {
+    const std::size_t v = r.t[1] == "and" ? 2 : 1;
+    if (v < r.t.size() && !cue_starts().count(r.t[v]) && std::isalpha(static_cast<unsigned char>(r.t[v][0]))) {
+      Parser probe(r.t, lexicon);
+      if (r.t[v] != "go" && r.t[v] != "come" && !probe.verb_type_at(static_cast<int>(v)).empty()) erase(r, 0, v);
+    }
+  }
+  // hedges, thanks and conditions after the command
+  static const std::vector<std::vector<std::string>> kTails = {
+      {"please"}, {"thanks"}, {"thank", "you"}, {"for", "me"}, {"right", "now"}, {"now"}, {"roughly"}, {"approximately"},
+      {"a", "little"}, {"a", "bit"}, {"no", "further"}, {"for", "now"}, {"quickly"}, {"slowly"}, {"carefully"},
+      {"if", "possible"}, {"if", "you", "can"}, {"if", "you", "could"}, {"if", "you", "do", "n't", "mind"},
+      {"if", "you", "would"}, {"if", "you", "please"}, {"when", "you", "can"}, {"when", "you", "get", "a", "chance"},
+      {"when", "you", "have", "a", "moment"}, {"when", "you", "have", "time"}, {"when", "you", "are", "ready"},
+      {"as", "soon", "as", "you", "can"}, {"ok"}, {"okay"}, {"will", "you"}, {"would", "you"}, {"around"}};
+  for (bool changed = true; changed && r.t.size() > 1;) {
+    changed = false;
+    while (r.t.size() > 1 && (r.t.back() == "," || r.t.back() == "." || r.t.back() == "!" || r.t.back() == "?")) {
+      erase(r, r.t.size() - 1, 1);
+      changed = true;
+    }
+    if (r.t.size() > 2 && kAgentNames.count(r.t.back()) && r.t[r.t.size() - 2] == ",") {
+      erase(r, r.t.size() - 2, 2);
+      changed = true;
+    }
+    for (const auto& tail : kTails)
+      if (r.t.size() > tail.size() && ends(r, tail)) {
+        erase(r, r.t.size() - tail.size(), tail.size());
+        changed = true;
+        break;
+      }
+  }
+  std::vector<Reduced> out = {r};
+  // a reason after the command ("..., it's in the way", "... because I said so"), or a remark
+  // before it ("that's enough, stop")
+  for (std::size_t k = 1; k + 1 < r.t.size(); ++k) {
+    if (r.t[k] == ",") {
+      out.push_back(slice(r, 0, k));
+      out.push_back(slice(r, k + 1, r.t.size()));
+      break;
+    }
+    if (k >= 2 && (r.t[k] == "because" || r.t[k] == "since" || r.t[k] == "cause")) {
+      out.push_back(slice(r, 0, k));
+      break;
+    }
+  }
+  return out;
+}
+
+// Spans of sentence 0 read on rewritten tokens → spans of the chat's tokens.
+nlohmann::json remap_spans(nlohmann::json v, const std::vector<int>& at) {
+  if (v.is_array() && v.size() == 2 && v[0].is_number_integer() && v[0].get<int>() == 0 && v[1].is_array() &&
+      v[1].size() == 2 && v[1][0].is_number_integer() && v[1][1].is_number_integer()) {
+    const int s = v[1][0].get<int>(), e = v[1][1].get<int>();
+    if (s >= 0 && e >= s && e < static_cast<int>(at.size())) v[1] = json::array({at[s], at[e]});
+    return v;
+  }
+  if (v.is_object() || v.is_array())
+    for (auto& x : v) x = remap_spans(std::move(x), at);
+  return v;
+}
+
+nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
   const std::size_t n = tokens.size();
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
   // "where are you" / "where am i": the location of the agent / the speaker.
@@ -1930,7 +2282,7 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
   };
   if (n >= 4 && tokens[n - 3] == "for" && numeric(tokens[n - 2]) && kUnits.count(tokens[n - 1])) {
     std::vector<std::string> head(tokens.begin(), tokens.end() - 3);
-    json lf = Parser(head).run();
+    json lf = Parser(head, lexicon).run();
     if (lf.value("dialogue_type", "") == "HUMAN_GIVE_COMMAND" && lf["action_sequence"].size() == 1) {
       json& act = lf["action_sequence"][0];
       const std::string type = act.value("action_type", "");
@@ -1945,7 +2297,19 @@ nlohmann::json grammar_parse(const std::vector<std::string>& tokens) {
       }
     }
   }
-  return Parser(tokens).run();
+  return Parser(tokens, lexicon).run();
+}
+}  // namespace
+
+nlohmann::json grammar_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
+  const Reduced inner = rewrite_inner(tokens, lexicon);
+  json lf = direct_parse(inner.t, lexicon);
+  if (lf != noop()) return remap_spans(std::move(lf), inner.at);
+  for (const Reduced& r : front_end(inner, lexicon)) {
+    json x = direct_parse(r.t, lexicon);
+    if (x != noop()) return remap_spans(std::move(x), r.at);
+  }
+  return remap_spans(std::move(lf), inner.at);
 }
 
 namespace {
@@ -1988,13 +2352,14 @@ std::optional<json> restated(json act, const json& own) {
 }
 }  // namespace
 
-nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history) {
-  json own = grammar_parse(tokens);
+nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, const std::vector<std::string>& history,
+                                      Lexicon* lexicon) {
+  json own = grammar_parse(tokens, lexicon);
   if (history.empty()) return own;
   const std::string own_type = own.value("dialogue_type", "");
   const bool ones = tokens.size() > 1 && (tokens[1] == "one" || tokens[1] == "ones");
   // A fragment answering the last turn: "come there" / "behind the spider".
-  json before = grammar_parse(chat_tokens(history.back()));
+  json before = grammar_parse(chat_tokens(history.back()), lexicon);
   shift_sentence(before, 1);
   const std::string dt = before.value("dialogue_type", "");
   if (dt == "HUMAN_GIVE_COMMAND" && before["action_sequence"].size() == 1 && !before.contains("remove_condition")) {
@@ -2010,7 +2375,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
       return own;
     }
     if (own_type != "NOOP") return own;
-    Parser p(tokens);
+    Parser p(tokens, lexicon);
     const std::string family = command_family(act);
     if (family == "BUILD" || family == "FILL" || family == "DIG" || family == "MOVE") {
       if (auto add = p.as_addition(family)) {
@@ -2043,7 +2408,7 @@ nlohmann::json grammar_parse_dialogue(const std::vector<std::string>& tokens, co
       }
     }
   } else if (own_type == "NOOP" && (dt == "GET_MEMORY" || dt == "PUT_MEMORY")) {
-    Parser p(tokens);
+    Parser p(tokens, lexicon);
     if (auto f = p.as_reference()) {
       before["filters"] = narrow(before["filters"], *f, ones);
       before["replace"] = true;

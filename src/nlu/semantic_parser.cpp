@@ -15,6 +15,7 @@
 #include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/nlu/learned_parser.hpp"
 #include "nlu/grammar.hpp"
+#include "nlu/lexicon.hpp"
 #include "nlu/text.hpp"
 
 namespace droidlet::nlu {
@@ -277,8 +278,11 @@ class GrammarComponent final : public SemanticParser {
 
  protected:
   json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::prepare(text), history);
+    return detail::grammar_parse_dialogue(detail::prepare(text), history, &lexicon_);
   }
+
+ private:
+  detail::Lexicon lexicon_;
 };
 
 // The learned parser of a config: the file `model` names, else the library's embedded model.
@@ -358,7 +362,7 @@ class DefaultParser final : public SemanticParser {
       auto it = table_.find(table_key(text));
       if (it != table_.end()) return it->second;
     }
-    json lf = detail::grammar_parse_dialogue(detail::prepare(text), history);
+    json lf = detail::grammar_parse_dialogue(detail::prepare(text), history, &lexicon_);
     if (!well_formed(lf)) lf = noop();
     // The rule parser is sure of what it reads (the agents' scenarios rely on it); where it
     // reads nothing, the learned parser answers when it is confident enough.
@@ -375,6 +379,7 @@ class DefaultParser final : public SemanticParser {
   std::unordered_map<std::string, json> table_;
   std::unique_ptr<LearnedParser> learned_;
   double min_confidence_ = 0;
+  detail::Lexicon lexicon_;
 };
 
 }  // namespace

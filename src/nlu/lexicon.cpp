@@ -1,0 +1,309 @@
+// WordNet lookups for the rule parser (see lexicon.hpp). File formats: wndb(5WN) — index lines
+// "lemma pos synset_cnt p_cnt [ptr_symbol]... sense_cnt tagsense_cnt offset..." in sorted order,
+// data lines found by byte offset "offset lex_filenum ss_type w_cnt (word lex_id)... p_cnt
+// (symbol offset pos source_target)... | gloss", exception lines "inflected base...".
+#include "nlu/lexicon.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <sstream>
+
+#include "droidlet/core/error.hpp"
+
+namespace droidlet::nlu::detail {
+namespace {
+
+std::vector<std::string> split_ws(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+// The class anchors: a synset (lemma, sense number) and how far up a chain it may be met. The
+// nearest anchor on the chain wins, so "follow" (a kind of travelling) is FOLLOW, not MOVE.
+struct Anchor {
+  const char* lemma;
+  std::size_t sense;
+  const char* cls;
+  int depth;  // the most hypernym steps from a sense to this anchor (broad synsets: few)
+};
+constexpr int kVerbDepth = 4;   // hypernym steps searched from a sense
+constexpr int kNounDepth = 12;
+constexpr Anchor kVerbAnchors[] = {
+    {"follow", 1, "FOLLOW", kVerbDepth}, {"travel", 1, "MOVE", kVerbDepth},     {"destroy", 1, "DESTROY", kVerbDepth},
+    {"destroy", 2, "DESTROY", kVerbDepth}, {"destroy", 3, "DESTROY", kVerbDepth}, {"kill", 1, "DESTROY", 1},
+    {"remove", 1, "DESTROY", 1},         {"break", 2, "DESTROY", 1},           {"break", 4, "DESTROY", 1},
+    {"build", 1, "BUILD", kVerbDepth},   {"make", 3, "BUILD", 1},              {"make", 6, "BUILD", 1},
+    {"dig", 1, "DIG", kVerbDepth},       {"dig", 2, "DIG", kVerbDepth},        {"dig", 6, "DIG", kVerbDepth},
+    {"hollow", 2, "DIG", kVerbDepth},    {"fill", 1, "FILL", kVerbDepth},      {"copy", 1, "COPY", kVerbDepth},
+    {"copy", 3, "COPY", kVerbDepth},     {"copy", 4, "COPY", kVerbDepth},      {"look", 1, "LOOK", kVerbDepth},
+    {"search", 1, "SCOUT", kVerbDepth},  {"bring", 1, "GET", kVerbDepth},      {"bring", 4, "GET", kVerbDepth},
+    {"stop", 1, "STOP", kVerbDepth},     {"stop", 2, "STOP", kVerbDepth},      {"dance", 1, "DANCE", kVerbDepth},
+    {"jump", 1, "DANCE", kVerbDepth}};
+constexpr Anchor kNounAnchors[] = {
+    {"chromatic_color", 1, "colour", kNounDepth}, {"achromatic_color", 1, "colour", kNounDepth},
+    {"animal", 1, "animal", kNounDepth},          {"material", 1, "material", kNounDepth},
+    {"furniture", 1, "furniture", kNounDepth},    {"room", 1, "room", kNounDepth},
+    {"structure", 1, "structure", kNounDepth}};
+constexpr int kVerbSenses = 3;  // a verb's most frequent senses decide its class
+constexpr int kNounSenses = 2;
+
+const char* class_name(NounClass c) {
+  switch (c) {
+    case NounClass::kColour: return "colour";
+    case NounClass::kAnimal: return "animal";
+    case NounClass::kMaterial: return "material";
+    case NounClass::kFurniture: return "furniture";
+    case NounClass::kRoom: return "room";
+    case NounClass::kStructure: return "structure";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string Lexicon::default_dir() {
+  if (const char* d = std::getenv("DROIDLET_WORDNET_DIR"); d && *d) return d;
+  return "/usr/share/wordnet";
+}
+
+namespace {
+void open_pos(std::ifstream& index, std::ifstream& data, std::vector<std::pair<std::string, std::string>>& exc,
+              const std::string& dir, const std::string& pos) {
+  const std::string hint = " (the rule parser reads WordNet's dictionary: install the Debian package wordnet-base, "
+                           "or point DROIDLET_WORDNET_DIR at a WordNet 3.0 dict directory)";
+  index.open(dir + "/index." + pos, std::ios::binary);
+  data.open(dir + "/data." + pos, std::ios::binary);
+  std::ifstream ex(dir + "/" + pos + ".exc");
+  if (!index || !data || !ex) throw NotFoundError("nlu: WordNet file missing in '" + dir + "' for " + pos + hint);
+  for (std::string line; std::getline(ex, line);) {
+    auto w = split_ws(line);
+    if (w.size() >= 2) exc.emplace_back(w[0], w[1]);
+  }
+  std::sort(exc.begin(), exc.end());
+}
+}  // namespace
+
+Lexicon::Lexicon(const std::string& dir) {
+  open_pos(verb_.index, verb_.data, verb_.exceptions, dir, "verb");
+  open_pos(noun_.index, noun_.data, noun_.exceptions, dir, "noun");
+  open_pos(adj_.index, adj_.data, adj_.exceptions, dir, "adj");
+  open_pos(adv_.index, adv_.data, adv_.exceptions, dir, "adv");
+  for (Pos* p : {&verb_, &noun_, &adj_, &adv_}) {
+    p->index.seekg(0, std::ios::end);
+    p->index_size = static_cast<std::int64_t>(p->index.tellg());
+  }
+  // the verb files are small (3 MB) and asked on every command: kept in memory; nouns are read
+  // from the file when a rule asks
+  for (auto [file, text] : {std::pair{&verb_.index, &verb_.index_text}, std::pair{&verb_.data, &verb_.data_text}}) {
+    file->clear();
+    file->seekg(0);
+    std::ostringstream all;
+    all << file->rdbuf();
+    *text = all.str();
+  }
+  verb_.in_memory = true;
+  for (const auto& a : kVerbAnchors)
+    if (auto off = sense(verb_, a.lemma, a.sense)) verb_anchors_.emplace(*off, std::make_pair(a.cls, a.depth));
+  for (const auto& a : kNounAnchors)
+    if (auto off = sense(noun_, a.lemma, a.sense)) noun_anchors_.emplace(*off, std::make_pair(a.cls, a.depth));
+  if (verb_anchors_.empty() || noun_anchors_.empty())
+    throw ParseError("nlu: the WordNet dictionary in '" + dir + "' has none of the expected synsets (not WordNet 3.0?)");
+}
+
+// Binary search of the sorted index file by seeking: the line whose first field is `lemma`. A
+// probe at byte `mid` reads the first whole line after it, so the lines probed move monotonically.
+std::vector<std::uint32_t> Lexicon::senses(Pos& pos, const std::string& lemma, int* tagged) {
+  std::int64_t lo = 0, hi = pos.index_size;
+  std::string line;
+  while (lo < hi) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    if (!line_after(pos, mid, line)) { hi = mid; continue; }
+    const std::string key = line.substr(0, line.find(' '));
+    if (line.rfind("  ", 0) == 0 || key < lemma) lo = mid + 1;
+    else if (key > lemma) hi = mid;
+    else {
+      auto w = split_ws(line);
+      if (w.size() < 4) return {};
+      const std::size_t p_cnt = std::strtoul(w[3].c_str(), nullptr, 10);
+      if (tagged && 4 + p_cnt + 1 < w.size()) *tagged = std::atoi(w[4 + p_cnt + 1].c_str());
+      std::vector<std::uint32_t> out;
+      for (std::size_t k = 4 + p_cnt + 2; k < w.size(); ++k)
+        out.push_back(static_cast<std::uint32_t>(std::strtoul(w[k].c_str(), nullptr, 10)));
+      return out;
+    }
+  }
+  return {};
+}
+
+std::optional<std::uint32_t> Lexicon::sense(Pos& pos, const std::string& lemma, std::size_t n) {
+  auto s = senses(pos, lemma);
+  if (n == 0 || n > s.size()) return std::nullopt;
+  return s[n - 1];
+}
+
+// The first whole index line after byte `mid` (the line at 0 when mid is 0).
+bool Lexicon::line_after(Pos& pos, std::int64_t mid, std::string& line) {
+  if (pos.in_memory) {
+    std::size_t start = static_cast<std::size_t>(mid);
+    if (mid > 0) {
+      start = pos.index_text.find('\n', start);
+      if (start == std::string::npos) return false;
+      ++start;
+    }
+    if (start >= pos.index_text.size()) return false;
+    const std::size_t end = pos.index_text.find('\n', start);
+    line = pos.index_text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    return true;
+  }
+  pos.index.clear();
+  pos.index.seekg(mid);
+  if (mid > 0) std::getline(pos.index, line);
+  return static_cast<bool>(std::getline(pos.index, line));
+}
+
+std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
+  std::string line;
+  if (pos.in_memory) {
+    if (offset >= pos.data_text.size()) return {};
+    const std::size_t end = pos.data_text.find('\n', offset);
+    line = pos.data_text.substr(offset, end == std::string::npos ? std::string::npos : end - offset);
+  } else {
+    pos.data.clear();
+    pos.data.seekg(offset);
+    if (!std::getline(pos.data, line)) return {};
+  }
+  const auto bar = line.find(" | ");
+  auto w = split_ws(line.substr(0, bar));
+  if (w.size() < 4) return {};
+  std::size_t k = 4 + 2 * std::strtoul(w[3].c_str(), nullptr, 16);
+  if (k >= w.size()) return {};
+  const std::size_t p_cnt = std::strtoul(w[k].c_str(), nullptr, 10);
+  std::vector<std::uint32_t> out;
+  for (std::size_t p = 0, q = k + 1; p < p_cnt && q + 1 < w.size(); ++p, q += 4)
+    if (w[q] == "@" || w[q] == "@i") out.push_back(static_cast<std::uint32_t>(std::strtoul(w[q + 1].c_str(), nullptr, 10)));
+  return out;
+}
+
+// WordNet's morphy: the exception list, then the detachment rules of the part of speech.
+std::vector<std::string> Lexicon::base_forms(Pos& pos, const std::string& word, bool verb) {
+  std::vector<std::string> out = {word};
+  auto it = std::lower_bound(pos.exceptions.begin(), pos.exceptions.end(), std::make_pair(word, std::string()));
+  for (; it != pos.exceptions.end() && it->first == word; ++it) out.push_back(it->second);
+  static const std::vector<std::pair<std::string, std::string>> kVerb = {
+      {"s", ""}, {"ies", "y"}, {"es", "e"}, {"es", ""}, {"ed", "e"}, {"ed", ""}, {"ing", "e"}, {"ing", ""}};
+  static const std::vector<std::pair<std::string, std::string>> kNoun = {
+      {"s", ""}, {"ses", "s"}, {"xes", "x"}, {"zes", "z"}, {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"}};
+  for (const auto& [suffix, repl] : verb ? kVerb : kNoun)
+    if (word.size() > suffix.size() + 1 && word.compare(word.size() - suffix.size(), suffix.size(), suffix) == 0)
+      out.push_back(word.substr(0, word.size() - suffix.size()) + repl);
+  // "stopped", "digging": a doubled final consonant
+  if (verb)
+    for (const std::string suffix : {"ed", "ing"})
+      if (word.size() > suffix.size() + 2 && word.compare(word.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        const std::string stem = word.substr(0, word.size() - suffix.size());
+        if (stem[stem.size() - 1] == stem[stem.size() - 2]) out.push_back(stem.substr(0, stem.size() - 1));
+      }
+  return out;
+}
+
+std::optional<std::string> Lexicon::nearest_anchor(Pos& pos, const std::vector<std::uint32_t>& starts,
+                                                   const AnchorMap& anchors,
+                                                   int depth) {
+  std::vector<std::uint32_t> level = starts;
+  for (int d = 0; d <= depth && !level.empty(); ++d) {
+    for (auto off : level)
+      if (auto it = anchors.find(off); it != anchors.end() && d <= it->second.second) return it->second.first;
+    std::vector<std::uint32_t> next;
+    for (auto off : level)
+      for (auto h : hypernyms(pos, off)) next.push_back(h);
+    level = std::move(next);
+  }
+  return std::nullopt;
+}
+
+// How many senses of `word` the tagged corpus attests as this part of speech (-1: none known).
+int Lexicon::tagged_senses(Pos& pos, const std::string& word, bool verb) {
+  int best = -1;
+  for (const auto& base : base_forms(pos, word, verb)) {
+    int t = -1;
+    if (!senses(pos, base, &t).empty()) best = std::max(best, t);
+  }
+  return best;
+}
+
+std::optional<std::string> Lexicon::verb_action(const std::string& verb) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (auto it = verb_cache_.find(verb); it != verb_cache_.end()) return it->second;
+  std::optional<std::string> found;
+  // A word used more as a noun, adjective or adverb than as a verb ("well", "near", "back",
+  // "course") does not start a command: the verb reading must be at least as attested.
+  const int tv = tagged_senses(verb_, verb, true);
+  const bool verb_first = verb.find('_') != std::string::npos ||
+                          (tv >= tagged_senses(noun_, verb, false) && tv > tagged_senses(adj_, verb, false) &&
+                           tv > tagged_senses(adv_, verb, false));
+  for (const auto& base : base_forms(verb_, verb, true)) {
+    if (!verb_first) break;
+    auto s = senses(verb_, base);
+    if (s.empty()) continue;
+    // the most frequent senses in order: the first one that reaches an anchor decides
+    for (std::size_t k = 0; k < s.size() && k < static_cast<std::size_t>(kVerbSenses) && !found; ++k)
+      found = nearest_anchor(verb_, {s[k]}, verb_anchors_, kVerbDepth);
+    break;
+  }
+  verb_cache_.emplace(verb, found);
+  return found;
+}
+
+bool Lexicon::is_verb(const std::string& word) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& base : base_forms(verb_, word, true))
+    if (!senses(verb_, base).empty()) return true;
+  return false;
+}
+
+std::string Lexicon::verb_base(const std::string& word) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& base : base_forms(verb_, word, true))
+    if (!senses(verb_, base).empty()) return base;
+  return word;
+}
+
+bool Lexicon::is_noun(const std::string& word) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = word + "#noun";
+  if (auto it = noun_cache_.find(key); it != noun_cache_.end()) return it->second.has_value();
+  bool yes = false;
+  for (const auto& base : base_forms(noun_, word, false)) yes = yes || !senses(noun_, base).empty();
+  noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
+  return yes;
+}
+
+bool Lexicon::noun_is(const std::string& word, NounClass cls) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = word + "#" + class_name(cls);
+  if (auto it = noun_cache_.find(key); it != noun_cache_.end()) return it->second.has_value();
+  bool yes = false;
+  for (const auto& base : base_forms(noun_, word, false)) {
+    auto s = senses(noun_, base);
+    if (s.empty()) continue;
+    for (std::size_t k = 0; k < s.size() && k < static_cast<std::size_t>(kNounSenses) && !yes; ++k) {
+      // every anchor on the chain counts here (a colour is also an attribute), not only the nearest
+      std::vector<std::uint32_t> level = {s[k]};
+      for (int d = 0; d <= kNounDepth && !level.empty() && !yes; ++d) {
+        for (auto off : level)
+          if (auto it = noun_anchors_.find(off); it != noun_anchors_.end() && it->second.first == class_name(cls)) yes = true;
+        std::vector<std::uint32_t> next;
+        for (auto off : level)
+          for (auto h : hypernyms(noun_, off)) next.push_back(h);
+        level = std::move(next);
+      }
+    }
+    break;
+  }
+  noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
+  return yes;
+}
+
+}  // namespace droidlet::nlu::detail

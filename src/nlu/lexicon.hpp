@@ -1,0 +1,69 @@
+#pragma once
+// The rule parser's word knowledge from WordNet: which action a verb names (through its senses
+// and their hypernym chains), a word's base form, and noun classes (colours, animals, materials).
+// WordNet is read at run time from the Debian package's dictionary (wordnet-base): its index files
+// are sorted, so a word costs a binary search by seek plus a few synset reads, and nothing is
+// loaded up front. Answers are cached per word.
+#include <cstdint>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+namespace droidlet::nlu::detail {
+
+/// A WordNet noun class the parser asks about.
+enum class NounClass { kColour, kAnimal, kMaterial, kFurniture, kRoom, kStructure };
+
+class Lexicon {
+ public:
+  /// Opens the dictionary in `dir`; throws NotFoundError naming the directory and the package
+  /// when a file is missing.
+  explicit Lexicon(const std::string& dir = default_dir());
+  Lexicon(const Lexicon&) = delete;
+  Lexicon& operator=(const Lexicon&) = delete;
+
+  /// $DROIDLET_WORDNET_DIR, else the Debian package's dictionary directory.
+  static std::string default_dir();
+
+  /// The action a verb names (MOVE, FOLLOW, DESTROY, BUILD, DIG, FILL, COPY, LOOK, SCOUT, GET,
+  /// STOP, DANCE), or nothing. `verb` may be inflected ("strolled") or a collocation with '_'
+  /// ("pull_down"); its first senses are searched up their hypernym chains for a class anchor.
+  std::optional<std::string> verb_action(const std::string& verb);
+  /// Whether WordNet knows `word` as a verb (any form).
+  bool is_verb(const std::string& word);
+  /// The base form of a verb ("built" → "build", "coming" → "come"); the word when unknown.
+  std::string verb_base(const std::string& word);
+  /// Whether WordNet knows `word` as a common noun (any form); names of people are not.
+  bool is_noun(const std::string& word);
+  /// Whether one of the first senses of noun `word` (any form) is a kind of `cls`.
+  bool noun_is(const std::string& word, NounClass cls);
+
+ private:
+  struct Pos {
+    std::ifstream index, data;
+    std::vector<std::pair<std::string, std::string>> exceptions;  // sorted inflected → base
+    std::int64_t index_size = 0;
+    bool in_memory = false;  // index_text / data_text hold the files
+    std::string index_text, data_text;
+  };
+  bool line_after(Pos& pos, std::int64_t mid, std::string& line);
+  std::vector<std::uint32_t> senses(Pos& pos, const std::string& lemma, int* tagged = nullptr);
+  int tagged_senses(Pos& pos, const std::string& word, bool verb);
+  std::vector<std::uint32_t> hypernyms(Pos& pos, std::uint32_t offset);
+  std::vector<std::string> base_forms(Pos& pos, const std::string& word, bool verb);
+  std::optional<std::uint32_t> sense(Pos& pos, const std::string& lemma, std::size_t n);
+  using AnchorMap = std::unordered_map<std::uint32_t, std::pair<std::string, int>>;  // synset → class, depth
+  std::optional<std::string> nearest_anchor(Pos& pos, const std::vector<std::uint32_t>& starts, const AnchorMap& anchors,
+                                            int depth);
+
+  std::mutex mutex_;
+  Pos verb_, noun_, adj_, adv_;
+  AnchorMap verb_anchors_, noun_anchors_;
+  std::unordered_map<std::string, std::optional<std::string>> verb_cache_, noun_cache_;
+};
+
+}  // namespace droidlet::nlu::detail
