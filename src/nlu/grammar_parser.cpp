@@ -791,6 +791,7 @@ class Parser {
   struct Verb {
     std::string type;  // action type, or COPY
     int length;
+    bool lexicon = false;  // read through WordNet, not from the table
   };
   // `lexicon`: also WordNet's verbs (only where a clause's verb must stand, never while looking
   // for clause boundaries, where a noun that is also a verb would split a phrase)
@@ -851,8 +852,8 @@ class Parser {
     // are not commands); the front end puts an inflected verb after "if you" back in base form
     if (i + 1 >= e || lex_->verb_base(w) != w) return std::nullopt;
     if (i + 1 < e && std::isalpha(static_cast<unsigned char>(t_[i + 1][0])))
-      if (auto c = lex_->verb_action(w + "_" + t_[i + 1]); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 2};
-    if (auto c = lex_->verb_action(w); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 1};
+      if (auto c = lex_->verb_action(w + "_" + t_[i + 1]); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 2, true};
+    if (auto c = lex_->verb_action(w); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 1, true};
     return std::nullopt;
   }
 
@@ -922,6 +923,11 @@ class Parser {
     if (!v) return fronted(b, e, removal);
     int a = b + v->length;
     std::string type = v->type;
+    // a verb of moving that only WordNet knows goes somewhere said with a preposition or
+    // "here"/"there" ("wander over to X"); "welcome X", "back off X" name no place
+    if (v->lexicon && (type == "MOVE" || type == "FOLLOW") && a < e && !cue_at(a, e) &&
+        !in(a, e, {"here", "there", "over", "home", "me"}) && type == "MOVE")
+      return std::nullopt;
     if (type == "DIG" && t_[b] == "clear" && a < e && !in(a, e, {"under", "below"})) {
       // "clear the cathedral" destroys it; "clear a hole", "clear behind X" digs
       const int k = split_location(a, e);
@@ -2120,7 +2126,7 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
     if (v >= r.t.size() || cue_starts().count(r.t[v]) || r.t[v] == "go" || r.t[v] == "come") continue;
     const Parser p(r.t, lexicon);
     const std::string type = p.verb_type_at(static_cast<int>(v));
-    if (!type.empty() && type != "MOVE" && type != "GET" && type != "RESUME" && type != "STOP" && type != "STOP_ANY")
+    if (!type.empty() && type != "MOVE" && type != "RESUME" && type != "STOP" && type != "STOP_ANY")
       erase(r, i, v - i);
     break;
   }
@@ -2222,6 +2228,10 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
     if (r.t.size() > 2 && kAgentNames.count(r.t.back()) && r.t[r.t.size() - 2] == ",") {
       erase(r, r.t.size() - 2, 2);
       changed = true;
+    } else if (r.t.size() >= 2 && kAgentNames.count(r.t.back()) &&
+               !Words{"the", "a", "that", "this", "my", "your", "to", "at", "of"}.count(r.t[r.t.size() - 2])) {
+      erase(r, r.t.size() - 1, 1);  // "thanks robot", "bad robot": the address, not a thing
+      changed = true;
     }
     for (const auto& tail : kTails)
       if (r.t.size() > tail.size() && ends(r, tail)) {
@@ -2231,6 +2241,22 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       }
   }
   std::vector<Reduced> out = {r};
+  // "I'd like a small house over there": wanting a structure is asking for it to be built
+  for (const auto& want : std::vector<std::vector<std::string>>{
+           {"i", "would", "like"}, {"i", "would", "love"}, {"i", "would", "want"}, {"i", "want"}, {"we", "want"}}) {
+    const std::size_t n = want.size();
+    if (!starts(r, 0, want) || r.t.size() < n + 2 || !(r.t[n] == "a" || r.t[n] == "an" || is_count_word(r.t[n]))) continue;
+    bool structure = false;
+    for (std::size_t k = n + 1; k < r.t.size() && !structure; ++k)
+      structure = kShapes.count(r.t[k]) || (lexicon && std::isalpha(static_cast<unsigned char>(r.t[k][0])) &&
+                                            lexicon->noun_is(r.t[k], NounClass::kStructure));
+    if (!structure) break;
+    Reduced b = r;
+    erase(b, 0, n - 1);
+    b.t[0] = "build";
+    out.push_back(b);
+    break;
+  }
   // a reason after the command ("..., it's in the way", "... because I said so"), or a remark
   // before it ("that's enough, stop")
   for (std::size_t k = 1; k + 1 < r.t.size(); ++k) {
