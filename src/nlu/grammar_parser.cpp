@@ -925,9 +925,14 @@ class Parser {
     std::string type = v->type;
     // a verb of moving that only WordNet knows goes somewhere said with a preposition or
     // "here"/"there" ("wander over to X"); "welcome X", "back off X" name no place
-    if (v->lexicon && (type == "MOVE" || type == "FOLLOW") && a < e && !cue_at(a, e) &&
-        !in(a, e, {"here", "there", "over", "home", "me"}) && type == "MOVE")
-      return std::nullopt;
+    static const Words kMotionWords = {"to", "towards", "toward", "into", "over", "across", "through", "around",
+                                       "behind", "under", "past", "up", "down", "near", "between", "in", "inside",
+                                       "outside", "away", "back", "forward", "left", "right", "here", "there", "home",
+                                       "in", "beside", "next", "closer", "along", "onto"};
+    if (v->lexicon && type == "MOVE" && a < e && !in(a, e, kMotionWords)) return std::nullopt;
+    // a clause with its own finite verb is a statement ("search parties ... are fanning out")
+    for (int k = a; v->lexicon && k < e; ++k)
+      if (in(k, e, {"is", "are", "was", "were", "am", "'s", "'re"})) return std::nullopt;
     if (type == "DIG" && t_[b] == "clear" && a < e && !in(a, e, {"under", "below"})) {
       // "clear the cathedral" destroys it; "clear a hole", "clear behind X" digs
       const int k = split_location(a, e);
@@ -2218,7 +2223,7 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       {"if", "possible"}, {"if", "you", "can"}, {"if", "you", "could"}, {"if", "you", "do", "n't", "mind"},
       {"if", "you", "would"}, {"if", "you", "please"}, {"when", "you", "can"}, {"when", "you", "get", "a", "chance"},
       {"when", "you", "have", "a", "moment"}, {"when", "you", "have", "time"}, {"when", "you", "are", "ready"},
-      {"as", "soon", "as", "you", "can"}, {"ok"}, {"okay"}, {"will", "you"}, {"would", "you"}, {"around"}};
+      {"as", "soon", "as", "you", "can"}, {"ok"}, {"okay"}, {"around"}};
   for (bool changed = true; changed && r.t.size() > 1;) {
     changed = false;
     while (r.t.size() > 1 && (r.t.back() == "," || r.t.back() == "." || r.t.back() == "!" || r.t.back() == "?")) {
@@ -2249,7 +2254,8 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
     bool structure = false;
     for (std::size_t k = n + 1; k < r.t.size() && !structure; ++k)
       structure = kShapes.count(r.t[k]) || (lexicon && std::isalpha(static_cast<unsigned char>(r.t[k][0])) &&
-                                            lexicon->noun_is(r.t[k], NounClass::kStructure));
+                                            lexicon->noun_is(r.t[k], NounClass::kStructure) &&
+                                            !lexicon->noun_is(r.t[k], NounClass::kRoom));  // "a room" is lodging
     if (!structure) break;
     Reduced b = r;
     erase(b, 0, n - 1);
