@@ -370,3 +370,77 @@ TEST_CASE("grammar parser: a follow-up turn restates or completes the last comma
     CHECK_NOTHROW(dsl::parse_logical_form(lf));
   }
 }
+
+TEST_CASE("grammar parser: the front end reads people's own wording of a command", "[nlu][grammar][front_end]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const json barn = R"({"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}})"_json;
+  const std::string move_barn =
+      R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})";
+  const std::string destroy_shed =
+      R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"shed","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})";
+  const Case cases[] = {
+      // verbs only WordNet knows, a phrasal "over to"
+      {"saunter over to the barn", move_barn.c_str()},
+      {"amble to the barn", move_barn.c_str()},
+      {"bulldoze the shed", destroy_shed.c_str()},
+      // address, politeness, indirect requests, reasons and hedges
+      {"droid, would you please bulldoze the shed", destroy_shed.c_str()},
+      {"i would really like you to go to the barn", move_barn.c_str()},
+      {"i'd love it if you demolished the shed", destroy_shed.c_str()},
+      {"bulldoze the shed, nobody uses it", destroy_shed.c_str()},
+      {"go to the barn when you get a chance", move_barn.c_str()},
+      {"when you can, go to the barn", move_barn.c_str()},
+      // "go V X"
+      {"go bulldoze the shed", destroy_shed.c_str()},
+      // a relative clause, a partitive, a superlative with a source
+      {"dig a hole next to the tree that is behind the barn",
+       R"({"action_sequence":[{"action_type":"DIG","location":{"reference_object":{"filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}},"relative_direction":"BACK"}},"triples":[{"obj_text":"tree","pred_text":"has_name"}]}},"relative_direction":"NEAR"},"schematic":{"filters":{"triples":[{"obj_text":"hole","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"destroy three of the sheds",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"return_quantity":{"random":"three"},"same":"DISALLOWED"},"triples":[{"obj_text":"shed","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"destroy the shed nearest the barn",
+       R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"selector":{"return_quantity":{"argval":{"ordinal":"FIRST","polarity":"MIN","quantity":{"attribute":{"linear_extent":{"source":{"reference_object":{"filters":{"triples":[{"obj_text":"barn","pred_text":"has_name"}]}}}}}}}}},"triples":[{"obj_text":"shed","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // control idioms, capability and embedded where-questions
+      {"knock it off", R"({"action_sequence":[{"action_type":"STOP"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"as you were", R"({"action_sequence":[{"action_type":"RESUME"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"take it back", R"({"action_sequence":[{"action_type":"UNDO"}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      {"what kinds of things are you able to do", R"({"action_type":"ANY","dialogue_type":"GET_CAPABILITIES"})"},
+      {"could you tell me where the ladder is",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"LOCATION"},"triples":[{"obj_text":"ladder","pred_text":"has_name"}]}})"},
+      // talk stays talk
+      {"well that changes everything", R"({"dialogue_type":"NOOP"})"},
+      {"my uncle demolished his shed", R"({"dialogue_type":"NOOP"})"},
+  };
+  (void)barn;
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+    const json lf = nlu::make_grammar_parser()->parse(c.text);
+    CHECK(nlu::check_logical_form(lf).empty());
+  }
+}
+
+TEST_CASE("grammar parser: spans read through the front end point at the chat's own words", "[nlu][grammar][front_end]") {
+  // "robot , could you bulldoze the shed , it is old": "shed" is chat token 6
+  const json lf = nlu::make_grammar_parser()->parse("robot, could you bulldoze the shed, it is old");
+  REQUIRE(lf.value("dialogue_type", "") == "HUMAN_GIVE_COMMAND");
+  CHECK(lf["action_sequence"][0]["reference_object"]["filters"]["triples"][0]["obj_text"] == json::parse("[0,[6,6]]"));
+}
+
+TEST_CASE("grammar parser: bad input is NOOP, never a crash", "[nlu][grammar]") {
+  auto parser = nlu::make_grammar_parser();
+  const json noop = nlu::noop();
+  CHECK(parser->parse("") == noop);
+  CHECK(parser->parse(std::string(100 * 1024, 'x')) == noop);
+  std::string words;
+  for (int i = 0; i < 20000; ++i) words += "go to the barn , ";
+  CHECK_NOTHROW(parser->parse(words));
+  CHECK(parser->parse("\xff\xfe build \xc3") .is_object());
+  CHECK(parser->parse(std::string("build\0a\x01\x02 cube", 14)).is_object());
+  CHECK(parser->parse(R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": []})") == noop);
+  CHECK(parser->parse(", , , ,") == noop);
+  CHECK(parser->parse("could you") == noop);
+  CHECK(parser->parse("robot,") == noop);
+}

@@ -1,0 +1,56 @@
+// WordNet as the rule parser reads it (src/nlu/lexicon.hpp): verb classes through hypernym chains,
+// base forms, noun classes, and a clear error when the dictionary is missing.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "droidlet/core/error.hpp"
+#include "nlu/lexicon.hpp"
+
+using droidlet::nlu::detail::Lexicon;
+using droidlet::nlu::detail::NounClass;
+
+TEST_CASE("lexicon: verbs reach their action class through WordNet's hypernyms", "[nlu][lexicon]") {
+  Lexicon lex;
+  CHECK(lex.verb_action("wander").value_or("") == "MOVE");      // wander → travel
+  CHECK(lex.verb_action("stroll").value_or("") == "MOVE");      // stroll → walk → travel
+  CHECK(lex.verb_action("raze").value_or("") == "DESTROY");     // raze → destroy
+  CHECK(lex.verb_action("pull_down").value_or("") == "DESTROY");
+  CHECK(lex.verb_action("erect").value_or("") == "");           // used as an adjective as much as a verb
+  CHECK(lex.verb_action("assemble").value_or("") == "BUILD");   // assemble → construct, build
+  CHECK(lex.verb_action("burrow").value_or("") == "DIG");
+  CHECK(lex.verb_action("glance").value_or("") == "LOOK");
+  CHECK(lex.verb_action("seek").value_or("") == "SCOUT");
+  CHECK(lex.verb_action("retrieve").value_or("") == "GET");
+  CHECK(lex.verb_action("cease").value_or("") == "STOP");
+  // the nearest anchor wins: following is a kind of travelling, but FOLLOW
+  CHECK(lex.verb_action("follow").value_or("") == "FOLLOW");
+  // words used more as another part of speech start no command
+  CHECK_FALSE(lex.verb_action("well"));
+  CHECK_FALSE(lex.verb_action("course"));
+  CHECK_FALSE(lex.verb_action("tell"));
+  CHECK_FALSE(lex.verb_action("xyzzy"));
+}
+
+TEST_CASE("lexicon: base forms and noun classes", "[nlu][lexicon]") {
+  Lexicon lex;
+  CHECK(lex.verb_base("built") == "build");
+  CHECK(lex.verb_base("coming") == "come");
+  CHECK(lex.verb_base("stopped") == "stop");
+  CHECK(lex.verb_base("xyzzy") == "xyzzy");
+  CHECK(lex.noun_is("crimson", NounClass::kColour));
+  CHECK(lex.noun_is("wolf", NounClass::kAnimal));
+  CHECK(lex.noun_is("house", NounClass::kStructure));
+  CHECK_FALSE(lex.noun_is("wolf", NounClass::kColour));
+  CHECK(lex.is_noun("remote"));
+  CHECK_FALSE(lex.is_noun("clifford"));
+}
+
+TEST_CASE("lexicon: a missing dictionary is an error naming the package", "[nlu][lexicon]") {
+  try {
+    Lexicon lex("/nonexistent-wordnet-dir");
+    FAIL("no error");
+  } catch (const droidlet::NotFoundError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("wordnet-base"));
+  }
+}
