@@ -220,7 +220,7 @@ class Gen {
         if (!o.coref) s.tokens.back() = "the";
       }
       if (s.tokens.back() == "the" && chance(4)) s.add("the");  // droidlet's data has this slip too
-    }  // else: no determiner ("go to wither skeleton")
+    }  // else: no determiner ("go to the polar bear")
     if (coref) f["contains_coreference"] = "yes";
     bool has_attr = false;
     if (chance(30)) { triples.push_back(triple("has_size", size_span(s))); has_attr = true; }
@@ -1202,7 +1202,7 @@ class Gen {
       triples.push_back({{"pred_text", "has_name"}, {"obj_text", fixed(d.second)}});
       return task_question(triples, "NAME");
     }
-    if (r == 18) {  // "is there anything red"
+    if (r == 18) {  // "is there anything yellow"
       s.add(pick_s({"is there anything", "is there something", "do you see anything", "can you see anything", "are there any things"}));
       json t = chance(50) ? triple("has_colour", s.add(pick(kColours))) : triple("has_size", size_span(s));
       if (chance(20)) s.add(pick_s({"here", "around", "nearby"}));
@@ -1239,7 +1239,7 @@ class Gen {
       f["memory_type"] = "REFERENCE_OBJECT";
       return {{"dialogue_type", "GET_MEMORY"}, {"filters", f}};
     }
-    // "what is where i am looking", "what do you see"
+    // "what is it where i am pointing", "what do you see"
     s.add(pick_s({"what is where i am looking", "what am i looking at", "what is there where i am looking",
                   "what is in front of me", "what do you see"}));
     std::string last = s.tokens.back();
@@ -1283,7 +1283,7 @@ class Gen {
     }
     json f;
     json value;
-    if (r < 5) {  // "that is fluffy", "this big cube is red"
+    if (r < 5) {  // "that is shiny", "this big cube is red"
       RefOpts o;
       o.quantity = false;
       if (chance(40)) {

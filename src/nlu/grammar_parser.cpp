@@ -449,7 +449,7 @@ class Parser {
       filters["output"] = "MEMORY";
       return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
     }
-    // "is that shape a siding", "is this really big"
+    // "is that thing a kiosk", "is this very tall"
     if (at(b, e, "is") && in(b + 1, e, {"that", "this"})) {
       int s = b + 2;
       for (int i = s; i < e; ++i)
@@ -508,7 +508,7 @@ class Parser {
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
     const int what_is = think == 1 ? b + 4 : b + 1;
-    if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is where I am looking"
+    if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is it where I am pointing"
       auto ref = reference(what_is + 1, e, "");
       if (!ref || !ref->contains("special_reference")) return std::nullopt;
       return json{{"dialogue_type", "GET_MEMORY"},
@@ -561,7 +561,7 @@ class Parser {
         if (in(s, e, {"my", "your"}) && s + 1 < e) ++s;  // "my keys": the speaker's, named as usual
         for (int i = s; i < e; ++i) {
           const std::string& w = t_[i];
-          if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;  // "where is this happening"
+          if (w.size() > 4 && w.compare(w.size() - 3, 3, "ing") == 0) return std::nullopt;  // "where is this going"
         }
         auto f = ref_filters(s, e);
         if (!f || !f->contains("triples")) return std::nullopt;
@@ -570,7 +570,7 @@ class Parser {
         return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
       }
     }
-    // "is there anything red": does something so described exist
+    // "is there anything yellow": does something so described exist
     if (seq(b, e, {"is", "there", "anything"}) && b + 3 < e && e - b <= 6) {
       json tr = value_triple(b + 3, e);
       if (tr["pred_text"] == "has_tag") return std::nullopt;
@@ -590,7 +590,7 @@ class Parser {
     return std::nullopt;
   }
   // droidlet's name questions carry the memory type unless the object is described by its
-  // properties alone ("what is that blue object", "what is the name of the yellow shape")
+  // properties alone ("what is that green thing", "what is the name of the red shape")
   static bool described_only(const json& filters) {
     const bool located = filters.contains("selector") && filters["selector"].contains("location");
     const bool ordered = filters.contains("selector") && filters["selector"].contains("return_quantity") &&
@@ -606,7 +606,7 @@ class Parser {
     return r;
   }
   std::optional<json> put_memory_statement(int b, int e) {
-    // "that is fluffy", "this is a tower"
+    // "that is shiny", "this is a tower"
     int subj = b + 1;
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
@@ -643,7 +643,7 @@ class Parser {
         for (int i = s; i < e; ++i)
           if (kChatValues.count(t_[i]) || kChatWords.count(t_[i])) return std::nullopt;
         json tr = value_triple(s, e, true);
-        // "the ocelot is crooked" says one thing of it; "the weather is nice today" is chat
+        // "the lamp is wobbly" says one thing of it; "the weather is nice today" is chat
         if (t_[v] == "is" && !article && tr["pred_text"] == "has_tag" && e - s > 1) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
@@ -737,7 +737,7 @@ class Parser {
       else if (seq(i, e, {"then"})) skip = 1;
       else if (seq(i, e, {"and"}) && i + 1 < e && starts_clause(i + 1, e)) skip = 1;
       else if (seq(i, e, {",", "and"}) && i + 2 < e) skip = 2;
-      // "move to 3 0 2 then 7 0 7": a bare point after "then" is the next stop of the same move
+      // "move to 1 0 4 then 5 0 2": a bare point after "then" is the next stop of the same move
       const bool next_point = skip == 1 && t_[i] == "then" && coordinates(i + 1, e);
       if (skip && i + skip < e && (starts_clause(i + skip, e) || next_point)) {
         clauses.emplace_back(start, i);
@@ -848,7 +848,7 @@ class Parser {
     const std::string& w = t_[i];
     if (w.empty() || !std::isalpha(static_cast<unsigned char>(w[0])) || kChatWords.count(w) || kDemonstratives.count(w))
       return std::nullopt;
-    // a command's verb is in its base form and has something to act on ("jumped where", "well"
+    // a command's verb is in its base form and has something to act on ("walked away", "fine"
     // are not commands); the front end puts an inflected verb after "if you" back in base form
     if (i + 1 >= e || lex_->verb_base(w) != w) return std::nullopt;
     if (i + 1 < e && std::isalpha(static_cast<unsigned char>(t_[i + 1][0])))
@@ -904,7 +904,7 @@ class Parser {
   }
 
   std::optional<json> action(int b, int e, json& removal) {
-    // "keep hopping", "dance forever": a dance that does not end by itself
+    // "keep bouncing", "wiggle forever": a dance that does not end by itself
     static const Words kDancing = {"jumping", "hopping", "flying", "spinning", "dancing", "bouncing", "wiggling",
                                    "wobbling", "nodding", "waving", "shaking"};
     const bool forever = e - b >= 2 && t_[e - 1] == "forever";
@@ -924,17 +924,17 @@ class Parser {
     int a = b + v->length;
     std::string type = v->type;
     // a verb of moving that only WordNet knows goes somewhere said with a preposition or
-    // "here"/"there" ("wander over to X"); "welcome X", "back off X" name no place
+    // "here"/"there" ("wander over to X"); "greet X", "hush X" name no place
     static const Words kMotionWords = {"to", "towards", "toward", "into", "over", "across", "through", "around",
                                        "behind", "under", "past", "up", "down", "near", "between", "in", "inside",
                                        "outside", "away", "back", "forward", "left", "right", "here", "there", "home",
                                        "in", "beside", "next", "closer", "along", "onto"};
     if (v->lexicon && type == "MOVE" && a < e && !in(a, e, kMotionWords)) return std::nullopt;
-    // a clause with its own finite verb is a statement ("search parties ... are fanning out")
+    // a clause with its own finite verb is a statement ("search teams ... are out")
     for (int k = a; v->lexicon && k < e; ++k)
       if (in(k, e, {"is", "are", "was", "were", "am", "'s", "'re"})) return std::nullopt;
     if (type == "DIG" && t_[b] == "clear" && a < e && !in(a, e, {"under", "below"})) {
-      // "clear the cathedral" destroys it; "clear a hole", "clear behind X" digs
+      // "clear the cathedral" destroys it; "clear out a pit", "clear behind X" digs
       const int k = split_location(a, e);
       bool hole = false;
       for (int x = a; x < k; ++x) hole = hole || kHoles.count(t_[x]) > 0 || kUnits.count(t_[x]) > 0;
@@ -1021,7 +1021,7 @@ class Parser {
 
   std::optional<json> action_body(const std::string& type, int b, int a, int e, json& removal) {
     if (type == "STOP_ANY") {
-      // "do n't build anything", "stay excavating": everything after the verb names the task
+      // "do n't dig anything", "stay building": everything after the verb names the task
       json out = {{"action_type", "STOP"}};
       if (a >= e && t_[b] == "do") return std::nullopt;  // a bare "don't" answers, it commands nothing
       if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
@@ -1038,14 +1038,14 @@ class Parser {
     if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
     if (type == "UNDO") {
       // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
-      // the whole chat ("can you please undo the tag action")
+      // the whole chat ("please undo the tagging")
       if (exactly(a, e, {"last", "action"}) || exactly(a, e, {"the", "last", "action"}) ||
           exactly(a, e, {"your", "last", "action"}))
         return json{{"action_type", "UNDO"}};
       for (int i = a; i < e; ++i)
         if (in(i, e, {"tag", "tagged", "tagging", "tags"}))
           return json{{"action_type", "UNDO"}, {"target_action_type", sp(clause_b_, e - 1)}};
-      if (t_[b] == "forget") return std::nullopt;  // "forget it" is not an undo
+      if (t_[b] == "forget") return std::nullopt;  // "forget about it" is not an undo
     }
     if (type == "STOP" || type == "RESUME" || type == "UNDO") {
       if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
@@ -1082,7 +1082,7 @@ class Parser {
     if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
     json stop;
     if (e - a >= 6 && seq(e - 6, e, {"until", "i", "tell", "you", "to", "stop"})) {
-      // "jump until I tell you to stop": no end of its own
+      // "spin until I say stop": no end of its own
       e -= 6;
       stop = {{"condition_type", "NEVER"}};
     }
@@ -1106,7 +1106,7 @@ class Parser {
     json out;
     if (type == "MOVE") {
       out = {{"action_type", "MOVE"}};
-      // "come back here" drops "back"; "go back 2 meters" keeps it as a direction.
+      // "come back over here" drops "back"; "go back 2 meters" keeps it as a direction.
       if (at(a, e, "back") && a + 1 < e) {
         static const std::set<std::string> kWordNumbers = {"a", "one", "two", "three", "four", "five", "six",
                                                            "seven", "eight", "nine", "ten", "few", "couple"};
@@ -1127,12 +1127,12 @@ class Parser {
       if (!ref) return std::nullopt;
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
     } else if (type == "FOLLOW") {
-      if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow me around"
+      if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow the dog around"
       look_mobs_ = true;
       auto ref = reference(a, e, "MOVE");
       look_mobs_ = false;
       if (!ref) return std::nullopt;
-      // "follow that bat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
+      // "follow that goat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
       if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
                                           json{{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}) {
         (*ref)["filters"].erase("selector");
@@ -1140,7 +1140,7 @@ class Parser {
       }
       out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
     } else if (type == "AROUND") {
-      if (a == e) return json{{"action_type", "MOVE"}};  // "move around": wander
+      if (a == e) return json{{"action_type", "MOVE"}};  // "walk around": wander
       int x = e;
       std::string rot = "ANTICLOCKWISE";
       if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
@@ -1217,7 +1217,7 @@ class Parser {
           }
           out["reference_object"] = *ref;
         } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
-          // "copy where I am looking to here"
+          // "copy what I look at to here"
           int w = a + 4;
           out["reference_object"] = {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
           k = w;
@@ -1287,7 +1287,7 @@ class Parser {
         else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
         else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
         else {
-          // "bring the cup to Mary": the last "to" names who receives it
+          // "bring the mug to Ann": the last "to" names who receives it
           for (int k = x - 2; k > a; --k)
             if (t_[k] == "to" && !cue_at(k, x)->direction && !in(k - 1, x, {"next", "close", "up", "down"})) {
               auto who = reference(k + 1, x, "GET");
@@ -1357,7 +1357,7 @@ class Parser {
     return out;
   }
 
-  // "destroy where I am looking": whatever is at the spot the speaker looks at
+  // "remove where I am looking": whatever is at the spot the speaker looks at
   static json looked_at(const json& ref) {
     if (ref.value("special_reference", json()) != fixed("SPEAKER_LOOK")) return ref;
     return {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
@@ -1684,7 +1684,7 @@ class Parser {
       f["selector"]["return_quantity"] = {{"random", sp(s, x)}};
       f["selector"]["same"] = counted_same(kind);
     };
-    if (at(i, e, "everything") && i + 1 == e && kind == Kind::kRef) {  // "tag everything as blue"
+    if (at(i, e, "everything") && i + 1 == e && kind == Kind::kRef) {  // "tag everything as teal"
       set_all();
       return f;
     }
@@ -1914,7 +1914,7 @@ class Parser {
       }
     }
     if (!triples.empty()) f["triples"] = triples;
-    // "tag that creeper as nice", "follow that bat": droidlet's templates resolve a pointed-at
+    // "tag that goat as calm", "follow that goat": droidlet's templates resolve a pointed-at
     // mob by where the speaker looks, not by coreference with the conversation
     if (look_mobs_ && coref && pointed >= 0 && kind == Kind::kRef && !f.contains("selector") && triples.size() == 1 &&
         triples[0]["pred_text"] == "has_name" && triples[0]["obj_text"][1][0] == pointed + 1 &&
@@ -2145,7 +2145,7 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
 std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
   Reduced r = in;
   // contractions as the words they stand for ("you're" → "you are", "what's" → "what is")
-  // ("that's" stays: "that 's the main idea" is talk, and the statement rules read "is" only)
+  // ("that's" stays: "that 's the whole point" is talk, and the statement rules read "is" only)
   static const Words kIsHosts = {"what", "where"};
   for (std::size_t i = 1; i < r.t.size(); ++i) {
     std::string& w = r.t[i];
@@ -2154,9 +2154,9 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
     else if (w == "'d") w = "would";
     else if (w == "'ll") w = "will";
     else if (w == "'s" && kIsHosts.count(r.t[i - 1])) {
-      // "where's the remote" asks about a thing; "where's clifford" about someone the agent
+      // "where's the remote" asks about a thing; "where's aunt edna" about someone the agent
       // does not keep in memory: the last word must be a common noun
-      // "what's that" asks about the pointed-at thing; "what's the matter" is talk
+      // "what's that" asks about the pointed-at thing; "what's new" is talk
       if (r.t[i - 1] == "where" ? (lexicon && lexicon->is_noun(r.t.back()))
                                 : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])))
         w = "is";

@@ -237,8 +237,7 @@ std::optional<std::string> Lexicon::verb_action(const std::string& verb) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = verb_cache_.find(verb); it != verb_cache_.end()) return it->second;
   std::optional<std::string> found;
-  // A word used more as a noun, adjective or adverb than as a verb ("well", "near", "back",
-  // "course") does not start a command: the verb reading must be at least as attested.
+  // A word used more as a noun, adjective or adverb than as a verb ("near", "back", "fine") does not start a command: the verb reading must be at least as attested.
   const int tv = tagged_senses(verb_, verb, true);
   const bool verb_first = verb.find('_') != std::string::npos ||
                           (tv >= tagged_senses(noun_, verb, false) && tv > tagged_senses(adj_, verb, false) &&
