@@ -57,9 +57,11 @@ int bench_parser(const std::vector<std::string>& args) {
 
   std::map<std::string, Tally> by_dialogue, by_action;
   Tally all;
+  int droidlet_data = 0;  // records from droidlet's own data: the rule parser was written against them
   std::vector<double> lat_us;
   while (auto r = records.next()) {
     const auto& rec = r->json;
+    droidlet_data += rec.contains("generator_seed") || rec.value("source", "").rfind("droidlet/", 0) == 0;
     const auto& gold = r->gold();
     const auto& turns = r->turns;
     const auto history = r->history();
@@ -92,7 +94,8 @@ int bench_parser(const std::vector<std::string>& args) {
                         {"exact_match", rate(all.hit, all.n)},
                         {"baseline_noop_exact_match", rate(all.base, all.n)},
                         {"latency_median_ms", pct(0.5) / 1000},
-                        {"latency_p99_ms", pct(0.99) / 1000}};
+                        {"latency_p99_ms", pct(0.99) / 1000},
+                        {"measures", droidlet_data ? "fit: droidlet's data is the parser's development set" : "held-out"}};
   for (auto& [k, t] : by_dialogue) out["by_dialogue_type"][k] = {{"n", t.n}, {"exact_match", rate(t.hit, t.n)}};
   for (auto& [k, t] : by_action) out["by_action_type"][k] = {{"n", t.n}, {"exact_match", rate(t.hit, t.n)}};
   if (json_out) {
@@ -108,6 +111,9 @@ int bench_parser(const std::vector<std::string>& args) {
   for (auto& [k, t] : by_dialogue) row("dialogue " + k, t);
   for (auto& [k, t] : by_action) row("action " + k, t);
   std::printf("  latency: median %.3f ms, p99 %.3f ms\n", pct(0.5) / 1000, pct(0.99) / 1000);
+  if (droidlet_data)
+    std::printf("  note: %d records are droidlet's data, the rule parser's development set: this measures fit, "
+                "not how it reads new wording (tests/data/nlu/frozen_test.jsonl does)\n", droidlet_data);
   return 0;
 }
 
