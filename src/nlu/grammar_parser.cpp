@@ -1936,8 +1936,8 @@ class Parser {
 
 class GrammarParser final : public SemanticParser {
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::chat_tokens(text), history, &lexicon_);
+  json on_parse(const ParseRequest& request) override {
+    return detail::grammar_parse_dialogue(detail::chat_tokens(request.text), request.history, &lexicon_);
   }
 
  private:

@@ -1025,8 +1025,8 @@ ScoredParse LearnedParser::parse_scored(const std::string& text, const std::vect
 
 double LearnedParser::confidence_threshold() const { return impl_->model.threshold; }
 
-json LearnedParser::on_parse(const std::string& text, const std::vector<std::string>& history) {
-  return decode(impl_->model, text, history).logical_form;
+json LearnedParser::on_parse(const ParseRequest& request) {
+  return decode(impl_->model, request.text, request.history).logical_form;
 }
 
 }  // namespace droidlet::nlu

@@ -24,9 +24,9 @@ using nlohmann::json;
 
 json noop() { return {{"dialogue_type", "NOOP"}}; }
 
-json SemanticParser::parse(const std::string& text, const std::vector<std::string>& history) {
+json SemanticParser::parse(const ParseRequest& request) {
   try {
-    json lf = on_parse(text, history);
+    json lf = on_parse(request);
     if (!check_logical_form(lf).empty()) return noop();
     return lf;
   } catch (...) {
@@ -259,8 +259,8 @@ class GroundTruthParser final : public SemanticParser {
   GroundTruthParser(const ComponentArgs& args, Config c) : table_(load_table(resolve(args, c.path))) {}
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>&) override {
-    auto it = table_.find(table_key(text));
+  json on_parse(const ParseRequest& request) override {
+    auto it = table_.find(table_key(request.text));
     return it == table_.end() ? noop() : it->second;
   }
 
@@ -277,8 +277,8 @@ class GrammarComponent final : public SemanticParser {
   GrammarComponent(const ComponentArgs&, Config) {}
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return detail::grammar_parse_dialogue(detail::prepare(text), history, &lexicon_);
+  json on_parse(const ParseRequest& request) override {
+    return detail::grammar_parse_dialogue(detail::prepare(request.text), request.history, &lexicon_);
   }
 
  private:
@@ -304,9 +304,7 @@ class LearnedComponent final : public SemanticParser {
   LearnedComponent(const ComponentArgs& args, Config c) : learned_(load_learned(args, c.model)) {}
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
-    return learned_->parse(text, history);
-  }
+  json on_parse(const ParseRequest& request) override { return learned_->parse(request); }
 
  private:
   std::unique_ptr<LearnedParser> learned_;
@@ -357,7 +355,9 @@ class DefaultParser final : public SemanticParser {
   }
 
  protected:
-  json on_parse(const std::string& text, const std::vector<std::string>& history) override {
+  json on_parse(const ParseRequest& request) override {
+    const std::string& text = request.text;
+    const std::vector<std::string>& history = request.history;
     if (!table_.empty()) {
       auto it = table_.find(table_key(text));
       if (it != table_.end()) return it->second;

@@ -77,7 +77,7 @@ class LearnedParser final : public SemanticParser {
   double confidence_threshold() const;
 
  protected:
-  nlohmann::json on_parse(const std::string& text, const std::vector<std::string>& history) override;
+  nlohmann::json on_parse(const ParseRequest& request) override;
 
  private:
   struct Impl;

@@ -15,18 +15,29 @@ struct ComponentArgs;
 
 namespace droidlet::nlu {
 
+/// One chat to parse: what a parser may know of it.
+struct ParseRequest {
+  std::string text;                  ///< the chat
+  std::vector<std::string> history;  ///< earlier turns, oldest first (span sentence 1 = the last)
+  std::string speaker;               ///< who said it; "" when unknown
+};
+
 /// Text → logical form. `parse` never throws on any text and always returns a valid HEAD
 /// logical form in span form (`[0, [s, e]]` into the pre-processed tokens, fixed values
 /// wrapped); `{"dialogue_type": "NOOP"}` when nothing fits.
 class SemanticParser {
  public:
   virtual ~SemanticParser() = default;
-  /// Parses `text`; `history` holds earlier turns, oldest first (span sentence 1 = last of it).
-  nlohmann::json parse(const std::string& text, const std::vector<std::string>& history = {});
+  /// Parses one request.
+  nlohmann::json parse(const ParseRequest& request);
+  /// Shorthand for parse({text, history}) for callers that know no speaker.
+  nlohmann::json parse(const std::string& text, const std::vector<std::string>& history = {}) {
+    return parse(ParseRequest{text, history, {}});
+  }
 
  protected:
   /// The implementation; may throw, parse() turns any failure into NOOP.
-  virtual nlohmann::json on_parse(const std::string& text, const std::vector<std::string>& history) = 0;
+  virtual nlohmann::json on_parse(const ParseRequest& request) = 0;
 };
 
 /// The NOOP logical form.
