@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """clang-format for every tracked .cpp/.hpp file of the checkout (style: .clang-format).
 
-    tools/clang_format.py --check   list the files clang-format would change; exit 1 if any
+    tools/clang_format.py --check   list the files clang-format would change; exit 1 if any that
+                                    is not in tools/clang_format_pending.txt (or if a listed file
+                                    is already clean: take it off the list)
     tools/clang_format.py           format them in place (what `./droidlet format` runs)
 
 The files are the ones git tracks (outside a git checkout: every .cpp/.hpp under include/, src/,
@@ -33,6 +35,14 @@ def tracked_files(root):
             dirnames[:] = [d for d in dirnames if d != "node_modules"]
             files += [os.path.relpath(os.path.join(dirpath, n), root) for n in names if n.endswith((".cpp", ".hpp"))]
     return sorted(files)
+
+
+def read_pending(root):
+    path = os.path.join(root, "tools", "clang_format_pending.txt")
+    if not os.path.exists(path):
+        return set()
+    with open(path) as f:
+        return {line.strip() for line in f if line.strip() and not line.startswith("#")}
 
 
 def find_clang_format():
@@ -79,11 +89,20 @@ def main():
             print(r.stderr, file=sys.stderr)
             return 2
     unclean = sorted(counts.items())
+    pending = read_pending(args.root)
+    failed = False
     for f, n in unclean:
-        print(f"not clang-format clean: {f} ({n} places)")
-    print(f"clang-format: {len(files) - len(unclean)} of {len(files)} files clean ({version})")
-    if unclean:
-        print("fix: ./droidlet format (or tools/clang_format.py), then commit")
+        if f not in pending:
+            print(f"not clang-format clean: {f} ({n} places)")
+            failed = True
+    for f in sorted(pending):
+        if f in files and f not in counts:
+            print(f"clean, but still listed as pending: {f} (take it off tools/clang_format_pending.txt)")
+            failed = True
+    waiting = sum(1 for f, _ in unclean if f in pending)
+    print(f"clang-format: {len(files) - len(unclean)} of {len(files)} files clean, {waiting} pending ({version})")
+    if failed:
+        print("fix: clang-format -i --style=file FILE (./droidlet format formats every file), then commit")
         return 1
     return 0
 
