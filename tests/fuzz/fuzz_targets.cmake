@@ -5,7 +5,7 @@
 set(DROIDLET_FUZZ_NAMES dsl_reader semantic_parser filters_query scenario agent_config annotation_routes
     coco_import json_message model_file)
 option(DROIDLET_FUZZ "build the libFuzzer harnesses (needs clang)" OFF)
-set(fuzz_libs droidlet droidlet_testing SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
+set(fuzz_libs droidlet droidlet_testing ${DROIDLET_COMPONENT_TARGETS} SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
 if(DROIDLET_FUZZ)
   foreach(name ${DROIDLET_FUZZ_NAMES})
     add_executable(fuzz_${name} ${CMAKE_CURRENT_LIST_DIR}/fuzz_${name}.cpp)
