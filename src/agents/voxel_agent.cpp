@@ -504,10 +504,10 @@ Result<CellMap> modified_cells(const CellMap& cur, const json& md) {
 std::shared_ptr<task::Task> command(std::string name, std::function<lowlevel::MoveHandle(lowlevel::VoxelActuator&)> fn) {
   return std::make_shared<VoxelCommandTask>(std::move(name), std::move(fn));
 }
-}  // namespace
 
-void add_voxel_handlers(interpreter::ActionRegistry& reg) {
-  interpreter::add_common_handlers(reg);
+// Hooks the common handlers call: how this body moves, turns, looks, points, dances, and the
+// voxel-only stop condition ADJACENT_TO_BLOCK_TYPE.
+void add_voxel_hooks(interpreter::ActionRegistry& reg) {
   auto& h = reg.hooks;
   h.default_steps = 5;
   h.metres_per_unit = 1;
@@ -586,373 +586,400 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
         },
         "adjacent to " + block);
   };
+}
 
-  reg.add("BUILD", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    HandlerResult r;
-    geometry::Schematic s;
-    std::string name;
-    std::vector<std::pair<std::string, std::string>> tags;
-    int count = 1;
-    if (a.contains("reference_object")) {  // copy
-      auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
-      if (!objs) return objs.error();
-      auto os = object_schematic(ic.memory(), objs->front());
-      if (!os) return os.error();
-      s = *os;
-      name = "copy";
-      for (const auto& t : ic.memory().get_triples({memory::TripleTerm::of(objs->front()), std::nullopt, std::nullopt}))
-        if (!t.object.is_node() && !t.object.text.empty() && t.object.text[0] != '_' && t.object.text != "VOXEL_OBJECT")
-          tags.push_back({t.predicate, t.object.text});
-    } else {
-      json sch = a.value("schematic", json::object());
-      auto made = interpret_schematic(ic, sch);
-      if (!made) return made.error();
-      s = made->first;
-      name = made->second;
-      tags.push_back({"has_name", name});
-      for (const auto& [pred, obj] : triples_of(sch.value("filters", json::object())))
-        if (pred == "has_colour" || pred == "has_tag") tags.push_back({pred, obj});
-      count = count_of(sch.value("filters", json::object()));
-    }
-    auto origin = build_origin(ic, a, s);
-    if (!origin) return origin.error();
-    if (a.contains("reference_object")) {
-      auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
-      if (objs) r.target = objs->front();
-    } else {
-      memory::SchematicNode plan;  // what is being built, for "what are you building"
-      plan.name = name;
-      r.target = ic.memory().add(plan);
-    }
-    for (int i = 0; i < count; ++i) {
-      Eigen::Vector3i o = *origin + Eigen::Vector3i((s.dims().x() + 1) * i, 0, 0);
-      ic.claimed().push_back({o, o + s.dims() - Eigen::Vector3i::Ones()});
-      BlockList edits = s.placed_at(o).world_blocks();
-      auto t = std::make_shared<VoxelEditTask>("build", std::move(edits));
-      t->set_result_tags(tags);
-      r.tasks.push_back(t);
-    }
-    return r;
-  });
-
-  reg.add("DESTROY", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    json ref = a.value("reference_object", json::object());
-    auto objs = ic.resolve_reference_objects(ref, {{"_destructible"}});
-    if (!objs) {
-      // droidlet refuses living things with a reason rather than "not found".
-      auto any = ic.resolve_reference_objects(ref);
-      if (any && !any->empty()) {
-        auto k = ic.memory().kind_of(any->front());
-        if (k == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I don't kill animals, sorry!");
-        if (k == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I don't kill players, sorry!");
-      }
-      return objs.error();
-    }
-    HandlerResult r;
-    r.target = objs->front();
-    for (NodeId id : *objs) {
-      BlockList edits;
-      std::vector<std::pair<std::string, std::string>> triples;
-      object_edits(ic.memory(), id, edits, triples);
-      if (edits.empty()) continue;
-      auto t = std::make_shared<VoxelEditTask>("destroy", std::move(edits));
-      t->set_restore(triples);
-      r.tasks.push_back(t);
-    }
-    if (r.tasks.empty()) return fail(ErrorCode::kNotFound, "I don't know what you're referring to");
-    return r;
-  });
-
-  reg.add("DIG", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
-    if (auto n = first(tr, "has_name")) absorb_size_words(*n, tr);  // "hole 3 deep"
-    // "a 2 by 3 by 4 hole": length, width, depth (as droidlet reads a hole's numbers)
-    if (auto sz = first(tr, "has_size")) {
-      std::vector<int> dims = dims_of(*sz);
-      if (dims.size() >= 2) {
-        tr.erase("has_size");
-        tr.emplace("has_length", std::to_string(dims[0]));
-        tr.emplace("has_width", std::to_string(dims[1]));
-        tr.emplace("has_depth", std::to_string(dims.size() >= 3 ? dims[2] : 1));
-      }
-    }
-    auto dim = [&](const char* key, int def) -> Result<int> {
-      auto v = first(tr, key);
-      if (!v) return def;
-      return size_value(ic, *v);
-    };
-    auto size = dim("has_size", 1);
-    if (!size) return size.error();
-    if (!first(tr, "has_depth"))
-      if (auto h = first(tr, "has_height")) tr.emplace("has_depth", *h);  // "a hole 3 high" means its depth
-    auto length = dim("has_length", *size), width = dim("has_width", *size), depth = dim("has_depth", first(tr, "has_size") ? *size : 1);
-    if (!length) return length.error();
-    if (!width) return width.error();
-    if (!depth) return depth.error();
-    // A hole is dug block by block; one of a billion cells would never end (and its edit list
-    // would not fit in memory), so the request is refused before any cell is visited.
-    constexpr std::int64_t kMaxDigCells = std::int64_t{1} << 16;
-    const std::int64_t cells = std::int64_t{*length} * *width * *depth;
-    if (cells > kMaxDigCells)
-      return fail(ErrorCode::kInvalidArgument, "That hole is too big for me: " + std::to_string(cells) +
-                                                   " blocks; I dig at most " + std::to_string(kMaxDigCells) + " at a time.");
-    auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
-    if (!p) return p.error();
-    const VoxelView& v = view_of(ic);
-    Eigen::Vector3i c = to_cell(*p);
-    // Dig from the surface at that column downwards.
-    while (c.y() > v.bounds_min().y() && !v.solid(c)) --c.y();
-    while (c.y() < v.bounds_max().y() && v.solid(c + Eigen::Vector3i(0, 1, 0))) ++c.y();
-    BlockList edits;
-    int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
-    for (int dy = 0; dy < *depth; ++dy)
-      for (int dx = 0; dx < *width; ++dx)
-        for (int dz = 0; dz < *length; ++dz) {
-          Eigen::Vector3i cell(x0 + dx, c.y() - dy, z0 + dz);
-          if (v.in_bounds(cell) && v.solid(cell)) edits.push_back({cell, "air"});
-        }
-    if (edits.empty()) return fail(ErrorCode::kNotFound, "there is nothing to dig there");
-    HandlerResult r;
-    r.tasks.push_back(std::make_shared<VoxelEditTask>("dig", std::move(edits)));
-    return r;
-  });
-
-  reg.add("FILL", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    std::string block = "dirt";
-    auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
-    if (auto b = first(tr, "has_block_type")) block = *b;
-    else if (auto c = first(tr, "has_colour")) block = *c;
-    if (geometry::is_colour(block)) block += " wool";
-    auto pb = geometry::parse_block(block);
-    if (!pb) return fail(ErrorCode::kNotFound, "I don't know the block '" + block + "'");
-    Eigen::Vector3d near;
-    // Holes are found in the world, not in memory: a reference that memory cannot resolve
-    // ("that hole", "the hole") means the one where the speaker looks.
-    Result<std::vector<NodeId>> objs = fail(ErrorCode::kNotFound, "");
-    if (a.contains("reference_object")) objs = ic.resolve_reference_objects(a["reference_object"]);
-    if (objs) {
-      auto p = ic.position_of(objs->front());
-      if (!p) return p.error();
-      near = *p;
-    } else {
-      auto look = ic.speaker_look();
-      if (!look) return look.error();
-      near = *look;
-    }
-    auto holes = perception::find_holes(view_of(ic), to_cell(near), 3);
-    if (holes.empty()) return fail(ErrorCode::kNotFound, "I don't see a hole there.");
-    BlockList edits;
-    for (const auto& c : holes.front().cells) edits.push_back({c, pb->name()});
-    HandlerResult r;
-    r.tasks.push_back(std::make_shared<VoxelEditTask>("fill", std::move(edits)));
-    r.reply = "ok, I'll fill that hole up.";
-    return r;
-  });
-
-  reg.add("FREEBUILD", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    // "finish that": close the gaps of an object — every empty cell inside its bounding box
-    // with at least three of its six neighbours in the object gets the object's main block.
-    static const json kLooked = json::parse(
-        R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
-    json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
-    auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
+// BUILD: a schematic (a shape, a block, something named) or a copy of a reference object.
+Result<HandlerResult> handle_build(InterpretContext& ic, const json& a) {
+  HandlerResult r;
+  geometry::Schematic s;
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> tags;
+  int count = 1;
+  if (a.contains("reference_object")) {  // copy
+    auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
     if (!objs) return objs.error();
-    auto v = ic.memory().get<memory::VoxelObjectNode>(objs->front());
-    if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only finish block objects");
-    std::map<std::string, int> counts;
-    Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 20), hi = Eigen::Vector3i::Constant(-(1 << 20));
-    for (const auto& [c, b] : v->blocks) {
-      ++counts[b];
-      Eigen::Vector3i cell(c[0], c[1], c[2]);
-      lo = lo.cwiseMin(cell);
-      hi = hi.cwiseMax(cell);
-    }
-    std::string block = std::max_element(counts.begin(), counts.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
-    const VoxelView& view = view_of(ic);
-    BlockList edits;
-    for (int x = lo.x(); x <= hi.x(); ++x)
-      for (int y = lo.y(); y <= hi.y(); ++y)
-        for (int z = lo.z(); z <= hi.z(); ++z) {
-          Eigen::Vector3i c(x, y, z);
-          if (view.solid(c)) continue;
-          int n = 0;
-          for (const Eigen::Vector3i& d : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
-                                           Eigen::Vector3i(0, -1, 0), Eigen::Vector3i(0, 0, 1), Eigen::Vector3i(0, 0, -1)})
-            n += v->blocks.count({c.x() + d.x(), c.y() + d.y(), c.z() + d.z()}) ? 1 : 0;
-          if (n >= 3) edits.push_back({c, block});
-        }
-    if (edits.empty()) return fail(ErrorCode::kNotFound, "that looks finished to me.");
-    HandlerResult r;
-    r.tasks.push_back(std::make_shared<VoxelEditTask>("freebuild", std::move(edits)));
-    return r;
-  });
-
-  reg.add("MODIFY", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    // Change an object in place; the edit is one undoable task.
-    static const json kLooked = json::parse(
-        R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
-    json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
-    auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
-    if (!objs) {
-      auto any = ic.resolve_reference_objects(ref);
-      if (any && !any->empty()) {
-        auto k = ic.memory().kind_of(any->front());
-        if (k == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
-        if (k == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
-        if (k == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
-      }
-      return objs.error();
-    }
-    NodeId id = objs->front();
-    auto kind = ic.memory().kind_of(id);
-    if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
-    if (kind == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
-    if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
-    auto v = ic.memory().get<memory::VoxelObjectNode>(id);
-    if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only change things made of blocks.");
-    CellMap cur;
-    for (const auto& [c, b] : v->blocks) cur[std::make_tuple(c[0], c[1], c[2])] = b;
-    auto next = modified_cells(cur, a.value("modify_dict", json::object()));
-    if (!next) return next.error();
-    const VoxelView& view = view_of(ic);
-    BlockList edits;
-    for (const auto& [c, b] : cur)
-      if (!next->count(c)) edits.push_back({Eigen::Vector3i(std::get<0>(c), std::get<1>(c), std::get<2>(c)), "air"});
-    for (const auto& [c, b] : *next) {
-      Eigen::Vector3i cell(std::get<0>(c), std::get<1>(c), std::get<2>(c));
-      if (!view.in_bounds(cell)) return fail(ErrorCode::kOutOfReach, "that would reach outside the world.");
-      auto it = cur.find(c);
-      if (it == cur.end() || it->second != b) edits.push_back({cell, b});
-    }
-    if (edits.empty()) return fail(ErrorCode::kNotFound, "it is like that already.");
-    std::vector<std::pair<std::string, std::string>> keep;
-    for (const auto& t : ic.memory().get_triples({memory::TripleTerm::of(id), std::nullopt, std::nullopt}))
+    auto os = object_schematic(ic.memory(), objs->front());
+    if (!os) return os.error();
+    s = *os;
+    name = "copy";
+    for (const auto& t : ic.memory().get_triples({memory::TripleTerm::of(objs->front()), std::nullopt, std::nullopt}))
       if (!t.object.is_node() && !t.object.text.empty() && t.object.text[0] != '_' && t.object.text != "VOXEL_OBJECT")
-        keep.push_back({t.predicate, t.object.text});
-    if (!v->name.empty()) keep.push_back({"has_name", v->name});
-    const auto restore = keep;  // undo gives the old colour back
-    const json& md = a.value("modify_dict", json::object());
-    if (leaf(md.value("modify_type", json())) == "REPLACE" && !md.contains("old_block") && !md.contains("replace_geometry")) {
-      // the whole object changed colour: it no longer has the old one
-      auto nb = modify_block(md["new_block"], "modify_dict.new_block");
-      std::string colour = nb ? nb->substr(0, nb->find(' ')) : "";
-      if (nb && nb->rfind("light ", 0) == 0) colour = nb->substr(0, nb->find(' ', 6));
-      keep.erase(std::remove_if(keep.begin(), keep.end(), [](const auto& p) { return p.first == "has_colour"; }), keep.end());
-      if (geometry::is_colour(colour)) keep.push_back({"has_colour", colour});
-      ic.memory().remove_triples({memory::TripleTerm::of(id), std::string("has_colour"), std::nullopt});
-    }
-    auto t = std::make_shared<VoxelEditTask>("modify", std::move(edits));
-    t->set_result_tags(keep);
-    t->set_restore(restore);
-    HandlerResult r;
+        tags.push_back({t.predicate, t.object.text});
+  } else {
+    json sch = a.value("schematic", json::object());
+    auto made = interpret_schematic(ic, sch);
+    if (!made) return made.error();
+    s = made->first;
+    name = made->second;
+    tags.push_back({"has_name", name});
+    for (const auto& [pred, obj] : triples_of(sch.value("filters", json::object())))
+      if (pred == "has_colour" || pred == "has_tag") tags.push_back({pred, obj});
+    count = count_of(sch.value("filters", json::object()));
+  }
+  auto origin = build_origin(ic, a, s);
+  if (!origin) return origin.error();
+  if (a.contains("reference_object")) {
+    auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
+    if (objs) r.target = objs->front();
+  } else {
+    memory::SchematicNode plan;  // what is being built, for "what are you building"
+    plan.name = name;
+    r.target = ic.memory().add(plan);
+  }
+  for (int i = 0; i < count; ++i) {
+    Eigen::Vector3i o = *origin + Eigen::Vector3i((s.dims().x() + 1) * i, 0, 0);
+    ic.claimed().push_back({o, o + s.dims() - Eigen::Vector3i::Ones()});
+    BlockList edits = s.placed_at(o).world_blocks();
+    auto t = std::make_shared<VoxelEditTask>("build", std::move(edits));
+    t->set_result_tags(tags);
     r.tasks.push_back(t);
-    ic.remember_referent(id);
-    return r;
-  });
+  }
+  return r;
+}
 
-  // GET / DROP: item stacks through the body's inventory (VoxelActuator::pick_up, drop_item);
-  // a body without an inventory answers that it cannot.
-  reg.add("GET", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    auto objs = ic.resolve_reference_objects(a.value("reference_object", json::object()));
-    if (!objs) return objs.error();
-    NodeId id = objs->front();
-    auto kind = ic.memory().kind_of(id);
-    if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't pick up a person.");
-    if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't pick up animals.");
-    if (kind != memory::NodeKind::kItemStack)
-      return fail(ErrorCode::kUnsupported, "I can only pick up items lying on the ground, not blocks or buildings.");
-    auto item = ic.memory().get<memory::ItemStackNode>(id);
-    if (!item) return fail(ErrorCode::kNotFound, "that is gone");
-    Eigen::Vector3i cell = to_cell(item->position);
-    HandlerResult r;
-    r.target = id;
-    std::vector<std::shared_ptr<task::Task>> parts;
-    parts.push_back(std::make_shared<VoxelMoveTask>(item->position, 1.0));
-    parts.push_back(command("get", [cell](lowlevel::VoxelActuator& b) { return b.pick_up(cell); }));
-    if (a.contains("receiver")) {
-      const json& rc = a["receiver"];
-      Result<Eigen::Vector3d> to = fail(ErrorCode::kInvalidArgument, "receiver: needs a reference_object or a location");
-      if (rc.contains("reference_object")) {
-        auto who = ic.resolve_reference_objects(rc["reference_object"]);
-        if (!who) return who.error();
-        to = ic.position_of(who->front());
-      } else if (rc.contains("location")) {
-        to = ic.resolve_location(rc["location"], "SPEAKER");
+// DESTROY: every block of the referenced objects to air, undoable with their triples.
+Result<HandlerResult> handle_destroy(InterpretContext& ic, const json& a) {
+  json ref = a.value("reference_object", json::object());
+  auto objs = ic.resolve_reference_objects(ref, {{"_destructible"}});
+  if (!objs) {
+    // droidlet refuses living things with a reason rather than "not found".
+    auto any = ic.resolve_reference_objects(ref);
+    if (any && !any->empty()) {
+      auto k = ic.memory().kind_of(any->front());
+      if (k == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I don't kill animals, sorry!");
+      if (k == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I don't kill players, sorry!");
+    }
+    return objs.error();
+  }
+  HandlerResult r;
+  r.target = objs->front();
+  for (NodeId id : *objs) {
+    BlockList edits;
+    std::vector<std::pair<std::string, std::string>> triples;
+    object_edits(ic.memory(), id, edits, triples);
+    if (edits.empty()) continue;
+    auto t = std::make_shared<VoxelEditTask>("destroy", std::move(edits));
+    t->set_restore(triples);
+    r.tasks.push_back(t);
+  }
+  if (r.tasks.empty()) return fail(ErrorCode::kNotFound, "I don't know what you're referring to");
+  return r;
+}
+
+// DIG: a hole of the given length, width and depth, from the surface where the speaker looks.
+Result<HandlerResult> handle_dig(InterpretContext& ic, const json& a) {
+  auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
+  if (auto n = first(tr, "has_name")) absorb_size_words(*n, tr);  // "hole 3 deep"
+  // "a 2 by 3 by 4 hole": length, width, depth (as droidlet reads a hole's numbers)
+  if (auto sz = first(tr, "has_size")) {
+    std::vector<int> dims = dims_of(*sz);
+    if (dims.size() >= 2) {
+      tr.erase("has_size");
+      tr.emplace("has_length", std::to_string(dims[0]));
+      tr.emplace("has_width", std::to_string(dims[1]));
+      tr.emplace("has_depth", std::to_string(dims.size() >= 3 ? dims[2] : 1));
+    }
+  }
+  auto dim = [&](const char* key, int def) -> Result<int> {
+    auto v = first(tr, key);
+    if (!v) return def;
+    return size_value(ic, *v);
+  };
+  auto size = dim("has_size", 1);
+  if (!size) return size.error();
+  if (!first(tr, "has_depth"))
+    if (auto h = first(tr, "has_height")) tr.emplace("has_depth", *h);  // "a hole 3 high" means its depth
+  auto length = dim("has_length", *size), width = dim("has_width", *size), depth = dim("has_depth", first(tr, "has_size") ? *size : 1);
+  if (!length) return length.error();
+  if (!width) return width.error();
+  if (!depth) return depth.error();
+  // A hole is dug block by block; one of a billion cells would never end (and its edit list
+  // would not fit in memory), so the request is refused before any cell is visited.
+  constexpr std::int64_t kMaxDigCells = std::int64_t{1} << 16;
+  const std::int64_t cells = std::int64_t{*length} * *width * *depth;
+  if (cells > kMaxDigCells)
+    return fail(ErrorCode::kInvalidArgument, "That hole is too big for me: " + std::to_string(cells) +
+                                                 " blocks; I dig at most " + std::to_string(kMaxDigCells) + " at a time.");
+  auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
+  if (!p) return p.error();
+  const VoxelView& v = view_of(ic);
+  Eigen::Vector3i c = to_cell(*p);
+  // Dig from the surface at that column downwards.
+  while (c.y() > v.bounds_min().y() && !v.solid(c)) --c.y();
+  while (c.y() < v.bounds_max().y() && v.solid(c + Eigen::Vector3i(0, 1, 0))) ++c.y();
+  BlockList edits;
+  int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
+  for (int dy = 0; dy < *depth; ++dy)
+    for (int dx = 0; dx < *width; ++dx)
+      for (int dz = 0; dz < *length; ++dz) {
+        Eigen::Vector3i cell(x0 + dx, c.y() - dy, z0 + dz);
+        if (v.in_bounds(cell) && v.solid(cell)) edits.push_back({cell, "air"});
       }
-      if (!to) return to.error();
-      std::string type = item->type_name;
-      int count = item->count;
-      Eigen::Vector3i at = to_cell(*to);
-      parts.push_back(std::make_shared<VoxelMoveTask>(*to, 2.5));
-      parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
-    }
-    r.tasks.push_back(std::make_shared<task::Sequence>(parts, "get"));
-    return r;
-  });
+  if (edits.empty()) return fail(ErrorCode::kNotFound, "there is nothing to dig there");
+  HandlerResult r;
+  r.tasks.push_back(std::make_shared<VoxelEditTask>("dig", std::move(edits)));
+  return r;
+}
 
-  reg.add("DROP", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    auto* body = ic.agent().mover().voxel();
-    if (!body) return fail(ErrorCode::kUnsupported, "I have no hands here.");
-    auto inv = body->inventory();
-    if (inv.empty()) return fail(ErrorCode::kNotFound, "I'm not carrying anything.");
-    std::string type = inv.begin()->first;
-    if (a.contains("reference_object")) {  // "drop the wool": the named item
-      auto tr = triples_of(a["reference_object"].value("filters", json::object()));
-      std::string want = first(tr, "has_name").value_or(first(tr, "has_tag").value_or(""));
-      if (!want.empty()) {
-        auto it = std::find_if(inv.begin(), inv.end(), [&](const auto& e) { return e.first.find(singular(want)) != std::string::npos; });
-        if (it == inv.end()) return fail(ErrorCode::kNotFound, "I'm not carrying any " + want + ".");
-        type = it->first;
-      }
-    }
-    int count = inv[type];
-    std::vector<std::shared_ptr<task::Task>> parts;
-    Eigen::Vector3i at = body->cell();
-    if (a.contains("location")) {
-      auto p = ic.resolve_location(a["location"], "SPEAKER");
-      if (!p) return p.error();
-      parts.push_back(std::make_shared<VoxelMoveTask>(*p, 1.0));
-      at = to_cell(*p);
-    }
-    parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
-    HandlerResult r;
-    r.tasks.push_back(parts.size() == 1 ? parts.front() : std::make_shared<task::Sequence>(parts, "drop"));
-    return r;
-  });
-
-  reg.add("SCOUT", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    // Walk a square around where the agent stands (8 blocks out), looking as it goes; with a
-    // target, until memory knows it, then say where it is.
-    Eigen::Vector3d at = ic.agent_position();
-    std::vector<std::shared_ptr<task::Task>> legs;
-    for (auto [dx, dz] : {std::pair{8, 0}, {8, 8}, {-8, 8}, {-8, -8}, {8, -8}, {0, 0}})
-      legs.push_back(std::make_shared<VoxelMoveTask>(at + Eigen::Vector3d(dx, 0, dz), 2.5));
-    auto explore = std::make_shared<task::Sequence>(legs, "scout");
-    auto t = interpreter::scout_for(ic, a.value("reference_object", json()), explore);
-    if (!t) return t.error();
-    HandlerResult r;
-    r.tasks.push_back(*t);
-    return r;
-  });
-
-  reg.add("SPAWN", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
-    json filters = a.value("reference_object", json::object()).value("filters", json::object());
-    auto tr = triples_of(filters);
-    std::string type = singular(first(tr, "has_name").value_or(first(tr, "has_tag").value_or("")));
-    auto* body = ic.agent().mover().voxel();
-    const std::vector<std::string> known = body ? body->mob_types() : std::vector<std::string>{};
-    if (known.empty()) return fail(ErrorCode::kUnsupported, "I can't spawn anything here");
-    if (type == "sheep" || type == "sheeps") type = "sheep";
-    if (std::find(known.begin(), known.end(), type) == known.end())
-      return fail(ErrorCode::kNotFound, "I don't know how to spawn a " + (type.empty() ? std::string("that") : type) + ".");
-    auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
+// FILL: the hole nearest the referenced object (or where the speaker looks) with one block.
+Result<HandlerResult> handle_fill(InterpretContext& ic, const json& a) {
+  std::string block = "dirt";
+  auto tr = triples_of(a.value("schematic", json::object()).value("filters", json::object()));
+  if (auto b = first(tr, "has_block_type")) block = *b;
+  else if (auto c = first(tr, "has_colour")) block = *c;
+  if (geometry::is_colour(block)) block += " wool";
+  auto pb = geometry::parse_block(block);
+  if (!pb) return fail(ErrorCode::kNotFound, "I don't know the block '" + block + "'");
+  Eigen::Vector3d near;
+  // Holes are found in the world, not in memory: a reference that memory cannot resolve
+  // ("that hole", "the hole") means the one where the speaker looks.
+  Result<std::vector<NodeId>> objs = fail(ErrorCode::kNotFound, "");
+  if (a.contains("reference_object")) objs = ic.resolve_reference_objects(a["reference_object"]);
+  if (objs) {
+    auto p = ic.position_of(objs->front());
     if (!p) return p.error();
-    Eigen::Vector3i at = to_cell(*p);
-    if (view_of(ic).solid(at)) at.y() += 1;
-    HandlerResult r;
-    r.tasks.push_back(std::make_shared<VoxelSpawnTask>(type, count_of(filters), at));
-    return r;
-  });
+    near = *p;
+  } else {
+    auto look = ic.speaker_look();
+    if (!look) return look.error();
+    near = *look;
+  }
+  auto holes = perception::find_holes(view_of(ic), to_cell(near), 3);
+  if (holes.empty()) return fail(ErrorCode::kNotFound, "I don't see a hole there.");
+  BlockList edits;
+  for (const auto& c : holes.front().cells) edits.push_back({c, pb->name()});
+  HandlerResult r;
+  r.tasks.push_back(std::make_shared<VoxelEditTask>("fill", std::move(edits)));
+  r.reply = "ok, I'll fill that hole up.";
+  return r;
+}
+
+// FREEBUILD: finish an object the speaker points at (or names).
+Result<HandlerResult> handle_freebuild(InterpretContext& ic, const json& a) {
+  // "finish that": close the gaps of an object — every empty cell inside its bounding box
+  // with at least three of its six neighbours in the object gets the object's main block.
+  static const json kLooked = json::parse(
+      R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
+  json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
+  auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
+  if (!objs) return objs.error();
+  auto v = ic.memory().get<memory::VoxelObjectNode>(objs->front());
+  if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only finish block objects");
+  std::map<std::string, int> counts;
+  Eigen::Vector3i lo = Eigen::Vector3i::Constant(1 << 20), hi = Eigen::Vector3i::Constant(-(1 << 20));
+  for (const auto& [c, b] : v->blocks) {
+    ++counts[b];
+    Eigen::Vector3i cell(c[0], c[1], c[2]);
+    lo = lo.cwiseMin(cell);
+    hi = hi.cwiseMax(cell);
+  }
+  std::string block = std::max_element(counts.begin(), counts.end(), [](auto& x, auto& y) { return x.second < y.second; })->first;
+  const VoxelView& view = view_of(ic);
+  BlockList edits;
+  for (int x = lo.x(); x <= hi.x(); ++x)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        Eigen::Vector3i c(x, y, z);
+        if (view.solid(c)) continue;
+        int n = 0;
+        for (const Eigen::Vector3i& d : {Eigen::Vector3i(1, 0, 0), Eigen::Vector3i(-1, 0, 0), Eigen::Vector3i(0, 1, 0),
+                                         Eigen::Vector3i(0, -1, 0), Eigen::Vector3i(0, 0, 1), Eigen::Vector3i(0, 0, -1)})
+          n += v->blocks.count({c.x() + d.x(), c.y() + d.y(), c.z() + d.z()}) ? 1 : 0;
+        if (n >= 3) edits.push_back({c, block});
+      }
+  if (edits.empty()) return fail(ErrorCode::kNotFound, "that looks finished to me.");
+  HandlerResult r;
+  r.tasks.push_back(std::make_shared<VoxelEditTask>("freebuild", std::move(edits)));
+  return r;
+}
+
+// MODIFY: change an object in place by its modify_dict.
+Result<HandlerResult> handle_modify(InterpretContext& ic, const json& a) {
+  // Change an object in place; the edit is one undoable task.
+  static const json kLooked = json::parse(
+      R"({"filters": {"selector": {"location": {"reference_object": {"special_reference": "SPEAKER_LOOK"}}}}})");
+  json ref = a.contains("reference_object") ? a["reference_object"] : kLooked;
+  auto objs = ic.resolve_reference_objects(ref, {{"VOXEL_OBJECT"}});
+  if (!objs) {
+    auto any = ic.resolve_reference_objects(ref);
+    if (any && !any->empty()) {
+      auto k = ic.memory().kind_of(any->front());
+      if (k == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
+      if (k == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
+      if (k == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
+    }
+    return objs.error();
+  }
+  NodeId id = objs->front();
+  auto kind = ic.memory().kind_of(id);
+  if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't change a player.");
+  if (kind == memory::NodeKind::kSelf) return fail(ErrorCode::kUnsupported, "I can't change myself.");
+  if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't change animals.");
+  auto v = ic.memory().get<memory::VoxelObjectNode>(id);
+  if (!v || v->blocks.empty()) return fail(ErrorCode::kNotFound, "I can only change things made of blocks.");
+  CellMap cur;
+  for (const auto& [c, b] : v->blocks) cur[std::make_tuple(c[0], c[1], c[2])] = b;
+  auto next = modified_cells(cur, a.value("modify_dict", json::object()));
+  if (!next) return next.error();
+  const VoxelView& view = view_of(ic);
+  BlockList edits;
+  for (const auto& [c, b] : cur)
+    if (!next->count(c)) edits.push_back({Eigen::Vector3i(std::get<0>(c), std::get<1>(c), std::get<2>(c)), "air"});
+  for (const auto& [c, b] : *next) {
+    Eigen::Vector3i cell(std::get<0>(c), std::get<1>(c), std::get<2>(c));
+    if (!view.in_bounds(cell)) return fail(ErrorCode::kOutOfReach, "that would reach outside the world.");
+    auto it = cur.find(c);
+    if (it == cur.end() || it->second != b) edits.push_back({cell, b});
+  }
+  if (edits.empty()) return fail(ErrorCode::kNotFound, "it is like that already.");
+  std::vector<std::pair<std::string, std::string>> keep;
+  for (const auto& t : ic.memory().get_triples({memory::TripleTerm::of(id), std::nullopt, std::nullopt}))
+    if (!t.object.is_node() && !t.object.text.empty() && t.object.text[0] != '_' && t.object.text != "VOXEL_OBJECT")
+      keep.push_back({t.predicate, t.object.text});
+  if (!v->name.empty()) keep.push_back({"has_name", v->name});
+  const auto restore = keep;  // undo gives the old colour back
+  const json& md = a.value("modify_dict", json::object());
+  if (leaf(md.value("modify_type", json())) == "REPLACE" && !md.contains("old_block") && !md.contains("replace_geometry")) {
+    // the whole object changed colour: it no longer has the old one
+    auto nb = modify_block(md["new_block"], "modify_dict.new_block");
+    std::string colour = nb ? nb->substr(0, nb->find(' ')) : "";
+    if (nb && nb->rfind("light ", 0) == 0) colour = nb->substr(0, nb->find(' ', 6));
+    keep.erase(std::remove_if(keep.begin(), keep.end(), [](const auto& p) { return p.first == "has_colour"; }), keep.end());
+    if (geometry::is_colour(colour)) keep.push_back({"has_colour", colour});
+    ic.memory().remove_triples({memory::TripleTerm::of(id), std::string("has_colour"), std::nullopt});
+  }
+  auto t = std::make_shared<VoxelEditTask>("modify", std::move(edits));
+  t->set_result_tags(keep);
+  t->set_restore(restore);
+  HandlerResult r;
+  r.tasks.push_back(t);
+  ic.remember_referent(id);
+  return r;
+}
+
+// GET / DROP: item stacks through the body's inventory (VoxelActuator::pick_up, drop_item);
+// a body without an inventory answers that it cannot.
+// GET walks to an item stack and picks it up, and hands it to a receiver when one is named.
+Result<HandlerResult> handle_get(InterpretContext& ic, const json& a) {
+  auto objs = ic.resolve_reference_objects(a.value("reference_object", json::object()));
+  if (!objs) return objs.error();
+  NodeId id = objs->front();
+  auto kind = ic.memory().kind_of(id);
+  if (kind == memory::NodeKind::kPlayer) return fail(ErrorCode::kUnsupported, "I can't pick up a person.");
+  if (kind == memory::NodeKind::kMob) return fail(ErrorCode::kUnsupported, "I can't pick up animals.");
+  if (kind != memory::NodeKind::kItemStack)
+    return fail(ErrorCode::kUnsupported, "I can only pick up items lying on the ground, not blocks or buildings.");
+  auto item = ic.memory().get<memory::ItemStackNode>(id);
+  if (!item) return fail(ErrorCode::kNotFound, "that is gone");
+  Eigen::Vector3i cell = to_cell(item->position);
+  HandlerResult r;
+  r.target = id;
+  std::vector<std::shared_ptr<task::Task>> parts;
+  parts.push_back(std::make_shared<VoxelMoveTask>(item->position, 1.0));
+  parts.push_back(command("get", [cell](lowlevel::VoxelActuator& b) { return b.pick_up(cell); }));
+  if (a.contains("receiver")) {
+    const json& rc = a["receiver"];
+    Result<Eigen::Vector3d> to = fail(ErrorCode::kInvalidArgument, "receiver: needs a reference_object or a location");
+    if (rc.contains("reference_object")) {
+      auto who = ic.resolve_reference_objects(rc["reference_object"]);
+      if (!who) return who.error();
+      to = ic.position_of(who->front());
+    } else if (rc.contains("location")) {
+      to = ic.resolve_location(rc["location"], "SPEAKER");
+    }
+    if (!to) return to.error();
+    std::string type = item->type_name;
+    int count = item->count;
+    Eigen::Vector3i at = to_cell(*to);
+    parts.push_back(std::make_shared<VoxelMoveTask>(*to, 2.5));
+    parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
+  }
+  r.tasks.push_back(std::make_shared<task::Sequence>(parts, "get"));
+  return r;
+}
+
+// DROP: put down what the body carries (the named item, or the first one).
+Result<HandlerResult> handle_drop(InterpretContext& ic, const json& a) {
+  auto* body = ic.agent().mover().voxel();
+  if (!body) return fail(ErrorCode::kUnsupported, "I have no hands here.");
+  auto inv = body->inventory();
+  if (inv.empty()) return fail(ErrorCode::kNotFound, "I'm not carrying anything.");
+  std::string type = inv.begin()->first;
+  if (a.contains("reference_object")) {  // "drop the wool": the named item
+    auto tr = triples_of(a["reference_object"].value("filters", json::object()));
+    std::string want = first(tr, "has_name").value_or(first(tr, "has_tag").value_or(""));
+    if (!want.empty()) {
+      auto it = std::find_if(inv.begin(), inv.end(), [&](const auto& e) { return e.first.find(singular(want)) != std::string::npos; });
+      if (it == inv.end()) return fail(ErrorCode::kNotFound, "I'm not carrying any " + want + ".");
+      type = it->first;
+    }
+  }
+  int count = inv[type];
+  std::vector<std::shared_ptr<task::Task>> parts;
+  Eigen::Vector3i at = body->cell();
+  if (a.contains("location")) {
+    auto p = ic.resolve_location(a["location"], "SPEAKER");
+    if (!p) return p.error();
+    parts.push_back(std::make_shared<VoxelMoveTask>(*p, 1.0));
+    at = to_cell(*p);
+  }
+  parts.push_back(command("drop", [type, count, at](lowlevel::VoxelActuator& b) { return b.drop_item(type, count, at); }));
+  HandlerResult r;
+  r.tasks.push_back(parts.size() == 1 ? parts.front() : std::make_shared<task::Sequence>(parts, "drop"));
+  return r;
+}
+
+// SCOUT: walk a square around the agent, looking for the reference object.
+Result<HandlerResult> handle_scout(InterpretContext& ic, const json& a) {
+  // Walk a square around where the agent stands (8 blocks out), looking as it goes; with a
+  // target, until memory knows it, then say where it is.
+  Eigen::Vector3d at = ic.agent_position();
+  std::vector<std::shared_ptr<task::Task>> legs;
+  for (auto [dx, dz] : {std::pair{8, 0}, {8, 8}, {-8, 8}, {-8, -8}, {8, -8}, {0, 0}})
+    legs.push_back(std::make_shared<VoxelMoveTask>(at + Eigen::Vector3d(dx, 0, dz), 2.5));
+  auto explore = std::make_shared<task::Sequence>(legs, "scout");
+  auto t = interpreter::scout_for(ic, a.value("reference_object", json()), explore);
+  if (!t) return t.error();
+  HandlerResult r;
+  r.tasks.push_back(*t);
+  return r;
+}
+
+// SPAWN: a mob of a type the body knows, where the speaker looks.
+Result<HandlerResult> handle_spawn(InterpretContext& ic, const json& a) {
+  json filters = a.value("reference_object", json::object()).value("filters", json::object());
+  auto tr = triples_of(filters);
+  std::string type = singular(first(tr, "has_name").value_or(first(tr, "has_tag").value_or("")));
+  auto* body = ic.agent().mover().voxel();
+  const std::vector<std::string> known = body ? body->mob_types() : std::vector<std::string>{};
+  if (known.empty()) return fail(ErrorCode::kUnsupported, "I can't spawn anything here");
+  if (type == "sheep" || type == "sheeps") type = "sheep";
+  if (std::find(known.begin(), known.end(), type) == known.end())
+    return fail(ErrorCode::kNotFound, "I don't know how to spawn a " + (type.empty() ? std::string("that") : type) + ".");
+  auto p = ic.resolve_location(a.value("location", json::object()), "SPEAKER_LOOK");
+  if (!p) return p.error();
+  Eigen::Vector3i at = to_cell(*p);
+  if (view_of(ic).solid(at)) at.y() += 1;
+  HandlerResult r;
+  r.tasks.push_back(std::make_shared<VoxelSpawnTask>(type, count_of(filters), at));
+  return r;
+}
+
+}  // namespace
+
+void add_voxel_handlers(interpreter::ActionRegistry& reg) {
+  interpreter::add_common_handlers(reg);
+  add_voxel_hooks(reg);
+  reg.add("BUILD", handle_build);
+  reg.add("DESTROY", handle_destroy);
+  reg.add("DIG", handle_dig);
+  reg.add("FILL", handle_fill);
+  reg.add("FREEBUILD", handle_freebuild);
+  reg.add("MODIFY", handle_modify);
+  reg.add("GET", handle_get);
+  reg.add("DROP", handle_drop);
+  reg.add("SCOUT", handle_scout);
+  reg.add("SPAWN", handle_spawn);
 }
 
 // ---------------------------------------------------------------------------------------------
