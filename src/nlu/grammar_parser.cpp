@@ -1019,23 +1019,56 @@ class Parser {
     return std::nullopt;
   }
 
+  // The arguments of an action verb: `type` is the verb's family, b the verb, [a, e) what follows
+  // it. Each family has its own reader; the trailing modifiers several of them share ("until",
+  // "down to", "3 times") are taken off first.
   std::optional<json> action_body(const std::string& type, int b, int a, int e, json& removal) {
-    if (type == "STOP_ANY") {
-      // "do n't dig anything", "stay building": everything after the verb names the task
-      json out = {{"action_type", "STOP"}};
-      if (a >= e && t_[b] == "do") return std::nullopt;  // a bare "don't" answers, it commands nothing
-      if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
-      // what follows names a task: an action verb, its -ing form, or "do"/"tag" ("do n't worry" is chat)
-      const std::string& w0 = t_[a];
-      const bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
-      if (!ing && !verb_of(a, e) && !in(a, e, {"do", "tag", "label", "name", "any", "anything", "the"})) return std::nullopt;
-      for (int i = a; i < e; ++i)
-        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
-      if (e - a > 4) return std::nullopt;
-      out["target_action_type"] = sp(a, e - 1);
-      return out;
-    }
+    if (type == "STOP_ANY") return stop_any_body(b, a, e);
     if (type == "RESUME" && t_[b] == "go" && a < e) return action_body("MOVE", b, b + 1, e, removal);
+    if (type == "STOP" || type == "RESUME" || type == "UNDO") return control_body(type, b, a, e);
+    if (type == "DROP") return drop_body(a, e);
+    if (type == "TURN") return turn(a, e);
+    if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
+    const Tail tail = take_tail(type, a, e, removal);
+    e = tail.e;
+    const json& stop = tail.stop;
+    if (type == "MOVE") return move_body(b, a, e, stop);
+    if (type == "GETDOWN") return getdown_body(a, e, stop);
+    if (type == "FOLLOW") return follow_body(a, e, stop);
+    if (type == "AROUND") return around_body(a, e, stop);
+    if (type == "SHOWDANCE") return showdance_body(a, e, stop);
+    if (type == "DANCE") return dance_body(b, a, e, stop);
+    if (type == "BUILD" || type == "COPY" || type == "DIG") return build_body(type, b, a, e, tail, stop);
+    if (type == "SPAWN") return spawn(a, e);
+    if (type == "DESTROY" || type == "FREEBUILD" || type == "SCOUT" || type == "GET") return object_body(type, b, a, e, stop);
+    if (type == "FILL") return fill_body(a, e, stop);
+    return std::nullopt;
+  }
+
+  // `out` with the stop condition the sentence ended in, when it ended in one.
+  static json with_stop(json out, const json& stop) {
+    if (!stop.is_null()) out["stop_condition"] = stop;
+    return out;
+  }
+
+  std::optional<json> stop_any_body(int b, int a, int e) {
+    // "do n't dig anything", "stay building": everything after the verb names the task
+    json out = {{"action_type", "STOP"}};
+    if (a >= e && t_[b] == "do") return std::nullopt;  // a bare "don't" answers, it commands nothing
+    if (a >= e || seq(a, e, {"do", "that"}) || exactly(a, e, {"do", "it"})) return out;
+    // what follows names a task: an action verb, its -ing form, or "do"/"tag" ("do n't worry" is chat)
+    const std::string& w0 = t_[a];
+    const bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+    if (!ing && !verb_of(a, e) && !in(a, e, {"do", "tag", "label", "name", "any", "anything", "the"})) return std::nullopt;
+    for (int i = a; i < e; ++i)
+      if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) || kChatWords.count(t_[i])) return std::nullopt;
+    if (e - a > 4) return std::nullopt;
+    out["target_action_type"] = sp(a, e - 1);
+    return out;
+  }
+
+  // STOP, RESUME, UNDO: the action alone, or with the task it names ("stop digging").
+  std::optional<json> control_body(const std::string& type, int b, int a, int e) {
     if (type == "UNDO") {
       // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
       // the whole chat ("please undo the tagging")
@@ -1047,40 +1080,51 @@ class Parser {
           return json{{"action_type", "UNDO"}, {"target_action_type", sp(clause_b_, e - 1)}};
       if (t_[b] == "forget") return std::nullopt;  // "forget about it" is not an undo
     }
-    if (type == "STOP" || type == "RESUME" || type == "UNDO") {
-      if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
-          exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
-          exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}) || exactly(a, e, {"task"}) ||
-          exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
-        return json{{"action_type", type}};
-      json out = {{"action_type", type}};
-      int s = a;
-      if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
-        if (s + 1 == e) return out;
-        if (seq(s, e, {"what", "you", "did"}) || seq(s, e, {"what", "you", "just", "did"})) return out;
-      }
-      if (s < e) {
-        const std::string& w0 = t_[s];
-        bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
-        if (!ing && w0 != "the" && type != "UNDO") return std::nullopt;
-        for (int i = s; i < e; ++i)
-          if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
-        if (e - s > 4) return std::nullopt;
-        out["target_action_type"] = sp(s, e - 1);
-      }
-      return out;
+    if (exactly(a, e, {"doing", "that"}) || exactly(a, e, {"doing", "what", "you", "are", "doing"}) ||
+        exactly(a, e, {"what", "you", "are", "doing"}) || exactly(a, e, {"doing", "what", "you", "were", "doing"}) ||
+        exactly(a, e, {"what", "you", "were", "doing"}) || exactly(a, e, {"on"}) || exactly(a, e, {"task"}) ||
+        exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
+      return json{{"action_type", type}};
+    json out = {{"action_type", type}};
+    int s = a;
+    if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
+      if (s + 1 == e) return out;
+      if (seq(s, e, {"what", "you", "did"}) || seq(s, e, {"what", "you", "just", "did"})) return out;
     }
-    if (type == "DROP") {
-      // "drop it", "put down the ball", "release that": let go of what is held.
-      int s = a;
-      if (at(s, e, "it") || at(s, e, "that") || at(s, e, "this")) ++s;
-      else if (at(s, e, "the") || at(s, e, "your")) s = e;
-      if (s == e) return json{{"action_type", "DROP"}};
-      return std::nullopt;
+    if (s < e) {
+      const std::string& w0 = t_[s];
+      bool ing = w0.size() > 4 && w0.compare(w0.size() - 3, 3, "ing") == 0;
+      if (!ing && w0 != "the" && type != "UNDO") return std::nullopt;
+      for (int i = s; i < e; ++i)
+        if (!std::isalpha(static_cast<unsigned char>(t_[i][0])) && t_[i] != "'s") return std::nullopt;
+      if (e - s > 4) return std::nullopt;
+      out["target_action_type"] = sp(s, e - 1);
     }
-    if (type == "TURN") return turn(a, e);
-    if (type == "LOOK" || type == "POINT") return look_point(type, a, e);
-    json stop;
+    return out;
+  }
+
+  std::optional<json> drop_body(int a, int e) {
+    // "drop it", "put down the ball", "release that": let go of what is held.
+    int s = a;
+    if (at(s, e, "it") || at(s, e, "that") || at(s, e, "this")) ++s;
+    else if (at(s, e, "the") || at(s, e, "your")) s = e;
+    if (s == e) return json{{"action_type", "DROP"}};
+    return std::nullopt;
+  }
+
+  // What take_tail takes off the end of an action's words.
+  struct Tail {
+    json stop;              ///< the stop condition ("until ..."), null when none
+    json times;             ///< BUILD / COPY / DIG: how many of the schematic, null when one
+    int e = 0;              ///< end of the words left for the action's own reader
+    int e_with_times = 0;   ///< that end before the count of schematics was taken (a spawn reads it)
+  };
+
+  // The trailing modifiers: "until I tell you to stop", "until ...", "down to sand", and "N times"
+  // (a repeat into `removal` for moves and dances, a count of schematics for builds and digs).
+  Tail take_tail(const std::string& type, int a, int e, json& removal) const {
+    Tail tail;
+    json& stop = tail.stop;
     if (e - a >= 6 && seq(e - 6, e, {"until", "i", "tell", "you", "to", "stop"})) {
       // "spin until I say stop": no end of its own
       e -= 6;
@@ -1092,269 +1136,330 @@ class Parser {
     if ((digging || type == "MOVE") && stop.is_null()) e = take_dig_target(a, e, stop);  // "walk left down to sand"
     if (type == "MOVE" || type == "DANCE" || type == "FOLLOW" || type == "AROUND" || type == "SHOWDANCE")
       e = take_times(a, e, removal);
-    json dig_times;
-    const int e_with_times = e;
+    tail.e_with_times = e;
     if (type == "DIG" || type == "BUILD" || type == "COPY") {
       // "dig a hole 5 times", "build a cube 3 times": that many of the schematic
       json r;
       int x = take_times(a, e, r);
       if (x < e && x > a) {
-        dig_times = r["condition"]["input_right"]["value"];
+        tail.times = r["condition"]["input_right"]["value"];
         e = x;
       }
     }
-    json out;
-    if (type == "MOVE") {
-      out = {{"action_type", "MOVE"}};
-      // "come back over here" drops "back"; "go back 2 meters" keeps it as a direction.
-      if (at(a, e, "back") && a + 1 < e) {
-        static const std::set<std::string> kWordNumbers = {"a", "one", "two", "three", "four", "five", "six",
-                                                           "seven", "eight", "nine", "ten", "few", "couple"};
-        const std::string& next = t_[a + 1];
-        bool distance = std::isdigit(static_cast<unsigned char>(next[0])) || kWordNumbers.count(next) > 0;
-        if (!distance) ++a;
-      }
-      if (a >= e && t_[b] == "go") return std::nullopt;
-      if (a >= e && t_[b] == "keep") return json{{"action_type", "RESUME"}, {"target_action_type", sp(b + 1, b + 1)}};
-      if (a + 1 == e && (t_[a] == "somewhere" || t_[a] == "anywhere")) return out;  // the agent picks
-      if (a < e) {
-        auto loc = location(a, e, "MOVE");
-        if (!loc) return std::nullopt;
-        out["location"] = *loc;
-      }
-    } else if (type == "GETDOWN") {
-      auto ref = reference(a, e, "MOVE");
-      if (!ref) return std::nullopt;
-      out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
-    } else if (type == "FOLLOW") {
-      if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow the dog around"
-      look_mobs_ = true;
-      auto ref = reference(a, e, "MOVE");
-      look_mobs_ = false;
-      if (!ref) return std::nullopt;
-      // "follow that goat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
-      if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
-                                          json{{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}) {
-        (*ref)["filters"].erase("selector");
-        (*ref)["special_reference"] = fixed("SPEAKER_LOOK");
-      }
-      out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
-    } else if (type == "AROUND") {
-      if (a == e) return json{{"action_type", "MOVE"}};  // "walk around": wander
+    tail.e = e;
+    return tail;
+  }
+
+  std::optional<json> move_body(int b, int a, int e, const json& stop) {
+    json out = {{"action_type", "MOVE"}};
+    // "come back over here" drops "back"; "go back 2 meters" keeps it as a direction.
+    if (at(a, e, "back") && a + 1 < e) {
+      static const std::set<std::string> kWordNumbers = {"a", "one", "two", "three", "four", "five", "six",
+                                                         "seven", "eight", "nine", "ten", "few", "couple"};
+      const std::string& next = t_[a + 1];
+      bool distance = std::isdigit(static_cast<unsigned char>(next[0])) || kWordNumbers.count(next) > 0;
+      if (!distance) ++a;
+    }
+    if (a >= e && t_[b] == "go") return std::nullopt;
+    if (a >= e && t_[b] == "keep") return json{{"action_type", "RESUME"}, {"target_action_type", sp(b + 1, b + 1)}};
+    if (a + 1 == e && (t_[a] == "somewhere" || t_[a] == "anywhere")) return out;  // the agent picks
+    if (a < e) {
+      auto loc = location(a, e, "MOVE");
+      if (!loc) return std::nullopt;
+      out["location"] = *loc;
+    }
+    return with_stop(std::move(out), stop);
+  }
+
+  std::optional<json> getdown_body(int a, int e, const json& stop) {
+    auto ref = reference(a, e, "MOVE");
+    if (!ref) return std::nullopt;
+    json out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}, {"relative_direction", "DOWN"}}}};
+    return with_stop(std::move(out), stop);
+  }
+
+  std::optional<json> follow_body(int a, int e, const json& stop) {
+    if (e - a == 2 && t_[e - 1] == "around") --e;  // "follow the dog around"
+    look_mobs_ = true;
+    auto ref = reference(a, e, "MOVE");
+    look_mobs_ = false;
+    if (!ref) return std::nullopt;
+    // "follow that goat": droidlet's templates mark the pointed-at mob itself as where the speaker looks
+    if (ref->contains("filters") && (*ref)["filters"].value("selector", json::object()) ==
+                                        json{{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}) {
+      (*ref)["filters"].erase("selector");
+      (*ref)["special_reference"] = fixed("SPEAKER_LOOK");
+    }
+    json out = {{"action_type", "MOVE"}, {"location", {{"reference_object", *ref}}}, {"stop_condition", {{"condition_type", "NEVER"}}}};
+    return with_stop(std::move(out), stop);
+  }
+
+  std::optional<json> around_body(int a, int e, const json& stop) {
+    if (a == e) return json{{"action_type", "MOVE"}};  // "walk around": wander
+    int x = e;
+    std::string rot = "ANTICLOCKWISE";
+    if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
+    else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) --x;
+    auto ref = reference(a, x, "DANCE");
+    if (!ref) return std::nullopt;
+    json out = {{"action_type", "DANCE"}, {"dance_pattern", "MOVE_AROUND"},
+                {"location", {{"reference_object", *ref}, {"relative_direction", rot}}}};
+    return with_stop(std::move(out), stop);
+  }
+
+  std::optional<json> showdance_body(int a, int e, const json& stop) {
+    if (!at(a, e, "dance")) return std::nullopt;
+    json unused;
+    auto d = action_body("DANCE", a, a + 1, e, unused);
+    if (!d) return std::nullopt;
+    return with_stop(*d, stop);
+  }
+
+  std::optional<json> dance_body(int b, int a, int e, const json& stop) {
+    json out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
+    if (a < e) {
       int x = e;
-      std::string rot = "ANTICLOCKWISE";
+      const char* rot = nullptr;
       if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
-      else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) --x;
-      auto ref = reference(a, x, "DANCE");
-      if (!ref) return std::nullopt;
-      out = {{"action_type", "DANCE"}, {"dance_pattern", "MOVE_AROUND"},
-             {"location", {{"reference_object", *ref}, {"relative_direction", rot}}}};
-    } else if (type == "SHOWDANCE") {
-      if (!at(a, e, "dance")) return std::nullopt;
-      json unused;
-      auto d = action_body("DANCE", a, a + 1, e, unused);
-      if (!d) return std::nullopt;
-      out = *d;
-    } else if (type == "DANCE") {
-      out = {{"action_type", "DANCE"}, {"dance_type", {{"filters", {{"triples", json::array({triple("has_name", b, b)})}}}}}};
-      if (a < e) {
-        int x = e;
-        const char* rot = nullptr;
-        if (in(x - 1, e, {"clockwise"})) { rot = "CLOCKWISE"; --x; }
-        else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) { rot = "ANTICLOCKWISE"; --x; }
-        if (x > a) {
-          auto loc = location(a, x, "DANCE");
-          if (!loc) return std::nullopt;
-          if (rot) (*loc)["relative_direction"] = rot;
-          else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
-          out["location"] = *loc;
-        } else if (rot) {  // "spin clockwise": around itself
-          out["location"] = {{"reference_object", special("AGENT")}, {"relative_direction", rot}};
-        }
-      }
-    } else if (type == "BUILD" || type == "COPY" || type == "DIG") {
-      if (type == "BUILD" && a < e) {
-        // "create 3 pigs", "create a parrot on the ground 5 times": a mob is spawned, not built
-        int x = e;
-        if (x - a >= 3 && t_[x - 1] == "times") {
-          x -= 2;
-          while (x > a && is_count_word(t_[x - 1])) --x;
-        }
-        if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
-        int head = split_location(a, x);
-        if (head == x && x > a && is_mob_end(x)) return spawn(a, e_with_times);
-      }
-      if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
-        // "build another one of that" handled as copy below
-      }
-      // "something (you know | for me | together)": the agent picks the shape; a material may follow
-      int chosen_end = -1;
-      bool together = false;
-      if (type == "BUILD" && in(a, e, {"something", "anything"})) {
-        int j = a + 1;
-        for (bool more = true; more;) {
-          more = true;
-          if (seq(j, e, {"you", "know"}) || seq(j, e, {"you", "like"}) || seq(j, e, {"you", "want"}) ||
-              seq(j, e, {"for", "me"}))
-            j += 2;
-          else if (seq(j, e, {"with", "me"})) { j += 2; together = true; }
-          else if (at(j, e, "together")) { ++j; together = true; }
-          else if (at(j, e, "please")) ++j;
-          else more = false;
-        }
-        if (j + 1 < e && attribute_start(j, e)) a = j;  // "something of stone": only the material is said
-        else chosen_end = j;
-      }
-      int k = split_location(a, e);
-      out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
-      if (type == "COPY") {
-        if (k > a) {
-          auto ref = reference(a, k, "COPY");
-          if (!ref) return std::nullopt;
-          if (!dig_times.is_null()) {  // "copy that 3 times": three of it
-            if (!ref->contains("filters") || (*ref)["filters"].contains("selector")) return std::nullopt;
-            (*ref)["filters"]["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "DISALLOWED"}};
-          }
-          out["reference_object"] = *ref;
-        } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
-          // "copy what I look at to here"
-          int w = a + 4;
-          out["reference_object"] = {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
-          k = w;
-        } else {
-          return std::nullopt;
-        }
-      } else if (type == "BUILD" && ((chosen_end >= 0 && chosen_end == k) ||
-                                     (k > a && in(a, k, {"stuff"}) && a + 1 == k))) {
-        // "build something (you know)": the agent chooses what; with the speaker's help it
-        // is a joint build
-        if (helped_ || together) out["action_type"] = "FREEBUILD";
-      } else if (k > a) {
-        // "5 cubes in a row", "5 cubes next to each other": copies side by side
-        int ke = k;
-        std::string repeat;
-        if (ke - a > 3 && seq(ke - 3, ke, {"in", "a", "row"})) { repeat = "RIGHT"; ke -= 3; }
-        else if (ke - a > 4 && seq(ke - 4, ke, {"next", "to", "each", "other"})) { repeat = "RIGHT"; ke -= 4; }
-        bool holey = false;  // "build a tunnel 3 wide" digs
-        for (int x = a; x < ke && type == "BUILD"; ++x) holey = holey || kHoles.count(t_[x]) > 0;
-        if (holey) out["action_type"] = "DIG";
-        auto sch = noun_phrase(a, ke, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
-        if (holey && type == "BUILD" && sch && sch->dump().find("has_block_type") != std::string::npos) {
-          holey = false;  // "a sponge cave" is built of sponge, not dug
-          out["action_type"] = "BUILD";
-          sch = noun_phrase(a, ke, Kind::kSchematic);
-        }
-        if (!sch) return std::nullopt;
-        if (!dig_times.is_null()) {
-          if (sch->contains("selector")) return std::nullopt;
-          (*sch)["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "ALLOWED"}};
-        }
-        out["schematic"] = {{"filters", *sch}};
-        const bool counted = sch->contains("selector");
-        // the verb says where counted copies go: "stack"/"put up" upwards, "place"/"put" a row
-        // of plain shapes (droidlet's templates)
-        if (repeat.empty() && counted && type == "BUILD") {
-          if (t_[b] == "stack" || seq(b, e, {"put", "up"})) repeat = "UP";
-          else if ((t_[b] == "place" || t_[b] == "put") && bare_shape(*sch)) repeat = "RIGHT";
-        }
-        if (!repeat.empty()) out["schematic"]["repeat"] = {{"repeat_dir", repeat}};
-      } else if (type == "DIG" || (type == "BUILD" && k < e)) {
-        // bare "dig", "build behind the house": nothing said of what
-        if (type == "BUILD" && helped_) out["action_type"] = "FREEBUILD";
-      } else {
-        return std::nullopt;
-      }
-      if (k < e) {
-        auto loc = location(k, e, type == "COPY" ? "COPY" : type);
+      else if (in(x - 1, e, {"anticlockwise", "counterclockwise"})) { rot = "ANTICLOCKWISE"; --x; }
+      if (x > a) {
+        auto loc = location(a, x, "DANCE");
         if (!loc) return std::nullopt;
-        // "build cubes around the tree": many copies surround it
-        if (out.contains("schematic") && out["action_type"] == "BUILD" && loc->value("relative_direction", "") == "AROUND" &&
-            !out["schematic"].contains("repeat") && plural_schematic(out["schematic"]["filters"])) {
-          loc->erase("relative_direction");
-          json& sf = out["schematic"]["filters"];
-          if (!sf.contains("selector")) sf["selector"]["return_quantity"] = "ALL";
-          out["schematic"]["repeat"] = {{"repeat_dir", "AROUND"}};
-        }
+        if (rot) (*loc)["relative_direction"] = rot;
+        else if (loc->value("relative_direction", "") == "AROUND") (*loc)["relative_direction"] = "ANTICLOCKWISE";
         out["location"] = *loc;
+      } else if (rot) {  // "spin clockwise": around itself
+        out["location"] = {{"reference_object", special("AGENT")}, {"relative_direction", rot}};
       }
-    } else if (type == "SPAWN") {
-      return spawn(a, e);
-    } else if (type == "DESTROY" || type == "FREEBUILD" || type == "SCOUT" || type == "GET") {
-      int x = e;
-      json receiver;
-      if (type == "GET") {
-        if (at(a, e, "me") && a + 1 < e) { receiver = {{"reference_object", special("SPEAKER")}}; ++a; }
-        else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
-        else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
-        else {
-          // "bring the mug to Ann": the last "to" names who receives it
-          for (int k = x - 2; k > a; --k)
-            if (t_[k] == "to" && !cue_at(k, x)->direction && !in(k - 1, x, {"next", "close", "up", "down"})) {
-              auto who = reference(k + 1, x, "GET");
-              if (who && k + 1 < x) {
-                receiver = {{"reference_object", *who}};
-                x = k;
-              }
-              break;
-            }
-        }
-      }
-      if (type == "FREEBUILD" && at(a, e, "building")) ++a;
-      if (type == "SCOUT" && t_[b] == "find") {
-        // "find (me) the spider": a mob is found by going to it; anything else is searched for
-        const int s = at(a, e, "me") && a + 1 < e ? a + 1 : a;
-        int n = s;
-        if (in(n, e, {"the", "a", "an"})) ++n;
-        if (n < e && is_mob_end(e) && (n + 1 == e || (n + 2 == e && kMobPairs.count({t_[n], t_[n + 1]}) > 0))) {
-          auto mob = reference(s, e, "MOVE");
-          if (!mob) return std::nullopt;
-          return json{{"action_type", "MOVE"}, {"location", {{"reference_object", *mob}}}};
-        }
-      }
-      if (a == x && type == "DESTROY") return json{{"action_type", "DESTROY"}};
-      if (type == "DESTROY" && a + 1 == x && in(a, x, {"anything", "something"})) return json{{"action_type", "DESTROY"}};
-      if (type == "DESTROY" && at(a, x, "everything")) {
-        // "destroy everything (around) (until I tell you to stop)": all there is
-        int y = a + 1;
-        if (at(y, x, "around")) ++y;
-        if (seq(y, x, {"until", "i", "tell", "you", "to", "stop"}) || seq(y, x, {"until", "i", "ask", "you", "to", "stop"})) y += 6;
-        if (y == x) return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"selector", {{"return_quantity", "ALL"}}}}}}}};
-      }
-      if (type == "DESTROY" && (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
-                                seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"})))
-        return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
-      auto ref = reference(a, x, type);
-      if (!ref) return std::nullopt;
-      if (type == "DESTROY") ref = looked_at(*ref);
-      out = {{"action_type", type}, {"reference_object", *ref}};
-      if (!receiver.is_null()) out["receiver"] = receiver;
-    } else if (type == "FILL") {
-      int x = e;
-      int with = -1;
-      for (int k = a; k < e; ++k)
-        if (t_[k] == "with" || t_[k] == "using") { with = k; break; }
-      json schematic;
-      if (with >= 0) {
-        if (with + 1 >= e) return std::nullopt;
-        int s = with + 1;
-        if (at(s, e, "some")) ++s;
-        if (s >= e) return std::nullopt;
-        schematic = {{"filters", {{"triples", json::array({triple("has_block_type", s, e - 1)})}}}};
-        x = with;
-      }
-      if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
-      if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
-      if (x == a) return json{{"action_type", "FILL"}, {"schematic", schematic}};  // "fill with sand"
-      auto ref = reference(a, x, "FILL");
-      if (!ref) return std::nullopt;
-      ref = looked_at(*ref);
-      out = {{"action_type", "FILL"}, {"reference_object", *ref}};
-      if (!schematic.is_null()) out["schematic"] = schematic;
+    }
+    return with_stop(std::move(out), stop);
+  }
+
+  // BUILD, COPY, DIG: what is made (a schematic, a copied object, or the agent's choice) and where.
+  std::optional<json> build_body(const std::string& type, int b, int a, int e, const Tail& tail, const json& stop) {
+    const json& dig_times = tail.times;
+    if (type == "BUILD" && a < e && names_mobs(a, e)) return spawn(a, tail.e_with_times);
+    if (type == "BUILD" && at(a, e, "another") && a + 1 < e && in(a + 1, e, {"one", "copy"})) {
+      // "build another one of that" handled as copy below
+    }
+    // "something (you know | for me | together)": the agent picks the shape; a material may follow
+    int chosen_end = -1;
+    bool together = false;
+    if (type == "BUILD" && in(a, e, {"something", "anything"})) chosen_end = agent_choice(a, e, together);
+    int k = split_location(a, e);
+    json out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
+    if (type == "COPY") {
+      if (!copy_source(a, k, e, dig_times, out)) return std::nullopt;
+    } else if (type == "BUILD" && ((chosen_end >= 0 && chosen_end == k) ||
+                                   (k > a && in(a, k, {"stuff"}) && a + 1 == k))) {
+      // "build something (you know)": the agent chooses what; with the speaker's help it
+      // is a joint build
+      if (helped_ || together) out["action_type"] = "FREEBUILD";
+    } else if (k > a) {
+      if (!schematic_arg(type, b, a, k, e, dig_times, out)) return std::nullopt;
+    } else if (type == "DIG" || (type == "BUILD" && k < e)) {
+      // bare "dig", "build behind the house": nothing said of what
+      if (type == "BUILD" && helped_) out["action_type"] = "FREEBUILD";
     } else {
       return std::nullopt;
     }
-    if (!stop.is_null()) out["stop_condition"] = stop;
-    return out;
+    if (k < e && !build_location(type, k, e, out)) return std::nullopt;
+    return with_stop(std::move(out), stop);
+  }
+
+  // "create 3 pigs", "create a parrot on the ground 5 times": a mob is spawned, not built
+  bool names_mobs(int a, int e) {
+    int x = e;
+    if (x - a >= 3 && t_[x - 1] == "times") {
+      x -= 2;
+      while (x > a && is_count_word(t_[x - 1])) --x;
+    }
+    if (x - a > 3 && seq(x - 3, x, {"on", "the", "ground"})) x -= 3;
+    int head = split_location(a, x);
+    return head == x && x > a && is_mob_end(x);
+  }
+
+  // "something you know / for me / with me / together / please": where the agent's choice ends
+  // (-1 when a material follows, then `a` moves to it) and whether the build is a joint one.
+  int agent_choice(int& a, int e, bool& together) {
+    int chosen_end = -1;
+    int j = a + 1;
+    for (bool more = true; more;) {
+      more = true;
+      if (seq(j, e, {"you", "know"}) || seq(j, e, {"you", "like"}) || seq(j, e, {"you", "want"}) ||
+          seq(j, e, {"for", "me"}))
+        j += 2;
+      else if (seq(j, e, {"with", "me"})) { j += 2; together = true; }
+      else if (at(j, e, "together")) { ++j; together = true; }
+      else if (at(j, e, "please")) ++j;
+      else more = false;
+    }
+    if (j + 1 < e && attribute_start(j, e)) a = j;  // "something of stone": only the material is said
+    else chosen_end = j;
+    return chosen_end;
+  }
+
+  // COPY's object into out["reference_object"]; k may move past "where I am looking".
+  bool copy_source(int a, int& k, int e, const json& dig_times, json& out) {
+    if (k > a) {
+      auto ref = reference(a, k, "COPY");
+      if (!ref) return false;
+      if (!dig_times.is_null()) {  // "copy that 3 times": three of it
+        if (!ref->contains("filters") || (*ref)["filters"].contains("selector")) return false;
+        (*ref)["filters"]["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "DISALLOWED"}};
+      }
+      out["reference_object"] = *ref;
+    } else if (k == a && k < e && seq(k, e, {"where", "i", "am", "looking"})) {
+      // "copy what I look at to here"
+      int w = a + 4;
+      out["reference_object"] = {{"filters", {{"selector", {{"location", {{"reference_object", special("SPEAKER_LOOK")}}}}}}}};
+      k = w;
+    } else {
+      return false;
+    }
+    return true;
+  }
+
+  // The schematic of [a, k) into out["schematic"] (a tunnel or cave digs), with its count and
+  // the direction its copies repeat in.
+  bool schematic_arg(const std::string& type, int b, int a, int k, int e, const json& dig_times, json& out) {
+    // "5 cubes in a row", "5 cubes next to each other": copies side by side
+    int ke = k;
+    std::string repeat;
+    if (ke - a > 3 && seq(ke - 3, ke, {"in", "a", "row"})) { repeat = "RIGHT"; ke -= 3; }
+    else if (ke - a > 4 && seq(ke - 4, ke, {"next", "to", "each", "other"})) { repeat = "RIGHT"; ke -= 4; }
+    bool holey = false;  // "build a tunnel 3 wide" digs
+    for (int x = a; x < ke && type == "BUILD"; ++x) holey = holey || kHoles.count(t_[x]) > 0;
+    if (holey) out["action_type"] = "DIG";
+    auto sch = noun_phrase(a, ke, (type == "DIG" || holey) ? Kind::kDig : Kind::kSchematic);
+    if (holey && type == "BUILD" && sch && sch->dump().find("has_block_type") != std::string::npos) {
+      holey = false;  // "a sponge cave" is built of sponge, not dug
+      out["action_type"] = "BUILD";
+      sch = noun_phrase(a, ke, Kind::kSchematic);
+    }
+    if (!sch) return false;
+    if (!dig_times.is_null()) {
+      if (sch->contains("selector")) return false;
+      (*sch)["selector"] = {{"return_quantity", {{"random", dig_times}}}, {"same", "ALLOWED"}};
+    }
+    out["schematic"] = {{"filters", *sch}};
+    const bool counted = sch->contains("selector");
+    // the verb says where counted copies go: "stack"/"put up" upwards, "place"/"put" a row
+    // of plain shapes (droidlet's templates)
+    if (repeat.empty() && counted && type == "BUILD") {
+      if (t_[b] == "stack" || seq(b, e, {"put", "up"})) repeat = "UP";
+      else if ((t_[b] == "place" || t_[b] == "put") && bare_shape(*sch)) repeat = "RIGHT";
+    }
+    if (!repeat.empty()) out["schematic"]["repeat"] = {{"repeat_dir", repeat}};
+    return true;
+  }
+
+  // Where [k, e) puts a build, copy or dig into out["location"].
+  bool build_location(const std::string& type, int k, int e, json& out) {
+    auto loc = location(k, e, type == "COPY" ? "COPY" : type);
+    if (!loc) return false;
+    // "build cubes around the tree": many copies surround it
+    if (out.contains("schematic") && out["action_type"] == "BUILD" && loc->value("relative_direction", "") == "AROUND" &&
+        !out["schematic"].contains("repeat") && plural_schematic(out["schematic"]["filters"])) {
+      loc->erase("relative_direction");
+      json& sf = out["schematic"]["filters"];
+      if (!sf.contains("selector")) sf["selector"]["return_quantity"] = "ALL";
+      out["schematic"]["repeat"] = {{"repeat_dir", "AROUND"}};
+    }
+    out["location"] = *loc;
+    return true;
+  }
+
+  // GET's receiver: "get me the ball", "bring the ball to me", "bring the mug to Ann"; a and x
+  // move off the words that named it. Null when none is named.
+  json take_receiver(int& a, int& x, int e) {
+    json receiver;
+    if (at(a, e, "me") && a + 1 < e) { receiver = {{"reference_object", special("SPEAKER")}}; ++a; }
+    else if (x - 2 > a && t_[x - 2] == "to" && t_[x - 1] == "me") { receiver = {{"reference_object", special("SPEAKER")}}; x -= 2; }
+    else if (x - 2 > a && t_[x - 2] == "for" && t_[x - 1] == "me") { x -= 2; }
+    else {
+      // "bring the mug to Ann": the last "to" names who receives it
+      for (int k = x - 2; k > a; --k)
+        if (t_[k] == "to" && !cue_at(k, x)->direction && !in(k - 1, x, {"next", "close", "up", "down"})) {
+          auto who = reference(k + 1, x, "GET");
+          if (who && k + 1 < x) {
+            receiver = {{"reference_object", *who}};
+            x = k;
+          }
+          break;
+        }
+    }
+    return receiver;
+  }
+
+  // DESTROY's whole-sentence readings: "destroy", "destroy everything", "destroy what you built".
+  std::optional<json> destroy_special(int a, int x) {
+    if (a == x) return json{{"action_type", "DESTROY"}};
+    if (a + 1 == x && in(a, x, {"anything", "something"})) return json{{"action_type", "DESTROY"}};
+    if (at(a, x, "everything")) {
+      // "destroy everything (around) (until I tell you to stop)": all there is
+      int y = a + 1;
+      if (at(y, x, "around")) ++y;
+      if (seq(y, x, {"until", "i", "tell", "you", "to", "stop"}) || seq(y, x, {"until", "i", "ask", "you", "to", "stop"})) y += 6;
+      if (y == x) return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"selector", {{"return_quantity", "ALL"}}}}}}}};
+    }
+    if (seq(a, x, {"what", "you", "built"}) || seq(a, x, {"what", "you", "made"}) ||
+        seq(a, x, {"what", "you", "constructed"}) || seq(a, x, {"what", "you", "just", "built"}))
+      return json{{"action_type", "DESTROY"}, {"reference_object", {{"filters", {{"contains_coreference", "yes"}}}}}};
+    return std::nullopt;
+  }
+
+  // DESTROY, FREEBUILD, SCOUT, GET: an action on one reference object (GET may name a receiver).
+  std::optional<json> object_body(const std::string& type, int b, int a, int e, const json& stop) {
+    int x = e;
+    json receiver;
+    if (type == "GET") receiver = take_receiver(a, x, e);
+    if (type == "FREEBUILD" && at(a, e, "building")) ++a;
+    if (type == "SCOUT" && t_[b] == "find") {
+      // "find (me) the spider": a mob is found by going to it; anything else is searched for
+      const int s = at(a, e, "me") && a + 1 < e ? a + 1 : a;
+      int n = s;
+      if (in(n, e, {"the", "a", "an"})) ++n;
+      if (n < e && is_mob_end(e) && (n + 1 == e || (n + 2 == e && kMobPairs.count({t_[n], t_[n + 1]}) > 0))) {
+        auto mob = reference(s, e, "MOVE");
+        if (!mob) return std::nullopt;
+        return json{{"action_type", "MOVE"}, {"location", {{"reference_object", *mob}}}};
+      }
+    }
+    if (type == "DESTROY")
+      if (auto whole = destroy_special(a, x)) return whole;
+    auto ref = reference(a, x, type);
+    if (!ref) return std::nullopt;
+    if (type == "DESTROY") ref = looked_at(*ref);
+    json out = {{"action_type", type}, {"reference_object", *ref}};
+    if (!receiver.is_null()) out["receiver"] = receiver;
+    return with_stop(std::move(out), stop);
+  }
+
+  // FILL: the hole to fill (a reference, or none) and what with ("fill that with sand").
+  std::optional<json> fill_body(int a, int e, const json& stop) {
+    int x = e;
+    int with = -1;
+    for (int k = a; k < e; ++k)
+      if (t_[k] == "with" || t_[k] == "using") { with = k; break; }
+    json schematic;
+    if (with >= 0) {
+      if (with + 1 >= e) return std::nullopt;
+      int s = with + 1;
+      if (at(s, e, "some")) ++s;
+      if (s >= e) return std::nullopt;
+      schematic = {{"filters", {{"triples", json::array({triple("has_block_type", s, e - 1)})}}}};
+      x = with;
+    }
+    if (x - a >= 2 && t_[x - 1] == "up") --x;  // "cover the hole up"
+    if (x == a && schematic.is_null()) return json{{"action_type", "FILL"}};  // bare "fill"
+    if (x == a) return json{{"action_type", "FILL"}, {"schematic", schematic}};  // "fill with sand"
+    auto ref = reference(a, x, "FILL");
+    if (!ref) return std::nullopt;
+    ref = looked_at(*ref);
+    json out = {{"action_type", "FILL"}, {"reference_object", *ref}};
+    if (!schematic.is_null()) out["schematic"] = schematic;
+    return with_stop(std::move(out), stop);
   }
 
   // "remove where I am looking": whatever is at the spot the speaker looks at
