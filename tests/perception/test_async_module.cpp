@@ -153,6 +153,7 @@ std::string first_label(Agent& agent) {
 
 TEST_CASE("perception/async wraps a user's module from the agent's own registry") {
   auto registry = ComponentRegistry::with_builtins();
+  perception::register_components(registry);  // the perception component's types
   registry.of<PerceptionModule>().add<Tagger>("user/tagger", "labels everything");
   auto agent = Agent::from_json(registry, nlohmann::json::parse(R"({
     "perception": [{"type": "perception/async", "name": "slow",
@@ -160,6 +161,7 @@ TEST_CASE("perception/async wraps a user's module from the agent's own registry"
   CHECK(first_label(*agent) == "mine");
   // Without the user's type the same config names what is missing, with the JSON path.
   auto plain = ComponentRegistry::with_builtins();
+  perception::register_components(plain);
   CHECK_THROWS_WITH(Agent::from_json(plain, nlohmann::json::parse(R"({
     "perception": [{"type": "perception/async", "config": {"inner": {"type": "user/tagger"}}}]})")),
                     Catch::Contains("perception[0].config.inner.type") && Catch::Contains("user/tagger"));
@@ -167,6 +169,7 @@ TEST_CASE("perception/async wraps a user's module from the agent's own registry"
 
 TEST_CASE("substitutions reach the module a wrapper builds inside") {
   auto registry = ComponentRegistry::with_builtins();
+  perception::register_components(registry);  // the perception component's types
   registry.of<PerceptionModule>().add<Tagger>("user/tagger", "labels everything");
   // The inner type has no model on this machine: the substitution swaps it, as for a top-level part.
   auto agent = Agent::from_json(registry, nlohmann::json::parse(R"({

@@ -259,9 +259,11 @@ TEST_CASE("the world steps at the start of every step, before the body observes"
   agent.run(2);
   CHECK(log.lines == std::vector<std::string>{"body activate", "world", "body observe 0", "world", "body observe 1"});
   // A failing world step is recorded like any hook, and the loop goes on.
-  REQUIRE(agent.errors().size() == 2);
+  // The same failure twice is one entry, counted (the bounded error ring).
+  REQUIRE(agent.errors().size() == 1);
   CHECK(agent.errors()[0].component == "weather");
   CHECK(agent.errors()[0].message == "storm");
+  CHECK(agent.errors()[0].count == 2);
   CHECK_THROWS_AS(agent.add_world_step("none", {}), LogicError);
 }
 
