@@ -60,6 +60,8 @@ set_tests_properties("zoo: verify the fetched models" PROPERTIES FIXTURES_REQUIR
 add_test(NAME "cli: unknown command exits 2" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> -DARGS=nonsense -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
 add_test(NAME "cli: help exits 0" COMMAND $<TARGET_FILE:droidlet_cli> help)
+add_test(NAME "cli: every command answers --help and names its usage on a bad flag" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cli_help_all.cmake)
 add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)
 set_tests_properties("cli: demo runs" PROPERTIES PASS_REGULAR_EXPRESSION "idle at the end")
 add_test(NAME "cli: bench memory prints every operation" COMMAND $<TARGET_FILE:droidlet_cli> bench memory --n 200 --json)

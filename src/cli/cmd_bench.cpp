@@ -10,6 +10,12 @@ namespace droidlet::cli {
 int bench_transport(const std::vector<std::string>& args);  // bench_transport.cpp (transport)
 #endif
 
+const char* const kBenchUsage =
+    "usage: droidlet bench NAME [ARGS...] [--json]\n"
+    "       droidlet bench --list\n"
+    "  runs one benchmark and prints its figures beside a baseline measured in the same run;\n"
+    "  --list names them; --json prints the figures as JSON.\n";
+
 const std::vector<Bench>& benches() {
   static const std::vector<Bench> kBenches = {
       {"agent", "agent steps per second and the share of each loop phase", bench_agent},

@@ -10,6 +10,10 @@
 
 namespace droidlet::cli {
 
+const char* const kComponentsUsage =
+    "usage: droidlet components\n"
+    "  prints every registered component type (the names a config's \"type\" may take) as JSON.\n";
+
 int cmd_components(const std::vector<std::string>& args) {
   if (!args.empty()) return usage_error("components takes no arguments");
   ComponentRegistry reg = full_registry();

@@ -21,10 +21,11 @@ extern char** environ;
 namespace droidlet::cli {
 
 int cmd_dds_keys(const std::vector<std::string>& args);
+extern const char* const kDdsKeysUsage;
 
 namespace {
 
-const char* kUsage =
+constexpr const char* kUsage =
     "usage: droidlet dds-keys DIR [--identity NAME]...\n"
     "  writes ca.pem, NAME.pem, NAME.key, governance.p7s and NAME_permissions.p7s into DIR\n"
     "  (identities default to agent and robot); needs the openssl program.\n";
@@ -99,6 +100,8 @@ std::string permissions(const std::string& name) {
 
 }  // namespace
 
+const char* const kDdsKeysUsage = kUsage;
+
 int cmd_dds_keys(const std::vector<std::string>& args) {
   std::string dir_arg;
   std::vector<std::string> ids;
@@ -110,14 +113,14 @@ int cmd_dds_keys(const std::vector<std::string>& args) {
       if (i + 1 >= args.size()) return usage_error("dds-keys: --identity needs a name");
       ids.push_back(args[++i]);
     } else if (!args[i].empty() && args[i][0] == '-') {
-      return usage_error("dds-keys: unknown flag '" + args[i] + "'\n" + kUsage);
+      return usage_error("dds-keys: unknown flag '" + args[i] + "'");
     } else if (dir_arg.empty()) {
       dir_arg = args[i];
     } else {
       return usage_error("dds-keys: one directory only");
     }
   }
-  if (dir_arg.empty()) return usage_error(std::string("dds-keys: no directory given\n") + kUsage);
+  if (dir_arg.empty()) return usage_error("dds-keys: no directory given");
   if (ids.empty()) ids = {"agent", "robot"};
   for (const auto& id : ids) {
     bool ok = !id.empty() && id.size() <= 64;

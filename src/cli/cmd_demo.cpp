@@ -85,6 +85,12 @@ int dashboard_demo() {
 
 }  // namespace
 
+const char* const kDemoUsage =
+    "usage: droidlet demo [--dashboard | --no-dashboard]\n"
+    "  the voxel agent in a small world; type chats to it (\"build a tower\", \"undo that\").\n"
+    "  --dashboard: also serve the web dashboard (the default on a terminal);\n"
+    "  --no-dashboard: the terminal only.\n";
+
 int cmd_demo(const std::vector<std::string>& args) {
   bool dashboard = isatty(STDIN_FILENO) != 0, terminal_only = false;
   for (const auto& a : args) {

@@ -152,6 +152,14 @@ int cmd_compare(const std::vector<std::string>& args) {
 
 }  // namespace
 
+const char* const kNluUsage =
+    "usage: droidlet nlu generate [--n 100] [--seed 0]\n"
+    "       droidlet nlu train [--n N] [--seed S] [--epochs E] [--held-out N] [--bits 8..26] [--out FILE]\n"
+    "       droidlet nlu compare --data FILE.jsonl [--format F,...] [--model FILE] [--dump OUT.jsonl]\n"
+    "  generate: template chats with their logical forms, one JSON record a line;\n"
+    "  train: the learned parser's model (default: the committed one) and its held-out exact match;\n"
+    "  compare: the rule, learned and default parsers on the same records.\n";
+
 int cmd_nlu(const std::vector<std::string>& args) {
   if (args.empty()) return usage_error("nlu: expected a subcommand (generate, train, compare)");
   if (args[0] == "generate") return cmd_generate(args);

@@ -11,6 +11,13 @@
 
 namespace droidlet::cli {
 
+const char* const kParseUsage =
+    "usage: droidlet parse \"TEXT\" [--spans] [--parser TYPE]\n"
+    "       droidlet parse --jsonl [--spans] [--parser TYPE] < LINES\n"
+    "  prints the logical form of TEXT (or of each stdin line) as JSON.\n"
+    "  --spans: keep word spans instead of the words; --parser: a parser component type\n"
+    "  (default nlu/default; see droidlet components).\n";
+
 int cmd_parse(const std::vector<std::string>& args) {
   bool spans = false, jsonl = false;
   std::string parser_type = "nlu/default";

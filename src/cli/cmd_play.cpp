@@ -16,14 +16,12 @@
 
 namespace droidlet::cli {
 
-namespace {
-const char* kPlayUsage =
+const char* const kPlayUsage =
     "usage: droidlet play minetest [--world-dir DIR] [--game minetest|devtest] [--port 30000]\n"
     "                              [--bridge-port 30100] [--dashboard-port 8000] [--rate 10] [--seconds S]\n\n"
     "Starts a headless minetestserver on 127.0.0.1 (a fresh world, or DIR kept between runs) with the\n"
     "droidlet_bridge mod, lays out the voxel agent's default world, and runs the agent with its dashboard\n"
     "until Ctrl-C; the server stops with it (and is restarted if it dies meanwhile).\n";
-}  // namespace
 
 int cmd_play(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {

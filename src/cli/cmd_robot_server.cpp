@@ -24,13 +24,14 @@
 namespace droidlet::cli {
 
 int cmd_robot_server(const std::vector<std::string>& args);
+extern const char* const kRobotServerUsage;
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;  // set by SIGTERM/SIGINT: leave the loop and exit
 void on_signal(int) { g_stop = 1; }
 
-const char* kUsage =
+constexpr const char* kUsage =
     "usage: droidlet robot-server --world FILE [--habitat] [--domain N] [--lockstep] [--rate HZ]\n"
     "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
     "                             [--secure DIR]\n"
@@ -38,6 +39,12 @@ const char* kUsage =
     "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
     "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n"
     "  --secure DIR: DDS Security with the `robot` identity of a `droidlet dds-keys DIR` setup.\n";
+
+}  // namespace
+
+const char* const kRobotServerUsage = kUsage;
+
+namespace {
 
 namespace msg = transport::msg;
 
@@ -196,12 +203,12 @@ int cmd_robot_server(const std::vector<std::string>& args) {
         if (!s) return usage_error("robot-server: --size wants WxH, e.g. 640x480");
         std::tie(width, height) = *s;
       } else
-        return usage_error("robot-server: unknown argument '" + a + "'\n" + kUsage);
+        return usage_error("robot-server: unknown argument '" + a + "'");
     } catch (const std::logic_error&) {
       return usage_error("robot-server: " + a + " needs a number");
     }
   }
-  if (world_file.empty()) return usage_error(std::string("robot-server: --world FILE is required\n") + kUsage);
+  if (world_file.empty()) return usage_error("robot-server: --world FILE is required");
   if (!(rate > 0) || rate > 1000) return usage_error("robot-server: --rate must be in (0, 1000]");
   if (!(lease > 0)) return usage_error("robot-server: --lease must be > 0");
   if (pc.domain < 0 || pc.domain > 232) return usage_error("robot-server: --domain must be 0..232");

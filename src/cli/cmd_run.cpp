@@ -10,6 +10,13 @@
 
 namespace droidlet::cli {
 
+const char* const kRunUsage =
+    "usage: droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]\n"
+    "                    [--backend sim|minetest] [--bridge-port P]\n"
+    "  runs the scenario and prints its report (JSON; see docs/scenarios.md).\n"
+    "  --backend minetest runs a voxel scenario in a Minetest server started for the run\n"
+    "  (or the bridge already listening on 127.0.0.1:P).\n";
+
 int cmd_run(const std::vector<std::string>& args) {
   std::string file, report_path, backend = "sim";
   agents::MinetestBackendOptions game;
@@ -21,13 +28,6 @@ int cmd_run(const std::vector<std::string>& args) {
       return args[++i];
     };
     try {
-      if (a == "--help" || a == "-h") {
-        std::printf("usage: droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]\n"
-                    "                    [--backend sim|minetest] [--bridge-port P]\n"
-                    "--backend minetest runs a voxel scenario in a Minetest server started for the run\n"
-                    "(or the bridge already listening on 127.0.0.1:P).\n");
-        return 0;
-      }
       if (a == "--report") report_path = value("--report");
       else if (a == "--seed") opt.seed = std::stoull(value("--seed"));
       else if (a == "--max-steps") opt.max_steps = std::stoull(value("--max-steps"));

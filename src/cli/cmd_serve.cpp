@@ -50,6 +50,12 @@ int run_dashboard_loop(dashboard::DashboardApp& app, double rate, std::uint64_t 
   return 0;
 }
 
+const char* const kServeUsage =
+    "usage: droidlet serve [--agent voxel|locobot|habitat] [--scenario FILE] [--host 127.0.0.1] [--port 8000]\n"
+    "                      [--token T] [--annotation-db FILE] [--rate 20] [--steps N] [--seconds S]\n"
+    "  an example agent with the web dashboard. A host other than loopback needs --token (or\n"
+    "  DROIDLET_TOKEN); annotations are kept in --annotation-db (or DROIDLET_ANNOTATION_DB).\n";
+
 int cmd_serve(const std::vector<std::string>& args) {
   dashboard::DashboardAppOptions opt;
   dashboard::DashboardConfig cfg;

@@ -6,6 +6,13 @@
 
 namespace droidlet::cli {
 
+const char* const kZooUsage =
+    "usage: droidlet zoo list\n"
+    "       droidlet zoo fetch [-v] [ID...]\n"
+    "       droidlet zoo verify [ID...]\n"
+    "  the pinned perception models: list them with their licences, fetch them into the cache,\n"
+    "  verify their checksums (all of them without IDs).\n";
+
 int cmd_zoo(const std::vector<std::string>& args) {
   if (args.empty()) return usage_error("zoo: expected list, fetch [ID...] or verify [ID...]");
   const std::string& sub = args[0];
