@@ -168,6 +168,9 @@ if(Python3_Interpreter_FOUND)
                    --root ${PROJECT_SOURCE_DIR} --dot ${PROJECT_BINARY_DIR}/module_graph.dot)
   add_test(NAME "modules: the graph check fails on each broken rule"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_module_graph.py --self-test)
+  # The docs' marked examples are verbatim the tutorials the tests build and run.
+  add_test(NAME "docs: marked examples match the tutorials they are taken from"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_doc_examples.py --root ${PROJECT_SOURCE_DIR})
   # Every tracked .cpp/.hpp is clang-format clean (.clang-format); `./droidlet format` fixes it.
   add_test(NAME "style: clang-format"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/clang_format.py --check --root ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Checks that the docs' code examples are the code the tests run.
+
+A fenced block in docs/*.md preceded by a line `<!-- example: PATH -->` must appear verbatim
+(line for line, after the block's own common indentation is removed) in PATH, a file the build
+compiles and a test runs. Exit 1 naming each block that drifted, or when no block is marked.
+"""
+import argparse
+import pathlib
+import re
+import sys
+
+MARK = re.compile(r"^<!-- example: (\S+) -->\s*$")
+
+
+def blocks(doc):
+    lines = doc.read_text(encoding="utf-8").splitlines()
+    i = 0
+    while i < len(lines):
+        m = MARK.match(lines[i])
+        if not m:
+            i += 1
+            continue
+        j = i + 1
+        if j >= len(lines) or not lines[j].startswith("```"):
+            yield m.group(1), i + 1, None
+            i = j
+            continue
+        k = j + 1
+        while k < len(lines) and not lines[k].startswith("```"):
+            k += 1
+        yield m.group(1), i + 1, lines[j + 1:k]
+        i = k + 1
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--root", required=True)
+    args = ap.parse_args()
+    root = pathlib.Path(args.root)
+    problems, checked = [], 0
+    for doc in sorted((root / "docs").glob("*.md")):
+        for path, line, body in blocks(doc):
+            where = f"{doc.relative_to(root)}:{line}"
+            if body is None:
+                problems.append(f"{where}: the example marker is not followed by a ``` block")
+                continue
+            src = root / path
+            if not src.is_file():
+                problems.append(f"{where}: {path} does not exist")
+                continue
+            text = src.read_text(encoding="utf-8")
+            if "\n".join(body) not in text:
+                problems.append(f"{where}: the block is not in {path} verbatim (copy it from the file)")
+                continue
+            checked += 1
+    if checked == 0 and not problems:
+        problems.append("no docs/*.md block is marked `<!-- example: PATH -->`; nothing was checked")
+    for p in problems:
+        print(p, file=sys.stderr)
+    print(f"{checked} doc examples match their files")
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
