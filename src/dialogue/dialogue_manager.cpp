@@ -92,11 +92,13 @@ void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
     return;
   }
   if (recorder_) recorder_(ctx, chat);
-  // An answer to a waiting question goes to the question.
+  // An answer to a waiting question goes to the question. A chat that is no answer to it (a
+  // new command or question after "undo that?") ends the question and is handled as new.
   auto t = top();
   if (t && t->awaiting_response() && t->speaker() == chat.speaker && !pending_response_.count(t.get())) {
     pending_response_[t.get()] = chat;
-    return;
+    if (t->takes_answer(chat)) return;
+    ctx.logger().info("'{}' is not an answer to {}; handling it as a new chat", chat.text, t->name());
   }
   if (static_cast<int>(queue_.size()) >= config_.max_queue) {
     push(std::make_shared<Say>(chat.speaker, "I'm busy with too many things; please ask again later."));

@@ -24,15 +24,23 @@ DialogueStep Say::on_step(AgentContext&, const std::optional<Chat>&) {
   return s;
 }
 
-AwaitResponse::AwaitResponse(std::string speaker, double timeout_s)
-    : DialogueObject("await_response", std::move(speaker)), timeout_s_(timeout_s) {}
+AwaitResponse::AwaitResponse(std::string speaker, double timeout_s, bool yes_no)
+    : DialogueObject("await_response", std::move(speaker)), timeout_s_(timeout_s), yes_no_(yes_no) {}
+
+bool AwaitResponse::takes_answer(const Chat& chat) const {
+  return !yes_no_ || classify_yes_no(chat.text) != YesNo::kUnknown;
+}
 
 DialogueStep AwaitResponse::on_step(AgentContext& ctx, const std::optional<Chat>& incoming) {
   DialogueStep s;
   if (started_ < 0) started_ = ctx.now();
   if (incoming) {
     s.finished = true;
-    s.data = {{"response", incoming->text}};
+    // The chat was something else; the manager handles it as a new chat, so say nothing here.
+    if (!takes_answer(*incoming))
+      s.data = {{"response", nullptr}, {"not_an_answer", true}};
+    else
+      s.data = {{"response", incoming->text}};
     return s;
   }
   if (ctx.now() - started_ >= timeout_s_) {
@@ -57,7 +65,7 @@ DialogueStep ConfirmTask::on_step(AgentContext&, const std::optional<Chat>&) {
   if (!asked_) {
     asked_ = true;
     s.say.push_back(question_);
-    s.push.push_back(std::make_shared<AwaitResponse>(speaker(), timeout_s_));
+    s.push.push_back(std::make_shared<AwaitResponse>(speaker(), timeout_s_, true));
     return s;
   }
   if (!answered_) return s;  // the AwaitResponse above us has not finished yet
@@ -93,7 +101,7 @@ DialogueStep ClarifyReferenceObject::on_step(AgentContext&, const std::optional<
     asked_ = true;
     if (point_task_) s.tasks.push_back(point_task_);
     s.say.push_back(question_);
-    s.push.push_back(std::make_shared<AwaitResponse>(speaker(), timeout_s_));
+    s.push.push_back(std::make_shared<AwaitResponse>(speaker(), timeout_s_, true));
     return s;
   }
   if (!answered_) return s;

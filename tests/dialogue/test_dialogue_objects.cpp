@@ -37,6 +37,40 @@ TEST_CASE("confirmation is a real gate: tasks run only after yes", "[dialogue][c
   }
 }
 
+TEST_CASE("a chat that is no yes/no ends the question and is handled as a new chat", "[dialogue][confirm]") {
+  Fixture f;
+  int runs = 0;
+  f.dm->set_handler("HUMAN_GIVE_COMMAND", [&](AgentContext&, const Chat& c, const nlohmann::json&) {
+    std::vector<std::shared_ptr<task::Task>> tasks{task::make_task("undo", [&](AgentContext&) {
+      ++runs;
+      return task::StepStatus::kFinished;
+    })};
+    return std::make_shared<ConfirmTask>(c.speaker, "undo that?", std::move(tasks));
+  });
+  f.dm->set_handler("GET_MEMORY", [&](AgentContext&, const Chat& c, const nlohmann::json&) {
+    return std::make_shared<Say>(c.speaker, "there are 2 cubes");
+  });
+  f.dm->set_parser([&](const std::string& text, const std::vector<std::string>&) {
+    f.parsed_texts.push_back(text);
+    return nlohmann::json{{"dialogue_type", text == "wave" ? "HUMAN_GIVE_COMMAND" : "GET_MEMORY"}};
+  });
+  f.agent.push_chat(chat("ann", "wave"));
+  f.agent.run(3);
+  REQUIRE(f.said() == std::vector<std::string>{"undo that?"});
+  f.agent.push_chat(chat("ann", "how many cubes are there"));
+  f.agent.run(5);
+  // Answered as a question; the confirmation ended without "ok, I won't do it." and without running.
+  REQUIRE(f.said() == std::vector<std::string>{"undo that?", "there are 2 cubes"});
+  REQUIRE(f.parsed_texts == std::vector<std::string>{"wave", "how many cubes are there"});
+  REQUIRE(runs == 0);
+  REQUIRE_FALSE(f.dm->awaiting_response_from("ann"));
+  REQUIRE(f.agent.idle());
+  // A later "yes" is a new chat too (the question is over), not a late confirmation.
+  f.agent.push_chat(chat("ann", "yes"));
+  f.agent.run(3);
+  REQUIRE(runs == 0);
+}
+
 TEST_CASE("await response times out on the agent clock", "[dialogue][await]") {
   Fixture f;
   f.dm->push(std::make_shared<AwaitResponse>("ann", 1.0));

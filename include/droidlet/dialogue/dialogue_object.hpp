@@ -73,6 +73,10 @@ class DialogueObject {
   int steps_taken() const noexcept { return steps_; }
   /// Agent time at which it started awaiting a response (for timeouts).
   double awaiting_since() const noexcept { return awaiting_since_; }
+  /// Whether `chat` answers what this object awaits. When false the manager still hands it the
+  /// chat (so a question can end) but also handles it as a new chat: "how many cubes are
+  /// there" after "undo that?" is a question, not a no. Default: every chat is an answer.
+  virtual bool takes_answer(const Chat& chat) const { return true; }
 
  protected:
   /// The object's work for one step.

@@ -27,14 +27,19 @@ class Say : public DialogueObject {
 /// `timeout_s` of agent time, says so and finishes with {"response": null, "timeout": true}.
 class AwaitResponse : public DialogueObject {
  public:
-  /// Waits at most `timeout_s` seconds of agent time.
-  AwaitResponse(std::string speaker, double timeout_s = 60.0);
+  /// Waits at most `timeout_s` seconds of agent time. With `yes_no`, only a yes/no chat is an
+  /// answer; any other chat ends the wait with {"response": null, "not_an_answer": true} and is
+  /// handled as a new chat.
+  AwaitResponse(std::string speaker, double timeout_s = 60.0, bool yes_no = false);
+
+  bool takes_answer(const Chat& chat) const override;
 
  protected:
   DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
 
  private:
   double timeout_s_;
+  bool yes_no_;
   double started_ = -1;
 };
 
