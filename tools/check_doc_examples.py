@@ -9,6 +9,7 @@ import argparse
 import pathlib
 import re
 import sys
+import textwrap
 
 MARK = re.compile(r"^<!-- example: (\S+) -->\s*$")
 
@@ -33,6 +34,12 @@ def blocks(doc):
         i = k + 1
 
 
+def appears_in(body, lines):
+    want = textwrap.dedent("\n".join(body))
+    n = len(body)
+    return any(textwrap.dedent("\n".join(lines[i:i + n])) == want for i in range(len(lines) - n + 1))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
@@ -49,8 +56,7 @@ def main():
             if not src.is_file():
                 problems.append(f"{where}: {path} does not exist")
                 continue
-            text = src.read_text(encoding="utf-8")
-            if "\n".join(body) not in text:
+            if not appears_in(body, src.read_text(encoding="utf-8").splitlines()):
                 problems.append(f"{where}: the block is not in {path} verbatim (copy it from the file)")
                 continue
             checked += 1
