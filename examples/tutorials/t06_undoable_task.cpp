@@ -1,8 +1,7 @@
 // Tutorial 6: an undoable task. can_undo() says it can; on_undo() reverses what it did. The
 // interpreter's UNDO ("undo that") asks the speaker and then calls undo() on the last such task.
-#include <droidlet/droidlet.hpp>
-
 #include <cstdio>
+#include <droidlet/droidlet.hpp>
 
 class PlantFlags : public droidlet::task::Task {
  public:
@@ -14,7 +13,8 @@ class PlantFlags : public droidlet::task::Task {
   droidlet::task::StepStatus on_step(droidlet::AgentContext& ctx) override {
     ++*planted_;
     ++done_;
-    return done_ == n_ ? droidlet::task::StepStatus::kFinished : droidlet::task::StepStatus::kRunning;
+    return done_ == n_ ? droidlet::task::StepStatus::kFinished
+                       : droidlet::task::StepStatus::kRunning;
   }
   droidlet::Result<void> on_undo(droidlet::AgentContext& ctx) override {
     *planted_ -= done_;  // take back exactly what this task planted

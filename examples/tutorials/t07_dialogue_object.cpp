@@ -1,17 +1,18 @@
 // Tutorial 7: a dialogue object that asks a question, and how a chat reaches it: the parser
 // gives the chat a dialogue type, and the manager's handler for that type creates the object.
+#include <cstdio>
 #include <droidlet/dialogue/dialogue_manager.hpp>
 #include <droidlet/droidlet.hpp>
 #include <droidlet/interpreter/interpreter.hpp>  // parse_number
-
-#include <cstdio>
 
 class AskHowMany : public droidlet::dialogue::DialogueObject {
  public:
   using Factory = std::function<std::shared_ptr<droidlet::task::Task>(int i)>;
   AskHowMany(std::string speaker, std::string question, Factory make, double timeout_s = 60)
-      : DialogueObject("ask_how_many", std::move(speaker)), question_(std::move(question)),
-        make_(std::move(make)), timeout_s_(timeout_s) {}
+      : DialogueObject("ask_how_many", std::move(speaker)),
+        question_(std::move(question)),
+        make_(std::move(make)),
+        timeout_s_(timeout_s) {}
 
  protected:
   droidlet::dialogue::DialogueStep on_step(droidlet::AgentContext& ctx,
@@ -90,6 +91,7 @@ int main() {
   agent.push_chat({"ann", "three", 0, 0, std::nullopt});
   agent.run_until([](const droidlet::Agent& a) { return a.idle(); }, 100);
   for (const auto& c : agent.said()) std::printf("agent: %s\n", c.text.c_str());
-  std::printf("still waiting after 50 steps: %s; planted %d\n", still_waiting ? "yes" : "no", planted);
+  std::printf("still waiting after 50 steps: %s; planted %d\n", still_waiting ? "yes" : "no",
+              planted);
   return still_waiting && planted == 3 ? 0 : 1;
 }
