@@ -60,6 +60,9 @@ set_tests_properties("zoo: verify the fetched models" PROPERTIES FIXTURES_REQUIR
 add_test(NAME "cli: unknown command exits 2" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> -DARGS=nonsense -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
 add_test(NAME "cli: help exits 0" COMMAND $<TARGET_FILE:droidlet_cli> help)
+add_test(NAME "cli: run --check passes a shared scenario and fails a wrong expect file" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -DSHARED_DIR=${PROJECT_SOURCE_DIR}/../shared -DSCENARIO=voxel/build-gold-cube-lf.json
+         -DWRONG=${CMAKE_CURRENT_SOURCE_DIR}/cli/greet-wrong.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_check.cmake)
 add_test(NAME "cli: every command answers --help and names its usage on a bad flag" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cli_help_all.cmake)
 add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)

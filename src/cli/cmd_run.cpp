@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "cli/commands.hpp"
+#include "cli/scenario_check.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/agents/minetest_backend.hpp"
 #include "droidlet/agents/scenario_backends.hpp"
@@ -12,13 +13,16 @@ namespace droidlet::cli {
 
 const char* const kRunUsage =
     "usage: droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]\n"
-    "                    [--backend sim|minetest] [--bridge-port P]\n"
+    "                    [--backend sim|minetest] [--bridge-port P] [--check]\n"
     "  runs the scenario and prints its report (JSON; see docs/scenarios.md).\n"
+    "  --check: compare the report with NAME.expect.json beside the file and print PASS/FAIL per\n"
+    "  check instead of the report (exit 1 when one fails; --report still writes it).\n"
     "  --backend minetest runs a voxel scenario in a Minetest server started for the run\n"
     "  (or the bridge already listening on 127.0.0.1:P).\n";
 
 int cmd_run(const std::vector<std::string>& args) {
   std::string file, report_path, backend = "sim";
+  bool check = false;
   agents::MinetestBackendOptions game;
   scenario::RunOptions opt;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -29,6 +33,7 @@ int cmd_run(const std::vector<std::string>& args) {
     };
     try {
       if (a == "--report") report_path = value("--report");
+      else if (a == "--check") check = true;
       else if (a == "--seed") opt.seed = std::stoull(value("--seed"));
       else if (a == "--max-steps") opt.max_steps = std::stoull(value("--max-steps"));
       else if (a == "--backend") backend = value("--backend");
@@ -42,7 +47,26 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   if (file.empty()) return usage_error("run: no scenario file given (droidlet run SCENARIO.json)");
   if (backend != "sim" && backend != "minetest") return usage_error("run: --backend is sim or minetest, not '" + backend + "'");
-  nlohmann::json report;
+  nlohmann::json report, scenario_doc, expect;
+  std::string expect_path = file;
+  if (check) {
+    const std::string ext = ".json";
+    if (expect_path.size() > ext.size() && expect_path.compare(expect_path.size() - ext.size(), ext.size(), ext) == 0)
+      expect_path.resize(expect_path.size() - ext.size());
+    expect_path += ".expect.json";
+    std::ifstream in(expect_path);
+    if (!in) {
+      std::fprintf(stderr, "droidlet run: --check needs %s beside the scenario; it does not exist\n", expect_path.c_str());
+      return 2;
+    }
+    expect = nlohmann::json::parse(in, nullptr, false);
+    if (expect.is_discarded()) {
+      std::fprintf(stderr, "droidlet run: %s is not valid JSON\n", expect_path.c_str());
+      return 2;
+    }
+    std::ifstream sin(file);
+    scenario_doc = nlohmann::json::parse(sin, nullptr, false);
+  }
   try {
     auto scn = scenario::load_scenario(file);
     scenario::BackendRegistry backends = agents::scenario_backends();
@@ -57,6 +81,10 @@ int cmd_run(const std::vector<std::string>& args) {
     return 2;
   }
   std::string text = report.dump(2) + "\n";
+  if (check && report_path.empty()) {
+    std::printf("%s against %s:\n", file.c_str(), expect_path.c_str());
+    return print_checks(stdout, scenario_doc, report, expect) == 0 ? 0 : 1;
+  }
   if (report_path.empty()) {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {
@@ -65,6 +93,10 @@ int cmd_run(const std::vector<std::string>& args) {
       std::fprintf(stderr, "droidlet run: cannot write %s\n", report_path.c_str());
       return 1;
     }
+  }
+  if (check) {
+    std::printf("%s against %s:\n", file.c_str(), expect_path.c_str());
+    return print_checks(stdout, scenario_doc, report, expect) == 0 ? 0 : 1;
   }
   return 0;
 }
