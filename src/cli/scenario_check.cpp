@@ -412,6 +412,124 @@ CheckResult check_one(const Ctx& ctx, const json& chk) {
     }
     return failed("none held: " + why);
   }
+  if (kind == "count_of") {
+    long n = 0;
+    for (const auto& sub : chk.at("checks")) n += check_one(ctx, sub).ok ? 1 : 0;
+    return compare_count(n, chk, "the number of passing sub-checks");
+  }
+  if (kind == "in_box") {
+    const json what = chk.value("what", json("agent"));
+    auto ps = ctx.positions(what);
+    if (ps.empty()) return failed(what.dump() + " is not in the report");
+    for (int i = 0; i < 3; ++i) {
+      const json& lo = chk.at("from").at(i);
+      const json& hi = chk.at("to").at(i);
+      if ((!lo.is_null() && ps[0][i] < lo.get<double>() - 1e-9) || (!hi.is_null() && ps[0][i] > hi.get<double>() + 1e-9))
+        return failed(what.dump() + " at " + fmt(ps[0]) + " is outside the box " + chk["from"].dump() + ".." + chk["to"].dump());
+    }
+    return pass();
+  }
+  if (kind == "moved") {
+    const json what = chk.value("what", json("agent"));
+    auto ps = ctx.positions(what);
+    if (ps.empty()) return failed(what.dump() + " is not in the report");
+    const Vec p = ps[0], from = vec(chk.at("from"));
+    const double dx = p[0] - from[0], dz = p[2] - from[2], n = std::hypot(dx, dz);
+    if (n < chk.value("min_distance", 1e-6)) return failed("moved only " + fmt(n) + " from " + fmt(from) + " (horizontally)");
+    if (chk.contains("direction")) {
+      const double wx = chk["direction"].at(0).get<double>(), wz = chk["direction"].at(2).get<double>();
+      const double cos = (dx * wx + dz * wz) / (n * std::hypot(wx, wz)), min_cos = chk.value("min_cos", 0.8);
+      if (cos < min_cos) return failed("moved from " + fmt(from) + " to " + fmt(p) + ": direction cosine " + fmt(cos) + ", expected at least " + fmt(min_cos));
+    }
+    return pass();
+  }
+  if (kind == "facing") {
+    if (!ctx.agent().contains("yaw")) return failed("the report has no agent yaw");
+    const double yaw = ctx.agent()["yaw"].get<double>() + (ctx.agent().contains("pan") && ctx.agent()["pan"].is_number() ? ctx.agent()["pan"].get<double>() : 0.0);
+    auto ts = ctx.positions(chk.at("target"));
+    if (ts.empty()) return failed(chk["target"].dump() + " is not in the report");
+    const Vec p = vec(ctx.agent().at("at"));
+    const double dx = ts[0][0] - p[0], dz = ts[0][2] - p[2];
+    if (std::hypot(dx, dz) < 1e-9) return failed("the agent stands on the target");
+    const double err = std::abs(wrap_angle(yaw - std::atan2(dx, dz)));
+    if (err > chk.at("max_angle").get<double>() + 1e-9)
+      return failed("the agent looks " + fmt(err) + " rad away from " + chk["target"].dump() + " (allowed " + fmt(chk["max_angle"].get<double>()) + ")");
+    return pass();
+  }
+  if (kind == "memory_object") {
+    const json ros = ctx.rep.value("memory", json::object()).value("reference_objects", json::array());
+    bool found = false;
+    for (const auto& ro : ros) {
+      if (!ro.is_object()) continue;
+      if (chk.contains("tag")) {
+        bool has = false;
+        for (const auto& t : ro.value("tags", json::array()))
+          has = has || (t.is_string() && lower(t.get<std::string>()) == lower(chk["tag"].get<std::string>()));
+        if (!has) continue;
+      }
+      if (chk.contains("name") && lower(ro.value("name", "")) != lower(chk["name"].get<std::string>())) continue;
+      if (chk.contains("near")) {
+        if (!ro.contains("at") || ro["at"].is_null()) continue;
+        if (dist(vec(ro["at"]), ctx.positions(chk["near"]).at(0), "euclidean") > chk.value("max", 2.0) + 1e-9) continue;
+      }
+      found = true;
+    }
+    if (chk.value("absent", false)) return found ? failed("memory has a reference object matching " + chk.dump()) : pass();
+    return found ? pass() : failed("memory has no reference object matching " + chk.dump());
+  }
+  if (kind == "elapsed") {
+    const int k = chk.value("after_event", 0);
+    auto i = ctx.event_chat_index(k);
+    if (!i) return failed("event " + std::to_string(k) + " never fired");
+    const double dt = ctx.scn.value("dt", 0.1);
+    const double t = (ctx.rep["steps"].get<double>() - ctx.rep["chats"][*i].at("step").get<double>()) * dt;
+    if (chk.contains("min") && t < chk["min"].get<double>() - 1e-9)
+      return failed("the run ended " + fmt(t) + " s after event " + std::to_string(k) + ", expected at least " + fmt(chk["min"].get<double>()) + " s");
+    if (chk.contains("max") && t > chk["max"].get<double>() + 1e-9)
+      return failed("the run ended " + fmt(t) + " s after event " + std::to_string(k) + ", expected at most " + fmt(chk["max"].get<double>()) + " s");
+    return pass();
+  }
+  if (kind == "changed_shape") {
+    voxel_only();
+    // Same blocks in the same orientation, anywhere: compare both sets relative to their corner.
+    auto relative = [](const std::vector<std::pair<Cell, std::string>>& pairs) {
+      std::set<std::pair<Cell, std::string>> out;
+      if (pairs.empty()) return out;
+      Cell lo = pairs[0].first;
+      for (const auto& [c, b] : pairs)
+        for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], c[i]);
+      for (const auto& [c, b] : pairs) out.insert({Cell{c[0] - lo[0], c[1] - lo[1], c[2] - lo[2]}, b});
+      return out;
+    };
+    std::vector<std::pair<Cell, std::string>> want, got;
+    for (const auto& e : chk.at("blocks"))
+      for (const auto& c : cells_of(e)) want.push_back({c, norm_block(e.at("block"))});
+    for (const auto& [c, ba] : ctx.changes) got.push_back({c, ba.second});
+    if (relative(got) == relative(want)) return pass();
+    return failed("the " + std::to_string(got.size()) + " changed cells do not form the expected " + std::to_string(want.size()) + "-block shape (same blocks, same orientation, any position)");
+  }
+  if (kind == "changed_centroid") {
+    voxel_only();
+    if (ctx.changes.empty()) return failed("nothing changed");
+    Vec cen{0, 0, 0};
+    for (const auto& [c, ba] : ctx.changes)
+      for (int i = 0; i < 3; ++i) cen[i] += c[i] / static_cast<double>(ctx.changes.size());
+    if (chk.contains("near")) {
+      const Vec p = ctx.positions(chk["near"]).at(0);
+      const double d = dist(cen, p, chk.value("metric", "euclidean"));
+      if (d > chk.at("max").get<double>() + 1e-9)
+        return failed("the changed cells are centred at " + fmt(cen) + ", " + fmt(d) + " from " + fmt(p) + " (max " + fmt(chk["max"].get<double>()) + ")");
+    }
+    if (chk.contains("from")) {
+      const Vec s = vec(chk["from"]);
+      const double dx = cen[0] - s[0], dz = cen[2] - s[2], n = std::hypot(dx, dz);
+      const double wx = chk.at("direction").at(0).get<double>(), wz = chk["direction"].at(2).get<double>();
+      if (n < 1e-9) return failed("the changed cells are centred on " + fmt(s));
+      const double cos = (dx * wx + dz * wz) / (n * std::hypot(wx, wz)), min_cos = chk.value("min_cos", 0.5);
+      if (cos < min_cos) return failed("the changed cells are centred at " + fmt(cen) + "; seen from " + fmt(s) + " their direction has cosine " + fmt(cos) + " (min " + fmt(min_cos) + ")");
+    }
+    return pass();
+  }
   return failed("check '" + kind + "' is not known to droidlet run --check (not evaluated; use the shared checker)");
 }
 
