@@ -91,7 +91,7 @@ int main() {
   agent.push_chat({"ann", "three", 0, 0, std::nullopt});
   agent.run_until([](const droidlet::Agent& a) { return a.idle(); }, 100);
   for (const auto& c : agent.said()) std::printf("agent: %s\n", c.text.c_str());
-  std::printf("still waiting after 50 steps: %s; planted %d\n", still_waiting ? "yes" : "no",
+  std::printf("still waiting after 50 steps: %s, planted %d\n", still_waiting ? "yes" : "no",
               planted);
   return still_waiting && planted == 3 ? 0 : 1;
 }
