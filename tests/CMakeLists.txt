@@ -60,6 +60,11 @@ set_tests_properties("zoo: verify the fetched models" PROPERTIES FIXTURES_REQUIR
 add_test(NAME "cli: unknown command exits 2" COMMAND ${CMAKE_COMMAND}
          -DCMD=$<TARGET_FILE:droidlet_cli> -DARGS=nonsense -DEXPECT=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/expect_exit.cmake)
 add_test(NAME "cli: help exits 0" COMMAND $<TARGET_FILE:droidlet_cli> help)
+add_test(NAME "cli: run --check passes a shared scenario and fails a wrong expect file" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -DSHARED_DIR=${PROJECT_SOURCE_DIR}/../shared -DSCENARIO=voxel/build-gold-cube-lf.json
+         -DWRONG=${CMAKE_CURRENT_SOURCE_DIR}/cli/greet-wrong.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/run_check.cmake)
+add_test(NAME "cli: every command answers --help and names its usage on a bad flag" COMMAND ${CMAKE_COMMAND}
+         -DCMD=$<TARGET_FILE:droidlet_cli> -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cli_help_all.cmake)
 add_test(NAME "cli: demo runs" COMMAND $<TARGET_FILE:droidlet_cli> demo)
 set_tests_properties("cli: demo runs" PROPERTIES PASS_REGULAR_EXPRESSION "idle at the end")
 add_test(NAME "cli: bench memory prints every operation" COMMAND $<TARGET_FILE:droidlet_cli> bench memory --n 200 --json)
@@ -166,6 +171,9 @@ if(Python3_Interpreter_FOUND)
                    --root ${PROJECT_SOURCE_DIR} --dot ${PROJECT_BINARY_DIR}/module_graph.dot)
   add_test(NAME "modules: the graph check fails on each broken rule"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_module_graph.py --self-test)
+  # The docs' marked examples are verbatim the tutorials the tests build and run.
+  add_test(NAME "docs: marked examples match the tutorials they are taken from"
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_doc_examples.py --root ${PROJECT_SOURCE_DIR})
   # Every tracked .cpp/.hpp is clang-format clean (.clang-format); `./droidlet format` fixes it.
   add_test(NAME "style: clang-format"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/clang_format.py --check --root ${PROJECT_SOURCE_DIR})
