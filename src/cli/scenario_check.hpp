@@ -1,9 +1,8 @@
 #pragma once
 // `droidlet run FILE --check`: the report against the NAME.expect.json beside the scenario.
 #include <cstdio>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace droidlet::cli {
 
@@ -15,7 +14,8 @@ struct CheckResult {
 
 /// Evaluates one check of an expect file on `report` of `scenario`. A check kind this program
 /// does not know fails with a message saying so, never passes.
-CheckResult evaluate_check(const nlohmann::json& scenario, const nlohmann::json& report, const nlohmann::json& check);
+CheckResult evaluate_check(const nlohmann::json& scenario, const nlohmann::json& report,
+                           const nlohmann::json& check);
 
 /// Prints `PASS`/`FAIL` per check of `expect` to `out`, then a summary; returns the number failed.
 int print_checks(std::FILE* out, const nlohmann::json& scenario, const nlohmann::json& report,
