@@ -11,6 +11,7 @@
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
+#include "core/utf8.hpp"
 
 namespace droidlet {
 
@@ -266,32 +267,8 @@ double json_number_in(const json& v, const std::string& path, double lo, double 
 namespace {
 // Length of the valid UTF-8 sequence at `i`, or 0.
 std::size_t utf8_len(std::string_view s, std::size_t i) {
-  const auto b0 = static_cast<unsigned char>(s[i]);
-  if (b0 < 0x80) return 1;
-  std::size_t n = 0;
-  std::uint32_t cp = 0;
-  if ((b0 & 0xE0) == 0xC0) {
-    n = 2;
-    cp = b0 & 0x1F;
-  } else if ((b0 & 0xF0) == 0xE0) {
-    n = 3;
-    cp = b0 & 0x0F;
-  } else if ((b0 & 0xF8) == 0xF0) {
-    n = 4;
-    cp = b0 & 0x07;
-  } else {
-    return 0;
-  }
-  if (i + n > s.size()) return 0;
-  for (std::size_t k = 1; k < n; ++k) {
-    const auto b = static_cast<unsigned char>(s[i + k]);
-    if ((b & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (b & 0x3F);
-  }
-  if ((n == 2 && cp < 0x80) || (n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-      (cp >= 0xD800 && cp <= 0xDFFF))
-    return 0;
-  return n;
+  const droidlet::detail::Utf8Char c = droidlet::detail::decode_utf8(s, i);
+  return c.cp == droidlet::detail::kInvalidCodePoint ? 0 : c.len;
 }
 }  // namespace
 

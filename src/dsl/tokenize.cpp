@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/utf8.hpp"
+
 namespace droidlet::dsl {
 namespace {
 
@@ -17,42 +19,10 @@ namespace {
 // UTF-8 decoding that never fails: a byte that does not start a valid sequence is its own
 // "character" (a letter), so arbitrary bytes tokenise like an unknown word.
 
-struct Cp {
-  std::uint32_t cp = 0;  // code point; 0xFFFFFFFF for an invalid byte
-  std::size_t len = 0;   // bytes
-};
+using Cp = droidlet::detail::Utf8Char;
+constexpr std::uint32_t kInvalid = droidlet::detail::kInvalidCodePoint;
 
-constexpr std::uint32_t kInvalid = 0xFFFFFFFFu;
-
-Cp decode_at(std::string_view s, std::size_t i) {
-  const auto b0 = static_cast<unsigned char>(s[i]);
-  if (b0 < 0x80) return {b0, 1};
-  std::size_t n = 0;
-  std::uint32_t cp = 0;
-  if ((b0 & 0xE0) == 0xC0) {
-    n = 2;
-    cp = b0 & 0x1F;
-  } else if ((b0 & 0xF0) == 0xE0) {
-    n = 3;
-    cp = b0 & 0x0F;
-  } else if ((b0 & 0xF8) == 0xF0) {
-    n = 4;
-    cp = b0 & 0x07;
-  } else {
-    return {kInvalid, 1};
-  }
-  if (i + n > s.size()) return {kInvalid, 1};
-  for (std::size_t k = 1; k < n; ++k) {
-    const auto b = static_cast<unsigned char>(s[i + k]);
-    if ((b & 0xC0) != 0x80) return {kInvalid, 1};
-    cp = (cp << 6) | (b & 0x3F);
-  }
-  // Overlong forms and surrogates are invalid too.
-  if ((n == 2 && cp < 0x80) || (n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF)) ||
-      (cp >= 0xD800 && cp <= 0xDFFF))
-    return {kInvalid, 1};
-  return {cp, n};
-}
+Cp decode_at(std::string_view s, std::size_t i) { return droidlet::detail::decode_utf8(s, i); }
 
 // The character that ends at byte `end` (exclusive).
 Cp decode_before(std::string_view s, std::size_t end) {
