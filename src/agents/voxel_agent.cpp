@@ -282,34 +282,78 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
   return fail(ErrorCode::kNotFound, "I don't know how to build a " + name + ".");
 }
 
-// Where a build goes: the location (default where the speaker looks), on top of the ground,
-// shifted so it does not swallow the agent or the speaker.
-Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, const geometry::Schematic& s) {
+// Where a build goes: the location (default where the speaker looks), on top of what is there,
+// never swallowing the agent or the speaker, never onto blocks that are there or that an earlier
+// action of the same command builds. A build without a location is a new thing near where the
+// speaker looks: like droidlet, the agent picks the nearest free spot (resting on the ground, a
+// cell away from other objects, so it is not stacked onto or fused with the one looked at). No
+// spot within kBuildSearch cells is an answer saying so, not a build that places nothing.
+constexpr int kBuildSearch = 12;
+
+Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, const geometry::Schematic& s,
+                                     const std::string& what) {
+  const bool located = action.contains("location");
   auto p = ic.resolve_location(action.value("location", json::object()), "SPEAKER_LOOK");
   if (!p) return p.error();
   const VoxelView& v = view_of(ic);
   Eigen::Vector3i o = to_cell(*p);
   // looking at a block: build on top of it (of the whole column, not inside a tall thing)
   for (int i = 0; i < 64 && v.solid(o) && o.y() < v.bounds_max().y(); ++i) o.y() += 1;
-  Eigen::Vector3i dims = s.dims();
-  Eigen::Vector3i agent = to_cell(ic.agent_position()), speaker = to_cell(ic.speaker_position());
-  auto covers = [&](const Eigen::Vector3i& origin, const Eigen::Vector3i& c) {
-    Eigen::Vector3i lo = origin, hi = origin + dims - Eigen::Vector3i::Ones();
+  const Eigen::Vector3i dims = s.dims();
+  const Eigen::Vector3i agent = to_cell(ic.agent_position()), speaker = to_cell(ic.speaker_position());
+  std::vector<Eigen::Vector3i> cells;  // the schematic's blocks, relative to its origin
+  for (const auto& [c, b] : s.placed_at(Eigen::Vector3i::Zero()).world_blocks())
+    if (b != "air") cells.push_back(c);
+  // Cells of the objects around (the ground is no object): a new thing keeps a gap from them.
+  std::vector<Eigen::Vector3i> object_cells;
+  if (!located)
+    for (NodeId id : ic.memory().nodes_of_kind(memory::NodeKind::kVoxelObject))
+      if (auto obj = ic.memory().get<memory::VoxelObjectNode>(id))
+        for (const auto& [c, _] : obj->blocks) {
+          Eigen::Vector3i cell(c[0], c[1], c[2]);
+          if (((cell - o).cwiseAbs().array() <= (dims.array() + kBuildSearch + 2)).all()) object_cells.push_back(cell);
+        }
+  auto in_box = [](const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, const Eigen::Vector3i& c) {
     return (c.array() >= lo.array()).all() && (c.array() <= hi.array()).all();
   };
-  for (int i = 0; i < 20 && (covers(o, agent) || covers(o, speaker)); ++i) o.x() += 1;
-  // Never on top of what is there or of what an earlier action of the same command builds:
-  // shift along x until every cell is free.
-  auto overlaps = [&](const Eigen::Vector3i& origin) {
-    Eigen::Vector3i hi = origin + dims - Eigen::Vector3i::Ones();
+  auto fits = [&](const Eigen::Vector3i& origin) {
+    const Eigen::Vector3i hi = origin + dims - Eigen::Vector3i::Ones();
+    if (in_box(origin, hi, agent) || in_box(origin, hi, speaker)) return false;
+    const int gap = located ? 0 : 1;
     for (const auto& [clo, chi] : ic.claimed())
-      if ((origin.array() <= chi.array()).all() && (hi.array() >= clo.array()).all()) return true;
-    for (const auto& [c, b] : s.placed_at(origin).world_blocks())
-      if (b != "air" && v.in_bounds(c) && v.solid(c)) return true;
-    return false;
+      if (((origin.array() - gap) <= chi.array()).all() && ((hi.array() + gap) >= clo.array()).all()) return false;
+    for (const auto& c : cells) {
+      const Eigen::Vector3i w = origin + c;
+      if (!v.in_bounds(w) || v.solid(w)) return false;
+    }
+    const Eigen::Vector3i glo = origin - Eigen::Vector3i::Ones(), ghi = hi + Eigen::Vector3i::Ones();
+    for (const auto& c : object_cells)
+      if (in_box(glo, ghi, c)) return false;
+    return true;
   };
-  for (int i = 0; i < 40 && overlaps(o); ++i) o.x() += 1;
-  return o;
+  // Candidates ring by ring around the point, nearest first; an unlocated build rests on
+  // whatever is below its spot (the ground), a located one keeps the height it was given.
+  std::vector<std::pair<int, Eigen::Vector3i>> ring;
+  for (int r = 0; r <= kBuildSearch; ++r) {
+    ring.clear();
+    for (int dx = -r; dx <= r; ++dx)
+      for (int dz = -r; dz <= r; ++dz)
+        if (std::max(std::abs(dx), std::abs(dz)) == r) ring.push_back({dx * dx + dz * dz, Eigen::Vector3i(dx, 0, dz)});
+    std::stable_sort(ring.begin(), ring.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [d2, off] : ring) {
+      Eigen::Vector3i c = o + off;
+      if (!located && r > 0) {
+        for (int i = 0; i < 64 && v.in_bounds(c) && v.solid(c) && c.y() < v.bounds_max().y(); ++i) ++c.y();
+        for (int i = 0; i < 64 && c.y() > v.bounds_min().y() && v.in_bounds(c) &&
+                        !v.solid(c - Eigen::Vector3i(0, 1, 0));
+             ++i)
+          --c.y();
+      }
+      if (fits(c)) return c;
+    }
+  }
+  return fail(ErrorCode::kNotFound, fmt::format("I can't find a free spot for the {} within {} blocks of ({}, {}, {}).",
+                                                what, kBuildSearch, o.x(), o.y(), o.z()));
 }
 
 // Blocks of a voxel object, and its triples to restore on undo.
@@ -616,7 +660,7 @@ Result<HandlerResult> handle_build(InterpretContext& ic, const json& a) {
       if (pred == "has_colour" || pred == "has_tag") tags.push_back({pred, obj});
     count = count_of(sch.value("filters", json::object()));
   }
-  auto origin = build_origin(ic, a, s);
+  auto origin = build_origin(ic, a, s, name);
   if (!origin) return origin.error();
   if (a.contains("reference_object")) {
     auto objs = ic.resolve_reference_objects(a["reference_object"], {{"VOXEL_OBJECT"}});
@@ -632,6 +676,7 @@ Result<HandlerResult> handle_build(InterpretContext& ic, const json& a) {
     BlockList edits = s.placed_at(o).world_blocks();
     auto t = std::make_shared<VoxelEditTask>("build", std::move(edits));
     t->set_result_tags(tags);
+    t->set_new_object(true);
     r.tasks.push_back(t);
   }
   return r;
@@ -970,6 +1015,28 @@ Result<HandlerResult> handle_spawn(InterpretContext& ic, const json& a) {
 void add_voxel_handlers(interpreter::ActionRegistry& reg) {
   interpreter::add_common_handlers(reg);
   add_voxel_hooks(reg);
+  // A MOVE with a stop condition ("follow me") is one VoxelFollowTask that walks itself: the
+  // common handler's repeat adds a move task per step, which grows memory and floods the tasks
+  // pane while the agent stands by a still player. Plain moves stay the common handler's.
+  if (const interpreter::ActionHandler* common = reg.find("MOVE")) {
+    reg.add("MOVE", [move = *common](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
+      if (!a.contains("stop_condition")) return move(ic, a);
+      auto stop = ic.resolve_condition(a["stop_condition"], "stop_condition");
+      const interpreter::ActionRegistry* actions = &ic.registry();
+      json location = a.value("location", json::object());
+      auto follow = std::make_shared<VoxelFollowTask>(
+          [actions, speaker = ic.speaker(), location](AgentContext& ctx) -> std::optional<Eigen::Vector3d> {
+            InterpretContext inner(ctx, *actions, speaker, "");
+            auto p = inner.resolve_location(location);
+            if (!p) return std::nullopt;
+            return *p;
+          });
+      follow->set_stop_condition(std::move(stop));
+      HandlerResult r;
+      r.tasks.push_back(std::move(follow));
+      return r;
+    });
+  }
   reg.add("BUILD", handle_build);
   reg.add("DESTROY", handle_destroy);
   reg.add("DIG", handle_dig);
@@ -1021,7 +1088,9 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   perception_args.seed = config.seed;
   I.agent->add_perception(std::make_shared<perception::VoxelHeuristicPerception>(
       perception_args, perception::VoxelHeuristicPerception::Config{}));
-  I.writer = std::make_shared<VoxelMemoryWriter>(I.world->ground_top());
+  auto ledger = std::make_shared<VoxelBuildLedger>();  // builds claim cells, the writer reads them
+  I.agent->provide<VoxelBuildLedger>(ledger);
+  I.writer = std::make_shared<VoxelMemoryWriter>(I.world->ground_top(), ledger);
   I.agent->set_perception_writer(I.writer);
 
   // Known objects and plain blocks go into memory before the first step.
@@ -1069,6 +1138,12 @@ json VoxelAgent::memory_report() const {
       for (const auto& t : m.tags_of(id))
         if (!t.empty() && t[0] != '_' && t != "VOXEL_OBJECT") tags.push_back(t);
       std::string name = n->name;
+      if (name.empty())  // a build's name is its has_name triple ("cube", "tower")
+        for (const auto& t : m.get_triples({memory::TripleTerm::of(id), std::string("has_name"), std::nullopt}))
+          if (!t.object.is_node()) {
+            name = t.object.text;
+            break;
+          }
       ros.push_back({{"memid", std::to_string(id)},
                      {"node_type", kind == memory::NodeKind::kVoxelObject ? "BlockObject" : "Mob"},
                      {"at", {at.x(), at.y(), at.z()}},

@@ -53,6 +53,13 @@ void VoxelMoveTask::on_pause(AgentContext& ctx) {
 
 void VoxelMoveTask::on_cancel(AgentContext& ctx) { on_pause(ctx); }
 
+void VoxelMoveTask::retarget(const Eigen::Vector3d& target) {
+  target_ = target;
+  path_.clear();  // a step under way finishes; the next one follows the new plan
+  next_ = 0;
+  failures_ = 0;
+}
+
 StepStatus VoxelMoveTask::on_step(AgentContext& ctx) {
   auto& b = body(ctx);
   if (pending_.valid()) {
@@ -87,6 +94,33 @@ StepStatus VoxelMoveTask::on_step(AgentContext& ctx) {
   // Face where we go, then step.
   pending_ = b.step_to(path_[next_]);
   return StepStatus::kRunning;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelFollowTask::VoxelFollowTask(Locate locate) : VoxelMoveTask(Eigen::Vector3d::Zero(), 1.0), locate_(std::move(locate)) {}
+
+StepStatus VoxelFollowTask::on_step(AgentContext& ctx) {
+  std::optional<Eigen::Vector3d> where = locate_(ctx);
+  if (where) {
+    // Walk to the target's own cell (people and mobs do not block), on the ground below it when
+    // it floats and on top when it is inside blocks, as a plain move there does.
+    const VoxelView& v = view(ctx);
+    Eigen::Vector3i c = round_cell(*where);
+    if (v.in_bounds(c)) {
+      for (int i = 0; i < 64 && v.solid(c) && c.y() < v.bounds_max().y(); ++i) ++c.y();
+      for (int i = 0; i < 64 && c.y() > v.bounds_min().y() && !v.solid(c - Eigen::Vector3i(0, 1, 0)); ++i) --c.y();
+    }
+    if (!goal_ || *goal_ != c) {
+      goal_ = c;
+      retarget(c.cast<double>());
+    }
+  }
+  if (!goal_) return StepStatus::kRunning;  // not found yet: wait for it to be seen
+  StepStatus s = VoxelMoveTask::on_step(ctx);
+  if (s == StepStatus::kFailed) return s;
+  if (s == StepStatus::kRunning) ++walking_;
+  return StepStatus::kRunning;  // arrived: stand by until the target moves or the stop condition holds
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -154,6 +188,7 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
       tries_ = 0;
     } else if (++tries_ >= 3) {
       clearing_ = false;
+      last_refusal_ = fmt::format("{}: {}", cell_text(edits_[next_].first), s.message);
       ctx.logger().info("skipping {}: {}", cell_text(edits_[next_].first), s.message);
       ++next_;
       tries_ = 0;
@@ -162,18 +197,29 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
   while (next_ < edits_.size() && v.block_at(edits_[next_].first) == edits_[next_].second) ++next_;
   if (next_ >= edits_.size() && !out_of_reach_.empty() && done_.empty())
     return fail(fmt::format("I can't reach {}: no way leads within {} blocks of it", out_of_reach_.front(), kReach));
+  if (next_ >= edits_.size() && done_.empty() && !edits_.empty()) {
+    // Nothing changed: say why instead of reporting a silent no-op as done.
+    if (!last_refusal_.empty()) return fail("I couldn't " + name() + " anything: " + last_refusal_);
+    const auto& [c0, b0] = edits_.front();
+    if (b0 == "air") return fail(fmt::format("there is nothing to {} at {}", name(), cell_text(c0)));
+    return fail(fmt::format("there is already {} at {}: nothing to {}", b0, cell_text(c0), name()));
+  }
   if (next_ >= edits_.size()) {
     if (!out_of_reach_.empty())
       ctx.logger().info("{}: {} blocks were out of reach, first {}", name(), out_of_reach_.size(), out_of_reach_.front());
     if (!result_.empty() && ctx.has_memory() && !edits_.empty()) {
+      // Every object the edit's blocks make up (a build whose parts do not touch is several).
+      std::set<memory::NodeId> tagged;
+      std::set<memory::Cell> covered;  // cells of the objects tagged so far: no second lookup
       for (const auto& [cell, block] : edits_) {
-        if (block == "air") continue;
-        if (memory::NodeId id = object_at(ctx.memory(), cell)) {
-          for (const auto& [pred, obj] : result_)
-            ctx.memory().add_triple({0, memory::TripleTerm::of(id), pred, memory::TripleTerm::of(obj), 1.0});
-          ctx.memory().attend(id);
-          break;
-        }
+        if (block == "air" || covered.count(memory::Cell{cell.x(), cell.y(), cell.z()})) continue;
+        memory::NodeId id = object_at(ctx.memory(), cell);
+        if (!id || !tagged.insert(id).second) continue;
+        if (auto o = ctx.memory().get<memory::VoxelObjectNode>(id))
+          for (const auto& [c, _] : o->blocks) covered.insert(c);
+        for (const auto& [pred, obj] : result_)
+          ctx.memory().add_triple({0, memory::TripleTerm::of(id), pred, memory::TripleTerm::of(obj), 1.0});
+        if (tagged.size() == 1) ctx.memory().attend(id);
       }
     }
     return StepStatus::kFinished;
@@ -214,6 +260,8 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
     pending_ = b.remove_block(cell);
     return StepStatus::kRunning;
   }
+  if (block != "air" && new_object_)
+    if (auto* ledger = ctx.service<VoxelBuildLedger>()) ledger->claim(cell, id());
   pending_ = block == "air" ? b.remove_block(cell) : b.place_block(cell, block);
   return StepStatus::kRunning;
 }

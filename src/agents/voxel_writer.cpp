@@ -40,6 +40,7 @@ memory::VoxelObjectNode* VoxelMemoryWriter::pending(memory::Memory& m, NodeId id
 
 void VoxelMemoryWriter::drop(memory::Memory& m, NodeId id) {
   pending_.erase(id);
+  build_of_.erase(id);
   m.remove_node(id);
 }
 
@@ -58,7 +59,7 @@ void VoxelMemoryWriter::apply_change(memory::Memory& m, const Eigen::Vector3i& c
 // block per change is read and written once per batch, not once per block (which made loading a
 // box of n blocks cost n^2).
 void VoxelMemoryWriter::change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before,
-                               const std::string& after, bool agent_placed) {
+                               const std::string& after, bool agent_placed, std::uint64_t build) {
   if (before != "air") {
     if (NodeId o = owner(cell)) {
       owner_.erase(cell);
@@ -75,7 +76,11 @@ void VoxelMemoryWriter::change(memory::Memory& m, const Eigen::Vector3i& cell, c
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         if (!dx && !dy && !dz) continue;
-        if (NodeId o = owner(cell + Eigen::Vector3i(dx, dy, dz))) near.insert(o);
+        NodeId o = owner(cell + Eigen::Vector3i(dx, dy, dz));
+        if (!o) continue;
+        // A build's block joins its own build only; any other block joins anything but a build.
+        auto b = build_of_.find(o);
+        if ((b == build_of_.end() ? 0 : b->second) == build) near.insert(o);
       }
   if (near.empty()) {
     memory::VoxelObjectNode v;
@@ -83,6 +88,7 @@ void VoxelMemoryWriter::change(memory::Memory& m, const Eigen::Vector3i& cell, c
     v.agent_placed = agent_placed;
     v.player_placed = !agent_placed;
     NodeId id = m.add(v);
+    if (build) build_of_[id] = build;
     for (const char* t : {"_block_object", "VOXEL_OBJECT", "_physical_object", "_destructible", "_not_location"}) m.tag(id, t);
     std::string colour = geometry::colour_of(after);
     if (!colour.empty()) m.add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(colour), 1.0});
@@ -119,7 +125,12 @@ void VoxelMemoryWriter::on_commit(AgentContext& ctx, const perception::Perceptio
     return (s.position - p).squaredNorm() > 1e-12 || std::abs(s.yaw - yaw) > 1e-9 || std::abs(s.pitch - pitch) > 1e-9;
   };
   m.transaction([&] {
-    for (const auto& c : out.voxel_changes) change(m, c.cell, c.before, c.after, c.cause == kAgentSpeaker);
+    for (const auto& c : out.voxel_changes) {
+      const bool by_agent = c.cause == kAgentSpeaker;
+      // The ledger, not the cause, says which build: a game server may not report who placed it.
+      const std::uint64_t build = ledger_ && c.after != "air" ? ledger_->take(c.cell) : 0;
+      change(m, c.cell, c.before, c.after, by_agent, build);
+    }
     flush(m);
     for (const auto& e : out.entities) {
       if (e.kind == "player" || e.kind == "human") {

@@ -1,7 +1,13 @@
 #pragma once
 // Commits voxel perception to memory: block changes become connected block objects (tags merge
 // when objects join; an object goes when its last block goes), players/mobs/attention/self.
+// A build's blocks (claimed in the VoxelBuildLedger) join only blocks of the same build, so every
+// build stays its own object with its own name, colour and tags, however it touches others.
+#include <cstdint>
+#include <memory>
 #include <unordered_map>
+
+#include "droidlet/agents/voxel_tasks.hpp"
 
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/memory/nodes.hpp"
@@ -13,7 +19,9 @@ namespace droidlet::agents {
 class VoxelMemoryWriter : public perception::OutputWriter {
  public:
   /// `ground_top`: blocks at or below it that are plain ground do not make objects.
-  explicit VoxelMemoryWriter(int ground_top) : ground_top_(ground_top) {}
+  /// `ledger`: which build placed which cell (none: every touching block joins one object).
+  explicit VoxelMemoryWriter(int ground_top, std::shared_ptr<VoxelBuildLedger> ledger = nullptr)
+      : ground_top_(ground_top), ledger_(std::move(ledger)) {}
   /// Indexes the cells of an existing voxel object (scenario objects).
   void adopt(memory::Memory& m, memory::NodeId object);
   /// Applies one block change and writes the objects it touched.
@@ -21,8 +29,9 @@ class VoxelMemoryWriter : public perception::OutputWriter {
                     const std::string& after, bool agent_placed);
   /// Applies one block change, keeping the objects it touches until flush() (for batches:
   /// seeding a world's blocks, one step's changes).
+  /// `build` is the build that placed it (0: none); it joins only objects of that same build.
   void change(memory::Memory& m, const Eigen::Vector3i& cell, const std::string& before, const std::string& after,
-              bool agent_placed);
+              bool agent_placed, std::uint64_t build = 0);
   /// Writes every object changed since the last flush.
   void flush(memory::Memory& m);
   /// The object owning `cell`, or 0.
@@ -46,6 +55,8 @@ class VoxelMemoryWriter : public perception::OutputWriter {
   memory::VoxelObjectNode* pending(memory::Memory& m, memory::NodeId id);
   void drop(memory::Memory& m, memory::NodeId id);
   int ground_top_;
+  std::shared_ptr<VoxelBuildLedger> ledger_;
+  std::unordered_map<memory::NodeId, std::uint64_t> build_of_;  // objects a build made → that build
   std::unordered_map<memory::NodeId, memory::VoxelObjectNode> pending_;  // changed, not yet written
   std::unordered_map<Eigen::Vector3i, memory::NodeId, CellHash> owner_;
   std::unordered_map<std::string, Seen> players_;

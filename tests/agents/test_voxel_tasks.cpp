@@ -2,6 +2,7 @@
 
 #include "droidlet/agents/voxel_tasks.hpp"
 #include "droidlet/runtime/agent.hpp"
+#include "droidlet/task/condition.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/testing/fake_mover.hpp"
 
@@ -29,10 +30,12 @@ TEST_CASE("build and destroy edit blocks through the facet and read them from it
   CHECK(r.run(build) == task::TaskStatus::kFinished);
   CHECK(r.body->voxel_view()->block_at({1, 1, 1}) == "gold");
   CHECK(build->previous().size() == 2);
-  // Cells that already hold their block are skipped: nothing is re-sent.
+  // Cells that already hold their block are skipped: nothing is re-sent, and a build that
+  // places nothing fails saying why instead of reporting a silent no-op as finished (issue 22).
   const auto sent = r.body->command_names().size();
   auto again = std::make_shared<agents::VoxelEditTask>("build", agents::BlockList{{V(1, 0, 1), "gold"}});
-  CHECK(r.run(again) == task::TaskStatus::kFinished);
+  CHECK(r.run(again) == task::TaskStatus::kFailed);
+  CHECK(again->failure() == "there is already gold at (1, 0, 1): nothing to build");
   CHECK(r.body->command_names().size() == sent);
   auto destroy = std::make_shared<agents::VoxelEditTask>("destroy", agents::BlockList{{V(1, 0, 1), "air"}, {V(1, 1, 1), "air"}});
   CHECK(r.run(destroy) == task::TaskStatus::kFinished);
@@ -75,4 +78,60 @@ TEST_CASE("a timed body: spawning waits for the body to report each one", "[agen
   agent.run_until([&](const Agent&) { return task::is_terminal(spawn->status()); }, 40);
   CHECK(spawn->status() == task::TaskStatus::kFinished);
   CHECK(body->spawned().size() == 2);
+}
+
+TEST_CASE("an edit that changes nothing fails with the reason", "[agents][voxel_tasks]") {
+  Rig r;
+  auto destroy = std::make_shared<agents::VoxelEditTask>("destroy", agents::BlockList{{V(2, 0, 2), "air"}});
+  CHECK(r.run(destroy) == task::TaskStatus::kFailed);
+  CHECK(destroy->failure() == "there is nothing to destroy at (2, 0, 2)");
+  // A build with one new block among blocks already there placed something: it finishes.
+  r.body->voxel()->place_block({0, 0, 3}, "gold");
+  auto part = std::make_shared<agents::VoxelEditTask>("build", agents::BlockList{{V(0, 0, 3), "gold"}, {V(0, 1, 3), "gold"}});
+  CHECK(r.run(part) == task::TaskStatus::kFinished);
+  CHECK(part->previous().size() == 1);
+}
+
+TEST_CASE("a build claims each cell in the agent's build ledger before placing it", "[agents][voxel_tasks]") {
+  Rig r;
+  auto ledger = std::make_shared<agents::VoxelBuildLedger>();
+  r.agent.provide<agents::VoxelBuildLedger>(ledger);
+  auto build = std::make_shared<agents::VoxelEditTask>("build", agents::BlockList{{V(1, 0, 1), "gold"}, {V(1, 1, 1), "gold"}});
+  build->set_new_object(true);
+  CHECK(r.run(build) == task::TaskStatus::kFinished);
+  CHECK(ledger->pending() == 2);  // no memory writer here takes them
+  CHECK(ledger->take(V(1, 1, 1)) == build->id());
+  CHECK(ledger->take(V(1, 1, 1)) == 0);  // taken once
+  // An edit that makes no new object (a fill, a repair) claims nothing.
+  auto fill = std::make_shared<agents::VoxelEditTask>("fill", agents::BlockList{{V(2, 0, 1), "dirt"}});
+  CHECK(r.run(fill) == task::TaskStatus::kFinished);
+  CHECK(ledger->take(V(2, 0, 1)) == 0);
+}
+
+TEST_CASE("follow is one task that walks to a moving target and stands by a still one", "[agents][voxel_tasks]") {
+  Rig r;
+  for (int x = -2; x <= 6; ++x)
+    for (int z = -2; z <= 6; ++z) r.body->voxel()->place_block({x, -1, z}, "stone");  // a floor to walk on
+  Eigen::Vector3d target(3, 0, 0);
+  auto follow = std::make_shared<agents::VoxelFollowTask>([&](AgentContext&) { return std::optional<Eigen::Vector3d>(target); });
+  CHECK(follow->name() == "move");
+  r.agent.tasks().add(r.agent.context(), follow);
+  r.agent.run(30);
+  CHECK(r.body->cell() == V(3, 0, 0));
+  const auto sent = r.body->command_names().size();
+  r.agent.run(300);  // 30 s by a still target: no command, no new task
+  CHECK(r.body->command_names().size() == sent);
+  CHECK(follow->status() == task::TaskStatus::kRunning);
+  target = Eigen::Vector3d(0, 0, 4);  // the target walks off: the agent follows
+  r.agent.run(40);
+  CHECK(r.body->cell() == V(0, 0, 4));
+  CHECK(r.agent.tasks().all().size() == 1);  // never a child move per step
+  CHECK(follow->walking_steps() > 0);
+  CHECK(follow->walking_steps() < 40);
+  // A stop condition ends it like any task's.
+  auto stop_now = std::make_shared<agents::VoxelFollowTask>([&](AgentContext&) { return std::optional<Eigen::Vector3d>(target); });
+  stop_now->set_stop_condition(task::make_condition([](AgentContext&) { return true; }, "now"));
+  r.agent.tasks().add(r.agent.context(), stop_now);
+  r.agent.run(3);
+  CHECK(task::is_terminal(stop_now->status()));
 }

@@ -5,10 +5,13 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "droidlet/core/observation.hpp"
@@ -20,6 +23,32 @@ namespace droidlet::agents {
 
 /// A block to place: cell → block name.
 using BlockList = std::vector<std::pair<Eigen::Vector3i, std::string>>;
+
+/// Which build placed which cell, so the memory writer keeps every build its own object:
+/// blocks one build places join each other (its connected components), never an object another
+/// build or a player made, however they touch (droidlet keeps a build's blocks as one object and
+/// does not hand its tags to later builds). A build records a cell before placing it; the writer
+/// takes the record when it sees the block appear.
+class VoxelBuildLedger {
+ public:
+  /// Cell `cell` is about to be placed by build `build` (a task id, never 0).
+  void claim(const Eigen::Vector3i& cell, std::uint64_t build) { claims_[key(cell)] = build; }
+  /// The build that claimed `cell` and forgets the claim; 0 when none did (a player, a repair).
+  std::uint64_t take(const Eigen::Vector3i& cell) {
+    auto it = claims_.find(key(cell));
+    if (it == claims_.end()) return 0;
+    std::uint64_t b = it->second;
+    claims_.erase(it);
+    return b;
+  }
+  /// Claims not yet taken (a placement the body refused leaves one until the cell is claimed again).
+  std::size_t pending() const noexcept { return claims_.size(); }
+
+ private:
+  using Key = std::tuple<int, int, int>;
+  static Key key(const Eigen::Vector3i& c) { return {c.x(), c.y(), c.z()}; }
+  std::map<Key, std::uint64_t> claims_;
+};
 
 /// Walks to `target` along a 3-D path, one neighbouring cell per step, replanning when blocked.
 /// Ends on the target cell (or within `tolerance` cells when it is occupied).
@@ -34,6 +63,8 @@ class VoxelMoveTask : public task::Task {
   task::StepStatus on_step(AgentContext& ctx) override;
   void on_pause(AgentContext& ctx) override;
   void on_cancel(AgentContext& ctx) override;
+  /// A new goal (a follow's moving target): the path is planned again from here.
+  void retarget(const Eigen::Vector3d& target);
 
  private:
   Eigen::Vector3d target_;
@@ -42,6 +73,28 @@ class VoxelMoveTask : public task::Task {
   std::size_t next_ = 0;
   lowlevel::MoveHandle pending_;
   int failures_ = 0;
+};
+
+/// "follow me", "follow the cow": one task that walks to a moving target and stays by it until
+/// its stop condition holds. It re-resolves the target every step and walks itself (no child
+/// move per step), so a long follow is one task in the scheduler, memory and the dashboard, and
+/// memory does not grow while the agent stands by a still target.
+class VoxelFollowTask : public VoxelMoveTask {
+ public:
+  /// Where the target is now, or nullopt when it cannot be found this step.
+  using Locate = std::function<std::optional<Eigen::Vector3d>(AgentContext&)>;
+  /// Follows whatever `locate` finds; the task's name is "move" (a MOVE with a stop condition).
+  explicit VoxelFollowTask(Locate locate);
+  /// Steps on which the agent walked (the others it stood by the target or lost it).
+  int walking_steps() const noexcept { return walking_; }
+
+ protected:
+  task::StepStatus on_step(AgentContext& ctx) override;
+
+ private:
+  Locate locate_;
+  std::optional<Eigen::Vector3i> goal_;
+  int walking_ = 0;
 };
 
 /// One body command (turn, look, point, hold) issued once and polled until done.
@@ -76,6 +129,9 @@ class VoxelEditTask : public task::Task {
   void set_restore(std::vector<std::pair<std::string, std::string>> triples) { restore_ = std::move(triples); }
   /// Tags to put on the object the edit creates (build: the schematic's name and tags).
   void set_result_tags(std::vector<std::pair<std::string, std::string>> triples) { result_ = std::move(triples); }
+  /// The blocks placed make objects of their own (a build, a copy): each cell is claimed in the
+  /// agent's VoxelBuildLedger service, when it has one, before it is placed.
+  void set_new_object(bool on) noexcept { new_object_ = on; }
 
  protected:
   task::StepStatus on_step(AgentContext& ctx) override;
@@ -94,6 +150,8 @@ class VoxelEditTask : public task::Task {
   std::string pending_before_;
   BlockList done_;
   std::vector<std::pair<std::string, std::string>> restore_, result_;
+  bool new_object_ = false;
+  std::string last_refusal_;  // the body's answer when it last refused a cell
 };
 
 /// Spawns `count` mobs of a type around a cell through the body's spawn_mob, one at a time
