@@ -282,12 +282,12 @@ Result<std::pair<geometry::Schematic, std::string>> interpret_schematic(Interpre
   return fail(ErrorCode::kNotFound, "I don't know how to build a " + name + ".");
 }
 
-// Where a build goes: the location (default where the speaker looks), on top of what is there,
-// never swallowing the agent or the speaker, never onto blocks that are there or that an earlier
-// action of the same command builds. A build without a location is a new thing near where the
-// speaker looks: like droidlet, the agent picks the nearest free spot (resting on the ground, a
-// cell away from other objects, so it is not stacked onto or fused with the one looked at). No
-// spot within kBuildSearch cells is an answer saying so, not a build that places nothing.
+// Where a build goes: the location (default where the speaker looks; on top of the block looked
+// at), never swallowing the agent or the speaker, never onto blocks that are there or that an
+// earlier action of the same command builds. When that spot is taken, a build without a location
+// goes, as droidlet picks a nearby free location, to the nearest free spot around it, resting on
+// what is below and a cell away from other objects (not squeezed against them). No spot within
+// kBuildSearch cells is an answer saying so, never a build that places nothing.
 constexpr int kBuildSearch = 12;
 
 Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, const geometry::Schematic& s,
@@ -304,7 +304,7 @@ Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, c
   std::vector<Eigen::Vector3i> cells;  // the schematic's blocks, relative to its origin
   for (const auto& [c, b] : s.placed_at(Eigen::Vector3i::Zero()).world_blocks())
     if (b != "air") cells.push_back(c);
-  // Cells of the objects around (the ground is no object): a new thing keeps a gap from them.
+  // Cells of the objects around (the ground is no object): a moved build keeps a gap from them.
   std::vector<Eigen::Vector3i> object_cells;
   if (!located)
     for (NodeId id : ic.memory().nodes_of_kind(memory::NodeKind::kVoxelObject))
@@ -316,16 +316,17 @@ Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, c
   auto in_box = [](const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, const Eigen::Vector3i& c) {
     return (c.array() >= lo.array()).all() && (c.array() <= hi.array()).all();
   };
-  auto fits = [&](const Eigen::Vector3i& origin) {
+  auto fits = [&](const Eigen::Vector3i& origin, bool apart) {
     const Eigen::Vector3i hi = origin + dims - Eigen::Vector3i::Ones();
     if (in_box(origin, hi, agent) || in_box(origin, hi, speaker)) return false;
-    const int gap = located ? 0 : 1;
+    const int gap = apart ? 1 : 0;
     for (const auto& [clo, chi] : ic.claimed())
       if (((origin.array() - gap) <= chi.array()).all() && ((hi.array() + gap) >= clo.array()).all()) return false;
     for (const auto& c : cells) {
       const Eigen::Vector3i w = origin + c;
       if (!v.in_bounds(w) || v.solid(w)) return false;
     }
+    if (!apart) return true;
     const Eigen::Vector3i glo = origin - Eigen::Vector3i::Ones(), ghi = hi + Eigen::Vector3i::Ones();
     for (const auto& c : object_cells)
       if (in_box(glo, ghi, c)) return false;
@@ -349,7 +350,7 @@ Result<Eigen::Vector3i> build_origin(InterpretContext& ic, const json& action, c
              ++i)
           --c.y();
       }
-      if (fits(c)) return c;
+      if (fits(c, !located && r > 0)) return c;
     }
   }
   return fail(ErrorCode::kNotFound, fmt::format("I can't find a free spot for the {} within {} blocks of ({}, {}, {}).",
