@@ -7,7 +7,8 @@ set(DROIDLET_TUTORIALS
   "t05_custom_mover|drove 2 m in [0-9]+ steps: succeeded.*mover contract: 0 failures"
   "t06_undoable_task|planted 3.*pulled up 3 flags.*after undo: 0 planted"
   "t07_dialogue_object|how many flags\\?.*sorry, how many\\?.*agent: ok.*still waiting after 50 steps: yes, planted 3"
-  "t08_goto_task|after stop: paused.*move finished at \\(2\\.0, 1\\.0\\), body commands: move_absolute stop move_absolute.*refused move failed: .+")
+  "t08_goto_task|after stop: paused.*move finished at \\(2\\.0, 1\\.0\\), body commands: move_absolute stop move_absolute.*refused move failed: .+"
+  "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes")
 foreach(entry ${DROIDLET_TUTORIALS})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)

@@ -143,6 +143,59 @@ void init_agent(py::module_& m) {
           py::arg("actions"),
           "Makes chats commands: the default parser (nlu/default) and the interpreter with the robot or voxel action handlers, "
           "whose tasks drive the body's facets (a Python body's facet methods included)")
+      .def(
+          "set_parser",
+          [](Agent& a, py::function parse) {
+            auto fn = keep_alive_function(std::move(parse));
+            dialogue_manager(a).set_parser([fn](const std::string& text, const std::vector<std::string>& history) {
+              std::string failure;
+              {
+                py::gil_scoped_acquire gil;
+                try {
+                  py::object lf = (*fn)(text, history);
+                  if (py::isinstance<py::str>(lf)) return config_from(lf);  // a JSON string
+                  if (!py::isinstance<py::dict>(lf))
+                    throw ConfigError("parser", "must return a logical form (dict or JSON string), got " +
+                                                    std::string(py::str(py::type::of(lf).attr("__name__"))));
+                  return to_json(lf, "logical_form");
+                } catch (py::error_already_set& e) {
+                  failure = python_error_text(e);
+                }
+              }
+              throw Error(failure);
+            });
+          },
+          py::arg("parse"),
+          "Replaces the parser: parse(text, history) returns a logical form (dict or JSON string); a dialogue_type "
+          "of your own reaches the handler given to set_dialogue_handler")
+      .def(
+          "set_dialogue_handler",
+          [](Agent& a, const std::string& dialogue_type, py::function make) {
+            auto fn = keep_alive_function(std::move(make));
+            dialogue_manager(a).set_handler(
+                dialogue_type,
+                [fn, dialogue_type](AgentContext& ctx, const Chat& chat,
+                                    const nlohmann::json& lf) -> std::shared_ptr<dialogue::DialogueObject> {
+                  std::string failure;
+                  {
+                    py::gil_scoped_acquire gil;
+                    try {
+                      py::object obj = (*fn)(py::cast(&ctx, py::return_value_policy::reference), chat, from_json(lf));
+                      if (obj.is_none()) return nullptr;
+                      if (!py::isinstance<dialogue::DialogueObject>(obj))
+                        throw LogicError("the " + dialogue_type + " handler must return a droidlet.DialogueObject or None, got " +
+                                         std::string(py::str(py::type::of(obj).attr("__name__"))));
+                      return keep_alive<dialogue::DialogueObject>(std::move(obj));
+                    } catch (py::error_already_set& e) {
+                      failure = python_error_text(e);
+                    }
+                  }
+                  throw Error(failure);
+                });
+          },
+          py::arg("dialogue_type"), py::arg("make"),
+          "Handles chats whose logical form has this dialogue_type: make(ctx, chat, logical_form) returns a "
+          "droidlet.DialogueObject (pushed on the dialogue queue) or None")
       .def("say", &Agent::say, py::arg("text"))
       .def_property_readonly("said", [](const Agent& a) {
         py::list out;

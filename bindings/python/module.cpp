@@ -14,6 +14,7 @@ void init_lowlevel(py::module_& m);
 void init_nlu(py::module_& m);
 void init_scenario(py::module_& m);
 void init_agent(py::module_& m);
+void init_agents(py::module_& m);
 
 nlohmann::json to_json(const py::handle& value, const std::string& path) {
   if (value.is_none()) return nullptr;
@@ -85,4 +86,5 @@ PYBIND11_MODULE(droidlet, m) {
   dp::init_nlu(m);
   dp::init_scenario(m);
   dp::init_agent(m);
+  dp::init_agents(m);
 }
