@@ -8,13 +8,17 @@ set(DROIDLET_TUTORIALS
   "t06_undoable_task|planted 3.*pulled up 3 flags.*after undo: 0 planted"
   "t07_dialogue_object|how many flags\\?.*sorry, how many\\?.*agent: ok.*still waiting after 50 steps: yes, planted 3"
   "t08_goto_task|after stop: paused.*move finished at \\(2\\.0, 1\\.0\\), body commands: move_absolute stop move_absolute.*refused move failed: .+"
-  "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes")
+  "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes"
+  "t10_simulated_worlds|voxel body: succeeded, agent at x = 1.*robot body: base yes, camera yes.*worlds: ok")
 foreach(entry ${DROIDLET_TUTORIALS})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)
   list(GET parts 1 expect)
   add_executable(${name} tutorials/${name}.cpp)
   target_link_libraries(${name} PRIVATE droidlet::droidlet droidlet::testing)
+  if(name STREQUAL "t10_simulated_worlds")
+    target_link_libraries(${name} PRIVATE droidlet::sim)  # the simulated worlds are a component
+  endif()
   droidlet_set_warnings(${name})
   if(DROIDLET_BUILD_TESTS)
     add_test(NAME "tutorial: ${name}" COMMAND ${name})
