@@ -9,7 +9,8 @@ set(DROIDLET_TUTORIALS
   "t07_dialogue_object|how many flags\\?.*sorry, how many\\?.*agent: ok.*still waiting after 50 steps: yes, planted 3"
   "t08_goto_task|after stop: paused.*move finished at \\(2\\.0, 1\\.0\\), body commands: move_absolute stop move_absolute.*refused move failed: .+"
   "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes"
-  "t10_simulated_worlds|voxel body: succeeded, agent at x = 1.*robot body: base yes, camera yes.*worlds: ok")
+  "t10_simulated_worlds|voxel body: succeeded, agent at x = 1.*robot body: base yes, camera yes.*worlds: ok"
+  "t11_perception_component|built from JSON: 1 perception module.*rejected: .*perception\\[0\\]\\.config\\.min_aera.*replayed 2 frames: 1 red thing")
 foreach(entry ${DROIDLET_TUTORIALS})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)
@@ -18,6 +19,9 @@ foreach(entry ${DROIDLET_TUTORIALS})
   target_link_libraries(${name} PRIVATE droidlet::droidlet droidlet::testing)
   if(name STREQUAL "t10_simulated_worlds")
     target_link_libraries(${name} PRIVATE droidlet::sim)  # the simulated worlds are a component
+  endif()
+  if(name STREQUAL "t11_perception_component")
+    target_link_libraries(${name} PRIVATE droidlet::perception)  # Recorder / Replayer
   endif()
   droidlet_set_warnings(${name})
   if(DROIDLET_BUILD_TESTS)
