@@ -10,7 +10,8 @@ set(DROIDLET_TUTORIALS
   "t08_goto_task|after stop: paused.*move finished at \\(2\\.0, 1\\.0\\), body commands: move_absolute stop move_absolute.*refused move failed: .+"
   "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes"
   "t10_simulated_worlds|voxel body: succeeded, agent at x = 1.*robot body: base yes, camera yes.*worlds: ok"
-  "t11_perception_component|built from JSON: 1 perception module.*rejected: .*perception\\[0\\]\\.config\\.min_aera.*replayed 2 frames: 1 red thing")
+  "t11_perception_component|built from JSON: 1 perception module.*rejected: .*perception\\[0\\]\\.config\\.min_aera.*replayed 2 frames: 1 red thing"
+  "t12_memory_backend|agent memory: MyMemory at db\\.local.*rejected: memory\\.config\\.ulr.*memory contract: 0 failures")
 foreach(entry ${DROIDLET_TUTORIALS})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)
