@@ -11,7 +11,8 @@ set(DROIDLET_TUTORIALS
   "t09_memory|the red cup is back at x = 1\\.5.*cubes to alice's left: 1, the one at x = 3: yes"
   "t10_simulated_worlds|voxel body: succeeded, agent at x = 1.*robot body: base yes, camera yes.*worlds: ok"
   "t11_perception_component|built from JSON: 1 perception module.*rejected: .*perception\\[0\\]\\.config\\.min_aera.*replayed 2 frames: 1 red thing"
-  "t12_memory_backend|agent memory: MyMemory at db\\.local.*rejected: memory\\.config\\.ulr.*memory contract: 0 failures")
+  "t12_memory_backend|agent memory: MyMemory at db\\.local.*rejected: memory\\.config\\.ulr.*memory contract: 0 failures"
+  "t13_dsl|preprocessed: build a 4 x 4 cube , do n't wait !.*tokens: 3.*resolved: has_name cube")
 foreach(entry ${DROIDLET_TUTORIALS})
   string(REPLACE "|" ";" parts "${entry}")
   list(GET parts 0 name)
@@ -19,7 +20,7 @@ foreach(entry ${DROIDLET_TUTORIALS})
   add_executable(${name} tutorials/${name}.cpp)
   target_link_libraries(${name} PRIVATE droidlet::droidlet droidlet::testing)
   if(name STREQUAL "t10_simulated_worlds")
-    target_link_libraries(${name} PRIVATE droidlet::sim)  # the simulated worlds are a component
+    target_link_libraries(${name} PRIVATE droidlet::sim droidlet::perception)  # components, not the core
   endif()
   if(name STREQUAL "t11_perception_component")
     target_link_libraries(${name} PRIVATE droidlet::perception)  # Recorder / Replayer

@@ -3,7 +3,9 @@
 
 A fenced block in docs/*.md preceded by a line `<!-- example: PATH -->` must appear verbatim
 (line for line, after the block's own common indentation is removed) in PATH, a file the build
-compiles and a test runs. Exit 1 naming each block that drifted, or when no block is marked.
+compiles and a test runs. A ```cpp or ```python block without a marker is an error too: every
+code example on the pages is code a test runs. Exit 1 naming each block that drifted or is not
+backed, or when no block is marked.
 """
 import argparse
 import pathlib
@@ -12,6 +14,7 @@ import sys
 import textwrap
 
 MARK = re.compile(r"^<!-- example: (\S+) -->\s*$")
+CODE = re.compile(r"^```\s*(cpp|c\+\+|python|py)\s*$")
 
 
 def blocks(doc):
@@ -34,6 +37,23 @@ def blocks(doc):
         i = k + 1
 
 
+def unmarked_code(doc):
+    """Line numbers of ```cpp / ```python blocks that no marker precedes."""
+    lines = doc.read_text(encoding="utf-8").splitlines()
+    i, out = 0, []
+    while i < len(lines):
+        if lines[i].startswith("```"):
+            if CODE.match(lines[i]) and not (i > 0 and MARK.match(lines[i - 1])):
+                out.append(i + 1)
+            j = i + 1
+            while j < len(lines) and not lines[j].startswith("```"):
+                j += 1
+            i = j + 1
+        else:
+            i += 1
+    return out
+
+
 def appears_in(body, lines):
     want = textwrap.dedent("\n".join(body))
     n = len(body)
@@ -47,6 +67,9 @@ def main():
     root = pathlib.Path(args.root)
     problems, checked = [], 0
     for doc in sorted((root / "docs").glob("*.md")):
+        for line in unmarked_code(doc):
+            problems.append(f"{doc.relative_to(root)}:{line}: a code example no test runs (take it from a tutorial or "
+                            "test and mark it `<!-- example: PATH -->`)")
         for path, line, body in blocks(doc):
             where = f"{doc.relative_to(root)}:{line}"
             if body is None:

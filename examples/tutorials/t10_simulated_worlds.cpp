@@ -3,10 +3,12 @@
 // the agent; the robot camera model maps pixels to the world and back.
 #include <droidlet/droidlet.hpp>
 #include <droidlet/geometry/camera.hpp>
+#include <droidlet/perception/perception.hpp>
 #include <droidlet/sim/robot_sim_mover.hpp>
 #include <droidlet/sim/robot_world.hpp>
 #include <droidlet/sim/voxel_sim_mover.hpp>
 #include <droidlet/sim/voxel_world.hpp>
+#include <droidlet/testing/scripted_perception.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -55,6 +57,19 @@ double camera_page(const sim::RobotWorld& world, double u, double v, double dept
   return (p - expected).norm() + std::abs(px->u - u) + std::abs(px->v - v);
 }
 
+// docs/architecture.md: a program registers the components it links; the core knows only its own.
+bool registry_page() {
+  ComponentRegistry r = ComponentRegistry::with_builtins();
+  perception::register_components(r);  // droidlet::perception: "perception/centernet", ...
+  sim::register_components(r);         // droidlet::sim: "voxel/sim_mover", "robot/sim_mover"
+  testing::register_components(r);     // droidlet::testing: "testing/fake_mover", ...
+  auto agent = Agent::from_json(r, nlohmann::json::parse(R"({"mover": {"type": "testing/fake_mover"},
+    "perception": [{"type": "perception/self"}]})"));
+  std::printf("registered components: fake mover %s, self perception %zu\n", agent->mover() ? "yes" : "no",
+              agent->perception().size());
+  return agent->mover() && agent->perception().size() == 1;
+}
+
 bool robot_world_page(Agent& agent, const nlohmann::json& scenario, const std::filesystem::path& dir, bool habitat) {
   auto world = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(scenario["world"], "world", dir, habitat));
   auto mover = std::make_shared<sim::RobotSimMover>(world);
@@ -77,7 +92,7 @@ int main() {
   droidlet::Agent voxel_agent, robot_agent;
   const bool voxel_ok = droidlet::voxel_world_page(
       voxel_agent, std::make_shared<droidlet::sim::VoxelWorld>(droidlet::sim::VoxelWorld::from_json(kVoxelWorld)));
-  const bool robot_ok = droidlet::robot_world_page(robot_agent, kScenario, {}, false);
+  const bool robot_ok = droidlet::robot_world_page(robot_agent, kScenario, {}, false) && droidlet::registry_page();
   std::printf("worlds: %s\n", walked && voxel_ok && robot_ok ? "ok" : "FAILED");
   return walked && voxel_ok && robot_ok ? 0 : 1;
 }
