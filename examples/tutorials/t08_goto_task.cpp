@@ -1,10 +1,9 @@
 // Tutorial 8: a task that drives the body without blocking (docs/writing_a_task.md's GoTo). It
 // issues one command and polls its handle each step, so "stop" (pause) takes effect at once and
 // "resume" picks the move up again.
+#include <cstdio>
 #include <droidlet/droidlet.hpp>
 #include <droidlet/testing/fake_mover.hpp>
-
-#include <cstdio>
 #include <string>
 
 class GoTo : public droidlet::task::Task {
@@ -35,7 +34,8 @@ class GoTo : public droidlet::task::Task {
 int main() {
   // A fake body whose every command takes 1 s of agent time (10 steps at dt 0.1).
   droidlet::Agent agent;
-  auto body = std::make_shared<droidlet::testing::FakeMover>(droidlet::testing::FakeMover::Config{1.0, {}});
+  auto body =
+      std::make_shared<droidlet::testing::FakeMover>(droidlet::testing::FakeMover::Config{1.0, {}});
   agent.set_mover(body);
   auto go = std::make_shared<GoTo>(droidlet::Pose2{2.0, 1.0, 0.0});
   agent.tasks().add(agent.context(), go);
@@ -47,8 +47,8 @@ int main() {
   const droidlet::Pose2 at = body->base_state();
   std::string sent;
   for (const auto& name : body->command_names()) sent += " " + name;
-  std::printf("move %s at (%.1f, %.1f), body commands:%s\n", droidlet::task::to_string(go->status()), at.x, at.z,
-              sent.c_str());
+  std::printf("move %s at (%.1f, %.1f), body commands:%s\n",
+              droidlet::task::to_string(go->status()), at.x, at.z, sent.c_str());
 
   // A body that refuses: the task fails with the body's reason, and the agent goes on.
   droidlet::Agent agent2;
@@ -57,7 +57,8 @@ int main() {
   auto refused = std::make_shared<GoTo>(droidlet::Pose2{5.0, 0.0, 0.0});
   agent2.tasks().add(agent2.context(), refused);
   agent2.run(5);
-  std::printf("refused move %s: %s\n", droidlet::task::to_string(refused->status()), refused->failure().c_str());
+  std::printf("refused move %s: %s\n", droidlet::task::to_string(refused->status()),
+              refused->failure().c_str());
   return go->status() == droidlet::task::TaskStatus::kFinished &&
                  refused->status() == droidlet::task::TaskStatus::kFailed
              ? 0

@@ -1,9 +1,8 @@
 // Tutorial 11: a perception module as a component (docs/writing_a_perception_module.md): a Config
 // read strictly, registered by id so an agent's JSON can name it, and developed on a recording.
+#include <cstdio>
 #include <droidlet/droidlet.hpp>
 #include <droidlet/perception/recording.hpp>
-
-#include <cstdio>
 #include <filesystem>
 
 #include "droidlet/perception/perception_module.hpp"
@@ -11,9 +10,9 @@
 class RedThings : public droidlet::perception::PerceptionModule {
  public:
   struct Config {
-    int every = 1;               // run every N agent steps
+    int every = 1;  // run every N agent steps
     double min_area = 100;
-    void load(droidlet::ConfigReader& r) {   // strict: unknown keys are errors with a JSON path
+    void load(droidlet::ConfigReader& r) {  // strict: unknown keys are errors with a JSON path
       r.get("every", every).get("min_area", min_area);
     }
   };
@@ -21,17 +20,18 @@ class RedThings : public droidlet::perception::PerceptionModule {
       : PerceptionModule(args.name, PerceptionModule::Config{c.every}), config_(c) {}
 
  protected:
-  droidlet::perception::PerceptionOutput on_perceive(const droidlet::perception::PerceptionContext& ctx) override {
+  droidlet::perception::PerceptionOutput on_perceive(
+      const droidlet::perception::PerceptionContext& ctx) override {
     droidlet::perception::PerceptionOutput out;
-    if (!ctx.observation.rgbd) return out;       // no camera this step: nothing to say
+    if (!ctx.observation.rgbd) return out;  // no camera this step: nothing to say
     const droidlet::Image& rgb = ctx.observation.rgbd->rgb;
-    int red = 0;                                  // clearly red pixels
+    int red = 0;  // clearly red pixels
     for (int y = 0; y < rgb.height; ++y)
       for (int x = 0; x < rgb.width; ++x) {
         const std::uint8_t* p = rgb.data->data() + y * rgb.stride() + x * 3;
         red += p[0] > 150 && p[1] < 80 && p[2] < 80;
       }
-    if (red < config_.min_area) return out;      // too small to be a thing
+    if (red < config_.min_area) return out;  // too small to be a thing
     droidlet::perception::ObjectPercept thing;
     thing.label = "thing";
     thing.colour = "red";
@@ -64,15 +64,20 @@ Observation frame_with_red_square(std::uint64_t id, int side) {
 
 int main() {
   droidlet::ComponentRegistry registry = droidlet::ComponentRegistry::with_builtins();
-  registry.of<PerceptionModule>("perception module").add<RedThings>("mine/red_things", "red regions", {"heuristic"});
+  registry.of<PerceptionModule>("perception module")
+      .add<RedThings>("mine/red_things", "red regions", {"heuristic"});
 
   // The agent JSON names it by id; a misspelt key is an error naming its path.
   auto agent = droidlet::Agent::from_json(
-      registry, nlohmann::json::parse(R"({"perception": [{"type": "mine/red_things", "config": {"min_area": 50}}]})"));
+      registry,
+      nlohmann::json::parse(
+          R"({"perception": [{"type": "mine/red_things", "config": {"min_area": 50}}]})"));
   std::printf("built from JSON: %zu perception module\n", agent->perception().size());
   try {
-    droidlet::Agent::from_json(registry, nlohmann::json::parse(
-                                             R"({"perception": [{"type": "mine/red_things", "config": {"min_aera": 5}}]})"));
+    droidlet::Agent::from_json(
+        registry,
+        nlohmann::json::parse(
+            R"({"perception": [{"type": "mine/red_things", "config": {"min_aera": 5}}]})"));
   } catch (const droidlet::ConfigError& e) {
     std::printf("rejected: %s\n", e.what());
   }
@@ -82,7 +87,8 @@ int main() {
   std::filesystem::remove_all(dir);
   {
     Observation observation = frame_with_red_square(0, 12);
-    droidlet::perception::Recorder rec("run1");   // RGB as PNG, depth/segmentation raw, the rest JSON lines
+    // RGB as PNG, depth/segmentation raw, the rest JSON lines
+    droidlet::perception::Recorder rec("run1");
     rec.write(observation);
     rec.write(frame_with_red_square(1, 5));
   }
@@ -91,7 +97,9 @@ int main() {
   RedThings my_module(args, RedThings::Config{});
   int seen = 0;
   droidlet::perception::Replayer replay("run1");
-  replay.run({&my_module}, [&](const Observation& o, const PerceptionOutput& out) { seen += out.objects.size(); });
+  replay.run({&my_module}, [&](const Observation& o, const PerceptionOutput& out) {
+    seen += out.objects.size();
+  });
   std::filesystem::remove_all(dir);
   std::printf("replayed %zu frames: %d red thing(s)\n", replay.size(), seen);
   return seen == 1 && replay.size() == 2 ? 0 : 1;

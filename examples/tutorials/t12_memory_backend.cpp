@@ -1,18 +1,18 @@
 // Tutorial 12: a memory backend as a component (docs/writing_a_memory_backend.md): a Config read
 // strictly, registered by id so an agent's JSON selects it, and checked by the memory contract.
 // The storage hooks are InMemoryMemory's here; tests/memory/tiny_memory.hpp writes all of them.
+#include <cstdio>
 #include <droidlet/droidlet.hpp>
 #include <droidlet/memory/in_memory_memory.hpp>
 #include <droidlet/testing/memory_contract.hpp>
-
-#include <cstdio>
 
 struct MyMemory : droidlet::memory::InMemoryMemory {
   struct Config {
     std::string url = "localhost";
     void load(droidlet::ConfigReader& r) { r.get("url", url); }
   };
-  MyMemory(const droidlet::ComponentArgs& args, Config config) : url(config.url) {}  // the base opened "agent"
+  // The base class has opened the memory for the agent "agent".
+  MyMemory(const droidlet::ComponentArgs& args, Config config) : url(config.url) {}
   std::string url;  // where a real store would connect
 };
 
@@ -24,16 +24,21 @@ int main() {
   droidlet::ComponentRegistry registry = droidlet::ComponentRegistry::with_builtins();
   register_my_components(registry);
   auto agent = droidlet::Agent::from_json(
-      registry, nlohmann::json::parse(R"({"memory": {"type": "memory/my_backend", "config": {"url": "db.local"}}})"));
+      registry, nlohmann::json::parse(
+                    R"({"memory": {"type": "memory/my_backend", "config": {"url": "db.local"}}})"));
   auto* mine = dynamic_cast<MyMemory*>(agent->memory());
-  std::printf("agent memory: %s at %s\n", mine ? "MyMemory" : "another", mine ? mine->url.c_str() : "-");
+  std::printf("agent memory: %s at %s\n", mine ? "MyMemory" : "another",
+              mine ? mine->url.c_str() : "-");
   try {
-    droidlet::Agent::from_json(registry, nlohmann::json::parse(R"({"memory": {"type": "memory/my_backend", "config": {"ulr": "x"}}})"));
+    droidlet::Agent::from_json(
+        registry, nlohmann::json::parse(
+                      R"({"memory": {"type": "memory/my_backend", "config": {"ulr": "x"}}})"));
   } catch (const droidlet::ConfigError& e) {
     std::printf("rejected: %s\n", e.what());
   }
 
-  droidlet::ComponentArgs args;  // what the registry hands a component: its type, name, logger, seed
+  // What the registry hands a component: its type, name, logger, seed.
+  droidlet::ComponentArgs args;
   MyMemory memory(args, MyMemory::Config{});
   auto failures = droidlet::testing::check_memory_contract(memory);
   for (const auto& f : failures) std::printf("contract: %s\n", f.c_str());

@@ -195,14 +195,19 @@ StepStatus VoxelEditTask::on_step(AgentContext& ctx) {
     }
   }
   while (next_ < edits_.size() && v.block_at(edits_[next_].first) == edits_[next_].second) ++next_;
+  // An edit that changed nothing fails, and says why to the speaker: never a silent no-op
+  // reported as done (the speaker would see "ok" and no block).
+  auto give_up = [&](const std::string& why) {
+    ctx.say(why);
+    return fail(why);
+  };
   if (next_ >= edits_.size() && !out_of_reach_.empty() && done_.empty())
-    return fail(fmt::format("I can't reach {}: no way leads within {} blocks of it", out_of_reach_.front(), kReach));
+    return give_up(fmt::format("I can't reach {}: no way leads within {} blocks of it", out_of_reach_.front(), kReach));
   if (next_ >= edits_.size() && done_.empty() && !edits_.empty()) {
-    // Nothing changed: say why instead of reporting a silent no-op as done.
-    if (!last_refusal_.empty()) return fail("I couldn't " + name() + " anything: " + last_refusal_);
+    if (!last_refusal_.empty()) return give_up("I couldn't " + name() + " anything: " + last_refusal_);
     const auto& [c0, b0] = edits_.front();
-    if (b0 == "air") return fail(fmt::format("there is nothing to {} at {}", name(), cell_text(c0)));
-    return fail(fmt::format("there is already {} at {}: nothing to {}", b0, cell_text(c0), name()));
+    if (b0 == "air") return give_up(fmt::format("there is nothing to {} at {}", name(), cell_text(c0)));
+    return give_up(fmt::format("there is already {} at {}: nothing to {}", b0, cell_text(c0), name()));
   }
   if (next_ >= edits_.size()) {
     if (!out_of_reach_.empty())

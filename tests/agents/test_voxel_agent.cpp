@@ -25,13 +25,15 @@ void command(agents::VoxelAgent& a, const std::string& text, json lf) {
   a.agent().push_chat(std::move(c));
 }
 
-const json kFollowMe = json::parse(R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "MOVE",
+const json kFollowMe = json::parse(
+    R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "MOVE",
   "location": {"reference_object": {"special_reference": "SPEAKER"}}, "stop_condition": {"condition_type": "NEVER"}}]})");
 }  // namespace
 
 // Issue 22: "follow me" next to a still player added about one memory node per step (a task and
 // its mirror for every child move) without bound, 25 → 335 nodes in 30 s.
-TEST_CASE("a 30 s follow next to a still player keeps memory and the task list flat", "[agents][voxel_agent]") {
+TEST_CASE("a 30 s follow next to a still player keeps memory and the task list flat",
+          "[agents][voxel_agent]") {
   agents::VoxelAgent a(flat_world(), {});
   command(a, "follow me", kFollowMe);
   a.agent().run(60);  // walk over to the speaker

@@ -36,6 +36,8 @@ TEST_CASE("build and destroy edit blocks through the facet and read them from it
   auto again = std::make_shared<agents::VoxelEditTask>("build", agents::BlockList{{V(1, 0, 1), "gold"}});
   CHECK(r.run(again) == task::TaskStatus::kFailed);
   CHECK(again->failure() == "there is already gold at (1, 0, 1): nothing to build");
+  REQUIRE_FALSE(r.agent.said().empty());
+  CHECK(r.agent.said().back().text == again->failure());  // said, not only recorded
   CHECK(r.body->command_names().size() == sent);
   auto destroy = std::make_shared<agents::VoxelEditTask>("destroy", agents::BlockList{{V(1, 0, 1), "air"}, {V(1, 1, 1), "air"}});
   CHECK(r.run(destroy) == task::TaskStatus::kFinished);

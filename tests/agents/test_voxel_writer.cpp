@@ -22,14 +22,16 @@ struct Rig {
   }
   std::vector<std::string> colours(memory::NodeId id) const {
     std::vector<std::string> out;
-    for (const auto& t : memory.get_triples({memory::TripleTerm::of(id), std::string("has_colour"), std::nullopt}))
+    for (const auto& t :
+         memory.get_triples({memory::TripleTerm::of(id), std::string("has_colour"), std::nullopt}))
       out.push_back(t.object.text);
     return out;
   }
 };
 }  // namespace
 
-TEST_CASE("touching builds stay separate objects with their own colours", "[agents][voxel_writer]") {
+TEST_CASE("touching builds stay separate objects with their own colours",
+          "[agents][voxel_writer]") {
   Rig r;
   for (int y = 63; y <= 64; ++y) r.place(V(0, y, 0), "red wool", 7);
   for (int y = 63; y <= 64; ++y) r.place(V(1, y, 0), "blue wool", 8);  // touches the first build
@@ -55,7 +57,8 @@ TEST_CASE("a later build does not inherit an earlier object's tags", "[agents][v
   CHECK(r.memory.has_tag(house, "house"));
 }
 
-TEST_CASE("blocks nobody built still join what they touch, builds excepted", "[agents][voxel_writer]") {
+TEST_CASE("blocks nobody built still join what they touch, builds excepted",
+          "[agents][voxel_writer]") {
   Rig r;
   r.place(V(0, 63, 0), "gold", 0);
   r.place(V(2, 63, 0), "gold", 0);
@@ -68,7 +71,8 @@ TEST_CASE("blocks nobody built still join what they touch, builds excepted", "[a
   CHECK(r.writer.owner(V(4, 63, 0)) != r.writer.owner(V(3, 63, 0)));
 }
 
-TEST_CASE("a build's parts that do not touch are its connected components", "[agents][voxel_writer]") {
+TEST_CASE("a build's parts that do not touch are its connected components",
+          "[agents][voxel_writer]") {
   Rig r;
   r.place(V(0, 63, 0), "gold", 9);
   r.place(V(5, 63, 0), "gold", 9);
