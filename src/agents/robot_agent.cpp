@@ -9,6 +9,7 @@
 #include "agents/assembly.hpp"
 #include "agents/robot_perception.hpp"
 #include "agents/robot_writer.hpp"
+#include "droidlet/core/error.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/runtime/agent.hpp"
@@ -48,9 +49,27 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
 }
 
+// The same parts as above except the body and its world step, which the body's owner supplies;
+// the camera detector needs a world's instance labels, so only ground truth is offered here.
+RobotAgent::RobotAgent(std::shared_ptr<lowlevel::LowLevelMover> body, RobotAgentConfig config) : impl_(std::make_unique<Impl>()) {
+  auto& I = *impl_;
+  if (!body) throw LogicError("RobotAgent: no body");
+  std::tie(I.agent, I.memory) = make_agent_core(config);
+  I.agent->set_mover(std::move(body));
+  I.agent->add_perception(std::make_shared<GroundTruthPerception>());
+  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>(false));
+  I.actions = std::make_shared<interpreter::ActionRegistry>();
+  add_robot_handlers(*I.actions);
+  I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
+  wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
+}
+
 RobotAgent::~RobotAgent() = default;
 Agent& RobotAgent::agent() { return *impl_->agent; }
-sim::RobotWorld& RobotAgent::world() { return *impl_->world; }
+sim::RobotWorld& RobotAgent::world() {
+  if (!impl_->world) throw LogicError("RobotAgent::world: this agent's body is remote; its world is in the body's process");
+  return *impl_->world;
+}
 memory::Memory& RobotAgent::memory() { return *impl_->memory; }
 dialogue::DialogueManager& RobotAgent::dialogue() { return *impl_->dialogue; }
 interpreter::ActionRegistry& RobotAgent::actions() { return *impl_->actions; }

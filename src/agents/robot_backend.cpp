@@ -2,6 +2,7 @@
 // agent in it, and the world's and memory's report.
 #include "agents/assembly.hpp"
 #include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/core/error.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/scenario/scenario.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -45,7 +46,45 @@ class RobotBackend : public scenario::Backend {
   std::shared_ptr<sim::RobotWorld> world_;
   std::unique_ptr<RobotAgent> agent_;
 };
+// The same run with the body and its world in another process (RemoteRobotLink): the agent's
+// own parts are identical, so its report must be the in-process one.
+class RemoteRobotBackend : public scenario::Backend {
+ public:
+  RemoteRobotBackend(const scenario::Scenario& s, bool habitat, const RemoteRobotLinkFactory& make) : link_(make(s, habitat)) {
+    RobotAgentConfig c;
+    c.name = habitat ? "habitat" : "locobot";
+    c.seed = s.seed;
+    c.dt = s.dt;
+    agent_ = std::make_unique<RobotAgent>(link_->body(), c);
+    Agent& a = agent_->agent();
+    a.add_world_step("world", [link = link_.get(), &a] { link->step(a.now()); });
+  }
+  Agent& agent() override { return agent_->agent(); }
+  std::vector<std::string> speakers() const override { return link_->humans(); }
+  void apply(const scenario::Event& e, const std::string& speaker) override {
+    if (e.move_to || e.look_at) link_->event(speaker, e.move_to, e.look_at);
+  }
+  void step_world() override {}
+  json world_report() const override { return link_->world_report(); }
+  json memory_report() const override { return agent_->memory_report(); }
+  json report_logical_form(const json& lf, const Chat& chat) const override {
+    return interpreter::text_leaves(lf, chat, false);
+  }
+  void validate_logical_form(const json& lf, const std::string& path) const override {
+    check_scenario_logical_form(lf, path);
+  }
+
+ private:
+  std::unique_ptr<RemoteRobotLink> link_;  // outlives the agent: declared first, destroyed last
+  std::unique_ptr<RobotAgent> agent_;
+};
 }  // namespace
+
+void register_remote_robot_backends(scenario::BackendRegistry& registry, RemoteRobotLinkFactory make) {
+  if (!make) throw LogicError("register_remote_robot_backends: no link factory");
+  registry.add("locobot", [make](const scenario::Scenario& s) { return std::make_unique<RemoteRobotBackend>(s, false, make); });
+  registry.add("habitat", [make](const scenario::Scenario& s) { return std::make_unique<RemoteRobotBackend>(s, true, make); });
+}
 
 void register_robot_backends(scenario::BackendRegistry& registry) {
   registry.add("locobot", [](const scenario::Scenario& s) { return std::make_unique<RobotBackend>(s, false); });

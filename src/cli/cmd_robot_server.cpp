@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -17,7 +18,11 @@
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/types.hpp"
 #include "droidlet/sim/renderer.hpp"
+#include "droidlet/core/clock.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/sim/robot_sim_mover.hpp"
 #include "droidlet/sim/robot_world.hpp"
+#include "droidlet/transport/remote_body.hpp"
 #include "droidlet/transport/ros2_mover.hpp"
 #include "droidlet/transport/transport.hpp"
 
@@ -34,10 +39,12 @@ void on_signal(int) { g_stop = 1; }
 constexpr const char* kUsage =
     "usage: droidlet robot-server --world FILE [--habitat] [--domain N] [--lockstep] [--rate HZ]\n"
     "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
-    "                             [--secure DIR]\n"
+    "                             [--secure DIR] [--body sim]\n"
     "  FILE is a robot world (JSON) or a scenario whose \"world\" is one. Topics: cmd_vel and\n"
     "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
     "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n"
+    "  --body sim (with --lockstep): serve the scenario agents' simulated body (planned moves, grasp,\n"
+    "  point, look) on droidlet/body/request and droidlet/body/reply (what `droidlet run --body remote` uses).\n"
     "  --secure DIR: DDS Security with the `robot` identity of a `droidlet dds-keys DIR` setup.\n";
 
 }  // namespace
@@ -49,7 +56,8 @@ namespace {
 namespace msg = transport::msg;
 
 struct Server {
-  sim::RobotWorld world;
+  std::shared_ptr<sim::RobotWorld> world_ptr;  // shared with the simulated body of --body sim
+  sim::RobotWorld& world;
   std::optional<sim::Renderer> renderer;
   transport::Participant participant;
   transport::Publisher<msg::Odometry> odom;
@@ -67,7 +75,8 @@ struct Server {
   msg::Image rgb_msg, depth_msg;  // reused: no fresh frame buffers per step
 
   Server(sim::RobotWorld w, transport::ParticipantConfig pc, double lease, bool camera, int width, int height)
-      : world(std::move(w)),
+      : world_ptr(std::make_shared<sim::RobotWorld>(std::move(w))),
+        world(*world_ptr),
         participant(std::move(pc)),
         odom(participant, "/odom", transport::Qos::ros_default().with_lease(lease)),
         tf(participant, "/tf"),
@@ -162,6 +171,150 @@ struct Server {
   }
 };
 
+// The agent's clock as the last step request gave it: the body's command timeouts and its
+// observations' times are agent time, exactly as in the agent's own process.
+class HeldClock : public Clock {
+ public:
+  double now() const override { return t_; }
+  void on_step() override {}
+  void set(double t) { t_ = t; }
+
+ private:
+  double t_ = 0;
+};
+
+// --body sim: the scenario agents' simulated body (sim::RobotSimMover, planner and all) served
+// over droidlet/body/{request,reply}. Each request is answered with the commands whose state
+// changed, the body's pose and the world's report; a "step" also advances the world one step
+// and carries that step's observation. ROS topics (odom, tf, joint_states) go out per step too.
+struct SimBody {
+  Server& server;
+  std::shared_ptr<sim::RobotSimulation> simulation;
+  sim::RobotSimMover mover;
+  std::shared_ptr<HeldClock> clock = std::make_shared<HeldClock>();
+  runtime::Agent context_owner;  // gives observe() an AgentContext on the held clock
+  transport::Subscriber<msg::Step> request;
+  transport::Publisher<msg::StepDone> reply;
+  std::set<std::uint64_t> open;  // handles last reported running
+
+  explicit SimBody(Server& s)
+      : server(s),
+        simulation(std::make_shared<sim::RobotSimulation>(s.world_ptr)),
+        mover(simulation, sim::RobotSimMover::Config{}),
+        request(s.participant, transport::kBodyRequestTopic),
+        reply(s.participant, transport::kBodyReplyTopic) {
+    context_owner.set_clock(clock);
+  }
+
+  static Pose2 pose_of(const nlohmann::json& j) {
+    if (!j.is_array() || j.size() != 3) throw ParseError("target: expected [x, z, yaw], got " + j.dump());
+    return {transport::wire_double(j[0], "target[0]"), transport::wire_double(j[1], "target[1]"), transport::wire_double(j[2], "target[2]")};
+  }
+  static Eigen::Vector3d point_of(const nlohmann::json& j, const std::string& path) {
+    if (!j.is_array() || j.size() != 3) throw ParseError(path + ": expected [x, y, z], got " + j.dump());
+    return {transport::wire_double(j[0], path + "[0]"), transport::wire_double(j[1], path + "[1]"), transport::wire_double(j[2], path + "[2]")};
+  }
+  static double number(const nlohmann::json& r, const char* key) {
+    auto it = r.find(key);
+    if (it == r.end()) throw ParseError(std::string(key) + ": missing");
+    return transport::wire_double(*it, key);
+  }
+  static const nlohmann::json& part(const nlohmann::json& r, const char* key) {
+    auto it = r.find(key);
+    if (it == r.end()) throw ParseError(std::string(key) + ": missing");
+    return *it;
+  }
+
+  nlohmann::json handle(const nlohmann::json& r) {
+    const std::string op = r.value("op", "");
+    nlohmann::json out = nlohmann::json::object();
+    std::optional<lowlevel::MoveHandle> h;
+    if (op == "hello") {
+      nlohmann::json humans = nlohmann::json::array();
+      for (const auto& x : server.world.humans()) humans.push_back(x.name);
+      out["humans"] = humans;
+      out["perception"] = server.world.perception() == sim::PerceptionMode::kCamera ? "camera" : "ground_truth";
+      if (server.world.perception() == sim::PerceptionMode::kCamera)
+        throw Error("camera perception is not served by --body sim yet (its frames would need the image topics); "
+                    "run this world with \"perception\": \"ground_truth\" or in-process");
+    } else if (op == "step") {
+      clock->set(number(r, "now"));
+      simulation->step();
+      server.time = clock->now();
+      server.publish();
+      out["observation"] = transport::observation_to_json(mover.observe(context_owner.context()));
+    } else if (op == "event") {
+      const auto& e = part(r, "event");
+      const std::string who = e.value("speaker", "");
+      if (e.contains("move_to")) server.world.move_human(who, point_of(e["move_to"], "event.move_to"));
+      if (e.contains("look_at")) server.world.set_human_look(who, point_of(e["look_at"], "event.look_at"));
+    } else if (op == "stop") {
+      mover.stop();
+    } else if (op == "move_absolute") {
+      if (r.contains("speed") || r.contains("timeout"))
+        h = mover.move_absolute(pose_of(part(r, "target")), lowlevel::CommandOptions{number(r, "timeout"), number(r, "speed")});
+      else
+        h = mover.move_absolute(pose_of(part(r, "target")));
+    } else if (op == "move_near") {
+      h = mover.move_near(pose_of(part(r, "target")), number(r, "within"));
+    } else if (op == "move_relative") {
+      h = mover.move_relative(number(r, "forward"), number(r, "left"), number(r, "dyaw"));
+    } else if (op == "turn") {
+      h = mover.turn(number(r, "dyaw"));
+    } else if (op == "look_at") {
+      h = mover.look_at(point_of(part(r, "target"), "target"));
+    } else if (op == "set_pan_tilt") {
+      h = mover.set_pan_tilt(number(r, "pan"), number(r, "tilt"));
+    } else if (op == "point_at") {
+      h = mover.point_at(point_of(part(r, "target"), "target"));
+    } else if (op == "grasp") {
+      h = mover.grasp(point_of(part(r, "target"), "target"));
+    } else if (op == "drop") {
+      h = mover.drop();
+    } else {
+      throw ParseError("op: unknown body request '" + op + "' (hello, step, event, stop, move_absolute, move_near, "
+                       "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop)");
+    }
+    if (h) {
+      out["handle"] = h->id;
+      open.insert(h->id);
+    }
+    nlohmann::json states = nlohmann::json::object();
+    for (auto it = open.begin(); it != open.end();) {
+      const auto st = mover.poll({*it});
+      states[std::to_string(*it)] = {lowlevel::to_string(st.status), st.message};
+      it = st.done() ? open.erase(it) : std::next(it);
+    }
+    out["states"] = std::move(states);
+    const auto& a = server.world.agent();
+    out["body"] = {{"x", transport::wire_double(a.base.x)}, {"z", transport::wire_double(a.base.z)},
+                   {"yaw", transport::wire_double(a.base.yaw)}, {"pan", transport::wire_double(a.pan)},
+                   {"tilt", transport::wire_double(a.tilt)}, {"holding", mover.holding()}};
+    out["world"] = server.world.report_json();
+    return out;
+  }
+
+  // Answers every waiting request; false when none came within `wait` seconds.
+  bool serve(double wait) {
+    if (!request.wait(wait)) return false;
+    msg::Step in;
+    while (request.take(in)) {
+      msg::StepDone done;
+      done.seq = in.seq;
+      try {
+        auto r = nlohmann::json::parse(in.command);
+        if (!r.is_object()) throw ParseError("request: expected a JSON object");
+        done.status = handle(r).dump();
+      } catch (const std::exception& e) {  // bad request: answered with the reason, the server goes on
+        done.status = nlohmann::json{{"error", std::string("request ") + std::to_string(in.seq) + ": " + e.what()}}.dump();
+      }
+      done.time = server.time;
+      reply.write(done);
+    }
+    return true;
+  }
+};
+
 std::optional<std::pair<int, int>> parse_size(const std::string& s) {
   int w = 0, h = 0;
   char x = 0;
@@ -173,7 +326,7 @@ std::optional<std::pair<int, int>> parse_size(const std::string& s) {
 
 int cmd_robot_server(const std::vector<std::string>& args) {
   std::string world_file;
-  bool habitat = false, lockstep = false, camera = false;
+  bool habitat = false, lockstep = false, camera = false, sim_body = false;
   double rate = 30, max_seconds = 0, lease = 0.5;
   int width = 640, height = 480;
   transport::ParticipantConfig pc;
@@ -192,6 +345,11 @@ int cmd_robot_server(const std::vector<std::string>& args) {
       else if (a == "--habitat") habitat = true;
       else if (a == "--lockstep") lockstep = true;
       else if (a == "--camera") camera = true;
+      else if (a == "--body") {
+        const std::string b = value();
+        if (b != "sim") return usage_error("robot-server: --body is 'sim' (the scenario agents' planned body), not '" + b + "'");
+        sim_body = true;
+      }
       else if (a == "--domain") pc.domain = std::stoi(value());
       else if (a == "--rate") rate = std::stod(value());
       else if (a == "--max-seconds") max_seconds = std::stod(value());
@@ -209,6 +367,8 @@ int cmd_robot_server(const std::vector<std::string>& args) {
     }
   }
   if (world_file.empty()) return usage_error("robot-server: --world FILE is required");
+  if (sim_body && !lockstep) return usage_error("robot-server: --body sim runs in lock-step only (add --lockstep)");
+  if (sim_body && camera) return usage_error("robot-server: --body sim does not take --camera (the body renders for itself)");
   if (!(rate > 0) || rate > 1000) return usage_error("robot-server: --rate must be in (0, 1000]");
   if (!(lease > 0)) return usage_error("robot-server: --lease must be > 0");
   if (pc.domain < 0 || pc.domain > 232) return usage_error("robot-server: --domain must be 0..232");
@@ -247,6 +407,12 @@ int cmd_robot_server(const std::vector<std::string>& args) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   server.publish();
+  if (sim_body) {
+    SimBody body(server);
+    while (!g_stop && (max_seconds <= 0 || elapsed() < max_seconds)) body.serve(0.05);
+    std::fprintf(stderr, "droidlet robot-server: stopped after %.1f s of world time\n", server.time);
+    return 0;
+  }
   msg::Twist twist;
   msg::JointState js;
   msg::Step step;

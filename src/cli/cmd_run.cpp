@@ -8,20 +8,28 @@
 #include "droidlet/agents/minetest_backend.hpp"
 #include "droidlet/agents/scenario_backends.hpp"
 #include "droidlet/scenario/scenario.hpp"
+#ifdef DROIDLET_WITH_TRANSPORT
+#include "cli/run_remote.hpp"
+#endif
 
 namespace droidlet::cli {
 
 const char* const kRunUsage =
     "usage: droidlet run SCENARIO.json [--report OUT.json] [--seed N] [--max-steps N]\n"
     "                    [--backend sim|minetest] [--bridge-port P] [--check]\n"
+    "                    [--body in-process|remote] [--domain N]\n"
     "  runs the scenario and prints its report (JSON; see docs/scenarios.md).\n"
     "  --check: compare the report with NAME.expect.json beside the file and print PASS/FAIL per\n"
     "  check instead of the report (exit 1 when one fails; --report still writes it).\n"
     "  --backend minetest runs a voxel scenario in a Minetest server started for the run\n"
-    "  (or the bridge already listening on 127.0.0.1:P).\n";
+    "  (or the bridge already listening on 127.0.0.1:P).\n"
+    "  --body remote runs a locobot/habitat scenario with the body and its world in a child\n"
+    "  `droidlet robot-server --lockstep --body sim` reached over DDS on loopback (domain N, default\n"
+    "  derived from the process id); the report is the in-process one (docs/distributed.md).\n";
 
 int cmd_run(const std::vector<std::string>& args) {
-  std::string file, report_path, backend = "sim";
+  std::string file, report_path, backend = "sim", body = "in-process";
+  int domain = -1;
   bool check = false;
   agents::MinetestBackendOptions game;
   scenario::RunOptions opt;
@@ -37,6 +45,8 @@ int cmd_run(const std::vector<std::string>& args) {
       else if (a == "--seed") opt.seed = std::stoull(value("--seed"));
       else if (a == "--max-steps") opt.max_steps = std::stoull(value("--max-steps"));
       else if (a == "--backend") backend = value("--backend");
+      else if (a == "--body") body = value("--body");
+      else if (a == "--domain") domain = std::stoi(value("--domain"));
       else if (a == "--bridge-port") game.bridge_port = std::stoi(value("--bridge-port"));
       else if (!a.empty() && a[0] == '-') return usage_error("run: unknown flag '" + a + "'");
       else if (file.empty()) file = a;
@@ -47,6 +57,8 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   if (file.empty()) return usage_error("run: no scenario file given (droidlet run SCENARIO.json)");
   if (backend != "sim" && backend != "minetest") return usage_error("run: --backend is sim or minetest, not '" + backend + "'");
+  if (body != "in-process" && body != "remote") return usage_error("run: --body is in-process or remote, not '" + body + "'");
+  if (domain != -1 && (domain < 0 || domain > 232)) return usage_error("run: --domain must be 0..232");
   nlohmann::json report, scenario_doc, expect;
   std::string expect_path = file;
   if (check) {
@@ -74,6 +86,15 @@ int cmd_run(const std::vector<std::string>& args) {
       if (scn.agent != "voxel")
         throw ConfigError("agent", "--backend minetest runs voxel scenarios; this one is for the " + scn.agent + " agent");
       agents::register_minetest_backend(backends, game);  // replaces the simulated voxel world
+    }
+    if (body == "remote") {
+      if (scn.agent != "locobot" && scn.agent != "habitat")
+        throw ConfigError("agent", "--body remote runs locobot and habitat scenarios; this one is for the " + scn.agent + " agent");
+#ifdef DROIDLET_WITH_TRANSPORT
+      use_remote_robot_body(backends, RemoteRunOptions{file, domain});
+#else
+      throw ConfigError("", "--body remote needs the transport component (Cyclone DDS), which this build left out");
+#endif
     }
     report = scenario::run_scenario(scn, backends, opt);
   } catch (const ConfigError& e) {
