@@ -39,7 +39,7 @@ foreach(module ${DROIDLET_TEST_MODULES})
       add_dependencies(droidlet_test_transport droidlet_fastdds_peer)
       target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_FASTDDS_PEER="$<TARGET_FILE:droidlet_fastdds_peer>")
     endif()
-    set(extra_properties TIMEOUT 120)
+    set(extra_properties TIMEOUT 300)  # the --body remote tests run every shared locobot scenario twice
   endif()
   if(module STREQUAL "perception")
     # Tests on pretrained networks need the zoo: fetched and converted once by the fixture below.

@@ -3,6 +3,8 @@
 //   small: round trip of a Twist (52 bytes on the wire) vs a 52-byte UDP datagram ping-pong.
 //   frames: a 640x480 rgb8 Image + 32FC1 depth Image at 30 Hz, one way; latency from the
 //           sender's stamp to the receiver's copy, vs the same bytes over a UNIX stream socket.
+//   agent: locobot agent steps per second with its body in a child `robot-server --body sim`
+//          (lock-step over DDS) vs the same agent with the body in-process.
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <netinet/in.h>
@@ -13,6 +15,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -20,6 +24,12 @@
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
+#include "cli/run_remote.hpp"
+#include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/sim/robot_world.hpp"
+#include "droidlet/task/control.hpp"
+#include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/transport/transport.hpp"
 
 namespace droidlet::cli {
@@ -250,10 +260,55 @@ std::vector<double> socket_frames(int frames, double hz) {
   return lat;
 }
 
+// The world of `droidlet bench agent --agent locobot`: 20 boxes and a person, ground truth.
+nlohmann::json bench_world() {
+  nlohmann::json objects = nlohmann::json::array();
+  for (int k = 0; k < 20; ++k)
+    objects.push_back({{"name", "box" + std::to_string(k)}, {"at", {-8.0 + 0.8 * k, 0, 6}}, {"colour", "red"}, {"tags", {"box"}}});
+  return {{"objects", objects}, {"humans", {{{"name", "speaker"}, {"at", {-3, 0, 2}}, {"yaw", 0}}}},
+          {"agent", {{"at", {0, 0, 0}}, {"yaw", 0}}}, {"perception", "ground_truth"}};
+}
+
+void add_turning(agents::RobotAgent& a) {
+  a.agent().tasks().add(a.agent().context(), std::make_shared<task::Repeat>(
+      "turn", [](AgentContext&, int) -> std::shared_ptr<task::Task> {
+        return std::make_shared<agents::BodyCommandTask>("turn", [](lowlevel::LowLevelMover& m) { return m.base()->turn(0.5); });
+      }, -1));
+}
+
+double steps_per_second(agents::RobotAgent& a, int steps) {
+  a.agent().run(20);  // warm up
+  const auto t0 = Clock::now();
+  a.agent().run(static_cast<std::uint64_t>(steps));
+  return steps / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Remote body first, then the in-process baseline; both run the same turning task.
+std::pair<double, double> agent_rates(int domain, int steps) {
+  const std::string file = (std::filesystem::temp_directory_path() / ("droidlet_bench_world_" + std::to_string(::getpid()) + ".json")).string();
+  {
+    std::ofstream out(file);
+    out << nlohmann::json{{"world", bench_world()}, {"agent", "locobot"}}.dump();
+  }
+  double remote = 0;
+  {
+    auto link = start_remote_robot(RemoteRunOptions{file, domain}, false);
+    agents::RobotAgent a(link->body(), agents::RobotAgentConfig{});
+    a.agent().add_world_step("world", [l = link.get(), &a] { l->step(a.agent().now()); });
+    add_turning(a);
+    remote = steps_per_second(a, steps);
+  }
+  std::filesystem::remove(file);
+  auto world = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(bench_world(), "world"));
+  agents::RobotAgent b(world);
+  add_turning(b);
+  return {remote, steps_per_second(b, steps)};
+}
+
 }  // namespace
 
 int bench_transport(const std::vector<std::string>& args) {
-  int n = 2000, frames = 150, domain = 77;
+  int n = 2000, frames = 150, domain = 77, agent_steps = 2000;
   bool json = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -267,14 +322,16 @@ int bench_transport(const std::vector<std::string>& args) {
       if (a == "--help" || a == "-h") {
         std::printf(
             "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--fragment BYTES]\n"
-            "                                [--socket-buffer SIZE] [--json]\n"
+            "                                [--socket-buffer SIZE] [--agent-steps N] [--json]\n"
             "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
-            "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket.\n");
+            "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket;\n"
+            "  locobot agent steps/s with its body in a child robot-server (lock-step) vs in-process.\n");
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--n") n = number(20, 1000000);
       else if (a == "--frames") frames = number(10, 100000);
-      else if (a == "--domain") domain = number(0, 232);
+      else if (a == "--domain") domain = number(0, 231);
+      else if (a == "--agent-steps") agent_steps = number(10, 1000000);
       else if (a == "--fragment") g_config.fragment_size = static_cast<std::uint32_t>(number(1024, 65000));
       else if (a == "--socket-buffer") {
         if (i + 1 >= args.size()) throw std::invalid_argument(a);
@@ -290,11 +347,13 @@ int bench_transport(const std::vector<std::string>& args) {
   int received = 0;
   const Stats df = stats(dds_frames(domain, frames, 30, &received));
   const Stats sf = stats(socket_frames(frames, 30));
+  const auto [remote_sps, local_sps] = agent_rates(domain + 1, agent_steps);
   if (json) {
     nlohmann::json j = {{"small_rtt_us", {{"dds_median", dds.median}, {"dds_p90", dds.p90}, {"udp_median", udp.median}, {"udp_p90", udp.p90}}},
                         {"frame_latency_us",
                          {{"dds_median", df.median}, {"dds_p90", df.p90}, {"dds_max", df.max}, {"socket_median", sf.median},
                           {"socket_p90", sf.p90}, {"added_median", df.median - sf.median}}},
+                        {"agent_steps_per_s", {{"remote_body", remote_sps}, {"in_process", local_sps}, {"ratio", remote_sps / local_sps}}},
                         {"frames_sent", frames},
                         {"frames_received", received}};
     std::printf("%s\n", j.dump().c_str());
@@ -306,6 +365,8 @@ int bench_transport(const std::vector<std::string>& args) {
                 df.median / 1e3, df.p90 / 1e3, df.max / 1e3, sf.median / 1e3, sf.p90 / 1e3);
     std::printf("  added by DDS over the socket (median): %.2f ms; frames received %d of %d\n", (df.median - sf.median) / 1e3,
                 received, frames);
+    std::printf("  locobot agent steps/s  remote body %8.0f          | in-process body %8.0f  (%.0f %%)\n", remote_sps,
+                local_sps, 100.0 * remote_sps / local_sps);
   }
   return 0;
 }

@@ -114,11 +114,15 @@ class ChildLink : public agents::RemoteRobotLink {
 
 }  // namespace
 
-void use_remote_robot_body(scenario::BackendRegistry& backends, const RemoteRunOptions& options) {
+std::unique_ptr<agents::RemoteRobotLink> start_remote_robot(const RemoteRunOptions& options, bool habitat) {
   RemoteRunOptions o = options;
   if (o.domain < 0) o.domain = 1 + static_cast<int>(::getpid() % 200);
-  agents::register_remote_robot_backends(backends, [o](const scenario::Scenario&, bool habitat) {
-    return std::make_unique<ChildLink>(o, habitat);
+  return std::make_unique<ChildLink>(o, habitat);
+}
+
+void use_remote_robot_body(scenario::BackendRegistry& backends, const RemoteRunOptions& options) {
+  agents::register_remote_robot_backends(backends, [options](const scenario::Scenario&, bool habitat) {
+    return start_remote_robot(options, habitat);
   });
 }
 
