@@ -77,6 +77,7 @@ bool write_all(int fd, const void* buf, std::size_t n) {
 
 // The loopback config every process of the bench uses (--socket-buffer, --fragment change it).
 transport::ParticipantConfig g_config;
+transport::Qos g_frame_qos = transport::Qos::ros_default();  // --sensor-qos: best effort, as camera drivers publish
 
 transport::ParticipantConfig participant(int domain) {
   transport::ParticipantConfig c = g_config;
@@ -183,8 +184,8 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
   pid_t child = ::fork();
   if (child == 0) {  // the camera
     transport::Participant p(participant(domain));
-    transport::Publisher<msg::Image> rgb(p, "/bench/color");
-    transport::Publisher<msg::Image> depth(p, "/bench/depth");
+    transport::Publisher<msg::Image> rgb(p, "/bench/color", g_frame_qos);
+    transport::Publisher<msg::Image> depth(p, "/bench/depth", g_frame_qos);
     if (!rgb.wait_for_readers(1, 10) || !depth.wait_for_readers(1, 10)) ::_exit(1);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     msg::Image r, d;
@@ -207,14 +208,30 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
   std::vector<double> lat;
   {
     transport::Participant p(participant(domain));
-    transport::Subscriber<msg::Image> rgb(p, "/bench/color");
-    transport::Subscriber<msg::Image> depth(p, "/bench/depth");
+    transport::Subscriber<msg::Image> rgb(p, "/bench/color", g_frame_qos);
+    transport::Subscriber<msg::Image> depth(p, "/bench/depth", g_frame_qos);
     msg::Image r, d;
     int got = 0;
     const auto end = Clock::now() + std::chrono::duration<double>(frames / hz + 15);
+    auto last = Clock::now();
     while (got < frames && Clock::now() < end) {
-      if (!rgb.wait(0.5) || !rgb.take(r)) continue;
-      while (!depth.take(d) && Clock::now() < end) depth.wait(0.5);
+      if (!rgb.wait(0.5) || !rgb.take(r)) {
+        if (got > 0 && Clock::now() - last > std::chrono::seconds(2)) break;  // the camera is done (best effort lost the rest)
+        continue;
+      }
+      last = Clock::now();
+      // Its depth image: same frame id (best effort may have lost it, or the colour one before).
+      bool paired = false;
+      const auto deadline = Clock::now() + std::chrono::milliseconds(500);
+      while (!paired && Clock::now() < deadline) {
+        if (!depth.take(d)) {
+          depth.wait(0.05);
+          continue;
+        }
+        if (d.header.frame_id == r.header.frame_id) paired = true;
+        else if (std::stoi(d.header.frame_id) > std::stoi(r.header.frame_id)) break;
+      }
+      if (!paired) continue;
       const double t = now_us();
       const double sent = r.header.stamp.sec * 1e6 + r.header.stamp.nanosec / 1e3;
       if (got >= frames / 10) lat.push_back(t - sent);
@@ -322,15 +339,17 @@ int bench_transport(const std::vector<std::string>& args) {
       if (a == "--help" || a == "-h") {
         std::printf(
             "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--fragment BYTES]\n"
-            "                                [--socket-buffer SIZE] [--agent-steps N] [--json]\n"
+            "                                [--socket-buffer SIZE] [--agent-steps N] [--sensor-qos] [--json]\n"
             "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
             "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket;\n"
+            "  --sensor-qos sends the frames best effort (keep last 5), as ROS camera drivers do.\n"
             "  locobot agent steps/s with its body in a child robot-server (lock-step) vs in-process.\n");
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--n") n = number(20, 1000000);
       else if (a == "--frames") frames = number(10, 100000);
       else if (a == "--domain") domain = number(0, 231);
+      else if (a == "--sensor-qos") g_frame_qos = transport::Qos::sensor_data();
       else if (a == "--agent-steps") agent_steps = number(10, 1000000);
       else if (a == "--fragment") g_config.fragment_size = static_cast<std::uint32_t>(number(1024, 65000));
       else if (a == "--socket-buffer") {

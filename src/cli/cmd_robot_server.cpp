@@ -196,6 +196,7 @@ struct SimBody {
   transport::Subscriber<msg::Step> request;
   transport::Publisher<msg::StepDone> reply;
   std::set<std::uint64_t> open;  // handles last reported running
+  nlohmann::json last_observation = nlohmann::json::object();  // parts the agent has
 
   explicit SimBody(Server& s)
       : server(s),
@@ -230,6 +231,7 @@ struct SimBody {
     nlohmann::json out = nlohmann::json::object();
     std::optional<lowlevel::MoveHandle> h;
     if (op == "hello") {
+      last_observation = nlohmann::json::object();  // a new agent has nothing yet
       nlohmann::json humans = nlohmann::json::array();
       for (const auto& x : server.world.humans()) humans.push_back(x.name);
       out["humans"] = humans;
@@ -242,12 +244,19 @@ struct SimBody {
       simulation->step();
       server.time = clock->now();
       server.publish();
-      out["observation"] = transport::observation_to_json(mover.observe(context_owner.context()));
+      nlohmann::json o = transport::observation_to_json(mover.observe(context_owner.context()));
+      for (const char* part : {"extra", "entities"}) {  // unchanged parts stay out of the answer
+        if (last_observation.contains(part) && last_observation[part] == o[part]) o.erase(part);
+        else last_observation[part] = o[part];
+      }
+      out["observation"] = std::move(o);
     } else if (op == "event") {
       const auto& e = part(r, "event");
       const std::string who = e.value("speaker", "");
       if (e.contains("move_to")) server.world.move_human(who, point_of(e["move_to"], "event.move_to"));
       if (e.contains("look_at")) server.world.set_human_look(who, point_of(e["look_at"], "event.look_at"));
+    } else if (op == "report") {
+      out["world"] = server.world.report_json();
     } else if (op == "stop") {
       mover.stop();
     } else if (op == "move_absolute") {
@@ -272,7 +281,7 @@ struct SimBody {
     } else if (op == "drop") {
       h = mover.drop();
     } else {
-      throw ParseError("op: unknown body request '" + op + "' (hello, step, event, stop, move_absolute, move_near, "
+      throw ParseError("op: unknown body request '" + op + "' (hello, step, event, report, stop, move_absolute, move_near, "
                        "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop)");
     }
     if (h) {
@@ -290,7 +299,6 @@ struct SimBody {
     out["body"] = {{"x", transport::wire_double(a.base.x)}, {"z", transport::wire_double(a.base.z)},
                    {"yaw", transport::wire_double(a.base.yaw)}, {"pan", transport::wire_double(a.pan)},
                    {"tilt", transport::wire_double(a.tilt)}, {"holding", mover.holding()}};
-    out["world"] = server.world.report_json();
     return out;
   }
 

@@ -163,14 +163,14 @@ json RemoteRobotBody::call(json request, double timeout) {
         throw ParseError("remote body: the answer to " + request.value("op", "?") + " is not a JSON object");
       if (auto e = r.find("error"); e != r.end()) throw Error("remote body: " + e->dump());
       absorb(r);
-      return r;
+      return r;  // its observation, if any, moved out
     }
   }
   throw Error("remote body: robot-server did not answer '" + request.value("op", "?") + "' (request " + std::to_string(s.seq) +
               ") within " + std::to_string(timeout) + " s on DDS domain " + std::to_string(config_.participant.domain));
 }
 
-void RemoteRobotBody::absorb(const json& r) {
+void RemoteRobotBody::absorb(json& r) {
   try {
     if (auto st = r.find("states"); st != r.end()) {
       for (auto it = st->begin(); it != st->end(); ++it) {
@@ -189,8 +189,13 @@ void RemoteRobotBody::absorb(const json& r) {
       tilt_ = wire_double(field(*b, "tilt", bp), bp + ".tilt");
       holding_ = text_from(field(*b, "holding", bp), bp + ".holding");
     }
-    if (auto w = r.find("world"); w != r.end()) world_ = *w;
-    if (auto o = r.find("observation"); o != r.end()) observation_ = observation_from_json(*o);
+    if (auto o = r.find("observation"); o != r.end()) {
+      if (!o->is_object()) throw ParseError("reply.observation: expected an object");
+      for (const char* part : {"extra", "entities"})  // sent only when they changed
+        if (!o->contains(part) && last_observation_.contains(part)) (*o)[part] = last_observation_[part];
+      observation_ = observation_from_json(*o);
+      last_observation_ = std::move(*o);
+    }
   } catch (const std::logic_error& e) {  // json type errors, stoull
     throw ParseError(std::string("remote body: bad reply: ") + e.what());
   }
@@ -201,6 +206,13 @@ json RemoteRobotBody::connect() {
 }
 
 void RemoteRobotBody::step(double now) { call({{"op", "step"}, {"now", wire_double(now)}}, config_.timeout); }
+
+json RemoteRobotBody::world_report() {
+  json r = call({{"op", "report"}}, config_.timeout);
+  auto w = r.find("world");
+  if (w == r.end() || !w->is_object()) throw ParseError("remote body: the answer to 'report' has no world object");
+  return *w;
+}
 
 void RemoteRobotBody::world_event(const json& event) { call({{"op", "event"}, {"event", event}}, config_.timeout); }
 

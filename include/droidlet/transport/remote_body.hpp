@@ -61,8 +61,9 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   void step(double now);
   /// Applies a scenario event to the server's world (`{"speaker", "move_to", "look_at"}`).
   void world_event(const nlohmann::json& event);
-  /// The world's report object as of the last answer (RobotWorld::report_json on the server).
-  const nlohmann::json& world_report() const noexcept { return world_; }
+  /// Asks the server for its world's report object (RobotWorld::report_json there); asked for
+  /// when wanted, not carried on every step, to keep the step answers small.
+  nlohmann::json world_report();
   /// Requests sent so far (steps included).
   std::uint64_t requests() const noexcept { return seq_; }
 
@@ -114,7 +115,7 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
  private:
   nlohmann::json call(nlohmann::json request, double timeout);
   lowlevel::MoveHandle command(nlohmann::json request);
-  void absorb(const nlohmann::json& reply);
+  void absorb(nlohmann::json& reply);
 
   struct Wire;
   Config config_;
@@ -124,8 +125,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   Pose2 base_;
   double pan_ = 0, tilt_ = 0;
   std::string holding_;
-  nlohmann::json world_ = nlohmann::json::object();
   Observation observation_;
+  nlohmann::json last_observation_ = nlohmann::json::object();  // parts a step answer leaves out are unchanged
 };
 
 }  // namespace droidlet::transport
