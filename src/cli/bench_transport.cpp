@@ -216,7 +216,7 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
     auto last = Clock::now();
     while (got < frames && Clock::now() < end) {
       if (!rgb.wait(0.5) || !rgb.take(r)) {
-        if (got > 0 && Clock::now() - last > std::chrono::seconds(2)) break;  // the camera is done (best effort lost the rest)
+        if (g_frame_qos.reliability == transport::Reliability::kBestEffort && got > 0 && Clock::now() - last > std::chrono::seconds(2)) break;  // the camera is done (best effort lost the rest)
         continue;
       }
       last = Clock::now();

@@ -16,6 +16,8 @@ int cmd_robot_server(const std::vector<std::string>& args);  // cmd_robot_server
 int cmd_dds_keys(const std::vector<std::string>& args);      // cmd_dds_keys.cpp (transport)
 extern const char* const kRobotServerUsage;
 extern const char* const kDdsKeysUsage;
+int cmd_perception_worker(const std::vector<std::string>& args);  // cmd_perception_worker.cpp (transport)
+extern const char* const kPerceptionWorkerUsage;
 #endif
 
 const char* const kHelpUsage =
@@ -45,6 +47,7 @@ const std::vector<Command>& commands() {
 #ifdef DROIDLET_WITH_TRANSPORT
       {"robot-server", "the simulated robot served on ROS 2 topics over DDS: robot-server --world FILE", kRobotServerUsage, cmd_robot_server},
       {"dds-keys", "DDS Security files (CA, identities, signed governance and permissions): dds-keys DIR", kDdsKeysUsage, cmd_dds_keys},
+      {"perception-worker", "a perception module in its own process, on frames over DDS: perception-worker --module TYPE", kPerceptionWorkerUsage, cmd_perception_worker},
 #endif
   };
   return kCommands;

@@ -1,6 +1,7 @@
 // Ros2Mover: cmd_vel out, odometry/images/joint states in, a go-to-pose controller per agent
 // step, zero velocity whenever the body must not move (stop, pause, destruction, lost odometry).
 #include "droidlet/transport/ros2_mover.hpp"
+#include "droidlet/transport/remote_perception.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -568,6 +569,7 @@ void register_components(ComponentRegistry& registry) {
         return std::make_unique<Ros2Mover>(load_config<Ros2Mover::Config>(config, args.json_path));
       },
       std::move(info));
+  register_remote_perception(registry);
 }
 
 }  // namespace droidlet::transport
