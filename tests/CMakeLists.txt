@@ -90,9 +90,11 @@ if(TARGET droidlet_transport)
   add_test(NAME "cli: robot-server names a bad world key"
            COMMAND $<TARGET_FILE:droidlet_cli> robot-server --world ${CMAKE_CURRENT_SOURCE_DIR}/transport/bad_world.json)
   set_tests_properties("cli: robot-server names a bad world key" PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.color: unknown key")
-  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --json"
+  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --agent-steps 300 --json"
            $<TARGET_FILE:droidlet_cli>)
-  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"remote_body\":[0-9].*\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+  add_test(NAME "cli: perception-worker --help" COMMAND $<TARGET_FILE:droidlet_cli> perception-worker --help)
+  set_tests_properties("cli: perception-worker --help" PROPERTIES PASS_REGULAR_EXPRESSION "--module TYPE")
 endif()
 # Fuzz harnesses: libFuzzer binaries in a clang fuzz build, corpus replays in this one.
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cmake)

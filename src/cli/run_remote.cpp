@@ -23,8 +23,9 @@ namespace {
 class ChildServer {
  public:
   ChildServer(const std::string& file, int domain, bool habitat) {
-    std::vector<std::string> args = {"droidlet", "robot-server", "--world", file, "--lockstep", "--body", "sim",
-                                     "--domain", std::to_string(domain)};
+    std::vector<std::string> args = {"droidlet", "robot-server", "--world",
+                                     file,       "--lockstep",   "--body",
+                                     "sim",      "--domain",     std::to_string(domain)};
     if (habitat) args.push_back("--habitat");
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
@@ -71,24 +72,30 @@ class ChildServer {
 class ChildLink : public agents::RemoteRobotLink {
  public:
   ChildLink(const RemoteRunOptions& o, bool habitat)
-      : child_(o.scenario_file, o.domain, habitat), body_(std::make_shared<transport::RemoteRobotBody>(config(o))) {
+      : child_(o.scenario_file, o.domain, habitat),
+        body_(std::make_shared<transport::RemoteRobotBody>(config(o))) {
     // Connect in short tries, so a child that failed (bad world) is reported at once.
     const auto start = std::chrono::steady_clock::now();
     std::string status;
     for (;;) {
-      if (!child_.running(status)) throw ConfigError("world", "the robot-server for this scenario " + status + " (its message is above)");
+      if (!child_.running(status))
+        throw ConfigError(
+            "world", "the robot-server for this scenario " + status + " (its message is above)");
       try {
         hello_ = body_->connect();
         break;
       } catch (const Error& e) {
-        if (std::string(e.what()).find("did not answer") == std::string::npos) throw ConfigError("world", e.what());
+        if (std::string(e.what()).find("did not answer") == std::string::npos)
+          throw ConfigError("world", e.what());
         if (std::chrono::steady_clock::now() - start > std::chrono::seconds(60))
           throw Error(std::string("run --body remote: ") + e.what());
       }
     }
   }
   std::shared_ptr<lowlevel::LowLevelMover> body() override { return body_; }
-  std::vector<std::string> humans() const override { return hello_.at("humans").get<std::vector<std::string>>(); }
+  std::vector<std::string> humans() const override {
+    return hello_.at("humans").get<std::vector<std::string>>();
+  }
   void step(double now) override { body_->step(now); }
   void event(const std::string& speaker, const std::optional<Eigen::Vector3d>& move_to,
              const std::optional<Eigen::Vector3d>& look_at) override {
@@ -114,16 +121,18 @@ class ChildLink : public agents::RemoteRobotLink {
 
 }  // namespace
 
-std::unique_ptr<agents::RemoteRobotLink> start_remote_robot(const RemoteRunOptions& options, bool habitat) {
+std::unique_ptr<agents::RemoteRobotLink> start_remote_robot(const RemoteRunOptions& options,
+                                                            bool habitat) {
   RemoteRunOptions o = options;
   if (o.domain < 0) o.domain = 1 + static_cast<int>(::getpid() % 200);
   return std::make_unique<ChildLink>(o, habitat);
 }
 
 void use_remote_robot_body(scenario::BackendRegistry& backends, const RemoteRunOptions& options) {
-  agents::register_remote_robot_backends(backends, [options](const scenario::Scenario&, bool habitat) {
-    return start_remote_robot(options, habitat);
-  });
+  agents::register_remote_robot_backends(backends,
+                                         [options](const scenario::Scenario&, bool habitat) {
+                                           return start_remote_robot(options, habitat);
+                                         });
 }
 
 }  // namespace droidlet::cli

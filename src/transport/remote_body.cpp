@@ -13,10 +13,10 @@
 
 namespace droidlet::transport {
 
-using nlohmann::json;
 using lowlevel::CommandState;
 using lowlevel::CommandStatus;
 using lowlevel::MoveHandle;
+using nlohmann::json;
 
 json wire_double(double v) {
   if (std::isnan(v)) return "nan";
@@ -37,7 +37,9 @@ double wire_double(const json& j, const std::string& path) {
 
 namespace {
 
-json vec(const Eigen::Vector3d& v) { return json::array({wire_double(v.x()), wire_double(v.y()), wire_double(v.z())}); }
+json vec(const Eigen::Vector3d& v) {
+  return json::array({wire_double(v.x()), wire_double(v.y()), wire_double(v.z())});
+}
 
 const json& field(const json& j, const char* key, const std::string& path) {
   if (!j.is_object()) throw ParseError(path + ": expected an object, got " + j.dump());
@@ -47,8 +49,10 @@ const json& field(const json& j, const char* key, const std::string& path) {
 }
 
 Eigen::Vector3d vec_from(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 3) throw ParseError(path + ": expected [x, y, z], got " + j.dump());
-  return {wire_double(j[0], path + "[0]"), wire_double(j[1], path + "[1]"), wire_double(j[2], path + "[2]")};
+  if (!j.is_array() || j.size() != 3)
+    throw ParseError(path + ": expected [x, y, z], got " + j.dump());
+  return {wire_double(j[0], path + "[0]"), wire_double(j[1], path + "[1]"),
+          wire_double(j[2], path + "[2]")};
 }
 
 std::string text_from(const json& j, const std::string& path) {
@@ -57,7 +61,8 @@ std::string text_from(const json& j, const std::string& path) {
 }
 
 CommandStatus status_from(const std::string& s, const std::string& path) {
-  for (auto st : {CommandStatus::kRunning, CommandStatus::kSucceeded, CommandStatus::kFailed, CommandStatus::kCancelled})
+  for (auto st : {CommandStatus::kRunning, CommandStatus::kSucceeded, CommandStatus::kFailed,
+                  CommandStatus::kCancelled})
     if (s == lowlevel::to_string(st)) return st;
   throw ParseError(path + ": unknown command status '" + s + "'");
 }
@@ -68,18 +73,24 @@ json observation_to_json(const Observation& o) {
   json j = {{"frame_id", o.frame_id}, {"time", wire_double(o.time)}, {"extra", o.extra}};
   if (o.self) {
     const auto& s = *o.self;
-    j["self"] = {{"position", vec(s.position)}, {"yaw", wire_double(s.yaw)}, {"pitch", wire_double(s.pitch)},
-                 {"pan", wire_double(s.pan)}, {"tilt", wire_double(s.tilt)}, {"holding", s.holding}};
+    j["self"] = {{"position", vec(s.position)},   {"yaw", wire_double(s.yaw)},
+                 {"pitch", wire_double(s.pitch)}, {"pan", wire_double(s.pan)},
+                 {"tilt", wire_double(s.tilt)},   {"holding", s.holding}};
   }
   json es = json::array();
   for (const auto& e : o.entities) {
-    json je = {{"kind", e.kind}, {"name", e.name}, {"eid", e.eid}, {"position", vec(e.position)},
-               {"yaw", wire_double(e.yaw)}, {"pitch", wire_double(e.pitch)}};
+    json je = {{"kind", e.kind},
+               {"name", e.name},
+               {"eid", e.eid},
+               {"position", vec(e.position)},
+               {"yaw", wire_double(e.yaw)},
+               {"pitch", wire_double(e.pitch)}};
     if (e.look_target) je["look_target"] = vec(*e.look_target);
     es.push_back(std::move(je));
   }
   j["entities"] = std::move(es);
-  if (o.rgbd) throw LogicError("observation_to_json: camera frames travel on the image topics, not in JSON");
+  if (o.rgbd)
+    throw LogicError("observation_to_json: camera frames travel on the image topics, not in JSON");
   return j;
 }
 
@@ -87,7 +98,8 @@ Observation observation_from_json(const json& j) {
   const std::string p = "observation";
   Observation o;
   const auto& fid = field(j, "frame_id", p);
-  if (!fid.is_number_unsigned()) throw ParseError(p + ".frame_id: expected an unsigned integer, got " + fid.dump());
+  if (!fid.is_number_unsigned())
+    throw ParseError(p + ".frame_id: expected an unsigned integer, got " + fid.dump());
   o.frame_id = fid.get<std::uint64_t>();
   o.time = wire_double(field(j, "time", p), p + ".time");
   o.extra = field(j, "extra", p);
@@ -116,7 +128,8 @@ Observation observation_from_json(const json& j) {
     e.position = vec_from(field(je, "position", ep), ep + ".position");
     e.yaw = wire_double(field(je, "yaw", ep), ep + ".yaw");
     e.pitch = wire_double(field(je, "pitch", ep), ep + ".pitch");
-    if (auto lt = je.find("look_target"); lt != je.end()) e.look_target = vec_from(*lt, ep + ".look_target");
+    if (auto lt = je.find("look_target"); lt != je.end())
+      e.look_target = vec_from(*lt, ep + ".look_target");
     o.entities.push_back(std::move(e));
   }
   return o;
@@ -128,10 +141,13 @@ struct RemoteRobotBody::Wire {
   Subscriber<msg::StepDone> reply;
   msg::StepDone answer;  // reused
   explicit Wire(const ParticipantConfig& pc)
-      : participant(pc), request(participant, kBodyRequestTopic), reply(participant, kBodyReplyTopic) {}
+      : participant(pc),
+        request(participant, kBodyRequestTopic),
+        reply(participant, kBodyReplyTopic) {}
 };
 
-RemoteRobotBody::RemoteRobotBody(Config config) : config_(std::move(config)), wire_(std::make_unique<Wire>(config_.participant)) {
+RemoteRobotBody::RemoteRobotBody(Config config)
+    : config_(std::move(config)), wire_(std::make_unique<Wire>(config_.participant)) {
   if (!(config_.timeout > 0)) throw ConfigError("timeout", "must be > 0 seconds");
   if (!(config_.connect_timeout > 0)) throw ConfigError("connect_timeout", "must be > 0 seconds");
 }
@@ -147,8 +163,12 @@ json RemoteRobotBody::call(json request, double timeout) {
   const bool resend = request.value("op", "") == "hello";
   s.command = request.dump();
   const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  if (!wire_->request.write(s)) throw Error("remote body: cannot send " + request.value("op", "?") + ": " + wire_->request.last_error());
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (!wire_->request.write(s))
+    throw Error("remote body: cannot send " + request.value("op", "?") + ": " +
+                wire_->request.last_error());
   double last_send = 0;
   while (elapsed() < timeout) {
     if (resend && elapsed() - last_send > 0.25) {
@@ -160,14 +180,16 @@ json RemoteRobotBody::call(json request, double timeout) {
       if (wire_->answer.seq != s.seq) continue;
       json r = json::parse(wire_->answer.status, nullptr, false);
       if (r.is_discarded() || !r.is_object())
-        throw ParseError("remote body: the answer to " + request.value("op", "?") + " is not a JSON object");
+        throw ParseError("remote body: the answer to " + request.value("op", "?") +
+                         " is not a JSON object");
       if (auto e = r.find("error"); e != r.end()) throw Error("remote body: " + e->dump());
       absorb(r);
       return r;  // its observation, if any, moved out
     }
   }
-  throw Error("remote body: robot-server did not answer '" + request.value("op", "?") + "' (request " + std::to_string(s.seq) +
-              ") within " + std::to_string(timeout) + " s on DDS domain " + std::to_string(config_.participant.domain));
+  throw Error("remote body: robot-server did not answer '" + request.value("op", "?") +
+              "' (request " + std::to_string(s.seq) + ") within " + std::to_string(timeout) +
+              " s on DDS domain " + std::to_string(config_.participant.domain));
 }
 
 void RemoteRobotBody::absorb(json& r) {
@@ -177,7 +199,8 @@ void RemoteRobotBody::absorb(json& r) {
         const std::string sp = "reply.states." + it.key();
         const auto& v = it.value();
         if (!v.is_array() || v.size() != 2) throw ParseError(sp + ": expected [status, message]");
-        states_[std::stoull(it.key())] = {status_from(text_from(v[0], sp + "[0]"), sp + "[0]"), text_from(v[1], sp + "[1]")};
+        states_[std::stoull(it.key())] = {status_from(text_from(v[0], sp + "[0]"), sp + "[0]"),
+                                          text_from(v[1], sp + "[1]")};
       }
     }
     if (auto b = r.find("body"); b != r.end()) {
@@ -192,7 +215,8 @@ void RemoteRobotBody::absorb(json& r) {
     if (auto o = r.find("observation"); o != r.end()) {
       if (!o->is_object()) throw ParseError("reply.observation: expected an object");
       for (const char* part : {"extra", "entities"})  // sent only when they changed
-        if (!o->contains(part) && last_observation_.contains(part)) (*o)[part] = last_observation_[part];
+        if (!o->contains(part) && last_observation_.contains(part))
+          (*o)[part] = last_observation_[part];
       observation_ = observation_from_json(*o);
       last_observation_ = std::move(*o);
     }
@@ -201,30 +225,35 @@ void RemoteRobotBody::absorb(json& r) {
   }
 }
 
-json RemoteRobotBody::connect() {
-  return call({{"op", "hello"}}, config_.connect_timeout);
-}
+json RemoteRobotBody::connect() { return call({{"op", "hello"}}, config_.connect_timeout); }
 
-void RemoteRobotBody::step(double now) { call({{"op", "step"}, {"now", wire_double(now)}}, config_.timeout); }
+void RemoteRobotBody::step(double now) {
+  call({{"op", "step"}, {"now", wire_double(now)}}, config_.timeout);
+}
 
 json RemoteRobotBody::world_report() {
   json r = call({{"op", "report"}}, config_.timeout);
   auto w = r.find("world");
-  if (w == r.end() || !w->is_object()) throw ParseError("remote body: the answer to 'report' has no world object");
+  if (w == r.end() || !w->is_object())
+    throw ParseError("remote body: the answer to 'report' has no world object");
   return *w;
 }
 
-void RemoteRobotBody::world_event(const json& event) { call({{"op", "event"}, {"event", event}}, config_.timeout); }
+void RemoteRobotBody::world_event(const json& event) {
+  call({{"op", "event"}, {"event", event}}, config_.timeout);
+}
 
 MoveHandle RemoteRobotBody::command(json request) {
   json r = call(std::move(request), config_.timeout);
   auto h = r.find("handle");
-  if (h == r.end() || !h->is_number_unsigned()) throw ParseError("remote body: the answer to a command has no handle");
+  if (h == r.end() || !h->is_number_unsigned())
+    throw ParseError("remote body: the answer to a command has no handle");
   return MoveHandle{h->get<std::uint64_t>()};
 }
 
 MoveHandle RemoteRobotBody::move_absolute(const Pose2& t) {
-  return command({{"op", "move_absolute"}, {"target", {wire_double(t.x), wire_double(t.z), wire_double(t.yaw)}}});
+  return command({{"op", "move_absolute"},
+                  {"target", {wire_double(t.x), wire_double(t.z), wire_double(t.yaw)}}});
 }
 
 MoveHandle RemoteRobotBody::move_absolute(const Pose2& t, const lowlevel::CommandOptions& o) {
@@ -235,16 +264,25 @@ MoveHandle RemoteRobotBody::move_absolute(const Pose2& t, const lowlevel::Comman
 }
 
 MoveHandle RemoteRobotBody::move_near(const Pose2& t, double within) {
-  return command({{"op", "move_near"}, {"target", {wire_double(t.x), wire_double(t.z), wire_double(t.yaw)}}, {"within", wire_double(within)}});
+  return command({{"op", "move_near"},
+                  {"target", {wire_double(t.x), wire_double(t.z), wire_double(t.yaw)}},
+                  {"within", wire_double(within)}});
 }
 
 MoveHandle RemoteRobotBody::move_relative(double forward, double left, double dyaw) {
-  return command({{"op", "move_relative"}, {"forward", wire_double(forward)}, {"left", wire_double(left)}, {"dyaw", wire_double(dyaw)}});
+  return command({{"op", "move_relative"},
+                  {"forward", wire_double(forward)},
+                  {"left", wire_double(left)},
+                  {"dyaw", wire_double(dyaw)}});
 }
 
-MoveHandle RemoteRobotBody::turn(double dyaw) { return command({{"op", "turn"}, {"dyaw", wire_double(dyaw)}}); }
+MoveHandle RemoteRobotBody::turn(double dyaw) {
+  return command({{"op", "turn"}, {"dyaw", wire_double(dyaw)}});
+}
 
-MoveHandle RemoteRobotBody::look_at(const Eigen::Vector3d& p) { return command({{"op", "look_at"}, {"target", vec(p)}}); }
+MoveHandle RemoteRobotBody::look_at(const Eigen::Vector3d& p) {
+  return command({{"op", "look_at"}, {"target", vec(p)}});
+}
 
 MoveHandle RemoteRobotBody::set_pan_tilt(double pan, double tilt) {
   return command({{"op", "set_pan_tilt"}, {"pan", wire_double(pan)}, {"tilt", wire_double(tilt)}});
@@ -252,9 +290,13 @@ MoveHandle RemoteRobotBody::set_pan_tilt(double pan, double tilt) {
 
 std::optional<RgbdFrame> RemoteRobotBody::get_rgb_depth() { return observation_.rgbd; }
 
-MoveHandle RemoteRobotBody::point_at(const Eigen::Vector3d& p) { return command({{"op", "point_at"}, {"target", vec(p)}}); }
+MoveHandle RemoteRobotBody::point_at(const Eigen::Vector3d& p) {
+  return command({{"op", "point_at"}, {"target", vec(p)}});
+}
 
-MoveHandle RemoteRobotBody::grasp(const Eigen::Vector3d& p) { return command({{"op", "grasp"}, {"target", vec(p)}}); }
+MoveHandle RemoteRobotBody::grasp(const Eigen::Vector3d& p) {
+  return command({{"op", "grasp"}, {"target", vec(p)}});
+}
 
 MoveHandle RemoteRobotBody::drop() { return command({{"op", "drop"}}); }
 

@@ -21,11 +21,15 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-json vec(const Eigen::Vector3d& v) { return json::array({wire_double(v.x()), wire_double(v.y()), wire_double(v.z())}); }
+json vec(const Eigen::Vector3d& v) {
+  return json::array({wire_double(v.x()), wire_double(v.y()), wire_double(v.z())});
+}
 
 Eigen::Vector3d vec_from(const json& j, const std::string& path) {
-  if (!j.is_array() || j.size() != 3) throw ParseError(path + ": expected [x, y, z], got " + j.dump());
-  return {wire_double(j[0], path + "[0]"), wire_double(j[1], path + "[1]"), wire_double(j[2], path + "[2]")};
+  if (!j.is_array() || j.size() != 3)
+    throw ParseError(path + ": expected [x, y, z], got " + j.dump());
+  return {wire_double(j[0], path + "[0]"), wire_double(j[1], path + "[1]"),
+          wire_double(j[2], path + "[2]")};
 }
 
 const json& field(const json& j, const char* key, const std::string& path) {
@@ -47,7 +51,9 @@ T typed(const json& j, const std::string& path, const char* what) {
 }  // namespace
 
 std::string perception_topic(const std::string& id, const std::string& part) {
-  if (id.empty() || id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+  if (id.empty() ||
+      id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+          std::string::npos)
     throw ConfigError("module", "'" + id + "' is not a ROS name segment (letters, digits, _)");
   return "/droidlet/perception/" + id + "/" + part;
 }
@@ -55,10 +61,18 @@ std::string perception_topic(const std::string& id, const std::string& part) {
 json perception_output_to_json(const PerceptionOutput& o) {
   json objects = json::array();
   for (const auto& p : o.objects) {
-    json j = {{"label", p.label},      {"confidence", wire_double(p.confidence)}, {"position", vec(p.position)},
-              {"colour", p.colour},    {"properties", p.properties},              {"tags", p.tags},
-              {"feature", p.feature},  {"track_id", p.track_id},                  {"source_id", p.source_id}};
-    if (p.box) j["box"] = {wire_double(p.box->x0), wire_double(p.box->y0), wire_double(p.box->x1), wire_double(p.box->y1)};
+    json j = {{"label", p.label},
+              {"confidence", wire_double(p.confidence)},
+              {"position", vec(p.position)},
+              {"colour", p.colour},
+              {"properties", p.properties},
+              {"tags", p.tags},
+              {"feature", p.feature},
+              {"track_id", p.track_id},
+              {"source_id", p.source_id}};
+    if (p.box)
+      j["box"] = {wire_double(p.box->x0), wire_double(p.box->y0), wire_double(p.box->x1),
+                  wire_double(p.box->y1)};
     if (p.bounds) j["bounds"] = {vec(p.bounds->min()), vec(p.bounds->max())};
     objects.push_back(std::move(j));
   }
@@ -66,7 +80,11 @@ json perception_output_to_json(const PerceptionOutput& o) {
   carrier.entities = o.entities;
   carrier.self = o.self;
   json c = observation_to_json(carrier);
-  json j = {{"frame_id", o.frame_id}, {"source", o.source}, {"objects", objects}, {"entities", c["entities"]}, {"extra", o.extra}};
+  json j = {{"frame_id", o.frame_id},
+            {"source", o.source},
+            {"objects", objects},
+            {"entities", c["entities"]},
+            {"extra", o.extra}};
   if (c.contains("self")) j["self"] = c["self"];
   return j;
 }
@@ -74,7 +92,8 @@ json perception_output_to_json(const PerceptionOutput& o) {
 PerceptionOutput perception_output_from_json(const json& j) {
   const std::string p = "result";
   PerceptionOutput o;
-  o.frame_id = typed<std::uint64_t>(field(j, "frame_id", p), p + ".frame_id", "an unsigned integer");
+  o.frame_id =
+      typed<std::uint64_t>(field(j, "frame_id", p), p + ".frame_id", "an unsigned integer");
   o.source = typed<std::string>(field(j, "source", p), p + ".source", "a string");
   o.extra = field(j, "extra", p);
   const auto& objs = field(j, "objects", p);
@@ -87,23 +106,32 @@ PerceptionOutput perception_output_from_json(const json& j) {
     q.confidence = wire_double(field(x, "confidence", op), op + ".confidence");
     q.position = vec_from(field(x, "position", op), op + ".position");
     q.colour = typed<std::string>(field(x, "colour", op), op + ".colour", "a string");
-    q.properties = typed<std::vector<std::string>>(field(x, "properties", op), op + ".properties", "an array of strings");
-    q.tags = typed<std::vector<std::string>>(field(x, "tags", op), op + ".tags", "an array of strings");
-    q.feature = typed<std::vector<float>>(field(x, "feature", op), op + ".feature", "an array of numbers");
+    q.properties = typed<std::vector<std::string>>(field(x, "properties", op), op + ".properties",
+                                                   "an array of strings");
+    q.tags =
+        typed<std::vector<std::string>>(field(x, "tags", op), op + ".tags", "an array of strings");
+    q.feature =
+        typed<std::vector<float>>(field(x, "feature", op), op + ".feature", "an array of numbers");
     q.track_id = typed<std::int64_t>(field(x, "track_id", op), op + ".track_id", "an integer");
     q.source_id = typed<std::int64_t>(field(x, "source_id", op), op + ".source_id", "an integer");
     if (auto b = x.find("box"); b != x.end()) {
-      if (!b->is_array() || b->size() != 4) throw ParseError(op + ".box: expected [x0, y0, x1, y1]");
-      q.box = perception::Box2{wire_double((*b)[0], op + ".box[0]"), wire_double((*b)[1], op + ".box[1]"),
-                               wire_double((*b)[2], op + ".box[2]"), wire_double((*b)[3], op + ".box[3]")};
+      if (!b->is_array() || b->size() != 4)
+        throw ParseError(op + ".box: expected [x0, y0, x1, y1]");
+      q.box = perception::Box2{
+          wire_double((*b)[0], op + ".box[0]"), wire_double((*b)[1], op + ".box[1]"),
+          wire_double((*b)[2], op + ".box[2]"), wire_double((*b)[3], op + ".box[3]")};
     }
     if (auto b = x.find("bounds"); b != x.end()) {
       if (!b->is_array() || b->size() != 2) throw ParseError(op + ".bounds: expected [min, max]");
-      q.bounds = Eigen::AlignedBox3d(vec_from((*b)[0], op + ".bounds[0]"), vec_from((*b)[1], op + ".bounds[1]"));
+      q.bounds = Eigen::AlignedBox3d(vec_from((*b)[0], op + ".bounds[0]"),
+                                     vec_from((*b)[1], op + ".bounds[1]"));
     }
     o.objects.push_back(std::move(q));
   }
-  json c = {{"frame_id", std::uint64_t{0}}, {"time", 0.0}, {"extra", json::object()}, {"entities", field(j, "entities", p)}};
+  json c = {{"frame_id", std::uint64_t{0}},
+            {"time", 0.0},
+            {"extra", json::object()},
+            {"entities", field(j, "entities", p)}};
   if (j.contains("self")) c["self"] = j["self"];
   try {
     Observation carrier = observation_from_json(c);
@@ -118,11 +146,13 @@ PerceptionOutput perception_output_from_json(const json& j) {
 }
 
 void RemotePerceptionModule::Config::load(ConfigReader& r) {
-  if (const auto* p = r.raw("participant")) participant = load_config<ParticipantConfig>(*p, json_path(r.path(), "participant"));
+  if (const auto* p = r.raw("participant"))
+    participant = load_config<ParticipantConfig>(*p, json_path(r.path(), "participant"));
   r.get("module", module).get("every", every).get("result_timeout", result_timeout);
   if (!r.described().empty()) return;
   if (every < 1) throw ConfigError(json_path(r.path(), "every"), "must be at least 1");
-  if (!(result_timeout > 0)) throw ConfigError(json_path(r.path(), "result_timeout"), "must be > 0 seconds");
+  if (!(result_timeout > 0))
+    throw ConfigError(json_path(r.path(), "result_timeout"), "must be > 0 seconds");
   try {
     perception_topic(module, "result");
   } catch (const ConfigError& e) {
@@ -145,7 +175,8 @@ struct RemotePerceptionModule::Wire {
         meta(participant, perception_topic(id, "meta")),
         result(participant, perception_topic(id, "result")) {}
 
-  void send(Publisher<msg::Image>& pub, const Image& im, const char* encoding, const msg::Header& h) {
+  void send(Publisher<msg::Image>& pub, const Image& im, const char* encoding,
+            const msg::Header& h) {
     image.header = h;
     image.width = static_cast<std::uint32_t>(im.width);
     image.height = static_cast<std::uint32_t>(im.height);
@@ -158,12 +189,14 @@ struct RemotePerceptionModule::Wire {
 };
 
 RemotePerceptionModule::RemotePerceptionModule(std::string name, Config config)
-    : PerceptionModule(std::move(name), PerceptionModule::Config{config.every}), config_(std::move(config)) {
+    : PerceptionModule(std::move(name), PerceptionModule::Config{config.every}),
+      config_(std::move(config)) {
   wire_ = std::make_unique<Wire>(config_.participant, config_.module);
 }
 
 RemotePerceptionModule::RemotePerceptionModule(const ComponentArgs& args, Config config)
-    : RemotePerceptionModule(args.name.empty() ? "remote_perception" : args.name, std::move(config)) {}
+    : RemotePerceptionModule(args.name.empty() ? "remote_perception" : args.name,
+                             std::move(config)) {}
 
 RemotePerceptionModule::~RemotePerceptionModule() = default;
 
@@ -206,28 +239,33 @@ PerceptionOutput RemotePerceptionModule::on_perceive(const perception::Perceptio
       ++stats_.dropped;
     } else {
       const RgbdFrame& f = *obs.rgbd;
-      const std::uint64_t fid = obs.frame_id ? obs.frame_id : ctx.step + 1;  // never 0: 0 means none in flight
+      const std::uint64_t fid =
+          obs.frame_id ? obs.frame_id : ctx.step + 1;  // never 0: 0 means none in flight
       msg::Header h;
       h.stamp = msg::Time::from_seconds(ctx.time);
       h.frame_id = std::to_string(fid);
       const Eigen::Matrix4d m = f.world_from_camera.matrix();
-      json meta = {{"frame_id", fid},
-                   {"time", wire_double(ctx.time)},
-                   {"step", ctx.step},
-                   {"intrinsics", {wire_double(f.intrinsics.fx), wire_double(f.intrinsics.fy), wire_double(f.intrinsics.cx),
-                                   wire_double(f.intrinsics.cy), f.intrinsics.width, f.intrinsics.height}},
-                   {"world_from_camera", json::array()},
-                   {"depth", !f.depth.empty()},
-                   {"segmentation", !f.segmentation.empty()},
-                   {"observation", observation_to_json([&] {
-                      Observation o;  // the frame's other parts (own pose, people, extra), without the images
-                      o.frame_id = fid;
-                      o.time = obs.time;
-                      o.entities = obs.entities;
-                      o.self = obs.self;
-                      o.extra = obs.extra;
-                      return o;
-                    }())}};
+      json meta = {
+          {"frame_id", fid},
+          {"time", wire_double(ctx.time)},
+          {"step", ctx.step},
+          {"intrinsics",
+           {wire_double(f.intrinsics.fx), wire_double(f.intrinsics.fy),
+            wire_double(f.intrinsics.cx), wire_double(f.intrinsics.cy), f.intrinsics.width,
+            f.intrinsics.height}},
+          {"world_from_camera", json::array()},
+          {"depth", !f.depth.empty()},
+          {"segmentation", !f.segmentation.empty()},
+          {"observation", observation_to_json([&] {
+             Observation
+                 o;  // the frame's other parts (own pose, people, extra), without the images
+             o.frame_id = fid;
+             o.time = obs.time;
+             o.entities = obs.entities;
+             o.self = obs.self;
+             o.extra = obs.extra;
+             return o;
+           }())}};
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) meta["world_from_camera"].push_back(wire_double(m(r, c)));
       // Images first, meta last: the worker has a frame's parts once its meta is there.
@@ -247,8 +285,10 @@ PerceptionOutput RemotePerceptionModule::on_perceive(const perception::Perceptio
 
 void register_remote_perception(ComponentRegistry& registry) {
   registry.of<perception::PerceptionModule>("perception module")
-      .add<RemotePerceptionModule>("transport/remote_perception",
-                                   "A perception module in a `droidlet perception-worker` process, over DDS", {"transport", "async"});
+      .add<RemotePerceptionModule>(
+          "transport/remote_perception",
+          "A perception module in a `droidlet perception-worker` process, over DDS",
+          {"transport", "async"});
 }
 
 }  // namespace droidlet::transport

@@ -1,22 +1,20 @@
 // RemoteRobotBody and `droidlet run --body remote`: the wire form of observations, and every
 // shared locobot scenario (plus the tree's ground-truth habitat ones) run with the body in a
 // child robot-server, whose report must be the in-process report.
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/transport/remote_body.hpp"
@@ -58,10 +56,14 @@ std::string slurp(const fs::path& p) {
 fs::path shared_locobot_dir() {
   const char* shared = std::getenv("DROIDLET_SHARED_DIR");
   if (!shared)
-    FAIL("DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test sets it, "
-         "default ../shared beside the checkout); these tests run its scenarios/locobot");
+    FAIL(
+        "DROIDLET_SHARED_DIR is not set: export it to the shared project data (./droidlet test "
+        "sets it, "
+        "default ../shared beside the checkout); these tests run its scenarios/locobot");
   const fs::path dir = fs::path(shared) / "scenarios" / "locobot";
-  if (!fs::is_directory(dir)) FAIL(dir.string() << " does not exist: DROIDLET_SHARED_DIR must point at the shared project data");
+  if (!fs::is_directory(dir))
+    FAIL(dir.string()
+         << " does not exist: DROIDLET_SHARED_DIR must point at the shared project data");
   return dir;
 }
 
@@ -69,7 +71,8 @@ std::vector<fs::path> scenarios_in(const fs::path& dir) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (e.path().extension() == ".json" && name.find(".expect.") == std::string::npos) out.push_back(e.path());
+    if (e.path().extension() == ".json" && name.find(".expect.") == std::string::npos)
+      out.push_back(e.path());
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -82,11 +85,13 @@ bool camera_mode(const fs::path& file) {
 
 // Both runs of one scenario; the reports must be equal as text (they have no wall-clock field).
 void compare_runs(const fs::path& file, int domain) {
-  const fs::path err = fs::temp_directory_path() / ("droidlet_remote_" + std::to_string(::getpid()) + ".err");
+  const fs::path err =
+      fs::temp_directory_path() / ("droidlet_remote_" + std::to_string(::getpid()) + ".err");
   INFO("scenario " << file.string());
   const Output local = run_cli({"run", file.string()}, err);
   REQUIRE(local.status == 0);
-  const Output remote = run_cli({"run", file.string(), "--body", "remote", "--domain", std::to_string(domain)}, err);
+  const Output remote =
+      run_cli({"run", file.string(), "--body", "remote", "--domain", std::to_string(domain)}, err);
   INFO("remote stderr: " << slurp(err));
   REQUIRE(remote.status == 0);
   REQUIRE(!local.out.empty());
@@ -135,12 +140,19 @@ TEST_CASE("observations go over the wire with every bit, NaN and infinity includ
 
 TEST_CASE("a malformed observation is a ParseError naming the JSON path") {
   json j = observation_to_json(Observation{});
-  j["entities"] = json::array({{{"kind", "human"}, {"name", "x"}, {"eid", 1}, {"position", {1, 2}}, {"yaw", 0}, {"pitch", 0}}});
-  CHECK_THROWS_WITH(observation_from_json(j), Catch::Contains("observation.entities[0].position") && Catch::Contains("[x, y, z]"));
+  j["entities"] = json::array({{{"kind", "human"},
+                                {"name", "x"},
+                                {"eid", 1},
+                                {"position", {1, 2}},
+                                {"yaw", 0},
+                                {"pitch", 0}}});
+  CHECK_THROWS_WITH(observation_from_json(j), Catch::Contains("observation.entities[0].position") &&
+                                                  Catch::Contains("[x, y, z]"));
   j = observation_to_json(Observation{});
   j["time"] = "soon";
   CHECK_THROWS_AS(observation_from_json(j), droidlet::ParseError);
-  CHECK_THROWS_WITH(observation_from_json(json::array()), Catch::Contains("observation: expected an object"));
+  CHECK_THROWS_WITH(observation_from_json(json::array()),
+                    Catch::Contains("observation: expected an object"));
   CHECK_THROWS_WITH(wire_double(json(true), "x.y"), Catch::Contains("x.y: expected a number"));
 }
 
@@ -150,12 +162,15 @@ TEST_CASE("run --body remote: every shared locobot scenario gives the in-process
   REQUIRE(files.size() >= 10);  // the shared set has ten; fewer means a broken checkout
   int domain = 60;
   for (const auto& f : files) {
-    if (camera_mode(f)) FAIL(f.string() << " is a camera-mode scenario, which --body remote does not serve yet");
+    if (camera_mode(f))
+      FAIL(f.string() << " is a camera-mode scenario, which --body remote does not serve yet");
     compare_runs(f, domain++);
   }
 }
 
-TEST_CASE("run --body remote: the ground-truth habitat scenarios (mesh scenes) give the in-process report") {
+TEST_CASE(
+    "run --body remote: the ground-truth habitat scenarios (mesh scenes) give the in-process "
+    "report") {
   droidlet::transport::test::enter_private_network();
   const char* src = std::getenv("DROIDLET_SOURCE_DIR");
   REQUIRE(src != nullptr);
@@ -172,8 +187,10 @@ TEST_CASE("run --body remote refuses a camera-mode world with a message, and a v
   droidlet::transport::test::enter_private_network();
   const char* src = std::getenv("DROIDLET_SOURCE_DIR");
   REQUIRE(src != nullptr);
-  const fs::path err = fs::temp_directory_path() / ("droidlet_remote_cam_" + std::to_string(::getpid()) + ".err");
-  const fs::path cam = fs::path(src) / "tests" / "scenarios" / "locobot" / "camera-look-left-then-colour-lf.json";
+  const fs::path err =
+      fs::temp_directory_path() / ("droidlet_remote_cam_" + std::to_string(::getpid()) + ".err");
+  const fs::path cam =
+      fs::path(src) / "tests" / "scenarios" / "locobot" / "camera-look-left-then-colour-lf.json";
   REQUIRE(fs::exists(cam));
   const Output o = run_cli({"run", cam.string(), "--body", "remote", "--domain", "120"}, err);
   CHECK(o.status == 2);

@@ -1,17 +1,15 @@
 // RemotePerceptionModule and `droidlet perception-worker`: a module in another process gives the
 // local module's output for the same frame, one frame in flight, dropped frames counted.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/registry.hpp"
@@ -50,8 +48,9 @@ struct Worker {
     REQUIRE(pid >= 0);
     if (pid == 0) {
       const std::string d = std::to_string(domain);
-      ::execl(DROIDLET_CLI_PATH, DROIDLET_CLI_PATH, "perception-worker", "--module", "perception/colour_blobs", "--id", id.c_str(),
-              "--domain", d.c_str(), "--max-seconds", "60", static_cast<char*>(nullptr));
+      ::execl(DROIDLET_CLI_PATH, DROIDLET_CLI_PATH, "perception-worker", "--module",
+              "perception/colour_blobs", "--id", id.c_str(), "--domain", d.c_str(), "--max-seconds",
+              "60", static_cast<char*>(nullptr));
       ::_exit(127);
     }
   }
@@ -102,14 +101,18 @@ TEST_CASE("perception outputs go over the wire with every field the writer uses"
 
   json bad = perception_output_to_json(o);
   bad["objects"][0]["tags"] = "red";
-  CHECK_THROWS_WITH(perception_output_from_json(bad), Catch::Contains("result.objects[0].tags: expected an array of strings"));
+  CHECK_THROWS_WITH(perception_output_from_json(bad),
+                    Catch::Contains("result.objects[0].tags: expected an array of strings"));
   bad = perception_output_to_json(o);
   bad["entities"][0].erase("eid");
-  CHECK_THROWS_WITH(perception_output_from_json(bad), Catch::Contains("result.entities[0].eid: missing"));
+  CHECK_THROWS_WITH(perception_output_from_json(bad),
+                    Catch::Contains("result.entities[0].eid: missing"));
   CHECK_THROWS_AS(perception_topic("two words", "result"), ConfigError);
 }
 
-TEST_CASE("perception-worker: the remote module gives the local module's output, counting dropped frames") {
+TEST_CASE(
+    "perception-worker: the remote module gives the local module's output, counting dropped "
+    "frames") {
   transport::test::enter_private_network();
   constexpr int kDomain = 131;
   Worker worker(kDomain, "blobs");
@@ -139,8 +142,10 @@ TEST_CASE("perception-worker: the remote module gives the local module's output,
     obs.frame_id = ++step;
     auto out = remote.perceive({obs, nullptr, 0.1 * step, step});
     REQUIRE(out.ok());
-    if (!out->empty()) got = *out;
-    else std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a step's worth of agent time
+    if (!out->empty())
+      got = *out;
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a step's worth of agent time
   }
   REQUIRE(got);
   INFO("worker error: " << remote.last_error());
@@ -172,7 +177,8 @@ TEST_CASE("perception-worker answers a malformed frame with the reason and goes 
   RemotePerceptionModule remote("remote_blobs", c);
   Observation obs;
   RgbdFrame f = red_square_frame();
-  f.rgb = Image::make(160, 120, 1, PixelType::kU16);  // not rgb8: sent as such, the worker must refuse the size
+  f.rgb = Image::make(160, 120, 1,
+                      PixelType::kU16);  // not rgb8: sent as such, the worker must refuse the size
   obs.rgbd = f;
   std::uint64_t step = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);

@@ -7,11 +7,10 @@
 /// and the world state a scenario report needs, so a run is deterministic (lock-step) and the
 /// agent never reads the server's world in-process.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -45,7 +44,7 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   struct Config {
     ParticipantConfig participant;  ///< where the server is
     double timeout = 10;            ///< seconds one request may take before the body counts as lost
-    double connect_timeout = 30;    ///< seconds to wait for the server at start (it may load a mesh)
+    double connect_timeout = 30;  ///< seconds to wait for the server at start (it may load a mesh)
   };
 
   /// Joins the DDS domain; connect() then finds the server.
@@ -75,7 +74,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   /// Planned move on the server's map.
   lowlevel::MoveHandle move_absolute(const Pose2& target) override;
   /// Planned move with speed and timeout.
-  lowlevel::MoveHandle move_absolute(const Pose2& target, const lowlevel::CommandOptions& options) override;
+  lowlevel::MoveHandle move_absolute(const Pose2& target,
+                                     const lowlevel::CommandOptions& options) override;
   /// Move to a free spot next to `target`.
   lowlevel::MoveHandle move_near(const Pose2& target, double within = -1) override;
   /// Straight-line relative move.
@@ -126,7 +126,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   double pan_ = 0, tilt_ = 0;
   std::string holding_;
   Observation observation_;
-  nlohmann::json last_observation_ = nlohmann::json::object();  // parts a step answer leaves out are unchanged
+  nlohmann::json last_observation_ =
+      nlohmann::json::object();  // parts a step answer leaves out are unchanged
 };
 
 }  // namespace droidlet::transport

@@ -7,10 +7,9 @@
 /// results handed back by frame id, frames that arrive while the worker is busy are dropped and
 /// counted.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "droidlet/core/component.hpp"
