@@ -222,7 +222,8 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
       last = Clock::now();
       // Its depth image: same frame id (best effort may have lost it, or the colour one before).
       bool paired = false;
-      const auto deadline = Clock::now() + std::chrono::milliseconds(500);
+      // Reliable: it comes (maybe after resends); best effort: it is lost after a while.
+      const auto deadline = g_frame_qos.reliability == transport::Reliability::kReliable ? end : Clock::now() + std::chrono::milliseconds(500);
       while (!paired && Clock::now() < deadline) {
         if (!depth.take(d)) {
           depth.wait(0.05);
@@ -234,7 +235,7 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
       if (!paired) continue;
       const double t = now_us();
       const double sent = r.header.stamp.sec * 1e6 + r.header.stamp.nanosec / 1e3;
-      if (got >= frames / 10) lat.push_back(t - sent);
+      if (got >= frames / 10 || g_frame_qos.reliability == transport::Reliability::kBestEffort) lat.push_back(t - sent);  // warm-up skipped when reliable
       ++got;
     }
     *received = got;
