@@ -55,18 +55,22 @@ class ChildServer {
   ChildServer& operator=(const ChildServer&) = delete;
   // True while the child runs; once it ended, `status` says how.
   bool running(std::string& status) {
-    if (exited_) return false;
+    if (exited_) {
+      status = status_;
+      return false;
+    }
     int st = 0;
     if (::waitpid(pid_, &st, WNOHANG) != pid_) return true;
     exited_ = true;
-    status = WIFEXITED(st) ? "exited with status " + std::to_string(WEXITSTATUS(st))
-                           : "was killed by signal " + std::to_string(WTERMSIG(st));
+    status = status_ = WIFEXITED(st) ? "exited with status " + std::to_string(WEXITSTATUS(st))
+                                     : "was killed by signal " + std::to_string(WTERMSIG(st));
     return false;
   }
 
  private:
   pid_t pid_ = -1;
   bool exited_ = false;
+  std::string status_;  // how it ended
 };
 
 class ChildLink : public agents::RemoteRobotLink {
@@ -96,7 +100,12 @@ class ChildLink : public agents::RemoteRobotLink {
   std::vector<std::string> humans() const override {
     return hello_.at("humans").get<std::vector<std::string>>();
   }
-  void step(double now) override { body_->step(now); }
+  void step(double now) override {
+    std::string status;
+    if (!body_->lost() && !child_.running(status))
+      throw Error("remote body: the robot-server " + status);
+    body_->step(now);
+  }
   void event(const std::string& speaker, const std::optional<Eigen::Vector3d>& move_to,
              const std::optional<Eigen::Vector3d>& look_at) override {
     nlohmann::json e = {{"speaker", speaker}};

@@ -157,6 +157,9 @@ RemoteRobotBody::~RemoteRobotBody() = default;
 // One request, answered by the reply with its sequence number; older answers (of a request
 // that timed out) are dropped. A hello is resent, as the first samples can precede matching.
 json RemoteRobotBody::call(json request, double timeout) {
+  if (lost_)
+    throw Error("remote body: lost (" + lost_reason_ + "); not sending '" +
+                request.value("op", "?") + "'");
   msg::Step s;
   s.seq = ++seq_;
   s.dt = 0;
@@ -187,9 +190,15 @@ json RemoteRobotBody::call(json request, double timeout) {
       return r;  // its observation, if any, moved out
     }
   }
-  throw Error("remote body: robot-server did not answer '" + request.value("op", "?") +
-              "' (request " + std::to_string(s.seq) + ") within " + std::to_string(timeout) +
-              " s on DDS domain " + std::to_string(config_.participant.domain));
+  const std::string reason = "robot-server did not answer '" + request.value("op", "?") +
+                             "' (request " + std::to_string(s.seq) + ") within " +
+                             std::to_string(timeout) + " s on DDS domain " +
+                             std::to_string(config_.participant.domain);
+  if (!resend) {  // a step or command unanswered: the body is gone; later calls fail at once
+    lost_ = true;
+    lost_reason_ = reason;
+  }
+  throw Error("remote body: " + reason);
 }
 
 void RemoteRobotBody::absorb(json& r) {

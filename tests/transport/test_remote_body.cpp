@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <array>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -201,4 +203,39 @@ TEST_CASE("run --body remote refuses a camera-mode world with a message, and a v
   CHECK(v.status == 2);
   CHECK_THAT(slurp(err), Catch::Contains("--body remote runs locobot and habitat scenarios"));
   fs::remove(err);
+}
+
+TEST_CASE(
+    "remote body: a robot-server killed with SIGKILL is a lost body; later calls fail at once") {
+  droidlet::transport::test::enter_private_network();
+  const char* src = std::getenv("DROIDLET_SOURCE_DIR");
+  REQUIRE(src != nullptr);
+  const std::string world = (fs::path(src) / "examples" / "ros2_robot" / "world.json").string();
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::execl(DROIDLET_CLI_PATH, DROIDLET_CLI_PATH, "robot-server", "--world", world.c_str(),
+            "--lockstep", "--body", "sim", "--domain", "121", "--max-seconds", "60",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  RemoteRobotBody::Config c;
+  c.participant = droidlet::transport::test::loopback(121);
+  c.timeout = 1;
+  RemoteRobotBody body(c);
+  body.connect();
+  const auto h = body.move_relative(2, 0, 0);
+  body.step(0.0);
+  body.step(0.1);
+  CHECK(body.base_state().z > 0);  // it moved, as the server said
+  CHECK(body.poll(h).status == droidlet::lowlevel::CommandStatus::kRunning);
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(body.step(0.2), Catch::Contains("robot-server did not answer 'step'"));
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3));
+  CHECK(body.lost());
+  const auto t1 = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(body.turn(1.0), Catch::Contains("remote body: lost"));
+  CHECK(std::chrono::steady_clock::now() - t1 < std::chrono::milliseconds(100));
 }

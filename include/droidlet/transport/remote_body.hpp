@@ -63,6 +63,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   /// Asks the server for its world's report object (RobotWorld::report_json there); asked for
   /// when wanted, not carried on every step, to keep the step answers small.
   nlohmann::json world_report();
+  /// True once a request went unanswered: every later call throws at once, saying so.
+  bool lost() const noexcept { return lost_; }
   /// Requests sent so far (steps included).
   std::uint64_t requests() const noexcept { return seq_; }
 
@@ -121,6 +123,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   Config config_;
   std::unique_ptr<Wire> wire_;
   std::uint64_t seq_ = 0;
+  bool lost_ = false;
+  std::string lost_reason_;
   std::map<std::uint64_t, lowlevel::CommandState> states_;
   Pose2 base_;
   double pan_ = 0, tilt_ = 0;
