@@ -39,7 +39,7 @@ foreach(module ${DROIDLET_TEST_MODULES})
       add_dependencies(droidlet_test_transport droidlet_fastdds_peer)
       target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_FASTDDS_PEER="$<TARGET_FILE:droidlet_fastdds_peer>")
     endif()
-    set(extra_properties TIMEOUT 120)
+    set(extra_properties TIMEOUT 300)  # the --body remote tests run every shared locobot scenario twice
   endif()
   if(module STREQUAL "perception")
     # Tests on pretrained networks need the zoo: fetched and converted once by the fixture below.
@@ -90,9 +90,11 @@ if(TARGET droidlet_transport)
   add_test(NAME "cli: robot-server names a bad world key"
            COMMAND $<TARGET_FILE:droidlet_cli> robot-server --world ${CMAKE_CURRENT_SOURCE_DIR}/transport/bad_world.json)
   set_tests_properties("cli: robot-server names a bad world key" PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.color: unknown key")
-  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --json"
+  add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --agent-steps 300 --json"
            $<TARGET_FILE:droidlet_cli>)
-  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"remote_body\":[0-9].*\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+  add_test(NAME "cli: perception-worker --help" COMMAND $<TARGET_FILE:droidlet_cli> perception-worker --help)
+  set_tests_properties("cli: perception-worker --help" PROPERTIES PASS_REGULAR_EXPRESSION "--module TYPE")
 endif()
 # Fuzz harnesses: libFuzzer binaries in a clang fuzz build, corpus replays in this one.
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cmake)
