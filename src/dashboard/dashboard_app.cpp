@@ -4,7 +4,11 @@
 
 #include "droidlet/lowlevel/low_level_mover.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
 #include <deque>
+#include <filesystem>
 
 #include "dashboard/pane.hpp"
 #include "droidlet/agents/robot_agent.hpp"
@@ -36,6 +40,42 @@ json default_robot_world() {
       {"name": "ball", "at": [0.9, 0, 1.8], "size": [0.4, 0.4, 0.4], "colour": "red", "tags": ["ball"], "graspable": true}
     ]
   })");
+}
+
+// The habitat agent's own world: the two-room apartment scene (tests/data/apartment.obj) with a
+// cup on the east room's table side, a vase in the west room and a person, so that `serve
+// --agent habitat` shows a mesh scene (walls, doorway, furniture) rather than the locobot floor.
+json default_habitat_world() {
+  return json::parse(R"({
+    "bounds": [[-4, -3], [4, 3]],
+    "scene": "apartment.obj",
+    "humans": [{"name": "you", "at": [3, 0, 0.5], "yaw": -1.5708}],
+    "agent": {"at": [1.5, 0, 0.5], "yaw": 0.0, "pan": 0.0, "tilt": 0.0},
+    "perception": "ground_truth",
+    "objects": [
+      {"name": "cup", "at": [3, 0, -2], "size": [0.1, 0.12, 0.1], "colour": "green", "tags": ["cup"], "graspable": true},
+      {"name": "vase", "at": [-2, 0, 2], "size": [0.2, 0.4, 0.2], "colour": "white", "tags": ["vase"], "graspable": false}
+    ]
+  })");
+}
+
+// Where the default habitat world's apartment.obj is: $DROIDLET_SCENE_DIR, else the source
+// tree's tests/data the program was built from. Throws ConfigError naming both fixes.
+std::filesystem::path default_scene_dir() {
+  std::vector<std::filesystem::path> tried;
+  if (const char* d = std::getenv("DROIDLET_SCENE_DIR"); d && *d) tried.emplace_back(d);
+#ifdef DROIDLET_SOURCE_DIR
+  tried.push_back(std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data");
+#endif
+  std::string where;
+  for (const auto& dir : tried) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(dir / "apartment.obj", ec)) return dir;
+    where += (where.empty() ? "" : ", ") + dir.string();
+  }
+  throw ConfigError("agent", "the habitat agent's default scene apartment.obj was not found (looked in: " +
+                                 (where.empty() ? std::string("nowhere") : where) +
+                                 "); set DROIDLET_SCENE_DIR to the folder holding it, or pass --scenario FILE");
 }
 
 // A short text of an event for the timeline.
@@ -102,6 +142,13 @@ class EventCollector : public AgentObserver {
       }
       json t = {{"type", "event"}, {"kind", to_string(e.kind)}, {"source", e.source},
                 {"time", e.time},  {"step", e.step},           {"summary", summary(e)}};
+      // A task's events name it and its parent, so the timeline can fold a child's under it.
+      if ((e.kind == EventKind::kTaskAdded || e.kind == EventKind::kTaskStatus) && d.contains("id") &&
+          d["id"].is_number_integer()) {
+        const auto id = d["id"].get<std::int64_t>();
+        t["task"] = id;
+        if (const task::Task* task = agent.tasks().find(id); task && task->parent()) t["parent"] = task->parent();
+      }
       server.broadcast(t);
       push_bounded(timeline_, std::move(t), 200);
     }
@@ -156,6 +203,10 @@ struct DashboardApp::Impl {
   std::shared_ptr<EventCollector> events = std::make_shared<EventCollector>();
   std::map<std::string, std::function<json()>> snapshot;
   std::unique_ptr<PaneContext> pane_ctx;
+  // The browser's clock control: while paused, step() only serves the browser, except for
+  // `steps_left` single steps asked for (what lets a test catch a task mid-move every time).
+  bool paused = false;
+  std::uint64_t steps_left = 0;
 };
 
 DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) : impl_(std::make_unique<Impl>()) {
@@ -169,6 +220,10 @@ DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) 
   std::uint64_t seed = 0;
   double dt = 0.1;
   std::filesystem::path dir;
+  if (I.options.scenario.empty() && I.kind == "habitat") {
+    world = default_habitat_world();
+    dir = default_scene_dir();
+  }
   if (!I.options.scenario.empty()) {
     auto scn = scenario::load_scenario(I.options.scenario);
     if (scn.agent != I.kind)
@@ -224,8 +279,35 @@ DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) 
     return hello;
   });
   I.server->add_pump_hook([impl] { impl->events->flush(*impl->server, *impl->agent); });
-  I.server->add_route("GET", "/api/info", [kind = I.kind](const HttpRequest&) {
-    return json_response({{"agent", kind}});
+  I.server->add_message_handler("clock", [impl](const json& m) -> json {
+    if (m.contains("paused")) {
+      if (!m["paused"].is_boolean()) throw ParseError("clock: 'paused' must be true or false");
+      impl->paused = m["paused"].get<bool>();
+      if (!impl->paused) impl->steps_left = 0;
+    }
+    if (m.contains("steps")) {
+      if (!m["steps"].is_number_unsigned() || m["steps"].get<std::uint64_t>() > 100000)
+        throw ParseError("clock: 'steps' must be an integer in 0..100000");
+      impl->paused = true;
+      impl->steps_left += m["steps"].get<std::uint64_t>();
+    }
+    return {{"paused", impl->paused}, {"step", impl->agent->step_count()}, {"steps_left", impl->steps_left}};
+  });
+  I.snapshot["clock"] = [impl] { return json{{"paused", impl->paused}}; };
+  // What the agent can do, so the panes offer only that: the actions its interpreter has
+  // handlers for, and its body (a voxel body builds and digs; a robot has a camera and a base).
+  interpreter::ActionRegistry& registry = I.voxel ? I.voxel->actions() : I.robot->actions();
+  std::vector<std::string> actions = registry.names();  // names() leaves out the control actions
+  for (const char* control : {"STOP", "RESUME", "UNDO"})
+    if (registry.find(control)) actions.emplace_back(control);
+  for (auto& a : actions) std::transform(a.begin(), a.end(), a.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  json capabilities = {{"actions", actions},
+                       {"body", I.voxel ? "voxel" : "robot"},
+                       {"camera", I.robot_world != nullptr},
+                       {"scene", I.robot_world && I.robot_world->scene() != nullptr}};
+  I.snapshot["capabilities"] = [capabilities] { return capabilities; };
+  I.server->add_route("GET", "/api/info", [kind = I.kind, capabilities](const HttpRequest&) {
+    return json_response({{"agent", kind}, {"capabilities", capabilities}});
   });
   install_extensions(*I.server, I.server->config());
 }
@@ -238,8 +320,12 @@ void DashboardApp::start() { impl_->server->start(); }
 void DashboardApp::stop() { impl_->server->stop(); }
 
 void DashboardApp::step() {
-  impl_->agent->step();
-  impl_->server->pump();
+  auto& I = *impl_;
+  if (!I.paused || I.steps_left > 0) {
+    if (I.paused) --I.steps_left;
+    I.agent->step();
+  }
+  I.server->pump();
 }
 
 Agent& DashboardApp::agent() { return *impl_->agent; }

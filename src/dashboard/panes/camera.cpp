@@ -121,6 +121,25 @@ json detections(const memory::Memory& mem, const RgbdFrame& f, double now) {
   return out;
 }
 
+// The depth image's false colours span 0..kDepthMaxM metres.
+constexpr double kDepthMaxM = 8.0;
+
+// False colour of a depth image (metres), the map the colour bar below shows.
+cv::Mat depth_colours(const cv::Mat& metres) {
+  cv::Mat d8, colour;
+  metres.convertTo(d8, CV_8U, 255.0 / kDepthMaxM);
+  cv::applyColorMap(d8, colour, cv::COLORMAP_VIRIDIS);
+  return colour;
+}
+
+// The depth image's colour bar, near (0 m) on the left: made with the same map as the images,
+// so what the page shows as the scale is what coloured the pixels.
+std::string depth_scale_png() {
+  cv::Mat ramp(12, 256, CV_32FC1);
+  for (int c = 0; c < ramp.cols; ++c) ramp.col(c).setTo(kDepthMaxM * c / (ramp.cols - 1));
+  return encode_png(depth_colours(ramp));
+}
+
 }  // namespace
 
 void install_camera_pane(PaneContext& ctx) {
@@ -143,17 +162,16 @@ void install_camera_pane(PaneContext& ctx) {
     server->set_frame_png(encode_png(bgr));
     if (!f.depth.empty()) {
       cv::Mat depth(f.depth.height, f.depth.width, CV_32FC1, f.depth.data->data());
-      cv::Mat d8, colour;
-      depth.convertTo(d8, CV_8U, 255.0 / 8.0);  // 0..8 m
-      cv::applyColorMap(d8, colour, cv::COLORMAP_VIRIDIS);
+      std::string png = encode_png(depth_colours(depth));
       std::lock_guard lock(state->depth_mutex);
-      state->depth_png = encode_png(colour);
+      state->depth_png = std::move(png);
     }
     const auto& a = world->agent();
     json msg = {{"type", "frame"},
                 {"id", ++state->frame_id},
                 {"width", f.rgb.width},
                 {"height", f.rgb.height},
+                {"depth_scale", {{"min", 0.0}, {"max", kDepthMaxM}, {"unit", "m"}}},
                 {"pose", {{"x", a.base.x}, {"z", a.base.z}, {"yaw", a.base.yaw}, {"pan", a.pan}, {"tilt", a.tilt}}},
                 {"detections", agent->memory() ? detections(*agent->memory(), f, agent->now()) : json::array()}};
     server->broadcast(std::move(msg));
@@ -167,6 +185,9 @@ void install_camera_pane(PaneContext& ctx) {
     std::lock_guard lock(state->depth_mutex);
     if (state->depth_png.empty()) return json_response({{"error", "no frame yet"}}, 404);
     return HttpResponse{200, "image/png", state->depth_png};
+  });
+  ctx.server.add_route("GET", "/api/depth_scale.png", [scale = depth_scale_png()](const HttpRequest&) {
+    return HttpResponse{200, "image/png", scale};
   });
   ctx.snapshot_part("camera", [] { return json(true); });
 }

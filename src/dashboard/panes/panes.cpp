@@ -12,11 +12,13 @@ void install_memory_pane(PaneContext& ctx);
 void install_voxels_pane(PaneContext& ctx);
 void install_camera_pane(PaneContext& ctx);
 void install_teleop_pane(PaneContext& ctx);
+void install_map_pane(PaneContext& ctx);
 
 const std::vector<PaneEntry>& pane_table() {
   static const std::vector<PaneEntry> kPanes = {
       {"chat", install_chat_pane},     {"tasks", install_tasks_pane},   {"memory", install_memory_pane},
       {"voxels", install_voxels_pane}, {"camera", install_camera_pane}, {"teleop", install_teleop_pane},
+      {"map", install_map_pane},
   };
   return kPanes;
 }

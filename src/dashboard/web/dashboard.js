@@ -31,6 +31,10 @@ export async function start(token) {
   const dash = {
     token,
     agent: null,
+    /** What the agent can do: {actions: ["build", "move", ...], body: "voxel" | "robot", camera, scene}. */
+    capabilities: null,
+    /** True when the agent has a handler for `action` ("BUILD" or "build"). */
+    can: () => false,
     /** The last hello's snapshot. */
     hello: null,
     /** Each mounted pane's test/extension surface, by pane id (what mount() returned). */
@@ -123,6 +127,9 @@ export async function start(token) {
 
   const info = await dash.api('GET', '/api/info');
   dash.agent = info.agent;
+  // What the agent can do (its actions, its body): panes offer only that.
+  dash.capabilities = info.capabilities || { actions: [], body: info.agent === 'voxel' ? 'voxel' : 'robot' };
+  dash.can = (action) => dash.capabilities.actions.includes(String(action).toLowerCase());
   document.getElementById('agent-kind').textContent = info.agent + ' agent';
 
   // Bench mode: echo the server's probes so it can time event → browser delivery.

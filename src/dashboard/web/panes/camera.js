@@ -24,15 +24,29 @@ export default {
   order: 25,
   agents: ['locobot', 'habitat'],
   mount(el, dash) {
-    const rgb = dash.el('img', { id: 'camera-rgb', width: 320, height: 240, alt: 'rgb' });
-    const depth = dash.el('img', { id: 'camera-depth', width: 320, height: 240, alt: 'depth' });
+    // The two images share the pane's width (scaled down, never cut off) and wrap onto two
+    // lines when the pane is narrow; the overlay canvas scales with the RGB image under it.
+    const rgb = dash.el('img', { id: 'camera-rgb', alt: 'rgb' });
+    const depth = dash.el('img', { id: 'camera-depth', alt: 'depth' });
     const overlay = dash.el('canvas', { width: 320, height: 240 });
     const pose = dash.el('div', { class: 'muted', id: 'camera-pose' }, 'waiting for a frame…');
-    el.append(dash.el('div', { class: 'row' }, dash.el('div', { class: 'camera' }, rgb, overlay), depth), pose);
+    // The depth scale: the server's colour bar (made with the images' colour map) and its metres.
+    const bar = dash.el('img', { id: 'camera-depth-bar', alt: 'depth scale', src: dash.url('/api/depth_scale.png') });
+    const ticks = dash.el('div', { class: 'depth-ticks', id: 'camera-depth-ticks' });
+    const setScale = (s) => {
+      const n = 4, unit = s.unit || 'm';
+      ticks.replaceChildren(...Array.from({ length: n + 1 }, (_, i) =>
+        dash.el('span', {}, `${+(s.min + (s.max - s.min) * i / n).toFixed(1)} ${unit}`)));
+    };
+    setScale({ min: 0, max: 8, unit: 'm' });
+    el.append(dash.el('div', { class: 'camera-row' },
+      dash.el('div', { class: 'camera' }, rgb, overlay),
+      dash.el('div', { class: 'camera-depth' }, depth, bar, ticks)), pose);
     const ctx = overlay.getContext('2d');
     let last = null;
     dash.on('frame', (m) => {
       last = m;
+      if (m.depth_scale) setScale(m.depth_scale);
       rgb.src = dash.url('/api/frame.png?id=' + m.id);
       depth.src = dash.url('/api/depth.png?id=' + m.id);
       overlay.width = m.width; overlay.height = m.height;

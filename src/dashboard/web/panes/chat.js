@@ -5,7 +5,9 @@ export default {
   order: 10,
   mount(el, dash) {
     const log = dash.el('div', { class: 'log', id: 'chat-log' });
-    const input = dash.el('input', { type: 'text', id: 'chat-input', placeholder: 'build a red cube', autocomplete: 'off' });
+    // The hint is a command this agent can carry out in its own world.
+    const hint = dash.can('build') ? 'build a red cube' : dash.can('get') ? 'bring me the cup' : 'go forward 1 meter';
+    const input = dash.el('input', { type: 'text', id: 'chat-input', placeholder: hint, autocomplete: 'off' });
     const line = (speaker, text, cls = '') => {
       log.append(dash.el('div', { class: cls || (speaker === 'agent' ? 'speaker-agent' : '') }, dash.el('b', {}, speaker + ': '), text));
       log.scrollTop = log.scrollHeight;

@@ -1,6 +1,7 @@
 // Programs: compose a DSL program from action blocks with slots, name and describe it, save it
 // to the annotation store, and run it on the agent (its logical form goes to the controller as
-// a chat whose text is the description, bypassing the parser).
+// a chat whose text is the description, bypassing the parser). The palette has the blocks of
+// the actions this agent has handlers for (no BUILD or DIG for a robot).
 const API = '/api/annotations';
 
 const DIRECTIONS = ['', 'LEFT', 'RIGHT', 'FRONT', 'BACK', 'UP', 'DOWN', 'AWAY', 'NEAR', 'AROUND'];
@@ -50,7 +51,7 @@ export default {
     const call = (method, path, body) => dash.api(method, path, body).catch((e) => ({ error: e.message }));
     const seq = [];  // [{block, slots: {...}}]
     const palette = h('div', { class: 'annot-toolbar' }, h('b', { text: 'blocks ' }),
-      ...Object.keys(BLOCKS).map((b) => h('button', { 'data-test': `block-${b}`, on: { click: () => { seq.push({ block: b, slots: {} }); render(); } } }, `+ ${b}`)));
+      ...Object.keys(BLOCKS).filter((b) => dash.can(b)).map((b) => h('button', { 'data-test': `block-${b}`, on: { click: () => { seq.push({ block: b, slots: {} }); render(); } } }, `+ ${b}`)));
     const list = h('ol', { class: 'program-blocks', 'data-test': 'sequence' });
     const name = h('input', { 'data-test': 'name', placeholder: 'name', size: 14 });
     const description = h('input', { 'data-test': 'description', placeholder: 'what it does, in words', size: 36 });
@@ -118,6 +119,7 @@ export default {
     render();
     load();
     // Test surface: the composed form and the status line.
-    return { logicalForm, status: () => status.textContent, add: (block, slots = {}) => { seq.push({ block, slots }); render(); } };
+    return { logicalForm, status: () => status.textContent, add: (block, slots = {}) => { seq.push({ block, slots }); render(); },
+      palette: () => Object.keys(BLOCKS).filter((b) => dash.can(b)) };
   },
 };
