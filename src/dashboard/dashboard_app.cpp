@@ -42,18 +42,19 @@ json default_robot_world() {
   })");
 }
 
-// The habitat agent's own world: the two-room apartment scene (tests/data/apartment.obj) with a
-// cup on the east room's table side, a vase in the west room and a person, so that `serve
+// The habitat agent's own world: the two-room apartment scene (tests/data/apartment.obj), the
+// robot in the east room facing its table, a cup and a person there and a vase in the west
+// room, so that `serve
 // --agent habitat` shows a mesh scene (walls, doorway, furniture) rather than the locobot floor.
 json default_habitat_world() {
   return json::parse(R"({
     "bounds": [[-4, -3], [4, 3]],
     "scene": "apartment.obj",
-    "humans": [{"name": "you", "at": [3, 0, 0.5], "yaw": -1.5708}],
-    "agent": {"at": [1.5, 0, 0.5], "yaw": 0.0, "pan": 0.0, "tilt": 0.0},
+    "humans": [{"name": "you", "at": [3.2, 0, -0.6], "yaw": 0.0}],
+    "agent": {"at": [2, 0, 1.8], "yaw": 3.14159, "pan": 0.0, "tilt": 0.0},
     "perception": "ground_truth",
     "objects": [
-      {"name": "cup", "at": [3, 0, -2], "size": [0.1, 0.12, 0.1], "colour": "green", "tags": ["cup"], "graspable": true},
+      {"name": "cup", "at": [3.4, 0, -2.3], "size": [0.1, 0.12, 0.1], "colour": "green", "tags": ["cup"], "graspable": true},
       {"name": "vase", "at": [-2, 0, 2], "size": [0.2, 0.4, 0.2], "colour": "white", "tags": ["vase"], "graspable": false}
     ]
   })");

@@ -1,8 +1,9 @@
 // Memory map, robot agents: the floor under the memory nodes, as droidlet's dashboard showed its
 // SLAM map. Two layers on one grid of kCellM cells: `walls`, the known world rasterised (the
 // scene mesh's walls and furniture, the world's obstacles) sent once in the snapshot, and
-// `occupancy`, the body's own map built from its depth images (free / obstacle / unknown),
-// sent as an `occupancy` message whenever it changed (at most once every kOccupancyMs).
+// `occupancy`, the map the body plans on (free / obstacle / unknown: in camera mode the one it
+// built from its depth images, in ground-truth mode the known world), sent as an `occupancy`
+// message whenever it changed (at most once every kOccupancyMs).
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -97,7 +98,7 @@ void install_map_pane(PaneContext& ctx) {
   auto last = std::make_shared<std::size_t>(0);
   auto body_map = [agent]() -> const geometry::OccupancyGrid* {
     auto* mover = dynamic_cast<sim::RobotSimMover*>(agent->mover());
-    return mover ? &mover->map() : nullptr;
+    return mover ? &mover->planning_map() : nullptr;
   };
   ctx.server.add_pump_hook([server, world, body_map, last] {
     if (server->client_count() == 0) return;

@@ -177,7 +177,7 @@ export default {
         placed.push({ id: r.id, text, ...spot });
       }
       legend.textContent = (floor ? 'dark: scene walls and obstacles · ' : '') +
-        (occupancy ? 'green: free, brown: obstacles in the robot\'s own map · ' : '') +
+        (occupancy ? 'green: free, brown: obstacles on the map the robot plans on · ' : '') +
         `north is up (${zSign > 0 ? '−z' : '+z'})` + (hidden ? ` · ${hidden} labels left out for room` : '');
     }
     const redraw = dash.painter(draw);

@@ -13,6 +13,7 @@ export default {
       dash.el('table', { id: 'memory-table' },
         dash.el('thead', {}, dash.el('tr', {}, ...['id', 'kind', 'name', 'position', 'tags'].map((h) => dash.el('th', {}, h)))), tbody));
     const rows = new Map();  // id -> <tr>
+    const processed = new Set();  // ids of the rows applied since the last search (tests wait on it)
     const fmt = (p) => (p ? p.map((v) => v.toFixed(1)).join(', ') : '');
     // What a row shows: a row whose shown text is the same is left alone (not its update time).
     const shownOf = (r) => JSON.stringify([r.kind, r.name, fmt(r.position), r.tags]);
@@ -31,6 +32,7 @@ export default {
       const res = await dash.api('GET', '/api/memory?limit=' + LIMIT + '&q=' + encodeURIComponent(input.value.trim()));
       if (mine !== seq) return;  // a newer search is on its way
       rows.clear();
+      processed.clear();
       tbody.replaceChildren(...res.rows.map((r) => { const tr = render(r); rows.set(r.id, tr); return tr; }));
       total = res.total;
       showCount();
@@ -56,6 +58,7 @@ export default {
         } else continue;
         rows.set(id, tr);
       }
+      for (const id of pending.keys()) processed.add(id);
       pending.clear();
       showCount();
     });
@@ -67,6 +70,6 @@ export default {
       }
       if (pending.size) apply();
     });
-    return { search, rows: () => [...rows.keys()] };
+    return { search, rows: () => [...rows.keys()], processed: (id) => processed.has(id) };
   },
 };
