@@ -76,12 +76,12 @@ export default {
     };
     // One cell's visible faces: the top always; a side only towards the viewer, from the height
     // `side(dx, dz)` gives up to the cell's top (null: covered by its neighbour).
-    function cell(P, x, y, z, c, side = () => y) {
+    function cell(P, x, y, z, c, side = () => y, sideColour = c) {
       const t = y + 1;
       const face = (dx, dz, pts, f) => {
         const y0 = side(dx, dz);
         if (y0 === null || y0 >= t) return;
-        poly(P, pts(y0), shade(c, f));
+        poly(P, pts(y0), shade(sideColour, f));
       };
       if (P.faces.px) face(1, 0, (y0) => [[x + 1, y0, z], [x + 1, t, z], [x + 1, t, z + 1], [x + 1, y0, z + 1]], 0.8);
       if (P.faces.nx) face(-1, 0, (y0) => [[x, y0, z], [x, t, z], [x, t, z + 1], [x, y0, z + 1]], 0.8);
@@ -115,7 +115,7 @@ export default {
             // A hole's floor is dirt, darker the deeper it is; the ground's top is grass. A column's
             // wall shows where the neighbour's top is lower (the side of a hole).
             const c = deep ? DIRT[Math.min(DIRT.length - 1, deep - 1)] : '#7cb342';
-            cell(P, x, top, z, c, (dx, dz) => { const n = columnTop(x + dx, z + dz); return n < top ? n + 1 : null; });
+            cell(P, x, top, z, c, (dx, dz) => { const n = columnTop(x + dx, z + dz); return n < top ? n + 1 : null; }, DIRT[0]);
           } });
         }
       }
