@@ -53,8 +53,12 @@ int run_dashboard_loop(dashboard::DashboardApp& app, double rate, std::uint64_t 
 const char* const kServeUsage =
     "usage: droidlet serve [--agent voxel|locobot|habitat] [--scenario FILE] [--host 127.0.0.1] [--port 8000]\n"
     "                      [--token T] [--annotation-db FILE] [--rate 20] [--steps N] [--seconds S]\n"
-    "  an example agent with the web dashboard. A host other than loopback needs --token (or\n"
-    "  DROIDLET_TOKEN); annotations are kept in --annotation-db (or DROIDLET_ANNOTATION_DB).\n";
+    "  an example agent with the web dashboard. Without --scenario: voxel is a small world with a\n"
+    "  cube, a tower and a cow; locobot a floor with a cup and a ball; habitat the two-room\n"
+    "  apartment scene (apartment.obj from DROIDLET_SCENE_DIR, else the source tree's tests/data).\n"
+    "  A host other than loopback needs --token (or DROIDLET_TOKEN); annotations are kept in\n"
+    "  --annotation-db (or DROIDLET_ANNOTATION_DB). The page's clock message pauses and single-steps\n"
+    "  the agent.\n";
 
 int cmd_serve(const std::vector<std::string>& args) {
   dashboard::DashboardAppOptions opt;

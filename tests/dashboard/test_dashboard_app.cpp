@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "dashboard/loopback_client.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
@@ -224,4 +227,69 @@ TEST_CASE("an unknown agent kind or a scenario for another agent is a configurat
   s.agent = "locobot";
   s.scenario = std::string(DROIDLET_SOURCE_DIR) + "/tests/dashboard/browser/data/chair_world.json";
   CHECK_THROWS_WITH(DashboardApp(s, any_port()), Catch::Contains("is for the voxel agent"));
+}
+
+TEST_CASE("the browser's clock pauses the agent and single-steps it exactly", "[dashboard]") {
+  Connected c;
+  WsClient& ws = c.ws;
+  ws.send(json{{"type", "clock"}, {"paused", true}});
+  json r = ws.read_until("clock_reply");
+  REQUIRE(r["paused"] == true);
+  const auto held = r["step"].get<std::uint64_t>();
+  // Paused: the loop keeps serving the browser but the agent does not step.
+  for (int i = 0; i < 5; ++i) {
+    ws.send(json{{"type", "clock"}});
+    CHECK(ws.read_until("clock_reply")["step"] == held);
+  }
+  ws.send(json{{"type", "clock"}, {"steps", 3}});
+  CHECK(ws.read_until("clock_reply")["steps_left"] == 3);
+  json now;
+  for (int i = 0; i < 200; ++i) {  // bounded: three steps come within a few loop turns
+    ws.send(json{{"type", "clock"}});
+    now = ws.read_until("clock_reply");
+    if (now["steps_left"] == 0) break;
+  }
+  CHECK(now["step"] == held + 3);
+  ws.send(json{{"type", "clock"}});
+  CHECK(ws.read_until("clock_reply")["step"] == held + 3);
+  ws.send(json{{"type", "clock"}, {"paused", "yes"}});
+  CHECK_THAT(ws.read_until("error")["error"].get<std::string>(), Catch::Contains("'paused' must be true or false"));
+  ws.send(json{{"type", "clock"}, {"steps", -1}});
+  CHECK_THAT(ws.read_until("error")["error"].get<std::string>(), Catch::Contains("'steps' must be an integer"));
+  ws.send(json{{"type", "clock"}, {"paused", false}});
+  CHECK(ws.read_until("clock_reply")["paused"] == false);
+}
+
+TEST_CASE("a habitat app without a scenario is the apartment, with its walls on the map", "[dashboard]") {
+  DashboardAppOptions o;
+  o.agent = "habitat";
+  Connected c(o);
+  const json& hello = c.hello;
+  CHECK(hello["capabilities"]["scene"] == true);
+  CHECK(hello["capabilities"]["body"] == "robot");
+  CHECK(hello["floor"]["bounds"] == json::parse("[[-4, -3], [4, 3]]"));
+  const json& walls = hello["floor"]["walls"];
+  const std::string cells = walls["cells"].get<std::string>();
+  const double cell = walls["cell"].get<double>();
+  const int width = walls["width"].get<int>();
+  auto at = [&](double x, double z) {
+    return cells[static_cast<std::size_t>(std::floor((z + 3) / cell)) * width + static_cast<std::size_t>(std::floor((x + 4) / cell))];
+  };
+  CHECK(at(0.0, -2.0) == '2');  // the inner wall
+  CHECK(at(0.0, 1.0) == '0');   // its doorway
+  CHECK(at(2.0, 0.0) == '0');   // the east room's floor
+  CHECK(at(2.0, -1.5) == '2');  // the table
+}
+
+TEST_CASE("the app's capabilities are the agent's handlers and body", "[dashboard]") {
+  DashboardAppOptions o;
+  o.agent = "locobot";
+  Connected c(o);
+  const json info = json::parse(http_request(c.port, "GET", "/api/info").body);
+  const auto actions = info["capabilities"]["actions"].get<std::vector<std::string>>();
+  CHECK(info["capabilities"]["body"] == "robot");
+  CHECK(std::find(actions.begin(), actions.end(), "get") != actions.end());
+  CHECK(std::find(actions.begin(), actions.end(), "stop") != actions.end());
+  CHECK(std::find(actions.begin(), actions.end(), "build") == actions.end());
+  CHECK(std::find(actions.begin(), actions.end(), "dig") == actions.end());
 }

@@ -1,6 +1,7 @@
 // The locobot agent's dashboard: the camera pane shows frames with what perception wrote into
 // memory (never the simulator's people: no face or skeleton without a module) and the pose,
-// teleop moves the base, and stop / resume reach the task queue.
+// teleop moves the base, and stop / resume reach the task queue (with the agent's clock held,
+// so the move is still running when Stop is clicked).
 import { run, startServer, stopServer, openDashboard, screenshot, check } from './helper.mjs';
 
 await run('robot_panes', async ({ browser, setPage }) => {
@@ -41,12 +42,22 @@ await run('robot_panes', async ({ browser, setPage }) => {
   await page.waitForFunction((x) => { const f = window.dashboard.panes.camera.last(); return f && Math.abs(f.pose.x - x) > 0.05; },
     x0, { timeout: 30000 });
   check(true, 'the W key drove the base forward');
+  // Stop must find the move running however slow the page is: the agent's clock is paused and
+  // stepped one step per poll until the move runs, so it cannot finish before Stop is clicked.
+  const clock = await page.evaluate(() => window.dashboard.request({ type: 'clock', paused: true }));
+  check(clock.paused === true, `the agent's clock is paused at step ${clock.step}`);
   await page.fill('#chat-input', 'go back 3 meters');
   await page.press('#chat-input', 'Enter');
-  await page.waitForFunction(() => window.dashboard.panes.tasks.tasks().some((t) => t.status === 'running'), null, { timeout: 30000 });
+  await page.waitForFunction(async () => {
+    if (window.dashboard.panes.tasks.tasks().some((t) => t.status === 'running')) return true;
+    await window.dashboard.request({ type: 'clock', steps: 1 });
+    return false;
+  }, null, { timeout: 60000, polling: 100 });
+  const held = await page.evaluate(() => window.dashboard.request({ type: 'clock' }));
   await page.click('#task-stop');
+  await page.evaluate(() => window.dashboard.request({ type: 'clock', paused: false }));
   await page.waitForFunction(() => window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 30000 });
-  check(true, 'Stop pauses the running task');
+  check(true, `Stop pauses the running task (clicked at step ${held.step}, the clock held)`);
   await page.click('#task-resume');
   await page.waitForFunction(() => !window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 30000 });
   check(true, 'Resume continues it');
