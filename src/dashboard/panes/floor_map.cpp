@@ -19,8 +19,8 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr double kCellM = 0.1;          // the map's cell, metres
-constexpr double kOccupancyMs = 1000;   // how often the occupancy layer may be resent
+constexpr double kCellM = 0.1;                      // the map's cell, metres
+constexpr double kOccupancyMs = 1000;               // how often the occupancy layer may be resent
 constexpr double kBandLow = 0.05, kBandHigh = 1.2;  // heights that block the base (floor excluded)
 
 struct Grid {
@@ -43,7 +43,11 @@ struct Grid {
   }
 
   json to_json() const {
-    return {{"min", {min.x(), min.y()}}, {"cell", kCellM}, {"width", width}, {"height", height}, {"cells", cells}};
+    return {{"min", {min.x(), min.y()}},
+            {"cell", kCellM},
+            {"width", width},
+            {"height", height},
+            {"cells", cells}};
   }
 };
 
@@ -51,13 +55,16 @@ struct Grid {
 Grid walls_of(const sim::RobotWorld& world) {
   Grid g(world.bounds_min(), world.bounds_max(), '0');
   for (const auto& o : world.obstacles())
-    for (double x = std::min(o.from.x(), o.to.x()); x <= std::max(o.from.x(), o.to.x()); x += kCellM / 2)
-      for (double z = std::min(o.from.y(), o.to.y()); z <= std::max(o.from.y(), o.to.y()); z += kCellM / 2)
+    for (double x = std::min(o.from.x(), o.to.x()); x <= std::max(o.from.x(), o.to.x());
+         x += kCellM / 2)
+      for (double z = std::min(o.from.y(), o.to.y()); z <= std::max(o.from.y(), o.to.y());
+           z += kCellM / 2)
         g.mark(x, z, '2');
   const geometry::TriangleMesh* mesh = world.scene();
   if (!mesh) return g;
   for (const auto& t : mesh->triangles) {
-    const Eigen::Vector3f a = mesh->vertices[t.x()], b = mesh->vertices[t.y()], c = mesh->vertices[t.z()];
+    const Eigen::Vector3f a = mesh->vertices[t.x()], b = mesh->vertices[t.y()],
+                          c = mesh->vertices[t.z()];
     const float lo = std::min({a.y(), b.y(), c.y()}), hi = std::max({a.y(), b.y(), c.y()});
     if (hi < kBandLow || lo > kBandHigh) continue;  // the floor and the ceiling do not block
     // Samples of the triangle no further apart than half a cell.
@@ -82,7 +89,8 @@ Grid occupancy_of(const geometry::OccupancyGrid& map, const sim::RobotWorld& wor
     for (int cx = 0; cx < map.width(); ++cx) {
       const double x = cfg.min.x() + (cx + 0.5) * r, z = cfg.min.y() + (cz + 0.5) * r;
       const auto s = map.state_at(x, z);
-      if (s != geometry::CellState::kUnknown) g.mark(x, z, s == geometry::CellState::kObstacle ? '2' : '1');
+      if (s != geometry::CellState::kUnknown)
+        g.mark(x, z, s == geometry::CellState::kObstacle ? '2' : '1');
     }
   return g;
 }
@@ -100,23 +108,27 @@ void install_map_pane(PaneContext& ctx) {
     auto* mover = dynamic_cast<sim::RobotSimMover*>(agent->mover());
     return mover ? &mover->planning_map() : nullptr;
   };
-  ctx.server.add_pump_hook([server, world, body_map, last] {
-    if (server->client_count() == 0) return;
-    const geometry::OccupancyGrid* map = body_map();
-    if (!map) return;
-    Grid g = occupancy_of(*map, *world);
-    const std::size_t h = std::hash<std::string>{}(g.cells);
-    if (h == *last) return;
-    *last = h;
-    json msg = g.to_json();
-    msg["type"] = "occupancy";
-    server->broadcast(std::move(msg));
-  }, kOccupancyMs);
+  ctx.server.add_pump_hook(
+      [server, world, body_map, last] {
+        if (server->client_count() == 0) return;
+        const geometry::OccupancyGrid* map = body_map();
+        if (!map) return;
+        Grid g = occupancy_of(*map, *world);
+        const std::size_t h = std::hash<std::string>{}(g.cells);
+        if (h == *last) return;
+        *last = h;
+        json msg = g.to_json();
+        msg["type"] = "occupancy";
+        server->broadcast(std::move(msg));
+      },
+      kOccupancyMs);
   ctx.snapshot_part("floor", [walls, world, body_map, last] {
     json out = {{"walls", *walls},
-                {"bounds", {{world->bounds_min().x(), world->bounds_min().y()},
-                            {world->bounds_max().x(), world->bounds_max().y()}}}};
-    if (const geometry::OccupancyGrid* map = body_map()) out["occupancy"] = occupancy_of(*map, *world).to_json();
+                {"bounds",
+                 {{world->bounds_min().x(), world->bounds_min().y()},
+                  {world->bounds_max().x(), world->bounds_max().y()}}}};
+    if (const geometry::OccupancyGrid* map = body_map())
+      out["occupancy"] = occupancy_of(*map, *world).to_json();
     *last = 0;  // the next change goes to everyone, the new browser included
     return out;
   });
