@@ -16,14 +16,17 @@ await run('memory_live', async ({ browser, setPage }) => {
   await page.press('#chat-input', 'Enter');
   // The dig makes a task node (and more): a node id the page has not seen joins the table.
   await page.waitForFunction((old) => window.dashboard.panes.memory.rows().some((id) => !old.includes(id)), all, { timeout: 60000 });
-  const fresh = await page.evaluate((old) => window.dashboard.panes.memory.rows().filter((id) => !old.includes(id)), all);
+  // One look at the table: its new rows, whether each is on screen, and the top row.
+  const { fresh, onScreen, firstRow } = await page.evaluate((old) => {
+    const ids = window.dashboard.panes.memory.rows().filter((id) => !old.includes(id));
+    return { fresh: ids, onScreen: ids.every((id) => document.querySelector(`#memory-table tr[data-id="${id}"]`)),
+      firstRow: Number(document.querySelector('#memory-table tbody tr').dataset.id) };
+  }, all);
   check(fresh.length > 0, `nodes created after load are listed (${fresh.join(', ')})`);
-  const onScreen = await page.evaluate((ids) => ids.every((id) => document.querySelector(`#memory-table tr[data-id="${id}"]`)), fresh);
   check(onScreen, 'their rows are in the table on screen');
-  const server_ids = await page.evaluate(() => window.dashboard.api('GET', '/api/memory?limit=2000').then((r) => r.rows.map((n) => n.id)));
-  check(fresh.every((id) => server_ids.includes(id)), 'each is a node the server\'s memory holds');
-  const firstRow = await page.evaluate(() => Number(document.querySelector('#memory-table tbody tr').dataset.id));
   check(fresh.includes(firstRow), `the newest rows come first (top row #${firstRow})`);
+  const serverIds = await page.evaluate(() => window.dashboard.api('GET', '/api/memory?limit=2000').then((r) => r.rows.map((n) => n.id)));
+  check(fresh.every((id) => serverIds.includes(id)), 'each is a node the server\'s memory holds');
 
   // A search: only new nodes that match join; the count says how many are listed.
   await page.fill('#memory-search', 'player');
