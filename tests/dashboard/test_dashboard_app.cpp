@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 #include "dashboard/loopback_client.hpp"
 #include "droidlet/runtime/agent.hpp"
@@ -292,4 +296,23 @@ TEST_CASE("the app's capabilities are the agent's handlers and body", "[dashboar
   CHECK(std::find(actions.begin(), actions.end(), "stop") != actions.end());
   CHECK(std::find(actions.begin(), actions.end(), "build") == actions.end());
   CHECK(std::find(actions.begin(), actions.end(), "dig") == actions.end());
+}
+
+TEST_CASE("a voxel app's hello lists the holes dug into the ground", "[dashboard]") {
+  // A world with a 1 x 2 x 1 hole carved into the ground (top 62) at x 3, z -2.
+  const auto path = std::filesystem::temp_directory_path() / ("dashboard_holes_" + std::to_string(::getpid()) + ".json");
+  {
+    std::ofstream f(path);
+    f << R"({"name": "holes", "agent": "voxel", "seed": 0, "events": [],
+             "world": {"blocks": [{"from": [3, 61, -2], "to": [3, 62, -2], "block": "air"}],
+                       "agent": {"at": [0, 63, 0], "yaw": 0}}})";
+  }
+  DashboardAppOptions o;
+  o.scenario = path.string();
+  Connected c(o);
+  std::filesystem::remove(path);
+  const json& holes = c.hello["voxels"]["holes"];
+  CHECK(holes.size() == 2);
+  CHECK(std::find(holes.begin(), holes.end(), json::array({3, 62, -2})) != holes.end());
+  CHECK(std::find(holes.begin(), holes.end(), json::array({3, 61, -2})) != holes.end());
 }

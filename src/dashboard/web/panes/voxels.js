@@ -67,12 +67,19 @@ export default {
       };
     }
 
+    // The ground and the blocks change rarely, the mobs every step: the scene is drawn into
+    // `scene` only when the camera, the centre or a cell changed, and each frame copies it and
+    // draws the figures on top (a figure behind a block is therefore drawn over it).
+    const scene = document.createElement('canvas');
+    scene.width = canvas.width; scene.height = canvas.height;
+    const sctx = scene.getContext('2d');
+    let cells = 0, sceneKey = '', dug = 0;  // cells: a version, bumped by every cell change
     const poly = (P, pts, fill) => {
-      ctx.fillStyle = fill;
-      ctx.beginPath();
-      pts.forEach(([x, y, z], i) => { const [u, v] = P.at(x, y, z); if (i) ctx.lineTo(u, v); else ctx.moveTo(u, v); });
-      ctx.closePath();
-      ctx.fill();
+      sctx.fillStyle = fill;
+      sctx.beginPath();
+      pts.forEach(([x, y, z], i) => { const [u, v] = P.at(x, y, z); if (i) sctx.lineTo(u, v); else sctx.moveTo(u, v); });
+      sctx.closePath();
+      sctx.fill();
     };
     // One cell's visible faces: the top always; a side only towards the viewer, from the height
     // `side(dx, dz)` gives up to the cell's top (null: covered by its neighbour).
@@ -92,11 +99,8 @@ export default {
     // The top solid cell of a ground column (below the dug-out cells).
     const columnTop = (x, z) => { let y = ground; while (y >= lowest && holes.has(key(x, y, z))) --y; return y; };
 
-    function draw() {
-      const self = [...beings.values()].find((p) => p.kind === 'self');
-      if (self) centre = [self.position[0], self.position[1], self.position[2]];
-      const P = projection();
-      ctx.clearRect(0, 0, canvas.width, canvas.height);
+    function drawScene(P) {
+      sctx.clearRect(0, 0, scene.width, scene.height);
       const items = [];
       // The ground: every column near the centre, its top face at its top solid cell and, where
       // a hole lies next to it, its side walls down to the hole's floor.
@@ -104,7 +108,7 @@ export default {
       const [gx, , gz] = centre.map(Math.floor);
       const x0 = Math.max(gx - R, bmin ? bmin[0] : -Infinity), x1 = Math.min(gx + R, bmax ? bmax[0] : Infinity);
       const z0 = Math.max(gz - R, bmin ? bmin[2] : -Infinity), z1 = Math.min(gz + R, bmax ? bmax[2] : Infinity);
-      let dug = 0;
+      dug = 0;
       for (let x = x0; x <= x1; ++x) {
         for (let z = z0; z <= z1; ++z) {
           const top = columnTop(x, z);
@@ -123,7 +127,20 @@ export default {
         items.push({ d: P.depth(b.x + 0.5, b.y + 0.5, b.z + 0.5), draw: () => cell(P, b.x, b.y, b.z, blockColour(b.name),
           (dx, dz) => (blocks.has(key(b.x + dx, b.y, b.z + dz)) ? null : b.y)) });
       }
+      items.sort((a, b) => a.d - b.d);
+      for (const it of items) it.draw();
+    }
+
+    function draw() {
+      const self = [...beings.values()].find((p) => p.kind === 'self');
+      if (self) centre = [self.position[0], self.position[1], self.position[2]];
+      const P = projection();
+      const now = [cam.azimuth, cam.elevation, cam.zoom, ...centre, cells].join(',');
+      if (now !== sceneKey) { drawScene(P); sceneKey = now; }
+      ctx.clearRect(0, 0, canvas.width, canvas.height);
+      ctx.drawImage(scene, 0, 0);
       const figures = [];
+      const items = [];
       for (const p of beings.values()) {
         const [x, y, z] = p.position;
         items.push({ d: P.depth(x, y + 0.5, z), draw: () => {
@@ -152,6 +169,7 @@ export default {
     }
     const redraw = dash.painter(draw);
     const put = (x, y, z, b) => {
+      ++cells;
       const k = key(x, y, z);
       if (y <= ground) {
         blocks.delete(k);
@@ -200,6 +218,7 @@ export default {
         lowest = Math.max(bmin ? bmin[1] : ground - 8, ground - 8);
         for (const [x, y, z, b] of m.voxels.blocks) put(x, y, z, b);
         for (const [x, y, z] of m.voxels.holes || []) holes.add(key(x, y, z));
+        ++cells;
       }
       track(m.memory || []);
       redraw();
