@@ -44,8 +44,8 @@ json default_robot_world() {
 
 // The habitat agent's own world: the two-room apartment scene (tests/data/apartment.obj), the
 // robot in the east room facing its table, a cup and a person there and a vase in the west
-// room, so that `serve
-// --agent habitat` shows a mesh scene (walls, doorway, furniture) rather than the locobot floor.
+// room, so that `serve --agent habitat` shows a mesh scene (walls, doorway, furniture) rather
+// than the locobot floor.
 json default_habitat_world() {
   return json::parse(R"({
     "bounds": [[-4, -3], [4, 3]],

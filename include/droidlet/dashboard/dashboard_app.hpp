@@ -46,7 +46,8 @@ class DashboardApp {
   void start();
   /// Stops the server.
   void stop();
-  /// One agent step, then the browser work (queued requests, events) of that step.
+  /// One agent step, then the browser work (queued requests, events) of that step; while the
+  /// browser's `clock` message holds the agent, only the browser work (and asked-for steps).
   void step();
   /// The agent.
   Agent& agent();
