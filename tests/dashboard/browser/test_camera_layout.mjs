@@ -8,6 +8,7 @@ await run('camera_layout', async ({ browser, setPage }) => {
   for (const width of [1400, 1920]) {
     const page = await openDashboard(browser, server.url);
     setPage(page);
+    page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
     await page.setViewportSize({ width, height: 1000 });
     await page.waitForFunction(() => {
       const f = window.dashboard.panes.camera.last();

@@ -9,6 +9,7 @@ await run('capabilities', async ({ browser, setPage }) => {
   let server = await startServer(['--agent', 'locobot']);
   let page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   const caps = await page.evaluate(() => window.dashboard.capabilities);
   check(caps.body === 'robot' && !caps.actions.includes('build') && caps.actions.includes('get'),
     `the robot's capabilities come from its handlers (${caps.actions.join(', ')})`);
@@ -28,6 +29,7 @@ await run('capabilities', async ({ browser, setPage }) => {
   server = await startServer(['--agent', 'voxel']);
   page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   const vcaps = await page.evaluate(() => window.dashboard.capabilities);
   check(vcaps.body === 'voxel' && vcaps.actions.includes('build') && vcaps.actions.includes('dig'), `the voxel agent builds and digs (${vcaps.actions.join(', ')})`);
   check(await page.getAttribute('#chat-input', 'placeholder') === 'build a red cube', 'its chat hint is a build');

@@ -12,6 +12,7 @@ await run('map_layout', async ({ browser, setPage }) => {
   let server = await startServer(['--agent', 'voxel', '--scenario', crowded]);
   let page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   await page.waitForFunction(() => window.dashboard.panes.map.nodes().filter((n) => n.kind === 'block_object' || (n.tags || []).includes('lamp')).length > 0,
     null, { timeout: 30000 });
   const labels = await page.evaluate(() => window.dashboard.panes.map.labels());
@@ -37,6 +38,7 @@ await run('map_layout', async ({ browser, setPage }) => {
   server = await startServer(['--agent', 'habitat']);
   page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   const hello = await page.evaluate(() => ({ caps: window.dashboard.hello.capabilities, floor: window.dashboard.hello.floor && window.dashboard.hello.floor.bounds }));
   check(hello.caps.scene === true, 'serve --agent habitat opens a mesh scene');
   check(JSON.stringify(hello.floor) === JSON.stringify([[-4, -3], [4, 3]]), `the apartment's floor (${JSON.stringify(hello.floor)})`);

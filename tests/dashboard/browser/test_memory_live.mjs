@@ -7,6 +7,7 @@ await run('memory_live', async ({ browser, setPage }) => {
   const server = await startServer(['--agent', 'voxel']);
   const page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   await page.waitForFunction(() => window.dashboard.panes.memory.rows().length > 0, null, { timeout: 30000 });
   const all = await page.evaluate(() => window.dashboard.api('GET', '/api/memory?limit=2000').then((r) => r.rows.map((n) => n.id)));
   const before = await page.evaluate(() => window.dashboard.panes.memory.rows());

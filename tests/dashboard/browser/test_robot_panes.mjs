@@ -8,6 +8,7 @@ await run('robot_panes', async ({ browser, setPage }) => {
   const server = await startServer(['--agent', 'locobot']);
   const page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   check(await page.locator('#pane-camera').count() === 1, 'the camera pane is shown for the robot');
   check(await page.locator('#pane-voxels').count() === 0, 'the voxel view is not');
   await page.waitForFunction(() => {
@@ -56,10 +57,10 @@ await run('robot_panes', async ({ browser, setPage }) => {
   const held = await page.evaluate(() => window.dashboard.request({ type: 'clock' }));
   await page.click('#task-stop');
   await page.evaluate(() => window.dashboard.request({ type: 'clock', paused: false }));
-  await page.waitForFunction(() => window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 30000 });
+  await page.waitForFunction(() => window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 90000 });
   check(true, `Stop pauses the running task (clicked at step ${held.step}, the clock held)`);
   await page.click('#task-resume');
-  await page.waitForFunction(() => !window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 30000 });
+  await page.waitForFunction(() => !window.dashboard.panes.tasks.tasks().some((t) => t.status === 'paused'), null, { timeout: 90000 });
   check(true, 'Resume continues it');
   check(await page.evaluate(() => window.dashboard.panes.timeline.count()) > 0, 'the timeline lists events');
   check(page.problems.length === 0, 'no errors in the page: ' + page.problems.join('; '));

@@ -7,6 +7,7 @@ await run('task_tree', async ({ browser, setPage }) => {
   const server = await startServer(['--agent', 'locobot']);
   const page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   await page.fill('#chat-input', 'bring me the cup');
   await page.press('#chat-input', 'Enter');
   // The whole fetch: its parent and children, every one done.

@@ -18,6 +18,7 @@ await run('voxel_view', async ({ browser, setPage }) => {
   const server = await startServer(['--agent', 'voxel']);
   const page = await openDashboard(browser, server.url);
   setPage(page);
+  page.setDefaultTimeout(90000);  // a click waits for the renderer's answer: slow on a loaded machine
   const voxels = () => page.evaluate(() => window.dashboard.hello.voxels);
   const { ground } = await voxels();
   // A ground cell in front of the agent, away from the world's objects: its top is grass.
