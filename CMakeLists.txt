@@ -93,9 +93,10 @@ droidlet_add_component(sim
   SOURCES src/sim/*.cpp ${DROIDLET_GEOMETRY_HEAVY}
   # FCL brings libccd itself (its target links ccd); droidlet calls no libccd function. fcl.pc
   # is not in Requires.private because its Cflags say -std=c++11, which would come after ours.
-  PACKAGES "fcl" "assimp"
-  LIBS fcl assimp::assimp
-  PKGCONFIG assimp
+  # OpenCV's imgcodecs decodes the photos of billboards (src/sim/robot_world.cpp only).
+  PACKAGES "fcl" "assimp" "OpenCV COMPONENTS core imgcodecs"
+  LIBS fcl assimp::assimp opencv_core opencv_imgcodecs
+  PKGCONFIG assimp opencv4
   PKGCONFIG_LIBS -lfcl -lccd)
 droidlet_add_component(perception
   SUMMARY "perception modules: detectors, faces, pose, tracking, laser, grasp, voxel heuristics, model zoo"

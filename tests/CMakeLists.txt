@@ -219,6 +219,17 @@ if(Python3_Interpreter_FOUND)
              COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
                      -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/${robot} -DSELF_TEST=ON -P ${run_scenarios})
   endforeach()
+  # Perception in the loop: billboard worlds with "perception": "models" (CenterNet from the zoo;
+  # the photos come from $DROIDLET_PHOTO_DIR, which the launcher provides).
+  add_test(NAME "scenarios: own perception scenarios (models on photo billboards)"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/perception -DDROIDLET=$<TARGET_FILE:droidlet_cli> -DJOBS=2
+                   -P ${run_scenarios})
+  add_test(NAME "scenarios: own perception expectations pass the self-test"
+           COMMAND ${CMAKE_COMMAND} -DPYTHON=${Python3_EXECUTABLE} -DSHARED_DIR=${DROIDLET_DEFAULT_SHARED_DIR}
+                   -DSCEN_DIR=${CMAKE_CURRENT_SOURCE_DIR}/scenarios/perception -DSELF_TEST=ON -P ${run_scenarios})
+  set_tests_properties("scenarios: own perception scenarios (models on photo billboards)"
+                       PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE FIXTURES_REQUIRED droidlet_zoo)
   set_tests_properties("scenarios: shared voxel scenarios" "scenarios: own voxel scenarios"
                        "scenarios: shared locobot scenarios" "scenarios: own locobot scenarios"
                        "scenarios: own habitat scenarios"

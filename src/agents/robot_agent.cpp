@@ -1,16 +1,16 @@
 // The robot example agents (locobot, habitat-like) assembled: the simulated body and its world
 // step, perception, the memory writer, the dialogue manager and the robot handlers. The parts
-// live beside this file by role: robot_perception, robot_writer, robot_tasks, robot_handlers,
-// robot_backend.
+// live beside this file by role: robot_perception, robot_tasks, robot_handlers, robot_backend;
+// memory is written by the generic perception::MemoryWriter, as a user's modules would.
 #include "droidlet/agents/robot_agent.hpp"
 
 #include <tuple>
 
 #include "agents/assembly.hpp"
 #include "agents/robot_perception.hpp"
-#include "agents/robot_writer.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/perception/memory_writer.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/robot_sim_mover.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -36,12 +36,19 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   auto simulation = std::make_shared<sim::RobotSimulation>(I.world);
   I.agent->set_mover(std::make_shared<sim::RobotSimMover>(simulation, sim::RobotSimMover::Config{}));
   I.agent->add_world_step("world", [simulation] { simulation->step(); });
-  const bool camera = I.world->perception() == sim::PerceptionMode::kCamera;
-  if (camera)
+  const auto mode = I.world->perception();
+  if (mode == sim::PerceptionMode::kCamera)
     I.agent->add_perception(std::make_shared<CameraPerception>(I.world));
+  else if (mode == sim::PerceptionMode::kModels)
+    I.agent->add_perception(std::make_shared<ModelPerception>());
   else
     I.agent->add_perception(std::make_shared<GroundTruthPerception>());
-  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>(camera));
+  // Ground truth keys objects by their instance id; camera and model percepts carry no identity,
+  // so the writer matches them against what memory holds.
+  perception::MemoryWriter::Config writer;
+  writer.dedup = mode != sim::PerceptionMode::kGroundTruth;
+  writer.carried_tag = kHeldTag;
+  I.agent->set_perception_writer(std::make_shared<perception::MemoryWriter>(writer));
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_robot_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <unordered_map>
@@ -93,6 +94,49 @@ perception::PerceptionOutput CameraPerception::on_perceive(const perception::Per
       p.tags = {kHeldTag};
       out.objects.push_back(std::move(p));
     }
+  }
+  return out;
+}
+
+namespace {
+// Classes the agent keeps: COCO's, minus those a floor world shows as its own structure.
+bool kept_label(const std::string& label) { return label != "dining table" && label != "bed"; }
+
+// A detection is kept in 3-D only when depth saw it: a box over the sky has no position.
+bool lifted(const perception::ObjectPercept& o) { return o.bounds.has_value() && o.position.allFinite(); }
+}  // namespace
+
+ModelPerception::ModelPerception(int every) : PerceptionModule("model_perception"), every_(std::max(1, every)) {
+  ComponentArgs a;
+  a.type = "perception/centernet";
+  a.name = "centernet";
+  a.logger = Logger("perception.centernet");
+  perception::CenterNetDetector::Config c;
+  c.threshold = 0.35;
+  detector_ = std::make_unique<perception::CenterNetDetector>(a, c);  // NotFoundError names `zoo fetch`
+}
+
+ModelPerception::~ModelPerception() = default;
+
+perception::PerceptionOutput ModelPerception::on_perceive(const perception::PerceptionContext& ctx) {
+  perception::PerceptionOutput out;
+  out.self = ctx.observation.self;
+  const auto& frame = ctx.observation.rgbd;
+  if (!frame || frame->rgb.empty() || ctx.observation.frame_id % static_cast<std::uint64_t>(every_) != 0) return out;
+  auto found = detector_->detect(frame->rgb);
+  perception::add_object_properties(found, *frame, true, perception::MaskMethod::kDepth);
+  // CenterNet has no NMS: one object may give two peaks of its class. Strongest first, a weaker
+  // detection of the same label whose 3-D centre is within 0.4 m of a kept one is the same object.
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
+  for (auto& o : found) {
+    if (!kept_label(o.label) || !lifted(o)) continue;
+    const bool duplicate = std::any_of(out.objects.begin(), out.objects.end(), [&](const perception::ObjectPercept& k) {
+      return k.label == o.label && (k.bounds->center() - o.bounds->center()).norm() < 0.4;
+    });
+    if (duplicate) continue;
+    o.tags.push_back(o.label);
+    if (o.label == "person") o.tags.push_back("human");
+    out.objects.push_back(std::move(o));
   }
   return out;
 }

@@ -1,6 +1,6 @@
 #pragma once
-// The robot agents' perception modules (private to src/agents): ground truth, and the camera's
-// segmentation detector on rendered frames.
+// The robot agents' perception modules (private to src/agents): ground truth, the camera's
+// segmentation detector on rendered frames, and the learned models on rendered frames.
 #include <memory>
 
 #include "droidlet/core/component.hpp"
@@ -48,6 +48,24 @@ class CameraPerception : public perception::PerceptionModule {
 
   std::shared_ptr<const sim::RobotWorld> world_;
   perception::SegmentationDetector detector_;
+};
+
+// Model perception (scenario "models"): only what learned detectors find in the RGB-D frame the
+// body observes; nothing is read from the simulator, so the same module runs on a real robot's
+// frames. CenterNet boxes are lifted to 3-D with depth and the camera pose (bottom centre,
+// bounds, colour, size); the writer de-duplicates them against memory.
+class ModelPerception : public perception::PerceptionModule {
+ public:
+  // `every`: the detector runs on every N-th step (it is the slow part of the loop).
+  explicit ModelPerception(int every = 1);
+  ~ModelPerception() override;
+
+ protected:
+  perception::PerceptionOutput on_perceive(const perception::PerceptionContext& ctx) override;
+
+ private:
+  int every_ = 1;
+  std::unique_ptr<perception::CenterNetDetector> detector_;
 };
 
 }  // namespace droidlet::agents

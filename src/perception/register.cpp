@@ -1,11 +1,15 @@
 // Registration of the perception module's components: one line per family of modules.
+#include "droidlet/perception/memory_writer.hpp"
 #include "droidlet/perception/perception.hpp"
+#include "droidlet/perception/replay_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
 
 namespace droidlet::perception {
 
 void register_components(ComponentRegistry& registry) {
   register_voxel_perception(registry);
+  register_memory_writer(registry);
+  register_replay_mover(registry);
   auto& r = registry.of<PerceptionModule>("perception module");
   r.add<CenterNetDetector>("perception/centernet", "CenterNet MobileNetV3 COCO-80 detector (cv::dnn, zoo model)", {"learned", "slow"});
   r.add<ColourBlobDetector>("perception/colour_blobs", "Heuristic detector: saturated colour regions", {"heuristic", "fast"});

@@ -46,6 +46,66 @@ struct BoxPrim {
   std::int32_t id = 0;
 };
 
+// A photo billboard in render form: a plane through `at` with normal `n`; the photo's columns
+// run along `left` (the picture's own left is the viewer's right, as a person's) and its rows
+// down from the top edge.
+struct BoardPrim {
+  Vec3 at, left, n;
+  float half_w = 0, h = 0;
+  const std::vector<Image>* mips = nullptr;  // the photo, then halved by 2 x 2 means down to a pixel
+  float texels_per_metre = 0;  // of the full photo along its width, over the camera's fx: x depth = texels per pixel
+  std::int32_t id = 0;
+};
+
+// The photo and its halvings (each texel the mean of 2 x 2 of the level above), so that a far
+// billboard shows the photo's mean colours instead of the aliasing of every n-th texel.
+std::vector<Image> make_mips(const Image& photo) {
+  std::vector<Image> mips{photo};
+  while (mips.back().width > 1 && mips.back().height > 1) {
+    const Image& a = mips.back();
+    Image b = Image::make(a.width / 2, a.height / 2, 3, PixelType::kU8);
+    for (int y = 0; y < b.height; ++y)
+      for (int x = 0; x < b.width; ++x)
+        for (int c = 0; c < 3; ++c)
+          b.at<std::uint8_t>(x, y, c) = static_cast<std::uint8_t>(
+              (a.at<std::uint8_t>(2 * x, 2 * y, c) + a.at<std::uint8_t>(2 * x + 1, 2 * y, c) +
+               a.at<std::uint8_t>(2 * x, 2 * y + 1, c) + a.at<std::uint8_t>(2 * x + 1, 2 * y + 1, c) + 2) / 4);
+    mips.push_back(std::move(b));
+  }
+  return mips;
+}
+
+// The back of a billboard: plain board.
+const Rgb8 kBoardBack = {120, 110, 100};
+
+// Ray against a billboard nearer than `tmax`: its hit parameter and the photo's pixel there
+// (nearest texel; the back shows kBoardBack). One function for both render paths, so they agree.
+inline bool hit_board(const BoardPrim& b, const Vec3& o, const Vec3& d, float tmax, float& t, Rgb8& colour) {
+  const float denom = d.dot(b.n);
+  if (std::abs(denom) < 1e-9f) return false;
+  const float tt = (b.at - o).dot(b.n) / denom;
+  if (!(tt > 1e-5f && tt < tmax)) return false;
+  const Vec3 p = o + tt * d - b.at;
+  const float s = p.dot(b.left), y = p.y();
+  if (s < -b.half_w || s > b.half_w || y < 0 || y > b.h) return false;
+  t = tt;
+  if (denom > 0) {
+    colour = kBoardBack;
+    return true;
+  }
+  // The level whose texels are about a pixel wide at this depth (the ray's camera-z is 1, so tt
+  // is the depth).
+  const float texels = tt * b.texels_per_metre;
+  std::size_t level = 0;
+  for (float k = 2.0f; k <= texels && level + 1 < b.mips->size(); k *= 2.0f) ++level;
+  const Image& img = (*b.mips)[level];
+  const int col = std::clamp(static_cast<int>((s + b.half_w) / (2 * b.half_w) * static_cast<float>(img.width)), 0, img.width - 1);
+  const int row = std::clamp(static_cast<int>((1.0f - y / b.h) * static_cast<float>(img.height)), 0, img.height - 1);
+  const std::uint8_t* px = img.row<std::uint8_t>(row) + 3 * static_cast<std::size_t>(col);
+  colour = {px[0], px[1], px[2]};
+  return true;
+}
+
 struct Tri {
   Vec3 a, e1, e2;  // vertex and edges, for Moller-Trumbore
   Vec3 normal;
@@ -452,6 +512,26 @@ struct Renderer::Impl {
     return out;
   }
 
+  // Mip chains of the photos seen, by pixel buffer (billboards share a photo's buffer when copied).
+  std::map<const void*, std::vector<Image>> mips;
+
+  std::vector<BoardPrim> boards(const RobotWorld& world, const geometry::CameraModel& camera) {
+    std::vector<BoardPrim> out;
+    std::map<const void*, std::vector<Image>> used;
+    for (const auto& b : world.billboards()) {
+      const void* key = b.image.data.get();
+      if (used.count(key)) continue;
+      auto it = mips.find(key);
+      used[key] = it != mips.end() ? std::move(it->second) : make_mips(b.image);
+    }
+    mips = std::move(used);  // photos no longer in the world are let go
+    for (const auto& b : world.billboards())
+      out.push_back({b.at.cast<float>(), left_of(b.yaw).cast<float>(), forward_of(b.yaw).cast<float>(),
+                     static_cast<float>(0.5 * b.size.x()), static_cast<float>(b.size.y()), &mips.at(b.image.data.get()),
+                     static_cast<float>(b.image.width / b.size.x() / camera.intrinsics().fx), b.id});
+    return out;
+  }
+
   Backdrop backdrop(const RobotWorld& world, const geometry::CameraModel& camera) const {
     Backdrop b;
     b.o = camera.position().cast<float>();
@@ -537,6 +617,7 @@ RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel&
   Frame f = I.make_frame(camera);
   I.ensure_scene(world);
   const std::vector<BoxPrim> all = I.boxes(world);
+  const std::vector<BoardPrim> boards = I.boards(world, camera);
   const Backdrop back = I.backdrop(world, camera);
   const RayGrid rays(camera);
   const auto& K = camera.intrinsics();
@@ -601,6 +682,12 @@ RgbdFrame Renderer::render(const RobotWorld& world, const geometry::CameraModel&
             c = &a.box->shaded[static_cast<std::size_t>(axis)];
           }
         }
+        Rgb8 board_colour;
+        for (const BoardPrim& b : boards)
+          if (hit_board(b, back.o, d, t, t, board_colour)) {
+            id = b.id;
+            c = &board_colour;
+          }
         depth[u] = (id == 0 && t >= back.max_depth) ? 0.0f : t;
         seg[u] = id;
         put_rgb(rgb + 3 * static_cast<std::size_t>(u), *c);
@@ -627,6 +714,7 @@ RgbdFrame Renderer::render_naive(const RobotWorld& world, const geometry::Camera
   Frame f = I.make_frame(camera);
   I.ensure_scene(world);
   const auto boxes = I.boxes(world);
+  const auto boards = I.boards(world, camera);
   const Backdrop back = I.backdrop(world, camera);
   const RayGrid rays(camera);
   const auto& K = camera.intrinsics();
@@ -649,6 +737,12 @@ RgbdFrame Renderer::render_naive(const RobotWorld& world, const geometry::Camera
           c = &b.shaded[static_cast<std::size_t>(axis)];
         }
       }
+      Rgb8 board_colour;
+      for (const BoardPrim& b : boards)
+        if (hit_board(b, back.o, d, t, t, board_colour)) {
+          id = b.id;
+          c = &board_colour;
+        }
       bool scene_hit = false;
       Rgb8 scene_colour{};
       if (world.scene())

@@ -502,7 +502,11 @@ Observation RobotSimMover::on_observe(AgentContext& ctx) {
   s.pitch = a.tilt;
   s.holding = holding();
   obs.self = s;
+  const auto mode = world_->perception();
+  // In "models" mode nothing of the world's bookkeeping reaches the agent: people are what the
+  // detectors find in the frame, as on a robot without a motion-capture room.
   for (const auto& h : world_->humans()) {
+    if (mode == sim::PerceptionMode::kModels) break;
     EntityState e;
     e.kind = "human";
     e.name = h.name;
@@ -512,14 +516,14 @@ Observation RobotSimMover::on_observe(AgentContext& ctx) {
     e.look_target = h.look_at;
     obs.entities.push_back(e);
   }
-  const bool camera_mode = world_->perception() == sim::PerceptionMode::kCamera;
+  const bool camera_mode = mode != sim::PerceptionMode::kGroundTruth;
   const bool exploring = slots_[kBase] && slots_[kBase]->kind == Kind::kExplore;
   if (camera_mode || config_.always_render || exploring) {
     RgbdFrame f = renderer_.render(*world_);
     integrate_frame(f);
     if (camera_mode || config_.always_render) obs.rgbd = std::move(f);
   }
-  obs.extra["perception"] = camera_mode ? "camera" : "ground_truth";
+  obs.extra["perception"] = mode == sim::PerceptionMode::kModels ? "models" : camera_mode ? "camera" : "ground_truth";
   if (!camera_mode) {
     // Ground truth: the world's objects, as the spec's "in memory from the start".
     nlohmann::json objects = nlohmann::json::array();

@@ -2,9 +2,11 @@
 #include "droidlet/sim/robot_world.hpp"
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <set>
 
@@ -70,6 +72,46 @@ geometry::Aabb RobotHuman::box() const {
   return {{at.x() - 0.25, at.y(), at.z() - 0.15}, {at.x() + 0.25, at.y() + 1.7, at.z() + 0.15}};
 }
 
+geometry::Aabb RobotBillboard::box() const {
+  const Eigen::Vector3d half = 0.5 * size.x() * left_of(yaw);
+  const Eigen::Vector3d depth = 0.02 * forward_of(yaw);
+  Eigen::Vector3d lo = at, hi = at;
+  for (double a : {-1.0, 1.0})
+    for (double b : {-1.0, 1.0}) {
+      const Eigen::Vector3d c = at + a * half + b * depth;
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+  hi.y() = at.y() + size.y();
+  return {lo, hi};
+}
+
+std::filesystem::path photo_dir() {
+  const char* d = std::getenv("DROIDLET_PHOTO_DIR");
+  if (!d || !*d)
+    throw ConfigError("DROIDLET_PHOTO_DIR",
+                      "not set: billboards name photos in that folder (./droidlet sets it to the folder of the darknet "
+                      "and facedetect photos; or point it at any folder of images)");
+  return d;
+}
+
+Image read_photo(const std::filesystem::path& file) {
+  // OpenCV stays in this file: the world's users see an RGB Image, never a cv::Mat.
+  const cv::Mat m = std::filesystem::is_regular_file(file) ? cv::imread(file.string(), cv::IMREAD_COLOR) : cv::Mat();
+  if (m.empty() || m.type() != CV_8UC3) throw NotFoundError("cannot read the photo '" + file.string() + "'");
+  Image img = Image::make(m.cols, m.rows, 3, PixelType::kU8);
+  for (int y = 0; y < m.rows; ++y) {
+    const std::uint8_t* src = m.ptr<std::uint8_t>(y);
+    std::uint8_t* dst = img.row<std::uint8_t>(y);
+    for (int x = 0; x < m.cols; ++x) {  // BGR -> RGB
+      dst[3 * x] = src[3 * x + 2];
+      dst[3 * x + 1] = src[3 * x + 1];
+      dst[3 * x + 2] = src[3 * x];
+    }
+  }
+  return img;
+}
+
 RobotWorld::RobotWorld() : collision_(std::make_unique<geometry::CollisionWorld>()) {}
 RobotWorld::~RobotWorld() = default;
 RobotWorld::RobotWorld(RobotWorld&&) noexcept = default;
@@ -128,6 +170,22 @@ std::int32_t RobotWorld::add_human(RobotHuman human) {
   return humans_.back().id;
 }
 
+std::int32_t RobotWorld::add_billboard(RobotBillboard billboard) {
+  if (billboard.image.empty() || billboard.image.channels != 3 || billboard.image.type != PixelType::kU8)
+    throw ConfigError("photo", "the billboard needs an RGB U8 image");
+  if (!(billboard.size.minCoeff() >= kMinSize && billboard.size.maxCoeff() <= kMaxSize))
+    throw ConfigError("size", fmt::format("width and height must be {} ... {} m, got [{}, {}]", kMinSize, kMaxSize,
+                                          billboard.size.x(), billboard.size.y()));
+  check_inside({billboard.at.x(), billboard.at.z()}, "at");
+  if (billboard.at.y() < 0) throw ConfigError("at", "below the floor (y < 0)");
+  if (!std::isfinite(billboard.yaw)) throw ConfigError("yaw", "not a finite number");
+  billboard.yaw = wrap_angle(billboard.yaw);
+  billboard.id = next_id_++;
+  collision_->set_box(billboard.id, billboard.box());
+  billboards_.push_back(std::move(billboard));
+  return billboards_.back().id;
+}
+
 void RobotWorld::set_scene(geometry::TriangleMesh mesh, std::string source) {
   mesh.validate();
   scene_first_id_ = next_id_;
@@ -163,6 +221,8 @@ std::string RobotWorld::kind_of(std::int32_t id) const {
     if (o.id == id) return "object";
   for (const auto& h : humans_)
     if (h.id == id) return "human";
+  for (const auto& b : billboards_)
+    if (b.id == id) return "billboard";
   if (scene_ && id >= scene_first_id_ && id < scene_first_id_ + static_cast<std::int32_t>(scene_->part_names.size()))
     return "scene";
   return "";
@@ -175,6 +235,8 @@ std::string RobotWorld::name_of(std::int32_t id) const {
     if (o.id == id) return o.name;
   for (const auto& h : humans_)
     if (h.id == id) return h.name;
+  for (const auto& b : billboards_)
+    if (b.id == id) return "billboard " + b.photo;
   if (kind_of(id) == "scene") return scene_->part_names[static_cast<std::size_t>(id - scene_first_id_)];
   return "";
 }
@@ -404,6 +466,39 @@ RobotWorld RobotWorld::from_json(const nlohmann::json& world, const std::string&
       at_path(ip, [&] { return w.add_human(h); });
     }
   }
+  if (const auto* bs = r.raw("billboards")) {
+    const std::string p = json_path(path, "billboards");
+    const auto& arr = need_array(bs, p);
+    // The folder is asked for only when there are billboards: other worlds run without it.
+    const std::filesystem::path dir = arr.empty() ? std::filesystem::path() : photo_dir();
+    for (std::size_t i = 0; i < arr.size(); ++i) {
+      const std::string ip = json_path(p, i);
+      ConfigReader o(arr[i], ip);
+      RobotBillboard b;
+      o.require("photo", b.photo);
+      const nlohmann::json* at = o.raw("at");
+      if (!at) throw ConfigError(json_path(ip, "at"), "required key is missing");
+      b.at = read_point3(*at, json_path(ip, "at"));
+      const nlohmann::json* size = o.raw("size");
+      if (!size) throw ConfigError(json_path(ip, "size"), "required key is missing");
+      b.size = read_point2(*size, json_path(ip, "size"));
+      o.get("yaw", b.yaw);
+      o.finish();
+      const std::filesystem::path rel(b.photo);
+      if (b.photo.empty() || rel.is_absolute() || rel.lexically_normal().string().rfind("..", 0) == 0)
+        throw ConfigError(json_path(ip, "photo"), "'" + b.photo + "' must name a file inside the photo folder");
+      const std::filesystem::path file = dir / rel;
+      if (!std::filesystem::exists(file))
+        throw ConfigError(json_path(ip, "photo"), "'" + b.photo + "' is not in the photo folder " + dir.string() +
+                                                      " ($DROIDLET_PHOTO_DIR)");
+      try {
+        b.image = read_photo(file);
+      } catch (const NotFoundError& e) {
+        throw ConfigError(json_path(ip, "photo"), e.what());
+      }
+      at_path(ip, [&] { return w.add_billboard(std::move(b)); });
+    }
+  }
   if (allow_scene) {
     std::string scene;
     r.get("scene", scene);
@@ -437,8 +532,11 @@ RobotWorld RobotWorld::from_json(const nlohmann::json& world, const std::string&
     w.perception_ = PerceptionMode::kGroundTruth;
   else if (perception == "camera")
     w.perception_ = PerceptionMode::kCamera;
+  else if (perception == "models")
+    w.perception_ = PerceptionMode::kModels;
   else
-    throw ConfigError(json_path(path, "perception"), "expected \"ground_truth\" or \"camera\", got \"" + perception + "\"");
+    throw ConfigError(json_path(path, "perception"),
+                      "expected \"ground_truth\", \"camera\" or \"models\", got \"" + perception + "\"");
   r.finish();
   return w;
 }

@@ -4,6 +4,7 @@
 
 #include "droidlet/perception/detectors.hpp"
 #include "droidlet/perception/perception.hpp"
+#include "droidlet/sim/renderer.hpp"
 #include "frames.hpp"
 #include "test_support.hpp"
 
@@ -255,4 +256,41 @@ TEST_CASE("the colour-blob detector keeps full-resolution boxes on large frames"
   REQUIRE(objs.size() == 1);
   CHECK(objs[0].colour == "yellow");
   CHECK(perception::detail::iou(*objs[0].box, Box2{101, 61, 221, 141}) > 0.95);
+}
+
+TEST_CASE("centernet finds the dog on a photo billboard in a rendered robot world, where depth places it") {
+  REQUIRE_PHOTO(path, "dog.jpg");
+  REQUIRE_MODEL("centernet_mobilenetv3");
+  sim::RobotWorld w;
+  sim::RobotBillboard b;
+  b.photo = "dog.jpg";
+  b.at = {0, 0, 2.0};
+  b.size = {2.0, 1.5};       // the photo's 4:3
+  b.yaw = 3.14159265358979;  // faces the robot at the origin
+  b.image = sim::read_photo(path);
+  w.add_billboard(b);
+  sim::Renderer r(sim::RenderOptions{640, 480, 1.2, 2, 20});
+  const RgbdFrame frame = r.render(w);
+  CenterNetDetector det(test_support::no_args(), CenterNetDetector::Config{});
+  auto objs = det.detect(frame.rgb);
+  add_object_properties(objs, frame);
+  for (const auto& o : objs)
+    UNSCOPED_INFO(o.label << " " << o.confidence << " box " << o.box->x0 << "," << o.box->y0 << "," << o.box->x1 << ","
+                          << o.box->y1 << " at " << o.position.transpose());
+  // Where the photo's dog lands in the frame: its hand-drawn box in the photo, mapped through
+  // the billboard's corners (photo x runs along the billboard's left, which is the viewer's right).
+  const auto cam = r.agent_camera(w);
+  auto to_pixel = [&](double px, double py) {
+    const Eigen::Vector3d p(1.0 - 2.0 * px / 768.0, 1.5 * (1 - py / 576.0), 2.0);
+    return *cam.world_to_pixel(p);
+  };
+  const auto tl = to_pixel(130, 220), br = to_pixel(312, 540);
+  double iou = 0;
+  const ObjectPercept* dog = best_match(objs, "dog", Box2{tl.u, tl.v, br.u, br.v}, iou);
+  REQUIRE(dog);
+  CHECK(iou >= 0.5);
+  // Lifted by depth: on the billboard's plane, below its top edge, on its left half as seen.
+  CHECK(dog->position.z() == Approx(2.0).margin(0.15));
+  CHECK(dog->position.x() > 0.2);   // the dog's part of the photo spans x 0.19 ... 0.66
+  CHECK(dog->position.x() < 0.7);
 }

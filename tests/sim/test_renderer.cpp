@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <utility>
 #include <cstring>
 #include <filesystem>
 #include <random>
@@ -199,4 +201,57 @@ TEST_CASE("renderer: the culled fast path is bit for bit the brute-force referen
   RobotWorld w = random_room(rng);
   Renderer r(RenderOptions{640, 480, 1.2, 2, 20});
   (void)render_checked(r, w);
+}
+
+TEST_CASE("renderer: a billboard shows its photo the right way round, with depth, and its back as board") {
+  // A 2 x 2 photo: top-left red, top-right green, bottom-left blue, bottom-right white.
+  droidlet::Image photo = droidlet::Image::make(2, 2, 3, droidlet::PixelType::kU8);
+  const std::uint8_t px[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 255}};
+  for (int k = 0; k < 4; ++k)
+    for (int c = 0; c < 3; ++c) photo.at<std::uint8_t>(k % 2, k / 2, c) = px[k][c];
+  RobotWorld w;
+  RobotBillboard b;
+  b.photo = "quadrants";
+  b.at = {0, 0, 3};
+  b.size = {2, 2};
+  b.yaw = M_PI;  // faces -z, towards the agent at the origin looking along +z
+  b.image = photo;
+  const std::int32_t id = w.add_billboard(b);
+  CHECK(w.kind_of(id) == "billboard");
+  Renderer r(RenderOptions{640, 480, 1.2, 2, 20});
+  const auto frame = render_checked(r, w);
+  const CameraModel cam = r.agent_camera(w);
+  // Sample the picture's four quadrants where they are in the world: x left is the viewer's
+  // left (the agent faces +z, so its left is +x).
+  auto pixel_of = [&](double x, double y) {
+    const auto p = cam.world_to_pixel(Eigen::Vector3d(x, y, 3));
+    REQUIRE(p);
+    return std::pair<int, int>(static_cast<int>(p->u), static_cast<int>(p->v));
+  };
+  auto rgb_at = [&](std::pair<int, int> uv) {
+    return std::array<int, 3>{frame.rgb.at<std::uint8_t>(uv.first, uv.second, 0), frame.rgb.at<std::uint8_t>(uv.first, uv.second, 1),
+                              frame.rgb.at<std::uint8_t>(uv.first, uv.second, 2)};
+  };
+  CHECK(rgb_at(pixel_of(0.5, 1.5)) == std::array<int, 3>{255, 0, 0});      // viewer's upper left
+  CHECK(rgb_at(pixel_of(-0.5, 1.5)) == std::array<int, 3>{0, 255, 0});     // upper right
+  CHECK(rgb_at(pixel_of(0.5, 0.5)) == std::array<int, 3>{0, 0, 255});      // lower left
+  CHECK(rgb_at(pixel_of(-0.5, 0.5)) == std::array<int, 3>{255, 255, 255}); // lower right
+  const auto c = pixel_of(0.3, 0.8);
+  CHECK(frame.segmentation.at<std::int32_t>(c.first, c.second) == id);
+  CHECK(frame.depth.at<float>(c.first, c.second) == Approx(3.0).epsilon(1e-4));
+  // Outside the rectangle: floor.
+  const auto beside = pixel_of(1.3, 0.05);
+  CHECK(frame.segmentation.at<std::int32_t>(beside.first, beside.second) == 0);
+  // Seen from behind it is plain board, not a mirrored photo.
+  RobotWorld behind = std::move(w);
+  RobotAgent a;
+  a.base = droidlet::Pose2{0, 6, M_PI};
+  behind.set_agent(a);
+  const auto back = render_checked(r, behind);
+  const auto cb = r.agent_camera(behind).world_to_pixel(Eigen::Vector3d(0.5, 1.5, 3));
+  REQUIRE(cb);
+  const int u = static_cast<int>(cb->u), v = static_cast<int>(cb->v);
+  CHECK(back.segmentation.at<std::int32_t>(u, v) == id);
+  CHECK(back.rgb.at<std::uint8_t>(u, v, 0) == 120);
+  CHECK(back.rgb.at<std::uint8_t>(u, v, 1) == 110);
 }

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <string>
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -196,4 +198,78 @@ TEST_CASE("robot_world: a base placed overlapping an obstacle may leave it but n
   for (int i = 0; i < 8; ++i) r = w.step_base(0.25, 0, 0);
   CHECK(r.blocked);
   CHECK(w.agent().base.z == Approx(-0.8).margin(0.011));
+}
+
+namespace {
+// Sets an environment variable for one scope and restores it after.
+struct ScopedEnv {
+  std::string name;
+  std::optional<std::string> old;
+  ScopedEnv(std::string n, const std::optional<std::string>& value) : name(std::move(n)) {
+    if (const char* v = std::getenv(name.c_str())) old = v;
+    if (value) setenv(name.c_str(), value->c_str(), 1);
+    else unsetenv(name.c_str());
+  }
+  ~ScopedEnv() {
+    if (old) setenv(name.c_str(), old->c_str(), 1);
+    else unsetenv(name.c_str());
+  }
+};
+
+// A folder with one small PNG photo and one file that is not an image.
+std::filesystem::path photo_folder() {
+  const auto dir = std::filesystem::temp_directory_path() / "droidlet_test_photos";
+  std::filesystem::create_directories(dir);
+  // A 1 x 1 red PNG, written byte for byte.
+  static const unsigned char kPng[] = {
+      0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0x00, 0x00, 0x00, 0x0d, 0x49, 0x48, 0x44, 0x52, 0x00, 0x00,
+      0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x08, 0x02, 0x00, 0x00, 0x00, 0x90, 0x77, 0x53, 0xde, 0x00, 0x00, 0x00,
+      0x0c, 0x49, 0x44, 0x41, 0x54, 0x78, 0x9c, 0x63, 0xf8, 0xcf, 0xc0, 0x00, 0x00, 0x03, 0x01, 0x01, 0x00, 0xc9,
+      0xfe, 0x92, 0xef, 0x00, 0x00, 0x00, 0x00, 0x49, 0x45, 0x4e, 0x44, 0xae, 0x42, 0x60, 0x82};
+  std::ofstream(dir / "red.png", std::ios::binary).write(reinterpret_cast<const char*>(kPng), sizeof kPng);
+  std::ofstream(dir / "notes.jpg") << "not an image";
+  return dir;
+}
+}  // namespace
+
+TEST_CASE("robot_world: billboards load their photo from the photo folder; bad ones name the JSON path") {
+  const auto dir = photo_folder();
+  ScopedEnv env("DROIDLET_PHOTO_DIR", dir.string());
+  const json ok = json::parse(R"({"billboards": [{"photo": "red.png", "at": [1, 0, 2], "size": [0.8, 1.2], "yaw": 3.0}]})");
+  const RobotWorld w = RobotWorld::from_json(ok);
+  REQUIRE(w.billboards().size() == 1);
+  const RobotBillboard& b = w.billboards()[0];
+  CHECK(b.image.width == 1);
+  CHECK(b.image.at<std::uint8_t>(0, 0, 0) == 255);  // red stays red: the photo is RGB, not BGR
+  CHECK(b.image.at<std::uint8_t>(0, 0, 2) == 0);
+  CHECK(b.size.y() == 1.2);
+  CHECK(w.kind_of(b.id) == "billboard");
+  // It stands in the way of the base.
+  CHECK_FALSE(w.base_free(1, 2));
+
+  auto with = [](const char* entry) { return json::parse(std::string(R"({"billboards": [)") + entry + "]}"); };
+  CHECK_THAT(load_error(with(R"({"photo": "missing.jpg", "at": [0, 0, 1], "size": [1, 1]})")),
+             Catch::Contains("world.billboards[0].photo") && Catch::Contains("not in the photo folder"));
+  CHECK_THAT(load_error(with(R"({"photo": "notes.jpg", "at": [0, 0, 1], "size": [1, 1]})")),
+             Catch::Contains("world.billboards[0].photo") && Catch::Contains("cannot read the photo"));
+  CHECK_THAT(load_error(with(R"({"photo": "../red.png", "at": [0, 0, 1], "size": [1, 1]})")),
+             Catch::Contains("world.billboards[0].photo") && Catch::Contains("inside the photo folder"));
+  CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [0, 0, 1], "size": [1, 0]})")),
+             Catch::Contains("world.billboards[0].size") && Catch::Contains("width and height"));
+  CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [0, 0, 1], "size": [1, 1, 1]})")),
+             Catch::Contains("world.billboards[0].size") && Catch::Contains("expected 2 numbers"));
+  CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [0, 0, 1]})")),
+             Catch::Contains("world.billboards[0].size") && Catch::Contains("required"));
+  CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [0, 0, 1], "size": [1, 1], "scale": 2})")),
+             Catch::Contains("world.billboards[0].scale"));
+  CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [50, 0, 1], "size": [1, 1]})")),
+             Catch::Contains("world.billboards[0].at"));
+  {
+    ScopedEnv unset("DROIDLET_PHOTO_DIR", std::nullopt);
+    CHECK_THAT(load_error(with(R"({"photo": "red.png", "at": [0, 0, 1], "size": [1, 1]})")),
+               Catch::Contains("DROIDLET_PHOTO_DIR") && Catch::Contains("not set"));
+    CHECK(load_error(json::parse(R"({"billboards": []})")) == "no error");  // no billboard, no folder needed
+  }
+  CHECK_THAT(load_error(json::parse(R"({"perception": "eyes"})")), Catch::Contains("\"models\""));
+  CHECK(RobotWorld::from_json(json::parse(R"({"perception": "models"})")).perception() == PerceptionMode::kModels);
 }

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Renders what the agent's camera sees in a RobotWorld: RGB, metric depth and an
-/// instance-segmentation channel (as Habitat's semantic sensor). Floor and boxes are ray cast
+/// instance-segmentation channel (as Habitat's semantic sensor). Floor, boxes and photo billboards
+/// (textured with their photo, nearest texel) are ray cast
 /// (each box only on the pixels its projected outline covers, so the image is exactly the
 /// brute-force one); scene meshes are rasterised into the same depth buffer; threads share the
 /// rows in interleaved blocks.

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/core/observation.hpp"
 #include "droidlet/core/result.hpp"
 #include "droidlet/core/types.hpp"
 #include "droidlet/geometry/collision_world.hpp"
@@ -67,6 +68,28 @@ struct RobotHuman {
   geometry::Aabb box() const;
 };
 
+/// A photo billboard: an upright rectangle textured with a real photo, so that learned detectors
+/// find a dog or a person in rendered frames where boxes would give them nothing to recognise.
+struct RobotBillboard {
+  std::int32_t id = 0;  ///< instance id (segmentation)
+  std::string photo;    ///< file name relative to the photo folder (photo_dir())
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();  ///< centre of the bottom edge
+  Eigen::Vector2d size{1.0, 1.0};  ///< width and height, metres
+  double yaw = 0;  ///< the direction the picture faces, as for humans (0 faces +z)
+  Image image;     ///< the photo, RGB U8 x 3, top row first
+  /// The box the billboard occupies for collision: its footprint's bounding box, 4 cm deep.
+  geometry::Aabb box() const;
+};
+
+/// The photo folder billboards name their photos in: $DROIDLET_PHOTO_DIR (the launcher sets it to
+/// a folder holding the darknet and facedetect photos). Throws ConfigError naming the variable
+/// when it is unset.
+std::filesystem::path photo_dir();
+
+/// Reads a photo (JPEG, PNG, ...) as RGB U8 x 3; throws NotFoundError naming the file when it is
+/// missing or not an image.
+Image read_photo(const std::filesystem::path& file);
+
 /// The agent's body.
 struct RobotAgent {
   Pose2 base;      ///< base pose
@@ -77,7 +100,11 @@ struct RobotAgent {
 };
 
 /// How the agent's memory is filled.
-enum class PerceptionMode { kGroundTruth, kCamera };
+enum class PerceptionMode {
+  kGroundTruth,  ///< "ground_truth": every object as the simulator knows it
+  kCamera,       ///< "camera": the segmentation channel of rendered frames, labelled by the world
+  kModels,       ///< "models": the learned detectors on rendered RGB-D frames, nothing else
+};
 
 /// Outcome of one step of base motion.
 struct BaseStepResult {
@@ -113,6 +140,9 @@ class RobotWorld {
   std::int32_t add_object(RobotObject object);
   /// Adds a human; returns its id. Throws ConfigError on a duplicate name or outside point.
   std::int32_t add_human(RobotHuman human);
+  /// Adds a billboard (its `image` loaded); returns its id. Throws ConfigError for an empty
+  /// image, a size outside 1 mm ... 50 m or a point outside the bounds.
+  std::int32_t add_billboard(RobotBillboard billboard);
   /// Sets the static scene mesh (habitat); its triangles block motion and are rendered.
   void set_scene(geometry::TriangleMesh mesh, std::string source = "");
   /// Places the agent (no collision check: the scenario says where it starts).
@@ -131,6 +161,8 @@ class RobotWorld {
   const std::vector<RobotObject>& objects() const noexcept { return objects_; }
   /// Humans.
   const std::vector<RobotHuman>& humans() const noexcept { return humans_; }
+  /// Billboards.
+  const std::vector<RobotBillboard>& billboards() const noexcept { return billboards_; }
   /// The agent.
   const RobotAgent& agent() const noexcept { return agent_; }
   /// The scene mesh, or nullptr.
@@ -149,9 +181,9 @@ class RobotWorld {
   void move_human(const std::string& name, const Eigen::Vector3d& at);
   /// Turns a human to look at a point (scenario `look_at`); throws NotFoundError.
   void set_human_look(const std::string& name, const Eigen::Vector3d& target);
-  /// What an instance id is: "obstacle", "object", "human", "scene" or "" for none.
+  /// What an instance id is: "obstacle", "object", "human", "billboard", "scene" or "" for none.
   std::string kind_of(std::int32_t id) const;
-  /// Name of an instance id (object/human name, "obstacle N", scene part name).
+  /// Name of an instance id (object/human name, "obstacle N", a billboard's photo, scene part name).
   std::string name_of(std::int32_t id) const;
   /// Collision bodies of obstacles, objects not held, and the scene.
   const geometry::CollisionWorld& collision() const;
@@ -195,6 +227,7 @@ class RobotWorld {
   std::vector<RobotObstacle> obstacles_;
   std::vector<RobotObject> objects_;
   std::vector<RobotHuman> humans_;
+  std::vector<RobotBillboard> billboards_;
   RobotAgent agent_;
   std::optional<geometry::TriangleMesh> scene_;
   std::string scene_source_;

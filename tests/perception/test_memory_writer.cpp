@@ -1,0 +1,90 @@
+#include <catch2/catch.hpp>
+
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/memory/nodes.hpp"
+#include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/perception/memory_writer.hpp"
+#include "droidlet/perception/perception.hpp"
+#include "droidlet/runtime/agent.hpp"
+
+using namespace droidlet;
+using namespace droidlet::perception;
+
+namespace {
+ObjectPercept dog_at(double x, double z) {
+  ObjectPercept p;
+  p.label = "dog";
+  p.position = {x, 0, z};
+  p.tags = {"dog"};
+  return p;
+}
+}  // namespace
+
+TEST_CASE(
+    "memory writer: 100 noisy views of 5 objects become 5 nodes; a carried one moves, never "
+    "multiplies") {
+  Agent agent;
+  auto mem = std::make_shared<memory::SqliteMemory>();
+  agent.set_memory(mem);
+  MemoryWriter::Config c;
+  c.dedup = true;
+  MemoryWriter w(c);
+  for (int view = 0; view < 100; ++view) {
+    PerceptionOutput out;
+    for (int k = 0; k < 5; ++k) {
+      const double jitter = 0.1 * std::sin(view * 1.7 + k);  // partial views move the centroid
+      out.objects.push_back(dog_at(2.0 * k + jitter, 3.0 - jitter));
+    }
+    w.commit(agent.context(), out);
+  }
+  CHECK(mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size() == 5);
+  CHECK(w.objects_created() == 5);
+  PerceptionOutput held;
+  held.objects.push_back(dog_at(0.5, 0.5));
+  held.objects.back().tags = {"_held"};
+  w.commit(agent.context(), held);
+  CHECK(mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size() == 5);
+}
+
+TEST_CASE("memory writer: keyed by source id without dedup; people and the agent's pose") {
+  Agent agent;
+  auto mem = std::make_shared<memory::SqliteMemory>();
+  agent.set_memory(mem);
+  MemoryWriter w(MemoryWriter::Config{});
+  PerceptionOutput out;
+  auto a = dog_at(1, 1);
+  a.source_id = 7;
+  auto b = dog_at(1.05, 1);  // as near as can be, but another source id: another dog
+  b.source_id = 8;
+  out.objects = {a, b};
+  EntityState bob;
+  bob.kind = "human";
+  bob.name = "bob";
+  bob.position = {2, 0, 2};
+  bob.look_target = Eigen::Vector3d(1, 0.5, 1);
+  out.entities.push_back(bob);
+  out.self = SelfState{};
+  out.self->position = {0.5, 0, 0.25};
+  w.commit(agent.context(), out);
+  w.commit(agent.context(), out);
+  CHECK(mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size() == 2);
+  CHECK(mem->player_by_name("bob") != 0);
+  CHECK(mem->get_node(mem->self_id())->position->x() == Approx(0.5));
+}
+
+TEST_CASE("memory writer: registered with strict config") {
+  auto reg = ComponentRegistry::with_builtins();
+  perception::register_components(reg);
+  CHECK_THROWS_WITH(
+      Agent::from_json(
+          reg,
+          nlohmann::json::parse(
+              R"({"perception_writer": {"type": "perception/memory_writer", "config": {"max_distance": -1}}})")),
+      Catch::Contains("perception_writer.config.max_distance"));
+  CHECK_THROWS_WITH(
+      Agent::from_json(
+          reg,
+          nlohmann::json::parse(
+              R"({"perception_writer": {"type": "perception/memory_writer", "config": {"dedupe": true}}})")),
+      Catch::Contains("perception_writer.config.dedupe"));
+}
