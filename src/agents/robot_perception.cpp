@@ -104,6 +104,12 @@ bool kept_label(const std::string& label) { return label != "dining table" && la
 
 // A detection is kept in 3-D only when depth saw it: a box over the sky has no position.
 bool lifted(const perception::ObjectPercept& o) { return o.bounds.has_value() && o.position.allFinite(); }
+
+// A box cut by the image's left or right edge shows part of its object, whose centroid is then
+// off by up to half the object: such a view would become a second node, so it is not used.
+bool cut_by_side(const perception::ObjectPercept& o, int width) {
+  return o.box && (o.box->x0 <= 2.0 || o.box->x1 >= width - 3.0);
+}
 }  // namespace
 
 ModelPerception::ModelPerception(int every) : PerceptionModule("model_perception"), every_(std::max(1, every)) {
@@ -129,7 +135,7 @@ perception::PerceptionOutput ModelPerception::on_perceive(const perception::Perc
   // detection of the same label whose 3-D centre is within 0.4 m of a kept one is the same object.
   std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
   for (auto& o : found) {
-    if (!kept_label(o.label) || !lifted(o)) continue;
+    if (!kept_label(o.label) || !lifted(o) || cut_by_side(o, frame->rgb.width)) continue;
     const bool duplicate = std::any_of(out.objects.begin(), out.objects.end(), [&](const perception::ObjectPercept& k) {
       return k.label == o.label && (k.bounds->center() - o.bounds->center()).norm() < 0.4;
     });

@@ -1,6 +1,8 @@
-// `droidlet bench perception [--json] [--seconds S]`: ms per frame per perception module at
-// 640x480 next to its target and a baseline (copying the frame), then the agent loop rate with
-// the slow modules (detector, pose) running asynchronously.
+// `droidlet bench perception [--json] [--seconds S] [--views N]`: ms per frame per perception
+// module at 640x480 next to its target and a baseline (copying the frame), then the agent loop
+// rate with the slow modules (detector, pose) running asynchronously, then the pipeline into
+// memory on rendered photo billboards: frame -> memory latency, N views of 5 objects -> nodes,
+// a person re-identified across 10 views (each beside a baseline measured in the same run).
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,14 +12,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <set>
 #include <thread>
 
 #include <time.h>
 
 #include "cli/bench.hpp"
 #include "cli/commands.hpp"
-#include "droidlet/runtime/agent.hpp"
+#include "droidlet/memory/memory.hpp"
+#include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/perception/memory_writer.hpp"
 #include "droidlet/perception/perception.hpp"
+#include "droidlet/runtime/agent.hpp"
+#include "droidlet/sim/renderer.hpp"
+#include "droidlet/sim/robot_world.hpp"
 #include "droidlet/testing/fake_mover.hpp"
 
 namespace droidlet::cli {
@@ -104,6 +112,162 @@ struct Row {
   std::string note;
 };
 
+// The pipeline into memory on photo billboards (the worlds of tests/scenarios/perception).
+struct PipelineFigures {
+  std::string skipped;            // why it did not run ("" when it did)
+  Timing frame_to_memory;         // CenterNet + 3-D lift + writer, per frame
+  Timing frame_to_memory_baseline;  // the segmentation channel + the same writer
+  int views = 0, objects = 0;
+  std::size_t nodes = 0;          // memory nodes after the views (target: objects)
+  std::size_t baseline_nodes = 0; // nodes without de-duplication: one per detection
+  int reid_views = 0, reid_faceres = -1, reid_lbph = -1;  // views after the first named right
+};
+
+sim::RobotBillboard billboard(const std::string& photo, Eigen::Vector3d at, Eigen::Vector2d size, double yaw) {
+  sim::RobotBillboard b;
+  b.photo = photo;
+  b.at = at;
+  b.size = size;
+  b.yaw = yaw;
+  b.image = sim::read_photo(sim::photo_dir() / photo);
+  return b;
+}
+
+// Detections of one frame as the robot agents' "models" mode makes them (agents::ModelPerception):
+// boxes lifted by depth, without those cut by the image's left or right edge.
+std::vector<perception::ObjectPercept> lifted(perception::CenterNetDetector& det, const RgbdFrame& f) {
+  auto found = det.detect(f.rgb);
+  perception::add_object_properties(found, f);
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
+  std::vector<perception::ObjectPercept> out;
+  for (auto& o : found) {
+    if (!o.bounds || !o.box || o.box->x0 <= 2.0 || o.box->x1 >= f.rgb.width - 3.0) continue;
+    const bool twice = std::any_of(out.begin(), out.end(), [&](const perception::ObjectPercept& k) {
+      return k.label == o.label && (k.bounds->center() - o.bounds->center()).norm() < 0.4;  // two peaks, one object
+    });
+    if (!twice) out.push_back(std::move(o));
+  }
+  return out;
+}
+
+PipelineFigures bench_pipeline(int views) {
+  using namespace perception;
+  PipelineFigures p;
+  auto zoo = ModelZoo::standard();
+  if (!zoo.available("centernet_mobilenetv3")) {
+    p.skipped = "not fetched: ./droidlet zoo fetch centernet_mobilenetv3";
+    return p;
+  }
+  try {
+    (void)sim::photo_dir();
+  } catch (const Error& e) {
+    p.skipped = e.what();
+    return p;
+  }
+  CenterNetDetector det(no_args, CenterNetDetector::Config{});
+  sim::Renderer renderer(sim::RenderOptions{640, 480, 1.2, 2, 20});
+  constexpr double kPi = 3.14159265358979323846;
+  // Frame -> memory: the dog photo 2 m ahead; a fresh memory and writer per frame, so every
+  // frame writes its nodes (the latency of a first sighting).
+  {
+    sim::RobotWorld w;
+    w.add_billboard(billboard("dog.jpg", {0, 0, 2}, {2.0, 1.5}, kPi));
+    const RgbdFrame f = renderer.render(w);
+    auto once = [&](bool model) {
+      Agent agent;
+      agent.set_memory(std::make_shared<memory::SqliteMemory>());
+      MemoryWriter::Config c;
+      c.dedup = true;
+      MemoryWriter writer(c);
+      PerceptionOutput out;
+      if (model) {
+        out.objects = lifted(det, f);
+      } else {
+        SegmentationDetector seg(no_args, SegmentationDetector::Config{});
+        out.objects = seg.detect(f, nlohmann::json::object());
+      }
+      writer.commit(agent.context(), out);
+    };
+    p.frame_to_memory = median_ms(5, [&] { once(true); });
+    p.frame_to_memory_baseline = median_ms(5, [&] { once(false); });
+  }
+  // N views of 5 objects: photos standing round the robot (two dogs, Grace Hopper, a giraffe, an
+  // eagle), each at the distance where the detector finds its object, facing the robot, which
+  // turns on the spot twice while it shifts by up to 10 cm, as partial views do. Only the five
+  // objects' classes count (dog.jpg's bicycle and car, the portrait's tie are other objects).
+  {
+    sim::RobotWorld w;
+    struct Place {
+      const char* photo;
+      double r, w, h;
+    };
+    const Place places[5] = {{"dog.jpg", 2.0, 2.0, 1.5},
+                             {"grace_hopper_512x512.jpg", 2.0, 1.5, 1.5},
+                             {"giraffe.jpg", 2.6, 1.5, 1.5},
+                             {"eagle.jpg", 2.0, 2.0, 1.325},
+                             {"dog.jpg", 2.0, 2.0, 1.5}};
+    for (int k = 0; k < 5; ++k) {
+      const double theta = 2 * kPi * k / 5;
+      w.add_billboard(billboard(places[k].photo, places[k].r * forward_of(theta), {places[k].w, places[k].h}, theta + kPi));
+    }
+    const std::set<std::string> classes = {"dog", "person", "giraffe", "bird"};
+    p.objects = 5;
+    p.views = views;
+    Agent agent;
+    auto mem = std::make_shared<memory::SqliteMemory>();
+    agent.set_memory(mem);
+    MemoryWriter::Config c;
+    c.dedup = true;
+    MemoryWriter writer(c);
+    for (int v = 0; v < views; ++v) {
+      sim::RobotAgent a;
+      a.base.yaw = 4 * kPi * v / views;  // two turns
+      a.base.x = 0.1 * std::sin(0.7 * v);
+      a.base.z = 0.1 * std::cos(1.3 * v);
+      w.set_agent(a);
+      PerceptionOutput out;
+      for (auto& o : lifted(det, renderer.render(w)))
+        if (classes.count(o.label)) out.objects.push_back(std::move(o));
+      p.baseline_nodes += out.objects.size();
+      writer.commit(agent.context(), out);
+    }
+    p.nodes = mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size();
+  }
+  // A person re-identified: Grace Hopper's portrait from 10 places (1.6 ... 2.6 m, up to 0.5 m
+  // aside, the robot turned to face it); enrolled from the first view, named in the others.
+  {
+    sim::RobotWorld w;
+    w.add_billboard(billboard("grace_hopper_512x512.jpg", {0, 0, 2.5}, {1.5, 1.5}, kPi));
+    p.reid_views = 10;
+    for (const std::string backend : {"faceres", "lbph"}) {
+      if (backend == "faceres" && (!zoo.available("faceres") || !zoo.available("blazeface_front"))) continue;
+      FaceRecognizer::Config fc;
+      fc.backend = backend;
+      FaceRecognizer rec(no_args, fc);
+      int named = 0;
+      for (int v = 0; v < p.reid_views; ++v) {
+        sim::RobotAgent a;
+        a.base.x = 0.5 * std::sin(1.9 * v);
+        a.base.z = -0.1 * (v % 5) + 0.4 * (v % 2) - 0.1;
+        a.base.yaw = std::atan2(0.0 - a.base.x, 2.5 - a.base.z);
+        a.tilt = 0.35;  // the portrait's face is above the camera
+        w.set_agent(a);
+        const RgbdFrame f = renderer.render(w);
+        const auto faces = rec.detector().detect(f.rgb);
+        if (faces.empty()) continue;
+        const Image crop = crop_face(f.rgb, faces.front().box);
+        if (v == 0) {
+          rec.enroll("grace", crop);
+          continue;
+        }
+        if (auto id = rec.identify(crop); id && id.value().first == "grace") ++named;
+      }
+      (backend == "faceres" ? p.reid_faceres : p.reid_lbph) = named;
+    }
+  }
+  return p;
+}
+
 }  // namespace
 
 int bench_perception(const std::vector<std::string>& args) {
@@ -116,6 +280,7 @@ int bench_perception(const std::vector<std::string>& args) {
   // inferences spread over them and the loop thread still gets its share (`--loop-threads 1`
   // shows the cost of keeping each inference on one core).
   int loop_threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int views = 100;  // views of the 5 billboards for the de-duplication figure
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--loop-hz" && i + 1 < args.size()) loop_hz_cap = std::stod(args[++i]);
@@ -123,10 +288,11 @@ int bench_perception(const std::vector<std::string>& args) {
     else if (args[i] == "--pose-every" && i + 1 < args.size()) pose_every = std::stoi(args[++i]);
     else if (args[i] == "--nice" && i + 1 < args.size()) nice = std::stoi(args[++i]);
     else if (args[i] == "--loop-threads" && i + 1 < args.size()) loop_threads = std::stoi(args[++i]);
+    else if (args[i] == "--views" && i + 1 < args.size()) views = std::stoi(args[++i]);
     else return usage_error("bench perception: unknown argument '" + args[i] + "'");
   }
-  if (pose_every < 1 || nice < 0 || nice > 19 || loop_threads < 1)
-    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19], --loop-threads >= 1");
+  if (pose_every < 1 || nice < 0 || nice > 19 || loop_threads < 1 || views < 1)
+    return usage_error("bench perception: --pose-every >= 1, --nice in [0, 19], --loop-threads >= 1, --views >= 1");
   using namespace perception;
   cv::setNumThreads(1);  // the agent and the async worker share 2 cores
   RgbdFrame frame = bench_frame();
@@ -267,6 +433,8 @@ int bench_perception(const std::vector<std::string>& args) {
   if (async_det) async_det->wait_idle();
   if (async_pose) async_pose->wait_idle();
   auto ms_json = [](double v) { return v < 0 ? nlohmann::json() : nlohmann::json(v); };
+  cv::setNumThreads(1);
+  const PipelineFigures pipe = bench_pipeline(views);
 
   if (json) {
     nlohmann::json out = nlohmann::json::object();
@@ -286,6 +454,15 @@ int bench_perception(const std::vector<std::string>& args) {
                          {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
                          {"worker_nice", nice}, {"loop_opencv_threads", loop_threads},
                          {"async_modules", (async_det ? 1 : 0) + (async_pose ? 1 : 0)}};
+    out["pipeline"] = pipe.skipped.empty()
+                          ? nlohmann::json{{"frame_to_memory_ms", pipe.frame_to_memory.wall_ms},
+                                           {"frame_to_memory_target_ms", 300},
+                                           {"baseline_segmentation_frame_to_memory_ms", pipe.frame_to_memory_baseline.wall_ms},
+                                           {"views", pipe.views}, {"objects", pipe.objects}, {"memory_nodes", pipe.nodes},
+                                           {"baseline_nodes_without_dedup", pipe.baseline_nodes},
+                                           {"reid_views", pipe.reid_views}, {"reid_named_faceres", pipe.reid_faceres},
+                                           {"reid_named_lbph_baseline", pipe.reid_lbph}}
+                          : nlohmann::json{{"skipped", pipe.skipped}};
     out["cores_online"] = std::thread::hardware_concurrency();
     std::printf("%s\n", out.dump().c_str());
   } else {
@@ -310,6 +487,21 @@ int bench_perception(const std::vector<std::string>& args) {
     std::printf("  %-38s %10.1f Hz   target >= 4 Hz%s%s%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED",
                 per(det_r).c_str(), det_r.wall_ms < 0 ? "" : det_r.wall_ms <= 200 ? " (target <= 200 ms: ok)" : " (target <= 200 ms: MISSED)");
     std::printf("  %-38s %10.1f Hz%s\n", "pose results (async)", pose_hz, per(pose_r).c_str());
+    std::printf("pipeline into memory on rendered photo billboards (CenterNet, 1 thread)\n");
+    if (!pipe.skipped.empty()) {
+      std::printf("  skipped: %s\n", pipe.skipped.c_str());
+    } else {
+      std::printf("  %-38s %10.1f ms   target <= 300 ms%s   baseline (segmentation channel) %.1f ms\n", "frame -> memory",
+                  pipe.frame_to_memory.wall_ms, pipe.frame_to_memory.wall_ms <= 300 ? "  ok" : "  MISSED",
+                  pipe.frame_to_memory_baseline.wall_ms);
+      std::printf("  %-38s %10zu      target %d%s   baseline (no de-duplication) %zu nodes\n",
+                  fmt::format("{} views of {} objects -> nodes", pipe.views, pipe.objects).c_str(), pipe.nodes, pipe.objects,
+                  static_cast<int>(pipe.nodes) == pipe.objects ? "  ok" : "  MISSED", pipe.baseline_nodes);
+      auto named = [](int n) { return n < 0 ? std::string("-") : std::to_string(n); };
+      std::printf("  %-38s %10s/%d   target %d/%d%s   baseline (LBPH) %s/%d\n", "person re-identified (faceres)",
+                  named(pipe.reid_faceres).c_str(), pipe.reid_views - 1, pipe.reid_views - 1, pipe.reid_views - 1,
+                  pipe.reid_faceres == pipe.reid_views - 1 ? "  ok" : "  MISSED", named(pipe.reid_lbph).c_str(), pipe.reid_views - 1);
+    }
   }
   return 0;
 }

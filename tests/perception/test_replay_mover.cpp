@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // Three frames of one box (instance 3) whose pixels widen by a column each frame.
-fs::path make_recording() {
-  const fs::path dir = fs::temp_directory_path() / "droidlet_replay_mover_test";
+fs::path make_recording(const std::string& name = "droidlet_replay_mover_test") {
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
   Recorder rec(dir);
   for (int i = 1; i <= 3; ++i) {
@@ -100,4 +100,17 @@ TEST_CASE("replay body loops when asked") {
   CHECK(o.extra["replay_frame"] == 0);
   REQUIRE(o.rgbd);
   CHECK(o.rgbd->segmentation.at<std::int32_t>(12, 12) == 3);
+}
+
+TEST_CASE("replay body and memory writer: the docs' agent config") {
+  const fs::path dir = make_recording("my_robot_run");
+  auto reg = ComponentRegistry::with_builtins();
+  perception::register_components(reg);
+  const auto config = nlohmann::json::parse(R"({
+    "mover": {"type": "perception/replay_mover", "config": {"recording": "my_robot_run"}},
+    "perception_writer": {"type": "perception/memory_writer", "config": {"dedup": true}}
+  })");
+  auto agent = Agent::from_json(reg, config, dir.parent_path().string());
+  agent->run(2);
+  CHECK(dynamic_cast<ReplayMover*>(agent->mover())->position() == 2);
 }

@@ -71,7 +71,7 @@ TEST_CASE("robot_world: from_json errors name the JSON path") {
              Catch::StartsWith("world.obstacles[0].to: (2, 20) is outside the bounds"));
   CHECK_THAT(load_error({{"humans", {{{"name", "h"}, {"at", {0, 0, 0}}}, {{"name", "h"}}}}}),
              Catch::StartsWith("world.humans[1].name: duplicate human name 'h'"));
-  CHECK_THAT(load_error({{"perception", "lidar"}}), Catch::StartsWith("world.perception: expected \"ground_truth\" or \"camera\""));
+  CHECK_THAT(load_error({{"perception", "lidar"}}), Catch::StartsWith("world.perception: expected \"ground_truth\", \"camera\" or \"models\", got \"lidar\""));
   CHECK_THAT(load_error({{"agent", {{"at", {0, 0, 30}}}}}), Catch::StartsWith("world.agent.at: (0, 30) is outside"));
   CHECK_THAT(load_error({{"bounds", {{0, 0}, {-1, 1}}}}), Catch::StartsWith("world.bounds: the upper corner"));
   CHECK_THAT(load_error({{"scene", "x.obj"}}, false), Catch::StartsWith("world.scene: unknown key"));
@@ -235,7 +235,9 @@ std::filesystem::path photo_folder() {
 TEST_CASE("robot_world: billboards load their photo from the photo folder; bad ones name the JSON path") {
   const auto dir = photo_folder();
   ScopedEnv env("DROIDLET_PHOTO_DIR", dir.string());
-  const json ok = json::parse(R"({"billboards": [{"photo": "red.png", "at": [1, 0, 2], "size": [0.8, 1.2], "yaw": 3.0}]})");
+  const json ok = json::parse(R"({
+    "billboards": [{"photo": "red.png", "at": [1, 0, 2], "size": [0.8, 1.2], "yaw": 3.0}]
+  })");
   const RobotWorld w = RobotWorld::from_json(ok);
   REQUIRE(w.billboards().size() == 1);
   const RobotBillboard& b = w.billboards()[0];
