@@ -10,11 +10,11 @@ const scenario = path.resolve(here, '../../scenarios/perception/perception_what_
 
 // Where the photo's dog is in the pane's 320 x 240 frame (hfov 1.2 rad, camera 0.6 m up looking
 // along +z): the dog's hand-drawn box in the 768 x 576 photo, through the billboard's corners
-// (2 x 1.5 m, bottom centre at (0, 0, 2.5), facing the robot; photo x runs towards world -x).
+// (2 x 1.5 m, bottom centre at (0, 0, 2), facing the robot; photo x runs towards world -x).
 function dogBox(width, height) {
   const fx = (width / 2) / Math.tan(0.6);
   const pixel = (px, py) => {
-    const x = 1.0 - 2.0 * px / 768, y = 1.5 * (1 - py / 576), z = 2.5;
+    const x = 1.0 - 2.0 * px / 768, y = 1.5 * (1 - py / 576), z = 2.0;
     return [fx * -x / z + width / 2, fx * (0.6 - y) / z + height / 2];
   };
   const [u0, v0] = pixel(130, 220), [u1, v1] = pixel(312, 540);
@@ -43,7 +43,7 @@ await run('perception_billboard', async ({ browser, setPage }) => {
   const dog = frame.detections.find((d) => d.label === 'detected_object: dog');
   const truth = dogBox(frame.width, frame.height);
   const overlap = iou(dog.box, truth);
-  check(overlap >= 0.4, `the dog's box ${dog.box.map((v) => v.toFixed(0)).join(',')} lies on the photo's dog ` +
+  check(overlap >= 0.5, `the dog's box ${dog.box.map((v) => v.toFixed(0)).join(',')} lies on the photo's dog ` +
     `${truth.map((v) => v.toFixed(0)).join(',')} (IoU ${overlap.toFixed(2)})`);
   check(frame.detections.every((d) => ['detected_object', 'human_pose', 'attention'].includes(d.kind)),
     'every overlay is a memory kind a perception module wrote');
