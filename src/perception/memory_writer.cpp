@@ -24,7 +24,9 @@ void MemoryWriter::Config::load(ConfigReader& r) {
   r.get("dedup", dedup)
       .get("max_distance", max_distance)
       .get("max_height_difference", max_height_difference);
-  r.get("carried_tag", carried_tag);
+  r.get("carried_tag", carried_tag).get("identity_similarity", identity_similarity);
+  if (!(identity_similarity > 0 && identity_similarity <= 1))
+    throw ConfigError(json_path(r.path(), "identity_similarity"), "must be in (0, 1]");
   if (!(max_distance > 0)) throw ConfigError(json_path(r.path(), "max_distance"), "must be > 0");
   if (!(max_height_difference > 0))
     throw ConfigError(json_path(r.path(), "max_height_difference"), "must be > 0");
@@ -101,6 +103,7 @@ struct MemoryWriter::Impl {
         KnownObject k;
         k.id = static_cast<std::int64_t>(add_object(m, o, o.track_id));
         k.percept = o;
+        inherit_identity(m, k);
         known.push_back(std::move(k));
         continue;
       }
@@ -122,6 +125,32 @@ struct MemoryWriter::Impl {
         m.attend(static_cast<NodeId>(k->id));  // last seen
       }
     }
+  }
+
+  static double cosine(const std::vector<float>& a, const std::vector<float>& b) {
+    if (a.empty() || a.size() != b.size()) return -1;
+    double ab = 0, aa = 0, bb = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ab += double(a[i]) * b[i], aa += double(a[i]) * a[i], bb += double(b[i]) * b[i];
+    return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : -1;
+  }
+
+  // The tags others gave the most similar known object of the same label (never the writer's
+  // own, which every view carries), copied to the new one.
+  void inherit_identity(memory::Memory& m, const KnownObject& fresh) {
+    if (fresh.percept.feature.empty()) return;
+    const KnownObject* best = nullptr;
+    double best_sim = config.identity_similarity;
+    for (const auto& k : known) {
+      if (k.percept.label != fresh.percept.label) continue;
+      const double sim = cosine(k.percept.feature, fresh.percept.feature);
+      if (sim >= best_sim) best_sim = sim, best = &k;
+    }
+    if (!best) return;
+    const auto& own = best->percept.tags;
+    for (const auto& t : m.tags_of(static_cast<NodeId>(best->id)))
+      if (!t.empty() && t[0] != '_' && std::find(own.begin(), own.end(), t) == own.end())
+        m.tag(static_cast<NodeId>(fresh.id), t);
   }
 
   void commit_keyed(memory::Memory& m, const PerceptionOutput& out) {

@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
 
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/memory/nodes.hpp"
@@ -87,4 +90,41 @@ TEST_CASE("memory writer: registered with strict config") {
           nlohmann::json::parse(
               R"({"perception_writer": {"type": "perception/memory_writer", "config": {"dedupe": true}}})")),
       Catch::Contains("perception_writer.config.dedupe"));
+}
+
+TEST_CASE(
+    "memory writer: a face's embedding carries the name people gave it to its next sighting "
+    "elsewhere") {
+  Agent agent;
+  auto mem = std::make_shared<memory::SqliteMemory>();
+  agent.set_memory(mem);
+  MemoryWriter::Config c;
+  c.dedup = true;
+  MemoryWriter w(c);
+  auto person = [](double x, std::vector<float> face) {
+    ObjectPercept p;
+    p.label = "person";
+    p.position = {x, 0, 2};
+    p.tags = {"person"};
+    p.feature = std::move(face);
+    return p;
+  };
+  const std::vector<float> mary = {1, 0.1f, 0}, bob = {0, 1, 0.2f};
+  PerceptionOutput first;
+  first.objects = {person(0, mary)};
+  w.commit(agent.context(), first);
+  const auto ids = mem->nodes_of_kind(memory::NodeKind::kDetectedObject);
+  REQUIRE(ids.size() == 1);
+  mem->tag(ids[0], "mary");  // "the person is mary"
+  PerceptionOutput later;    // 5 m away: another node, but the same face
+  later.objects = {person(5, {0.98f, 0.12f, 0.01f}), person(-5, bob)};
+  w.commit(agent.context(), later);
+  int marys = 0, persons = 0;
+  for (auto id : mem->nodes_of_kind(memory::NodeKind::kDetectedObject)) {
+    const auto tags = mem->tags_of(id);
+    marys += std::count(tags.begin(), tags.end(), "mary");
+    persons += std::count(tags.begin(), tags.end(), "person");
+  }
+  CHECK(persons == 3);
+  CHECK(marys == 2);  // the first node and the one with her face; not bob
 }

@@ -28,6 +28,10 @@ class MemoryWriter : public OutputWriter {
     /// A percept with this tag is the object the agent carries: it moves the known object of its
     /// label nearest to it and never creates one (proprioception, not sight).
     std::string carried_tag = "_held";
+    /// dedup: a new object whose feature (a face's identity embedding) has at least this cosine
+    /// with a known object's inherits the tags others gave that one ("the person is mary"), so
+    /// a person is known again wherever they are seen next.
+    double identity_similarity = 0.75;
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
