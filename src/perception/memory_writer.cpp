@@ -110,6 +110,12 @@ struct MemoryWriter::Impl {
       auto k = std::find_if(known.begin(), known.end(),
                             [&](const KnownObject& x) { return x.id == dec.id; });
       if (k == known.end()) continue;
+      // The first view that shows the face gives the object its identity (a person may first be
+      // seen from behind, or with the face hidden).
+      if (k->percept.feature.empty() && !o.feature.empty()) {
+        k->percept.feature = o.feature;
+        inherit_identity(m, *k);
+      }
       // Later views win over a running average: the closest, fullest view is usually the newest.
       const double w = 1.0 / std::min(k->views + 1, 3);
       const Eigen::Vector3d merged = (1 - w) * k->percept.position + w * o.position;
@@ -142,7 +148,7 @@ struct MemoryWriter::Impl {
     const KnownObject* best = nullptr;
     double best_sim = config.identity_similarity;
     for (const auto& k : known) {
-      if (k.percept.label != fresh.percept.label) continue;
+      if (k.id == fresh.id || k.percept.label != fresh.percept.label) continue;
       const double sim = cosine(k.percept.feature, fresh.percept.feature);
       if (sim >= best_sim) best_sim = sim, best = &k;
     }
