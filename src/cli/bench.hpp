@@ -10,6 +10,7 @@ namespace droidlet::cli {
 struct Bench {
   const char* name;     ///< what the user types
   const char* summary;  ///< one line for `droidlet bench --list`
+  const char* flags;    ///< the flags it takes, for `droidlet bench NAME --help`
   int (*run)(const std::vector<std::string>& args);  ///< exit status
 };
 
