@@ -54,6 +54,8 @@ include(DroidletComponents)
 file(GLOB_RECURSE DROIDLET_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 # src/cli is the command-line program; the rest are components.
 list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/(cli|testing|sim|agents|scenario|dashboard|minetest|transport)/")
+# nlu/llm (a parser asking a local LLM server) is the optional component droidlet::llm.
+list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/nlu/llm[^/]*\\.cpp$")
 # Perception's interface (PerceptionModule, the output types) is driven by the Agent, so it is in
 # the core; the modules themselves (OpenCV) are droidlet::perception.
 list(FILTER DROIDLET_LIB_SOURCES EXCLUDE REGEX "/src/perception/(.*/)?[^/]+\\.cpp$")
@@ -136,6 +138,12 @@ if(CycloneDDS_FOUND AND DROIDLET_IDLC)
 else()
   message(STATUS "droidlet: component transport skipped: Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found")
 endif()
+# nlu/llm: a parser that asks a local OpenAI-compatible server (docs/nlu.md, "nlu/llm"); off by
+# default because it needs a server the user runs; -DDROIDLET_WITH_LLM=ON builds it.
+droidlet_add_component(llm
+  SUMMARY "nlu/llm: a semantic parser asking a local OpenAI-compatible server, nlu/default as fallback"
+  SOURCES src/nlu/llm*.cpp
+  DEFAULT_OFF)
 droidlet_add_component(agents
   SUMMARY "the voxel and robot example agents, scenario files and their runner"
   SOURCES src/agents/*.cpp src/scenario/*.cpp
@@ -169,6 +177,9 @@ if(DROIDLET_BUILD_CLI)
   add_executable(droidlet_cli ${DROIDLET_CLI_SOURCES})
   if(TARGET droidlet_transport)
     target_compile_definitions(droidlet_cli PRIVATE DROIDLET_WITH_TRANSPORT=1)
+  endif()
+  if(TARGET droidlet_llm)
+    target_compile_definitions(droidlet_cli PRIVATE DROIDLET_WITH_LLM=1)
   endif()
   set_target_properties(droidlet_cli PROPERTIES OUTPUT_NAME droidlet)
   target_include_directories(droidlet_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -12,6 +12,8 @@
 #     PKGCONFIG CycloneDDS                      # pkg-config modules of PACKAGES (Requires.private)
 #     OPTIONAL)                                 # skipped with a message when a package is missing
 #
+# DEFAULT_OFF makes DROIDLET_WITH_<NAME> default to OFF (a component that needs something the user
+# runs, like nlu/llm's server).
 # Other keywords: PKGCONFIG_LIBS (Libs.private flags for packages without a usable .pc file),
 # BUILD_PACKAGES (header-only packages needed to compile it, never by its users),
 # EXTRA_SOURCES (generated files), EXCLUDE (regexes on the matched paths), SUMMARY (one line for `droidlet --version`-like listings).
@@ -61,10 +63,14 @@ function(droidlet_library_defaults target)
 endfunction()
 
 function(droidlet_add_component name)
-  cmake_parse_arguments(PARSE_ARGV 1 C "OPTIONAL"
+  cmake_parse_arguments(PARSE_ARGV 1 C "OPTIONAL;DEFAULT_OFF"
     "SUMMARY" "SOURCES;EXCLUDE;EXTRA_SOURCES;COMPONENTS;PACKAGES;BUILD_PACKAGES;LIBS;PKGCONFIG;PKGCONFIG_LIBS")
   string(TOUPPER ${name} upper)
-  option(DROIDLET_WITH_${upper} "Build the droidlet::${name} component" ON)
+  if(C_DEFAULT_OFF)
+    option(DROIDLET_WITH_${upper} "Build the droidlet::${name} component" OFF)
+  else()
+    option(DROIDLET_WITH_${upper} "Build the droidlet::${name} component" ON)
+  endif()
   if(NOT DROIDLET_WITH_${upper})
     message(STATUS "droidlet: component ${name} left out (DROIDLET_WITH_${upper}=OFF)")
     return()

@@ -37,10 +37,20 @@ void wire_controller(Agent& agent, const std::shared_ptr<dialogue::DialogueManag
     if (auto m = mem.lock()) m->add_chat(c.speaker, c.text, ctx.now());
   });
   interpreter::install_handlers(*dialogue, actions);
-  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_default_parser();
+  // One ground-truth table that the dashboard's misparse queue teaches (DialogueManager::teach),
+  // read before the rule and learned parsers: a labelled chat parses right without a restart.
+  auto table = std::make_shared<nlu::GroundTruthTable>();
+  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_default_parser(table);
   dialogue->set_parser([parser](const std::string& text, const std::vector<std::string>& history) {
     return parser->parse(text, history);
   });
+  dialogue->set_reading_fn([parser](const std::string& text, const std::vector<std::string>& history)
+                               -> std::optional<dialogue::OfferedReading> {
+    auto r = parser->best_reading(nlu::ParseRequest{text, history, {}});
+    if (!r) return std::nullopt;
+    return dialogue::OfferedReading{std::move(r->logical_form), std::move(r->source)};
+  });
+  dialogue->set_teacher([table](const std::string& text, const nlohmann::json& lf) { table->add(text, lf); });
   agent.set_controller(dialogue);
   agent.tasks().add_listener([mem](AgentContext& ctx, const task::Task& t) {
     auto m = mem.lock();

@@ -8,6 +8,9 @@
 #ifdef DROIDLET_WITH_TRANSPORT
 #include "droidlet/transport/ros2_mover.hpp"
 #endif
+#ifdef DROIDLET_WITH_LLM
+#include "droidlet/nlu/llm_parser.hpp"
+#endif
 
 namespace droidlet::cli {
 
@@ -19,6 +22,9 @@ inline ComponentRegistry full_registry() {
   testing::register_components(r);
 #ifdef DROIDLET_WITH_TRANSPORT
   transport::register_components(r);  // ros2/mover
+#endif
+#ifdef DROIDLET_WITH_LLM
+  nlu::register_llm_components(r);  // nlu/llm
 #endif
   return r;
 }

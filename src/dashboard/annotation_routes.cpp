@@ -2,11 +2,13 @@
 #include "droidlet/dashboard/annotation_routes.hpp"
 
 #include <charconv>
+#include <map>
 #include <vector>
 
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/json_limits.hpp"
+#include "droidlet/dialogue/dialogue_manager.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 
 namespace droidlet::dashboard {
@@ -203,6 +205,35 @@ HttpResponse programs_route(AnnotationStore& store, const HttpRequest& r, const 
   return error(404, "no annotation route " + r.method + " " + r.path);
 }
 
+// GET misparses[?status=open|labelled|dismissed], GET misparses/<id>, POST misparses/<id>/dismiss.
+// Labelling needs the agent thread (label_misparse_request).
+HttpResponse misparses_route(AnnotationStore& store, const HttpRequest& r, const std::vector<std::string>& parts) {
+  if (parts.size() == 1 && r.method == "GET") {
+    std::string status = query_param(r.query, "status");
+    if (!status.empty() && status != "open" && status != "labelled" && status != "dismissed")
+      return error(400, "status '" + status + "': expected open, labelled or dismissed");
+    json list = json::array();
+    for (const auto& m : store.misparses(status)) list.push_back(to_json(m));
+    return json_response({{"misparses", list}});
+  }
+  if (parts.size() >= 2) {
+    auto id = to_id(parts[1]);
+    if (!id) return error(400, "misparse id '" + parts[1] + "': expected a positive integer");
+    if (parts.size() == 2 && r.method == "GET") {
+      auto m = store.misparse(*id);
+      if (!m) return error(404, "misparse " + parts[1] + " does not exist");
+      return json_response(to_json(*m));
+    }
+    if (parts.size() == 3 && parts[2] == "dismiss" && r.method == "POST") {
+      if (!store.dismiss_misparse(*id)) return error(404, "misparse " + parts[1] + " does not exist");
+      return json_response(to_json(*store.misparse(*id)));
+    }
+    if (parts.size() == 3 && parts[2] == "label" && r.method == "POST")
+      return error(404, "labelling a misparse needs the agent (this dashboard has no dialogue manager)");
+  }
+  return error(404, "no annotation route " + r.method + " " + r.path);
+}
+
 // Runs `fn`, turning the store's exceptions into answers: bad input 400, unknown ids 404.
 template <class F>
 HttpResponse guarded(const HttpRequest& r, F&& fn) {
@@ -232,6 +263,7 @@ HttpResponse handle_annotation_request(AnnotationStore& store, const HttpRequest
     if (head == "frames") return frames_route(store, r, parts, live_frame);
     if (head == "logical_forms") return lf_route(store, r, parts);
     if (head == "programs") return programs_route(store, r, parts);
+    if (head == "misparses") return misparses_route(store, r, parts);
     if (head == "validate" && r.method == "POST") {
       json body = object_body(r);
       if (!body.contains("logical_form")) throw ParseError("body.logical_form: missing");
@@ -240,7 +272,7 @@ HttpResponse handle_annotation_request(AnnotationStore& store, const HttpRequest
     }
     if (head == "export" && parts.size() == 2 && r.method == "GET") {
       if (parts[1] == "coco") return {200, "application/json", store.export_coco().dump(1)};
-      if (parts[1] == "jsonl") return {200, "application/x-ndjson", store.export_jsonl()};
+      if (parts[1] == "jsonl") return {200, "application/x-ndjson", store.export_jsonl(query_param(r.query, "source"))};
       if (parts[1] == "ground_truth") return {200, "text/plain; charset=utf-8", store.export_ground_truth()};
     }
     if (head == "import" && parts.size() == 2 && r.method == "POST") {
@@ -281,6 +313,56 @@ void install_annotation_routes(DashboardServer& server, std::shared_ptr<Annotati
   Agent& agent = server.agent();
   server.add_agent_route("POST", std::string(kPrefix) + "programs/",
                          [store, &agent](const HttpRequest& r) { return run_program_request(*store, agent, r); });
+}
+
+HttpResponse label_misparse_request(AnnotationStore& store, dialogue::DialogueManager& dialogue, const HttpRequest& r) {
+  return guarded(r, [&]() -> HttpResponse {
+    auto parts = split(std::string_view(r.path).substr(std::min(r.path.size(), kPrefix.size())));
+    if (parts.size() != 3 || parts[0] != "misparses" || parts[2] != "label") return handle_annotation_request(store, r);
+    auto id = to_id(parts[1]);
+    if (!id) return error(400, "misparse id '" + parts[1] + "': expected a positive integer");
+    auto m = store.misparse(*id);
+    if (!m) return error(404, "misparse " + parts[1] + " does not exist");
+    json body = object_body(r);
+    if (!body.contains("logical_form")) throw ParseError("body.logical_form: missing");
+    // Teach first: a form the parser's table refuses is not stored as labelled either.
+    bool taught = false;
+    if (dialogue.can_teach()) {
+      dialogue.teach(m->utterance, body["logical_form"]);
+      taught = true;
+    }
+    LfAnnotation a = store.label_misparse(*id, body["logical_form"]);
+    return json_response({{"misparse", to_json(*store.misparse(*id))}, {"logical_form", to_json(a)}, {"taught", taught}});
+  });
+}
+
+void install_misparse_queue(DashboardServer& server, std::shared_ptr<AnnotationStore> store,
+                            dialogue::DialogueManager& dialogue) {
+  // The manager's ids → rows, so an outcome ("confirmed") updates the row its chat made.
+  auto rows = std::make_shared<std::map<std::uint64_t, std::int64_t>>();
+  dialogue.add_misparse_sink([store, rows, &server](AgentContext&, const dialogue::Misparse& m) {
+    std::int64_t row = 0;
+    if (auto it = rows->find(m.id); it != rows->end()) {
+      row = it->second;
+      store->update_misparse(row, m.outcome, m.reading, m.reading_source);
+    } else {
+      StoredMisparse s;
+      // The pair format cannot keep '|' or line breaks; the queue keeps the chat readable instead.
+      for (char c : m.text) s.utterance.push_back(c == '|' || c == '\n' || c == '\r' ? ' ' : c);
+      s.speaker = m.speaker;
+      s.parse = m.logical_form;
+      s.reason = m.reason;
+      s.reading = m.reading;
+      s.reading_source = m.reading_source;
+      s.outcome = m.outcome;
+      s.time = m.time;
+      row = store->add_misparse(s);
+      (*rows)[m.id] = row;
+    }
+    if (auto stored = store->misparse(row)) server.broadcast({{"type", "misparse"}, {"misparse", to_json(*stored)}});
+  });
+  server.add_agent_route("POST", std::string(kPrefix) + "misparses/",
+                         [store, &dialogue](const HttpRequest& r) { return label_misparse_request(*store, dialogue, r); });
 }
 
 }  // namespace droidlet::dashboard

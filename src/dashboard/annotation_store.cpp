@@ -42,6 +42,10 @@ CREATE TABLE IF NOT EXISTS lf_annotations (id INTEGER PRIMARY KEY AUTOINCREMENT,
   utterance TEXT NOT NULL, logical_form TEXT NOT NULL, source TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS programs (id INTEGER PRIMARY KEY AUTOINCREMENT, name TEXT NOT NULL UNIQUE,
   description TEXT NOT NULL, logical_form TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS misparses (id INTEGER PRIMARY KEY AUTOINCREMENT, utterance TEXT NOT NULL,
+  speaker TEXT NOT NULL, parse TEXT NOT NULL, reason TEXT NOT NULL, reading TEXT NOT NULL,
+  reading_source TEXT NOT NULL, outcome TEXT NOT NULL, status TEXT NOT NULL, label_id INTEGER NOT NULL,
+  time REAL NOT NULL);
 )sql";
 
 // Decoded size of a PNG (or any image OpenCV reads); nullopt when it is not an image.
@@ -632,10 +636,97 @@ json AnnotationStore::export_coco() const {
   return coco;
 }
 
-std::string AnnotationStore::export_jsonl() const {
+std::string AnnotationStore::export_jsonl(const std::string& source) const {
   std::string out;
-  for (const auto& a : logical_forms()) out += json{{"utterance", a.utterance}, {"logical_form", a.logical_form}}.dump() + "\n";
+  for (const auto& a : logical_forms())
+    if (source.empty() || a.source == source)
+      out += json{{"utterance", a.utterance}, {"logical_form", a.logical_form}}.dump() + "\n";
   return out;
+}
+
+json to_json(const StoredMisparse& m) {
+  return {{"id", m.id},         {"utterance", m.utterance}, {"speaker", m.speaker},
+          {"parse", m.parse},   {"reason", m.reason},       {"reading", m.reading},
+          {"reading_source", m.reading_source}, {"outcome", m.outcome}, {"status", m.status},
+          {"label_id", m.label_id}, {"time", m.time}};
+}
+
+namespace {
+constexpr const char* kMisparseColumns =
+    "id, utterance, speaker, parse, reason, reading, reading_source, outcome, status, label_id, time";
+StoredMisparse misparse_row(const Stmt& s) {
+  StoredMisparse m;
+  m.id = s.i64(0);
+  m.utterance = s.text(1);
+  m.speaker = s.text(2);
+  m.parse = json::parse(s.text(3));
+  m.reason = s.text(4);
+  m.reading = json::parse(s.text(5));
+  m.reading_source = s.text(6);
+  m.outcome = s.text(7);
+  m.status = s.text(8);
+  m.label_id = s.i64(9);
+  m.time = s.f64(10);
+  return m;
+}
+}  // namespace
+
+std::int64_t AnnotationStore::add_misparse(const StoredMisparse& m) {
+  check_utterance(m.utterance);
+  std::lock_guard lock(impl_->mu);
+  Stmt s(*impl_->db, "INSERT INTO misparses (utterance, speaker, parse, reason, reading, reading_source, outcome, "
+                     "status, label_id, time) VALUES (?, ?, ?, ?, ?, ?, ?, 'open', 0, ?)");
+  s.bind(1, m.utterance).bind(2, m.speaker).bind(3, m.parse.dump()).bind(4, m.reason).bind(5, m.reading.dump());
+  s.bind(6, m.reading_source).bind(7, m.outcome).bind(8, m.time).run();
+  return impl_->db->last_id();
+}
+
+bool AnnotationStore::update_misparse(std::int64_t id, const std::string& outcome, const json& reading,
+                                      const std::string& reading_source) {
+  std::lock_guard lock(impl_->mu);
+  Stmt(*impl_->db, "UPDATE misparses SET outcome = ?, reading = ?, reading_source = ? WHERE id = ?")
+      .bind(1, outcome).bind(2, reading.dump()).bind(3, reading_source).bind(4, id).run();
+  return impl_->db->changes() > 0;
+}
+
+std::vector<StoredMisparse> AnnotationStore::misparses(const std::string& status) const {
+  std::lock_guard lock(impl_->mu);
+  std::vector<StoredMisparse> out;
+  if (status.empty()) {
+    Stmt s(*impl_->db, std::string("SELECT ") + kMisparseColumns + " FROM misparses ORDER BY id");
+    while (s.step()) out.push_back(misparse_row(s));
+  } else {
+    Stmt s(*impl_->db, std::string("SELECT ") + kMisparseColumns + " FROM misparses WHERE status = ? ORDER BY id");
+    s.bind(1, status);
+    while (s.step()) out.push_back(misparse_row(s));
+  }
+  return out;
+}
+
+std::optional<StoredMisparse> AnnotationStore::misparse(std::int64_t id) const {
+  std::lock_guard lock(impl_->mu);
+  Stmt s(*impl_->db, std::string("SELECT ") + kMisparseColumns + " FROM misparses WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return misparse_row(s);
+}
+
+LfAnnotation AnnotationStore::label_misparse(std::int64_t id, const json& logical_form) {
+  auto m = misparse(id);
+  if (!m) throw NotFoundError("misparse " + std::to_string(id) + " does not exist");
+  LfAnnotation a{0, m->utterance, canonical_lf(logical_form), "misparse"};
+  std::lock_guard lock(impl_->mu);
+  impl_->transaction([&] {
+    a.id = impl_->insert_lf(a);
+    Stmt(*impl_->db, "UPDATE misparses SET status = 'labelled', label_id = ? WHERE id = ?").bind(1, a.id).bind(2, id).run();
+  });
+  return a;
+}
+
+bool AnnotationStore::dismiss_misparse(std::int64_t id) {
+  std::lock_guard lock(impl_->mu);
+  Stmt(*impl_->db, "UPDATE misparses SET status = 'dismissed' WHERE id = ?").bind(1, id).run();
+  return impl_->db->changes() > 0;
 }
 
 std::string AnnotationStore::export_ground_truth() const {
@@ -734,11 +825,12 @@ std::size_t AnnotationStore::import_jsonl(const std::string& text) {
     if (!parsed) throw ParseError(where + "invalid JSON " + bad);
     json j = std::move(*parsed);
     if (!j.is_object()) throw ParseError(where + "expected a JSON object");
-    if (!j.contains("utterance") || !j["utterance"].is_string()) throw ParseError(where + "utterance: expected string");
+    const char* key = !j.contains("utterance") && j.contains("text") ? "text" : "utterance";
+    if (!j.contains(key) || !j[key].is_string()) throw ParseError(where + key + ": expected string");
     if (!j.contains("logical_form")) throw ParseError(where + "logical_form: missing");
     try {
-      check_utterance(j["utterance"]);
-      rows.push_back({0, j["utterance"], canonical_lf(j["logical_form"]), "import"});
+      check_utterance(j[key]);
+      rows.push_back({0, j[key], canonical_lf(j["logical_form"]), "import"});
     } catch (const ParseError& e) {
       throw ParseError(where + e.what());
     }

@@ -227,7 +227,7 @@ DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) 
   I.server->add_route("GET", "/api/info", [kind = I.kind](const HttpRequest&) {
     return json_response({{"agent", kind}});
   });
-  install_extensions(*I.server, I.server->config());
+  install_extensions(*I.server, I.server->config(), dm);
 }
 
 DashboardApp::~DashboardApp() {

@@ -6,12 +6,14 @@
 
 namespace droidlet::dashboard {
 
-void install_extensions(DashboardServer& server, const DashboardConfig& config) {
+void install_extensions(DashboardServer& server, const DashboardConfig& config, dialogue::DialogueManager* dialogue) {
   // DROIDLET_ANNOTATION_DB names a file when the config keeps the in-memory default, so
   // `droidlet serve` can keep annotations across runs without a flag of its own.
   std::string path = config.annotation_db.empty() ? std::string(":memory:") : config.annotation_db;
   if (const char* env = std::getenv("DROIDLET_ANNOTATION_DB"); env && *env && path == ":memory:") path = env;
-  install_annotation_routes(server, std::make_shared<AnnotationStore>(path));
+  auto store = std::make_shared<AnnotationStore>(path);
+  install_annotation_routes(server, store);
+  if (dialogue) install_misparse_queue(server, store, *dialogue);
 }
 
 }  // namespace droidlet::dashboard

@@ -2,6 +2,7 @@
 #include "droidlet/dialogue/dialogue_manager.hpp"
 
 #include <algorithm>
+#include <cctype>
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/config.hpp"
@@ -9,6 +10,8 @@
 #include "droidlet/core/registry.hpp"
 #include "droidlet/dialogue/dialogue_objects.hpp"
 #include "droidlet/dialogue/word_lists.hpp"
+#include "droidlet/dsl/logical_form.hpp"
+#include "droidlet/dsl/tokenize.hpp"
 #include "droidlet/task/task_scheduler.hpp"
 
 namespace droidlet::dialogue {
@@ -19,9 +22,14 @@ void DialogueManager::Config::load(ConfigReader& r) {
       .get("safety_reply", safety_reply)
       .get("greetings", greetings)
       .get("noop_reply", noop_reply)
+      .get("offer_readings", offer_readings)
+      .get("teach_hint_after", teach_hint_after)
+      .get("confirm_timeout_s", confirm_timeout_s)
       .get("max_queue", max_queue)
       .get("seed", seed);
   if (max_queue < 1) throw ConfigError(json_path(r.path(), "max_queue"), "must be at least 1");
+  if (teach_hint_after < 1) throw ConfigError(json_path(r.path(), "teach_hint_after"), "must be at least 1");
+  if (confirm_timeout_s <= 0) throw ConfigError(json_path(r.path(), "confirm_timeout_s"), "must be positive");
 }
 
 namespace {
@@ -117,10 +125,13 @@ void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
     }
   }
   nlohmann::json lf;
+  std::string rejected;  // why the typed reader refused the parser's form
+  std::vector<std::string> history_before;
   if (chat.logical_form) {
     lf = *chat.logical_form;
   } else if (parser_) {
     auto& hist = history_[chat.speaker];
+    history_before = hist;
     try {
       lf = parser_(chat.text, hist);
     } catch (const std::exception& e) {
@@ -129,33 +140,169 @@ void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
     }
     hist.push_back(chat.text);
     if (hist.size() > 8) hist.erase(hist.begin());
+    // A parser's form the typed reader refuses is a misparse, not something to act on.
+    if (lf.is_object() && lf.value("dialogue_type", nlohmann::json()) != "NOOP" && lf.contains("dialogue_type")) {
+      try {
+        (void)dsl::parse_logical_form(lf);
+      } catch (const Error& e) {
+        rejected = e.what();
+      }
+    }
   } else {
     lf = {{"dialogue_type", "NOOP"}};
   }
   if (!lf.is_object() || !lf.contains("dialogue_type") || !lf["dialogue_type"].is_string()) {
     ctx.report_error("dialogue", "logical form without a dialogue_type: " + lf.dump());
+    if (!chat.logical_form) rejected = "logical form without a dialogue_type";
     lf = {{"dialogue_type", "NOOP"}};
   }
   parsed_.push_back({chat, lf});
   ctx.publish(EventKind::kLogicalForm, "dialogue",
               {{"speaker", chat.speaker}, {"chat", chat.text}, {"logical_form", lf}});
   const std::string type = lf["dialogue_type"].get<std::string>();
-  auto h = handlers_.find(type);
-  if (h == handlers_.end()) {
-    if (type == "NOOP")
-      push(std::make_shared<Say>(chat.speaker, config_.noop_reply));
-    else
-      push(std::make_shared<Say>(chat.speaker, "I don't know how to do that yet."));
+  if (!chat.logical_form && (type == "NOOP" || !rejected.empty())) {
+    not_understood(ctx, chat, lf, rejected.empty() ? "noop" : "rejected: " + rejected, history_before);
     return;
   }
-  std::shared_ptr<DialogueObject> obj;
+  miss_streak_[chat.speaker] = 0;
+  dispatch(ctx, chat, lf);
+}
+
+void DialogueManager::dispatch(AgentContext& ctx, const Chat& chat, const nlohmann::json& lf) {
+  if (auto obj = build(ctx, chat, lf)) push(std::move(obj));
+}
+
+std::shared_ptr<DialogueObject> DialogueManager::build(AgentContext& ctx, const Chat& chat, const nlohmann::json& lf) {
+  const std::string type = lf["dialogue_type"].get<std::string>();
+  auto h = handlers_.find(type);
+  if (h == handlers_.end()) {
+    if (type == "NOOP") return std::make_shared<Say>(chat.speaker, config_.noop_reply);
+    return std::make_shared<Say>(chat.speaker, "I don't know how to do that yet.");
+  }
   try {
-    obj = h->second(ctx, chat, lf);
+    return h->second(ctx, chat, lf);
   } catch (const std::exception& e) {
     ctx.report_error("dialogue handler " + type, e.what());
-    obj = std::make_shared<Say>(chat.speaker, "Sorry, I could not handle that: " + spoken_reason(e.what()));
+    return std::make_shared<Say>(chat.speaker, "Sorry, I could not handle that: " + spoken_reason(e.what()));
   }
-  if (obj) push(std::move(obj));
+}
+
+void DialogueManager::teach(const std::string& text, const nlohmann::json& logical_form) {
+  if (!teacher_) throw LogicError("DialogueManager::teach: no teacher set (set_teacher)");
+  teacher_(text, logical_form);
+}
+
+void DialogueManager::record(AgentContext& ctx, const Misparse& m) {
+  auto it = std::find_if(misparses_.begin(), misparses_.end(), [&](const Misparse& x) { return x.id == m.id; });
+  if (it == misparses_.end())
+    misparses_.push_back(m);
+  else
+    *it = m;
+  for (const auto& sink : sinks_) {
+    try {
+      sink(ctx, m);
+    } catch (const std::exception& e) {
+      ctx.report_error("dialogue misparse sink", e.what());
+    }
+  }
+}
+
+std::string DialogueManager::miss_reply(const std::string& speaker, bool instruction) {
+  const int streak = miss_streak_[speaker];
+  std::vector<std::string> options;
+  if (streak >= config_.teach_hint_after) {
+    options = {"I still don't understand. You can teach me: label this chat in the dashboard's annotation tool "
+               "(Misparses) and I'll know it next time, or say it in other words.",
+               "Sorry, I still can't read that. To teach me, label it in the dashboard's annotation tool under "
+               "Misparses; or try simpler words."};
+  } else if (instruction) {
+    options = {"I think you want me to do something, but I don't know how to do that yet.",
+               "That sounds like a request, but I couldn't work out what to do."};
+  } else {
+    options = {config_.noop_reply, "Sorry, I didn't follow that.", "I'm not sure what you mean."};
+  }
+  // Never the same line twice in a row to one person.
+  std::string& last = last_reply_[speaker];
+  std::vector<std::string> fresh;
+  for (auto& o : options)
+    if (o != last) fresh.push_back(o);
+  std::string reply = streak <= 1 && !instruction && config_.noop_reply != last ? config_.noop_reply : pick(fresh);
+  last = reply;
+  return reply;
+}
+
+void DialogueManager::not_understood(AgentContext& ctx, const Chat& chat, const nlohmann::json& lf,
+                                     const std::string& reason, const std::vector<std::string>& history) {
+  Misparse m;
+  m.id = misparses_.empty() ? 1 : misparses_.back().id + 1;
+  m.speaker = chat.speaker;
+  m.text = chat.text;
+  m.logical_form = lf;
+  m.reason = reason;
+  m.reading = nullptr;
+  m.outcome = "no reading";
+  m.instruction = looks_like_instruction(chat.text);
+  m.time = chat.time;
+  m.step = chat.step;
+  ++miss_streak_[chat.speaker];
+  std::optional<OfferedReading> reading;
+  if (m.instruction && config_.offer_readings && reading_fn_) {
+    try {
+      reading = reading_fn_(chat.text, history);
+    } catch (const std::exception& e) {
+      ctx.report_error("dialogue reading", e.what());
+    }
+  }
+  // Only a reading the agent could carry out is offered.
+  if (reading) {
+    const auto& r = reading->logical_form;
+    bool ok = r.is_object() && r.contains("dialogue_type") && r["dialogue_type"].is_string() &&
+              r["dialogue_type"] != "NOOP" && handlers_.count(r["dialogue_type"].get<std::string>());
+    if (ok) {
+      try {
+        (void)dsl::parse_logical_form(r);
+      } catch (const Error&) {
+        ok = false;
+      }
+    }
+    if (!ok) reading.reset();
+  }
+  if (!reading) {
+    record(ctx, m);
+    push(std::make_shared<Say>(chat.speaker, miss_reply(chat.speaker, m.instruction)));
+    return;
+  }
+  m.reading = reading->logical_form;
+  m.reading_source = reading->source;
+  m.outcome = "offered";
+  record(ctx, m);
+  std::string lower;
+  for (char c : chat.text) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  const auto tokens = dsl::tokenize(lower);
+  static const std::vector<std::string> kLead = {"I'm not sure I understood.", "I didn't quite get that.",
+                                                 "I may have misread that."};
+  std::string lead = kLead[static_cast<std::size_t>(m.id - 1) % kLead.size()];
+  const std::size_t parsed_index = parsed_.size() - 1;
+  const std::uint64_t id = m.id;
+  Chat as_read = chat;
+  as_read.logical_form = reading->logical_form;
+  auto accept = [this, as_read, parsed_index](AgentContext& c) -> std::shared_ptr<DialogueObject> {
+    // What was executed for this chat is now the reading (the scenario report, the dashboard).
+    if (parsed_index < parsed_.size()) parsed_[parsed_index].logical_form = *as_read.logical_form;
+    c.publish(EventKind::kLogicalForm, "dialogue",
+              {{"speaker", as_read.speaker}, {"chat", as_read.text}, {"logical_form", *as_read.logical_form}});
+    return build(c, as_read, *as_read.logical_form);
+  };
+  auto outcome = [this, id](AgentContext& c, const std::string& o) {
+    auto it = std::find_if(misparses_.begin(), misparses_.end(), [&](const Misparse& x) { return x.id == id; });
+    if (it == misparses_.end()) return;
+    Misparse updated = *it;
+    updated.outcome = o;
+    if (o == "confirmed") miss_streak_[updated.speaker] = 0;
+    record(c, updated);
+  };
+  push(std::make_shared<ConfirmReading>(chat.speaker, lead + " " + reading_question(reading->logical_form, tokens),
+                                        std::move(accept), std::move(outcome), config_.confirm_timeout_s));
 }
 
 void DialogueManager::apply(AgentContext& ctx, const std::shared_ptr<DialogueObject>& obj,

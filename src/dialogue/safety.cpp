@@ -1,4 +1,4 @@
-// The safety filter and the word lists for answers and greetings.
+// The safety filter and the word lists for answers, greetings and instructions.
 #include "droidlet/dialogue/safety.hpp"
 
 #include <algorithm>
@@ -97,6 +97,44 @@ Greeting classify_greeting(std::string_view chat) {
   if (kHello.count(joined)) return Greeting::kHello;
   if (kBye.count(joined)) return Greeting::kGoodbye;
   return Greeting::kNone;
+}
+
+bool looks_like_instruction(std::string_view chat) {
+  // Requests by their form: polite, indirect, addressed ("please", "could you", "I'd love it if").
+  static const std::vector<std::vector<std::string>> kRequest = {
+      {"please"}, {"pls"}, {"plz"}, {"kindly"}, {"can", "you"}, {"could", "you"}, {"would", "you"},
+      {"will", "you"}, {"id", "like"}, {"id", "love"}, {"id", "want"}, {"i", "would", "like"},
+      {"i", "want", "you"}, {"i", "need", "you"}, {"i", "wish", "you"}, {"lets"}, {"let", "us"},
+      {"you", "should"}, {"you", "must"}, {"try", "to"}, {"go", "and"}, {"i", "want", "to", "see", "you"}};
+  // Words an imperative does not start with: pronouns, determiners, question words, auxiliaries,
+  // interjections, conjunctions.
+  static const std::set<std::string> kNotVerb = {
+      "i", "im", "ive", "id", "you", "youre", "he", "hes", "she", "shes", "it", "its", "we", "were", "they",
+      "theyre", "me", "my", "mine", "your", "yours", "his", "her", "our", "their", "this", "that", "thats",
+      "these", "those", "the", "a", "an", "some", "any", "no", "every", "each", "all", "what", "whats", "who",
+      "whos", "where", "wheres", "when", "why", "how", "hows", "which", "whose", "is", "isnt", "are", "arent",
+      "was", "wasnt", "were", "am", "do", "does", "doesnt", "did", "didnt", "has", "have", "had", "there",
+      "theres", "here", "heres", "yes", "yeah", "yep", "nope", "nah", "thanks", "thank", "lol", "haha", "ok",
+      "okay", "wow", "oh", "hmm", "um", "uh", "well", "and", "but", "or", "so", "because", "if", "not",
+      "maybe", "sorry", "cool", "nice", "great", "good", "awesome", "hello", "hi", "hey", "bye", "can",
+      "could", "would", "will", "should", "shall", "may", "might", "must", "cant", "wont", "dont", "one",
+      "two", "three", "very", "really", "just", "also", "too", "again", "now", "today", "yesterday", "tomorrow"};
+  std::string_view body = chat;
+  // An address before the command ("bot, ...", "hey robot, ..."): at most two words then a comma.
+  if (auto comma = body.find(','); comma != std::string_view::npos && normalise_tokens(body.substr(0, comma)).size() <= 2)
+    body.remove_prefix(comma + 1);
+  auto toks = normalise_tokens(body);
+  if (toks.empty()) return false;
+  for (const auto& r : kRequest)
+    for (std::size_t i = 0; i + r.size() <= toks.size(); ++i)
+      if (std::equal(r.begin(), r.end(), toks.begin() + static_cast<std::ptrdiff_t>(i))) return true;
+  // A question is no instruction ("is it red?"), unless it was a request above.
+  auto last = chat.find_last_not_of(" \t\r\n");
+  if (last != std::string_view::npos && chat[last] == '?') return false;
+  // "do a dance" is a command, "do you see it" a question (caught above by the '?' or below).
+  if (toks[0] == "do" && toks.size() > 1 && (toks[1] == "a" || toks[1] == "the" || toks[1] == "that" || toks[1] == "some"))
+    return true;
+  return !kNotVerb.count(toks[0]) && (toks[0].empty() || !std::isdigit(static_cast<unsigned char>(toks[0][0])));
 }
 
 }  // namespace droidlet::dialogue

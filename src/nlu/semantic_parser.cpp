@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -32,6 +33,16 @@ json SemanticParser::parse(const ParseRequest& request) {
   } catch (...) {
     // A parser must answer every chat; a failure inside one is a NOOP, not an agent crash.
     return noop();
+  }
+}
+
+std::optional<Reading> SemanticParser::best_reading(const ParseRequest& request) {
+  try {
+    auto r = on_best_reading(request);
+    if (r && !check_logical_form(r->logical_form).empty()) return std::nullopt;
+    return r;
+  } catch (...) {
+    return std::nullopt;  // a reading is a courtesy; failing to find one is no error
   }
 }
 
@@ -220,7 +231,19 @@ std::string table_key(const std::string& text) {
   return key;
 }
 
-// Reads `utterance|json` lines; a bad line is an error naming the file and line.
+// The schema check of the combination: the structural check, then the typed DSL reader, which
+// knows every key and value of droidlet's HEAD DSL (dsl::parse_logical_form names what is wrong).
+bool well_formed(const json& lf) {
+  if (!check_logical_form(lf).empty()) return false;
+  try {
+    (void)dsl::parse_logical_form(lf);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+// Reads `utterance|json` lines or JSONL pairs; a bad line is an error naming the file and line.
 std::unordered_map<std::string, json> load_table(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw NotFoundError("ground-truth table '" + file.string() + "' cannot be opened");
@@ -229,14 +252,29 @@ std::unordered_map<std::string, json> load_table(const std::filesystem::path& fi
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    auto bar = line.find('|');
-    if (bar == std::string::npos) throw ParseError(file.string() + ":" + std::to_string(n) + ": expected 'utterance|json'");
-    json lf = json::parse(line.substr(bar + 1), nullptr, false);
-    if (lf.is_discarded()) throw ParseError(file.string() + ":" + std::to_string(n) + ": invalid JSON");
+    const std::string where = file.string() + ":" + std::to_string(n) + ": ";
+    std::string text;
+    json lf;
+    if (line[0] == '{') {  // JSONL, as the dashboard exports and `nlu train --extra` reads
+      json j = json::parse(line, nullptr, false);
+      if (j.is_discarded() || !j.is_object()) throw ParseError(where + "invalid JSON");
+      const char* key = j.contains("text") ? "text" : "utterance";
+      if (!j.contains(key) || !j[key].is_string()) throw ParseError(where + "text: expected a string");
+      if (!j.contains("logical_form")) throw ParseError(where + "logical_form: missing");
+      text = j[key].get<std::string>();
+      lf = j["logical_form"];
+    } else {
+      auto bar = line.find('|');
+      if (bar == std::string::npos) throw ParseError(where + "expected 'utterance|json' or a JSON object");
+      lf = json::parse(line.substr(bar + 1), nullptr, false);
+      if (lf.is_discarded()) throw ParseError(where + "invalid JSON");
+      text = line.substr(0, bar);
+    }
     auto bad = check_logical_form(lf);
-    if (!bad.empty()) throw ParseError(file.string() + ":" + std::to_string(n) + ": " + bad);
-    table[table_key(line.substr(0, bar))] = lf;
+    if (!bad.empty()) throw ParseError(where + bad);
+    table[table_key(text)] = lf;
   }
   return table;
 }
@@ -250,22 +288,19 @@ std::filesystem::path resolve(const ComponentArgs& args, const std::string& p) {
 class GroundTruthParser final : public SemanticParser {
  public:
   struct Config {
-    std::string path;  ///< `utterance|json` lines, relative to the agent's base directory
+    std::string path;  ///< `utterance|json` or JSONL lines, relative to the agent's base directory
     void load(ConfigReader& r) {
       r.require("path", path);
       r.finish();
     }
   };
-  GroundTruthParser(const ComponentArgs& args, Config c) : table_(load_table(resolve(args, c.path))) {}
+  GroundTruthParser(const ComponentArgs& args, Config c) : table_(resolve(args, c.path)) {}
 
  protected:
-  json on_parse(const ParseRequest& request) override {
-    auto it = table_.find(table_key(request.text));
-    return it == table_.end() ? noop() : it->second;
-  }
+  json on_parse(const ParseRequest& request) override { return table_.find(request.text).value_or(noop()); }
 
  private:
-  std::unordered_map<std::string, json> table_;
+  GroundTruthTable table_;
 };
 
 /// The rule parser as a component.
@@ -310,18 +345,6 @@ class LearnedComponent final : public SemanticParser {
   std::unique_ptr<LearnedParser> learned_;
 };
 
-// The schema check of the combination: the structural check, then the typed DSL reader, which
-// knows every key and value of droidlet's HEAD DSL (dsl::parse_logical_form names what is wrong).
-bool well_formed(const json& lf) {
-  if (!check_logical_form(lf).empty()) return false;
-  try {
-    (void)dsl::parse_logical_form(lf);
-    return true;
-  } catch (const Error&) {
-    return false;
-  }
-}
-
 /// Table (when configured) → rule parser → where it gives NOOP, the learned parser when every
 /// word is one it was trained on or one its parse copies, and its confidence is high enough → NOOP.
 class DefaultParser final : public SemanticParser {
@@ -345,8 +368,10 @@ class DefaultParser final : public SemanticParser {
       r.finish();
     }
   };
+  /// Shares a table that others teach (make_default_parser(table)).
+  void set_table(std::shared_ptr<GroundTruthTable> table) { table_ = std::move(table); }
   DefaultParser(const ComponentArgs& args, Config c) {
-    if (!c.ground_truth.empty()) table_ = load_table(resolve(args, c.ground_truth));
+    if (!c.ground_truth.empty()) table_ = std::make_shared<GroundTruthTable>(resolve(args, c.ground_truth));
     // Without a model (a build before the first `nlu train`) the default is the grammar alone.
     if (c.learned && (!c.model.empty() || LearnedParser::has_embedded_model())) {
       learned_ = load_learned(args, c.model);
@@ -358,9 +383,8 @@ class DefaultParser final : public SemanticParser {
   json on_parse(const ParseRequest& request) override {
     const std::string& text = request.text;
     const std::vector<std::string>& history = request.history;
-    if (!table_.empty()) {
-      auto it = table_.find(table_key(text));
-      if (it != table_.end()) return it->second;
+    if (table_) {
+      if (auto taught = table_->find(text)) return *taught;
     }
     json lf = detail::grammar_parse_dialogue(detail::prepare(text), history, &lexicon_);
     if (!well_formed(lf)) lf = noop();
@@ -376,7 +400,80 @@ class DefaultParser final : public SemanticParser {
   }
 
  private:
-  std::unordered_map<std::string, json> table_;
+  // The best reading of a chat on_parse answered with NOOP (docs/nlu.md, "When a chat is not
+  // understood"): first a relaxed rule parse, which reads the chat without words at its edges
+  // (a leading address or filler, a trailing clause) or without one word inside it, the spans
+  // mapped back to the chat; then the learned parser's parse below its confidence bar.
+  std::optional<Reading> on_best_reading(const ParseRequest& request) override {
+    const auto toks = detail::prepare(request.text);
+    const long n = static_cast<long>(toks.size());
+    if (n == 0 || n > 40) return std::nullopt;
+    // Candidate sub-sequences as lists of kept token indices, most words kept first.
+    std::vector<std::vector<long>> kept;
+    auto window = [&](long b, long e) {
+      std::vector<long> k;
+      for (long i = b; i < e; ++i) k.push_back(i);
+      return k;
+    };
+    for (long drop = 1; drop <= std::min<long>(4, n - 1); ++drop) {
+      for (long b = 0; b <= drop; ++b) kept.push_back(window(b, n - (drop - b)));
+      if (drop == 1)
+        for (long d = 1; d + 1 < n; ++d) {
+          auto k = window(0, n);
+          k.erase(k.begin() + d);
+          kept.push_back(std::move(k));
+        }
+    }
+    for (const auto& k : kept) {
+      std::vector<std::string> sub;
+      for (long i : k) sub.push_back(toks[static_cast<std::size_t>(i)]);
+      json lf = detail::grammar_parse_dialogue(sub, request.history, &lexicon_);
+      if (lf == noop() || !well_formed(lf)) continue;
+      remap_spans(lf, k);
+      if (!well_formed(lf)) continue;
+      std::string dropped;
+      for (long i = 0, j = 0; i < n; ++i) {
+        if (j < static_cast<long>(k.size()) && k[static_cast<std::size_t>(j)] == i) {
+          ++j;
+          continue;
+        }
+        dropped += (dropped.empty() ? "'" : " '") + toks[static_cast<std::size_t>(i)] + "'";
+      }
+      return Reading{lf, "relaxed rule parse without " + dropped};
+    }
+    if (learned_) {
+      ScoredParse p = learned_->parse_scored(request.text, request.history);
+      if (p.valid && p.logical_form != noop() && well_formed(p.logical_form))
+        return Reading{p.logical_form, fmt_learned(p)};
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string fmt_learned(const ScoredParse& p) const {
+    std::ostringstream out;
+    out << "learned parser's reading below its bar (confidence " << p.confidence << ", needs " << min_confidence_;
+    if (p.unexplained > 0) out << "; " << p.unexplained << " unknown word" << (p.unexplained == 1 ? "" : "s");
+    out << ")";
+    return out.str();
+  }
+
+  // Spans of sentence 0 index the kept tokens; map them back to the chat's own tokens.
+  static void remap_spans(json& v, const std::vector<long>& kept) {
+    auto at = [&](long i) {
+      return i >= 0 && i < static_cast<long>(kept.size()) ? kept[static_cast<std::size_t>(i)] : i;
+    };
+    if (is_span(v)) {
+      if (v[0].get<long>() == 0) v = json::array({0, json::array({at(v[1][0].get<long>()), at(v[1][1].get<long>())})});
+      return;
+    }
+    if (v.is_object())
+      for (auto it = v.begin(); it != v.end(); ++it) remap_spans(it.value(), kept);
+    else if (v.is_array())
+      for (auto& x : v) remap_spans(x, kept);
+  }
+
+  std::shared_ptr<GroundTruthTable> table_;
   std::unique_ptr<LearnedParser> learned_;
   double min_confidence_ = 0;
   detail::Lexicon lexicon_;
@@ -384,9 +481,90 @@ class DefaultParser final : public SemanticParser {
 
 }  // namespace
 
+struct GroundTruthTable::Impl {
+  mutable std::mutex mutex;
+  std::filesystem::path file;  // empty: no file
+  std::filesystem::file_time_type mtime{};
+  std::uintmax_t file_size = 0;
+  std::unordered_map<std::string, json> from_file, added;
+  std::string error;
+
+  // Re-reads the file when its time or size changed; keeps the last good contents on failure.
+  void refresh() {
+    if (file.empty()) return;
+    std::error_code ec;
+    auto t = std::filesystem::last_write_time(file, ec);
+    if (ec) {
+      error = "ground-truth table '" + file.string() + "' cannot be read: " + ec.message();
+      return;
+    }
+    auto size = std::filesystem::file_size(file, ec);
+    if (t == mtime && size == file_size) return;
+    try {
+      from_file = load_table(file);
+      mtime = t;
+      file_size = size;
+      error.clear();
+    } catch (const Error& e) {
+      error = e.what();
+      mtime = t;  // do not re-read a bad file on every lookup; the next edit is read again
+      file_size = size;
+    }
+  }
+};
+
+GroundTruthTable::GroundTruthTable() : impl_(std::make_unique<Impl>()) {}
+
+GroundTruthTable::GroundTruthTable(std::filesystem::path file) : impl_(std::make_unique<Impl>()) {
+  impl_->from_file = load_table(file);  // the first read's errors are the caller's
+  impl_->file = std::move(file);
+  impl_->mtime = std::filesystem::last_write_time(impl_->file);
+  impl_->file_size = std::filesystem::file_size(impl_->file);
+}
+
+GroundTruthTable::~GroundTruthTable() = default;
+
+void GroundTruthTable::add(const std::string& text, const json& logical_form) {
+  auto bad = check_logical_form(logical_form);
+  if (!bad.empty()) throw ParseError(bad);
+  (void)dsl::parse_logical_form(logical_form);  // the typed reader's ParseError names the path
+  const std::string key = table_key(text);
+  if (key.empty()) throw ParseError("text: empty after pre-processing");
+  std::lock_guard lock(impl_->mutex);
+  impl_->added[key] = logical_form;
+}
+
+std::optional<json> GroundTruthTable::find(const std::string& text) {
+  const std::string key = table_key(text);
+  std::lock_guard lock(impl_->mutex);
+  impl_->refresh();
+  if (auto it = impl_->added.find(key); it != impl_->added.end()) return it->second;
+  if (auto it = impl_->from_file.find(key); it != impl_->from_file.end()) return it->second;
+  return std::nullopt;
+}
+
+std::size_t GroundTruthTable::size() const {
+  std::lock_guard lock(impl_->mutex);
+  std::size_t n = impl_->added.size();
+  for (const auto& [k, v] : impl_->from_file) n += impl_->added.count(k) ? 0 : 1;
+  return n;
+}
+
+std::string GroundTruthTable::last_error() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->error;
+}
+
 std::unique_ptr<SemanticParser> make_default_parser() {
   static const ComponentArgs args;
   return std::make_unique<DefaultParser>(args, DefaultParser::Config{});
+}
+
+std::unique_ptr<SemanticParser> make_default_parser(std::shared_ptr<GroundTruthTable> table) {
+  static const ComponentArgs args;
+  auto p = std::make_unique<DefaultParser>(args, DefaultParser::Config{});
+  p->set_table(std::move(table));
+  return p;
 }
 
 void register_components(ComponentRegistry& registry) {

@@ -256,6 +256,19 @@ nlohmann::json run_scenario(const Scenario& scn_in, const BackendRegistry& backe
                      {"logical_form", be->report_logical_form(p.logical_form, p.chat)}});
   }
   report["logical_forms"] = lfs;
+  // Chats the agent did not understand (what the dashboard's misparse queue receives): with the
+  // reading it offered and how that ended.
+  nlohmann::json misparses = nlohmann::json::array();
+  if (auto* dm = dynamic_cast<dialogue::DialogueManager*>(agent.controller())) {
+    for (const auto& m : dm->misparses()) {
+      nlohmann::json j = {{"step", m.step},     {"speaker", m.speaker}, {"chat", m.text},
+                          {"reason", m.reason}, {"outcome", m.outcome}, {"reading_source", m.reading_source}};
+      Chat c{m.speaker, m.text, m.time, m.step, std::nullopt};
+      j["reading"] = m.reading.is_null() ? m.reading : be->report_logical_form(m.reading, c);
+      misparses.push_back(std::move(j));
+    }
+  }
+  report["misparses"] = misparses;
   nlohmann::json tasks = nlohmann::json::array();
   for (const task::Task* t : agent.tasks().all()) {
     nlohmann::json tj = {{"name", t->name()}, {"status", task::to_string(t->status())},

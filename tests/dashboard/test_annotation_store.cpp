@@ -548,3 +548,102 @@ TEST_CASE("a recording's frames become stored frames to annotate and propagate o
   REQUIRE_THROWS_AS(store.import_recording(dir / "missing"), NotFoundError);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("misparse queue: a chat the agent did not understand is queued; its label teaches the agent at once",
+          "[dashboard][annotation][misparse]") {
+  auto store = std::make_shared<AnnotationStore>();
+  Agent agent;
+  auto dm = std::make_shared<dialogue::DialogueManager>();
+  agent.set_controller(dm);
+  // Wired as the example agents wire it: one ground-truth table the manager teaches.
+  auto table = std::make_shared<nlu::GroundTruthTable>();
+  std::shared_ptr<nlu::SemanticParser> parser = nlu::make_default_parser(table);
+  dm->set_parser([parser](const std::string& t, const std::vector<std::string>& h) { return parser->parse(t, h); });
+  dm->set_teacher([table](const std::string& t, const json& lf) { table->add(t, lf); });
+  auto rec = std::make_shared<LfRecorder>();
+  agent.add_observer(rec);
+  DashboardConfig config;
+  config.port = 0;
+  DashboardServer server(agent, config);  // never started: the queue needs only its routes and broadcast
+  install_misparse_queue(server, store, *dm);
+
+  agent.push_chat(Chat{"ann", "florp zibble", 0, 0, std::nullopt});
+  agent.run(2);
+  auto open = store->misparses("open");
+  REQUIRE(open.size() == 1);
+  CHECK(open[0].utterance == "florp zibble");
+  CHECK(open[0].speaker == "ann");
+  CHECK(open[0].reason == "noop");
+  CHECK(open[0].outcome == "no reading");
+  CHECK(open[0].parse == nlu::noop());
+  auto listed = body_of(call(*store, "GET", "/api/annotations/misparses", "", "status=open"));
+  REQUIRE(listed["misparses"].size() == 1);
+  CHECK(listed["misparses"][0]["utterance"] == "florp zibble");
+  CHECK(call(*store, "GET", "/api/annotations/misparses", "", "status=maybe").status == 400);
+
+  HttpRequest r;
+  r.method = "POST";
+  r.path = "/api/annotations/misparses/" + std::to_string(open[0].id) + "/label";
+  // A label the typed reader refuses: 400 naming the path; nothing is taught or stored.
+  r.body = R"({"logical_form": {"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "DANCE", "bogus": 1}]}})";
+  auto bad = label_misparse_request(*store, *dm, r);
+  CHECK(bad.status == 400);
+  CHECK_THAT(bad.body, Catch::Contains("bogus"));
+  CHECK(table->size() == 0);
+  CHECK(store->misparses("open").size() == 1);
+
+  r.body = R"({"logical_form": {"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "DANCE"}]}})";
+  auto ok = label_misparse_request(*store, *dm, r);
+  REQUIRE(ok.status == 200);
+  CHECK(body_of(ok)["taught"] == true);
+  CHECK(body_of(ok)["misparse"]["status"] == "labelled");
+  CHECK(store->misparses("open").empty());
+  CHECK(store->logical_forms().back().source == "misparse");
+  CHECK(store->export_jsonl("misparse").find("\"utterance\":\"florp zibble\"") != std::string::npos);
+  CHECK(store->export_jsonl("editor").empty());
+
+  // The same chat again, same agent: parsed to the label, no new misparse.
+  rec->forms.clear();
+  agent.push_chat(Chat{"ann", "Florp zibble", 0, 0, std::nullopt});
+  agent.run(2);
+  REQUIRE(rec->forms.size() == 1);
+  CHECK(rec->forms[0]["logical_form"]["action_sequence"][0]["action_type"] == "DANCE");
+  CHECK(store->misparses().size() == 1);
+
+  // Unknown ids and dismissal.
+  r.path = "/api/annotations/misparses/99/label";
+  CHECK(label_misparse_request(*store, *dm, r).status == 404);
+  agent.push_chat(Chat{"ann", "the sky is florp", 0, 0, std::nullopt});
+  agent.run(2);
+  auto second = store->misparses("open");
+  REQUIRE(second.size() == 1);
+  auto dismissed = call(*store, "POST", "/api/annotations/misparses/" + std::to_string(second[0].id) + "/dismiss");
+  CHECK(dismissed.status == 200);
+  CHECK(body_of(dismissed)["status"] == "dismissed");
+  CHECK(store->misparses("open").empty());
+  CHECK(call(*store, "POST", "/api/annotations/misparses/77/dismiss").status == 404);
+}
+
+TEST_CASE("misparse rows follow the offer's outcome", "[dashboard][annotation][misparse]") {
+  AnnotationStore store;
+  StoredMisparse m;
+  m.utterance = "bot, flatten that";
+  m.speaker = "ann";
+  m.parse = nlu::noop();
+  m.reason = "noop";
+  m.reading = nullptr;
+  m.outcome = "offered";
+  auto id = store.add_misparse(m);
+  REQUIRE(store.update_misparse(id, "confirmed", kBuildCube, "relaxed rule parse"));
+  auto back = store.misparse(id);
+  REQUIRE(back);
+  CHECK(back->outcome == "confirmed");
+  CHECK(back->reading == kBuildCube);
+  CHECK(back->status == "open");
+  CHECK_FALSE(store.update_misparse(999, "declined", nullptr, ""));
+  m.utterance = "a|b";
+  CHECK_THROWS_AS(store.add_misparse(m), ParseError);
+  REQUIRE_THROWS_WITH(store.label_misparse(999, kBuildCube), Catch::Contains("misparse 999"));
+  // JSONL with "text" instead of "utterance" (droidlet's field name) imports too.
+  CHECK(store.import_jsonl(R"({"text": "build a red cube", "logical_form": )" + kBuildCube.dump() + "}\n") == 1);
+}

@@ -93,3 +93,144 @@ TEST_CASE("priorities order the queue; objects that run too long are ended", "[d
                                                "I'm giving up on that, sorry."});
   REQUIRE(f.agent.idle());
 }
+
+namespace {
+// "please flatten the wall": tokens please(0) flatten(1) the(2) wall(3); the reading is DESTROY
+// of the thing named by token 3.
+nlohmann::json destroy_wall() {
+  return {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
+          {"action_sequence",
+           {{{"action_type", "DESTROY"},
+             {"reference_object",
+              {{"filters", {{"where_clause", {{"AND", {{{"pred_text", "has_name"}, {"obj_text", {0, {3, 3}}}}}}}}}}}}}}}};
+}
+
+struct LoopFixture : Fixture {
+  std::vector<nlohmann::json> handled;
+  std::vector<Misparse> sunk;
+  LoopFixture() {
+    dm->set_handler("HUMAN_GIVE_COMMAND", [this](AgentContext&, const Chat& c, const nlohmann::json& lf) {
+      handled.push_back(lf);
+      return std::make_shared<Say>(c.speaker, "doing it");
+    });
+    dm->set_reading_fn([](const std::string& text, const std::vector<std::string>&) -> std::optional<OfferedReading> {
+      if (text == "please flatten the wall") return OfferedReading{destroy_wall(), "test reading"};
+      return std::nullopt;
+    });
+    dm->add_misparse_sink([this](AgentContext&, const Misparse& m) { sunk.push_back(m); });
+  }
+};
+}  // namespace
+
+TEST_CASE("an instruction that parses to NOOP is offered back; yes runs the reading", "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  f.agent.push_chat(chat("ann", "please flatten the wall"));
+  f.agent.run(3);
+  REQUIRE_THAT(f.said().back(), Catch::EndsWith("Do you want me to destroy the wall?"));
+  REQUIRE(f.handled.empty());
+  REQUIRE(f.agent.controller()->awaiting_response_from("ann"));
+  REQUIRE(f.sunk.size() == 1);
+  REQUIRE(f.sunk[0].outcome == "offered");
+  REQUIRE(f.sunk[0].reason == "noop");
+  REQUIRE(f.sunk[0].reading == destroy_wall());
+  REQUIRE(f.sunk[0].instruction);
+  f.agent.push_chat(chat("ann", "yes"));
+  f.agent.run(4);
+  REQUIRE(f.handled == std::vector<nlohmann::json>{destroy_wall()});
+  REQUIRE(f.said().back() == "doing it");
+  // The sink hears the outcome under the same id; the report's form is what was executed.
+  REQUIRE(f.sunk.size() == 2);
+  REQUIRE(f.sunk[1].id == f.sunk[0].id);
+  REQUIRE(f.sunk[1].outcome == "confirmed");
+  REQUIRE(f.dm->misparses().size() == 1);
+  REQUIRE(f.dm->misparses()[0].outcome == "confirmed");
+  REQUIRE(f.dm->parsed()[0].logical_form == destroy_wall());
+  REQUIRE(f.agent.idle());
+}
+
+TEST_CASE("no to an offered reading runs nothing and asks how to teach it", "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  f.agent.push_chat(chat("ann", "please flatten the wall"));
+  f.agent.run(3);
+  f.agent.push_chat(chat("ann", "no"));
+  f.agent.run(4);
+  REQUIRE(f.handled.empty());
+  REQUIRE_THAT(f.said().back(), Catch::Contains("What did you want me to do?") && Catch::Contains("annotation tool"));
+  REQUIRE(f.dm->misparses().back().outcome == "declined");
+  REQUIRE(f.agent.idle());
+}
+
+TEST_CASE("a new command instead of yes/no ends the offer and is handled", "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  f.agent.push_chat(chat("ann", "please flatten the wall"));
+  f.agent.run(3);
+  f.agent.push_chat(chat("ann", "wave"));
+  f.agent.run(4);
+  REQUIRE(f.handled.size() == 1);
+  REQUIRE(f.handled[0]["action_sequence"][0]["action_type"] == "DANCE");
+  REQUIRE(f.dm->misparses().back().outcome == "unanswered");
+}
+
+TEST_CASE("repeated misses never get the same reply twice and then say how to teach", "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  std::vector<std::string> replies;
+  for (const char* text : {"zorp the blick", "zorp the blick", "zorp the blick", "the sky is zorp", "the sky is zorp"}) {
+    f.agent.push_chat(chat("ann", text));
+    f.agent.run(2);
+    replies.push_back(f.said().back());
+  }
+  for (std::size_t i = 1; i < replies.size(); ++i) REQUIRE(replies[i] != replies[i - 1]);
+  REQUIRE_THAT(replies[0], !Catch::Contains("teach"));
+  REQUIRE_THAT(replies[1], Catch::Contains("teach"));
+  REQUIRE_THAT(replies[2], Catch::Contains("teach"));
+  // Every one is a misparse with no reading to offer.
+  REQUIRE(f.dm->misparses().size() == 5);
+  REQUIRE(f.dm->misparses()[0].outcome == "no reading");
+  REQUIRE(f.dm->misparses()[0].instruction);
+  REQUIRE_FALSE(f.dm->misparses()[3].instruction);
+  // A chat that is understood resets the streak: the next miss is a first miss again.
+  f.agent.push_chat(chat("ann", "wave"));
+  f.agent.run(2);
+  f.agent.push_chat(chat("ann", "the sky is zorp"));
+  f.agent.run(2);
+  REQUIRE_THAT(f.said().back(), !Catch::Contains("teach"));
+}
+
+TEST_CASE("a form the typed reader rejects is a misparse, not an action", "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  f.dm->set_parser([](const std::string&, const std::vector<std::string>&) {
+    return nlohmann::json{{"dialogue_type", "HUMAN_GIVE_COMMAND"},
+                          {"action_sequence", {{{"action_type", "MOVE"}, {"location", {{"bogus", 1}}}}}}};
+  });
+  f.agent.push_chat(chat("ann", "jump over there"));
+  f.agent.run(2);
+  REQUIRE(f.handled.empty());
+  REQUIRE(f.dm->misparses().size() == 1);
+  REQUIRE_THAT(f.dm->misparses()[0].reason, Catch::StartsWith("rejected: "));
+  REQUIRE_THAT(f.dm->misparses()[0].reason, Catch::Contains("bogus"));
+}
+
+TEST_CASE("teach goes to the teacher; without one it is a clear error", "[dialogue][manager][misparse]") {
+  Fixture f;
+  REQUIRE_FALSE(f.dm->can_teach());
+  REQUIRE_THROWS_WITH(f.dm->teach("x", destroy_wall()), Catch::Contains("no teacher"));
+  std::vector<std::string> taught;
+  f.dm->set_teacher([&](const std::string& t, const nlohmann::json&) { taught.push_back(t); });
+  f.dm->teach("please flatten the wall", destroy_wall());
+  REQUIRE(taught == std::vector<std::string>{"please flatten the wall"});
+}
+
+TEST_CASE("offering readings can be turned off", "[dialogue][manager][misparse]") {
+  DialogueManager::Config c;
+  c.offer_readings = false;
+  LoopFixture f;
+  f.dm = std::make_shared<DialogueManager>(c);
+  f.agent.set_controller(f.dm);
+  f.dm->set_reading_fn([](const std::string&, const std::vector<std::string>&) -> std::optional<OfferedReading> {
+    return OfferedReading{destroy_wall(), "test"};
+  });
+  f.agent.push_chat(chat("ann", "please flatten the wall"));
+  f.agent.run(2);
+  REQUIRE_THAT(f.said().back(), !Catch::Contains("Do you want me"));
+  REQUIRE(f.dm->misparses().back().outcome == "no reading");
+}

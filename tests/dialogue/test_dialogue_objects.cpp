@@ -150,3 +150,59 @@ TEST_CASE("a question unanswered for longer than max_steps ends by its own timeo
   CHECK(std::find(said.begin(), said.end(), "Okay! I'll stop waiting for you to answer that.") != said.end());
   CHECK(std::find(said.begin(), said.end(), "I'm giving up on that, sorry.") == said.end());
 }
+
+TEST_CASE("a reading is said back in the chat's own words", "[dialogue][confirm_reading]") {
+  // "could you flatten the big garden wall near the house": spans into these tokens.
+  std::vector<std::string> t = {"could", "you", "flatten", "the", "big", "garden", "wall", "near", "the", "house"};
+  nlohmann::json ref = {{"filters",
+                         {{"where_clause",
+                           {{"AND",
+                             {{{"pred_text", "has_size"}, {"obj_text", {0, {4, 4}}}},
+                              {{"pred_text", "has_name"}, {"obj_text", {0, {5, 6}}}}}}}}}}};
+  nlohmann::json destroy = {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
+                            {"action_sequence", {{{"action_type", "DESTROY"}, {"reference_object", ref}}}}};
+  REQUIRE(describe_reading(destroy, t) == "destroy the big garden wall");
+  REQUIRE(reading_question(destroy, t) == "Do you want me to destroy the big garden wall?");
+  nlohmann::json move = {
+      {"dialogue_type", "HUMAN_GIVE_COMMAND"},
+      {"action_sequence",
+       {{{"action_type", "MOVE"},
+         {"location", {{"reference_object", {{"filters", {{"where_clause", {{"AND", {{{"pred_text", "has_name"}, {"obj_text", {0, {9, 9}}}}}}}}}}}}}}}}}};
+  REQUIRE(describe_reading(move, t) == "go near the house");
+  nlohmann::json come = {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
+                         {"action_sequence",
+                          {{{"action_type", "MOVE"}, {"location", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}}}};
+  REQUIRE(describe_reading(come, t) == "go to you");
+  REQUIRE(describe_reading({{"dialogue_type", "GET_CAPABILITIES"}}, t) == "tell you what I can do");
+  // Nothing sayable: a generic question, never an empty one.
+  REQUIRE(describe_reading({{"dialogue_type", "NOOP"}}, t).empty());
+  REQUIRE_THAT(reading_question({{"dialogue_type", "NOOP"}}, t), Catch::EndsWith("?"));
+  REQUIRE(describe_reading(nlohmann::json::array(), t).empty());
+}
+
+TEST_CASE("ConfirmReading: yes pushes the accepted object, no says how to teach", "[dialogue][confirm_reading]") {
+  for (const char* answer : {"yes", "no"}) {
+    DYNAMIC_SECTION(answer) {
+      Agent agent;
+      auto dm = std::make_shared<DialogueManager>();
+      agent.set_controller(dm);
+      std::vector<std::string> outcomes;
+      dm->push(std::make_shared<ConfirmReading>(
+          "ann", "Do you want me to dance?",
+          [](AgentContext&) { return std::make_shared<Say>("ann", "dancing"); },
+          [&](AgentContext&, const std::string& o) { outcomes.push_back(o); }));
+      agent.run(2);
+      REQUIRE(agent.said().back().text == "Do you want me to dance?");
+      agent.push_chat(Chat{"ann", answer, 0, 0, std::nullopt});
+      agent.run(4);
+      if (std::string(answer) == "yes") {
+        REQUIRE(agent.said().back().text == "dancing");
+        REQUIRE(outcomes == std::vector<std::string>{"confirmed"});
+      } else {
+        REQUIRE_THAT(agent.said().back().text, Catch::Contains("annotation tool"));
+        REQUIRE(outcomes == std::vector<std::string>{"declined"});
+      }
+      REQUIRE(agent.idle());
+    }
+  }
+}

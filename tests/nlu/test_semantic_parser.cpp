@@ -257,3 +257,64 @@ TEST_CASE("scoring: gold written as text compares with predicted spans; fixed va
   lower_fixed["action_sequence"][0]["location"]["relative_direction"] = "left";
   CHECK(nlu::scoring_key(nlu::to_text_form(spans, {chat})) != nlu::scoring_key(nlu::to_text_form(lower_fixed, {chat})));
 }
+
+TEST_CASE("the ground-truth table takes pairs at run time and re-reads a changed file", "[nlu][table]") {
+  const json dance = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", {{{"action_type", "DANCE"}}}}};
+  const json dig = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", {{{"action_type", "DIG"}}}}};
+  // In memory, shared with nlu/default: a pair added later is read at once.
+  auto table = std::make_shared<nlu::GroundTruthTable>();
+  auto parser = nlu::make_default_parser(table);
+  CHECK(parser->parse("florp zibble") == nlu::noop());
+  table->add("Florp zibble!", dance);
+  CHECK(parser->parse("florp zibble !") == dance);
+  CHECK(table->size() == 1);
+  REQUIRE_THROWS_WITH(table->add("x", json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", {{{"action_type", "DANCE"}, {"bogus", 1}}}}}),
+                      Catch::Contains("bogus"));
+  REQUIRE_THROWS_WITH(table->add("   ", dance), Catch::Contains("empty"));
+
+  // From a file: JSONL and `utterance|json` lines; an edit is picked up on the next lookup, a
+  // broken edit keeps the last good contents and says why.
+  auto dir = std::filesystem::temp_directory_path() / "droidlet_nlu_table_reload";
+  std::filesystem::create_directories(dir);
+  auto file = dir / "pairs.jsonl";
+  {
+    std::ofstream out(file);
+    out << json{{"utterance", "florp zibble"}, {"logical_form", dance}}.dump() << "\n";
+  }
+  nlu::GroundTruthTable from_file(file);
+  CHECK(from_file.find("florp zibble") == dance);
+  CHECK_FALSE(from_file.find("wib wob"));
+  {
+    std::ofstream out(file);
+    out << json{{"text", "florp zibble"}, {"logical_form", dig}}.dump() << "\n";
+    out << "wib wob|" << dance.dump() << "\n";
+  }
+  CHECK(from_file.find("florp zibble") == dig);
+  CHECK(from_file.find("wib wob") == dance);
+  CHECK(from_file.last_error().empty());
+  {
+    std::ofstream out(file);
+    out << "not a pair\n";
+  }
+  CHECK(from_file.find("wib wob") == dance);
+  CHECK_THAT(from_file.last_error(), Catch::Contains("pairs.jsonl:1"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("nlu/default offers a best reading for chats it answers with NOOP", "[nlu][reading]") {
+  auto parser = nlu::make_default_parser();
+  // Read directly: no reading is needed, and none is made up for chit-chat.
+  CHECK_FALSE(parser->best_reading({"", {}, {}}));
+  CHECK_FALSE(parser->best_reading({std::string(200, 'x'), {}, {}}));
+  // A filler word the rule parser does not know, before a command it reads: the relaxed parse
+  // drops it, and the spans point at the chat's own tokens.
+  const std::string chat = "florp destroy the red cube";
+  REQUIRE(parser->parse(chat) == nlu::noop());
+  auto r = parser->best_reading({chat, {}, {}});
+  REQUIRE(r);
+  CHECK_THAT(r->source, Catch::Contains("relaxed rule parse") && Catch::Contains("'florp'"));
+  const json text = nlu::to_text_form(r->logical_form, {chat});
+  CHECK(text["action_sequence"][0]["action_type"] == "DESTROY");
+  CHECK(text.dump().find("cube") != std::string::npos);
+  CHECK(text.dump().find("florp") == std::string::npos);
+}

@@ -34,4 +34,17 @@ HttpResponse run_program_request(AnnotationStore& store, Agent& agent, const Htt
 /// Registers the routes above on `server` (the IO-thread ones and the agent-thread run route).
 void install_annotation_routes(DashboardServer& server, std::shared_ptr<AnnotationStore> store);
 
+/// POST /api/annotations/misparses/<id>/label {"logical_form"}: labels the misparse in the store
+/// and teaches `dialogue` the pair (the agent's ground-truth table), so the same chat parses to it
+/// at once; {"misparse", "logical_form", "taught"}. Other misparse routes go to the store. Call on
+/// the agent thread.
+HttpResponse label_misparse_request(AnnotationStore& store, dialogue::DialogueManager& dialogue,
+                                    const HttpRequest& request);
+
+/// Connects the agent's dialogue manager to the store's misparse queue: every misparse it reports
+/// is queued (and updated as its outcome changes) and broadcast as {"type": "misparse"}; and
+/// registers the agent-thread label route above.
+void install_misparse_queue(DashboardServer& server, std::shared_ptr<AnnotationStore> store,
+                            dialogue::DialogueManager& dialogue);
+
 }  // namespace droidlet::dashboard

@@ -48,6 +48,21 @@ struct LfAnnotation {
   std::string source;        ///< "chat", "editor", "import"
 };
 
+/// A chat the agent did not understand, waiting in the misparse queue for a label.
+struct StoredMisparse {
+  std::int64_t id = 0;           ///< row id
+  std::string utterance;         ///< what was said
+  std::string speaker;           ///< who said it
+  nlohmann::json parse;          ///< what the parser gave (NOOP, or the rejected form)
+  std::string reason;            ///< "noop", "rejected: ..."
+  nlohmann::json reading;        ///< the reading the agent offered, null when none
+  std::string reading_source;    ///< how the parser found it
+  std::string outcome;           ///< "no reading", "offered", "confirmed", "declined", "unanswered"
+  std::string status = "open";   ///< "open", "labelled", "dismissed"
+  std::int64_t label_id = 0;     ///< the logical-form pair made from it (0 before labelling)
+  double time = 0;               ///< agent time of the chat
+};
+
 /// A named DSL program: a logical form that can be run on the agent.
 struct Program {
   std::int64_t id = 0;          ///< row id
@@ -68,6 +83,9 @@ nlohmann::json to_json(const StoredFrame& f);
 nlohmann::json to_json(const LfAnnotation& a);
 /// {"id", "name", "description", "logical_form"}.
 nlohmann::json to_json(const Program& p);
+/// {"id", "utterance", "speaker", "parse", "reason", "reading", "reading_source", "outcome",
+/// "status", "label_id", "time"}.
+nlohmann::json to_json(const StoredMisparse& m);
 
 /// The annotation database. Thread-safe (one mutex): the dashboard calls it from IO threads.
 class AnnotationStore {
@@ -108,6 +126,22 @@ class AnnotationStore {
   /// Removes a pair; false when there was none.
   bool remove_logical_form(std::int64_t id);
 
+  /// Queues a misparse (id and status are ignored: it is new and open); returns its id. Utterances
+  /// follow add_logical_form's rule (ParseError otherwise).
+  std::int64_t add_misparse(const StoredMisparse& misparse);
+  /// Updates what the agent learnt since: the outcome and the offered reading; false for no such row.
+  bool update_misparse(std::int64_t id, const std::string& outcome, const nlohmann::json& reading,
+                       const std::string& reading_source);
+  /// The queue in id order; `status` "" for every row, else only that status.
+  std::vector<StoredMisparse> misparses(const std::string& status = "") const;
+  /// One row, or nullopt.
+  std::optional<StoredMisparse> misparse(std::int64_t id) const;
+  /// Labels a misparse: validates `logical_form` as add_logical_form does, stores the pair (source
+  /// "misparse") and marks the row labelled. Returns the pair. NotFoundError for an unknown id.
+  LfAnnotation label_misparse(std::int64_t id, const nlohmann::json& logical_form);
+  /// Marks a row dismissed (not a command, nothing to learn); false for no such row.
+  bool dismiss_misparse(std::int64_t id);
+
   /// Stores (or, same name, replaces) a program; the form is validated like add_logical_form
   /// and must be a HUMAN_GIVE_COMMAND. Returns its id.
   std::int64_t save_program(const std::string& name, const std::string& description, const nlohmann::json& logical_form);
@@ -119,8 +153,9 @@ class AnnotationStore {
   /// COCO JSON of every annotated frame: boxes, polygons as `segmentation`, keypoints, properties
   /// as `attributes`; images named `frame_<id>.png` (GET /api/annotations/frames/<id>.png).
   nlohmann::json export_coco() const;
-  /// One {"utterance", "logical_form"} object per line.
-  std::string export_jsonl() const;
+  /// One {"utterance", "logical_form"} object per line (the format of droidlet's annotated.jsonl,
+  /// which `droidlet nlu train --extra` reads); only pairs of `source` when it is not "".
+  std::string export_jsonl(const std::string& source = "") const;
   /// `utterance|json` lines: load directly with the nlu/ground_truth parser.
   std::string export_ground_truth() const;
 
@@ -130,7 +165,7 @@ class AnnotationStore {
   /// outline of its largest region; keypoint annotations keep their keypoints. ParseError naming
   /// the annotation; all or nothing. Returns annotations added.
   std::size_t import_coco(const nlohmann::json& coco);
-  /// Reads JSONL pairs (as export_jsonl writes); ParseError naming `line N` and the JSON path.
+  /// Reads JSONL pairs (as export_jsonl writes; "text" is read where "utterance" is missing); ParseError naming `line N` and the JSON path.
   /// All or nothing. Returns pairs added.
   std::size_t import_jsonl(const std::string& text);
 

@@ -18,6 +18,9 @@ namespace runtime {
 class Agent;
 }
 using runtime::Agent;
+namespace dialogue {
+class DialogueManager;
+}
 }
 
 namespace droidlet::dashboard {
@@ -136,7 +139,10 @@ class DashboardServer {
 
 /// Extension hook called by the dashboard's startup code after the built-in panes are installed
 /// (the annotation tools hang their routes here), so extensions need no edit of the startup code.
-void install_extensions(DashboardServer& server, const DashboardConfig& config);
+/// With the agent's `dialogue` manager, its misparses fill the annotation store's queue and a
+/// label saved there teaches it.
+void install_extensions(DashboardServer& server, const DashboardConfig& config,
+                        dialogue::DialogueManager* dialogue = nullptr);
 
 /// Embedded web assets: path below web/ ("index.html", "panes/chat.js") → bytes.
 const std::map<std::string, std::string>& web_assets();

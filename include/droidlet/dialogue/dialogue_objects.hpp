@@ -1,7 +1,8 @@
 #pragma once
 /// @file The agent-agnostic dialogue objects: Say, AwaitResponse, ConfirmTask,
-/// ClarifyReferenceObject, Greet, Capabilities.
+/// ClarifyReferenceObject, ConfirmReading, Greet, Capabilities.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,6 +87,42 @@ class ClarifyReferenceObject : public DialogueObject {
   bool answered_ = false;
   nlohmann::json answer_;
 };
+
+/// Offers a reading of a chat the agent did not understand: asks `question` ("Do you want me to
+/// destroy the garden wall?"), waits for yes/no; on yes pushes what `accept` builds (the handler
+/// of the reading), on no says so and asks how to teach it. `outcome` hears "confirmed",
+/// "declined" or "unanswered". Data to the parent: {"confirmed": bool}.
+class ConfirmReading : public DialogueObject {
+ public:
+  /// Builds the object that carries the reading out; may return nullptr.
+  using Accept = std::function<std::shared_ptr<DialogueObject>(AgentContext& ctx)>;
+  /// Told how the offer ended.
+  using Outcome = std::function<void(AgentContext& ctx, const std::string& outcome)>;
+  /// Asks `question` of `speaker`.
+  ConfirmReading(std::string speaker, std::string question, Accept accept, Outcome outcome,
+                 double timeout_s = 60.0);
+
+ protected:
+  DialogueStep on_step(AgentContext& ctx, const std::optional<Chat>& incoming) override;
+  void on_child_finished(AgentContext& ctx, const nlohmann::json& data) override;
+
+ private:
+  std::string question_;
+  Accept accept_;
+  Outcome outcome_;
+  double timeout_s_;
+  bool asked_ = false;
+  bool answered_ = false;
+  nlohmann::json answer_;
+};
+
+/// The words of a span-form logical form read back as a request ("destroy the garden wall",
+/// "build a red cube", "move to the tower"), from the chat's pre-processed `tokens`; "" when it
+/// cannot be said in words.
+std::string describe_reading(const nlohmann::json& logical_form, const std::vector<std::string>& tokens);
+
+/// The yes/no question that offers a reading ("Do you want me to destroy the garden wall?").
+std::string reading_question(const nlohmann::json& logical_form, const std::vector<std::string>& tokens);
 
 /// Answers a greeting.
 class Greet : public DialogueObject {

@@ -1,7 +1,9 @@
 // Logical-form annotation: a recent chat's logical form as a tree where every node offers only
 // the keys and values the DSL allows there (a compact grammar of droidlet's HEAD DSL below; the
 // server's typed reader is the judge: every edit is validated and its error path highlighted),
-// saved as (utterance, logical form) pairs for the parser's ground truth.
+// saved as (utterance, logical form) pairs for the parser's ground truth. The misparse queue lists
+// the chats the agent did not understand; labelling one saves the pair and teaches the agent's
+// ground-truth table at once (no restart).
 const API = '/api/annotations';
 
 const ACTIONS = ['MOVE', 'BUILD', 'DESTROY', 'DIG', 'FILL', 'SPAWN', 'FREEBUILD', 'DANCE', 'GET', 'SCOUT', 'STOP',
@@ -117,7 +119,8 @@ export default {
     // dash.api rejects on an error status; the panes show the server's message instead.
     const call = (method, path, body) => dash.api(method, path, body).catch((e) => ({ error: e.message }));
     if (!document.getElementById('annotation-style')) document.head.append(h('style', { id: 'annotation-style', text: STYLE }));
-    const state = { chats: [], current: null, lf: null, timer: null, valid: false };
+    const state = { chats: [], current: null, lf: null, timer: null, valid: false, misparses: [], misparse: null };
+    const misparseList = h('ul', { class: 'annot-list', 'data-test': 'misparses' });
     const chatList = h('ul', { class: 'lf-chats', 'data-test': 'chats' });
     const utterance = h('input', { 'data-test': 'utterance', placeholder: 'utterance', size: 40 });
     const tree = h('div', { class: 'lf-tree', 'data-test': 'tree' });
@@ -129,6 +132,9 @@ export default {
     gt.href = dash.url(`${API}/export/ground_truth`);
     const setStatus = (t, bad = false) => { status.textContent = t; status.style.color = bad ? '#c33' : ''; status.dataset.state = bad ? 'error' : 'ok'; };
     root.append(
+      h('div', { class: 'annot-toolbar' }, h('b', { text: 'misparses (chats the agent did not understand)' }),
+        h('button', { 'data-test': 'dismiss', on: { click: dismiss } }, 'dismiss selected')),
+      misparseList,
       h('div', { class: 'annot-toolbar' }, h('b', { text: 'recent chats' }),
         h('button', { 'data-test': 'new', on: { click: () => edit({ chat: '', logical_form: { dialogue_type: 'HUMAN_GIVE_COMMAND', action_sequence: [{ action_type: 'MOVE' }] } }) } }, 'new')),
       chatList,
@@ -144,7 +150,9 @@ export default {
         text: `${c.chat} → ${c.logical_form.dialogue_type || '?'}`,
       })));
     }
-    function edit(c) {
+    function edit(c, misparse = null) {
+      state.misparse = misparse;
+      for (const li of misparseList.children) li.classList.toggle('selected', misparse !== null && li.dataset.id === String(misparse));
       state.current = c;
       state.lf = JSON.parse(JSON.stringify(c.logical_form));
       utterance.value = c.chat;
@@ -292,9 +300,46 @@ export default {
       return ta;
     }
 
+    // A misparse opens with the reading the agent offered, else the parse when it was a rejected
+    // form, else a command to fill in.
+    function editMisparse(m) {
+      const start = m.reading || (m.parse && m.parse.dialogue_type !== 'NOOP' ? m.parse : null)
+        || { dialogue_type: 'HUMAN_GIVE_COMMAND', action_sequence: [{ action_type: 'MOVE' }] };
+      edit({ chat: m.utterance, logical_form: start }, m.id);
+    }
+    async function loadMisparses() {
+      const res = await call('GET', `${API}/misparses?status=open`);
+      if (res.error) return;
+      state.misparses = res.misparses;
+      misparseList.replaceChildren(...res.misparses.slice(-30).reverse().map((m) => {
+        const li = h('li', {
+          'data-test': 'misparse', 'data-id': String(m.id), on: { click: () => editMisparse(m) },
+          text: `#${m.id} “${m.utterance}” — ${m.reason}; ${m.outcome}${m.reading_source ? ` (${m.reading_source})` : ''}`,
+        });
+        if (m.id === state.misparse) li.classList.add('selected');
+        return li;
+      }));
+    }
+    async function dismiss() {
+      if (state.misparse === null) return setStatus('pick a misparse first', true);
+      const res = await call('POST', `${API}/misparses/${state.misparse}/dismiss`);
+      if (res.error) return setStatus(`not dismissed: ${res.error}`, true);
+      setStatus(`dismissed misparse #${res.id}`);
+      state.misparse = null;
+      await loadMisparses();
+    }
+
     async function save() {
       if (!state.lf) return setStatus('pick a chat (or "new") first', true);
       clearTimeout(state.timer);
+      if (state.misparse !== null) {
+        const res = await call('POST', `${API}/misparses/${state.misparse}/label`, { logical_form: state.lf });
+        if (res.error) return setStatus(`not labelled: ${res.error}`, true);
+        setStatus(`labelled misparse #${res.misparse.id} as pair #${res.logical_form.id}` + (res.taught ? '; the agent knows it now' : ''));
+        state.misparse = null;
+        await Promise.all([loadSaved(), loadMisparses()]);
+        return;
+      }
       const res = await call('POST', `${API}/logical_forms`, {
         utterance: utterance.value, logical_form: state.lf, source: state.current && state.current.chat ? 'chat' : 'editor',
       });
@@ -309,12 +354,17 @@ export default {
     }
 
     dash.on('logical_form', addChat);
+    dash.on('misparse', () => loadMisparses());
     dash.on('hello', (m) => {
       const recent = (m && (m.logical_forms || (m.snapshot && m.snapshot.logical_forms))) || [];
       for (const r of recent) addChat(r);
     });
     loadSaved();
-    // Test surface: the recent chats, the form being edited, the validation state.
-    return { chats: () => state.chats.slice(), logicalForm: () => state.lf, rerender: render, valid: () => state.valid, status: () => status.textContent };
+    loadMisparses();
+    // Test surface: the recent chats, the open misparses, the form being edited, the validation state.
+    return {
+      chats: () => state.chats.slice(), misparses: () => state.misparses.slice(), logicalForm: () => state.lf,
+      setLogicalForm: (lf) => { state.lf = lf; render(); }, rerender: render, valid: () => state.valid, status: () => status.textContent,
+    };
   },
 };
