@@ -266,7 +266,7 @@ std::string describe_reading(const nlohmann::json& lf, const std::vector<std::st
 
 std::string reading_question(const nlohmann::json& lf, const std::vector<std::string>& tokens) {
   std::string d = describe_reading(lf, tokens);
-  return d.empty() ? "Did you mean something I can do? Say yes and I'll try my best reading of it."
+  return d.empty() ? "I have a guess at what you meant, but cannot say it in words. Shall I try it?"
                    : "Do you want me to " + d + "?";
 }
 

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
@@ -37,27 +38,31 @@ struct Url {
   std::string host, port, path;
 };
 
+// Throws std::invalid_argument with what is wrong; callers add the config path.
 Url parse_url(const std::string& url) {
   const std::string scheme = "http://";
-  if (url.rfind(scheme, 0) != 0) throw ConfigError("url", "'" + url + "': expected http://HOST[:PORT][/PATH] (https is not supported)");
+  if (url.rfind(scheme, 0) != 0)
+    throw std::invalid_argument("'" + url +
+                                "': expected http://HOST[:PORT][/PATH] (https is not supported)");
   std::string rest = url.substr(scheme.size());
   auto slash = rest.find('/');
   std::string hostport = rest.substr(0, slash);
   Url u;
   u.path = slash == std::string::npos ? "" : rest.substr(slash);
-  if (hostport.empty()) throw ConfigError("url", "'" + url + "': no host");
+  if (hostport.empty()) throw std::invalid_argument("'" + url + "': no host");
   if (hostport[0] == '[') {  // [::1]:8080
     auto close = hostport.find(']');
-    if (close == std::string::npos) throw ConfigError("url", "'" + url + "': unclosed [");
+    if (close == std::string::npos) throw std::invalid_argument("'" + url + "': unclosed [");
     u.host = hostport.substr(1, close - 1);
-    u.port = close + 1 < hostport.size() && hostport[close + 1] == ':' ? hostport.substr(close + 2) : "80";
+    u.port = close + 1 < hostport.size() && hostport[close + 1] == ':' ? hostport.substr(close + 2)
+                                                                       : "80";
   } else {
     auto colon = hostport.rfind(':');
     u.host = hostport.substr(0, colon);
     u.port = colon == std::string::npos ? "80" : hostport.substr(colon + 1);
   }
   if (u.port.empty() || u.port.find_first_not_of("0123456789") != std::string::npos)
-    throw ConfigError("url", "'" + url + "': bad port '" + u.port + "'");
+    throw std::invalid_argument("'" + url + "': bad port '" + u.port + "'");
   return u;
 }
 
@@ -150,12 +155,13 @@ std::string dechunk(const std::string& in) {
 // The text of the first choice, without a Markdown fence some servers wrap JSON in.
 std::string content_of(const std::string& body) {
   json j = json::parse(body, nullptr, false);
-  if (j.is_discarded()) throw Error("the server's answer is not JSON: '" + body.substr(0, 120) + "'");
+  if (j.is_discarded())
+    throw Error("the server's answer is not JSON: '" + body.substr(0, 120) + "'");
   if (!j.is_object() || !j.contains("choices") || !j["choices"].is_array() || j["choices"].empty())
     throw Error("the server's answer has no choices[0]");
   const json& c = j["choices"][0];
-  if (!c.is_object() || !c.contains("message") || !c["message"].is_object() || !c["message"].contains("content") ||
-      !c["message"]["content"].is_string())
+  if (!c.is_object() || !c.contains("message") || !c["message"].is_object() ||
+      !c["message"].contains("content") || !c["message"]["content"].is_string())
     throw Error("the server's answer has no choices[0].message.content string");
   std::string s = c["message"]["content"].get<std::string>();
   auto first = s.find('{');
@@ -168,28 +174,37 @@ std::string content_of(const std::string& body) {
 const char* kSystemPrompt =
     "You translate one chat said to an agent (a robot or a voxel-world assistant) into droidlet's "
     "logical form, a JSON object. dialogue_type is HUMAN_GIVE_COMMAND for a command (with an "
-    "action_sequence of actions such as MOVE, BUILD, DESTROY, DIG, FILL, SPAWN, DANCE, GET, SCOUT, DROP, "
+    "action_sequence of actions such as MOVE, BUILD, DESTROY, DIG, FILL, SPAWN, DANCE, GET, SCOUT, "
+    "DROP, "
     "STOP, RESUME, UNDO), GET_MEMORY for a question about the world or the agent, PUT_MEMORY for a "
-    "statement that names or tags something, GET_CAPABILITIES for a question about what the agent can "
-    "do, and NOOP for anything else. Leaves that quote the chat hold the chat's own words as strings "
-    "(\"obj_text\": \"red cube\"); fixed values are bare strings (\"SPEAKER_LOOK\"). Answer with the JSON "
+    "statement that names or tags something, GET_CAPABILITIES for a question about what the agent "
+    "can "
+    "do, and NOOP for anything else. Leaves that quote the chat hold the chat's own words as "
+    "strings "
+    "(\"obj_text\": \"red cube\"); fixed values are bare strings (\"SPEAKER_LOOK\"). Answer with "
+    "the JSON "
     "object only.";
 
 }  // namespace
 
-std::pair<int, std::string> http_post_json(const std::string& url, const std::string& body, double timeout_s) {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+std::pair<int, std::string> http_post_json(const std::string& url, const std::string& body,
+                                           double timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
   Url u;
   try {
     u = parse_url(url);
-  } catch (const ConfigError& e) {
-    throw Error(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw Error(std::string("url ") + e.what());
   }
   Fd sock{connect_to(u, deadline, timeout_s)};
   std::string host = u.host.find(':') != std::string::npos ? "[" + u.host + "]" : u.host;
-  std::string req = "POST " + (u.path.empty() ? std::string("/") : u.path) + " HTTP/1.1\r\nHost: " + host + ":" + u.port +
-                    "\r\nContent-Type: application/json\r\nAccept: application/json\r\nConnection: close\r\n"
-                    "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+  std::string req =
+      "POST " + (u.path.empty() ? std::string("/") : u.path) + " HTTP/1.1\r\nHost: " + host + ":" +
+      u.port +
+      "\r\nContent-Type: application/json\r\nAccept: application/json\r\nConnection: close\r\n"
+      "Content-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
   std::size_t sent = 0;
   while (sent < req.size()) {
     pollfd p{sock.fd, POLLOUT, 0};
@@ -207,7 +222,9 @@ std::pair<int, std::string> http_post_json(const std::string& url, const std::st
   std::size_t header_end = std::string::npos, want = std::string::npos;
   char buf[8192];
   while (true) {
-    if (header_end != std::string::npos && want != std::string::npos && in.size() >= header_end + want) break;
+    if (header_end != std::string::npos && want != std::string::npos &&
+        in.size() >= header_end + want)
+      break;
     pollfd p{sock.fd, POLLIN, 0};
     int rc = ::poll(&p, 1, remaining_ms(deadline));
     if (rc == 0) timeout(timeout_s, "waiting for the answer");
@@ -229,22 +246,29 @@ std::pair<int, std::string> http_post_json(const std::string& url, const std::st
         header_end = e + 4;
         std::string head = in.substr(0, e);
         std::string lower;
-        for (char c : head) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+        for (char c : head)
+          lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
         auto cl = lower.find("\r\ncontent-length:");
         if (cl != std::string::npos) want = std::strtoul(lower.c_str() + cl + 17, nullptr, 10);
       }
     }
   }
-  if (header_end == std::string::npos) throw Error("the server closed the connection without an HTTP answer");
+  if (header_end == std::string::npos)
+    throw Error("the server closed the connection without an HTTP answer");
   std::string head = in.substr(0, header_end);
-  if (head.rfind("HTTP/1.", 0) != 0 || head.size() < 12) throw Error("not an HTTP answer: '" + head.substr(0, 40) + "'");
+  if (head.rfind("HTTP/1.", 0) != 0 || head.size() < 12)
+    throw Error("not an HTTP answer: '" + head.substr(0, 40) + "'");
   int status = std::atoi(head.c_str() + 9);
   std::string payload = in.substr(header_end);
   std::string lower;
-  for (char c : head) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-  if (lower.find("transfer-encoding: chunked") != std::string::npos) payload = dechunk(payload);
-  else if (want != std::string::npos && payload.size() < want) throw Error("the answer was cut short");
-  else if (want != std::string::npos) payload.resize(want);
+  for (char c : head)
+    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+  if (lower.find("transfer-encoding: chunked") != std::string::npos)
+    payload = dechunk(payload);
+  else if (want != std::string::npos && payload.size() < want)
+    throw Error("the answer was cut short");
+  else if (want != std::string::npos)
+    payload.resize(want);
   return {status, payload};
 }
 
@@ -288,10 +312,12 @@ json bundle_dsl_schema(const std::string& dir) {
       {"other_dialogue.schema.json", "other."},
       {"string_span.schema.json", "span."}};
   auto prefix_of = [&](const std::string& file) -> std::string {
-    std::string f = file == "span.schema.json" ? "string_span.schema.json" : file;  // the span files' shared id
+    std::string f =
+        file == "span.schema.json" ? "string_span.schema.json" : file;  // the span files' shared id
     for (const auto& [name, p] : files)
       if (name == f) return p;
-    throw ParseError("bundle_dsl_schema: a reference to '" + file + "', which is not one of droidlet's schema files");
+    throw ParseError("bundle_dsl_schema: a reference to '" + file +
+                     "', which is not one of droidlet's schema files");
   };
   std::function<void(json&, const std::string&)> rewrite = [&](json& v, const std::string& own) {
     if (v.is_object()) {
@@ -320,7 +346,9 @@ json bundle_dsl_schema(const std::string& dir) {
   for (const auto& [name, p] : files) {
     std::filesystem::path path = std::filesystem::path(dir) / name;
     std::ifstream in(path);
-    if (!in) throw NotFoundError("DSL schema file '" + path.string() + "' cannot be opened (set DROIDLET_DSL_SCHEMA_DIR)");
+    if (!in)
+      throw NotFoundError("DSL schema file '" + path.string() +
+                          "' cannot be opened (set DROIDLET_DSL_SCHEMA_DIR)");
     json j = json::parse(in, nullptr, false);
     if (j.is_discarded() || !j.is_object()) throw ParseError(path.string() + ": invalid JSON");
     rewrite(j, p);
@@ -331,24 +359,57 @@ json bundle_dsl_schema(const std::string& dir) {
     for (auto it = defs.begin(); it != defs.end(); ++it) definitions[p + it.key()] = it.value();
     if (p.empty())
       root = j;
-    else if (j.contains("type") || j.contains("oneOf") || j.contains("anyOf") || j.contains("properties"))
+    else if (j.contains("type") || j.contains("oneOf") || j.contains("anyOf") ||
+             j.contains("properties"))
       definitions[p + "_root"] = j;
   }
+  // droidlet's files refer locally to a few definitions that live in another file (components'
+  // value_extractor is in filters, other_dialogue's replace in grammar_spec): point those at the
+  // file that has them, in the order of `files`.
+  std::function<void(json&)> relink = [&](json& v) {
+    if (v.is_object()) {
+      for (auto it = v.begin(); it != v.end(); ++it) {
+        if (it.key() == "$ref" && it.value().is_string()) {
+          const std::string ref = it.value().get<std::string>();
+          const std::string head = "#/definitions/";
+          if (ref.rfind(head, 0) != 0 || definitions.contains(ref.substr(head.size()))) continue;
+          std::string name = ref.substr(head.size());
+          for (const auto& [file, p] : files)
+            if (!p.empty() && name.rfind(p, 0) == 0) name = name.substr(p.size());
+          for (const auto& [file, p] : files)
+            if (definitions.contains(p + name)) {
+              it.value() = head + p + name;
+              break;
+            }
+        } else {
+          relink(it.value());
+        }
+      }
+    } else if (v.is_array()) {
+      for (auto& x : v) relink(x);
+    }
+  };
+  relink(root);
+  relink(definitions);
   root["definitions"] = definitions;
   return root;
 }
 
 void LlmParser::Config::load(ConfigReader& r) {
-  r.get("url", url).get("model", model).get("timeout_s", timeout_s).get("schema", schema).get("temperature", temperature);
-  r.finish();
+  r.get("url", url)
+      .get("model", model)
+      .get("timeout_s", timeout_s)
+      .get("schema", schema)
+      .get("temperature", temperature);
   try {
     (void)parse_url(url);
-  } catch (const ConfigError& e) {
+  } catch (const std::invalid_argument& e) {
     throw ConfigError(json_path(r.path(), "url"), e.what());
   }
   if (!(timeout_s > 0)) throw ConfigError(json_path(r.path(), "timeout_s"), "must be positive");
   if (schema != "auto" && schema != "droidlet" && schema != "compact")
-    throw ConfigError(json_path(r.path(), "schema"), "'" + schema + "': expected auto, droidlet or compact");
+    throw ConfigError(json_path(r.path(), "schema"),
+                      "'" + schema + "': expected auto, droidlet or compact");
 }
 
 namespace {
@@ -356,7 +417,9 @@ json pick_schema(const std::string& which) {
   const char* dir = std::getenv("DROIDLET_DSL_SCHEMA_DIR");
   if (which == "compact") return compact_dsl_schema();
   if (which == "droidlet") {
-    if (!dir || !*dir) throw ConfigError("schema", "'droidlet' needs DROIDLET_DSL_SCHEMA_DIR (droidlet's schema files)");
+    if (!dir || !*dir)
+      throw ConfigError("schema",
+                        "'droidlet' needs DROIDLET_DSL_SCHEMA_DIR (droidlet's schema files)");
     return bundle_dsl_schema(dir);
   }
   return dir && *dir ? bundle_dsl_schema(dir) : compact_dsl_schema();
@@ -364,9 +427,14 @@ json pick_schema(const std::string& which) {
 }  // namespace
 
 LlmParser::LlmParser(Config config, std::unique_ptr<SemanticParser> fallback)
-    : config_(std::move(config)), fallback_(fallback ? std::move(fallback) : make_default_parser()),
+    : config_(std::move(config)),
+      fallback_(fallback ? std::move(fallback) : make_default_parser()),
       schema_(pick_schema(config_.schema)) {
-  (void)parse_url(config_.url);  // ConfigError for a bad address before the first chat
+  try {
+    (void)parse_url(config_.url);  // a bad address is an error before the first chat
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("url", e.what());
+  }
 }
 
 LlmParser::LlmParser(const ComponentArgs&, Config config) : LlmParser(std::move(config), nullptr) {}
@@ -389,12 +457,17 @@ json LlmParser::ask(const ParseRequest& request) {
                {"stream", false},
                {"response_format",
                 {{"type", "json_schema"},
-                 {"json_schema", {{"name", "droidlet_logical_form"}, {"strict", false}, {"schema", schema_}}}}}};
+                 {"json_schema",
+                  {{"name", "droidlet_logical_form"}, {"strict", false}, {"schema", schema_}}}}}};
   auto [status, answer] = http_post_json(endpoint(config_.url), body.dump(), config_.timeout_s);
-  if (status != 200) throw Error("the server answered HTTP " + std::to_string(status) + ": '" + answer.substr(0, 120) + "'");
+  if (status != 200)
+    throw Error("the server answered HTTP " + std::to_string(status) + ": '" +
+                answer.substr(0, 120) + "'");
   json lf = json::parse(content_of(answer), nullptr, false);
-  if (lf.is_discarded() || !lf.is_object()) throw Error("the server's logical form is not a JSON object");
-  if (auto bad = check_logical_form(lf); !bad.empty()) throw Error("the server's logical form was rejected: " + bad);
+  if (lf.is_discarded() || !lf.is_object())
+    throw Error("the server's logical form is not a JSON object");
+  if (auto bad = check_logical_form(lf); !bad.empty())
+    throw Error("the server's logical form was rejected: " + bad);
   try {
     (void)dsl::parse_logical_form(lf);
   } catch (const Error& e) {
@@ -428,7 +501,8 @@ std::optional<Reading> LlmParser::on_best_reading(const ParseRequest& request) {
 void register_llm_components(ComponentRegistry& registry) {
   registry.of<SemanticParser>("semantic parser")
       .add<LlmParser>("nlu/llm",
-                      "a local OpenAI-compatible server asked for the logical form with the DSL's JSON schema, checked by "
+                      "a local OpenAI-compatible server asked for the logical form with the DSL's "
+                      "JSON schema, checked by "
                       "the typed reader; nlu/default on error or timeout",
                       {"learned"});
 }

@@ -441,7 +441,12 @@ class DefaultParser final : public SemanticParser {
       }
       return Reading{lf, "relaxed rule parse without " + dropped};
     }
-    if (learned_) {
+    // The learned parser answers every chat with something; its reading is worth offering only
+    // where most words are English it could have read (WordNet words or short function words),
+    // not made-up words it copied into a span.
+    long known = 0;
+    for (const auto& t : toks) known += t.size() <= 3 || lexicon_.is_verb(t) || lexicon_.is_noun(t) ? 1 : 0;
+    if (learned_ && known * 2 >= n) {
       ScoredParse p = learned_->parse_scored(request.text, request.history);
       if (p.valid && p.logical_form != noop() && well_formed(p.logical_form))
         return Reading{p.logical_form, fmt_learned(p)};

@@ -102,7 +102,7 @@ nlohmann::json destroy_wall() {
           {"action_sequence",
            {{{"action_type", "DESTROY"},
              {"reference_object",
-              {{"filters", {{"where_clause", {{"AND", {{{"pred_text", "has_name"}, {"obj_text", {0, {3, 3}}}}}}}}}}}}}}}};
+              {{"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", {0, {3, 3}}}}}}}}}}}}}};
 }
 
 struct LoopFixture : Fixture {

@@ -52,7 +52,10 @@ TEST_CASE("a chat that is no yes/no ends the question and is handled as a new ch
   });
   f.dm->set_parser([&](const std::string& text, const std::vector<std::string>&) {
     f.parsed_texts.push_back(text);
-    return nlohmann::json{{"dialogue_type", text == "wave" ? "HUMAN_GIVE_COMMAND" : "GET_MEMORY"}};
+    if (text == "wave")
+      return nlohmann::json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", {{{"action_type", "DANCE"}}}}};
+    return nlohmann::json{{"dialogue_type", "GET_MEMORY"},
+                          {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "cube"}}}}}}};
   });
   f.agent.push_chat(chat("ann", "wave"));
   f.agent.run(3);
@@ -155,10 +158,9 @@ TEST_CASE("a reading is said back in the chat's own words", "[dialogue][confirm_
   // "could you flatten the big garden wall near the house": spans into these tokens.
   std::vector<std::string> t = {"could", "you", "flatten", "the", "big", "garden", "wall", "near", "the", "house"};
   nlohmann::json ref = {{"filters",
-                         {{"where_clause",
-                           {{"AND",
-                             {{{"pred_text", "has_size"}, {"obj_text", {0, {4, 4}}}},
-                              {{"pred_text", "has_name"}, {"obj_text", {0, {5, 6}}}}}}}}}}};
+                         {{"triples",
+                           {{{"pred_text", "has_size"}, {"obj_text", {0, {4, 4}}}},
+                            {{"pred_text", "has_name"}, {"obj_text", {0, {5, 6}}}}}}}}};
   nlohmann::json destroy = {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
                             {"action_sequence", {{{"action_type", "DESTROY"}, {"reference_object", ref}}}}};
   REQUIRE(describe_reading(destroy, t) == "destroy the big garden wall");
@@ -167,7 +169,7 @@ TEST_CASE("a reading is said back in the chat's own words", "[dialogue][confirm_
       {"dialogue_type", "HUMAN_GIVE_COMMAND"},
       {"action_sequence",
        {{{"action_type", "MOVE"},
-         {"location", {{"reference_object", {{"filters", {{"where_clause", {{"AND", {{{"pred_text", "has_name"}, {"obj_text", {0, {9, 9}}}}}}}}}}}}}}}}}};
+         {"location", {{"reference_object", {{"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", {0, {9, 9}}}}}}}}}}}}}}}};
   REQUIRE(describe_reading(move, t) == "go near the house");
   nlohmann::json come = {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
                          {"action_sequence",

@@ -18,15 +18,18 @@ TEST_CASE("yes/no and greetings", "[dialogue][words]") {
   REQUIRE(classify_greeting("hello build a house") == Greeting::kNone);
 }
 
-TEST_CASE("instructions are told from questions and statements by their form", "[dialogue][words]") {
-  for (const char* s : {"destroy the wall", "Raze the tower", "please build a house", "bot, pull down that fence",
-                        "hey robot, wander over to the door", "could you dig a hole?", "I'd love a bridge here",
-                        "I want you to fill the pit", "let's dance", "do a dance", "go and fetch the ball"}) {
+TEST_CASE("instructions are told from questions and statements by their form",
+          "[dialogue][words]") {
+  for (const char* s :
+       {"destroy the wall", "Raze the tower", "please build a house", "bot, pull down that fence",
+        "hey robot, wander over to the door", "could you dig a hole?", "I'd love a bridge here",
+        "I want you to fill the pit", "let's dance", "do a dance", "go and fetch the ball"}) {
     INFO(s);
     REQUIRE(looks_like_instruction(s));
   }
-  for (const char* s : {"the weather is good", "is it red?", "what is that", "thanks", "lol", "that is a tree",
-                        "I like it", "do you see the cube?", "", "42", "where are you going"}) {
+  for (const char* s :
+       {"the weather is good", "is it red?", "what is that", "thanks", "lol", "that is a tree",
+        "I like it", "do you see the cube?", "", "42", "where are you going"}) {
     INFO(s);
     REQUIRE_FALSE(looks_like_instruction(s));
   }

@@ -1,8 +1,6 @@
 // nlu/llm against a stand-in OpenAI-compatible server that this test starts on loopback: good
 // answers are used, and every failure (malformed reply, rejected form, HTTP error, timeout, no
 // server) falls back to nlu/default.
-#include <catch2/catch.hpp>
-
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -10,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <functional>
 #include <mutex>
@@ -30,7 +29,8 @@ namespace {
 // the request bodies. `reply` returns the whole HTTP answer, or "" to say nothing (a hang).
 class StandInServer {
  public:
-  explicit StandInServer(std::function<std::string(const std::string& body)> reply) : reply_(std::move(reply)) {
+  explicit StandInServer(std::function<std::string(const std::string& body)> reply)
+      : reply_(std::move(reply)) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
     int one = 1;
     ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
@@ -107,7 +107,8 @@ class StandInServer {
 };
 
 std::string http(int status, const std::string& body, bool chunked = false) {
-  std::string h = "HTTP/1.1 " + std::to_string(status) + " X\r\nContent-Type: application/json\r\nConnection: close\r\n";
+  std::string h = "HTTP/1.1 " + std::to_string(status) +
+                  " X\r\nContent-Type: application/json\r\nConnection: close\r\n";
   if (!chunked) return h + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
   char size[32];
   std::snprintf(size, sizeof size, "%zx", body.size());
@@ -116,15 +117,18 @@ std::string http(int status, const std::string& body, bool chunked = false) {
 
 std::string completion(const json& content) {
   json c = content.is_string() ? content : json(content.dump());
-  return json{{"id", "x"}, {"object", "chat.completion"}, {"choices", {{{"index", 0}, {"message", {{"role", "assistant"}, {"content", c}}}}}}}
+  return json{{"id", "x"},
+              {"object", "chat.completion"},
+              {"choices", {{{"index", 0}, {"message", {{"role", "assistant"}, {"content", c}}}}}}}
       .dump();
 }
 
-const json kDestroy = {{"dialogue_type", "HUMAN_GIVE_COMMAND"},
-                       {"action_sequence",
-                        {{{"action_type", "DESTROY"},
-                          {"reference_object",
-                           {{"filters", {{"where_clause", {{"AND", {{{"pred_text", "has_name"}, {"obj_text", "wall"}}}}}}}}}}}}}};
+const json kDestroy = {
+    {"dialogue_type", "HUMAN_GIVE_COMMAND"},
+    {"action_sequence",
+     {{{"action_type", "DESTROY"},
+       {"reference_object",
+        {{"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "wall"}}}}}}}}}}}};
 
 LlmParser::Config config_for(const StandInServer& s, double timeout = 2.0) {
   LlmParser::Config c;
@@ -140,7 +144,8 @@ const char* kKnown = "move forward";
 
 }  // namespace
 
-TEST_CASE("nlu/llm uses the server's form and asks with the schema as response format", "[nlu][llm]") {
+TEST_CASE("nlu/llm uses the server's form and asks with the schema as response format",
+          "[nlu][llm]") {
   StandInServer server([](const std::string&) { return http(200, completion(kDestroy)); });
   LlmParser p(config_for(server));
   json lf = p.parse("flatten that wall for me");
@@ -158,8 +163,9 @@ TEST_CASE("nlu/llm uses the server's form and asks with the schema as response f
 }
 
 TEST_CASE("nlu/llm reads a chunked answer and a fenced JSON content", "[nlu][llm]") {
-  StandInServer server(
-      [](const std::string&) { return http(200, completion(std::string("```json\n") + kDestroy.dump() + "\n```"), true); });
+  StandInServer server([](const std::string&) {
+    return http(200, completion(std::string("```json\n") + kDestroy.dump() + "\n```"), true);
+  });
   LlmParser p(config_for(server));
   REQUIRE(p.parse("flatten that wall") == kDestroy);
 }
@@ -176,12 +182,16 @@ TEST_CASE("nlu/llm falls back to nlu/default on every kind of bad answer", "[nlu
       {"HTTP error", http(500, "{\"error\": \"model not loaded\"}"), "HTTP 500"},
       {"body is not JSON", http(200, "<html>oops</html>"), "not JSON"},
       {"no choices", http(200, "{\"choices\": []}"), "choices[0]"},
-      {"content without JSON", http(200, completion(std::string("I cannot help with that"))), "no JSON object"},
-      {"content is truncated JSON", http(200, completion(std::string("{\"dialogue_type\": \"HUMAN_GIVE"))), "no JSON object"},
-      {"unknown dialogue type", http(200, completion(json{{"dialogue_type", "DO_STUFF"}})), "rejected"},
+      {"content without JSON", http(200, completion(std::string("I cannot help with that"))),
+       "no JSON object"},
+      {"content is truncated JSON",
+       http(200, completion(std::string("{\"dialogue_type\": \"HUMAN_GIVE"))), "no JSON object"},
+      {"unknown dialogue type", http(200, completion(json{{"dialogue_type", "DO_STUFF"}})),
+       "rejected"},
       {"action the typed reader refuses",
        http(200, completion(json{{"dialogue_type", "HUMAN_GIVE_COMMAND"},
-                                 {"action_sequence", {{{"action_type", "MOVE"}, {"location", {{"bogus", 1}}}}}}})),
+                                 {"action_sequence",
+                                  {{{"action_type", "MOVE"}, {"location", {{"bogus", 1}}}}}}})),
        "rejected"},
       {"NOOP", http(200, completion(json{{"dialogue_type", "NOOP"}})), "NOOP"},
       {"not HTTP", "garbage\r\n\r\n", "not an HTTP answer"},
@@ -227,7 +237,8 @@ TEST_CASE("nlu/llm without a server falls back at once", "[nlu][llm]") {
 
 TEST_CASE("nlu/llm config errors name the key", "[nlu][llm]") {
   auto load = [](const json& j) { return load_config<LlmParser::Config>(j, "parser.config"); };
-  REQUIRE_THROWS_WITH(load({{"url", "https://x"}}), Catch::Contains("parser.config.url") && Catch::Contains("https"));
+  REQUIRE_THROWS_WITH(load({{"url", "https://x"}}),
+                      Catch::Contains("parser.config.url") && Catch::Contains("https"));
   REQUIRE_THROWS_WITH(load({{"timeout_s", 0}}), Catch::Contains("parser.config.timeout_s"));
   REQUIRE_THROWS_WITH(load({{"schema", "big"}}), Catch::Contains("parser.config.schema"));
   REQUIRE_THROWS_WITH(load({{"modle", "x"}}), Catch::Contains("modle"));
@@ -235,7 +246,10 @@ TEST_CASE("nlu/llm config errors name the key", "[nlu][llm]") {
 
 TEST_CASE("droidlet's schema files bundle into one self-contained schema", "[nlu][llm]") {
   const char* dir = std::getenv("DROIDLET_DSL_SCHEMA_DIR");
-  if (!dir || !*dir) FAIL("DROIDLET_DSL_SCHEMA_DIR is not set: point it at droidlet's dsl-schema directory (./droidlet test sets it)");
+  if (!dir || !*dir)
+    FAIL(
+        "DROIDLET_DSL_SCHEMA_DIR is not set: point it at droidlet's dsl-schema directory "
+        "(./droidlet test sets it)");
   json s = bundle_dsl_schema(dir);
   REQUIRE(s.contains("definitions"));
   // Every reference points into the bundle's own definitions.
@@ -257,5 +271,6 @@ TEST_CASE("droidlet's schema files bundle into one self-contained schema", "[nlu
   };
   check(s);
   REQUIRE(s["definitions"].contains("filters.filters"));
-  REQUIRE_THROWS_WITH(bundle_dsl_schema("no/such/dir"), Catch::Contains("grammar_spec.schema.json"));
+  REQUIRE_THROWS_WITH(bundle_dsl_schema("no/such/dir"),
+                      Catch::Contains("grammar_spec.schema.json"));
 }

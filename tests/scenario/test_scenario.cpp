@@ -17,7 +17,8 @@ class LineBackend : public Backend {
   explicit LineBackend(const Scenario&) {
     auto dm = std::make_shared<dialogue::DialogueManager>();
     dm->set_parser([](const std::string& t, const std::vector<std::string>&) {
-      if (t == "walk") return nlohmann::json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}};
+      if (t == "walk")
+        return nlohmann::json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", {{{"action_type", "DANCE"}}}}};
       return nlohmann::json{{"dialogue_type", "NOOP"}};
     });
     dm->set_handler("HUMAN_GIVE_COMMAND", [this](AgentContext&, const Chat& c, const nlohmann::json&) {

@@ -119,10 +119,12 @@ class ConfirmReading : public DialogueObject {
 /// The words of a span-form logical form read back as a request ("destroy the garden wall",
 /// "build a red cube", "move to the tower"), from the chat's pre-processed `tokens`; "" when it
 /// cannot be said in words.
-std::string describe_reading(const nlohmann::json& logical_form, const std::vector<std::string>& tokens);
+std::string describe_reading(const nlohmann::json& logical_form,
+                             const std::vector<std::string>& tokens);
 
 /// The yes/no question that offers a reading ("Do you want me to destroy the garden wall?").
-std::string reading_question(const nlohmann::json& logical_form, const std::vector<std::string>& tokens);
+std::string reading_question(const nlohmann::json& logical_form,
+                             const std::vector<std::string>& tokens);
 
 /// Answers a greeting.
 class Greet : public DialogueObject {

@@ -4,11 +4,10 @@
 /// with the DSL's JSON schema as the response format; checks the answer with the typed DSL reader
 /// and falls back to nlu/default on any error, timeout or rejected form.
 
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "droidlet/nlu/semantic_parser.hpp"
@@ -39,9 +38,9 @@ class LlmParser final : public SemanticParser {
 
   /// What the parser did so far (for tests, logs and `droidlet parse`).
   struct Stats {
-    std::uint64_t answered = 0;    ///< chats the server's form was used for
-    std::uint64_t fell_back = 0;   ///< chats nlu/default answered instead
-    std::string last_error;        ///< why the last fallback happened ("timeout after 2 s", ...)
+    std::uint64_t answered = 0;   ///< chats the server's form was used for
+    std::uint64_t fell_back = 0;  ///< chats nlu/default answered instead
+    std::string last_error;       ///< why the last fallback happened ("timeout after 2 s", ...)
   };
 
   /// A parser over the server in `config`, falling back to `fallback` (nlu/default when null).
@@ -81,7 +80,8 @@ nlohmann::json compact_dsl_schema();
 /// One HTTP/1.1 POST of a JSON body to `url` (http://host:port/path) over a plain socket, within
 /// `timeout_s`; returns {status, body}. Throws droidlet::Error naming what failed (connection,
 /// timeout, malformed answer). Exposed for the parser's tests.
-std::pair<int, std::string> http_post_json(const std::string& url, const std::string& body, double timeout_s);
+std::pair<int, std::string> http_post_json(const std::string& url, const std::string& body,
+                                           double timeout_s);
 
 /// Registers "nlu/llm".
 void register_llm_components(ComponentRegistry& registry);
