@@ -613,7 +613,7 @@ TEST_CASE("misparse queue: a chat the agent did not understand is queued; its la
   // Unknown ids and dismissal.
   r.path = "/api/annotations/misparses/99/label";
   CHECK(label_misparse_request(*store, *dm, r).status == 404);
-  agent.push_chat(Chat{"ann", "the sky is florp", 0, 0, std::nullopt});
+  agent.push_chat(Chat{"ann", "wib wob wub", 0, 0, std::nullopt});
   agent.run(2);
   auto second = store->misparses("open");
   REQUIRE(second.size() == 1);
