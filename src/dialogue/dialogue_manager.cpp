@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <set>
 
 #include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/config.hpp"
@@ -140,8 +141,12 @@ void DialogueManager::handle_chat(AgentContext& ctx, const Chat& chat) {
     }
     hist.push_back(chat.text);
     if (hist.size() > 8) hist.erase(hist.begin());
-    // A parser's form the typed reader refuses is a misparse, not something to act on.
-    if (lf.is_object() && lf.value("dialogue_type", nlohmann::json()) != "NOOP" && lf.contains("dialogue_type")) {
+    // A parser's DSL form the typed reader refuses is a misparse, not something to act on. A
+    // dialogue type of the user's own (with its own handler, tutorial 7) is not the DSL's to judge.
+    static const std::set<std::string> kDslTypes = {"HUMAN_GIVE_COMMAND", "GET_MEMORY", "PUT_MEMORY",
+                                                    "GET_CAPABILITIES"};
+    if (lf.is_object() && lf.contains("dialogue_type") && lf["dialogue_type"].is_string() &&
+        kDslTypes.count(lf["dialogue_type"].get<std::string>())) {
       try {
         (void)dsl::parse_logical_form(lf);
       } catch (const Error& e) {

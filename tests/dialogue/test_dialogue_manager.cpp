@@ -234,3 +234,18 @@ TEST_CASE("offering readings can be turned off", "[dialogue][manager][misparse]"
   REQUIRE_THAT(f.said().back(), !Catch::Contains("Do you want me"));
   REQUIRE(f.dm->misparses().back().outcome == "no reading");
 }
+
+TEST_CASE("a dialogue type of the user's own is dispatched to its handler, not judged by the DSL reader",
+          "[dialogue][manager][misparse]") {
+  LoopFixture f;
+  f.dm->set_parser([](const std::string&, const std::vector<std::string>&) {
+    return nlohmann::json{{"dialogue_type", "PLANT_FLAGS"}};
+  });
+  f.dm->set_handler("PLANT_FLAGS", [](AgentContext&, const Chat& c, const nlohmann::json&) {
+    return std::make_shared<Say>(c.speaker, "planting");
+  });
+  f.agent.push_chat(chat("ann", "plant flags"));
+  f.agent.run(2);
+  REQUIRE(f.said().back() == "planting");
+  REQUIRE(f.dm->misparses().empty());
+}
