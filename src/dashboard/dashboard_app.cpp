@@ -310,7 +310,7 @@ DashboardApp::DashboardApp(DashboardAppOptions options, DashboardConfig config) 
   I.server->add_route("GET", "/api/info", [kind = I.kind, capabilities](const HttpRequest&) {
     return json_response({{"agent", kind}, {"capabilities", capabilities}});
   });
-  install_extensions(*I.server, I.server->config());
+  install_extensions(*I.server, I.server->config(), dm);
 }
 
 DashboardApp::~DashboardApp() {
