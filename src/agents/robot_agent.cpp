@@ -29,6 +29,17 @@ struct RobotAgent::Impl {
   std::shared_ptr<interpreter::ActionRegistry> actions;
 };
 
+namespace {
+// The generic perception writer as the robot agents use it: `dedup` when percepts carry no
+// identity of their own (camera, models), and what the body carries tagged as held.
+std::shared_ptr<perception::MemoryWriter> make_writer(bool dedup) {
+  perception::MemoryWriter::Config writer;
+  writer.dedup = dedup;
+  writer.carried_tag = kHeldTag;
+  return std::make_shared<perception::MemoryWriter>(writer);
+}
+}  // namespace
+
 RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig config) : impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   I.world = std::move(world);
@@ -46,10 +57,7 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
     I.agent->add_perception(std::make_shared<GroundTruthPerception>());
   // Ground truth keys objects by their instance id; camera and model percepts carry no identity,
   // so the writer matches them against what memory holds.
-  perception::MemoryWriter::Config writer;
-  writer.dedup = mode != sim::PerceptionMode::kGroundTruth;
-  writer.carried_tag = kHeldTag;
-  I.agent->set_perception_writer(std::make_shared<perception::MemoryWriter>(writer));
+  I.agent->set_perception_writer(make_writer(mode != sim::PerceptionMode::kGroundTruth));
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_robot_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
@@ -64,7 +72,7 @@ RobotAgent::RobotAgent(std::shared_ptr<lowlevel::LowLevelMover> body, RobotAgent
   std::tie(I.agent, I.memory) = make_agent_core(config);
   I.agent->set_mover(std::move(body));
   I.agent->add_perception(std::make_shared<GroundTruthPerception>());
-  I.agent->set_perception_writer(std::make_shared<RobotMemoryWriter>(false));
+  I.agent->set_perception_writer(make_writer(false));
   I.actions = std::make_shared<interpreter::ActionRegistry>();
   add_robot_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
