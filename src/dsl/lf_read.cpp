@@ -8,6 +8,7 @@
 
 #include "droidlet/core/error.hpp"
 #include "droidlet/core/json_limits.hpp"
+#include "droidlet/dsl/filters_parts.hpp"
 #include "droidlet/dsl/logical_form.hpp"
 
 namespace droidlet::dsl {
@@ -170,7 +171,9 @@ Triple read_triple(const json& j, const std::string& path) {
     if (j.contains(text_key)) leaf = read_leaf(j[text_key], at_key(path, text_key), kTripleValues);
     if (j.contains(node_key)) {
       const json& v = j[node_key];
-      if (v.is_object() && !v.contains("fixed_value"))
+      if (v.is_object() && v.size() == 1 && v.contains("filters"))  // {"filters": FILTERS}, as a reference object writes it
+        node = read_filters(v["filters"], at_key(at_key(path, node_key), "filters"), "DISALLOWED");
+      else if (v.is_object() && !v.contains("fixed_value"))
         node = read_filters(v, at_key(path, node_key), "DISALLOWED");
       else
         leaf = read_leaf(v, at_key(path, node_key), kTripleValues);
@@ -899,6 +902,18 @@ LogicalForm read_logical_form(std::string_view json_text) {
   auto j = try_parse_json(json_text, error);
   if (!j) throw ParseError("invalid JSON" + std::string(error.rfind("at byte ", 0) == 0 ? " " : ": ") + error);
   return parse_logical_form(*j);
+}
+
+Attribute parse_attribute(const nlohmann::json& json, const std::string& path) {
+  check_json_depth(json, path);
+  if (json.is_object() && json.size() == 1 && json.contains("attribute"))
+    return read_attribute(json["attribute"], at_key(path, "attribute"));
+  return read_attribute(json, path);
+}
+
+Location parse_location(const nlohmann::json& json, const std::string& path) {
+  check_json_depth(json, path);
+  return read_location(json, path);
 }
 
 Filters parse_filters(const nlohmann::json& json, const std::string& path) {

@@ -532,15 +532,13 @@ void for_each_leaf(LogicalForm& form, const std::function<void(Leaf&, const std:
 }
 
 void resolve_spans(LogicalForm& form, const std::vector<std::vector<std::string>>& sentences, SpanText mode) {
-  for_each_leaf(form, [&](Leaf& leaf, const std::string& path) {
-    if (!leaf.span) return;
-    const Span& s = *leaf.span;
+  // The words a span covers, clamped as droidlet clamps.
+  auto words_of = [&](const Span& s, const std::string& path) {
     if (s.sentence < 0 || static_cast<std::size_t>(s.sentence) >= sentences.size())
       throw ParseError(path + ": span refers to sentence " + std::to_string(s.sentence) + " but the dialogue has " +
                        std::to_string(sentences.size()));
     const auto& words = sentences[static_cast<std::size_t>(s.sentence)];
-    leaf.text.clear();
-    if (words.empty()) return;
+    if (words.empty()) return std::string();
     const int last = static_cast<int>(words.size()) - 1;
     int lo = s.start;
     int hi = s.end;
@@ -558,8 +556,28 @@ void resolve_spans(LogicalForm& form, const std::vector<std::vector<std::string>
       lemmas += lemmatize(words[static_cast<std::size_t>(i)]);
     }
     // droidlet keeps the word for a span reading "it" (its lemmatiser turned pronouns into -PRON-)
-    leaf.text = (mode == SpanText::kWords || original == "it") ? original : lemmas;
+    return (mode == SpanText::kWords || original == "it") ? original : lemmas;
+  };
+  for_each_leaf(form, [&](Leaf& leaf, const std::string& path) {
+    if (!leaf.span) return;
+    leaf.text = words_of(*leaf.span, path);
   });
+  // MODIFY's modify_dict is kept as JSON (droidlet leaves it outside the typed grammar); its
+  // spans ("make the cube [red]") become their words too, so handlers read text.
+  std::function<void(nlohmann::json&, const std::string&)> walk = [&](nlohmann::json& j, const std::string& path) {
+    const bool span = j.is_array() && j.size() == 2 && j[0].is_number_integer() && j[1].is_array() && j[1].size() == 2 &&
+                      j[1][0].is_number_integer() && j[1][1].is_number_integer();
+    if (span) {
+      j = words_of(Span{j[0].get<int>(), j[1][0].get<int>(), j[1][1].get<int>()}, path);
+    } else if (j.is_object()) {
+      for (auto& [k, v] : j.items()) walk(v, path + "." + k);
+    } else if (j.is_array()) {
+      for (std::size_t i = 0; i < j.size(); ++i) walk(j[i], path + "[" + std::to_string(i) + "]");
+    }
+  };
+  for (std::size_t i = 0; i < form.action_sequence.size(); ++i)
+    if (!form.action_sequence[i].modify_dict.is_null())
+      walk(form.action_sequence[i].modify_dict, "action_sequence[" + std::to_string(i) + "].modify_dict");
 }
 
 std::vector<std::string> coreference_paths(const LogicalForm& form) {

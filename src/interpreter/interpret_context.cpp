@@ -53,7 +53,7 @@ std::optional<double> parse_number(const std::string& text) {
       {"six", 6}, {"seven", 7}, {"eight", 8}, {"nine", 9}, {"ten", 10}, {"eleven", 11}, {"twelve", 12},
       {"thirteen", 13}, {"fourteen", 14}, {"fifteen", 15}, {"sixteen", 16}, {"seventeen", 17},
       {"eighteen", 18}, {"nineteen", 19}, {"twenty", 20}, {"thirty", 30}, {"forty", 40}, {"fifty", 50},
-      {"hundred", 100}, {"dozen", 12}, {"couple", 2}, {"few", 3}, {"several", 3}, {"once", 1},
+      {"hundred", 100}, {"thousand", 1e3}, {"million", 1e6}, {"billion", 1e9}, {"dozen", 12}, {"couple", 2}, {"few", 3}, {"several", 3}, {"once", 1},
       {"twice", 2}, {"thrice", 3}};
   std::string t;
   for (char c : text) t.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
@@ -76,6 +76,7 @@ std::optional<double> parse_number(const std::string& text) {
     auto it = kWords.find(w);
     if (it == kWords.end()) return any ? std::optional<double>(total) : std::nullopt;
     if (w == "hundred" && any) total *= 100;
+    else if ((w == "thousand" || w == "million" || w == "billion") && any) total *= it->second;
     else if (w == "dozen" && any) total *= 12;
     else if ((w == "a" || w == "an") && any) continue;
     else total += it->second;

@@ -79,6 +79,31 @@ std::shared_ptr<task::Task> follow_task(InterpretContext& ic, const json& locati
   return rep;
 }
 
+// A relative direction is read in the speaker's frame (spec/scenario.md); when that is not the
+// agent's own, the agent says so ("going 2 m forward from where you face"), so that nobody is
+// surprised by which way "left" went. "" when the move has no such direction.
+std::string frame_said(InterpretContext& ic, const json& loc) {
+  if (!loc.is_object()) return "";
+  const std::string dir = leaf(loc.value("relative_direction", json()));
+  static const std::map<std::string, std::string> kWords = {
+      {"LEFT", "left"}, {"RIGHT", "right"}, {"FRONT", "forward"}, {"BACK", "back"}};
+  auto w = kWords.find(dir);
+  if (w == kWords.end() || !ic.speaker_node()) return "";
+  const auto& hooks = ic.registry().hooks;
+  std::string amount;
+  if (loc.contains("steps")) {
+    amount = leaf(loc["steps"]);
+    if (auto n = parse_number(amount)) amount = fmt_number(*n);
+    amount += " " + (loc.contains("has_measure") ? leaf(loc["has_measure"]) : hooks.integer_cells ? "blocks" : "m");
+  } else {
+    amount = fmt_number(hooks.default_steps) + (hooks.integer_cells ? " blocks" : " m");
+  }
+  const json& ro = loc.value("reference_object", json());
+  const bool from_self = ro.is_null() || leaf(ro.value("special_reference", json())) == "AGENT";
+  if (from_self) return "going " + amount + " " + w->second + " from where you face.";
+  return "going " + amount + " " + (dir == "FRONT" ? std::string("in front") : w->second) + " of it, as you face.";
+}
+
 bool refers_to_object(const json& loc) {
   if (!loc.is_object() || !loc.contains("reference_object")) return false;
   if (loc.contains("relative_direction")) return false;
@@ -105,6 +130,7 @@ void add_common_handlers(ActionRegistry& reg) {
     if (!p) return p.error();
     HandlerResult r;
     r.tasks.push_back(hooks.move_to(ic, *p, refers_to_object(loc)));
+    r.reply = frame_said(ic, loc);
     memory::LocationNode where;
     where.position = ic.registry().hooks.integer_cells ? Eigen::Vector3d(p->array().round()) : *p;
     r.target = ic.memory().add(where);
@@ -436,6 +462,54 @@ std::string describe_value(const json& v) {
   return v.dump();
 }
 
+// English for answers: plurals, articles and lists, so that answers are sentences a person says.
+std::string plural(const std::string& noun) {
+  if (noun.empty()) return noun;
+  auto ends = [&](const char* e) {
+    std::string x(e);
+    return noun.size() >= x.size() && noun.compare(noun.size() - x.size(), x.size(), x) == 0;
+  };
+  if (ends("s") || ends("x") || ends("z") || ends("ch") || ends("sh")) return noun + "es";
+  if (ends("y") && noun.size() > 1 && std::string("aeiou").find(noun[noun.size() - 2]) == std::string::npos)
+    return noun.substr(0, noun.size() - 1) + "ies";
+  return noun + "s";
+}
+
+std::string with_article(const std::string& name) {
+  if (name.empty()) return name;
+  return (std::string("aeiouAEIOU").find(name[0]) != std::string::npos ? "an " : "a ") + name;
+}
+
+std::string list_and(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == items.size() ? " and " : ", ") + items[i];
+  return out;
+}
+
+// The words of a query's triples that say what it is about ("red cube"): colours and other
+// properties first, then the name or tag; "" when the query names nothing.
+std::string described(const json& filters) {
+  static const std::set<std::string> kSpecial = {"SELF", "SPEAKER", "AGENT", "THIS", "CURRENTLY_RUNNING", "FINISHED",
+                                                 "VOXEL_OBJECT"};
+  std::vector<std::string> adjectives;
+  std::string noun;
+  if (!filters.is_object()) return "";
+  for (const auto& t : filters.value("triples", json::array())) {
+    if (!t.is_object() || !t.contains("obj_text")) continue;
+    std::string pred = leaf(t.value("pred_text", json("has_tag")));
+    std::string obj = leaf(t["obj_text"]);
+    std::string up = obj;
+    for (auto& c : up) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (obj.empty() || obj[0] == '_' || kSpecial.count(up)) continue;
+    if (pred == "has_name" || (pred == "has_tag" && noun.empty())) noun = obj;
+    else if (pred != "has_tag") adjectives.push_back(obj);
+  }
+  std::string out;
+  for (const auto& a : adjectives) out += a + " ";
+  return noun.empty() ? (adjectives.empty() ? "" : out + "thing") : out + noun;
+}
+
 std::string ing(const std::string& verb) {
   static const std::map<std::string, std::string> kIng = {
       {"move", "moving"}, {"build", "building"}, {"destroy", "destroying"}, {"dig", "digging"},
@@ -455,6 +529,7 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
   json filters = lf_.value("filters", json::object());
   std::string mtype = leaf(filters.value("memory_type", json("REFERENCE_OBJECT")));
   memory::QueryResult r;
+  bool coreference = false;  // "what is that": answered "that is ..."
   try {
     if (mtype == "TASKS") {
       json f = filters;
@@ -472,7 +547,10 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
       if (filters.contains("output") && filters["output"].is_object()) {
         const json& attr = filters["output"].value("attribute", json());
         if (attr.is_object() && attr.contains("task_info") && !r.values.empty() && !describe_value(r.values.back()).empty()) {
-          s.say.push_back("I am " + what + " " + describe_value(r.values.back()) + ".");
+          const json& v = r.values.back();
+          const bool point = v.is_array() && v.size() == 3 && v[0].is_number();
+          std::string object = point ? "to " + describe_value(v) : v.is_string() ? with_article(describe_value(v)) : describe_value(v);
+          s.say.push_back((running ? "I am " : "I was ") + what + " " + object + ".");
           return s;
         }
         if (attr.is_string() && lower(attr.get<std::string>()) == "location" && !r.values.empty()) {
@@ -486,6 +564,7 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
     // "what is that": the coreference is where the speaker looks; questions about things
     // near a place are about physical objects (not the attention or location nodes there).
     if (filters.value("contains_coreference", std::string()) == "yes") {
+      coreference = true;
       filters.erase("contains_coreference");
       if (!filters.contains("selector"))
         filters["selector"] = {{"location", {{"reference_object", {{"special_reference", "SPEAKER_LOOK"}}}}}};
@@ -501,44 +580,105 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
   const json output = filters.value("output", json("MEMORY"));
   std::string out_kind = output.is_string() ? output.get<std::string>() : "ATTRIBUTE";
   for (NodeId id : r.ids) ic.remember_referent(id);
+  const std::string about = described(filters);  // "red cube", or "" when the query names nothing
+  // What a node is called in an answer: its name, else its first own tag.
+  auto name_of = [&](NodeId id) {
+    auto n = ic.memory().get_node(id);
+    if (!n) return std::string();
+    if (!n->name.empty()) return n->name;
+    for (const auto& t : ic.memory().tags_of(id))
+      if (!t.empty() && t[0] != '_' && t != "VOXEL_OBJECT") return t;
+    return std::string();
+  };
+  auto is_person = [&](NodeId id) {
+    auto k = ic.memory().kind_of(id);
+    return k == memory::NodeKind::kPlayer || k == memory::NodeKind::kSelf;
+  };
+  // "I", "you", "the tower": who or what an answer is about.
+  auto subject = [&](NodeId id, bool capital) {
+    if (id == ic.memory().self_id()) return std::string("I am");
+    if (id && id == ic.speaker_node()) return std::string(capital ? "You are" : "you are");
+    std::string n = name_of(id);
+    if (n.empty()) n = about.empty() ? "it" : about;
+    if (is_person(id) || n == "it") return (capital && n == "it" ? std::string("It") : n) + " is";
+    return std::string(capital ? "The " : "the ") + n + " is";
+  };
   if (out_kind == "COUNT") {
     std::size_t n = r.count;
-    s.say.push_back(n == 0 ? "there are none (0)." : n == 1 ? "there is 1." : fmt::format("there are {}.", n));
+    if (about.empty()) {
+      s.say.push_back(n == 0 ? "there are none (0)." : n == 1 ? "there is 1." : fmt::format("there are {}.", n));
+    } else {
+      s.say.push_back(n == 0   ? "there are no " + plural(about) + " (0)."
+                      : n == 1 ? "there is 1 " + about + "."
+                               : fmt::format("there are {} {}.", n, plural(about)));
+    }
     return s;
   }
   if (out_kind == "ATTRIBUTE") {
     std::vector<std::string> answers;
-    for (const auto& v : r.values) {
-      std::string d = describe_value(v);
-      if (!d.empty() && std::find(answers.begin(), answers.end(), d) == answers.end()) answers.push_back(d);
+    std::vector<NodeId> whose;
+    for (std::size_t i = 0; i < r.values.size(); ++i) {
+      std::string d = describe_value(r.values[i]);
+      if (!d.empty() && std::find(answers.begin(), answers.end(), d) == answers.end()) {
+        answers.push_back(d);
+        whose.push_back(i < r.ids.size() ? r.ids[i] : 0);
+      }
     }
     if (answers.empty()) {
       s.say.push_back(r.ids.empty() ? "I don't know what you're referring to." : "I don't know.");
       return s;
     }
-    std::string joined;
-    for (const auto& a : answers) joined += (joined.empty() ? "" : ", ") + a;
-    s.say.push_back(joined);
+    const json& attr = output.is_object() ? output.value("attribute", json()) : json();
+    const std::string name = attr.is_string() ? lower(attr.get<std::string>()) : "";
+    if (name == "name") {
+      std::vector<std::string> things;
+      for (std::size_t i = 0; i < answers.size(); ++i)
+        things.push_back(is_person(whose[i]) ? answers[i] : with_article(answers[i]));
+      if (things.size() > 1 || (filters.contains("selector") && filters["selector"].contains("location") && !coreference))
+        s.say.push_back("I see " + list_and(things) + ".");
+      else
+        s.say.push_back((coreference ? "That is " : "It is ") + things.front() + ".");
+      return s;
+    }
+    if (name == "location") {
+      std::vector<std::string> parts;
+      for (std::size_t i = 0; i < answers.size(); ++i) parts.push_back(subject(whose[i], i == 0) + " at " + answers[i]);
+      s.say.push_back(list_and(parts) + ".");
+      return s;
+    }
+    if (name == "colour" || name == "color" || name == "tag") {
+      s.say.push_back(subject(whose.front(), true) + " " + list_and(answers) + ".");
+      return s;
+    }
+    if (!name.empty() && answers.size() == 1) {
+      std::string attr_words = name;
+      std::replace(attr_words.begin(), attr_words.end(), '_', ' ');
+      std::string owner = whose.front() == ic.memory().self_id() ? "my " : "its ";
+      if (whose.front() != ic.memory().self_id()) {
+        std::string n = name_of(whose.front());
+        if (n.empty()) n = about;
+        if (!n.empty()) owner = (is_person(whose.front()) ? n + "'s " : "the " + n + "'s ");
+      }
+      std::string line = owner + attr_words + " is " + answers.front() + ".";
+      line[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(line[0])));
+      s.say.push_back(line);
+      return s;
+    }
+    s.say.push_back(list_and(answers) + ".");
     return s;
   }
   if (r.ids.empty()) {
-    s.say.push_back("No, I don't see anything like that.");
+    s.say.push_back(about.empty() ? "No, I don't see anything like that." : "No, I don't see any " + plural(about) + ".");
     return s;
   }
   std::vector<std::string> names;
   for (NodeId id : r.ids) {
-    auto n = ic.memory().get_node(id);
-    if (!n) continue;
-    std::string name = n->name.empty() ? "" : n->name;
-    if (name.empty())
-      for (const auto& t : ic.memory().tags_of(id))
-        if (!t.empty() && t[0] != '_' && t != "VOXEL_OBJECT") {
-          name = t;
-          break;
-        }
-    if (!name.empty()) names.push_back(name);
+    std::string n = name_of(id);
+    if (!n.empty()) names.push_back(is_person(id) ? n : with_article(n));
   }
-  s.say.push_back(names.empty() ? "Yes." : "Yes: " + names.front() + ".");
+  if (names.empty()) s.say.push_back("Yes.");
+  else if (r.ids.size() == 1) s.say.push_back("Yes, I see " + names.front() + ".");
+  else s.say.push_back(fmt::format("Yes, I see {} of them: ", r.ids.size()) + list_and(names) + ".");
   return s;
 }
 

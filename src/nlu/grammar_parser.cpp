@@ -903,7 +903,79 @@ class Parser {
     return e;
   }
 
+  // MODIFY in droidlet's modify_dict forms: "make the cube red" / "paint the tower blue"
+  // (REPLACE new_block), "make the top half of the cube gold" (replace_geometry), "make it
+  // bigger / taller" (SCALE), "make the wall thicker" (THICKER / THINNER), "rotate the house
+  // (left | right | around)" and "turn it around" (RIGIDMOTION), "flip the house" (mirror).
+  std::optional<json> modify(int b, int e) {
+    static const Words kVerbs = {"make", "paint", "colour", "color", "turn", "rotate", "flip", "change", "dye"};
+    static const Words kRefStarts = {"the", "that", "this", "it", "those", "these", "your", "my", "me", "yourself"};
+    static const std::map<std::string, std::string> kScale = {
+        {"bigger", "BIGGER"}, {"larger", "BIGGER"}, {"smaller", "SMALLER"}, {"taller", "TALLER"},
+        {"higher", "TALLER"}, {"shorter", "SHORTER"}, {"lower", "SHORTER"}, {"wider", "WIDER"},
+        {"narrower", "NARROWER"}, {"fatter", "FATTER"}, {"skinnier", "SKINNIER"}};
+    static const std::map<std::string, std::string> kThickness = {{"thicker", "THICKER"}, {"thinner", "THINNER"}};
+    static const std::map<std::string, std::string> kAngles = {
+        {"left", "LEFT"}, {"right", "RIGHT"}, {"around", "AROUND"}, {"clockwise", "RIGHT"},
+        {"anticlockwise", "LEFT"}, {"counterclockwise", "LEFT"}};
+    static const std::map<std::string, std::string> kParts = {{"top", "TOP"}, {"bottom", "BOTTOM"}, {"left", "LEFT"},
+                                                              {"right", "RIGHT"}, {"front", "FRONT"}, {"back", "BACK"}};
+    if (e - b < 3 || !in(b, e, kVerbs) || !in(b + 1, e, kRefStarts)) return std::nullopt;
+    const std::string verb = t_[b];
+    int a = b + 1;
+    int x = e - 1;  // the object phrase is [a, x)
+    const std::string& last = t_[e - 1];
+    json md;
+    json geometry;
+    // "the top half of the cube"
+    if (at(a, e, "the") && a + 3 < e && kParts.count(t_[a + 1]) && in(a + 2, e, {"half", "quarter"}) && at(a + 3, e, "of")) {
+      geometry = {{"relative_direction", fixed(kParts.at(t_[a + 1]))},
+                  {"amount", fixed(t_[a + 2] == "half" ? "HALF" : "QUARTER")}};
+      a += 4;
+    }
+    const bool block_word = kColours.count(last) || kMaterials.count(last);
+    if (block_word && verb != "rotate" && verb != "flip") {
+      if (x - 1 > a && in(x - 1, e, {"to", "into"})) --x;  // "change the cube to red"
+      md = {{"modify_type", fixed("REPLACE")},
+            {"new_block", {{kColours.count(last) ? "has_colour" : "has_block_type", sp(e - 1, e - 1)}}}};
+      if (!geometry.is_null()) md["replace_geometry"] = geometry;
+    } else if (!geometry.is_null()) {
+      return std::nullopt;
+    } else if (verb == "make" && kScale.count(last)) {
+      md = {{"modify_type", fixed("SCALE")}, {"categorical_scale_factor", fixed(kScale.at(last))}};
+      // "make the cube 3 times bigger", "a billion times bigger": a numerical factor
+      static const Words kLarge = {"a", "hundred", "thousand", "million", "billion"};
+      if (x - 1 > a && t_[x - 1] == "times") {
+        int k = x - 1;
+        while (k - 1 > a && (is_count_word(t_[k - 1]) || kLarge.count(t_[k - 1]))) --k;
+        if (k < x - 1) {
+          md = {{"modify_type", fixed("SCALE")}, {"numerical_scale_factor", sp(k, x - 2)}};
+          x = k;
+        }
+      }
+    } else if (verb == "make" && kThickness.count(last)) {
+      md = {{"modify_type", fixed(kThickness.at(last))}};
+    } else if ((verb == "rotate" || verb == "turn") && kAngles.count(last) && e - 1 > a) {
+      md = {{"modify_type", fixed("RIGIDMOTION")}, {"categorical_angle", fixed(kAngles.at(last))}};
+    } else if (verb == "rotate") {
+      x = e;  // "rotate the house": a quarter turn, as "rotate it left"
+      md = {{"modify_type", fixed("RIGIDMOTION")}, {"categorical_angle", fixed("LEFT")}};
+    } else if (verb == "flip") {
+      x = e;
+      md = {{"modify_type", fixed("RIGIDMOTION")}, {"mirror", fixed("True")}};
+    } else {
+      return std::nullopt;
+    }
+    if (x <= a) return std::nullopt;
+    // "turn your head left" turns the agent; only things in the world are modified
+    if (verb == "turn" && (in(a, x, {"your", "my"}) || at(x - 1, x, "head") || at(x - 1, x, "body"))) return std::nullopt;
+    auto ref = reference(a, x, "MODIFY");
+    if (!ref) return std::nullopt;
+    return json{{"action_type", "MODIFY"}, {"reference_object", *ref}, {"modify_dict", md}};
+  }
+
   std::optional<json> action(int b, int e, json& removal) {
+    if (auto m = modify(b, e)) return m;
     // "keep bouncing", "wiggle forever": a dance that does not end by itself
     static const Words kDancing = {"jumping", "hopping", "flying", "spinning", "dancing", "bouncing", "wiggling",
                                    "wobbling", "nodding", "waving", "shaking"};

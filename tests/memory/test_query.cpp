@@ -218,9 +218,13 @@ TEMPLATE_TEST_CASE("selector location: AGENT, SPEAKER, SPEAKER_LOOK, coordinates
   CHECK(dir("BACK") == std::vector<NodeId>{w.red});
   CHECK(dir("FRONT").empty());
   // steps move the reference point: 12 steps to the agent's left (+x) is closest to alice's cubes.
-  auto stepped = w.ids({{"triples", {tag("cube")}},
-                        {"selector", {{"location", {{"reference_object", {{"special_reference", "AGENT"}}},
-                                                    {"relative_direction", "LEFT"}, {"steps", "10"}, {"frame", "AGENT"}}}}}});
+  // (a location's frame is not in droidlet's DSL: the typed query carries it)
+  Query stepped_q = parse_filters({{"triples", {tag("cube")}},
+                                   {"selector", {{"location", {{"reference_object", {{"special_reference", "AGENT"}}},
+                                                               {"relative_direction", "LEFT"}, {"steps", "10"}}}}}});
+  stepped_q.selector->location->frame = Frame::kAgent;
+  stepped_q.selector->argval_quantity.source->frame = Frame::kAgent;
+  auto stepped = w.m.execute(stepped_q, w.ctx).ids;
   CHECK(stepped == std::vector<NodeId>{left});
   // All cubes to alice's left or right, nearest first.
   auto all_right = w.ids({{"triples", {tag("cube")}},
@@ -273,7 +277,7 @@ TEMPLATE_TEST_CASE("set_comparison ALL over a list-valued attribute; ANY by defa
   CHECK(cmp("NOT_EQUAL", "green", "ALL") == std::set<NodeId>{w.red, w.blue});
   CHECK(cmp("NOT_EQUAL", "red", "ALL") == std::set<NodeId>{w.blue});
   CHECK(cmp("NOT_EQUAL", "red", "ANY") == std::set<NodeId>{w.blue});
-  CHECK_THROWS_WITH(cmp("EQUAL", "red", "SOME"), Catch::Contains("comparator[0].set_comparison: expected ANY or ALL"));
+  CHECK_THROWS_WITH(cmp("EQUAL", "red", "SOME"), Catch::Contains("comparator[0].set_comparison: unknown value \"SOME\""));
 }
 
 TEMPLATE_TEST_CASE("attributes wrapped as droidlet writes them: {attribute: ...} in argval.quantity and task_info", "", SqliteMemory, InMemoryMemory) {
@@ -437,28 +441,28 @@ TEMPLATE_TEST_CASE("bad queries name the part that is wrong", "", SqliteMemory, 
     }
     return std::string("no error");
   };
-  CHECK(err({{"colour", "red"}}) == "filters.colour: unknown key; known keys: output, memory_type, triples, selector, comparator, author, contains_coreference, text_span, location");
-  CHECK_THAT(err({{"memory_type", "FRIENDS"}}), Catch::StartsWith("filters.memory_type: unknown memory_type 'FRIENDS'"));
-  CHECK_THAT(err({{"selector", {{"return_quantity", "SOME"}}}}), Catch::StartsWith("filters.selector.return_quantity: expected ALL"));
+  CHECK(err({{"colour", "red"}}) == "filters.colour: unknown key");
+  CHECK_THAT(err({{"memory_type", "FRIENDS"}}), Catch::StartsWith("filters.memory_type: unknown value \"FRIENDS\""));
+  CHECK_THAT(err({{"selector", {{"return_quantity", "SOME"}}}}), Catch::StartsWith("filters.selector.return_quantity: unknown value \"SOME\""));
   CHECK_THAT(err({{"selector", {{"return_quantity", {{"random", "zero"}}}}}}), Catch::StartsWith("filters.selector.return_quantity.random: expected a number"));
   CHECK_THAT(err({{"selector", {{"return_quantity", {{"argval", {{"polarity", "BIG"}, {"quantity", "X"}}}}}}}}),
-             Catch::StartsWith("filters.selector.return_quantity.argval.polarity: expected MAX or MIN"));
+             Catch::StartsWith("filters.selector.return_quantity.argval.polarity: unknown value \"BIG\""));
   CHECK_THAT(err({{"selector", {{"return_quantity", {{"argval", {{"polarity", "MAX"}}}}}}}}),
              Catch::StartsWith("filters.selector.return_quantity.argval.quantity: required key is missing"));
-  CHECK_THAT(err({{"output", {{"attribute", "SMELL"}}}}), Catch::StartsWith("filters.output.attribute: unknown attribute 'SMELL'"));
-  CHECK_THAT(err({{"triples", {{{"pred_text", "has_tag"}}}}}), Catch::StartsWith("filters.triples[0]: a triple needs an object or a subject"));
+  CHECK_THAT(err({{"output", {{"attribute", "SMELL"}}}}), Catch::StartsWith("filters.output.attribute: unknown value \"SMELL\""));
+  CHECK_THAT(err({{"triples", {{{"pred_text", "has_tag"}}}}}), Catch::StartsWith("filters.triples[0]: a triple needs obj_text or subj_text"));
   CHECK_THAT(err({{"triples", "cube"}}), Catch::StartsWith("filters.triples: expected a list"));
   CHECK_THAT(err({{"selector", {{"location", {{"reference_object", {{"special_reference", {{"coordinates_span", "1 two 3"}}}}}}}}}}),
              Catch::StartsWith("filters.selector.location.reference_object.special_reference.coordinates_span: expected three numbers"));
   CHECK_THAT(err({{"selector", {{"location", {{"reference_object", {{"special_reference", "MOON"}}}}}}}}),
-             Catch::StartsWith("filters.selector.location.reference_object.special_reference: unknown special_reference 'MOON'"));
+             Catch::StartsWith("filters.selector.location.reference_object.special_reference: unknown value \"MOON\""));
   CHECK_THAT(err({{"comparator", {{"input_left", {{"value_extractor", "1"}}}, {"input_right", {{"value_extractor", "2"}}}, {"comparison_type", "ABOUT"}}}}),
-             Catch::StartsWith("filters.comparator.comparison_type: unknown comparison_type 'ABOUT'"));
-  CHECK_THAT(err({{"comparator", {{"input_left", {{"value_extractor", "1"}}}}}}), Catch::StartsWith("filters.comparator.input_right: required key is missing"));
+             Catch::StartsWith("filters.comparator.comparison_type: unknown value \"ABOUT\""));
+  CHECK_THAT(err({{"comparator", {{"input_left", {{"value_extractor", "1"}}}}}}), Catch::StartsWith("filters.comparator[0].input_right: required key is missing"));
   CHECK_THAT(err({{"triples", {{{"pred_text", "near"}, {"obj", {{"filters", {{"memory_type", "X"}}}}}}}}}),
-             Catch::StartsWith("filters.triples[0].obj.filters.memory_type: unknown memory_type 'X'"));
+             Catch::StartsWith("filters.triples[0].obj.filters.memory_type: unknown value \"X\""));
   CHECK_THAT(err({{"comparator", {{"input_left", {{"value_extractor", {{"attribute", "X"}}}}}, {"input_right", {{"value_extractor", "0"}}}, {"comparison_type", {{"modulus", "0"}}}}}}),
-             Catch::StartsWith("filters.comparator.comparison_type.modulus: modulus must not be 0"));
+             Catch::StartsWith("filters.comparator[0].comparison_type.modulus: modulus must not be 0"));
   // A typed query built in C++ is validated too.
   Query q;
   q.selector = Selector{};
