@@ -143,7 +143,8 @@ const std::unordered_map<std::string, std::set<std::string>> kActionKeys = {
     {"STOP", {"target_action_type"}},
     {"RESUME", {"target_action_type"}},
     {"UNDO", {"target_action_type"}},
-    {"OTHERACTION", {"reference_object", "location", "repeat", "replace"}}};
+    {"OTHERACTION", {"reference_object", "location", "repeat", "replace"}},
+    {"MODIFY", {"reference_object", "modify_dict", "location", "replace"}}};
 
 std::string check_leaves(const json& v, const std::string& path) {
   if (v.is_array()) {
