@@ -494,15 +494,15 @@ TEST_CASE("GET_MEMORY: counts, attributes and 'what are you doing'", "[interpret
   f.say("how many cubes are there",
         json{{"dialogue_type", "GET_MEMORY"},
              {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "cube"}}}}, {"output", "COUNT"}, {"memory_type", "REFERENCE_OBJECT"}}}});
-  REQUIRE(f.last_said() == "there are 3.");
+  REQUIRE(f.last_said() == "there are 3 cubes.");  // a count says what it counted
   f.say("what colour is the tower",
         json{{"dialogue_type", "GET_MEMORY"},
              {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "tower"}}}}, {"output", {{"attribute", "COLOUR"}}}}}});
-  REQUIRE(f.last_said() == "green");
+  REQUIRE(f.last_said() == "The tower is green.");
   f.say("how many pyramids are there",
         json{{"dialogue_type", "GET_MEMORY"},
              {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "pyramid"}}}}, {"output", "COUNT"}}}});
-  REQUIRE(f.last_said() == "there are none (0).");
+  REQUIRE(f.last_said() == "there are no pyramids (0).");
   f.say("what colour is the pyramid",
         json{{"dialogue_type", "GET_MEMORY"},
              {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "pyramid"}}}}, {"output", {{"attribute", "COLOUR"}}}}}});
@@ -517,6 +517,43 @@ TEST_CASE("GET_MEMORY: counts, attributes and 'what are you doing'", "[interpret
   f.say("go to 9 63 9", move_to_ref({{"special_reference", {{"coordinates_span", "9 63 9"}}}}), 3);
   f.say("what are you doing", doing, 2);
   REQUIRE_THAT(f.last_said(), Catch::Contains("moving"));
+}
+
+TEST_CASE("GET_MEMORY answers are sentences: who is where, what is seen, what exists", "[interpreter][get_memory]") {
+  Fixture f;
+  f.object("cube", {8, 63, 8}, "red");
+  f.object("ball", {-8, 63, 8}, "blue");
+  f.object("apple", {0, 63, -8}, "green");
+  f.say("where are you",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_tag"}, {"obj_text", "SELF"}}}}, {"output", {{"attribute", "LOCATION"}}}}}});
+  REQUIRE_THAT(f.last_said(), Catch::StartsWith("I am at ("));
+  f.say("where is the ball",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "ball"}}}}, {"output", {{"attribute", "LOCATION"}}}}}});
+  REQUIRE_THAT(f.last_said(), Catch::StartsWith("The ball is at ("));
+  // every thing's name: a list with articles, "an" before a vowel
+  f.say("what are the names of the things",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_tag"}, {"obj_text", "_physical_object"}}}}, {"output", {{"attribute", "NAME"}}}}}});
+  REQUIRE_THAT(f.last_said(), Catch::StartsWith("I see "));
+  REQUIRE_THAT(f.last_said(), Catch::Contains("a cube") && Catch::Contains("a ball") && Catch::Contains("an apple") && Catch::Contains(" and "));
+  f.say("is there a red cube",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "cube"}}, {{"pred_text", "has_colour"}, {"obj_text", "red"}}}}}}});
+  REQUIRE(f.last_said() == "Yes, I see a cube.");
+  f.say("is there a blue cube",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "cube"}}, {{"pred_text", "has_colour"}, {"obj_text", "blue"}}}}}}});
+  REQUIRE(f.last_said() == "No, I don't see any blue cubes.");
+  f.say("how many boxes are there",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "box"}}}}, {"output", "COUNT"}}}});
+  REQUIRE(f.last_said() == "there are no boxes (0).");  // plural of -x
+  f.say("how many balls are there",
+        json{{"dialogue_type", "GET_MEMORY"},
+             {"filters", {{"triples", {{{"pred_text", "has_name"}, {"obj_text", "ball"}}}}, {"output", "COUNT"}}}});
+  REQUIRE(f.last_said() == "there is 1 ball.");
 }
 
 TEST_CASE("PUT_MEMORY: tagging what the speaker looks at, then using the tag, and rewards", "[interpreter][put_memory]") {
