@@ -10,7 +10,8 @@
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/error.hpp"
 #include "droidlet/interpreter/interpreter.hpp"
-#include "droidlet/memory/query.hpp"
+#include "droidlet/dsl/logical_form.hpp"
+#include "droidlet/memory/to_query.hpp"
 #include "droidlet/task/conditions.hpp"
 
 namespace droidlet::interpreter {
@@ -287,7 +288,11 @@ void InterpretContext::remember_referent(NodeId id) {
 }
 
 memory::QueryResult InterpretContext::query(const json& filters, const std::vector<std::string>& extra_tags) {
-  memory::Query q = memory::parse_filters(filters, "filters");
+  return query(dsl::parse_filters(filters, "filters"), extra_tags);
+}
+
+memory::QueryResult InterpretContext::query(const dsl::Filters& filters, const std::vector<std::string>& extra_tags) {
+  memory::Query q = memory::to_query(filters, "filters");
   for (const auto& t : extra_tags) {
     memory::TriplePattern p;
     p.pred_text = "has_tag";

@@ -489,21 +489,19 @@ std::string list_and(const std::vector<std::string>& items) {
 
 // The words of a query's triples that say what it is about ("red cube"): colours and other
 // properties first, then the name or tag; "" when the query names nothing.
-std::string described(const json& filters) {
+std::string described(const dsl::Filters& filters) {
   static const std::set<std::string> kSpecial = {"SELF", "SPEAKER", "AGENT", "THIS", "CURRENTLY_RUNNING", "FINISHED",
                                                  "VOXEL_OBJECT"};
   std::vector<std::string> adjectives;
   std::string noun;
-  if (!filters.is_object()) return "";
-  for (const auto& t : filters.value("triples", json::array())) {
-    if (!t.is_object() || !t.contains("obj_text")) continue;
-    std::string pred = leaf(t.value("pred_text", json("has_tag")));
-    std::string obj = leaf(t["obj_text"]);
+  for (const auto& t : filters.triples) {
+    if (!t.obj_text) continue;
+    const std::string& obj = t.obj_text->text;
     std::string up = obj;
     for (auto& c : up) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     if (obj.empty() || obj[0] == '_' || kSpecial.count(up)) continue;
-    if (pred == "has_name" || (pred == "has_tag" && noun.empty())) noun = obj;
-    else if (pred != "has_tag") adjectives.push_back(obj);
+    if (t.pred_text == "has_name" || (t.pred_text == "has_tag" && noun.empty())) noun = obj;
+    else if (t.pred_text != "has_tag") adjectives.push_back(obj);
   }
   std::string out;
   for (const auto& a : adjectives) out += a + " ";
@@ -526,34 +524,48 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
   dialogue::DialogueStep s;
   s.finished = true;
   InterpretContext ic(ctx, *registry_, speaker(), chat_);
-  json filters = lf_.value("filters", json::object());
-  std::string mtype = leaf(filters.value("memory_type", json("REFERENCE_OBJECT")));
+  // The question is read once by the typed reader; the query runs from the typed FILTERS.
+  dsl::Filters filters;
+  try {
+    dsl::LogicalForm form = dsl::parse_logical_form(lf_);
+    if (form.filters) filters = *form.filters;
+  } catch (const ParseError& e) {
+    s.say.push_back(std::string("I didn't understand the question: ") + e.what());
+    return s;
+  }
+  const std::string mtype = filters.memory_type.value_or("REFERENCE_OBJECT");
+  const bool attribute_output = filters.output && filters.output->kind == dsl::Output::Kind::kAttribute && filters.output->attribute;
+  // The attribute asked for, lower case ("location", "name"), or "" for a computed one.
+  const std::string attr_name = attribute_output && filters.output->attribute->kind == dsl::Attribute::Kind::kName
+                                    ? lower(filters.output->attribute->name)
+                                    : "";
   memory::QueryResult r;
   bool coreference = false;  // "what is that": answered "that is ..."
   try {
     if (mtype == "TASKS") {
-      json f = filters;
       // A question about tasks asks about root tasks the agent is (or was) doing.
-      r = ic.query(f);
+      r = ic.query(filters);
       std::vector<std::string> names;
       for (NodeId id : r.ids)
         if (auto t = ic.memory().get<memory::TaskNode>(id); t && t->parent == 0) names.push_back(t->name);
-      bool running = filters.dump().find("CURRENTLY_RUNNING") != std::string::npos;
+      bool running = false;
+      for (const auto& t : filters.triples)
+        running = running || (t.obj_text && t.obj_text->text == "CURRENTLY_RUNNING");
       if (names.empty()) {
         s.say.push_back(running ? "I am not doing anything right now." : "I haven't done anything like that.");
         return s;
       }
       std::string what = ing(lower(names.back()));
-      if (filters.contains("output") && filters["output"].is_object()) {
-        const json& attr = filters["output"].value("attribute", json());
-        if (attr.is_object() && attr.contains("task_info") && !r.values.empty() && !describe_value(r.values.back()).empty()) {
+      if (attribute_output) {
+        const bool task_info = filters.output->attribute->kind == dsl::Attribute::Kind::kTaskInfo;
+        if (task_info && !r.values.empty() && !describe_value(r.values.back()).empty()) {
           const json& v = r.values.back();
           const bool point = v.is_array() && v.size() == 3 && v[0].is_number();
           std::string object = point ? "to " + describe_value(v) : v.is_string() ? with_article(describe_value(v)) : describe_value(v);
           s.say.push_back((running ? "I am " : "I was ") + what + " " + object + ".");
           return s;
         }
-        if (attr.is_string() && lower(attr.get<std::string>()) == "location" && !r.values.empty()) {
+        if (attr_name == "location" && !r.values.empty()) {
           s.say.push_back("I am going to " + describe_value(r.values.back()) + ".");
           return s;
         }
@@ -563,22 +575,26 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
     }
     // "what is that": the coreference is where the speaker looks; questions about things
     // near a place are about physical objects (not the attention or location nodes there).
-    if (filters.value("contains_coreference", std::string()) == "yes") {
+    if (filters.contains_coreference == std::optional<std::string>("yes")) {
       coreference = true;
-      filters.erase("contains_coreference");
-      if (!filters.contains("selector"))
-        filters["selector"] = {{"location", {{"reference_object", {{"special_reference", "SPEAKER_LOOK"}}}}}};
+      filters.contains_coreference.reset();
+      if (!filters.selector) {
+        dsl::Location look;
+        look.reference_object.emplace().special_reference = dsl::Leaf::of_fixed("SPEAKER_LOOK");
+        filters.selector.emplace().location = look;
+      }
     }
     std::vector<std::string> extra;
-    if (filters.contains("selector") && filters["selector"].is_object() && filters["selector"].contains("location"))
-      extra.push_back("_physical_object");
+    if (filters.selector && filters.selector->location) extra.push_back("_physical_object");
     r = ic.query(filters, extra);
   } catch (const ParseError& e) {
     s.say.push_back(std::string("I didn't understand the question: ") + e.what());
     return s;
   }
-  const json output = filters.value("output", json("MEMORY"));
-  std::string out_kind = output.is_string() ? output.get<std::string>() : "ATTRIBUTE";
+  const std::string out_kind = !filters.output                                     ? "MEMORY"
+                               : filters.output->kind == dsl::Output::Kind::kCount ? "COUNT"
+                               : filters.output->kind == dsl::Output::Kind::kMemory ? "MEMORY"
+                                                                                    : "ATTRIBUTE";
   for (NodeId id : r.ids) ic.remember_referent(id);
   const std::string about = described(filters);  // "red cube", or "" when the query names nothing
   // What a node is called in an answer: its name, else its first own tag.
@@ -628,13 +644,12 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
       s.say.push_back(r.ids.empty() ? "I don't know what you're referring to." : "I don't know.");
       return s;
     }
-    const json& attr = output.is_object() ? output.value("attribute", json()) : json();
-    const std::string name = attr.is_string() ? lower(attr.get<std::string>()) : "";
+    const std::string& name = attr_name;
     if (name == "name") {
       std::vector<std::string> things;
       for (std::size_t i = 0; i < answers.size(); ++i)
         things.push_back(is_person(whose[i]) ? answers[i] : with_article(answers[i]));
-      if (things.size() > 1 || (filters.contains("selector") && filters["selector"].contains("location") && !coreference))
+      if (things.size() > 1 || (filters.selector && filters.selector->location && !coreference))
         s.say.push_back("I see " + list_and(things) + ".");
       else
         s.say.push_back((coreference ? "That is " : "It is ") + things.front() + ".");

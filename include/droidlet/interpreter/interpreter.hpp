@@ -21,6 +21,9 @@
 namespace droidlet::dialogue {
 class DialogueManager;
 }
+namespace droidlet::dsl {
+struct Filters;
+}
 
 namespace droidlet::interpreter {
 
@@ -141,8 +144,11 @@ class InterpretContext {
                                            const std::string& fallback = "SPEAKER_LOOK");
   /// A stop/remove/init condition; throws ParseError naming `path` when malformed.
   std::shared_ptr<task::Condition> resolve_condition(const nlohmann::json& condition, const std::string& path);
-  /// Runs a FILTERS dict (text leaves) with this speaker.
+  /// Runs a FILTERS dict (text leaves) with this speaker: read by the DSL's reader, then the
+  /// typed overload.
   memory::QueryResult query(const nlohmann::json& filters, const std::vector<std::string>& extra_tags = {});
+  /// Runs a typed FILTERS (leaves with text) with this speaker, lowered by memory::to_query.
+  memory::QueryResult query(const dsl::Filters& filters, const std::vector<std::string>& extra_tags = {});
 
   /// The node most recently referred to in dialogue (for "it"), or 0.
   memory::NodeId last_referent() const;
