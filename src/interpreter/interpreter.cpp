@@ -93,8 +93,13 @@ std::string frame_said(InterpretContext& ic, const json& loc) {
   std::string amount;
   if (loc.contains("steps")) {
     amount = leaf(loc["steps"]);
-    if (auto n = parse_number(amount)) amount = fmt_number(*n);
-    amount += " " + (loc.contains("has_measure") ? leaf(loc["has_measure"]) : hooks.integer_cells ? "blocks" : "m");
+    auto n = parse_number(amount);
+    if (n) amount = fmt_number(*n);
+    std::string unit = loc.contains("has_measure") ? leaf(loc["has_measure"]) : hooks.integer_cells ? "blocks" : "m";
+    // the parsed chat's words are lemmas ("meter"): say the plural a person would
+    if (n && *n != 1 && unit.size() > 2 && unit.back() != 's')
+      unit = unit == "foot" ? "feet" : unit == "inch" ? "inches" : unit + "s";
+    amount += " " + unit;
   } else {
     amount = fmt_number(hooks.default_steps) + (hooks.integer_cells ? " blocks" : " m");
   }
@@ -586,7 +591,22 @@ dialogue::DialogueStep GetMemoryHandler::on_step(AgentContext& ctx, const std::o
     }
     std::vector<std::string> extra;
     if (filters.selector && filters.selector->location) extra.push_back("_physical_object");
+    // "what do you see": the names of everything near, not of the nearest one alone (a bare
+    // location selects the nearest; a person asked what is around lists what is there)
+    if (attr_name == "name" && filters.selector && filters.selector->location && !filters.selector->all &&
+        !filters.selector->random && !filters.selector->argval) {
+      const std::string dir = filters.selector->location->relative_direction.value_or("");
+      if (dir == "NEAR" || dir == "AROUND") filters.selector->all = true;
+    }
     r = ic.query(filters, extra);
+    // nothing within reach of "near": what the agent sees is what it knows is out there
+    if (r.ids.empty() && attr_name == "name" && filters.selector && filters.selector->all && filters.selector->location &&
+        filters.selector->location->relative_direction.value_or("") != "" &&
+        (*filters.selector->location->relative_direction == "NEAR" || *filters.selector->location->relative_direction == "AROUND") &&
+        filters.triples.empty()) {
+      filters.selector.reset();
+      r = ic.query(filters, extra);
+    }
   } catch (const ParseError& e) {
     s.say.push_back(std::string("I didn't understand the question: ") + e.what());
     return s;
