@@ -2,7 +2,6 @@
 // Query as its JSON (memory::parse_filters), and the lowering's own semantics (defaults, the
 // nearest-to selector, counts) run against a memory.
 #include <catch2/catch.hpp>
-
 #include <sstream>
 
 #include "droidlet/core/error.hpp"
@@ -21,15 +20,15 @@ std::string describe(const Query& q);
 std::string describe(const LocationRef& r) {
   std::ostringstream o;
   o << "loc(" << static_cast<int>(r.kind) << "," << r.coordinates.transpose() << ","
-    << (r.filters ? describe(*r.filters) : "-") << "," << r.relative_direction << "," << r.steps << ","
-    << static_cast<int>(r.frame) << "," << (r.second ? describe(*r.second) : "-") << ")";
+    << (r.filters ? describe(*r.filters) : "-") << "," << r.relative_direction << "," << r.steps
+    << "," << static_cast<int>(r.frame) << "," << (r.second ? describe(*r.second) : "-") << ")";
   return o.str();
 }
 
 std::string describe(const Attribute& a) {
   std::ostringstream o;
-  o << "attr(" << static_cast<int>(a.kind) << "," << a.relative_direction << "," << static_cast<int>(a.frame) << ","
-    << (a.source ? describe(*a.source) : "-") << ",[";
+  o << "attr(" << static_cast<int>(a.kind) << "," << a.relative_direction << ","
+    << static_cast<int>(a.frame) << "," << (a.source ? describe(*a.source) : "-") << ",[";
   for (const auto& b : a.block_names) o << b << ";";
   o << "]," << (a.inner ? describe(*a.inner) : "-") << ")";
   return o.str();
@@ -37,31 +36,34 @@ std::string describe(const Attribute& a) {
 
 std::string describe(const ValueExpr& v) {
   std::ostringstream o;
-  o << "val(" << static_cast<int>(v.kind) << "," << v.number << "," << v.text << "," << describe(v.attribute) << ","
-    << (v.query ? describe(*v.query) : "-") << ")";
+  o << "val(" << static_cast<int>(v.kind) << "," << v.number << "," << v.text << ","
+    << describe(v.attribute) << "," << (v.query ? describe(*v.query) : "-") << ")";
   return o.str();
 }
 
 std::string describe(const Query& q) {
   std::ostringstream o;
-  o << "q(mt=" << static_cast<int>(q.memory_type) << ",out=" << static_cast<int>(q.output.kind) << ":"
-    << describe(q.output.attribute) << ",triples=[";
+  o << "q(mt=" << static_cast<int>(q.memory_type) << ",out=" << static_cast<int>(q.output.kind)
+    << ":" << describe(q.output.attribute) << ",triples=[";
   for (const auto& t : q.triples)
-    o << t.pred_text << "|" << t.obj_text.value_or("-") << "|" << (t.obj ? describe(*t.obj) : "-") << "|"
-      << t.subj_text.value_or("-") << "|" << (t.subj ? describe(*t.subj) : "-") << ";";
+    o << t.pred_text << "|" << t.obj_text.value_or("-") << "|" << (t.obj ? describe(*t.obj) : "-")
+      << "|" << t.subj_text.value_or("-") << "|" << (t.subj ? describe(*t.subj) : "-") << ";";
   o << "],cmp=[";
   for (const auto& c : q.comparators)
-    o << describe(c.left) << static_cast<int>(c.op) << describe(c.right) << "," << c.close_tolerance.value_or(-1) << ","
-      << c.modulus.value_or(-1) << "," << c.measure << "," << c.set_all << ";";
+    o << describe(c.left) << static_cast<int>(c.op) << describe(c.right) << ","
+      << c.close_tolerance.value_or(-1) << "," << c.modulus.value_or(-1) << "," << c.measure << ","
+      << c.set_all << ";";
   o << "],sel=";
   if (q.selector) {
     const Selector& s = *q.selector;
-    o << static_cast<int>(s.quantity) << "," << s.random_n << "," << static_cast<int>(s.same) << "," << s.polarity_max
-      << "," << s.ordinal << "," << describe(s.argval_quantity) << "," << (s.location ? describe(*s.location) : "-");
+    o << static_cast<int>(s.quantity) << "," << s.random_n << "," << static_cast<int>(s.same) << ","
+      << s.polarity_max << "," << s.ordinal << "," << describe(s.argval_quantity) << ","
+      << (s.location ? describe(*s.location) : "-");
   } else {
     o << "-";
   }
-  o << ",author=" << q.author.value_or("-") << ",coref=" << q.contains_coreference << ",self=" << q.include_self << ")";
+  o << ",author=" << q.author.value_or("-") << ",coref=" << q.contains_coreference
+    << ",self=" << q.include_self << ")";
   return o.str();
 }
 
@@ -127,9 +129,29 @@ TEST_CASE("to_query: memory_type and output, typed as JSON", "[to_query]") {
   mem.output = dsl::Output{dsl::Output::Kind::kMemory, {}};
   same(mem, {{"output", "MEMORY"}});
   CHECK(to_query(count).output.kind == Output::Kind::kCount);
-  for (const char* name : {"X", "Y", "Z", "HEIGHT", "WIDTH", "SIZE", "COLOUR", "NAME", "TAG", "REF_TYPE", "HEAD_PITCH",
-                           "HEAD_YAW", "BODY_YAW", "BORN_TIME", "MODIFY_TIME", "VISIT_TIME", "FINISHED_TIME", "SPEAKER",
-                           "CHAT", "LOGICAL_FORM", "LOCATION", "RUN_COUNT", "CURRENT_TIME"}) {
+  for (const char* name : {"X",
+                           "Y",
+                           "Z",
+                           "HEIGHT",
+                           "WIDTH",
+                           "SIZE",
+                           "COLOUR",
+                           "NAME",
+                           "TAG",
+                           "REF_TYPE",
+                           "HEAD_PITCH",
+                           "HEAD_YAW",
+                           "BODY_YAW",
+                           "BORN_TIME",
+                           "MODIFY_TIME",
+                           "VISIT_TIME",
+                           "FINISHED_TIME",
+                           "SPEAKER",
+                           "CHAT",
+                           "LOGICAL_FORM",
+                           "LOCATION",
+                           "RUN_COUNT",
+                           "CURRENT_TIME"}) {
     dsl::Filters f;
     f.output = dsl::Output{dsl::Output::Kind::kAttribute, named(name)};
     same(f, {{"output", {{"attribute", name}}}});
@@ -146,7 +168,8 @@ TEST_CASE("to_query: triples with text, nested queries, subjects and SELF", "[to
   t.pred_text = "has_colour";
   t.obj = tagged("red");
   nested.triples.push_back(t);
-  same(nested, {{"triples", {{{"pred_text", "has_colour"}, {"obj", {{"triples", {tag_json("red")}}}}}}}});
+  same(nested,
+       {{"triples", {{{"pred_text", "has_colour"}, {"obj", {{"triples", {tag_json("red")}}}}}}}});
   dsl::Filters subj;
   dsl::Triple s;
   s.pred_text = "lives_in";
@@ -156,23 +179,26 @@ TEST_CASE("to_query: triples with text, nested queries, subjects and SELF", "[to
   s2.pred_text = "owns";
   s2.subj = tagged("player");
   subj.triples.push_back(s2);
-  same(subj, {{"triples", {{{"pred_text", "lives_in"}, {"subj_text", "bob"}},
-                           {{"pred_text", "owns"}, {"subj", {{"triples", {tag_json("player")}}}}}}}});
+  same(subj, {{"triples",
+               {{{"pred_text", "lives_in"}, {"subj_text", "bob"}},
+                {{"pred_text", "owns"}, {"subj", {{"triples", {tag_json("player")}}}}}}}});
   // legacy has_* keys on the query are triples too
   same(tagged("cube"), {{"has_tag", "cube"}});
 }
 
 TEST_CASE("to_query: comparators of every kind", "[to_query]") {
-  for (const char* op : {"EQUAL", "NOT_EQUAL", "GREATER_THAN", "LESS_THAN", "GREATER_THAN_EQUAL", "LESS_THAN_EQUAL"}) {
+  for (const char* op : {"EQUAL", "NOT_EQUAL", "GREATER_THAN", "LESS_THAN", "GREATER_THAN_EQUAL",
+                         "LESS_THAN_EQUAL"}) {
     dsl::Filters f;
     dsl::Comparator c;
     c.input_left = attribute_input(named("HEIGHT"));
     c.input_right = value("3");
     c.comparison_type = op;
     f.comparator.push_back(c);
-    same(f, {{"comparator", {{{"input_left", {{"value_extractor", {{"attribute", "HEIGHT"}}}}},
-                              {"comparison_type", op},
-                              {"input_right", {{"value_extractor", "3"}}}}}}});
+    same(f, {{"comparator",
+              {{{"input_left", {{"value_extractor", {{"attribute", "HEIGHT"}}}}},
+                {"comparison_type", op},
+                {"input_right", {{"value_extractor", "3"}}}}}}});
   }
   // CLOSE_TO / MOD_EQUAL / MOD_CLOSE with DEFAULT and given values; measure; set_comparison
   dsl::Filters f;
@@ -185,11 +211,13 @@ TEST_CASE("to_query: comparators of every kind", "[to_query]") {
   c.comparison_measure = text("minutes");
   c.set_comparison = "ALL";
   f.comparator.push_back(c);
-  json j = {{"comparator", {{{"input_left", {{"value_extractor", {{"attribute", "BORN_TIME"}}}}},
-                             {"comparison_type", {{"close_tolerance", {{"fixed_value", "DEFAULT"}}}, {"modulus", "7"}}},
-                             {"comparison_measure", "minutes"},
-                             {"set_comparison", "ALL"},
-                             {"input_right", {{"value_extractor", "60"}}}}}}};
+  json j = {
+      {"comparator",
+       {{{"input_left", {{"value_extractor", {{"attribute", "BORN_TIME"}}}}},
+         {"comparison_type", {{"close_tolerance", {{"fixed_value", "DEFAULT"}}}, {"modulus", "7"}}},
+         {"comparison_measure", "minutes"},
+         {"set_comparison", "ALL"},
+         {"input_right", {{"value_extractor", "60"}}}}}}};
   same(f, j);
   Query q = to_query(f);
   REQUIRE(q.comparators.size() == 1);
@@ -214,7 +242,8 @@ TEST_CASE("to_query: comparators of every kind", "[to_query]") {
   e.comparison_type = "GREATER_THAN";
   g.comparator = {d, e};
   same(g, {{"comparator",
-            {{{"input_left", {{"value_extractor", {{"attribute", "NAME"}}}}}, {"input_right", {{"value_extractor", "sphere"}}}},
+            {{{"input_left", {{"value_extractor", {{"attribute", "NAME"}}}}},
+              {"input_right", {{"value_extractor", "sphere"}}}},
              {{"input_left", {{"value_extractor", {{"attribute", "HEIGHT"}}}}},
               {"comparison_type", "GREATER_THAN"},
               {"input_right", {{"filters", {{"triples", {tag_json("cube")}}}}}}}}}});
@@ -243,7 +272,8 @@ TEST_CASE("to_query: author, coreference, selectors", "[to_query]") {
   dsl::Filters random = tagged("cube");
   random.selector.emplace().random = text("three");
   random.selector->same = "ALLOWED";
-  same(random, {{"triples", {tag_json("cube")}}, {"selector", {{"return_quantity", {{"random", "three"}}}, {"same", "ALLOWED"}}}});
+  same(random, {{"triples", {tag_json("cube")}},
+                {"selector", {{"return_quantity", {{"random", "three"}}}, {"same", "ALLOWED"}}}});
   CHECK(to_query(random).selector->random_n == 3);
   CHECK(to_query(random).selector->same == Selector::Same::kAllowed);
 
@@ -260,11 +290,16 @@ TEST_CASE("to_query: author, coreference, selectors", "[to_query]") {
     le.linear_extent->source = special("SPEAKER");
     av.quantity = le;
     f.selector.emplace().argval = av;
-    json jle = {{"linear_extent", {{"relative_direction", "LEFT"},
-                                   {"frame", frame},
-                                   {"source", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}}};
-    same(f, {{"triples", {tag_json("cube")}},
-             {"selector", {{"return_quantity", {{"argval", {{"polarity", "MIN"}, {"ordinal", "2"}, {"quantity", {{"attribute", jle}}}}}}}}}});
+    json jle = {{"linear_extent",
+                 {{"relative_direction", "LEFT"},
+                  {"frame", frame},
+                  {"source", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}}};
+    same(f,
+         {{"triples", {tag_json("cube")}},
+          {"selector",
+           {{"return_quantity",
+             {{"argval",
+               {{"polarity", "MIN"}, {"ordinal", "2"}, {"quantity", {{"attribute", jle}}}}}}}}}});
     Query q = to_query(f);
     CHECK(q.selector->ordinal == 2);
     CHECK_FALSE(q.selector->polarity_max);
@@ -276,19 +311,24 @@ TEST_CASE("to_query: author, coreference, selectors", "[to_query]") {
   dsl::Filters pff;
   pff.output = dsl::Output{dsl::Output::Kind::kAttribute, pf};
   CHECK(to_query(pff).output.attribute.frame == Frame::kSpeaker);
-  same(pff, {{"output", {{"attribute", {{"linear_extent", {{"frame", {{"player_span", "bob"}}}}}}}}}});
+  same(pff,
+       {{"output", {{"attribute", {{"linear_extent", {{"frame", {{"player_span", "bob"}}}}}}}}}});
 }
 
-TEST_CASE("to_query: locations in selectors, legacy filters.location, BETWEEN, coordinates", "[to_query]") {
+TEST_CASE("to_query: locations in selectors, legacy filters.location, BETWEEN, coordinates",
+          "[to_query]") {
   // a location alone selects the nearest
-  for (const char* dir : {"NEAR", "AROUND", "INSIDE", "OUTSIDE", "LEFT", "RIGHT", "FRONT", "BACK", "UP", "DOWN", "AWAY"}) {
+  for (const char* dir : {"NEAR", "AROUND", "INSIDE", "OUTSIDE", "LEFT", "RIGHT", "FRONT", "BACK",
+                          "UP", "DOWN", "AWAY"}) {
     dsl::Filters f = tagged("cube");
     dsl::Location loc;
     loc.relative_direction = dir;
     loc.reference_object = of_filters(tagged("sphere"));
     loc.steps = text("2");
     f.selector.emplace().location = loc;
-    json jl = {{"relative_direction", dir}, {"steps", "2"}, {"reference_object", {{"filters", {{"triples", {tag_json("sphere")}}}}}}};
+    json jl = {{"relative_direction", dir},
+               {"steps", "2"},
+               {"reference_object", {{"filters", {{"triples", {tag_json("sphere")}}}}}}};
     same(f, {{"triples", {tag_json("cube")}}, {"selector", {{"location", jl}}}});
     same(f, {{"triples", {tag_json("cube")}}, {"location", jl}});  // legacy form
     Query q = to_query(f);
@@ -297,7 +337,8 @@ TEST_CASE("to_query: locations in selectors, legacy filters.location, BETWEEN, c
     CHECK(q.selector->location->steps == 2);
     // with return_quantity ALL the location restricts, it does not choose
     f.selector->all = true;
-    same(f, {{"triples", {tag_json("cube")}}, {"selector", {{"return_quantity", "ALL"}, {"location", jl}}}});
+    same(f, {{"triples", {tag_json("cube")}},
+             {"selector", {{"return_quantity", "ALL"}, {"location", jl}}}});
     CHECK(to_query(f).selector->quantity == Selector::Quantity::kAll);
   }
   dsl::Filters between = tagged("cube");
@@ -308,10 +349,12 @@ TEST_CASE("to_query: locations in selectors, legacy filters.location, BETWEEN, c
   between.selector.emplace().all = true;
   between.selector->location = b;
   same(between, {{"triples", {tag_json("cube")}},
-                 {"selector", {{"return_quantity", "ALL"},
-                               {"location", {{"relative_direction", "BETWEEN"},
-                                             {"reference_object_1", {{"filters", {{"triples", {tag_json("red")}}}}}},
-                                             {"reference_object_2", {{"special_reference", "AGENT"}}}}}}}});
+                 {"selector",
+                  {{"return_quantity", "ALL"},
+                   {"location",
+                    {{"relative_direction", "BETWEEN"},
+                     {"reference_object_1", {{"filters", {{"triples", {tag_json("red")}}}}}},
+                     {"reference_object_2", {{"special_reference", "AGENT"}}}}}}}});
   REQUIRE(to_query(between).selector->location->second);
   CHECK(to_query(between).selector->location->second->kind == LocationRef::Kind::kAgent);
 
@@ -322,14 +365,18 @@ TEST_CASE("to_query: locations in selectors, legacy filters.location, BETWEEN, c
   cl.reference_object = c;
   at_coords.selector.emplace().location = cl;
   same(at_coords, {{"triples", {tag_json("cube")}},
-                   {"selector", {{"location", {{"reference_object", {{"special_reference", {{"coordinates_span", "(1, -2, 3.5)"}}}}}}}}}});
+                   {"selector",
+                    {{"location",
+                      {{"reference_object",
+                        {{"special_reference", {{"coordinates_span", "(1, -2, 3.5)"}}}}}}}}}});
   CHECK(to_query(at_coords).selector->location->coordinates == Eigen::Vector3d(1, -2, 3.5));
   for (const char* who : {"SPEAKER", "AGENT", "SPEAKER_LOOK"}) {
     dsl::Filters f = tagged("cube");
     dsl::Location l;
     l.reference_object = special(who);
     f.selector.emplace().location = l;
-    same(f, {{"triples", {tag_json("cube")}}, {"selector", {{"location", {{"reference_object", {{"special_reference", who}}}}}}}});
+    same(f, {{"triples", {tag_json("cube")}},
+             {"selector", {{"location", {{"reference_object", {{"special_reference", who}}}}}}}});
   }
 }
 
@@ -341,7 +388,11 @@ TEST_CASE("to_query: num_blocks and task_info attributes", "[to_query]") {
   nb.block_filters = bf;
   dsl::Filters f;
   f.output = dsl::Output{dsl::Output::Kind::kAttribute, nb};
-  same(f, {{"output", {{"attribute", {{"num_blocks", {{"block_filters", {{"triples", {{{"pred_text", "has_colour"}, {"obj_text", "red"}}}}}}}}}}}}});
+  same(f, {{"output",
+            {{"attribute",
+              {{"num_blocks",
+                {{"block_filters",
+                  {{"triples", {{{"pred_text", "has_colour"}, {"obj_text", "red"}}}}}}}}}}}}});
   CHECK(to_query(f).output.attribute.block_names == std::vector<std::string>{"red"});
 
   dsl::Attribute ti;
@@ -350,7 +401,9 @@ TEST_CASE("to_query: num_blocks and task_info attributes", "[to_query]") {
   dsl::Filters t;
   t.memory_type = "TASKS";
   t.output = dsl::Output{dsl::Output::Kind::kAttribute, ti};
-  same(t, {{"memory_type", "TASKS"}, {"output", {{"attribute", {{"task_info", {{"reference_object", {{"attribute", "NAME"}}}}}}}}}});
+  same(t, {{"memory_type", "TASKS"},
+           {"output",
+            {{"attribute", {{"task_info", {{"reference_object", {{"attribute", "NAME"}}}}}}}}}});
   REQUIRE(to_query(t).output.attribute.inner);
   CHECK(to_query(t).output.attribute.inner->kind == Attribute::Kind::kName);
 }
@@ -361,14 +414,16 @@ TEST_CASE("to_query: what memory cannot answer is named by JSON path", "[to_quer
   t.pred_text = "has_name";
   t.obj_text = dsl::Leaf::of_span(0, 2, 3);
   unresolved.triples.push_back(t);
-  CHECK_THROWS_WITH(to_query(unresolved), Catch::StartsWith("filters.triples[0].obj_text: span [0, [2, 3]] has no text"));
+  CHECK_THROWS_WITH(to_query(unresolved),
+                    Catch::StartsWith("filters.triples[0].obj_text: span [0, [2, 3]] has no text"));
 
   dsl::Filters dest;
   dsl::Attribute le;
   le.kind = dsl::Attribute::Kind::kLinearExtent;
   le.linear_extent.emplace().destination = special("AGENT");
   dest.output = dsl::Output{dsl::Output::Kind::kAttribute, le};
-  CHECK_THROWS_WITH(to_query(dest), Catch::StartsWith("filters.output.attribute.linear_extent.destination:"));
+  CHECK_THROWS_WITH(to_query(dest),
+                    Catch::StartsWith("filters.output.attribute.linear_extent.destination:"));
 
   dsl::Filters this_task;
   this_task.special = fixed("THIS");
@@ -379,7 +434,9 @@ TEST_CASE("to_query: what memory cannot answer is named by JSON path", "[to_quer
   b.relative_direction = "BETWEEN";
   b.reference_object = special("AGENT");
   between.selector.emplace().location = b;
-  CHECK_THROWS_WITH(to_query(between), "filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2");
+  CHECK_THROWS_WITH(
+      to_query(between),
+      "filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2");
 
   dsl::Filters zero;
   dsl::Comparator c;
@@ -388,30 +445,38 @@ TEST_CASE("to_query: what memory cannot answer is named by JSON path", "[to_quer
   c.comparison_type = "MOD_EQUAL";
   c.modulus = text("0");
   zero.comparator.push_back(c);
-  CHECK_THROWS_WITH(to_query(zero), "filters.comparator[0].comparison_type.modulus: modulus must not be 0");
+  CHECK_THROWS_WITH(to_query(zero),
+                    "filters.comparator[0].comparison_type.modulus: modulus must not be 0");
 
   dsl::Filters ord = tagged("cube");
   dsl::Argval av;
   av.ordinal = text("zeroth");
   av.quantity = named("HEIGHT");
   ord.selector.emplace().argval = av;
-  CHECK_THROWS_WITH(to_query(ord), Catch::StartsWith("filters.selector.return_quantity.argval.ordinal: expected a number"));
+  CHECK_THROWS_WITH(
+      to_query(ord),
+      Catch::StartsWith("filters.selector.return_quantity.argval.ordinal: expected a number"));
 
   dsl::Filters block_type;
   block_type.output = dsl::Output{dsl::Output::Kind::kAttribute, named("BLOCK_TYPE")};
-  CHECK_THROWS_WITH(to_query(block_type), "filters.output.attribute: attribute 'BLOCK_TYPE' is not supported by memory queries");
+  CHECK_THROWS_WITH(
+      to_query(block_type),
+      "filters.output.attribute: attribute 'BLOCK_TYPE' is not supported by memory queries");
 
   dsl::Filters both;
   dsl::Triple bt = triple("has_tag", "x");
   bt.subj_text = text("y");
   both.triples.push_back(bt);
-  CHECK_THROWS_WITH(to_query(both), "filters.triples[0]: a triple may give an object or a subject, not both");
+  CHECK_THROWS_WITH(to_query(both),
+                    "filters.triples[0]: a triple may give an object or a subject, not both");
 
   dsl::Filters one_side = tagged("cube");
   one_side.comparator.emplace_back();
-  CHECK_THROWS_WITH(to_query(one_side), "filters.comparator[0].input_left: required key is missing");
+  CHECK_THROWS_WITH(to_query(one_side),
+                    "filters.comparator[0].input_left: required key is missing");
   // the JSON path prefix is the caller's
-  CHECK_THROWS_WITH(to_query(one_side, "reference_object.filters"), Catch::StartsWith("reference_object.filters.comparator[0]"));
+  CHECK_THROWS_WITH(to_query(one_side, "reference_object.filters"),
+                    Catch::StartsWith("reference_object.filters.comparator[0]"));
 }
 
 TEST_CASE("to_query runs: the nearest of a bare location, counts, SELF", "[to_query]") {

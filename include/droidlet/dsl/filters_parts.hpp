@@ -2,9 +2,8 @@
 /// @file Readers of the parts of a FILTERS dict on their own (an ATTRIBUTE, a location), for the
 /// memory module's JSON front-end; the same code parse_filters runs on them inside a query.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "droidlet/dsl/logical_form.hpp"
 
