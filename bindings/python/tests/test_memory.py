@@ -70,7 +70,7 @@ def test_filters_queries(world):
 
 def test_bad_filters_raise_with_path():
     m = droidlet.SqliteMemory()
-    with pytest.raises(droidlet.Error, match="filters.triples: expected a list, got string"):
+    with pytest.raises(droidlet.Error, match="filters.triples: expected a list of triples, got a string"):
         m.query({"triples": "nope"})
     with pytest.raises(droidlet.ConfigError, match="cannot convert"):
         m.query({"triples": [object()]})
