@@ -5,13 +5,24 @@
 #include "droidlet/nlu/generator.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 #include <set>
 #include <sstream>
 #include <utility>
 
 #include "nlu/generator_vocab.hpp"
+#include "nlu/lexicon.hpp"
 
 namespace droidlet::nlu {
+
+// WordNet's words, read once per generator: verbs by the action the rule parser's lexicon files
+// them under, colour and furniture nouns. Sorted lists, so a seed still gives one sequence.
+struct LexiconWords {
+  std::map<std::string, std::vector<std::string>> verbs;  // action type → verbs
+  std::vector<std::string> colours, furniture;
+};
+
 namespace {
 
 using nlohmann::json;
@@ -97,10 +108,75 @@ const Strings kPolite = {"", "", "", "", "", "please ", "can you ", "can you ple
                          "let 's ", "i want you to ", "would you ", "will you ", "i need you to ", "go ahead and ",
                          "you should ", "please , ", "hey , ", "now "};
 const Strings kTails = {"", "", "", "", "", "", " please", " for me", " now", " right now", " thanks"};
+// Indirect requests: what people say instead of the bare imperative; none changes the form.
+const Strings kIndirect = {"i 'd like you to", "i would like you to", "i 'd love it if you could", "i 'd want you to",
+                           "i would love for you to", "it would be great if you could", "do you think you could",
+                           "is it possible for you to", "would you be able to", "could you maybe", "can you try to",
+                           "i was hoping you could", "i 'd appreciate it if you could", "it 'd be nice if you could",
+                           "you could", "maybe you could", "why do n't you", "how about you", "try to",
+                           "please try to", "i 'd really like you to", "would it be possible to"};
+// Ways to address the agent before a command.
+const Strings kAddress = {"bot ,", "robot ,", "hey bot ,", "hey robot ,", "ok robot ,", "okay bot ,", "assistant ,",
+                          "hey assistant ,", "buddy ,", "hey there ,", "listen ,", "excuse me ,", "yo ,", "alright ,",
+                          "so ,", "um ,", "ok so", "right ,", "hello robot ,", "hi bot ,"};
+// Reasons and hedges after a command; none changes the form.
+const Strings kReasons = {", it 's in the way", ", it is in the way", ", it 's blocking the path", ", we need the space",
+                          ", i need it", ", we need one", ", if you can", ", if you do n't mind", ", when you get a chance",
+                          ", no rush", ", when you have time", ", thank you", ", thanks a lot", ", that would help",
+                          ", i 'd appreciate it", ", quickly", ", carefully", ", if that 's ok", ", it looks bad",
+                          ", i want to see it", ", that would be great", ", thanks in advance", ", for now",
+                          ", as soon as you can", ", whenever you 're ready", " if possible", " when you can",
+                          " as quickly as you can", " please and thank you", ", would you"};
+
 
 class Gen {
  public:
-  explicit Gen(std::mt19937_64& rng) : rng_(rng) {}
+  Gen(std::mt19937_64& rng, const LexiconWords& words) : rng_(rng), words_(words) {}
+
+  // A verb WordNet files under `action`, `pct` percent of the time ("" otherwise: the caller's
+  // own list), so the learned parser meets verbs no template list names.
+  std::string wn_verb(const std::string& action, int pct) {
+    auto it = words_.verbs.find(action);
+    if (it == words_.verbs.end() || it->second.empty() || !chance(pct)) return "";
+    return pick(it->second);
+  }
+  std::string colour() { return !words_.colours.empty() && chance(25) ? pick(words_.colours) : pick(vocab::kColours); }
+  // Questions and statements are addressed too ("bot, what is that").
+  void address(Sentence& s) {
+    if (chance(8)) s.add(pick(kAddress));
+  }
+  // The opening of a command: an address, then a politeness or indirect frame (or nothing).
+  void opening(Sentence& s) {
+    if (chance(10)) s.add(pick(kAddress));
+    if (chance(14)) s.add(pick(kIndirect));
+    else s.add(pick(kPolite));
+  }
+  // What typing does to a finished sentence: a capital first letter, a shouted command, one
+  // typo (two letters swapped or one dropped in a longer word). Spans are positions, so they hold.
+  void noise(Sentence& s) {
+    if (s.tokens.empty()) return;
+    if (chance(3)) {
+      std::vector<std::size_t> long_words;
+      for (std::size_t i = 0; i < s.tokens.size(); ++i)
+        if (s.tokens[i].size() >= 5 && s.tokens[i].find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos)
+          long_words.push_back(i);
+      if (!long_words.empty()) {
+        std::string& w = s.tokens[pick(long_words)];
+        const std::size_t at = 1 + below(w.size() - 2);
+        if (chance(50)) std::swap(w[at], w[at + 1]);
+        else w.erase(at, 1);
+      }
+    }
+    if (chance(6)) s.tokens[0][0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s.tokens[0][0])));
+    else if (chance(1))
+      for (auto& t : s.tokens)
+        for (auto& c : t) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  }
+  // The close of a command: a tail word, a reason or hedge.
+  void closing(Sentence& s) {
+    if (chance(12)) s.add(pick(kReasons));
+    else s.add(pick(kTails));
+  }
 
   std::size_t below(std::size_t n) { return static_cast<std::size_t>(rng_() % n); }
   bool chance(int percent) { return static_cast<int>(below(100)) < percent; }
@@ -161,7 +237,7 @@ class Gen {
     if (o.only == "mob") return pick(kMobs).first;
     int r = static_cast<int>(below(10));
     if (o.mobs && r < 3) return pick(kMobs).first;
-    if (o.things && r < 6) return pick(kThings);
+    if (o.things && r < 6) return !words_.furniture.empty() && chance(20) ? pick(words_.furniture) : pick(kThings);
     (void)kHoles;
     return pick(kSchematics);
   }
@@ -224,7 +300,7 @@ class Gen {
     if (coref) f["contains_coreference"] = "yes";
     bool has_attr = false;
     if (chance(30)) { triples.push_back(triple("has_size", size_span(s))); has_attr = true; }
-    if (chance(28)) { triples.push_back(triple("has_colour", s.add(pick(kColours)))); has_attr = true; }
+    if (chance(28)) { triples.push_back(triple("has_colour", s.add(colour()))); has_attr = true; }
     if (chance(6)) { triples.push_back(triple("has_tag", s.add(pick(kTags)))); has_attr = true; }
     bool generic = o.generic && o.only.empty() && (chance(has_attr ? 40 : o.generic_pct) || (coref && chance(25)));
     if (generic) {
@@ -241,9 +317,37 @@ class Gen {
       }
       triples.push_back(triple("has_name", s.add(name)));
     }
+    if (!plural_head && o.depth == 0 && chance(5)) {  // a relative clause naming a colour: "the cube that is red"
+      s.add(pick_s({"that is", "which is", "that 's", "that looks"}));
+      triples.push_back(triple("has_colour", s.add(colour())));
+    }
     if (!triples.empty()) f["triples"] = triples;
+    if (o.location && o.depth == 0 && !f.contains("selector") && !plural_head && chance(7)) {
+      // a superlative with a source: "the chair (that is) nearest the door", "the one closest to me"
+      if (chance(40)) s.add(pick_s({"that is", "which is", "that 's"}));
+      const bool near = chance(85);
+      s.add(near ? pick_s({"nearest", "closest to", "nearest to", "closest", "nearest to"})
+                 : pick_s({"farthest from", "furthest from", "farthest away from"}));
+      json source;
+      if (chance(25)) {
+        const bool me = chance(60);
+        s.add(me ? "me" : "you");
+        source = special(me ? "SPEAKER" : "AGENT");
+      } else {
+        RefOpts inner = o;
+        inner.depth = 1;
+        inner.only.clear();
+        inner.coref = false;
+        inner.quantity = false;
+        source = {{"filters", ref_filters(s, inner)}};
+      }
+      f["selector"]["return_quantity"] = {
+          {"argval", {{"ordinal", fixed("FIRST")}, {"polarity", near ? "MIN" : "MAX"},
+                      {"quantity", {{"attribute", {{"linear_extent", {{"source", {{"reference_object", source}}}}}}}}}}}};
+      return f;
+    }
     if (o.location && o.depth == 0 && chance(o.loc_pct)) {
-      if (chance(15)) s.add(pick_s({"that is", "which is", "that 's", "that are"}));
+      if (chance(30)) s.add(pick_s({"that is", "which is", "that 's", "that are", "which are", "that sits", "that 's just"}));
       RefOpts inner = o;
       inner.depth = 1;
       inner.only.clear();
@@ -469,7 +573,7 @@ class Gen {
       }
     }
     if (chance(30)) triples.push_back(triple("has_size", size_span(s)));
-    if (chance(20)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+    if (chance(20)) triples.push_back(triple("has_colour", s.add(colour())));
     if (chance(25)) { triples.push_back(triple("has_block_type", block_span(s))); pre_material = true; }
     std::string name = pick(kSchematics);
     triples.push_back(triple("has_name", s.add(plural_head ? plural(name) : name)));
@@ -507,6 +611,7 @@ class Gen {
       if (chance(30)) s.add(",");
     }
     if (chance(18)) s.add(pick_s({"we need", "i need", "i want", "we want", "there should be", "i would like"}));
+    else if (auto v = wn_verb("BUILD", 30); !v.empty()) s.add(v);
     else s.add(pick(kVerbs));
     json sch = schematic(s, counted);
     if (!lead_material.is_null()) sch["filters"]["triples"].push_back(triple("has_block_type", lead_material));
@@ -528,7 +633,8 @@ class Gen {
     json a = {{"action_type", "BUILD"}};
     RefOpts o;
     o.speaker_look = true;
-    std::string verb = pick_s({"copy", "make a copy of", "duplicate", "replicate", "reproduce", "clone",
+    std::string verb = wn_verb("COPY", 20);
+    if (verb.empty()) verb = pick_s({"copy", "make a copy of", "duplicate", "replicate", "reproduce", "clone",
                                "make another one of", "make another", "build another", "make copies of",
                                "make me a copy of", "create a copy of", "emulate", "mirror", "build a copy of",
                                "make one more of", "do another", "make a duplicate of"});
@@ -547,7 +653,8 @@ class Gen {
     return a;
   }
   json act_destroy(Sentence& s) {
-    s.add(pick_s({"destroy", "remove", "break", "demolish", "tear down", "get rid of", "blow up", "chop", "chop down",
+    if (auto v = wn_verb("DESTROY", 30); !v.empty()) s.add(v);
+    else s.add(pick_s({"destroy", "remove", "break", "demolish", "tear down", "get rid of", "blow up", "chop", "chop down",
                   "dismantle", "i do n't want", "delete", "knock down", "wreck", "take down", "erase", "smash",
                   "clear", "raze", "obliterate", "break down", "kill"}));
     int r = static_cast<int>(below(20));
@@ -567,7 +674,8 @@ class Gen {
   }
   json act_dig(Sentence& s) {
     json a = {{"action_type", "DIG"}};
-    s.add(pick_s({"dig", "dig", "mine", "excavate", "clear", "dig out", "dig up", "carve out", "make", "hollow out"}));
+    if (auto v = wn_verb("DIG", 30); !v.empty()) s.add(v);
+    else s.add(pick_s({"dig", "dig", "mine", "excavate", "clear", "dig out", "dig up", "carve out", "make", "hollow out"}));
     int r = static_cast<int>(below(10));
     if (r < 8) {
       json f = json::object();
@@ -624,7 +732,8 @@ class Gen {
     return a;
   }
   json act_fill(Sentence& s) {
-    s.add(pick_s({"fill", "fill up", "fill in", "cover", "cover up", "plug", "close up", "patch up", "seal"}));
+    if (auto v = wn_verb("FILL", 30); !v.empty()) s.add(v);
+    else s.add(pick_s({"fill", "fill up", "fill in", "cover", "cover up", "plug", "close up", "patch up", "seal"}));
     json a = {{"action_type", "FILL"}};
     if (chance(6)) {  // nothing said about the hole
       if (chance(50)) {
@@ -699,7 +808,8 @@ class Gen {
   json act_move(Sentence& s, json* removal) {
     int r = static_cast<int>(below(20));
     if (r <= 2) {  // follow
-      s.add(pick_s({"follow", "keep following", "come with", "follow behind", "walk with", "keep walking with",
+      if (auto v = wn_verb("FOLLOW", 30); !v.empty()) s.add(v);
+    else s.add(pick_s({"follow", "keep following", "come with", "follow behind", "walk with", "keep walking with",
                     "stay with", "tail", "go after", "chase", "catch", "track", "keep up with"}));
       json ref;
       if (chance(30)) { s.add("me"); ref = special("SPEAKER"); }
@@ -707,7 +817,7 @@ class Gen {
         s.add(pick_s({"this", "that"}));
         json triples = json::array();
         if (chance(25)) triples.push_back(triple("has_size", size_span(s)));
-        if (chance(25)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+        if (chance(25)) triples.push_back(triple("has_colour", s.add(colour())));
         triples.push_back(triple("has_name", s.add(pick(kMobs).first)));
         ref = {{"filters", {{"triples", triples}}}, {"special_reference", fixed("SPEAKER_LOOK")}};
       }
@@ -754,7 +864,8 @@ class Gen {
       o.location = false;
       return {{"action_type", "MOVE"}, {"location", {{"reference_object", reference(s, o)}}}};
     }
-    s.add(pick_s({"go", "move", "walk", "head", "come", "run", "get", "travel", "navigate", "go over", "keep walking",
+    if (auto v = wn_verb("MOVE", 30); !v.empty()) s.add(v);
+    else s.add(pick_s({"go", "move", "walk", "head", "come", "run", "get", "travel", "navigate", "go over", "keep walking",
                   "keep moving", "climb", "jump", "step", "stand", "go stand", "get down", "come down", "go and stand"}));
     between_pct_ = 25;
     json a = {{"action_type", "MOVE"}, {"location", location(s, true)}};
@@ -914,7 +1025,8 @@ class Gen {
         else { s.tokens.pop_back(); a["receiver"] = {{"location", location_rel(s, w, true)}}; } }
       return a;
     }
-    s.add(pick_s({"get", "fetch", "grab", "pick up", "take", "collect", "retrieve", "go get", "go and get", "pick"}));
+    if (auto v = wn_verb("GET", 20); !v.empty()) s.add(v);
+    else s.add(pick_s({"get", "fetch", "grab", "pick up", "take", "collect", "retrieve", "go get", "go and get", "pick"}));
     a["reference_object"] = reference(s, o);
     if (s.tokens.back() != "up" && chance(10)) s.add("up");
     return a;
@@ -1044,10 +1156,10 @@ class Gen {
   }
 
   json command(Sentence& s, const std::string& kind) {
-    s.add(pick(kPolite));
+    opening(s);
     json removal;
     json a = action(s, kind, &removal);
-    if (!suppress_tail_) s.add(pick(kTails));
+    if (!suppress_tail_) closing(s);
     json lf = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", json::array({a})}};
     if (!removal.is_null()) lf["remove_condition"] = removal;
     return lf;
@@ -1056,7 +1168,7 @@ class Gen {
   json composite(Sentence& s) {
     static const Strings kParts = {"build", "destroy", "dig", "fill", "spawn", "move", "move", "dance", "get", "copy",
                                    "freebuild", "stop", "resume", "turn", "scout", "undo"};
-    s.add(pick(kPolite));
+    opening(s);
     json seq = json::array();
     int n = chance(15) ? 3 : 2;
     for (int i = 0; i < n; ++i) {
@@ -1072,7 +1184,7 @@ class Gen {
       if (!removal.is_null()) a["remove_condition"] = removal;  // in a sequence the count stays on its action
       seq.push_back(a);
     }
-    s.add(pick(kTails));
+    closing(s);
     return {{"dialogue_type", "HUMAN_GIVE_COMMAND"}, {"action_sequence", seq}};
   }
 
@@ -1099,7 +1211,7 @@ class Gen {
       json f = ref_filters(s, q);
       int w = static_cast<int>(below(3));
       if (w == 2) s.add(pick_s({"a", "a", "an", "one of the"}));
-      json t = w == 0 ? triple("has_colour", s.add(pick(kColours)))
+      json t = w == 0 ? triple("has_colour", s.add(colour()))
                       : w == 1 ? triple("has_size", size_span(s)) : triple("has_name", s.add(pick(kSchematics)));
       f["triples"].push_back(t);
       f["output"] = "MEMORY";
@@ -1149,7 +1261,7 @@ class Gen {
       s.add(pick_s({"how many", "how many", "count the", "tell me how many"}));
       json triples = json::array();
       if (chance(25)) triples.push_back(triple("has_size", size_span(s)));
-      if (chance(35)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+      if (chance(35)) triples.push_back(triple("has_colour", s.add(colour())));
       if (!triples.empty() && chance(40)) s.add(pick_s({"things", "objects", "structures", "blocks"}));
       else {
         int k = static_cast<int>(below(3));
@@ -1204,7 +1316,7 @@ class Gen {
     }
     if (r == 18) {  // "is there anything yellow"
       s.add(pick_s({"is there anything", "is there something", "do you see anything", "can you see anything", "are there any things"}));
-      json t = chance(50) ? triple("has_colour", s.add(pick(kColours))) : triple("has_size", size_span(s));
+      json t = chance(50) ? triple("has_colour", s.add(colour())) : triple("has_size", size_span(s));
       if (chance(20)) s.add(pick_s({"here", "around", "nearby"}));
       return {{"dialogue_type", "GET_MEMORY"}, {"filters", {{"output", "MEMORY"}, {"triples", json::array({t})}}}};
     }
@@ -1254,7 +1366,7 @@ class Gen {
   json tag_value(Sentence& s, bool allow_phrase) {
     int r = static_cast<int>(below(10));
     if (r < 3) return triple("has_size", size_span(s));
-    if (r < 6) return triple("has_colour", s.add(pick(kColours)));
+    if (r < 6) return triple("has_colour", s.add(colour()));
     if (allow_phrase && r == 6) {  // "a crooked tower" as one tag
       s.add(pick_s({"a", "a", "an", "one"}));
       int first = static_cast<int>(s.tokens.size());
@@ -1294,7 +1406,7 @@ class Gen {
         f = {{"contains_coreference", "yes"}};
         json triples = json::array();
         if (chance(30)) triples.push_back(triple("has_size", size_span(s)));
-        if (chance(30)) triples.push_back(triple("has_colour", s.add(pick(kColours))));
+        if (chance(30)) triples.push_back(triple("has_colour", s.add(colour())));
         if (!triples.empty() && chance(50)) s.add(pick_s({"thing", "object", "structure", "shape"}));
         else triples.push_back(triple("has_name", s.add(ref_name(o))));
         f["triples"] = triples;
@@ -1375,7 +1487,7 @@ class Gen {
     RefOpts o;
     json triples = json::array();
     if (chance(35)) triples.push_back(triple("has_size", size_span(now)));
-    if (chance(40)) triples.push_back(triple("has_colour", now.add(pick(kColours))));
+    if (chance(40)) triples.push_back(triple("has_colour", now.add(colour())));
     if (chance(40)) triples.push_back(triple("has_name", now.add(ref_name(o))));
     else now.add(pick_s({"one", "ones", "thing", "object", "structure", "shape"}));
     json f = json::object();
@@ -1492,7 +1604,7 @@ class Gen {
         first.add(pick_s({"that", "this", "it", "that thing", "this shape", "that object"}));
         int w = static_cast<int>(below(3));
         if (w == 2) first.add(pick_s({"a", "an"}));
-        json t = w == 0 ? triple("has_colour", first.add(pick(kColours)))
+        json t = w == 0 ? triple("has_colour", first.add(colour()))
                         : w == 1 ? triple("has_size", size_span(first)) : triple("has_name", first.add(pick(kSchematics)));
         f["triples"] = json::array({t});
         f["output"] = "MEMORY";
@@ -1517,6 +1629,7 @@ class Gen {
 
  private:
   std::mt19937_64& rng_;
+  const LexiconWords& words_;
   bool suppress_tail_ = false;
   int between_pct_ = 12;  // moves go "between" things more often than builds  // a span covering the whole sentence must stay the whole sentence
 };
@@ -1547,7 +1660,22 @@ const std::vector<std::string>& schedule() {
 
 }  // namespace
 
-TemplateGenerator::TemplateGenerator(std::uint64_t seed) : rng_(seed) {}
+namespace {
+std::shared_ptr<const LexiconWords> read_lexicon_words() {
+  detail::Lexicon lex;
+  auto w = std::make_shared<LexiconWords>();
+  for (const char* a : {"BUILD", "DESTROY", "DIG", "FILL", "FOLLOW", "MOVE", "GET", "COPY"}) {
+    for (auto& v : lex.verbs_for(a))
+      if (std::count(v.begin(), v.end(), ' ') <= 1) w->verbs[a].push_back(v);  // at most a particle verb
+  }
+  w->colours = lex.nouns_of(detail::NounClass::kColour, 2, 400);
+  w->furniture = lex.nouns_of(detail::NounClass::kFurniture, 2, 400);
+  return w;
+}
+}  // namespace
+
+TemplateGenerator::TemplateGenerator(std::uint64_t seed) : rng_(seed), words_(read_lexicon_words()) {}
+TemplateGenerator::~TemplateGenerator() = default;
 
 const std::vector<std::string>& TemplateGenerator::kinds() {
   static const std::vector<std::string> k = [] {
@@ -1560,16 +1688,18 @@ const std::vector<std::string>& TemplateGenerator::kinds() {
 
 GeneratedExample TemplateGenerator::next() {
   const std::string kind = schedule()[counter_++ % schedule().size()];
-  Gen g(rng_);
+  Gen g(rng_, *words_);
   if (kind == "multi_turn") return g.multi_turn();
   Sentence s;
   json lf;
+  if (kind == "get_memory" || kind == "put_memory" || kind == "get_capabilities") g.address(s);
   if (kind == "get_memory") lf = g.get_memory(s);
   else if (kind == "put_memory") lf = g.put_memory(s);
   else if (kind == "noop") { g.chit_chat(s); lf = {{"dialogue_type", "NOOP"}}; }
   else if (kind == "get_capabilities") lf = g.capabilities(s);
   else if (kind == "composite") lf = g.composite(s);
   else lf = g.command(s, kind);
+  g.noise(s);
   return GeneratedExample{s.text(), {}, std::move(lf), kind};
 }
 

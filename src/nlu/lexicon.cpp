@@ -5,7 +5,9 @@
 #include "nlu/lexicon.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
+#include <set>
 #include <sstream>
 
 #include "droidlet/core/error.hpp"
@@ -163,7 +165,7 @@ bool Lexicon::line_after(Pos& pos, std::int64_t mid, std::string& line) {
   return static_cast<bool>(std::getline(pos.index, line));
 }
 
-std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
+std::string Lexicon::data_line(Pos& pos, std::uint32_t offset) {
   std::string line;
   if (pos.in_memory) {
     if (offset >= pos.data_text.size()) return {};
@@ -174,15 +176,29 @@ std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
     pos.data.seekg(offset);
     if (!std::getline(pos.data, line)) return {};
   }
+  return line;
+}
+
+void Lexicon::synset(Pos& pos, std::uint32_t offset, const std::vector<std::string>& symbols,
+                     std::vector<std::string>* words, std::vector<std::uint32_t>* links) {
+  const std::string line = data_line(pos, offset);
   const auto bar = line.find(" | ");
   auto w = split_ws(line.substr(0, bar));
-  if (w.size() < 4) return {};
-  std::size_t k = 4 + 2 * std::strtoul(w[3].c_str(), nullptr, 16);
-  if (k >= w.size()) return {};
+  if (w.size() < 4) return;
+  const std::size_t w_cnt = std::strtoul(w[3].c_str(), nullptr, 16);
+  if (words)
+    for (std::size_t i = 0; i < w_cnt && 4 + 2 * i < w.size(); ++i) words->push_back(w[4 + 2 * i]);
+  std::size_t k = 4 + 2 * w_cnt;
+  if (k >= w.size() || !links) return;
   const std::size_t p_cnt = std::strtoul(w[k].c_str(), nullptr, 10);
-  std::vector<std::uint32_t> out;
   for (std::size_t p = 0, q = k + 1; p < p_cnt && q + 1 < w.size(); ++p, q += 4)
-    if (w[q] == "@" || w[q] == "@i") out.push_back(static_cast<std::uint32_t>(std::strtoul(w[q + 1].c_str(), nullptr, 10)));
+    if (std::find(symbols.begin(), symbols.end(), w[q]) != symbols.end())
+      links->push_back(static_cast<std::uint32_t>(std::strtoul(w[q + 1].c_str(), nullptr, 10)));
+}
+
+std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
+  std::vector<std::uint32_t> out;
+  synset(pos, offset, {"@", "@i"}, nullptr, &out);
   return out;
 }
 
@@ -303,6 +319,72 @@ bool Lexicon::noun_is(const std::string& word, NounClass cls) {
   }
   noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
   return yes;
+}
+
+namespace {
+// Lemmas of the synsets within `depth` hyponym steps of `starts` (breadth first, each synset once).
+template <class Visit>
+void walk_down(const std::vector<std::uint32_t>& starts, int depth, Visit&& visit) {
+  std::vector<std::uint32_t> level = starts;
+  std::set<std::uint32_t> seen(starts.begin(), starts.end());
+  for (int d = 0; d <= depth && !level.empty(); ++d) {
+    std::vector<std::uint32_t> next;
+    for (auto off : level) visit(off, d < depth ? &next : nullptr);
+    level.clear();
+    for (auto n : next)
+      if (seen.insert(n).second) level.push_back(n);
+  }
+}
+std::string spaced(std::string w) {
+  std::replace(w.begin(), w.end(), '_', ' ');
+  return w;
+}
+}  // namespace
+
+std::vector<std::string> Lexicon::verbs_for(const std::string& action) {
+  std::set<std::string> lemmas;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [off, cls] : verb_anchors_) {
+      if (cls.first != action) continue;
+      walk_down({off}, cls.second, [&](std::uint32_t o, std::vector<std::uint32_t>* next) {
+        std::vector<std::string> words;
+        synset(verb_, o, {"~"}, &words, next);
+        for (auto& w : words) {
+          // lemmas carry a syntactic marker in adjective files only; verbs are plain
+          std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
+          if (w.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos) lemmas.insert(w);
+        }
+      });
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& w : lemmas)  // verb_action takes the lock itself
+    if (verb_action(w) == action) out.push_back(spaced(w));
+  return out;
+}
+
+std::vector<std::string> Lexicon::nouns_of(NounClass cls, int depth, std::size_t limit) {
+  std::set<std::string> lemmas;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint32_t> starts;
+    for (const auto& [off, c] : noun_anchors_)
+      if (c.first == class_name(cls)) starts.push_back(off);
+    std::sort(starts.begin(), starts.end());
+    walk_down(starts, depth, [&](std::uint32_t o, std::vector<std::uint32_t>* next) {
+      std::vector<std::string> words;
+      synset(noun_, o, {"~", "~i"}, &words, next);
+      for (const auto& w : words)
+        if (w.size() > 2 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos) lemmas.insert(w);
+    });
+  }
+  std::vector<std::string> out;
+  for (const auto& w : lemmas) {
+    if (out.size() >= limit) break;
+    if (noun_is(w, cls)) out.push_back(w);
+  }
+  return out;
 }
 
 }  // namespace droidlet::nlu::detail

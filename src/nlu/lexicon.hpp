@@ -41,6 +41,13 @@ class Lexicon {
   bool is_noun(const std::string& word);
   /// Whether one of the first senses of noun `word` (any form) is a kind of `cls`.
   bool noun_is(const std::string& word, NounClass cls);
+  /// Every verb WordNet files under `action` (as verb_action reads it): the lemmas of the
+  /// hyponyms of the action's anchors, each kept only when verb_action gives it back, sorted,
+  /// collocations with spaces ("pull down"). The generator draws its verbs from here.
+  std::vector<std::string> verbs_for(const std::string& action);
+  /// Single-word nouns of class `cls` within `depth` hyponym steps of its anchors, sorted, at
+  /// most `limit` (the first in that order); noun_is(word, cls) holds for each.
+  std::vector<std::string> nouns_of(NounClass cls, int depth, std::size_t limit);
 
  private:
   struct Pos {
@@ -54,6 +61,10 @@ class Lexicon {
   std::vector<std::uint32_t> senses(Pos& pos, const std::string& lemma, int* tagged = nullptr);
   int tagged_senses(Pos& pos, const std::string& word, bool verb);
   std::vector<std::uint32_t> hypernyms(Pos& pos, std::uint32_t offset);
+  std::string data_line(Pos& pos, std::uint32_t offset);
+  // the lemmas of synset `offset` and the synsets its pointers with one of `symbols` lead to
+  void synset(Pos& pos, std::uint32_t offset, const std::vector<std::string>& symbols, std::vector<std::string>* words,
+              std::vector<std::uint32_t>* links);
   std::vector<std::string> base_forms(Pos& pos, const std::string& word, bool verb);
   std::optional<std::uint32_t> sense(Pos& pos, const std::string& lemma, std::size_t n);
   using AnchorMap = std::unordered_map<std::uint32_t, std::pair<std::string, int>>;  // synset → class, depth

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cctype>
+
 #include <map>
 #include <set>
 
@@ -138,11 +140,13 @@ TEST_CASE("generated logical forms pass the typed reader and the structural chec
       CHECK(s[1][0].get<int>() <= s[1][1].get<int>());
       CHECK(s[1][1].get<std::size_t>() < tokens.size());
     }
-    // every turn is already in droidlet's tokenisation: re-tokenising changes nothing
+    // every turn is already in droidlet's tokenisation: re-tokenising changes nothing but the
+    // case (the tokenizer lower-cases; the generator capitalises some sentences as people type)
     for (const auto& turn : turns) {
-      std::string joined;
+      std::string joined, lowered;
       for (const auto& t : nlu::tokens_of(turn)) joined += (joined.empty() ? "" : " ") + t;
-      CHECK(joined == turn);
+      for (char c : turn) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      CHECK(joined == lowered);
       CHECK(!turn.empty());
     }
   }
@@ -166,4 +170,46 @@ TEST_CASE("the generator varies its wording", "[nlu][generator]") {
     INFO(kind);
     CHECK(texts.size() >= static_cast<std::size_t>(count[kind]) / 2);
   }
+}
+
+TEST_CASE("the generator writes the paraphrase frames people use, and none changes the form", "[nlu][generator]") {
+  // The frames are the generator's own (addressed, indirect, reasons and hedges, superlatives with
+  // a source, relative clauses, casing, typos); each must occur, and an addressed or indirect
+  // command must carry the same kind of form as a bare one: a command with an action sequence.
+  int addressed = 0, indirect = 0, reason = 0, superlative = 0, relative = 0, capital = 0;
+  for (const auto& e : nlu::TemplateGenerator(11).generate(6000)) {
+    const std::string& u = e.utterance;
+    INFO(nlu::to_record(e).dump());
+    const bool command = e.logical_form["dialogue_type"] == "HUMAN_GIVE_COMMAND";
+    if (u.rfind("hey robot , ", 0) == 0 || u.rfind("bot , ", 0) == 0 || u.rfind("robot , ", 0) == 0) ++addressed;
+    if (u.find("i 'd like you to ") != std::string::npos || u.find("would you be able to ") != std::string::npos) {
+      ++indirect;
+      if (e.kind != "noop" && e.kind != "multi_turn") CHECK(command);
+    }
+    if (u.find(", it 's in the way") != std::string::npos || u.find(", when you get a chance") != std::string::npos) {
+      ++reason;
+      CHECK(command);
+    }
+    if (has_value(e.logical_form, "MIN") && e.logical_form.dump().find("\"source\"") != std::string::npos &&
+        (u.find("nearest") != std::string::npos || u.find("closest") != std::string::npos))
+      ++superlative;
+    if (u.find(" that is ") != std::string::npos || u.find(" which is ") != std::string::npos) ++relative;
+    if (!u.empty() && std::isupper(static_cast<unsigned char>(u[0]))) ++capital;
+  }
+  CHECK(addressed > 30);
+  CHECK(indirect > 20);
+  CHECK(reason > 10);
+  CHECK(superlative > 20);
+  CHECK(relative > 50);
+  CHECK(capital > 100);
+}
+
+TEST_CASE("the generator's verbs come from WordNet as well as from its own lists", "[nlu][generator]") {
+  // "obliterate" is no entry of the generator's demolition list and "hike" none of its movement
+  // list; both reach the learned parser's training only through WordNet's hyponyms.
+  std::set<std::string> words;
+  for (const auto& e : nlu::TemplateGenerator(12).generate(20000))
+    for (const auto& w : nlu::tokens_of(e.utterance)) words.insert(w);
+  CHECK(words.count("hike"));
+  CHECK(words.count("vaporize"));
 }

@@ -2,6 +2,7 @@
 // base forms, noun classes, and a clear error when the dictionary is missing.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <string>
 
 #include "droidlet/core/error.hpp"
@@ -53,4 +54,27 @@ TEST_CASE("lexicon: a missing dictionary is an error naming the package", "[nlu]
   } catch (const droidlet::NotFoundError& e) {
     CHECK_THAT(e.what(), Catch::Contains("wordnet-base"));
   }
+}
+
+TEST_CASE("lexicon: the words of a class, read down WordNet's hyponyms", "[nlu][lexicon]") {
+  Lexicon lex;
+  auto destroy = lex.verbs_for("DESTROY");
+  auto move = lex.verbs_for("MOVE");
+  REQUIRE(destroy.size() > 20);
+  REQUIRE(move.size() > 100);
+  CHECK(std::is_sorted(move.begin(), move.end()));
+  CHECK(std::count(destroy.begin(), destroy.end(), "raze"));
+  CHECK(std::count(move.begin(), move.end(), "stroll"));
+  CHECK(std::count(move.begin(), move.end(), "follow") == 0);  // FOLLOW, the nearer anchor
+  for (const auto& v : destroy) {  // each one reads back as the class it was listed under
+    std::string key = v;
+    std::replace(key.begin(), key.end(), ' ', '_');
+    CHECK(lex.verb_action(key).value_or("") == "DESTROY");
+  }
+  CHECK(lex.verbs_for("NO_SUCH_ACTION").empty());
+  auto colours = lex.nouns_of(NounClass::kColour, 2, 400);
+  REQUIRE(colours.size() > 20);
+  CHECK(std::count(colours.begin(), colours.end(), "crimson"));
+  for (const auto& c : colours) CHECK(lex.noun_is(c, NounClass::kColour));
+  CHECK(lex.nouns_of(NounClass::kFurniture, 2, 5).size() == 5);
 }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -20,12 +21,18 @@ struct GeneratedExample {
   std::string kind;                     ///< template family: "build", "composite", "multi_turn", ...
 };
 
+/// Words the generator draws from WordNet (verbs by action class, colours, furniture).
+struct LexiconWords;
+
 /// Deterministic for a seed: the same seed gives the same sequence on every platform (own
 /// integer sampling, no std distributions).
 class TemplateGenerator {
  public:
-  /// Starts the pseudo-random sequence at `seed`.
+  /// Starts the pseudo-random sequence at `seed`. Reads verbs and noun classes from WordNet
+  /// (the rule parser's dictionary, so both read words alike); NotFoundError names the package
+  /// when the dictionary is missing.
   explicit TemplateGenerator(std::uint64_t seed);
+  ~TemplateGenerator();
   /// The next pair. Families are visited round-robin by weight (commands droidlet's data has
   /// most of come more often); the first round visits every family once, so small n covers all.
   GeneratedExample next();
@@ -37,6 +44,7 @@ class TemplateGenerator {
  private:
   std::mt19937_64 rng_;
   std::size_t counter_ = 0;
+  std::shared_ptr<const LexiconWords> words_;
 };
 
 /// The JSON Lines record `nlu generate` prints: {"utterance", "logical_form"} (+ "history").
