@@ -18,6 +18,7 @@
 #include "droidlet/dsl/logical_form.hpp"
 #include "droidlet/dsl/tokenize.hpp"
 #include "nlu/learned_model.hpp"
+#include "nlu/lexicon.hpp"
 
 namespace droidlet::nlu {
 
@@ -171,6 +172,7 @@ struct Sentence {
   std::vector<std::string> words;   // lower-cased tokens
   std::vector<std::string> lemmas;
   std::vector<int> segment;         // clauses split at "and" / "then" (sentence 0 only)
+  std::vector<std::vector<std::string>> classes;  // WordNet classes per word ("V:MOVE", "N:colour")
   std::vector<std::vector<std::uint64_t>> start_feats;  // static span-start features per position
 };
 
@@ -188,11 +190,28 @@ struct Input {
   }
 };
 
-Sentence make_sentence(const std::vector<std::string>& tokens, bool current) {
+// What WordNet says a word is: the action class of a verb (as the rule parser's lexicon reads
+// it) and the noun classes, so a verb or noun the generator never wrote still scores like its
+// class-mates. A word is asked once per lexicon (it caches); short function words are skipped.
+std::vector<std::string> word_classes(detail::Lexicon* lex, const std::string& w) {
+  std::vector<std::string> out;
+  if (!lex || w.size() < 3 || w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") != std::string::npos) return out;
+  if (auto a = lex->verb_action(w)) out.push_back("V:" + *a);
+  using detail::NounClass;
+  static const std::pair<NounClass, const char*> kClasses[] = {
+      {NounClass::kColour, "N:colour"}, {NounClass::kAnimal, "N:animal"}, {NounClass::kFurniture, "N:furniture"},
+      {NounClass::kStructure, "N:structure"}, {NounClass::kRoom, "N:room"}, {NounClass::kMaterial, "N:material"}};
+  for (const auto& [c, name] : kClasses)
+    if (lex->noun_is(w, c)) out.emplace_back(name);
+  return out;
+}
+
+Sentence make_sentence(const std::vector<std::string>& tokens, bool current, detail::Lexicon* lex) {
   Sentence s;
   for (const auto& t : tokens) {
     s.words.push_back(lower(t));
     s.lemmas.push_back(dsl::lemmatize(s.words.back()));
+    s.classes.push_back(current ? word_classes(lex, s.words.back()) : std::vector<std::string>{});
   }
   int seg = 0;
   for (std::size_t i = 0; i < s.words.size(); ++i) {
@@ -220,14 +239,19 @@ void add_start_features(Input& in, int si) {
     f.push_back(fnv3("sb--", in.word(si, i - 2), in.word(si, i - 1)));
     f.push_back(fnv2("sn", is_number(in.word(si, i)) ? "1" : "0"));
     f.push_back(fnv3("snn", is_number_word(in.word(si, i - 1)) ? "1" : "0", is_number(in.word(si, i)) ? "1" : "0"));
+    for (const auto& c : s.classes[static_cast<std::size_t>(i)]) f.push_back(fnv2("sc0", c));
+    if (i > 0)
+      for (const auto& c : s.classes[static_cast<std::size_t>(i - 1)]) f.push_back(fnv2("sc-1", c));
+    const std::string& w = s.words[static_cast<std::size_t>(i)];
+    if (w.size() >= 5) f.push_back(fnv2("spre", w.substr(0, 4)));  // survives a typo at the end
   }
 }
 
-Input make_input(const std::string& text, const std::vector<std::string>& history) {
+Input make_input(const std::string& text, const std::vector<std::string>& history, detail::Lexicon* lex) {
   Input in;
-  in.sentences.push_back(make_sentence(dsl::tokenize(text), true));
+  in.sentences.push_back(make_sentence(dsl::tokenize(text), true, lex));
   for (auto it = history.rbegin(); it != history.rend() && in.sentences.size() < 3; ++it)
-    in.sentences.push_back(make_sentence(dsl::tokenize(*it), false));
+    in.sentences.push_back(make_sentence(dsl::tokenize(*it), false, lex));
   in.segments = in.sentences[0].segment.empty() ? 1 : in.sentences[0].segment.back() + 1;
   for (int s = 0; s < static_cast<int>(in.sentences.size()); ++s) add_start_features(in, s);
   return in;
@@ -255,6 +279,14 @@ const std::vector<std::uint64_t>& structure_features(Input& in, int action_index
     f.push_back(fnv2("w", w));
     if (s.lemmas[static_cast<std::size_t>(i)] != w) f.push_back(fnv2("l", s.lemmas[static_cast<std::size_t>(i)]));
     f.push_back(fnv3("bg", in.word(0, i - 1), w));
+    for (const auto& c : s.classes[static_cast<std::size_t>(i)]) {
+      f.push_back(fnv2("wc", c));
+      if (i == 0 || (i > 0 && s.classes[static_cast<std::size_t>(i - 1)].empty() && i < 4)) f.push_back(fnv2("wc1", c));
+    }
+    if (w.size() >= 5) {  // subword pieces: a typo or an inflection keeps one of them
+      f.push_back(fnv2("pre", w.substr(0, 4)));
+      f.push_back(fnv2("suf", w.substr(w.size() - 3)));
+    }
     if (multi) {
       int seg = s.segment[static_cast<std::size_t>(i)];
       // The words of this action's own clause, and the first word of that clause (its verb).
@@ -837,24 +869,30 @@ void mark_spans(const json& v, std::vector<bool>& covered) {
 // Words of the chat that training never showed and that no span of the parse copies. Such a
 // word is something the model cannot have read: in a command it is a name the parse copies into
 // a span; left over, the chat is most likely talk the generator has no words for.
-int unexplained_words(const Model& m, const std::vector<std::string>& words, const json& lf) {
+// A verb WordNet files under an action class is explained too: the class feature is what the
+// model read, and it saw that class on the generator's WordNet verbs.
+int unexplained_words(const Model& m, const Sentence& s, const json& lf) {
   if (m.vocab.empty()) return 0;
+  const auto& words = s.words;
   std::vector<bool> covered(words.size(), false);
   mark_spans(lf, covered);
   int n = 0;
   for (std::size_t i = 0; i < words.size(); ++i) {
     const auto& w = words[i];
     if (covered[i] || is_number(w) || m.vocab.count(w)) continue;
+    if (std::any_of(s.classes[i].begin(), s.classes[i].end(), [](const std::string& c) { return c.rfind("V:", 0) == 0; }))
+      continue;
     if (std::any_of(w.begin(), w.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); })) ++n;
   }
   return n;
 }
 
-ScoredParse decode(const Model& m, const std::string& text, const std::vector<std::string>& history) {
+ScoredParse decode(const Model& m, const std::string& text, const std::vector<std::string>& history,
+                   detail::Lexicon* lex) {
   ScoredParse out;
   out.logical_form = noop();
   try {
-    Input in = make_input(text, history);
+    Input in = make_input(text, history, lex);
     const auto& words = in.sentences[0].words;
     // Nothing to read (empty, punctuation, stray bytes): nothing to do.
     if (std::none_of(words.begin(), words.end(), [](const std::string& w) {
@@ -871,7 +909,7 @@ ScoredParse decode(const Model& m, const std::string& text, const std::vector<st
     drop_repeated_triples(lf);
     if (!check_logical_form(lf).empty()) return out;
     (void)dsl::parse_logical_form(lf);  // only what the typed DSL accepts
-    out.unexplained = unexplained_words(m, in.sentences[0].words, lf);
+    out.unexplained = unexplained_words(m, in.sentences[0], lf);
     out.logical_form = std::move(lf);
     out.confidence = std::isfinite(w.min_margin()) ? w.min_margin() : 1e9;
     out.valid = true;
@@ -913,10 +951,11 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
   t.u.assign(m.w.size(), 0.0);
   m.intern("END");
   m.intern("ITEM");
+  detail::Lexicon lexicon;  // the generator reads it too: a missing dictionary already failed there
   std::vector<Input> inputs;
   inputs.reserve(train.size());
   for (const auto& e : train) {
-    inputs.push_back(make_input(e.utterance, e.history));
+    inputs.push_back(make_input(e.utterance, e.history, &lexicon));
     for (const auto& s : inputs.back().sentences) m.vocab.insert(s.words.begin(), s.words.end());
     Walker w(m, &t, inputs.back(), Mode::kCollect);
     w.run(&e.logical_form);
@@ -944,7 +983,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
   // confidence reaches t. Only those pairs depend on t: gain = learned right - NOOP right.
   std::vector<std::pair<double, int>> gain;  // (confidence, gain)
   for (const auto& e : held_out) {
-    ScoredParse p = decode(q, e.utterance, e.history);
+    ScoredParse p = decode(q, e.utterance, e.history, &lexicon);
     bool lr = same_parse(p.logical_form, e);
     hits += lr;
     if (!p.valid || p.unexplained > 0 || grammar->parse(e.utterance, e.history) != noop()) continue;
@@ -991,22 +1030,30 @@ std::vector<std::uint8_t> train_learned_model(const LearnedTrainOptions& options
 
 struct LearnedParser::Impl {
   Model model;
+  std::unique_ptr<detail::Lexicon> lexicon;  // WordNet classes; none when the dictionary is missing
 };
 
 LearnedParser::LearnedParser(const std::vector<std::uint8_t>& model_bytes) : impl_(std::make_unique<Impl>()) {
   impl_->model = deserialise(model_bytes.data(), model_bytes.size());
+  try {
+    impl_->lexicon = std::make_unique<detail::Lexicon>();
+  } catch (const std::exception&) {
+    impl_->lexicon.reset();  // the parser still reads words; it loses the classes (and the rule parser says why)
+  }
 }
 
 LearnedParser::~LearnedParser() = default;
 
 std::unique_ptr<LearnedParser> LearnedParser::from_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw NotFoundError("learned parser model '" + path.string() + "' cannot be opened");
+  if (!in)
+    throw NotFoundError("learned parser model '" + path.string() + "' cannot be opened (build one with `droidlet nlu train --out " +
+                        path.string() + "`)");
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
     return std::make_unique<LearnedParser>(bytes);
   } catch (const ParseError& e) {
-    throw ParseError(path.string() + ": " + e.what());
+    throw ParseError(path.string() + ": " + e.what() + " (rebuild it with `droidlet nlu train --out " + path.string() + "`)");
   }
 }
 
@@ -1020,13 +1067,13 @@ std::unique_ptr<LearnedParser> LearnedParser::embedded() {
 }
 
 ScoredParse LearnedParser::parse_scored(const std::string& text, const std::vector<std::string>& history) const {
-  return decode(impl_->model, text, history);
+  return decode(impl_->model, text, history, impl_->lexicon.get());
 }
 
 double LearnedParser::confidence_threshold() const { return impl_->model.threshold; }
 
 json LearnedParser::on_parse(const ParseRequest& request) {
-  return decode(impl_->model, request.text, request.history).logical_form;
+  return decode(impl_->model, request.text, request.history, impl_->lexicon.get()).logical_form;
 }
 
 }  // namespace droidlet::nlu
