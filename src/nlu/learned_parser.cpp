@@ -970,6 +970,7 @@ std::vector<std::uint8_t> train_learned_model(const std::vector<GeneratedExample
       w.run(&train[i].logical_form);
       t.c += 1;
     }
+    if (options.progress) options.progress(epoch + 1, options.epochs);
   }
   for (std::size_t k = 0; k < m.w.size(); ++k) m.w[k] = static_cast<float>(m.w[k] - t.u[k] / t.c);
   inputs.clear();
@@ -1021,6 +1022,7 @@ std::vector<std::uint8_t> train_learned_model(const LearnedTrainOptions& options
   const auto t0 = std::chrono::steady_clock::now();
   TemplateGenerator gen(options.seed);
   auto train = gen.generate(options.n);
+  train.insert(train.end(), options.extra.begin(), options.extra.end());
   TemplateGenerator held(options.seed ^ 0xA5A5A5A5DEADBEEFULL);
   auto held_out = held.generate(options.held_out);
   auto bytes = train_learned_model(train, held_out, options, report);

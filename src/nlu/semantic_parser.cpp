@@ -322,8 +322,15 @@ bool well_formed(const json& lf) {
   }
 }
 
-/// Table (when configured) → rule parser → where it gives NOOP, the learned parser when every
-/// word is one it was trained on or one its parse copies, and its confidence is high enough → NOOP.
+// nlu/default's thresholds as `droidlet nlu calibrate --data tests/data/nlu/dev.jsonl` sets them
+// for the shipped model (docs/nlu.md, "Calibration"); retraining the model means recalibrating.
+constexpr double kCalibratedMinConfidence = 30.0;
+constexpr double kCalibratedOverrideConfidence = -1;
+
+/// Table (when configured) → the learned parse where its calibrated confidence says it is right
+/// more often than the rule parse it disagrees with → rule parser → where that gives NOOP, the
+/// learned parser when every word is one it was trained on or one its parse copies, and its
+/// confidence is high enough → NOOP. Both thresholds come from `droidlet nlu calibrate`.
 class DefaultParser final : public SemanticParser {
  public:
   struct Config {
@@ -331,17 +338,22 @@ class DefaultParser final : public SemanticParser {
     std::string model;         ///< optional learned-parser model file; default: the embedded one
     /// On by default: it answers where the rule parser reads nothing (docs/nlu.md, "Measured").
     bool learned = true;
-    /// The least confidence a learned parse needs (the model's tuned threshold when higher). A
-    /// fallback that acts wrongly is worse than one that asks, so it answers only where the
-    /// learned parser is as precise as the parser target (97%): on held-out generated commands
-    /// (`nlu generate --seed 7`, not trained on) it is right on 97.1% of parses with confidence
-    /// >= 30, 93% at >= 20, 85% at >= 10.
-    double min_confidence = 30.0;
+    /// The least confidence a learned parse needs where the rule parser reads NOOP (the model's
+    /// tuned threshold when higher). A fallback that acts wrongly is worse than one that asks, so
+    /// it answers only where the learned parser is as precise as the parser target (97%) on
+    /// held-out data (`nlu calibrate --data tests/data/nlu/dev.jsonl`: 4,000 generated pairs of
+    /// seed 7, never trained on, and the dev split; docs/nlu.md has the table).
+    double min_confidence = kCalibratedMinConfidence;
+    /// The least confidence at which a learned parse replaces a rule parse it disagrees with
+    /// (negative: never); from the same calibration, where the learned parse is right on 97% of
+    /// such disagreements and more often than the rule parse.
+    double override_confidence = kCalibratedOverrideConfidence;
     void load(ConfigReader& r) {
       r.get("ground_truth", ground_truth);
       r.get("model", model);
       r.get("learned", learned);
       r.get("min_confidence", min_confidence);
+      r.get("override_confidence", override_confidence);
       r.finish();
     }
   };
@@ -351,6 +363,7 @@ class DefaultParser final : public SemanticParser {
     if (c.learned && (!c.model.empty() || LearnedParser::has_embedded_model())) {
       learned_ = load_learned(args, c.model);
       min_confidence_ = std::max(c.min_confidence, learned_->confidence_threshold());
+      override_confidence_ = c.override_confidence;
     }
   }
 
@@ -364,14 +377,14 @@ class DefaultParser final : public SemanticParser {
     }
     json lf = detail::grammar_parse_dialogue(detail::prepare(text), history, &lexicon_);
     if (!well_formed(lf)) lf = noop();
-    // The rule parser is sure of what it reads (the agents' scenarios rely on it); where it
-    // reads nothing, the learned parser answers when it is confident enough.
-    if (learned_ && lf == noop()) {
-      ScoredParse p = learned_->parse_scored(text, history);
-      // A word the model never saw that its parse does not copy means it did not read the chat.
-      if (p.valid && p.unexplained == 0 && p.confidence >= min_confidence_ && well_formed(p.logical_form))
-        return p.logical_form;
-    }
+    if (!learned_ || (lf != noop() && override_confidence_ < 0)) return lf;
+    // Where the rule parser reads nothing, the learned parser answers when it is confident
+    // enough; over a rule parse only when it is very confident (the calibration's two branches).
+    ScoredParse p = learned_->parse_scored(text, history);
+    // A word the model never saw that its parse does not copy means it did not read the chat.
+    if (!p.valid || p.unexplained > 0 || p.logical_form == noop() || !well_formed(p.logical_form)) return lf;
+    const double needed = lf == noop() ? min_confidence_ : override_confidence_;
+    if (needed >= 0 && p.confidence >= needed) return p.logical_form;
     return lf;
   }
 
@@ -379,6 +392,7 @@ class DefaultParser final : public SemanticParser {
   std::unordered_map<std::string, json> table_;
   std::unique_ptr<LearnedParser> learned_;
   double min_confidence_ = 0;
+  double override_confidence_ = -1;
   detail::Lexicon lexicon_;
 };
 

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ struct LearnedTrainOptions {
   std::uint64_t seed = 1;         ///< generator seed and shuffling seed
   int epochs = 6;                 ///< passes over the training pairs
   int hash_bits = 20;             ///< weight table of 2^hash_bits slots
+  /// Labelled pairs trained on besides the generated ones (`nlu train --extra`), in this order.
+  std::vector<GeneratedExample> extra;
+  /// Called after each training epoch with (epochs done, epochs) so a caller can show progress.
+  std::function<void(int, int)> progress;
 };
 
 /// What a training run measured.
