@@ -201,8 +201,9 @@ std::vector<std::string> word_classes(detail::Lexicon* lex, const std::string& w
   static const std::pair<NounClass, const char*> kClasses[] = {
       {NounClass::kColour, "N:colour"}, {NounClass::kAnimal, "N:animal"}, {NounClass::kFurniture, "N:furniture"},
       {NounClass::kStructure, "N:structure"}, {NounClass::kRoom, "N:room"}, {NounClass::kMaterial, "N:material"}};
-  for (const auto& [c, name] : kClasses)
-    if (lex->noun_is(w, c)) out.emplace_back(name);
+  const auto has = lex->noun_classes(w);
+  for (const auto& [c, name] : kClasses)  // this order: the features are the same as one noun_is per class
+    if (std::find(has.begin(), has.end(), c) != has.end()) out.emplace_back(name);
   return out;
 }
 

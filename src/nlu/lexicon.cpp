@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -319,6 +320,43 @@ bool Lexicon::noun_is(const std::string& word, NounClass cls) {
   }
   noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
   return yes;
+}
+
+std::vector<NounClass> Lexicon::noun_classes(const std::string& word) {
+  static constexpr NounClass kAll[] = {NounClass::kColour, NounClass::kAnimal, NounClass::kMaterial,
+                                       NounClass::kFurniture, NounClass::kRoom, NounClass::kStructure};
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = word + "#classes";
+  std::string found;  // one letter per class, in kAll's order
+  if (auto it = noun_cache_.find(key); it != noun_cache_.end()) {
+    found = it->second.value_or("");
+  } else {
+    std::vector<bool> has(std::size(kAll), false);
+    for (const auto& base : base_forms(noun_, word, false)) {
+      auto s = senses(noun_, base);
+      if (s.empty()) continue;
+      for (std::size_t k = 0; k < s.size() && k < static_cast<std::size_t>(kNounSenses); ++k) {
+        std::vector<std::uint32_t> level = {s[k]};
+        for (int d = 0; d <= kNounDepth && !level.empty(); ++d) {
+          for (auto off : level)
+            if (auto it = noun_anchors_.find(off); it != noun_anchors_.end())
+              for (std::size_t c = 0; c < std::size(kAll); ++c)
+                if (it->second.first == class_name(kAll[c])) has[c] = true;
+          std::vector<std::uint32_t> next;
+          for (auto off : level)
+            for (auto h : hypernyms(noun_, off)) next.push_back(h);
+          level = std::move(next);
+        }
+      }
+      break;
+    }
+    for (std::size_t c = 0; c < has.size(); ++c)
+      if (has[c]) found += static_cast<char>('a' + c);
+    noun_cache_.emplace(key, found);
+  }
+  std::vector<NounClass> out;
+  for (char c : found) out.push_back(kAll[c - 'a']);
+  return out;
 }
 
 namespace {

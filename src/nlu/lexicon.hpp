@@ -41,6 +41,9 @@ class Lexicon {
   bool is_noun(const std::string& word);
   /// Whether one of the first senses of noun `word` (any form) is a kind of `cls`.
   bool noun_is(const std::string& word, NounClass cls);
+  /// Every class of noun_is that `word` belongs to, from one walk up its chains (what the
+  /// learned parser asks of each word: one walk instead of one per class).
+  std::vector<NounClass> noun_classes(const std::string& word);
   /// Every verb WordNet files under `action` (as verb_action reads it): the lemmas of the
   /// hyponyms of the action's anchors, each kept only when verb_action gives it back, sorted,
   /// collocations with spaces ("pull down"). The generator draws its verbs from here.

@@ -324,7 +324,7 @@ bool well_formed(const json& lf) {
 
 // nlu/default's thresholds as `droidlet nlu calibrate --data tests/data/nlu/dev.jsonl` sets them
 // for the shipped model (docs/nlu.md, "Calibration"); retraining the model means recalibrating.
-constexpr double kCalibratedMinConfidence = 30.0;
+constexpr double kCalibratedMinConfidence = 55.7;
 constexpr double kCalibratedOverrideConfidence = -1;
 
 /// Table (when configured) → the learned parse where its calibrated confidence says it is right

@@ -200,3 +200,26 @@ TEST_CASE("a learned parse never repeats a triple", "[nlu][learned]") {
   for (const auto& e : gen.generate(300)) check(shipped->parse(e.utterance, e.history));
   CHECK(with_triples > 50);
 }
+
+TEST_CASE("labelled extra pairs are trained on, and the model stays reproducible", "[nlu][learned]") {
+  // A made-up verb no generator writes: only the labelled pairs can teach it.
+  auto o = tiny_options();
+  o.n = 2000;
+  o.held_out = 20;
+  o.epochs = 3;
+  o.hash_bits = 16;
+  const auto plain = nlu::train_learned_model(o);
+  nlu::GeneratedExample e;
+  e.utterance = "zorble the house";
+  e.logical_form = json::parse(R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "DESTROY",
+      "reference_object": {"filters": {"triples": [{"pred_text": "has_name", "obj_text": [0, [2, 2]]}]}}}]})");
+  e.kind = "extra";
+  o.extra.assign(40, e);
+  const auto taught = nlu::train_learned_model(o);
+  CHECK(taught != plain);
+  CHECK(nlu::train_learned_model(o) == taught);
+  nlu::LearnedParser p(taught);
+  auto lf = p.parse("zorble the house");
+  REQUIRE(lf.contains("action_sequence"));
+  CHECK(lf["action_sequence"][0]["action_type"] == "DESTROY");
+}
