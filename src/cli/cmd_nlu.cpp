@@ -107,8 +107,17 @@ std::vector<nlu::GeneratedExample> read_extra(const std::string& path) {
   return out;
 }
 
+// The shipped model's configuration: `nlu train` with no options rebuilds it byte for byte.
+constexpr std::size_t kShippedPairs = 120000;
+constexpr int kShippedEpochs = 8;
+constexpr int kShippedBits = 21;
+
 int cmd_train(const std::vector<std::string>& args) {
   nlu::LearnedTrainOptions o;
+  o.n = kShippedPairs;
+  o.epochs = kShippedEpochs;
+  o.hash_bits = kShippedBits;
+  o.seed = 1;
   std::string out = default_model_path();
   for (std::size_t i = 1; i < args.size(); ++i) {
     try {
@@ -383,7 +392,7 @@ int cmd_calibrate(const std::vector<std::string>& args) {
 
 const char* const kNluUsage =
     "usage: droidlet nlu generate [--n 100] [--seed 0]\n"
-    "       droidlet nlu train [--n N] [--seed S] [--epochs E] [--held-out N] [--bits 8..26] [--extra FILE.jsonl]... [--out FILE]\n"
+    "       droidlet nlu train [--n 120000] [--seed 1] [--epochs 8] [--held-out 2000] [--bits 21] [--extra FILE.jsonl]... [--out FILE]\n"
     "       droidlet nlu compare --data FILE.jsonl [--format F,...] [--model FILE] [--dump OUT.jsonl]\n"
     "       droidlet nlu calibrate [--data FILE.jsonl,...] [--generated 4000] [--seed 7] [--model FILE] [--target 0.97] [--json]\n"
     "  generate: template chats with their logical forms, one JSON record a line;\n"
