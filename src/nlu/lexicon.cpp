@@ -97,16 +97,19 @@ Lexicon::Lexicon(const std::string& dir) {
     p->index.seekg(0, std::ios::end);
     p->index_size = static_cast<std::int64_t>(p->index.tellg());
   }
-  // the verb files are small (3 MB) and asked on every command: kept in memory; nouns are read
-  // from the file when a rule asks
-  for (auto [file, text] : {std::pair{&verb_.index, &verb_.index_text}, std::pair{&verb_.data, &verb_.data_text}}) {
+  // The verb files (3 MB) and every index (6 MB) are asked on every command and by the learned
+  // parser for each word: kept in memory, so a lookup is a binary search without system calls;
+  // the noun, adjective and adverb data files are read at the offset an index gives.
+  for (auto [file, text] : {std::pair{&verb_.index, &verb_.index_text}, std::pair{&verb_.data, &verb_.data_text},
+                            std::pair{&noun_.index, &noun_.index_text}, std::pair{&adj_.index, &adj_.index_text},
+                            std::pair{&adv_.index, &adv_.index_text}}) {
     file->clear();
     file->seekg(0);
     std::ostringstream all;
     all << file->rdbuf();
     *text = all.str();
   }
-  verb_.in_memory = true;
+  for (Pos* p : {&verb_, &noun_, &adj_, &adv_}) p->in_memory = true;
   for (const auto& a : kVerbAnchors)
     if (auto off = sense(verb_, a.lemma, a.sense)) verb_anchors_.emplace(*off, std::make_pair(a.cls, a.depth));
   for (const auto& a : kNounAnchors)
@@ -168,7 +171,7 @@ bool Lexicon::line_after(Pos& pos, std::int64_t mid, std::string& line) {
 
 std::string Lexicon::data_line(Pos& pos, std::uint32_t offset) {
   std::string line;
-  if (pos.in_memory) {
+  if (!pos.data_text.empty()) {
     if (offset >= pos.data_text.size()) return {};
     const std::size_t end = pos.data_text.find('\n', offset);
     line = pos.data_text.substr(offset, end == std::string::npos ? std::string::npos : end - offset);

@@ -57,7 +57,7 @@ class Lexicon {
     std::ifstream index, data;
     std::vector<std::pair<std::string, std::string>> exceptions;  // sorted inflected → base
     std::int64_t index_size = 0;
-    bool in_memory = false;  // index_text / data_text hold the files
+    bool in_memory = false;  // index_text holds the index file (data_text the data file when not empty)
     std::string index_text, data_text;
   };
   bool line_after(Pos& pos, std::int64_t mid, std::string& line);
