@@ -5,7 +5,10 @@
 #include "nlu/lexicon.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
+#include <iterator>
+#include <set>
 #include <sstream>
 
 #include "droidlet/core/error.hpp"
@@ -94,16 +97,19 @@ Lexicon::Lexicon(const std::string& dir) {
     p->index.seekg(0, std::ios::end);
     p->index_size = static_cast<std::int64_t>(p->index.tellg());
   }
-  // the verb files are small (3 MB) and asked on every command: kept in memory; nouns are read
-  // from the file when a rule asks
-  for (auto [file, text] : {std::pair{&verb_.index, &verb_.index_text}, std::pair{&verb_.data, &verb_.data_text}}) {
+  // The verb files (3 MB) and every index (6 MB) are asked on every command and by the learned
+  // parser for each word: kept in memory, so a lookup is a binary search without system calls;
+  // the noun, adjective and adverb data files are read at the offset an index gives.
+  for (auto [file, text] : {std::pair{&verb_.index, &verb_.index_text}, std::pair{&verb_.data, &verb_.data_text},
+                            std::pair{&noun_.index, &noun_.index_text}, std::pair{&adj_.index, &adj_.index_text},
+                            std::pair{&adv_.index, &adv_.index_text}}) {
     file->clear();
     file->seekg(0);
     std::ostringstream all;
     all << file->rdbuf();
     *text = all.str();
   }
-  verb_.in_memory = true;
+  for (Pos* p : {&verb_, &noun_, &adj_, &adv_}) p->in_memory = true;
   for (const auto& a : kVerbAnchors)
     if (auto off = sense(verb_, a.lemma, a.sense)) verb_anchors_.emplace(*off, std::make_pair(a.cls, a.depth));
   for (const auto& a : kNounAnchors)
@@ -163,9 +169,9 @@ bool Lexicon::line_after(Pos& pos, std::int64_t mid, std::string& line) {
   return static_cast<bool>(std::getline(pos.index, line));
 }
 
-std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
+std::string Lexicon::data_line(Pos& pos, std::uint32_t offset) {
   std::string line;
-  if (pos.in_memory) {
+  if (!pos.data_text.empty()) {
     if (offset >= pos.data_text.size()) return {};
     const std::size_t end = pos.data_text.find('\n', offset);
     line = pos.data_text.substr(offset, end == std::string::npos ? std::string::npos : end - offset);
@@ -174,15 +180,29 @@ std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
     pos.data.seekg(offset);
     if (!std::getline(pos.data, line)) return {};
   }
+  return line;
+}
+
+void Lexicon::synset(Pos& pos, std::uint32_t offset, const std::vector<std::string>& symbols,
+                     std::vector<std::string>* words, std::vector<std::uint32_t>* links) {
+  const std::string line = data_line(pos, offset);
   const auto bar = line.find(" | ");
   auto w = split_ws(line.substr(0, bar));
-  if (w.size() < 4) return {};
-  std::size_t k = 4 + 2 * std::strtoul(w[3].c_str(), nullptr, 16);
-  if (k >= w.size()) return {};
+  if (w.size() < 4) return;
+  const std::size_t w_cnt = std::strtoul(w[3].c_str(), nullptr, 16);
+  if (words)
+    for (std::size_t i = 0; i < w_cnt && 4 + 2 * i < w.size(); ++i) words->push_back(w[4 + 2 * i]);
+  std::size_t k = 4 + 2 * w_cnt;
+  if (k >= w.size() || !links) return;
   const std::size_t p_cnt = std::strtoul(w[k].c_str(), nullptr, 10);
-  std::vector<std::uint32_t> out;
   for (std::size_t p = 0, q = k + 1; p < p_cnt && q + 1 < w.size(); ++p, q += 4)
-    if (w[q] == "@" || w[q] == "@i") out.push_back(static_cast<std::uint32_t>(std::strtoul(w[q + 1].c_str(), nullptr, 10)));
+    if (std::find(symbols.begin(), symbols.end(), w[q]) != symbols.end())
+      links->push_back(static_cast<std::uint32_t>(std::strtoul(w[q + 1].c_str(), nullptr, 10)));
+}
+
+std::vector<std::uint32_t> Lexicon::hypernyms(Pos& pos, std::uint32_t offset) {
+  std::vector<std::uint32_t> out;
+  synset(pos, offset, {"@", "@i"}, nullptr, &out);
   return out;
 }
 
@@ -303,6 +323,109 @@ bool Lexicon::noun_is(const std::string& word, NounClass cls) {
   }
   noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
   return yes;
+}
+
+std::vector<NounClass> Lexicon::noun_classes(const std::string& word) {
+  static constexpr NounClass kAll[] = {NounClass::kColour, NounClass::kAnimal, NounClass::kMaterial,
+                                       NounClass::kFurniture, NounClass::kRoom, NounClass::kStructure};
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = word + "#classes";
+  std::string found;  // one letter per class, in kAll's order
+  if (auto it = noun_cache_.find(key); it != noun_cache_.end()) {
+    found = it->second.value_or("");
+  } else {
+    std::vector<bool> has(std::size(kAll), false);
+    for (const auto& base : base_forms(noun_, word, false)) {
+      auto s = senses(noun_, base);
+      if (s.empty()) continue;
+      for (std::size_t k = 0; k < s.size() && k < static_cast<std::size_t>(kNounSenses); ++k) {
+        std::vector<std::uint32_t> level = {s[k]};
+        for (int d = 0; d <= kNounDepth && !level.empty(); ++d) {
+          for (auto off : level)
+            if (auto it = noun_anchors_.find(off); it != noun_anchors_.end())
+              for (std::size_t c = 0; c < std::size(kAll); ++c)
+                if (it->second.first == class_name(kAll[c])) has[c] = true;
+          std::vector<std::uint32_t> next;
+          for (auto off : level)
+            for (auto h : hypernyms(noun_, off)) next.push_back(h);
+          level = std::move(next);
+        }
+      }
+      break;
+    }
+    for (std::size_t c = 0; c < has.size(); ++c)
+      if (has[c]) found += static_cast<char>('a' + c);
+    noun_cache_.emplace(key, found);
+  }
+  std::vector<NounClass> out;
+  for (char c : found) out.push_back(kAll[c - 'a']);
+  return out;
+}
+
+namespace {
+// Lemmas of the synsets within `depth` hyponym steps of `starts` (breadth first, each synset once).
+template <class Visit>
+void walk_down(const std::vector<std::uint32_t>& starts, int depth, Visit&& visit) {
+  std::vector<std::uint32_t> level = starts;
+  std::set<std::uint32_t> seen(starts.begin(), starts.end());
+  for (int d = 0; d <= depth && !level.empty(); ++d) {
+    std::vector<std::uint32_t> next;
+    for (auto off : level) visit(off, d < depth ? &next : nullptr);
+    level.clear();
+    for (auto n : next)
+      if (seen.insert(n).second) level.push_back(n);
+  }
+}
+std::string spaced(std::string w) {
+  std::replace(w.begin(), w.end(), '_', ' ');
+  return w;
+}
+}  // namespace
+
+std::vector<std::string> Lexicon::verbs_for(const std::string& action) {
+  std::set<std::string> lemmas;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [off, cls] : verb_anchors_) {
+      if (cls.first != action) continue;
+      walk_down({off}, cls.second, [&](std::uint32_t o, std::vector<std::uint32_t>* next) {
+        std::vector<std::string> words;
+        synset(verb_, o, {"~"}, &words, next);
+        for (auto& w : words) {
+          // lemmas carry a syntactic marker in adjective files only; verbs are plain
+          std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
+          if (w.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos) lemmas.insert(w);
+        }
+      });
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& w : lemmas)  // verb_action takes the lock itself
+    if (verb_action(w) == action) out.push_back(spaced(w));
+  return out;
+}
+
+std::vector<std::string> Lexicon::nouns_of(NounClass cls, int depth, std::size_t limit) {
+  std::set<std::string> lemmas;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::uint32_t> starts;
+    for (const auto& [off, c] : noun_anchors_)
+      if (c.first == class_name(cls)) starts.push_back(off);
+    std::sort(starts.begin(), starts.end());
+    walk_down(starts, depth, [&](std::uint32_t o, std::vector<std::uint32_t>* next) {
+      std::vector<std::string> words;
+      synset(noun_, o, {"~", "~i"}, &words, next);
+      for (const auto& w : words)
+        if (w.size() > 2 && w.find_first_not_of("abcdefghijklmnopqrstuvwxyz") == std::string::npos) lemmas.insert(w);
+    });
+  }
+  std::vector<std::string> out;
+  for (const auto& w : lemmas) {
+    if (out.size() >= limit) break;
+    if (noun_is(w, cls)) out.push_back(w);
+  }
+  return out;
 }
 
 }  // namespace droidlet::nlu::detail
