@@ -1,5 +1,6 @@
 // Small out-of-line pieces of the core value types.
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <cstdio>
@@ -162,6 +163,33 @@ std::string json_type_name(const nlohmann::json& v) {
   if (v.is_number()) return "number";
   return v.type_name();
 }
+
+namespace detail {
+void check_json_integer(const nlohmann::json& v, const std::string& path, long long min, unsigned long long max) {
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > max) throw ConfigError(path, "integer " + std::to_string(u) + " is outside " + range);
+    return;
+  }
+  if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if (i < min || (i > 0 && static_cast<std::uint64_t>(i) > max))
+      throw ConfigError(path, "integer " + std::to_string(i) + " is outside " + range);
+    return;
+  }
+  if (v.is_number_float()) {
+    // Compared as doubles before any cast: casting 1e300 to an integer type is undefined.
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d != std::floor(d))
+      throw ConfigError(path, "expected integer, got number " + v.dump());
+    if (d < static_cast<double>(min) || d >= static_cast<double>(max) + 1.0)
+      throw ConfigError(path, "integer " + v.dump() + " is outside " + range);
+    return;
+  }
+  throw ConfigError(path, "expected integer, got " + json_type_name(v));
+}
+}  // namespace detail
 
 ConfigReader::ConfigReader(const nlohmann::json& object, std::string path)
     : object_(&object), path_(std::move(path)) {

@@ -203,6 +203,17 @@ HttpResponse programs_route(AnnotationStore& store, const HttpRequest& r, const 
   return error(404, "no annotation route " + r.method + " " + r.path);
 }
 
+// An import's answer: what went in and each record left out with its reason. A file of which
+// nothing could be read is a 400 naming the first bad record (and the rest, in `skipped`).
+HttpResponse import_response(std::size_t added, const std::vector<std::string>& skipped) {
+  if (added == 0 && !skipped.empty()) {
+    json body = {{"error", skipped.front()}, {"skipped", skipped}};
+    if (auto path = path_of(skipped.front()); !path.empty()) body["path"] = path;
+    return json_response(body, 400);
+  }
+  return json_response({{"added", added}, {"skipped", skipped}});
+}
+
 // Runs `fn`, turning the store's exceptions into answers: bad input 400, unknown ids 404.
 template <class F>
 HttpResponse guarded(const HttpRequest& r, F&& fn) {
@@ -247,9 +258,14 @@ HttpResponse handle_annotation_request(AnnotationStore& store, const HttpRequest
       if (parts[1] == "coco") {
         json coco = json_body(r);
         if (!coco.is_object()) throw ParseError("body: expected a COCO JSON object");
-        return json_response({{"added", store.import_coco(coco)}});
+        // A bad record is reported and skipped; the rest of the file goes in.
+        std::vector<std::string> skipped;
+        return import_response(store.import_coco(coco, &skipped), skipped);
       }
-      if (parts[1] == "jsonl") return json_response({{"added", store.import_jsonl(r.body)}});
+      if (parts[1] == "jsonl") {
+        std::vector<std::string> skipped;
+        return import_response(store.import_jsonl(r.body, &skipped), skipped);
+      }
     }
     return error(404, "no annotation route " + r.method + " " + r.path);
   });

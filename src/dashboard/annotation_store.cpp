@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -644,56 +645,136 @@ std::string AnnotationStore::export_ground_truth() const {
   return out;
 }
 
-std::size_t AnnotationStore::import_coco(const json& coco) {
-  auto images = perception::from_coco(coco);  // validates the structure, names the bad element
+namespace {
+// A COCO id: an integer that fits an int (a float id such as 1e300 would be an undefined cast).
+int coco_id(const json& record, const char* key, const std::string& path) {
+  auto it = record.find(key);
+  if (it == record.end()) throw ParseError(path + "." + key + ": missing");
+  const bool fits = it->is_number_unsigned() ? it->get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                    : it->is_number_integer() && it->get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                          it->get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits)
+    throw ParseError(path + "." + key + ": expected an integer id, got " + it->dump());
+  return it->get<int>();
+}
+
+struct CocoImage {
+  std::string file_name;
+  int width = 0;
+  int height = 0;
+};
+
+CocoImage coco_image(const json& im, const std::string& path) {
+  if (!im.is_object()) throw ParseError(path + ": expected object");
+  CocoImage out;
+  if (!im.contains("file_name") || !im["file_name"].is_string()) throw ParseError(path + ".file_name: expected string");
+  out.file_name = im["file_name"].get<std::string>();
+  for (auto [key, field] : {std::pair{"width", &out.width}, std::pair{"height", &out.height}}) {
+    if (!im.contains(key)) continue;
+    const json& v = im[key];
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::int64_t>() > 1 << 20)
+      throw ParseError(path + "." + key + ": expected a pixel count 0.." + std::to_string(1 << 20) + ", got " + v.dump());
+    *field = v.get<int>();
+  }
+  return out;
+}
+}  // namespace
+
+std::size_t AnnotationStore::import_coco(const json& coco, std::vector<std::string>* skipped) {
+  // A bad record either ends the import (all or nothing) or, with `skipped`, is reported there
+  // and left out while the rest goes in.
+  auto bad_record = [&](const std::string& what) {
+    if (!skipped) throw ParseError(what);
+    skipped->push_back(what);
+  };
+  if (!coco.is_object()) throw ParseError("coco: expected a COCO JSON object");
+  for (const char* key : {"images", "annotations", "categories"})
+    if (!coco.contains(key) || !coco[key].is_array()) throw ParseError(std::string("coco.") + key + ": expected an array");
+  std::vector<CocoImage> images;
   std::map<int, std::size_t> image_index;
-  for (std::size_t i = 0; i < coco["images"].size(); ++i) image_index[coco["images"][i]["id"].get<int>()] = i;
+  for (std::size_t i = 0; i < coco["images"].size(); ++i) {
+    const std::string path = "images[" + std::to_string(i) + "]";
+    try {
+      const json& im = coco["images"][i];
+      CocoImage image = coco_image(im, path);
+      const int id = coco_id(im, "id", path);
+      if (!image_index.emplace(id, images.size()).second) throw ParseError(path + ".id: " + std::to_string(id) + " appears twice");
+      images.push_back(std::move(image));
+    } catch (const Error& e) {
+      bad_record(e.what());
+    }
+  }
   std::map<int, std::string> categories;
-  for (const auto& c : coco["categories"]) categories[c["id"].get<int>()] = c["name"].get<std::string>();
+  for (std::size_t i = 0; i < coco["categories"].size(); ++i) {
+    const std::string path = "categories[" + std::to_string(i) + "]";
+    try {
+      const json& c = coco["categories"][i];
+      if (!c.is_object()) throw ParseError(path + ": expected object");
+      const int id = coco_id(c, "id", path);
+      if (!c.contains("name") || !c["name"].is_string()) throw ParseError(path + ".name: expected string");
+      categories[id] = c["name"].get<std::string>();
+    } catch (const Error& e) {
+      bad_record(e.what());
+    }
+  }
   std::vector<std::vector<VisionAnnotation>> per_image(images.size());
-  for (const auto& r : coco["annotations"]) {
-    const std::size_t i = image_index.at(r["image_id"].get<int>());
-    std::string path = "annotations[id " + r.value("id", json(0)).dump() + "]";
-    VisionAnnotation a;
-    a.label = categories.at(r["category_id"].get<int>());
-    if (r.contains("bbox")) {
-      const auto& b = r["bbox"];
-      if (!std::all_of(b.begin(), b.end(), [](const json& v) { return v.is_number(); }))
-        throw ParseError(path + ".bbox: expected [x, y, w, h] numbers");
-      a.box = {b[0].get<double>(), b[1].get<double>(), b[0].get<double>() + b[2].get<double>(),
-               b[1].get<double>() + b[3].get<double>()};
-    }
-    if (r.contains("attributes")) a.properties = r["attributes"];
-    if (r.contains("track_id") && r["track_id"].is_number_integer()) a.track_id = r["track_id"].get<std::int64_t>();
-    if (r.contains("segmentation")) {
-      const auto& seg = r["segmentation"];
-      if (seg.is_object()) {
-        cv::Mat mask = coco_rle_mask(seg, images[i].width, images[i].height, path + ".segmentation");
-        a.polygon = mask_outline(mask);
-        if (!r.contains("bbox")) {
-          cv::Rect bounds = cv::boundingRect(mask);
-          if (bounds.area() == 0) throw ParseError(path + ".segmentation: the mask is empty");
-          a.box = {double(bounds.x), double(bounds.y), double(bounds.x + bounds.width), double(bounds.y + bounds.height)};
-        }
-      } else {
-        if (!seg.is_array() || seg.empty() || !seg[0].is_array() || seg[0].size() % 2 != 0)
-          throw ParseError(path + ".segmentation: expected polygons [[x0, y0, x1, y1, ...]] or an RLE mask {size, counts}");
-        for (std::size_t p = 0; p + 1 < seg[0].size(); p += 2) {
-          if (!seg[0][p].is_number() || !seg[0][p + 1].is_number())
-            throw ParseError(path + ".segmentation[0][" + std::to_string(p) + "]: expected number");
-          a.polygon.push_back({seg[0][p].get<double>(), seg[0][p + 1].get<double>()});
+  for (std::size_t n = 0; n < coco["annotations"].size(); ++n) {
+    const json& r = coco["annotations"][n];
+    const std::string index_path = "annotations[" + std::to_string(n) + "]";
+    try {
+      if (!r.is_object()) throw ParseError(index_path + ": expected object");
+      auto img = image_index.find(coco_id(r, "image_id", index_path));
+      if (img == image_index.end()) throw ParseError(index_path + ": unknown image_id " + r["image_id"].dump());
+      const std::size_t i = img->second;
+      auto cat = categories.find(coco_id(r, "category_id", index_path));
+      if (cat == categories.end()) throw ParseError(index_path + ": unknown category_id " + r["category_id"].dump());
+      std::string path = "annotations[id " + r.value("id", json(0)).dump() + "]";
+      VisionAnnotation a;
+      a.label = cat->second;
+      if (r.contains("bbox")) {
+        const auto& b = r["bbox"];
+        if (!b.is_array() || b.size() != 4 || !std::all_of(b.begin(), b.end(), [](const json& v) { return v.is_number(); }))
+          throw ParseError(path + ".bbox: expected [x, y, w, h] numbers");
+        a.box = {b[0].get<double>(), b[1].get<double>(), b[0].get<double>() + b[2].get<double>(),
+                 b[1].get<double>() + b[3].get<double>()};
+      }
+      if (r.contains("attributes")) a.properties = r["attributes"];
+      if (r.contains("track_id") && r["track_id"].is_number_integer()) a.track_id = r["track_id"].get<std::int64_t>();
+      if (r.contains("segmentation")) {
+        const auto& seg = r["segmentation"];
+        if (seg.is_object()) {
+          cv::Mat mask = coco_rle_mask(seg, images[i].width, images[i].height, path + ".segmentation");
+          a.polygon = mask_outline(mask);
+          if (!r.contains("bbox")) {
+            cv::Rect bounds = cv::boundingRect(mask);
+            if (bounds.area() == 0) throw ParseError(path + ".segmentation: the mask is empty");
+            a.box = {double(bounds.x), double(bounds.y), double(bounds.x + bounds.width), double(bounds.y + bounds.height)};
+          }
+        } else {
+          if (!seg.is_array() || seg.empty() || !seg[0].is_array() || seg[0].size() % 2 != 0)
+            throw ParseError(path + ".segmentation: expected polygons [[x0, y0, x1, y1, ...]] or an RLE mask {size, counts}");
+          for (std::size_t p = 0; p + 1 < seg[0].size(); p += 2) {
+            if (!seg[0][p].is_number() || !seg[0][p + 1].is_number())
+              throw ParseError(path + ".segmentation[0][" + std::to_string(p) + "]: expected number");
+            a.polygon.push_back({seg[0][p].get<double>(), seg[0][p + 1].get<double>()});
+          }
         }
       }
-    }
-    if (r.contains("keypoints")) {
-      const auto& kp = r["keypoints"];  // from_coco checked the count
-      for (std::size_t k = 0; k + 2 < kp.size(); k += 3) {
-        if (!kp[k].is_number() || !kp[k + 1].is_number() || !kp[k + 2].is_number())
-          throw ParseError(path + ".keypoints[" + std::to_string(k) + "]: expected number");
-        a.keypoints.push_back({kp[k].get<double>(), kp[k + 1].get<double>(), kp[k + 2].get<double>()});
+      if (r.contains("keypoints")) {
+        const auto& kp = r["keypoints"];
+        if (!kp.is_array() || kp.size() % 3 != 0) throw ParseError(path + ".keypoints: expected [x, y, v] triples");
+        for (std::size_t k = 0; k + 2 < kp.size(); k += 3) {
+          if (!kp[k].is_number() || !kp[k + 1].is_number() || !kp[k + 2].is_number())
+            throw ParseError(path + ".keypoints[" + std::to_string(k) + "]: expected number");
+          a.keypoints.push_back({kp[k].get<double>(), kp[k + 1].get<double>(), kp[k + 2].get<double>()});
+        }
       }
+      per_image[i].push_back(checked(std::move(a), path));
+    } catch (const Error& e) {
+      bad_record(e.what());
+    } catch (const json::exception& e) {
+      bad_record(index_path + ": " + e.what());
     }
-    per_image[i].push_back(checked(std::move(a), path));
   }
   std::lock_guard lock(impl_->mu);
   return impl_->transaction([&] {
@@ -720,7 +801,7 @@ std::size_t AnnotationStore::import_coco(const json& coco) {
   });
 }
 
-std::size_t AnnotationStore::import_jsonl(const std::string& text) {
+std::size_t AnnotationStore::import_jsonl(const std::string& text, std::vector<std::string>* skipped) {
   std::vector<LfAnnotation> rows;
   std::istringstream in(text);
   std::string line;
@@ -729,18 +810,20 @@ std::size_t AnnotationStore::import_jsonl(const std::string& text) {
     ++n;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::string where = "line " + std::to_string(n) + ": ";
-    std::string bad;
-    auto parsed = try_parse_json(line, bad);
-    if (!parsed) throw ParseError(where + "invalid JSON " + bad);
-    json j = std::move(*parsed);
-    if (!j.is_object()) throw ParseError(where + "expected a JSON object");
-    if (!j.contains("utterance") || !j["utterance"].is_string()) throw ParseError(where + "utterance: expected string");
-    if (!j.contains("logical_form")) throw ParseError(where + "logical_form: missing");
     try {
+      std::string bad;
+      auto parsed = try_parse_json(line, bad);
+      if (!parsed) throw ParseError("invalid JSON " + bad);
+      json j = std::move(*parsed);
+      if (!j.is_object()) throw ParseError("expected a JSON object");
+      if (!j.contains("utterance") || !j["utterance"].is_string()) throw ParseError("utterance: expected string");
+      if (!j.contains("logical_form")) throw ParseError("logical_form: missing");
       check_utterance(j["utterance"]);
       rows.push_back({0, j["utterance"], canonical_lf(j["logical_form"]), "import"});
-    } catch (const ParseError& e) {
-      throw ParseError(where + e.what());
+    } catch (const Error& e) {
+      // All or nothing, or (with `skipped`) this line reported and the rest imported.
+      if (!skipped) throw ParseError(where + e.what());
+      skipped->push_back(where + e.what());
     }
   }
   std::lock_guard lock(impl_->mu);

@@ -1,6 +1,8 @@
 // COCO JSON export / import of annotated images.
 #include "droidlet/perception/coco_export.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <map>
 
 #include "droidlet/core/error.hpp"
@@ -58,58 +60,98 @@ nlohmann::json to_coco(const std::vector<AnnotatedImage>& images) {
   return {{"images", imgs}, {"annotations", anns}, {"categories", cats}};
 }
 
-std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco) {
-  std::string where = "coco";
-  try {
-    std::map<int, std::string> cats;
-    for (const auto& c : coco.at("categories")) cats[c.at("id").get<int>()] = c.at("name").get<std::string>();
-    std::vector<AnnotatedImage> out;
-    std::map<int, std::size_t> index;
-    for (std::size_t i = 0; i < coco.at("images").size(); ++i) {
-      where = "images[" + std::to_string(i) + "]";
-      const auto& im = coco["images"][i];
-      index[im.at("id").get<int>()] = out.size();
-      out.push_back({im.at("file_name").get<std::string>(), im.value("width", 0), im.value("height", 0), {}, {}});
-    }
-    for (std::size_t i = 0; i < coco.at("annotations").size(); ++i) {
-      where = "annotations[" + std::to_string(i) + "]";
-      const auto& a = coco["annotations"][i];
-      auto img = index.find(a.at("image_id").get<int>());
-      if (img == index.end()) throw ParseError(where + ": unknown image_id " + a["image_id"].dump());
-      auto cat = cats.find(a.at("category_id").get<int>());
-      if (cat == cats.end()) throw ParseError(where + ": unknown category_id " + a["category_id"].dump());
-      std::optional<Box2> box;
-      if (a.contains("bbox")) {
-        const auto& b = a["bbox"];
-        if (!b.is_array() || b.size() != 4) throw ParseError(where + ".bbox: expected [x, y, w, h]");
-        double x = b[0], y = b[1], w = b[2], h = b[3];
-        box = Box2{x, y, x + w, y + h};
-      }
-      AnnotatedImage& target = out[img->second];
-      if (a.contains("keypoints")) {
-        const auto& kp = a["keypoints"];
-        if (!kp.is_array() || kp.size() != 51) throw ParseError(where + ".keypoints: expected 51 numbers (COCO-17)");
-        HumanPosePercept p;
-        for (int k = 0; k < 17; ++k) {
-          p.keypoints(k, 0) = kp[3 * k].get<float>();
-          p.keypoints(k, 1) = kp[3 * k + 1].get<float>();
-          p.keypoints(k, 2) = kp[3 * k + 2].get<int>() > 0 ? 1.0f : 0.0f;
-        }
-        p.box = box;
-        target.poses.push_back(p);
-      } else {
-        ObjectPercept o;
-        o.label = cat->second;
-        o.box = box;
-        o.confidence = a.value("score", 1.0);
-        if (a.contains("attributes")) o.colour = a["attributes"].value("colour", "");
-        target.objects.push_back(std::move(o));
+namespace {
+// A COCO id or count: an integer that fits an int (a float such as 1e300 would be an undefined
+// cast, a huge integer would wrap onto another id).
+int coco_int(const nlohmann::json& record, const char* key, const std::string& where) {
+  auto it = record.find(key);
+  if (it == record.end()) throw ParseError(where + "." + key + ": missing");
+  const bool fits = it->is_number_unsigned() ? it->get<std::uint64_t>() <= std::numeric_limits<int>::max()
+                    : it->is_number_integer() && it->get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                          it->get<std::int64_t>() <= std::numeric_limits<int>::max();
+  if (!fits) throw ParseError(where + "." + key + ": expected an integer, got " + it->dump());
+  return it->get<int>();
+}
+
+const nlohmann::json& coco_array(const nlohmann::json& coco, const char* key) {
+  if (!coco.is_object()) throw ParseError("coco: expected a COCO JSON object");
+  auto it = coco.find(key);
+  if (it == coco.end() || !it->is_array()) throw ParseError(std::string("coco.") + key + ": expected an array");
+  return *it;
+}
+}  // namespace
+
+std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco, std::vector<std::string>* skipped) {
+  const auto& categories = coco_array(coco, "categories");
+  const auto& images = coco_array(coco, "images");
+  const auto& annotations = coco_array(coco, "annotations");
+  // Each record is read on its own: a bad one throws (all or nothing) or, with `skipped`, is
+  // reported there and left out.
+  auto each = [&](const nlohmann::json& list, const char* name, auto&& read) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string where = std::string(name) + "[" + std::to_string(i) + "]";
+      try {
+        if (!list[i].is_object()) throw ParseError(where + ": expected object");
+        read(list[i], where);
+      } catch (const nlohmann::json::exception& e) {
+        if (!skipped) throw ParseError("COCO JSON " + where + ": " + e.what());
+        skipped->push_back(where + ": " + e.what());
+      } catch (const ParseError& e) {
+        if (!skipped) throw;
+        skipped->push_back(e.what());
       }
     }
-    return out;
-  } catch (const nlohmann::json::exception& e) {
-    throw ParseError("COCO JSON " + where + ": " + e.what());
-  }
+  };
+  std::map<int, std::string> cats;
+  each(categories, "categories", [&](const nlohmann::json& c, const std::string& where) {
+    const int id = coco_int(c, "id", where);
+    cats[id] = c.at("name").get<std::string>();
+  });
+  std::vector<AnnotatedImage> out;
+  std::map<int, std::size_t> index;
+  each(images, "images", [&](const nlohmann::json& im, const std::string& where) {
+    const int id = coco_int(im, "id", where);
+    AnnotatedImage image{im.at("file_name").get<std::string>(), 0, 0, {}, {}};
+    if (im.contains("width")) image.width = coco_int(im, "width", where);
+    if (im.contains("height")) image.height = coco_int(im, "height", where);
+    if (image.width < 0 || image.height < 0) throw ParseError(where + ": width and height must not be negative");
+    if (!index.emplace(id, out.size()).second) throw ParseError(where + ".id: " + std::to_string(id) + " appears twice");
+    out.push_back(std::move(image));
+  });
+  each(annotations, "annotations", [&](const nlohmann::json& a, const std::string& where) {
+    auto img = index.find(coco_int(a, "image_id", where));
+    if (img == index.end()) throw ParseError(where + ": unknown image_id " + a["image_id"].dump());
+    auto cat = cats.find(coco_int(a, "category_id", where));
+    if (cat == cats.end()) throw ParseError(where + ": unknown category_id " + a["category_id"].dump());
+    std::optional<Box2> box;
+    if (a.contains("bbox")) {
+      const auto& b = a["bbox"];
+      if (!b.is_array() || b.size() != 4) throw ParseError(where + ".bbox: expected [x, y, w, h]");
+      double x = b[0], y = b[1], w = b[2], h = b[3];
+      box = Box2{x, y, x + w, y + h};
+    }
+    AnnotatedImage& target = out[img->second];
+    if (a.contains("keypoints")) {
+      const auto& kp = a["keypoints"];
+      if (!kp.is_array() || kp.size() != 51) throw ParseError(where + ".keypoints: expected 51 numbers (COCO-17)");
+      HumanPosePercept p;
+      for (int k = 0; k < 17; ++k) {
+        p.keypoints(k, 0) = kp[3 * k].get<float>();
+        p.keypoints(k, 1) = kp[3 * k + 1].get<float>();
+        p.keypoints(k, 2) = kp[3 * k + 2].get<double>() > 0 ? 1.0f : 0.0f;
+      }
+      p.box = box;
+      target.poses.push_back(p);
+    } else {
+      ObjectPercept o;
+      o.label = cat->second;
+      o.box = box;
+      o.confidence = a.value("score", 1.0);
+      if (a.contains("attributes")) o.colour = a["attributes"].value("colour", "");
+      target.objects.push_back(std::move(o));
+    }
+  });
+  return out;
 }
 
 }  // namespace droidlet::perception

@@ -162,6 +162,17 @@ TEST_CASE("COCO export holds the boxes, polygons and properties, and imports bac
   bad = coco;
   bad["annotations"][0]["image_id"] = 99;
   REQUIRE_THROWS_WITH(other.import_coco(bad), Catch::Contains("annotations[0]: unknown image_id"));
+  // With a list for the bad records: each is named with its reason, the rest goes in.
+  bad["annotations"][1]["category_id"] = 4294967297;  // used to wrap onto category 1
+  bad["images"].push_back({{"id", 9}, {"file_name", "x.png"}, {"width", -3}});
+  AnnotationStore lenient;
+  std::vector<std::string> skipped;
+  CHECK(lenient.import_coco(bad, &skipped) == 1);
+  REQUIRE(skipped.size() == 3);
+  CHECK_THAT(skipped[0], Catch::StartsWith("images[2].width: expected a pixel count"));
+  CHECK_THAT(skipped[1], Catch::StartsWith("annotations[0]: unknown image_id 99"));
+  CHECK_THAT(skipped[2], Catch::StartsWith("annotations[1].category_id: expected an integer id, got 4294967297"));
+  REQUIRE_THROWS_WITH(lenient.import_coco(json{{"images", json::array()}}, &skipped), Catch::Contains("coco.annotations: expected an array"));
 }
 
 TEST_CASE("COCO import reads RLE masks, uncompressed and compressed, and keypoints", "[dashboard][annotation][coco]") {
@@ -345,6 +356,17 @@ TEST_CASE("logical-form pairs: validated by the typed reader, exported as JSONL 
   std::string bad_line = json{{"utterance", "x"}, {"logical_form", bad}}.dump();
   REQUIRE_THROWS_WITH(other.import_jsonl(jsonl + bad_line + "\n"), Catch::StartsWith("line 2: action_sequence[0].location"));
   REQUIRE_THROWS_WITH(other.import_jsonl("{\"utterance\": 3}"), Catch::Contains("line 1: utterance: expected string"));
+  {
+    // With a list for the bad lines: each is named with its reason, the others go in.
+    AnnotationStore third;
+    std::vector<std::string> skipped;
+    CHECK(third.import_jsonl("{]\n" + jsonl + bad_line + "\n\xff\xfe\n", &skipped) == 1);
+    REQUIRE(skipped.size() == 3);
+    CHECK_THAT(skipped[0], Catch::StartsWith("line 1: invalid JSON"));
+    CHECK_THAT(skipped[1], Catch::StartsWith("line 3: action_sequence[0].location"));
+    CHECK_THAT(skipped[2], Catch::StartsWith("line 4: invalid JSON"));
+    CHECK(third.logical_forms().size() == 1);
+  }
   CHECK(other.logical_forms().size() == 2);
   CHECK(other.remove_logical_form(other.logical_forms()[0].id));
   CHECK_FALSE(other.remove_logical_form(12345));
@@ -446,6 +468,16 @@ TEST_CASE("annotation routes: JSON in and out, 400 naming what is wrong", "[dash
   CHECK(call(store, "POST", "/api/annotations/import/jsonl", "{]").status == 400);
   CHECK(body_of(call(store, "POST", "/api/annotations/import/coco", coco.dump()))["added"] == 1);
   CHECK(call(store, "POST", "/api/annotations/import/coco", "[]").status == 400);
+  // One bad record is reported and the rest imported; nothing readable at all is a 400.
+  auto partial = body_of(call(store, "POST", "/api/annotations/import/jsonl", "{]\n" + jsonl.body));
+  CHECK(partial["added"] == 1);
+  REQUIRE(partial["skipped"].size() == 1);
+  CHECK(partial["skipped"][0].get<std::string>().rfind("line 1: invalid JSON", 0) == 0);
+  json coco_bad = coco;
+  coco_bad["annotations"].push_back({{"id", 50}, {"image_id", 12345}, {"category_id", 1}});
+  auto partial_coco = body_of(call(store, "POST", "/api/annotations/import/coco", coco_bad.dump()));
+  CHECK(partial_coco["added"] == 1);
+  CHECK(partial_coco["skipped"] == json::array({"annotations[1]: unknown image_id 12345"}));
   auto del = call(store, "DELETE", "/api/annotations/logical_forms/" + body_of(ok)["id"].dump());
   CHECK(del.status == 200);
   CHECK(store.logical_forms().size() == 1);

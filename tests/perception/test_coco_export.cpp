@@ -38,4 +38,21 @@ TEST_CASE("annotations round-trip through COCO JSON") {
   nlohmann::json bad = coco;
   bad["annotations"][1]["category_id"] = 99;
   CHECK_THROWS_WITH(from_coco(bad), Catch::Contains("annotations[1]") && Catch::Contains("category_id 99"));
+
+  // With a list for the bad records, each is named with its reason and the rest is read.
+  bad["annotations"][2]["image_id"] = 1e300;  // was an undefined float-to-int cast
+  bad["images"].push_back({{"id", 7}, {"file_name", 3}});
+  bad["annotations"].push_back("not an object");
+  std::vector<std::string> skipped;
+  auto rest = from_coco(bad, &skipped);
+  REQUIRE(skipped.size() == 4);
+  CHECK_THAT(skipped[0], Catch::Contains("images[1]") && Catch::Contains("file_name"));
+  CHECK_THAT(skipped[1], Catch::StartsWith("annotations[1]: unknown category_id 99"));
+  CHECK_THAT(skipped[2], Catch::StartsWith("annotations[2].image_id: expected an integer, got 1e+300"));
+  CHECK(skipped[3] == "annotations[3]: expected object");
+  REQUIRE(rest.size() == 1);
+  CHECK(rest[0].objects.size() == 1);
+  CHECK(rest[0].poses.empty());
+  CHECK_THROWS_WITH(from_coco(nlohmann::json::array(), &skipped), Catch::Contains("coco: expected a COCO JSON object"));
+  CHECK_THROWS_WITH(from_coco(nlohmann::json{{"images", 1}}, &skipped), Catch::Contains("coco.categories: expected an array"));
 }

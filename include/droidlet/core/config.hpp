@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -20,6 +21,9 @@ std::string json_path(const std::string& base, std::size_t index);
 std::string json_type_name(const nlohmann::json& value);
 
 namespace detail {
+/// Throws ConfigError naming `path` unless `v` is a whole number in [min, max] (integers, or
+/// floats with no fraction such as 3.0); out of range names the range instead of wrapping.
+void check_json_integer(const nlohmann::json& v, const std::string& path, long long min, unsigned long long max);
 /// The JSON type a C++ type is read from, for "expected X" messages; throws on mismatch.
 template <class T>
 void check_json_type(const nlohmann::json& v, const std::string& path);
@@ -117,8 +121,9 @@ void check_json_type(const nlohmann::json& v, const std::string& path) {
     ok = v.is_boolean();
   } else if constexpr (std::is_integral_v<T>) {
     expected = "integer";
-    ok = v.is_number_integer() || (v.is_number_float() && v.get<double>() == static_cast<double>(static_cast<long long>(v.get<double>())));
-    if (ok && std::is_unsigned_v<T> && v.is_number() && v.get<double>() < 0) ok = false;
+    // A value outside T would wrap silently (2^31 in an int field becomes a negative number).
+    check_json_integer(v, path, static_cast<long long>(std::numeric_limits<T>::min()),
+                       static_cast<unsigned long long>(std::numeric_limits<T>::max()));
   } else if constexpr (std::is_floating_point_v<T>) {
     expected = "number";
     ok = v.is_number();

@@ -128,11 +128,14 @@ class AnnotationStore {
   /// any other image becomes a frame of source "coco" without pixels. Segmentations may be
   /// polygons or RLE masks (uncompressed `counts` or the compressed string), a mask becoming the
   /// outline of its largest region; keypoint annotations keep their keypoints. ParseError naming
-  /// the annotation; all or nothing. Returns annotations added.
-  std::size_t import_coco(const nlohmann::json& coco);
+  /// the record (`images[2].id`, `annotations[id 7].bbox`). Without `skipped` all or nothing;
+  /// with it each bad record is reported there and the rest imported (a file that is not COCO
+  /// at all still throws). Returns annotations added.
+  std::size_t import_coco(const nlohmann::json& coco, std::vector<std::string>* skipped = nullptr);
   /// Reads JSONL pairs (as export_jsonl writes); ParseError naming `line N` and the JSON path.
-  /// All or nothing. Returns pairs added.
-  std::size_t import_jsonl(const std::string& text);
+  /// Without `skipped` all or nothing; with it each bad line is reported there (`line N: why`)
+  /// and the rest imported. Returns pairs added.
+  std::size_t import_jsonl(const std::string& text, std::vector<std::string>* skipped = nullptr);
 
  private:
   struct Impl;

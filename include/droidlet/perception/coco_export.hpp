@@ -24,7 +24,10 @@ struct AnnotatedImage {
 /// scores >= 0.2, else 0). Category ids follow first appearance.
 nlohmann::json to_coco(const std::vector<AnnotatedImage>& images);
 
-/// Reads COCO JSON back; ParseError naming the offending element on malformed input.
-std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco);
+/// Reads COCO JSON back; ParseError naming the offending element on malformed input. With
+/// `skipped`, a bad record (image, category, annotation) is reported there (`annotations[3]:
+/// unknown image_id 9`) and left out instead, and the rest is read; a document without the three
+/// arrays still throws.
+std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco, std::vector<std::string>* skipped = nullptr);
 
 }  // namespace droidlet::perception
