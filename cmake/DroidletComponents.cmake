@@ -53,7 +53,9 @@ function(droidlet_library_defaults target)
   # A library that uses a symbol of a library it does not link (the core calling a component)
   # fails here, at its own link, not in a consumer's.
   get_target_property(type ${target} TYPE)
-  if(type STREQUAL "SHARED_LIBRARY")
+  # Not under sanitizers: clang links their runtime into executables only, so an instrumented
+  # library leaves those symbols for the program to provide.
+  if(type STREQUAL "SHARED_LIBRARY" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
     target_link_options(${target} PRIVATE LINKER:--no-undefined)
   endif()
   droidlet_set_warnings(${target})

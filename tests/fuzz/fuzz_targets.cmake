@@ -10,13 +10,19 @@ set(fuzz_libs droidlet droidlet_testing ${DROIDLET_COMPONENT_TARGETS} SQLite::SQ
 # The libFuzzer binaries come in addition to the replay program: `./droidlet fuzz` and
 # `./droidlet test --sanitize address,undefined` share one clang ASan + UBSan build (build-asan),
 # so CI compiles the library once for both.
+# Harnesses of the core library link only it, so they can run before the components are built.
+set(fuzz_core_only dsl_reader filters_query json_message model_file semantic_parser)
 if(DROIDLET_FUZZ)
   foreach(name ${DROIDLET_FUZZ_NAMES})
     add_executable(fuzz_${name} ${CMAKE_CURRENT_LIST_DIR}/fuzz_${name}.cpp)
     target_compile_definitions(fuzz_${name} PRIVATE DROIDLET_LIBFUZZER)
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(fuzz_${name} PRIVATE ${fuzz_libs})
+    if(name IN_LIST fuzz_core_only)
+      target_link_libraries(fuzz_${name} PRIVATE droidlet SQLite::SQLite3 ${DROIDLET_PRIVATE_LIBS})
+    else()
+      target_link_libraries(fuzz_${name} PRIVATE ${fuzz_libs})
+    endif()
     target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
   endforeach()
 endif()
