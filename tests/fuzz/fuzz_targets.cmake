@@ -1,7 +1,8 @@
 # Fuzz harnesses (tests/fuzz/fuzz_NAME.cpp). With -DDROIDLET_FUZZ=ON (clang; `./droidlet fuzz`
-# configures build-fuzz so) each is a libFuzzer binary fuzz_NAME. In every other build they form
-# one program, droidlet_fuzz_replay, and each harness replays its corpus (seeds plus every crash
-# input kept in corpus/NAME/) as a ctest case.
+# and `./droidlet test --sanitize address,undefined` configure build-asan so) each is also a
+# libFuzzer binary fuzz_NAME. In every build they form one program, droidlet_fuzz_replay, and
+# each harness replays its corpus (seeds plus every crash input kept in corpus/NAME/) as a ctest
+# case.
 set(DROIDLET_FUZZ_NAMES dsl_reader semantic_parser filters_query scenario agent_config annotation_routes
     coco_import json_message model_file)
 include(${CMAKE_CURRENT_LIST_DIR}/sanitizer_labels.cmake)
