@@ -105,13 +105,15 @@ std::vector<AnnotatedImage> from_coco(const nlohmann::json& coco, std::vector<st
   std::map<int, std::string> cats;
   each(categories, "categories", [&](const nlohmann::json& c, const std::string& where) {
     const int id = coco_int(c, "id", where);
-    cats[id] = c.at("name").get<std::string>();
+    if (!c.contains("name") || !c["name"].is_string()) throw ParseError(where + ".name: expected string");
+    cats[id] = c["name"].get<std::string>();
   });
   std::vector<AnnotatedImage> out;
   std::map<int, std::size_t> index;
   each(images, "images", [&](const nlohmann::json& im, const std::string& where) {
     const int id = coco_int(im, "id", where);
-    AnnotatedImage image{im.at("file_name").get<std::string>(), 0, 0, {}, {}};
+    if (!im.contains("file_name") || !im["file_name"].is_string()) throw ParseError(where + ".file_name: expected string");
+    AnnotatedImage image{im["file_name"].get<std::string>(), 0, 0, {}, {}};
     if (im.contains("width")) image.width = coco_int(im, "width", where);
     if (im.contains("height")) image.height = coco_int(im, "height", where);
     if (image.width < 0 || image.height < 0) throw ParseError(where + ": width and height must not be negative");

@@ -468,6 +468,9 @@ TEST_CASE("annotation routes: JSON in and out, 400 naming what is wrong", "[dash
   CHECK(call(store, "POST", "/api/annotations/import/jsonl", "{]").status == 400);
   CHECK(body_of(call(store, "POST", "/api/annotations/import/coco", coco.dump()))["added"] == 1);
   CHECK(call(store, "POST", "/api/annotations/import/coco", "[]").status == 400);
+  auto del = call(store, "DELETE", "/api/annotations/logical_forms/" + body_of(ok)["id"].dump());
+  CHECK(del.status == 200);
+  CHECK(store.logical_forms().size() == 1);
   // One bad record is reported and the rest imported; nothing readable at all is a 400.
   auto partial = body_of(call(store, "POST", "/api/annotations/import/jsonl", "{]\n" + jsonl.body));
   CHECK(partial["added"] == 1);
@@ -478,9 +481,6 @@ TEST_CASE("annotation routes: JSON in and out, 400 naming what is wrong", "[dash
   auto partial_coco = body_of(call(store, "POST", "/api/annotations/import/coco", coco_bad.dump()));
   CHECK(partial_coco["added"] == 1);
   CHECK(partial_coco["skipped"] == json::array({"annotations[1]: unknown image_id 12345"}));
-  auto del = call(store, "DELETE", "/api/annotations/logical_forms/" + body_of(ok)["id"].dump());
-  CHECK(del.status == 200);
-  CHECK(store.logical_forms().size() == 1);
 
   // Programs.
   auto prog = call(store, "POST", "/api/annotations/programs",

@@ -46,7 +46,7 @@ TEST_CASE("annotations round-trip through COCO JSON") {
   std::vector<std::string> skipped;
   auto rest = from_coco(bad, &skipped);
   REQUIRE(skipped.size() == 4);
-  CHECK_THAT(skipped[0], Catch::Contains("images[1]") && Catch::Contains("file_name"));
+  CHECK(skipped[0] == "images[1].file_name: expected string");
   CHECK_THAT(skipped[1], Catch::StartsWith("annotations[1]: unknown category_id 99"));
   CHECK_THAT(skipped[2], Catch::StartsWith("annotations[2].image_id: expected an integer, got 1e+300"));
   CHECK(skipped[3] == "annotations[3]: expected object");
