@@ -12,17 +12,37 @@ namespace droidlet::agents {
 using nlohmann::json;
 
 namespace {
-class RobotBackend : public scenario::Backend {
+// What the two robot backends share: the agent's memory report and the logical-form checks; the
+// body and the world (in this process or another) are each one's own.
+class RobotBackendBase : public scenario::Backend {
  public:
-  RobotBackend(const scenario::Scenario& s, bool habitat) {
-    world_ = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(s.world, "world", s.dir, habitat));
+  Agent& agent() override { return robot().agent(); }
+  void step_world() override {}
+  json memory_report() const override { return robot().memory_report(); }
+  json report_logical_form(const json& lf, const Chat& chat) const override {
+    return interpreter::text_leaves(lf, chat, false);
+  }
+  void validate_logical_form(const json& lf, const std::string& path) const override {
+    check_scenario_logical_form(lf, path);
+  }
+
+ protected:
+  static RobotAgentConfig config_for(const scenario::Scenario& s, bool habitat) {
     RobotAgentConfig c;
     c.name = habitat ? "habitat" : "locobot";
     c.seed = s.seed;
     c.dt = s.dt;
-    agent_ = std::make_unique<RobotAgent>(world_, c);
+    return c;
   }
-  Agent& agent() override { return agent_->agent(); }
+  virtual RobotAgent& robot() const = 0;
+};
+
+class RobotBackend : public RobotBackendBase {
+ public:
+  RobotBackend(const scenario::Scenario& s, bool habitat) {
+    world_ = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(s.world, "world", s.dir, habitat));
+    agent_ = std::make_unique<RobotAgent>(world_, config_for(s, habitat));
+  }
   std::vector<std::string> speakers() const override {
     std::vector<std::string> out;
     for (const auto& h : world_->humans()) out.push_back(h.name);
@@ -32,49 +52,31 @@ class RobotBackend : public scenario::Backend {
     if (e.move_to) world_->move_human(speaker, *e.move_to);
     if (e.look_at) world_->set_human_look(speaker, *e.look_at);
   }
-  void step_world() override {}
   json world_report() const override { return world_->report_json(); }
-  json memory_report() const override { return agent_->memory_report(); }
-  json report_logical_form(const json& lf, const Chat& chat) const override {
-    return interpreter::text_leaves(lf, chat, false);
-  }
-  void validate_logical_form(const json& lf, const std::string& path) const override {
-    check_scenario_logical_form(lf, path);
-  }
 
  private:
+  RobotAgent& robot() const override { return *agent_; }
   std::shared_ptr<sim::RobotWorld> world_;
   std::unique_ptr<RobotAgent> agent_;
 };
+
 // The same run with the body and its world in another process (RemoteRobotLink): the agent's
 // own parts are identical, so its report must be the in-process one.
-class RemoteRobotBackend : public scenario::Backend {
+class RemoteRobotBackend : public RobotBackendBase {
  public:
   RemoteRobotBackend(const scenario::Scenario& s, bool habitat, const RemoteRobotLinkFactory& make) : link_(make(s, habitat)) {
-    RobotAgentConfig c;
-    c.name = habitat ? "habitat" : "locobot";
-    c.seed = s.seed;
-    c.dt = s.dt;
-    agent_ = std::make_unique<RobotAgent>(link_->body(), c);
+    agent_ = std::make_unique<RobotAgent>(link_->body(), config_for(s, habitat));
     Agent& a = agent_->agent();
     a.add_world_step("world", [link = link_.get(), &a] { link->step(a.now()); });
   }
-  Agent& agent() override { return agent_->agent(); }
   std::vector<std::string> speakers() const override { return link_->humans(); }
   void apply(const scenario::Event& e, const std::string& speaker) override {
     if (e.move_to || e.look_at) link_->event(speaker, e.move_to, e.look_at);
   }
-  void step_world() override {}
   json world_report() const override { return link_->world_report(); }
-  json memory_report() const override { return agent_->memory_report(); }
-  json report_logical_form(const json& lf, const Chat& chat) const override {
-    return interpreter::text_leaves(lf, chat, false);
-  }
-  void validate_logical_form(const json& lf, const std::string& path) const override {
-    check_scenario_logical_form(lf, path);
-  }
 
  private:
+  RobotAgent& robot() const override { return *agent_; }
   std::unique_ptr<RemoteRobotLink> link_;  // outlives the agent: declared first, destroyed last
   std::unique_ptr<RobotAgent> agent_;
 };
