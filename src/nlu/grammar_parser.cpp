@@ -499,6 +499,15 @@ class Parser {
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
+    if (at(b, e, "what") && seq(b + 1, e, {"do", "you", "see"}) && (b + 4 == e || exactly(b + 4, e, {"now"}) ||
+                                                                   exactly(b + 4, e, {"right", "now"}))) {
+      // "what do you see" on its own: the names of what is near the agent (the question issue 19
+      // asks an agent that perceives; droidlet's NEAR AGENT selector)
+      json near = {{"reference_object", {{"special_reference", "AGENT"}}}, {"relative_direction", "NEAR"}};
+      json filters = {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}};
+      filters["selector"] = {{"location", near}};
+      return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+    }
     if (at(b, e, "what") && seq(b + 1, e, {"do", "you"}) && in(b + 3, e, {"see", "observe", "notice"}) && b + 4 < e &&
         cue_at(b + 4, e) && cue_at(b + 4, e)->direction) {
       // "what do you see behind the tree": the names of what is there

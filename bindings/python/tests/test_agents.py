@@ -138,7 +138,9 @@ def test_dashboard_serves_an_agent_on_a_loopback_port():
         assert d.port > 0
         assert d.url == f"http://127.0.0.1:{d.port}/"
         with urllib.request.urlopen(d.url + "api/info", timeout=5) as r:
-            assert json.loads(r.read()) == {"agent": "voxel"}
+            info = json.loads(r.read())
+            assert info["agent"] == "voxel"
+            assert "build" in info["capabilities"]["actions"]
         with urllib.request.urlopen(d.url, timeout=5) as r:
             assert b"<html" in r.read().lower()
         d.agent.chat("you", "build a red cube")
