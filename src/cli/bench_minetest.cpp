@@ -72,10 +72,7 @@ int bench_minetest(const std::vector<std::string>& args) {
   double seconds = 5, step = 0.03;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("", "bench minetest: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&] { return flag_value(args, i, "bench minetest: "); };
     try {
       if (a == "--json") as_json = true;
       else if (a == "--pings") pings = std::stoi(value());

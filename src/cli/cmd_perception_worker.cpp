@@ -72,10 +72,7 @@ int cmd_perception_worker(const std::vector<std::string>& args) {
   double max_seconds = 0;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("", a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&] { return flag_value(args, i, ""); };
     try {
       if (a == "--help" || a == "-h") {
         std::fputs(kPerceptionWorkerUsage, stdout);

@@ -34,10 +34,7 @@ int cmd_play(const std::vector<std::string>& args) {
   double rate = 10, seconds = 0;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("", "play: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&] { return flag_value(args, i, "play: "); };
     try {
       if (a == "--world-dir") sc.world_dir = value();
       else if (a == "--game") sc.game = value();

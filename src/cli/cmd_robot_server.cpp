@@ -341,10 +341,7 @@ int cmd_robot_server(const std::vector<std::string>& args) {
   std::vector<std::string> peers;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("", a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&] { return flag_value(args, i, ""); };
     try {
       if (a == "--help" || a == "-h") {
         std::fputs(kUsage, stdout);

@@ -70,10 +70,7 @@ int cmd_serve(const std::vector<std::string>& args) {
   std::uint64_t steps = 0;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError("", "serve: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&] { return flag_value(args, i, "serve: "); };
     try {
       if (a == "--agent") opt.agent = value();
       else if (a == "--scenario") opt.scenario = value();

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "droidlet/core/error.hpp"
+
 namespace droidlet::cli {
 
 /// A subcommand: `droidlet NAME ARGS...`.
@@ -46,5 +48,12 @@ int cmd_nlu(const std::vector<std::string>& args);
 int cmd_zoo(const std::vector<std::string>& args);
 int cmd_serve(const std::vector<std::string>& args);
 int cmd_play(const std::vector<std::string>& args);
+
+/// The value after the flag at args[i], advancing i past it: the one reader of a flag's value for
+/// every command, so that a missing value is the same ConfigError ("PREFIX--flag needs a value").
+inline std::string flag_value(const std::vector<std::string>& args, std::size_t& i, const std::string& prefix) {
+  if (i + 1 >= args.size()) throw ConfigError("", prefix + args[i] + " needs a value");
+  return args[++i];
+}
 
 }  // namespace droidlet::cli
