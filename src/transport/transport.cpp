@@ -262,9 +262,13 @@ struct ReaderBase::Impl {
     auto* self = static_cast<Impl*>(arg);
     self->alive = static_cast<int>(status.alive_count);
     if (status.alive_count_change < 0) {
+      // The callback runs before the loss is counted, so a caller that sees writers_lost() change
+      // knows the callback of that loss has already returned.
+      {
+        std::lock_guard<std::mutex> lock(self->callback_mutex);
+        if (self->on_lost) self->on_lost(static_cast<int>(status.alive_count));
+      }
       self->lost += static_cast<std::uint64_t>(-status.alive_count_change);
-      std::lock_guard<std::mutex> lock(self->callback_mutex);
-      if (self->on_lost) self->on_lost(static_cast<int>(status.alive_count));
     }
   }
 

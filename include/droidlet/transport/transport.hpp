@@ -160,7 +160,7 @@ class ReaderBase {
   bool wait(double timeout);
   /// Writers matched and alive now.
   int alive_writers() const noexcept;
-  /// Times a matched writer went away (liveliness lost or unmatched) since creation.
+  /// Times a matched writer went away since creation; counted after on_writer_lost's callback returns.
   std::uint64_t writers_lost() const noexcept;
   /// Called (on a DDS thread) each time a writer goes away, with the number still alive.
   void on_writer_lost(std::function<void(int alive)> callback);
