@@ -67,34 +67,36 @@ export default {
       };
     }
 
-    // The ground and the blocks change rarely, the mobs every step: the scene is drawn into
-    // `scene` only when the camera, the centre or a cell changed, and each frame copies it and
-    // draws the figures on top (a figure behind a block is therefore drawn over it).
+    // The ground changes rarely, the mobs every step: the ground is drawn into `scene` only when
+    // the camera, the centre or a cell changed, and each frame copies it, then draws the blocks
+    // and the figures together in depth order, so that a block hides a figure behind it. (Nothing
+    // stands in the ground: blocks and figures are above its top, which never hides them.)
     const scene = document.createElement('canvas');
     scene.width = canvas.width; scene.height = canvas.height;
     const sctx = scene.getContext('2d');
     let cells = 0, sceneKey = '', dug = 0;  // cells: a version, bumped by every cell change
-    const poly = (P, pts, fill) => {
-      sctx.fillStyle = fill;
-      sctx.beginPath();
-      pts.forEach(([x, y, z], i) => { const [u, v] = P.at(x, y, z); if (i) sctx.lineTo(u, v); else sctx.moveTo(u, v); });
-      sctx.closePath();
-      sctx.fill();
+    let solids = [];  // the blocks of the last scene as {d, draw(g)}, painter's order
+    const poly = (g, P, pts, fill) => {
+      g.fillStyle = fill;
+      g.beginPath();
+      pts.forEach(([x, y, z], i) => { const [u, v] = P.at(x, y, z); if (i) g.lineTo(u, v); else g.moveTo(u, v); });
+      g.closePath();
+      g.fill();
     };
     // One cell's visible faces: the top always; a side only towards the viewer, from the height
     // `side(dx, dz)` gives up to the cell's top (null: covered by its neighbour).
-    function cell(P, x, y, z, c, side = () => y, sideColour = c) {
+    function cell(g, P, x, y, z, c, side = () => y, sideColour = c) {
       const t = y + 1;
       const face = (dx, dz, pts, f) => {
         const y0 = side(dx, dz);
         if (y0 === null || y0 >= t) return;
-        poly(P, pts(y0), shade(sideColour, f));
+        poly(g, P, pts(y0), shade(sideColour, f));
       };
       if (P.faces.px) face(1, 0, (y0) => [[x + 1, y0, z], [x + 1, t, z], [x + 1, t, z + 1], [x + 1, y0, z + 1]], 0.8);
       if (P.faces.nx) face(-1, 0, (y0) => [[x, y0, z], [x, t, z], [x, t, z + 1], [x, y0, z + 1]], 0.8);
       if (P.faces.pz) face(0, 1, (y0) => [[x, y0, z + 1], [x, t, z + 1], [x + 1, t, z + 1], [x + 1, y0, z + 1]], 0.62);
       if (P.faces.nz) face(0, -1, (y0) => [[x, y0, z], [x, t, z], [x + 1, t, z], [x + 1, y0, z]], 0.62);
-      poly(P, [[x, t, z], [x + 1, t, z], [x + 1, t, z + 1], [x, t, z + 1]], shade(c, 1.0));
+      poly(g, P, [[x, t, z], [x + 1, t, z], [x + 1, t, z + 1], [x, t, z + 1]], shade(c, 1.0));
     }
     // The top solid cell of a ground column (below the dug-out cells).
     const columnTop = (x, z) => { let y = ground; while (y >= lowest && holes.has(key(x, y, z))) --y; return y; };
@@ -119,16 +121,16 @@ export default {
             // A hole's floor is dirt, darker the deeper it is; the ground's top is grass. A column's
             // wall shows where the neighbour's top is lower (the side of a hole).
             const c = deep ? DIRT[Math.min(DIRT.length - 1, deep - 1)] : '#7cb342';
-            cell(P, x, top, z, c, (dx, dz) => { const n = columnTop(x + dx, z + dz); return n < top ? n + 1 : null; }, DIRT[0]);
+            cell(sctx, P, x, top, z, c, (dx, dz) => { const n = columnTop(x + dx, z + dz); return n < top ? n + 1 : null; }, DIRT[0]);
           } });
         }
       }
-      for (const b of blocks.values()) {
-        items.push({ d: P.depth(b.x + 0.5, b.y + 0.5, b.z + 0.5), draw: () => cell(P, b.x, b.y, b.z, blockColour(b.name),
-          (dx, dz) => (blocks.has(key(b.x + dx, b.y, b.z + dz)) ? null : b.y)) });
-      }
       items.sort((a, b) => a.d - b.d);
       for (const it of items) it.draw();
+      solids = [...blocks.values()].map((b) => ({
+        d: P.depth(b.x + 0.5, b.y + 0.5, b.z + 0.5),
+        draw: (g) => cell(g, P, b.x, b.y, b.z, blockColour(b.name), (dx, dz) => (blocks.has(key(b.x + dx, b.y, b.z + dz)) ? null : b.y)),
+      }));
     }
 
     function draw() {
@@ -140,7 +142,7 @@ export default {
       ctx.clearRect(0, 0, canvas.width, canvas.height);
       ctx.drawImage(scene, 0, 0);
       const figures = [];
-      const items = [];
+      const items = [...solids];
       for (const p of beings.values()) {
         const [x, y, z] = p.position;
         items.push({ d: P.depth(x, y + 0.5, z), draw: () => {
@@ -163,7 +165,7 @@ export default {
         } });
       }
       items.sort((a, b) => a.d - b.d);
-      for (const it of items) it.draw();
+      for (const it of items) it.draw(ctx);
       frame = { P, figures };
       label.textContent = `${blocks.size} blocks above ground` + (dug ? `, ${dug} dug-out cells` : '');
     }
