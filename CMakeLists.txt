@@ -168,6 +168,14 @@ droidlet_add_component(dashboard
   PACKAGES "OpenCV COMPONENTS core imgproc imgcodecs" "SQLite3"
   LIBS opencv_core opencv_imgproc opencv_imgcodecs SQLite::SQLite3
   PKGCONFIG opencv4 sqlite3)
+# The habitat agent's default apartment is installed in <datadir>/droidlet/scenes
+# (cmake/DroidletInstall.cmake); the library finds it from where it (or the program) lies.
+if(TARGET droidlet_dashboard)
+  file(RELATIVE_PATH _scenes_from_lib /${CMAKE_INSTALL_LIBDIR} /${CMAKE_INSTALL_DATADIR}/droidlet/scenes)
+  file(RELATIVE_PATH _scenes_from_bin /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/droidlet/scenes)
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/dashboard/dashboard_app.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               DROIDLET_SCENES_FROM_LIB="${_scenes_from_lib}" DROIDLET_SCENES_FROM_BIN="${_scenes_from_bin}")
+endif()
 droidlet_components_done()
 
 if(DROIDLET_BUILD_CLI)

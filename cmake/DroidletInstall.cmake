@@ -22,6 +22,12 @@ install(FILES ${PROJECT_BINARY_DIR}/include/droidlet/core/version.hpp
 if(TARGET droidlet_cli)
   install(TARGETS droidlet_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# The habitat agent's default scene (`serve --agent habitat`), where the dashboard library looks
+# for it relative to itself: <datadir>/droidlet/scenes.
+if(TARGET droidlet_dashboard)
+  install(FILES ${PROJECT_SOURCE_DIR}/tests/data/apartment.obj ${PROJECT_SOURCE_DIR}/tests/data/apartment.mtl
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/droidlet/scenes)
+endif()
 
 # The .pc files find their prefix from where they are (pkg-config's ${pcfiledir}), so an install
 # tree can be moved or unpacked anywhere.

@@ -116,7 +116,7 @@ set_tests_properties("cli: bench dashboard runs" PROPERTIES PASS_REGULAR_EXPRESS
 set(DROIDLET_INSTALL_PREFIX ${PROJECT_BINARY_DIR}/consumer_test/prefix)
 add_test(NAME "install: into a non-default prefix"
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPREFIX=${DROIDLET_INSTALL_PREFIX}
-                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR} "-DCOMPONENTS=${DROIDLET_COMPONENTS}"
+                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DDATADIR=${CMAKE_INSTALL_DATADIR} "-DCOMPONENTS=${DROIDLET_COMPONENTS}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/install_tree.cmake)
 set_tests_properties("install: into a non-default prefix" PROPERTIES FIXTURES_SETUP droidlet_install RUN_SERIAL TRUE)
 # Which components must stay unloaded when a consumer asks for one (the others minus what it builds on).
@@ -164,6 +164,14 @@ if(TARGET droidlet_cli)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/installed_cli.cmake)
   set_tests_properties("install: installed droidlet help runs through its RUNPATH" PROPERTIES
                        FIXTURES_REQUIRED droidlet_install PASS_REGULAR_EXPRESSION "usage: droidlet COMMAND")
+  if(TARGET droidlet_dashboard)
+    add_test(NAME "install: installed habitat agent finds its apartment in the prefix, also moved"
+             COMMAND ${CMAKE_COMMAND} -DPREFIX=${DROIDLET_INSTALL_PREFIX} -DDATADIR=${CMAKE_INSTALL_DATADIR}
+                     -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test/scene
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/installed_scene.cmake)
+    set_tests_properties("install: installed habitat agent finds its apartment in the prefix, also moved" PROPERTIES
+                         FIXTURES_REQUIRED droidlet_install TIMEOUT 300)
+  endif()
 endif()
 
 # The module graph: no cycles, core includes nothing, interface modules include no body or

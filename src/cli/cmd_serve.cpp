@@ -55,7 +55,8 @@ const char* const kServeUsage =
     "                      [--token T] [--annotation-db FILE] [--rate 20] [--steps N] [--seconds S]\n"
     "  an example agent with the web dashboard. Without --scenario: voxel is a small world with a\n"
     "  cube, a tower and a cow; locobot a floor with a cup and a ball; habitat the two-room\n"
-    "  apartment scene (apartment.obj from DROIDLET_SCENE_DIR, else the source tree's tests/data).\n"
+    "  apartment scene (apartment.obj from DROIDLET_SCENE_DIR, else the install's\n"
+    "  share/droidlet/scenes, else the source tree's tests/data; the folder used is printed).\n"
     "  A host other than loopback needs --token (or DROIDLET_TOKEN); annotations are kept in\n"
     "  --annotation-db (or DROIDLET_ANNOTATION_DB). The page's clock message pauses and single-steps\n"
     "  the agent.\n";
@@ -89,6 +90,9 @@ int cmd_serve(const std::vector<std::string>& args) {
   if (!(rate > 0 && rate <= 1000)) return usage_error("serve: --rate must be in (0, 1000]");
   if (cfg.annotation_db.empty()) return usage_error("serve: --annotation-db needs a file name");
   dashboard::DashboardApp app(opt, cfg);
+  // Which apartment a user is looking at, when it is not a scenario's: the install's or a checkout's.
+  if (opt.scenario.empty() && opt.agent == "habitat")
+    std::printf("habitat: the apartment scene from %s\n", dashboard::default_scene_dir().string().c_str());
   return run_dashboard_loop(app, rate, steps, seconds, {});
 }
 

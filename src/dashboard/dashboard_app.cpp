@@ -10,6 +10,8 @@
 #include <deque>
 #include <filesystem>
 
+#include <dlfcn.h>
+
 #include "dashboard/pane.hpp"
 #include "droidlet/agents/robot_agent.hpp"
 #include "droidlet/agents/voxel_agent.hpp"
@@ -60,11 +62,36 @@ json default_habitat_world() {
   })");
 }
 
-// Where the default habitat world's apartment.obj is: $DROIDLET_SCENE_DIR, else the source
-// tree's tests/data the program was built from. Throws ConfigError naming both fixes.
+// A byte of this library: its address names the file this code was loaded from.
+const char kHere = 0;
+
+// The install tree's scene folders that could hold the apartment: beside the file this code is
+// in (the shared library in <prefix>/<libdir>, or a program linked statically), and beside the
+// running program (<prefix>/<bindir>), each through the relative path the build computed.
+std::vector<std::filesystem::path> installed_scene_dirs() {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+#if defined(DROIDLET_SCENES_FROM_LIB) && defined(DROIDLET_SCENES_FROM_BIN)
+  Dl_info info{};
+  if (::dladdr(&kHere, &info) != 0 && info.dli_fname && *info.dli_fname) {
+    auto file = std::filesystem::canonical(info.dli_fname, ec);
+    if (!ec) out.push_back((file.parent_path() / DROIDLET_SCENES_FROM_LIB).lexically_normal());
+  }
+  auto exe = std::filesystem::canonical("/proc/self/exe", ec);
+  if (!ec) {
+    auto dir = (exe.parent_path() / DROIDLET_SCENES_FROM_BIN).lexically_normal();
+    if (std::find(out.begin(), out.end(), dir) == out.end()) out.push_back(dir);
+  }
+#endif
+  return out;
+}
+
+}  // namespace
+
 std::filesystem::path default_scene_dir() {
   std::vector<std::filesystem::path> tried;
   if (const char* d = std::getenv("DROIDLET_SCENE_DIR"); d && *d) tried.emplace_back(d);
+  for (auto& dir : installed_scene_dirs()) tried.push_back(std::move(dir));
 #ifdef DROIDLET_SOURCE_DIR
   tried.push_back(std::filesystem::path(DROIDLET_SOURCE_DIR) / "tests" / "data");
 #endif
@@ -78,6 +105,8 @@ std::filesystem::path default_scene_dir() {
                                  (where.empty() ? std::string("nowhere") : where) +
                                  "); set DROIDLET_SCENE_DIR to the folder holding it, or pass --scenario FILE");
 }
+
+namespace {
 
 // A short text of an event for the timeline.
 std::string summary(const AgentEvent& e) {

@@ -1,7 +1,8 @@
 # The fixture of the install tests: `cmake --install BUILD_DIR --prefix PREFIX` into a fresh,
 # non-default prefix, then checks what a consumer relies on: the config package and one .pc file
 # per component, the headers, and that the core library needs none of the heavy libraries.
-#   cmake -DBUILD_DIR=... -DPREFIX=... -DLIBDIR=lib -DCOMPONENTS="sim;perception;..." -P install_tree.cmake
+#   cmake -DBUILD_DIR=... -DPREFIX=... -DLIBDIR=lib -DDATADIR=share -DCOMPONENTS="sim;perception;..." -P install_tree.cmake
+cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...)
 file(REMOVE_RECURSE ${PREFIX})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX}
                 RESULT_VARIABLE rc OUTPUT_QUIET)
@@ -12,6 +13,9 @@ set(expected ${LIBDIR}/cmake/droidlet/droidletConfig.cmake ${LIBDIR}/cmake/droid
              ${LIBDIR}/cmake/droidlet/droidletComponents.cmake ${LIBDIR}/cmake/droidlet/droidletTargets.cmake
              ${LIBDIR}/pkgconfig/droidlet.pc include/droidlet/runtime/agent.hpp include/droidlet/core/version.hpp
              bin/droidlet)
+if("dashboard" IN_LIST COMPONENTS)  # the habitat agent's default scene
+  list(APPEND expected ${DATADIR}/droidlet/scenes/apartment.obj ${DATADIR}/droidlet/scenes/apartment.mtl)
+endif()
 foreach(c ${COMPONENTS})
   list(APPEND expected ${LIBDIR}/cmake/droidlet/droidlet_${c}Targets.cmake ${LIBDIR}/pkgconfig/droidlet-${c}.pc)
 endforeach()

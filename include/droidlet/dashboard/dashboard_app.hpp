@@ -3,6 +3,7 @@
 /// server showing it: what `droidlet serve`, `droidlet demo` and `droidlet bench dashboard` run.
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,6 +29,12 @@ struct DashboardAppOptions {
 /// The voxel world `serve` and `demo` start in when no scenario is given: a red cube, a blue
 /// tower, a cow on a path and the player "you" (world JSON as in the scenario spec).
 nlohmann::json default_voxel_world();
+
+/// Where the habitat agent's default apartment scene (apartment.obj) is: $DROIDLET_SCENE_DIR, else
+/// the install tree's <datadir>/droidlet/scenes (found from the installed library or program, so
+/// a moved prefix still finds it), else the source tree it was built from. Throws ConfigError
+/// naming the folders tried and the fixes when none holds it.
+std::filesystem::path default_scene_dir();
 
 /// The agent kinds DashboardApp builds.
 std::vector<std::string> dashboard_agent_kinds();
