@@ -187,6 +187,15 @@ if(Python3_Interpreter_FOUND)
   # The docs' marked examples are verbatim the tutorials the tests build and run.
   add_test(NAME "docs: marked examples match the tutorials they are taken from"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_doc_examples.py --root ${PROJECT_SOURCE_DIR})
+  # The pages' sh, json and non-code blocks: run, checked against the commands' usage, built
+  # into an agent, or compared with what a command prints (tests/docs/run_doc_blocks.py).
+  if(TARGET droidlet_cli AND DROIDLET_BUILD_PYTHON)  # the python module: bindings/python, added after tests
+    add_test(NAME "docs: sh, json and cmake blocks run or are validated"
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_doc_blocks.py --root ${PROJECT_SOURCE_DIR}
+                     --bin $<TARGET_FILE:droidlet_cli> --build ${PROJECT_BINARY_DIR})
+    set_tests_properties("docs: sh, json and cmake blocks run or are validated" PROPERTIES TIMEOUT 600
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  endif()
   # Every tracked .cpp/.hpp is clang-format clean (.clang-format); `./droidlet format` fixes it.
   add_test(NAME "style: clang-format"
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/clang_format.py --check --root ${PROJECT_SOURCE_DIR})

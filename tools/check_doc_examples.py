@@ -1,11 +1,16 @@
 #!/usr/bin/env python3
-"""Checks that the docs' code examples are the code the tests run.
+"""Checks that every fenced block of README.md and docs/*.md is backed by a test.
 
-A fenced block in docs/*.md preceded by a line `<!-- example: PATH -->` must appear verbatim
-(line for line, after the block's own common indentation is removed) in PATH, a file the build
-compiles and a test runs. A ```cpp or ```python block without a marker is an error too: every
-code example on the pages is code a test runs. Exit 1 naming each block that drifted or is not
-backed, or when no block is marked.
+Each block is preceded by one marker line saying how:
+  <!-- example: PATH -->   the block appears verbatim (line for line, after the block's own
+                           common indentation is removed) in PATH, a file the build compiles and a
+                           test runs (or the scenario / CMake file the tests read)
+  <!-- tested: PATH -->    PATH, a test script, takes the block from the page and runs it
+  <!-- run -->, <!-- commands -->, <!-- config: KIND -->, <!-- output: COMMAND -->,
+  <!-- illustration -->    tests/docs/run_doc_blocks.py runs, checks or validates it (see there)
+A ```cpp or ```python block must be an `example` or `tested` one: every code example on the
+pages is code a test runs. Exit 1 naming each block that drifted or is not backed, or when no
+block is marked.
 """
 import argparse
 import pathlib
@@ -14,7 +19,11 @@ import sys
 import textwrap
 
 MARK = re.compile(r"^<!-- example: (\S+) -->\s*$")
+OTHER = re.compile(r"^<!-- (tested: \S+|run|commands|config: (agent|perception)|output: .+|illustration) -->\s*$")
 CODE = re.compile(r"^```\s*(cpp|c\+\+|python|py)\s*$")
+
+
+ROOT = pathlib.Path(".")
 
 
 def blocks(doc):
@@ -37,14 +46,24 @@ def blocks(doc):
         i = k + 1
 
 
-def unmarked_code(doc):
-    """Line numbers of ```cpp / ```python blocks that no marker precedes."""
+def unmarked_blocks(doc):
+    """(line, problem) of blocks without a marker, or whose marker does not fit the block."""
     lines = doc.read_text(encoding="utf-8").splitlines()
     i, out = 0, []
     while i < len(lines):
         if lines[i].startswith("```"):
-            if CODE.match(lines[i]) and not (i > 0 and MARK.match(lines[i - 1])):
-                out.append(i + 1)
+            prev = lines[i - 1] if i > 0 else ""
+            other = OTHER.match(prev)
+            if CODE.match(lines[i]) and not MARK.match(prev) and not (other and other.group(1).startswith("tested:")):
+                out.append((i + 1, "a code example no test runs (take it from a tutorial or test and mark it "
+                                   "`<!-- example: PATH -->`)"))
+            elif not MARK.match(prev) and not other:
+                out.append((i + 1, "a block without a marker (example, tested, run, commands, config, output or "
+                                   "illustration; see tools/check_doc_examples.py)"))
+            elif other and other.group(1).startswith("tested:"):
+                path = other.group(1).split(": ", 1)[1]
+                if not (doc.parent / path).is_file() and not (ROOT / path).is_file():
+                    out.append((i + 1, f"{path} does not exist"))
             j = i + 1
             while j < len(lines) and not lines[j].startswith("```"):
                 j += 1
@@ -64,12 +83,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--root", required=True)
     args = ap.parse_args()
-    root = pathlib.Path(args.root)
+    global ROOT
+    root = ROOT = pathlib.Path(args.root)
     problems, checked = [], 0
-    for doc in sorted((root / "docs").glob("*.md")):
-        for line in unmarked_code(doc):
-            problems.append(f"{doc.relative_to(root)}:{line}: a code example no test runs (take it from a tutorial or "
-                            "test and mark it `<!-- example: PATH -->`)")
+    for doc in [root / "README.md"] + sorted((root / "docs").glob("*.md")):
+        for line, problem in unmarked_blocks(doc):
+            problems.append(f"{doc.relative_to(root)}:{line}: {problem}")
         for path, line, body in blocks(doc):
             where = f"{doc.relative_to(root)}:{line}"
             if body is None:
