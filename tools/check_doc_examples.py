@@ -9,7 +9,7 @@ Each block is preceded by one marker line saying how:
   <!-- run -->, <!-- commands -->, <!-- config: KIND -->, <!-- output: COMMAND -->,
   <!-- illustration -->    tests/docs/run_doc_blocks.py runs, checks or validates it (see there)
 A ```cpp or ```python block must be an `example` or `tested` one: every code example on the
-pages is code a test runs. Exit 1 naming each block that drifted or is not backed, or when no
+pages is code a test runs. README.md links every page of docs/ and names every tutorial. Exit 1 naming each block that drifted or is not backed, or when no
 block is marked.
 """
 import argparse
@@ -102,6 +102,14 @@ def main():
                 problems.append(f"{where}: the block is not in {path} verbatim (copy it from the file)")
                 continue
             checked += 1
+    # A newcomer starts at README.md: every page is linked from there.
+    readme = (root / "README.md").read_text(encoding="utf-8")
+    for doc in sorted((root / "docs").glob("*.md")):
+        if f"]({doc.relative_to(root)})" not in readme:
+            problems.append(f"README.md does not link {doc.relative_to(root)} (add it to its Documentation list)")
+    for t in sorted((root / "examples" / "tutorials").glob("t[0-9][0-9]_*.cpp")):
+        if not re.search(r"\b" + t.name[:3] + r"\b", readme):
+            problems.append(f"README.md does not name the tutorial {t.name} (add it to its Documentation list)")
     if checked == 0 and not problems:
         problems.append("no docs/*.md block is marked `<!-- example: PATH -->`; nothing was checked")
     for p in problems:
