@@ -9,7 +9,7 @@ Each block is preceded by one marker line saying how:
   <!-- run -->, <!-- commands -->, <!-- config: KIND -->, <!-- output: COMMAND -->,
   <!-- illustration -->    tests/docs/run_doc_blocks.py runs, checks or validates it (see there)
 A ```cpp or ```python block must be an `example` or `tested` one: every code example on the
-pages is code a test runs. README.md links every page of docs/ and names every tutorial. Exit 1 naming each block that drifted or is not backed, or when no
+pages is code a test runs. README.md links every page of docs/ and names every tutorial; a file a page names exists. Exit 1 naming each block that drifted or is not backed, or when no
 block is marked.
 """
 import argparse
@@ -24,6 +24,7 @@ CODE = re.compile(r"^```\s*(cpp|c\+\+|python|py)\s*$")
 
 
 ROOT = pathlib.Path(".")
+PATH_REF = re.compile(r"(?<![\w/.$-])(?:tests|examples|src|include|tools|cmake|bindings|docs)/[A-Za-z0-9_./*{},-]+")
 
 
 def blocks(doc):
@@ -102,6 +103,15 @@ def main():
                 problems.append(f"{where}: the block is not in {path} verbatim (copy it from the file)")
                 continue
             checked += 1
+    # Files the pages name are there (not a build output, another tree's file or a placeholder).
+    for doc in [root / "README.md"] + sorted((root / "docs").glob("*.md")):
+        text = doc.read_text(encoding="utf-8")
+        for m in PATH_REF.finditer(text):
+            path = m.group(0).rstrip(".,:;)")
+            if re.search(r"[*{}]|(?<![a-z])[A-Z]{2,}(?![a-z])", path) or (root / path).exists():
+                continue
+            line = text.count("\n", 0, m.start()) + 1
+            problems.append(f"{doc.relative_to(root)}:{line}: names {path}, which does not exist")
     # A newcomer starts at README.md: every page is linked from there.
     readme = (root / "README.md").read_text(encoding="utf-8")
     for doc in sorted((root / "docs").glob("*.md")):
