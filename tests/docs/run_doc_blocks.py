@@ -113,13 +113,24 @@ class Runner:
 
     def check_commands(self, body):
         problems = []
+        joined = []  # an indented line goes on with the command above it
         for text in body:
+            text = re.sub(r"(^|\s)#\s.*$", "", text)
+            if text[:1].isspace() and joined:
+                joined[-1] += " " + text.strip()
+            else:
+                joined.append(text)
+        for text in joined:
             words = self.line(text)
             if not words:
                 continue
             if words[:2] == ["cd", "build"] and "&&" in words:
                 words = words[words.index("&&") + 1:]
+            if words[0] == "droidlet":
+                words[0] = "./droidlet"
             if words[0] == "./droidlet":
+                # Usage notation: [--flag X], --a|--b, --backend sim|minetest]
+                words = words[:2] + [p for w in words[2:] for p in w.strip("[]").split("|")]
                 usage = self.usage(words)
                 if not usage:
                     problems.append(f"`{text.strip()}`: `droidlet {words[1]} --help` printed no usage")
