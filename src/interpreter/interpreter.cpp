@@ -352,6 +352,38 @@ std::optional<int> repeat_count(const json& lf) {
 }
 }  // namespace
 
+namespace {
+// How a clarification names the object it guesses: "the red cube at (8, 63, 8)" (its colour,
+// its name or first own tag, where it is, to a tenth); "" when memory knows none of these.
+std::string guess_words(InterpretContext& ic, memory::NodeId id) {
+  auto node = ic.memory().get_node(id);
+  if (!node) return {};
+  std::string name = node->name;
+  if (name.empty())
+    for (const auto& t : ic.memory().tags_of(id))
+      if (!t.empty() && t[0] != '_' && t != "VOXEL_OBJECT") {
+        name = t;
+        break;
+      }
+  std::string colour;
+  memory::TripleFilter f;
+  f.subject = memory::TripleTerm::of(id);
+  f.predicate = "has_colour";
+  for (const auto& t : ic.memory().get_triples(f))
+    if (!t.object.is_node() && !t.object.text.empty()) {
+      colour = t.object.text;
+      break;
+    }
+  std::string where;
+  if (auto p = ic.position_of(id)) {
+    auto tenth = [](double v) { return fmt::format("{:g}", std::round(v * 10) / 10 + 0.0); };
+    where = " at (" + tenth(p->x()) + ", " + tenth(p->y()) + ", " + tenth(p->z()) + ")";
+  }
+  if (name.empty() && colour.empty()) return where.empty() ? std::string() : "the thing" + where;
+  return "the " + (colour.empty() ? "" : colour + " ") + (name.empty() ? "thing" : name) + where;
+}
+}  // namespace
+
 dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::optional<Chat>&) {
   dialogue::DialogueStep s;
   s.finished = true;
@@ -380,9 +412,11 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
       std::shared_ptr<task::Task> point;
       if (registry_->hooks.point_at)
         if (auto p = ic.position_of(guess->candidate)) point = registry_->hooks.point_at(ic, *p);
-      std::string question = guess->description.empty()
-                                 ? "I can't find that. Do you mean this?"
-                                 : "I can't find the " + guess->description + ". Do you mean this?";
+      // The question names its guess ("Do you mean the red cube at (8, 63, 8)?"): pointing
+      // alone is lost on a speaker who is not looking, or on a robot's user far away.
+      const std::string meant = guess_words(ic, guess->candidate);
+      std::string question = (guess->description.empty() ? "I can't find that." : "I can't find the " + guess->description + ".") +
+                             " Do you mean " + (meant.empty() ? "this" : meant) + "?";
       s.finished = false;
       s.push.push_back(std::make_shared<dialogue::ClarifyReferenceObject>(speaker(), json(guess->candidate), point, question));
       return s;

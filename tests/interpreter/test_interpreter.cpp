@@ -233,7 +233,7 @@ TEST_CASE("reference objects: with no match the agent points at its best guess a
 
   SECTION("the name alone matches: yes goes there") {
     f.say("go to the blue cube", move_to_ref(blue_cube));
-    REQUIRE(f.last_said() == "I can't find the blue cube. Do you mean this?");
+    REQUIRE(f.last_said() == "I can't find the blue cube. Do you mean the red cube at (8, 63, 8)?");
     REQUIRE(f.call_names() == std::vector<std::string>{"point_at"});
     REQUIRE(near(f.calls[0].at, {8, 63, 8}));
     f.say("yes");
@@ -251,7 +251,7 @@ TEST_CASE("reference objects: with no match the agent points at its best guess a
     f.object("tower", {-6, 63, -6});
     f.look_at({-6, 64, -5});
     f.say("go to the pyramid", move_to_ref(named("pyramid")));
-    REQUIRE(f.last_said() == "I can't find the pyramid. Do you mean this?");
+    REQUIRE(f.last_said() == "I can't find the pyramid. Do you mean the tower at (-6, 63, -6)?");
     f.say("yeah");
     REQUIRE(f.call_names().back() == "move_to");
     REQUIRE(near(f.calls.back().at, {-6, 63, -6}));
