@@ -4,6 +4,9 @@
 
 #include <dds/dds.h>
 #include <dds/ddsi/ddsi_serdata.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <atomic>
 #include <chrono>
@@ -82,6 +85,7 @@ void ParticipantConfig::load(ConfigReader& r) {
   r.get("max_message_size", max_message_size);
   r.get("socket_buffer", socket_buffer);
   r.get("lease_duration", lease_duration);
+  r.get("retain_freed_memory", retain_freed_memory);
   r.get("security_dir", security_dir);
   r.get("security_identity", security_identity);
   if (r.described().size()) return;  // describe mode: nothing was read
@@ -148,6 +152,20 @@ std::string ParticipantConfig::to_xml() const {
 
 // --- participant -----------------------------------------------------------------------------
 
+namespace {
+// See ParticipantConfig::retain_freed_memory. Fixed thresholds also stop glibc's own sliding
+// threshold, which only rises after a block was already given back.
+void retain_freed_memory() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);  // glibc's largest: frames come from the heap
+    mallopt(M_TRIM_THRESHOLD, 64 * 1024 * 1024);  // and their memory stays there when freed
+  });
+#endif
+}
+}  // namespace
+
 struct Participant::Impl {
   ParticipantConfig config;
   dds_entity_t participant = 0;
@@ -155,6 +173,7 @@ struct Participant::Impl {
 
 Participant::Participant(ParticipantConfig config) : impl_(std::make_unique<Impl>()) {
   impl_->config = std::move(config);
+  if (impl_->config.retain_freed_memory) retain_freed_memory();
   const std::string xml = impl_->config.to_xml();
   // A second Participant on a domain this process already created shares that domain's config.
   dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(impl_->config.domain), xml.c_str());

@@ -33,6 +33,11 @@ struct ParticipantConfig {
   std::uint32_t max_message_size = 65500;   ///< largest UDP payload
   std::string socket_buffer = "8MB";        ///< socket send/receive buffer requested
   double lease_duration = 10;  ///< seconds a silent participant is kept (crash detection of a whole process)
+  /// Keep freed large blocks in this process (glibc malloc): Cyclone allocates every large
+  /// sample afresh when it serialises or reassembles one, and a block over 128 KB given back
+  /// to the kernel on free is page-faulted in again for the next frame (milliseconds a
+  /// 640x480 frame pair). Process-wide once set; costs up to 64 MB of retained heap.
+  bool retain_freed_memory = true;
   /// A `droidlet dds-keys` directory: DDS Security on (authentication, access control,
   /// encryption); "" = off. A secure participant only talks to participants of the same CA.
   std::string security_dir;
