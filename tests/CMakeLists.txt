@@ -95,7 +95,7 @@ if(TARGET droidlet_transport)
   set_tests_properties("cli: robot-server names a bad world key" PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.color: unknown key")
   add_test(NAME "cli: bench transport runs" COMMAND unshare -n sh -c "ip link set lo up && exec \"$0\" bench transport --n 200 --frames 30 --agent-steps 300 --json"
            $<TARGET_FILE:droidlet_cli>)
-  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"remote_body\":[0-9].*\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
+  set_tests_properties("cli: bench transport runs" PROPERTIES PASS_REGULAR_EXPRESSION "\"objects_in_memory\":20,.*\"remote_body\":[0-9].*\"dds_median\"" RUN_SERIAL TRUE TIMEOUT 120)
   add_test(NAME "cli: perception-worker --help" COMMAND $<TARGET_FILE:droidlet_cli> perception-worker --help)
   set_tests_properties("cli: perception-worker --help" PROPERTIES PASS_REGULAR_EXPRESSION "--module TYPE")
 endif()

@@ -3,8 +3,14 @@
 //   small: round trip of a Twist (52 bytes on the wire) vs a 52-byte UDP datagram ping-pong.
 //   frames: a 640x480 rgb8 Image + 32FC1 depth Image at 30 Hz, one way; latency from the
 //           sender's stamp to the receiver's copy, vs the same bytes over a UNIX stream socket.
-//   agent: locobot agent steps per second with its body in a child `robot-server --body sim`
-//          (lock-step over DDS) vs the same agent with the body in-process.
+//   agent: locobot agent steps per second with its body in another process, beside the same
+//          agent with the body in-process. Free-running (the target's mode, a ROS 2 robot's):
+//          a child `robot-server` simulates in real time and publishes odom / tf / joint_states,
+//          the agent's ros2/mover reads the latest state and publishes cmd_vel without waiting.
+//          Lock-step (what `run --body remote` needs for byte-identical reports): one request and
+//          reply per agent step and per command, through `robot-server --lockstep --body sim`.
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <netinet/in.h>
@@ -29,7 +35,9 @@
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/robot_world.hpp"
 #include "droidlet/task/control.hpp"
+#include "droidlet/core/clock.hpp"
 #include "droidlet/task/task_scheduler.hpp"
+#include "droidlet/transport/ros2_mover.hpp"
 #include "droidlet/transport/transport.hpp"
 
 namespace droidlet::cli {
@@ -301,26 +309,112 @@ double steps_per_second(agents::RobotAgent& a, int steps) {
   return steps / std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// Remote body first, then the in-process baseline; both run the same turning task.
-std::pair<double, double> agent_rates(int domain, int steps) {
-  const std::string file = (std::filesystem::temp_directory_path() / ("droidlet_bench_world_" + std::to_string(::getpid()) + ".json")).string();
-  {
-    std::ofstream out(file);
-    out << nlohmann::json{{"world", bench_world()}, {"agent", "locobot"}}.dump();
+struct AgentRates {
+  double free_remote = 0, free_local = 0;  // free-running pair: wall clock
+  double lock_remote = 0, lock_local = 0;  // lock-step pair: simulated clock (dt 0.1)
+  std::uint64_t cmd_vel_writes = 0;        // cmd_vel messages the free-running agent sent
+  std::size_t free_objects = 0, local_objects = 0;  // objects in memory after the run (same work done)
+  double free_yaw = 0;                     // the remote base's yaw at the end (it did turn)
+};
+
+std::string write_world(const nlohmann::json& world, const char* tag) {
+  const std::string file = (std::filesystem::temp_directory_path() /
+                            ("droidlet_bench_" + std::string(tag) + "_" + std::to_string(::getpid()) + ".json")).string();
+  std::ofstream out(file);
+  out << nlohmann::json{{"world", world}, {"agent", "locobot"}}.dump();
+  return file;
+}
+
+// `droidlet robot-server --world FILE --domain D --rate 30` as a child of this process.
+pid_t start_free_server(const std::string& file, int domain) {
+  std::vector<std::string> args = {"droidlet", "robot-server", "--world", file, "--domain", std::to_string(domain), "--rate", "30"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = ::fork();
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(127);
   }
-  double remote = 0;
-  {
-    auto link = start_remote_robot(RemoteRunOptions{file, domain}, false);
-    agents::RobotAgent a(link->body(), agents::RobotAgentConfig{});
-    a.agent().add_world_step("world", [l = link.get(), &a] { l->step(a.agent().now()); });
-    add_turning(a);
-    remote = steps_per_second(a, steps);
+  return pid;
+}
+
+void stop_child(pid_t pid) {
+  if (pid <= 0) return;
+  ::kill(pid, SIGTERM);
+  for (int i = 0; i < 100; ++i) {
+    if (::waitpid(pid, nullptr, WNOHANG) == pid) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::filesystem::remove(file);
-  auto world = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(bench_world(), "world"));
-  agents::RobotAgent b(world);
-  add_turning(b);
-  return {remote, steps_per_second(b, steps)};
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+// Counts what the mover writes on cmd_vel, as the robot would see it.
+std::uint64_t drain(transport::Subscriber<msg::Twist>& s) {
+  std::uint64_t n = 0;
+  msg::Twist t;
+  while (s.take(t)) ++n;
+  return n;
+}
+
+AgentRates agent_rates(int domain, int steps) {
+  AgentRates r;
+  {  // free-running: the agent never waits for the body; it runs on wall time, like on a robot
+    const std::string file = write_world(bench_world(), "free");
+    const pid_t server = start_free_server(file, domain + 1);
+    {
+      transport::Ros2Mover::Config c;
+      c.participant = participant(domain + 1);
+      c.rgb = "";  // the server runs without --camera
+      c.ground_truth = transport::kGroundTruthTopic;  // the 21 objects and people, as in-process
+      auto mover = std::make_shared<transport::Ros2Mover>(c);
+      transport::Participant spy_p(participant(domain + 1));
+      transport::Subscriber<msg::Twist> spy(spy_p, "/cmd_vel", transport::Qos{transport::Reliability::kReliable, transport::Durability::kVolatile, 1000, 0});
+      for (int i = 0; i < 500 && !mover->body_alive(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (!mover->body_alive()) std::fprintf(stderr, "bench transport: the free-running robot-server did not come up\n");
+      agents::RobotAgent a(mover, agents::RobotAgentConfig{});
+      a.agent().set_clock(std::make_shared<SteadyClock>());
+      add_turning(a);
+      a.agent().run(20);
+      drain(spy);
+      const auto t0 = Clock::now();
+      for (int i = 0; i < steps; ++i) {
+        a.agent().step();
+        if (i % 256 == 0) r.cmd_vel_writes += drain(spy);
+      }
+      r.free_remote = steps / std::chrono::duration<double>(Clock::now() - t0).count();
+      r.free_objects = a.memory_report().at("reference_objects").size();
+      r.free_yaw = mover->base_state().yaw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      r.cmd_vel_writes += drain(spy);
+    }
+    stop_child(server);
+    std::filesystem::remove(file);
+    auto world = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(bench_world(), "world"));
+    agents::RobotAgent b(world);
+    b.agent().set_clock(std::make_shared<SteadyClock>());
+    add_turning(b);
+    r.free_local = steps_per_second(b, steps);
+    r.local_objects = b.memory_report().at("reference_objects").size();
+  }
+  {  // lock-step: every step is a request answered by the body's process
+    const std::string file = write_world(bench_world(), "lock");
+    {
+      auto link = start_remote_robot(RemoteRunOptions{file, domain}, false);
+      agents::RobotAgent a(link->body(), agents::RobotAgentConfig{});
+      a.agent().add_world_step("world", [l = link.get(), &a] { l->step(a.agent().now()); });
+      add_turning(a);
+      r.lock_remote = steps_per_second(a, steps);
+    }
+    std::filesystem::remove(file);
+    auto world = std::make_shared<sim::RobotWorld>(sim::RobotWorld::from_json(bench_world(), "world"));
+    agents::RobotAgent b(world);
+    add_turning(b);
+    r.lock_local = steps_per_second(b, steps);
+  }
+  return r;
 }
 
 }  // namespace
@@ -344,7 +438,9 @@ int bench_transport(const std::vector<std::string>& args) {
             "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
             "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket;\n"
             "  --sensor-qos sends the frames best effort (keep last 5), as ROS camera drivers do.\n"
-            "  locobot agent steps/s with its body in a child robot-server (lock-step) vs in-process.\n");
+            "  locobot agent steps/s with its body in a child robot-server vs in-process, twice: free-running\n"
+            "  (ros2/mover reads the latest odometry and publishes cmd_vel without waiting; the target's\n"
+            "  mode) and lock-step (one request/reply per step, as run --body remote).\n");
         return 0;
       } else if (a == "--json") json = true;
       else if (a == "--n") n = number(20, 1000000);
@@ -367,13 +463,17 @@ int bench_transport(const std::vector<std::string>& args) {
   int received = 0;
   const Stats df = stats(dds_frames(domain, frames, 30, &received));
   const Stats sf = stats(socket_frames(frames, 30));
-  const auto [remote_sps, local_sps] = agent_rates(domain + 1, agent_steps);
+  const AgentRates ar = agent_rates(domain + 1, agent_steps);
   if (json) {
     nlohmann::json j = {{"small_rtt_us", {{"dds_median", dds.median}, {"dds_p90", dds.p90}, {"udp_median", udp.median}, {"udp_p90", udp.p90}}},
                         {"frame_latency_us",
                          {{"dds_median", df.median}, {"dds_p90", df.p90}, {"dds_max", df.max}, {"socket_median", sf.median},
                           {"socket_p90", sf.p90}, {"added_median", df.median - sf.median}}},
-                        {"agent_steps_per_s", {{"remote_body", remote_sps}, {"in_process", local_sps}, {"ratio", remote_sps / local_sps}}},
+                        {"agent_steps_per_s",
+                         {{"free_running", {{"remote_body", ar.free_remote}, {"in_process", ar.free_local}, {"ratio", ar.free_remote / ar.free_local},
+                                            {"cmd_vel_messages", ar.cmd_vel_writes}, {"objects_in_memory", ar.free_objects},
+                                            {"objects_in_memory_in_process", ar.local_objects}, {"remote_final_yaw", ar.free_yaw}}},
+                          {"lock_step", {{"remote_body", ar.lock_remote}, {"in_process", ar.lock_local}, {"ratio", ar.lock_remote / ar.lock_local}}}}},
                         {"frames_sent", frames},
                         {"frames_received", received}};
     std::printf("%s\n", j.dump().c_str());
@@ -385,8 +485,15 @@ int bench_transport(const std::vector<std::string>& args) {
                 df.median / 1e3, df.p90 / 1e3, df.max / 1e3, sf.median / 1e3, sf.p90 / 1e3);
     std::printf("  added by DDS over the socket (median): %.2f ms; frames received %d of %d\n", (df.median - sf.median) / 1e3,
                 received, frames);
-    std::printf("  locobot agent steps/s  remote body %8.0f          | in-process body %8.0f  (%.0f %%)\n", remote_sps,
-                local_sps, 100.0 * remote_sps / local_sps);
+    std::printf("  locobot agent steps/s (20 boxes + a person, ground truth, turning) -- the target's mode:\n"
+                "  free-running (ros2/mover reads the latest odom, publishes cmd_vel; robot-server at 30 Hz; wall clock):\n"
+                "                        remote body %8.0f          | in-process body %8.0f  (%.0f %%)\n"
+                "                        %llu cmd_vel messages, objects in memory %zu (in-process %zu), remote base yaw at the end %.2f\n",
+                ar.free_remote, ar.free_local, 100.0 * ar.free_remote / ar.free_local, static_cast<unsigned long long>(ar.cmd_vel_writes),
+                ar.free_objects, ar.local_objects, ar.free_yaw);
+    std::printf("  lock-step (RemoteRobotBody, one request/reply per step, as run --body remote; simulated clock):\n"
+                "                        remote body %8.0f          | in-process body %8.0f  (%.0f %%)\n",
+                ar.lock_remote, ar.lock_local, 100.0 * ar.lock_remote / ar.lock_local);
   }
   return 0;
 }

@@ -69,6 +69,10 @@ struct Server {
   transport::Subscriber<msg::JointState> pan_tilt;
   transport::Subscriber<msg::Step> step_in;
   transport::Publisher<msg::StepDone> step_out;
+  // The world's objects and people as ground truth (a simulator's oracle, as Habitat's semantic
+  // sensor is): sent when they change, kept for late joiners; a real robot has no such topic.
+  transport::Publisher<msg::String> ground_truth;
+  std::string last_ground_truth;
   double time = 0;
   msg::Twist velocity;
   double last_cmd_time = -1e9;
@@ -87,7 +91,9 @@ struct Server {
         cmd_vel(participant, "/cmd_vel"),
         pan_tilt(participant, "/pan_tilt_command"),
         step_in(participant, "/droidlet/step"),
-        step_out(participant, "/droidlet/step_done") {
+        step_out(participant, "/droidlet/step_done"),
+        ground_truth(participant, transport::kGroundTruthTopic,
+                     transport::Qos{transport::Reliability::kReliable, transport::Durability::kTransientLocal, 1, 0}) {
     if (camera) {
       sim::RenderOptions ro;
       ro.width = width;
@@ -136,9 +142,29 @@ struct Server {
     js.name = {"pan", "tilt"};
     js.position = {a.pan, a.tilt};
     if (renderer) publish_camera(h);
+    publish_ground_truth();
     tf.write(t);
     joints.write(js);
     odom.write(o);  // last: an agent that has the odometry of a step has the rest of it
+  }
+
+  void publish_ground_truth() {
+    if (world.perception() != sim::PerceptionMode::kGroundTruth) return;
+    nlohmann::json objects = nlohmann::json::array(), humans = nlohmann::json::array();
+    for (const auto& o : world.objects())
+      objects.push_back({{"id", o.id}, {"name", o.name}, {"at", {o.at.x(), o.at.y(), o.at.z()}},
+                         {"size", {o.size.x(), o.size.y(), o.size.z()}}, {"colour", o.colour},
+                         {"tags", o.tags}, {"graspable", o.graspable}});
+    for (const auto& x : world.humans()) {
+      nlohmann::json hj = {{"name", x.name}, {"eid", x.id}, {"position", {x.at.x(), x.at.y(), x.at.z()}}, {"yaw", x.yaw}};
+      if (x.look_at) hj["look_target"] = {x.look_at->x(), x.look_at->y(), x.look_at->z()};
+      humans.push_back(std::move(hj));
+    }
+    msg::String m;
+    m.data = nlohmann::json{{"objects", std::move(objects)}, {"humans", std::move(humans)}}.dump();
+    if (m.data == last_ground_truth) return;
+    ground_truth.write(m);
+    last_ground_truth = std::move(m.data);
   }
 
   void publish_camera(msg::Header h) {

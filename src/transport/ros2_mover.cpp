@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <atomic>
 #include <cmath>
@@ -48,12 +49,12 @@ void Ros2Mover::Config::load(ConfigReader& r) {
   r.get("cmd_vel", cmd_vel).get("odom", odom).get("rgb", rgb).get("depth", depth).get("camera_info", camera_info);
   r.get("joint_states", joint_states).get("pan_tilt_command", pan_tilt_command);
   r.get("pan_joint", pan_joint).get("tilt_joint", tilt_joint).get("base_frame", base_frame);
-  r.get("sensor_best_effort", sensor_best_effort);
+  r.get("sensor_best_effort", sensor_best_effort).get("ground_truth", ground_truth);
   r.get("max_linear", max_linear).get("max_angular", max_angular);
   r.get("max_linear_accel", max_linear_accel).get("max_angular_accel", max_angular_accel);
   r.get("position_tolerance", position_tolerance).get("yaw_tolerance", yaw_tolerance);
   r.get("heading_gain", heading_gain).get("distance_gain", distance_gain);
-  r.get("move_timeout", move_timeout).get("odom_timeout", odom_timeout).get("depth_scale", depth_scale);
+  r.get("move_timeout", move_timeout).get("odom_timeout", odom_timeout).get("cmd_vel_period", cmd_vel_period).get("depth_scale", depth_scale);
   r.get("lockstep", lockstep).get("step_timeout", step_timeout);
   if (!r.described().empty()) return;  // describe mode
   auto positive = [&](const char* key, double v) {
@@ -69,6 +70,7 @@ void Ros2Mover::Config::load(ConfigReader& r) {
   positive("distance_gain", distance_gain);
   positive("move_timeout", move_timeout);
   positive("odom_timeout", odom_timeout);
+  positive("cmd_vel_period", cmd_vel_period);
   positive("depth_scale", depth_scale);
   positive("step_timeout", step_timeout);
   if (cmd_vel.empty()) throw ConfigError(json_path(r.path(), "cmd_vel"), "must name the velocity topic");
@@ -76,7 +78,7 @@ void Ros2Mover::Config::load(ConfigReader& r) {
   // Topic names are checked here so the error carries the JSON path.
   for (auto [key, value] : {std::pair<const char*, const std::string*>{"cmd_vel", &cmd_vel}, {"odom", &odom}, {"rgb", &rgb},
                             {"depth", &depth}, {"camera_info", &camera_info}, {"joint_states", &joint_states},
-                            {"pan_tilt_command", &pan_tilt_command}}) {
+                            {"pan_tilt_command", &pan_tilt_command}, {"ground_truth", &ground_truth}}) {
     if (value->empty()) continue;
     try {
       ros_topic(*value);
@@ -108,9 +110,16 @@ struct Ros2Mover::Impl {
   std::unique_ptr<Publisher<msg::JointState>> pan_tilt_out;
   std::unique_ptr<Publisher<msg::Step>> step_out;
   std::unique_ptr<Subscriber<msg::StepDone>> step_in;
+  std::unique_ptr<Subscriber<msg::String>> truth_in;
+  msg::String truth_msg;
+  nlohmann::json truth_objects = nlohmann::json::array();
+  std::vector<EntityState> truth_humans;
+  std::string truth_error;
 
   std::mutex write_mutex;  // cmd_vel is written by the agent thread and by the loss callback
   msg::Twist sent;         // last velocity written
+  msg::Twist commanded;    // the controller's last output (agent thread; written at most every cmd_vel_period)
+  std::chrono::steady_clock::time_point sent_wall;  // when
   std::atomic<bool> lost{false};
   std::atomic<std::uint64_t> lost_count{0};
   bool had_odom = false;
@@ -147,6 +156,9 @@ struct Ros2Mover::Impl {
     if (!cfg.joint_states.empty()) joints = std::make_unique<Subscriber<msg::JointState>>(participant, cfg.joint_states);
     if (!cfg.pan_tilt_command.empty())
       pan_tilt_out = std::make_unique<Publisher<msg::JointState>>(participant, cfg.pan_tilt_command);
+    if (!cfg.ground_truth.empty())
+      truth_in = std::make_unique<Subscriber<msg::String>>(participant, cfg.ground_truth,
+                                                           Qos{Reliability::kReliable, Durability::kTransientLocal, 1, 0});
     if (cfg.lockstep) {
       step_out = std::make_unique<Publisher<msg::Step>>(participant, "/droidlet/step");
       step_in = std::make_unique<Subscriber<msg::StepDone>>(participant, "/droidlet/step_done");
@@ -164,6 +176,7 @@ struct Ros2Mover::Impl {
   void write(const msg::Twist& t) {
     std::lock_guard<std::mutex> lock(write_mutex);
     sent = t;
+    sent_wall = std::chrono::steady_clock::now();
     cmd_vel.write(t);
   }
 
@@ -193,6 +206,40 @@ struct Ros2Mover::Impl {
     }
     if (joints && joints->take_latest(joint_msg)) have_joints = true;
     if (info && info->take_latest(info_msg)) have_info = true;
+    if (truth_in && truth_in->take_latest(truth_msg)) read_truth();
+  }
+
+  // A bad message is reported (ground_truth_error) and the last good one kept.
+  void read_truth() {
+    const auto fail = [&](const std::string& why) { truth_error = cfg.ground_truth + ": " + why; };
+    auto j = nlohmann::json::parse(truth_msg.data, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return fail("not a JSON object");
+    auto o = j.find("objects"), h = j.find("humans");
+    if (o == j.end() || !o->is_array()) return fail("objects: expected an array");
+    if (h == j.end() || !h->is_array()) return fail("humans: expected an array");
+    std::vector<EntityState> humans;
+    try {
+      for (std::size_t i = 0; i < h->size(); ++i) {
+        const auto& x = (*h)[i];
+        EntityState e;
+        e.kind = "human";
+        e.name = x.at("name").get<std::string>();
+        e.eid = x.at("eid").get<std::int64_t>();
+        const auto p = x.at("position").get<std::array<double, 3>>();
+        e.position = {p[0], p[1], p[2]};
+        e.yaw = x.at("yaw").get<double>();
+        if (auto lt = x.find("look_target"); lt != x.end()) {
+          const auto t = lt->get<std::array<double, 3>>();
+          e.look_target = Eigen::Vector3d(t[0], t[1], t[2]);
+        }
+        humans.push_back(std::move(e));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      return fail(std::string("humans: ") + e.what());
+    }
+    truth_objects = std::move(*o);
+    truth_humans = std::move(humans);
+    truth_error.clear();
   }
 
   std::optional<double> joint(const std::string& name) const {
@@ -246,8 +293,8 @@ struct Ros2Mover::Impl {
     }
     // Acceleration limits against what was sent last.
     const double dv = cfg.max_linear_accel * dt, dw = cfg.max_angular_accel * dt;
-    out.linear.x = std::clamp(v, sent.linear.x - dv, sent.linear.x + dv);
-    out.angular.z = std::clamp(w, sent.angular.z - dw, sent.angular.z + dw);
+    out.linear.x = std::clamp(v, commanded.linear.x - dv, commanded.linear.x + dv);
+    out.angular.z = std::clamp(w, commanded.angular.z - dw, commanded.angular.z + dw);
     return out;
   }
 
@@ -275,6 +322,7 @@ struct Ros2Mover::Impl {
       finish(*camera_cmd, CommandStatus::kFailed, "lost the body");
       camera_cmd.reset();
     }
+    commanded = {};
     if (sent.linear.x != 0 || sent.angular.z != 0) write(msg::Twist{});
   }
 
@@ -498,6 +546,7 @@ msg::Twist Ros2Mover::last_command() const {
   return impl_->sent;
 }
 std::string Ros2Mover::image_error() const { return impl_->image_error; }
+std::string Ros2Mover::ground_truth_error() const { return impl_->truth_error; }
 
 CommandState Ros2Mover::on_poll(MoveHandle handle) const {
   auto it = impl_->states.find(handle.id);
@@ -511,6 +560,7 @@ void Ros2Mover::on_stop() {
   if (I.camera_cmd) I.finish(*I.camera_cmd, CommandStatus::kCancelled);
   I.base_cmd.reset();
   I.camera_cmd.reset();
+  I.commanded = {};
   I.write(msg::Twist{});
 }
 
@@ -519,7 +569,7 @@ Observation Ros2Mover::on_observe(AgentContext& ctx) {
   const double now = ctx.now();
   const double dt = I.last_time >= 0 && now > I.last_time ? now - I.last_time : 0.1;
   I.last_time = now;
-  if (I.cfg.lockstep) I.lockstep(dt, I.sent);
+  if (I.cfg.lockstep) I.lockstep(dt, I.commanded);
   I.read_sensors();
   // A body that was alive and has no odometry writer any more is lost (the callback may not
   // have fired yet when the writer left gracefully).
@@ -542,7 +592,11 @@ Observation Ros2Mover::on_observe(AgentContext& ctx) {
   } else {
     // A paused task issues nothing: with no command the controller sends zero once.
     msg::Twist t = I.control(now, dt);
-    if (t.linear.x != I.sent.linear.x || t.angular.z != I.sent.angular.z || I.base_cmd) I.write(t);
+    I.commanded = t;
+    const auto moving = [](const msg::Twist& x) { return x.linear.x != 0 || x.angular.z != 0; };
+    const bool start_or_stop = moving(t) != moving(I.sent);
+    const bool due = moving(t) && std::chrono::duration<double>(std::chrono::steady_clock::now() - I.sent_wall).count() >= I.cfg.cmd_vel_period;
+    if (start_or_stop || due || I.cfg.lockstep) I.write(t);
     I.control_camera();
   }
   Observation obs;
@@ -554,6 +608,11 @@ Observation Ros2Mover::on_observe(AgentContext& ctx) {
   self.pan = pan();
   self.tilt = tilt();
   obs.self = self;
+  if (I.truth_in) {
+    obs.extra["perception"] = "ground_truth";
+    obs.extra["objects"] = I.truth_objects;
+    obs.entities = I.truth_humans;
+  }
   return obs;
 }
 

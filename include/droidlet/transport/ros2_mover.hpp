@@ -22,6 +22,10 @@
 
 namespace droidlet::transport {
 
+/// Where `droidlet robot-server` publishes its world's objects and people (std_msgs String,
+/// JSON `{objects, humans}`, transient local): a simulator's oracle, as Habitat's semantic sensor.
+inline constexpr const char* kGroundTruthTopic = "/droidlet/ground_truth";
+
 /// A lowlevel::LowLevelMover over ROS 2 topics.
 class Ros2Mover : public lowlevel::LowLevelMover,
                   public lowlevel::BaseFacet,
@@ -54,6 +58,13 @@ class Ros2Mover : public lowlevel::LowLevelMover,
     /// s without odometry during a move (wall time) after which the body counts as lost, for
     /// robots whose odometry writer has no liveliness lease (ROS 2's default is infinite).
     double odom_timeout = 1.0;
+    /// s (wall time) between cmd_vel messages during a move (50 Hz, a base controller's
+    /// rate): the agent's loop may run at kHz, and bases stop when cmd_vel goes quiet. Starting
+    /// and stopping are sent at once.
+    double cmd_vel_period = 0.02;
+    /// Ground truth of a simulated robot (kGroundTruthTopic) put into each observation's
+    /// `extra.objects` and entities, as the in-process simulated body does; "" = none (a real robot).
+    std::string ground_truth;
     double depth_scale = 0.001;             ///< metres per unit of 16UC1 depth
     bool lockstep = false;                  ///< step a `robot-server --lockstep` body once per agent step
     double step_timeout = 5;                ///< s to wait for a lock-step answer
@@ -112,6 +123,8 @@ class Ros2Mover : public lowlevel::LowLevelMover,
   std::uint64_t body_lost_count() const noexcept;
   /// The last velocity sent (zero after stop, pause, loss).
   msg::Twist last_command() const;
+  /// Why the last ground-truth message could not be used ("" = fine).
+  std::string ground_truth_error() const;
   /// Why the last image could not be used ("" = fine).
   std::string image_error() const;
 
