@@ -8,7 +8,10 @@
 
 #include "agents/assembly.hpp"
 #include "agents/robot_perception.hpp"
+#include "droidlet/core/agent_context.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/lowlevel/body_link.hpp"
+#include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
 #include "droidlet/perception/memory_writer.hpp"
@@ -38,6 +41,25 @@ std::shared_ptr<perception::MemoryWriter> make_writer(bool dedup) {
   writer.carried_tag = kHeldTag;
   return std::make_shared<perception::MemoryWriter>(writer);
 }
+// A body behind a link (lowlevel::BodyLink): when the link drops the agent stops the base,
+// pauses every task and says so, once; when it comes back it says so and waits for "resume",
+// because the world may have changed while nobody was watching.
+void watch_body_link(Agent& agent, std::shared_ptr<const lowlevel::BodyLink> link) {
+  agent.add_world_step("body_link", [&agent, link = std::move(link), up = true, paused = std::size_t{0}]() mutable {
+    const bool now_up = link->link_up();
+    if (now_up == up) return;
+    up = now_up;
+    if (!now_up) {
+      paused = agent.tasks().pause_all(agent.context());
+      if (agent.mover()) agent.mover()->stop();
+      agent.say("I lost contact with my body (" + link->link_down_reason() + "). I stopped" +
+                (paused > 0 ? " and paused what I was doing" : "") + "; say \"resume\" when it is back.");
+    } else {
+      agent.say(paused > 0 ? "My body is back. Say \"resume\" to go on." : "My body is back.");
+    }
+  });
+}
+
 }  // namespace
 
 RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig config) : impl_(std::make_unique<Impl>()) {
@@ -70,6 +92,8 @@ RobotAgent::RobotAgent(std::shared_ptr<lowlevel::LowLevelMover> body, RobotAgent
   auto& I = *impl_;
   if (!body) throw LogicError("RobotAgent: no body");
   std::tie(I.agent, I.memory) = make_agent_core(config);
+  if (const auto* link = dynamic_cast<const lowlevel::BodyLink*>(body.get()))
+    watch_body_link(*I.agent, std::shared_ptr<const lowlevel::BodyLink>(body, link));
   I.agent->set_mover(std::move(body));
   I.agent->add_perception(std::make_shared<GroundTruthPerception>());
   I.agent->set_perception_writer(make_writer(false));

@@ -315,7 +315,11 @@ CommandState RemoteRobotBody::on_poll(MoveHandle h) const {
   return it->second;
 }
 
-void RemoteRobotBody::on_stop() { call({{"op", "stop"}}, config_.timeout); }
+// A lost body has nothing to stop (and the agent stops everything when it notices the loss).
+void RemoteRobotBody::on_stop() {
+  if (lost_) return;
+  call({{"op", "stop"}}, config_.timeout);
+}
 
 Observation RemoteRobotBody::on_observe(AgentContext& ctx) {
   Observation o = observation_;

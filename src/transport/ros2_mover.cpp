@@ -540,6 +540,11 @@ std::optional<msg::JointState> Ros2Mover::joint_state() const {
 }
 
 bool Ros2Mover::body_alive() const noexcept { return !impl_->lost && impl_->odom.alive_writers() > 0; }
+std::string Ros2Mover::link_down_reason() const {
+  if (body_alive()) return "";
+  if (!impl_->had_odom && impl_->lost_count == 0) return "no odometry on " + impl_->cfg.odom + " yet";
+  return "the robot's odometry on " + impl_->cfg.odom + " stopped (its publisher went away or went quiet)";
+}
 std::uint64_t Ros2Mover::body_lost_count() const noexcept { return impl_->lost_count; }
 msg::Twist Ros2Mover::last_command() const {
   std::lock_guard<std::mutex> lock(impl_->write_mutex);

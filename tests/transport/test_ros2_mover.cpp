@@ -7,7 +7,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,7 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "droidlet/agents/robot_agent.hpp"
+#include "droidlet/core/clock.hpp"
 #include "droidlet/core/error.hpp"
+#include "droidlet/task/task_scheduler.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/transport/ros2_mover.hpp"
@@ -175,6 +180,84 @@ TEST_CASE("liveliness: killing the robot-server during a move zeroes velocity wi
   CHECK(mover->poll(h).status == CommandStatus::kFailed);
   CHECK_THAT(mover->poll(h).message, Catch::Contains("lost the body"));
   CHECK(mover->body_lost_count() == 1);
+}
+
+namespace {
+bool said(const runtime::Agent& a, const std::string& part) {
+  for (const auto& c : a.said())
+    if (c.text.find(part) != std::string::npos) return true;
+  return false;
+}
+// Steps `agent` every 5 ms until `done` or `timeout` s; the longest step (s) through `longest`.
+bool step_until(runtime::Agent& agent, const std::function<bool()>& done, double timeout, double* longest = nullptr) {
+  const auto start = WallClock::now();
+  while (!done()) {
+    if (std::chrono::duration<double>(WallClock::now() - start).count() > timeout) return false;
+    const auto t0 = WallClock::now();
+    agent.step();
+    const double d = std::chrono::duration<double>(WallClock::now() - t0).count();
+    if (longest) *longest = std::max(*longest, d);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+}  // namespace
+
+TEST_CASE("kill -9 during a move: the agent stops, pauses and says so; restarted, it reconnects and resumes on \"resume\"") {
+  test::enter_private_network();
+  auto server = std::make_unique<ServerProcess>(36, std::vector<std::string>{"--rate", "50", "--lease", "0.3"});
+  Ros2Mover::Config c = config(36, false);
+  c.rgb = "";
+  c.ground_truth = kGroundTruthTopic;
+  auto mover = std::make_shared<Ros2Mover>(c);
+  REQUIRE(wait_alive(*mover, 10));
+  agents::RobotAgent robot(mover, agents::RobotAgentConfig{});
+  runtime::Agent& agent = robot.agent();
+  agent.set_clock(std::make_shared<SteadyClock>());
+  auto task = std::make_shared<agents::BodyCommandTask>(
+      "forward", [](lowlevel::LowLevelMover& m) { return m.base()->move_relative(20, 0, 0); });
+  agent.tasks().add(agent.context(), task);
+  REQUIRE(step_until(agent, [&] { return mover->base_state().z > 0.05; }, 10));
+  REQUIRE(mover->last_command().linear.x > 0);
+
+  server->kill9();
+  const auto killed = WallClock::now();
+  double longest = 0;
+  REQUIRE(step_until(agent, [&] { return said(agent, "I lost contact with my body"); }, 5, &longest));
+  const double noticed = std::chrono::duration<double>(WallClock::now() - killed).count();
+  INFO("noticed after " << noticed << " s; longest agent step " << longest << " s");
+  CHECK(noticed < 1.0);
+  CHECK(longest < 0.1);  // the agent never waits on the network
+  CHECK(mover->last_command().linear.x == 0);
+  CHECK(mover->last_command().angular.z == 0);
+  CHECK(task->status() == task::TaskStatus::kPaused);
+  CHECK(said(agent, "paused what I was doing"));
+  CHECK(said(agent, "odometry on /odom stopped"));
+
+  // Nobody there: the agent goes on stepping at its rate, the task stays paused.
+  longest = 0;
+  step_until(agent, [] { return false; }, 0.3, &longest);
+  CHECK(longest < 0.1);
+  CHECK(task->status() == task::TaskStatus::kPaused);
+
+  server = std::make_unique<ServerProcess>(36, std::vector<std::string>{"--rate", "50", "--lease", "0.3"});
+  REQUIRE(step_until(agent, [&] { return said(agent, "My body is back"); }, 20));
+  CHECK(said(agent, "Say \"resume\" to go on"));
+  CHECK(mover->body_alive());
+  step_until(agent, [] { return false; }, 0.2);
+  CHECK(task->status() == task::TaskStatus::kPaused);  // it waits to be told
+  CHECK(mover->last_command().linear.x == 0);
+
+  Chat resume;
+  resume.speaker = "speaker";
+  resume.text = "resume";
+  agent.push_chat(resume);
+  REQUIRE(step_until(agent, [&] { return mover->last_command().linear.x > 0; }, 5));
+  CHECK(task->status() == task::TaskStatus::kRunning);
+  CHECK(said(agent, "going on"));
+  // The restarted robot moves again under the resumed command.
+  const double z0 = mover->base_state().z;
+  CHECK(step_until(agent, [&] { return mover->base_state().z > z0 + 0.05; }, 5));
 }
 
 TEST_CASE("a malformed image is refused with the reason and the mover keeps running") {

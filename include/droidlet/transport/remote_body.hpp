@@ -15,6 +15,7 @@
 #include <string>
 
 #include "droidlet/core/observation.hpp"
+#include "droidlet/lowlevel/body_link.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/transport/transport.hpp"
 
@@ -38,7 +39,8 @@ double wire_double(const nlohmann::json& j, const std::string& path);
 class RemoteRobotBody : public lowlevel::LowLevelMover,
                         public lowlevel::BaseFacet,
                         public lowlevel::CameraFacet,
-                        public lowlevel::ArmFacet {
+                        public lowlevel::ArmFacet,
+                        public lowlevel::BodyLink {
  public:
   /// Options.
   struct Config {
@@ -65,6 +67,10 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   nlohmann::json world_report();
   /// True once a request went unanswered: every later call throws at once, saying so.
   bool lost() const noexcept { return lost_; }
+  /// lowlevel::BodyLink: !lost().
+  bool link_up() const override { return !lost_; }
+  /// lowlevel::BodyLink: the request that went unanswered.
+  std::string link_down_reason() const override { return lost_reason_; }
   /// Requests sent so far (steps included).
   std::uint64_t requests() const noexcept { return seq_; }
 

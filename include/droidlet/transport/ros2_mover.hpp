@@ -16,6 +16,7 @@
 
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/registry.hpp"
+#include "droidlet/lowlevel/body_link.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/transport/messages.hpp"
 #include "droidlet/transport/transport.hpp"
@@ -30,7 +31,8 @@ inline constexpr const char* kGroundTruthTopic = "/droidlet/ground_truth";
 class Ros2Mover : public lowlevel::LowLevelMover,
                   public lowlevel::BaseFacet,
                   public lowlevel::CameraFacet,
-                  public lowlevel::ArmFacet {
+                  public lowlevel::ArmFacet,
+                  public lowlevel::BodyLink {
  public:
   /// Options (all keys optional).
   struct Config {
@@ -119,6 +121,10 @@ class Ros2Mover : public lowlevel::LowLevelMover,
 
   /// True while the odometry publisher is alive (matched and not lost).
   bool body_alive() const noexcept;
+  /// lowlevel::BodyLink: body_alive().
+  bool link_up() const override { return body_alive(); }
+  /// lowlevel::BodyLink: which topic went quiet.
+  std::string link_down_reason() const override;
   /// How often the body was lost.
   std::uint64_t body_lost_count() const noexcept;
   /// The last velocity sent (zero after stop, pause, loss).
