@@ -88,7 +88,8 @@ struct Server {
         rgb(participant, "/camera/color/image_raw", transport::Qos::ros_default()),
         depth(participant, "/camera/depth/image_raw", transport::Qos::ros_default()),
         info(participant, "/camera/color/camera_info"),
-        cmd_vel(participant, "/cmd_vel"),
+        // Deep enough to count a flood (10,000/s is ~330 per tick) instead of DDS overwriting it unseen.
+        cmd_vel(participant, "/cmd_vel", transport::Qos{transport::Reliability::kReliable, transport::Durability::kVolatile, 1000, 0}),
         pan_tilt(participant, "/pan_tilt_command"),
         step_in(participant, "/droidlet/step"),
         step_out(participant, "/droidlet/step_done"),
@@ -349,6 +350,51 @@ struct SimBody {
   }
 };
 
+// cmd_vel as a base controller takes it: from one publisher at a time (the first one heard,
+// until it has been quiet for a second; the others are dropped, each reported once) and at most
+// one velocity per tick, the newest; more than kFloodRate messages a second is reported, once per
+// second of flood, and does not slow the loop (the reader's history is bounded).
+struct CmdVelGate {
+  static constexpr double kFloodRate = 500;  // messages/s; base controllers send 10-50
+  static constexpr double kOwnerQuiet = 1.0;  // s
+  std::uint64_t owner = 0;
+  double owner_seen = -1e9;
+  std::set<std::uint64_t> reported;
+  std::uint64_t in_window = 0, dropped = 0, floods = 0;
+  double window_start = 0;
+
+  bool accept(std::uint64_t writer, double now) {
+    ++in_window;
+    if (owner == 0 || (writer != owner && now - owner_seen > kOwnerQuiet)) {
+      if (owner != 0)
+        std::fprintf(stderr, "droidlet robot-server: cmd_vel now follows another publisher (the previous one was quiet for %.0f s)\n",
+                     kOwnerQuiet);
+      owner = writer;
+      reported.erase(writer);
+    }
+    if (writer != owner) {
+      ++dropped;
+      if (reported.insert(writer).second)
+        std::fprintf(stderr, "droidlet robot-server: dropping cmd_vel from a second publisher; following the first one until it is "
+                             "quiet for %.0f s\n", kOwnerQuiet);
+      return false;
+    }
+    owner_seen = now;
+    return true;
+  }
+  void tick(double now) {
+    const double span = now - window_start;
+    if (span < 1.0) return;
+    if (in_window > kFloodRate * span) {
+      ++floods;
+      std::fprintf(stderr, "droidlet robot-server: cmd_vel flood: %llu messages in %.1f s (more than %.0f/s); one velocity per tick "
+                           "is used, the rest dropped\n", static_cast<unsigned long long>(in_window), span, kFloodRate);
+    }
+    in_window = 0;
+    window_start = now;
+  }
+};
+
 std::optional<std::pair<int, int>> parse_size(const std::string& s) {
   int w = 0, h = 0;
   char x = 0;
@@ -445,6 +491,7 @@ int cmd_robot_server(const std::vector<std::string>& args) {
     return 0;
   }
   msg::Twist twist;
+  CmdVelGate gate;
   msg::JointState js;
   msg::Step step;
   auto next = std::chrono::steady_clock::now();
@@ -475,10 +522,14 @@ int cmd_robot_server(const std::vector<std::string>& args) {
     } else {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate));
       std::this_thread::sleep_until(next);
-      while (server.cmd_vel.take(twist)) {
+      std::uint64_t writer = 0;
+      const double wall = elapsed();
+      while (server.cmd_vel.take(twist, writer)) {
+        if (!gate.accept(writer, wall)) continue;
         server.velocity = twist;
         server.last_cmd_time = server.time;
       }
+      gate.tick(wall);
       // A base that hears nothing for half a second stops, as real bases do.
       if (server.time - server.last_cmd_time > 0.5) server.velocity = {};
       while (server.pan_tilt.take(js)) server.apply_pan_tilt(js);

@@ -327,19 +327,22 @@ ReaderBase::~ReaderBase() = default;
 
 namespace {
 // Takes one valid sample into `sample`; skips invalid ones (disposals, unregistrations).
-bool take_one(dds_entity_t reader, void* sample) {
+bool take_one(dds_entity_t reader, void* sample, std::uint64_t* writer = nullptr) {
   for (;;) {
     void* buf[1] = {sample};
     dds_sample_info_t info{};
     dds_return_t n = dds_take(reader, buf, &info, 1, 1);
     if (n <= 0) return false;
-    if (info.valid_data) return true;
+    if (info.valid_data) {
+      if (writer) *writer = info.publication_handle;
+      return true;
+    }
   }
 }
 }  // namespace
 
-bool ReaderBase::take_message(void* message) {
-  if (!take_one(impl_->reader, impl_->sample)) return false;
+bool ReaderBase::take_message(void* message, std::uint64_t* writer) {
+  if (!take_one(impl_->reader, impl_->sample, writer)) return false;
   impl_->type->from_c(impl_->sample, message);
   return true;
 }

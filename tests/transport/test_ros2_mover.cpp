@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <functional>
 #include <cmath>
@@ -36,7 +38,7 @@ namespace {
 // A robot-server child on `domain`; killed (SIGKILL) and reaped when the object goes.
 struct ServerProcess {
   pid_t pid = -1;
-  ServerProcess(int domain, std::vector<std::string> extra) {
+  ServerProcess(int domain, std::vector<std::string> extra, const std::string& log = "") {
     const auto dir = std::filesystem::temp_directory_path() / ("droidlet_ros2_mover_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto world = dir / ("world_" + std::to_string(domain) + ".json");
@@ -48,6 +50,7 @@ struct ServerProcess {
     pid = ::fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
+      if (!log.empty() && !std::freopen(log.c_str(), "w", stderr)) ::_exit(126);
       std::vector<char*> c;
       for (auto& a : argv) c.push_back(a.data());
       c.push_back(nullptr);
@@ -258,6 +261,68 @@ TEST_CASE("kill -9 during a move: the agent stops, pauses and says so; restarted
   // The restarted robot moves again under the resumed command.
   const double z0 = mover->base_state().z;
   CHECK(step_until(agent, [&] { return mover->base_state().z > z0 + 0.05; }, 5));
+}
+
+TEST_CASE("a second publisher on cmd_vel flooding 10,000 messages/s is dropped with a log line; the agent keeps its loop rate") {
+  test::enter_private_network();
+  const std::string log = (std::filesystem::temp_directory_path() / ("droidlet_flood_" + std::to_string(::getpid()) + ".log")).string();
+  ServerProcess server(37, {"--rate", "50", "--lease", "0.3"}, log);
+  Ros2Mover::Config c = config(37, false);
+  c.rgb = "";
+  c.ground_truth = kGroundTruthTopic;
+  auto mover = std::make_shared<Ros2Mover>(c);
+  REQUIRE(wait_alive(*mover, 10));
+  agents::RobotAgent robot(mover, agents::RobotAgentConfig{});
+  runtime::Agent& agent = robot.agent();
+  agent.set_clock(std::make_shared<SteadyClock>());
+  agent.tasks().add(agent.context(), std::make_shared<agents::BodyCommandTask>(
+      "forward", [](lowlevel::LowLevelMover& m) { return m.base()->move_relative(20, 0, 0); }));
+  REQUIRE(step_until(agent, [&] { return mover->base_state().z > 0.05; }, 10));
+  // The agent's loop rate before the flood (5 ms sleeps between steps, as above).
+  auto rate = [&](double seconds, double* longest) {
+    const auto t0 = WallClock::now();
+    int steps = 0;
+    step_until(agent, [&] { ++steps; return false; }, seconds, longest);
+    return steps / std::chrono::duration<double>(WallClock::now() - t0).count();
+  };
+  double calm_longest = 0;
+  const double calm = rate(0.5, &calm_longest);
+
+  // A rogue node: spins the base at full speed, 10,000 times a second for a second.
+  std::atomic<bool> done{false};
+  std::atomic<int> sent{0};
+  std::thread rogue([&] {
+    Participant p(test::loopback(37));
+    Publisher<msg::Twist> out(p, "/cmd_vel");
+    if (!out.wait_for_readers(1, 5)) return;
+    msg::Twist spin;
+    spin.angular.z = 1.0;
+    const auto start = WallClock::now();
+    for (int i = 0; i < 10000; ++i) {
+      std::this_thread::sleep_until(start + std::chrono::microseconds(100 * i));
+      if (out.write(spin)) ++sent;
+    }
+    done = true;
+  });
+  double flood_longest = 0;
+  const auto flood_start = WallClock::now();
+  int flood_steps = 0;
+  step_until(agent, [&] { ++flood_steps; return done.load(); }, 10, &flood_longest);
+  const double flood_rate = flood_steps / std::chrono::duration<double>(WallClock::now() - flood_start).count();
+  rogue.join();
+  step_until(agent, [] { return false; }, 1.2);  // the server's next flood report
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  INFO("rogue sent " << sent << "; agent steps/s calm " << calm << " (longest " << calm_longest << " s), flooded "
+                     << flood_rate << " (longest " << flood_longest << " s); server log:\n" << text);
+  CHECK(sent > 5000);
+  CHECK_THAT(text, Catch::Contains("dropping cmd_vel from a second publisher"));
+  CHECK_THAT(text, Catch::Contains("cmd_vel flood"));
+  // The rogue's spin never reached the base: it drove straight on the agent's commands.
+  CHECK(std::abs(mover->base_state().yaw) < 0.05);
+  CHECK(flood_longest < 0.1);
+  CHECK(flood_rate > 0.5 * calm);
+  std::filesystem::remove(log);
 }
 
 TEST_CASE("a malformed image is refused with the reason and the mover keeps running") {

@@ -156,7 +156,8 @@ class ReaderBase {
   ReaderBase(const ReaderBase&) = delete;
   ReaderBase& operator=(const ReaderBase&) = delete;
   /// Takes the oldest sample into `message` (a C++ message of this type); false when none.
-  bool take_message(void* message);
+  /// `writer`, when given, gets the DDS instance handle of the writer that sent it.
+  bool take_message(void* message, std::uint64_t* writer = nullptr);
   /// Takes every waiting sample and keeps only the newest in `message`; false when none.
   bool take_latest_message(void* message);
   /// Takes the oldest sample as serialized CDR (encapsulation header included).
@@ -214,6 +215,9 @@ class Subscriber {
       : base_(participant, ros_topic(ros_name), detail::type_support<T>(), qos) {}
   /// Takes the oldest waiting message; false when none.
   bool take(T& out) { return base_.take_message(&out); }
+  /// Takes the oldest waiting message and says which writer sent it (an id that stays the same
+  /// for one publisher), to follow one publisher of a topic and drop the others.
+  bool take(T& out, std::uint64_t& writer) { return base_.take_message(&out, &writer); }
   /// Takes all waiting messages, keeping the newest; false when none.
   bool take_latest(T& out) { return base_.take_latest_message(&out); }
   /// Waits up to `timeout` seconds for a message.
