@@ -118,8 +118,9 @@ void add_robot_handlers(interpreter::ActionRegistry& reg) {
   reg.add("SCOUT", [](InterpretContext& ic, const json& a) -> Result<HandlerResult> {
     HandlerResult r;
     auto explore = body_task("scout", [](lowlevel::LowLevelMover& m) {
-      auto* sim = dynamic_cast<sim::RobotSimMover*>(&m);
-      return sim ? sim->explore() : lowlevel::MoveHandle{};
+      // Any body that explores on its own: the simulated one here or behind a robot-server.
+      auto* explorer = dynamic_cast<lowlevel::Explorer*>(&m);
+      return explorer ? explorer->explore() : lowlevel::MoveHandle{};
     });
     // "find the cup": explore until it is known, then say where it is
     auto t = interpreter::scout_for(ic, a.value("reference_object", json()), explore);

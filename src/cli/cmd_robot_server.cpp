@@ -307,9 +307,11 @@ struct SimBody {
       h = mover.grasp(point_of(part(r, "target"), "target"));
     } else if (op == "drop") {
       h = mover.drop();
+    } else if (op == "explore") {
+      h = mover.explore();
     } else {
       throw ParseError("op: unknown body request '" + op + "' (hello, step, event, report, stop, move_absolute, move_near, "
-                       "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop)");
+                       "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop, explore)");
     }
     if (h) {
       out["handle"] = h->id;

@@ -289,6 +289,8 @@ MoveHandle RemoteRobotBody::turn(double dyaw) {
   return command({{"op", "turn"}, {"dyaw", wire_double(dyaw)}});
 }
 
+MoveHandle RemoteRobotBody::explore() { return command({{"op", "explore"}}); }
+
 MoveHandle RemoteRobotBody::look_at(const Eigen::Vector3d& p) {
   return command({{"op", "look_at"}, {"target", vec(p)}});
 }

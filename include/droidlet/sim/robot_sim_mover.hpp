@@ -18,6 +18,7 @@
 #include "droidlet/core/config.hpp"
 #include "droidlet/core/registry.hpp"
 #include "droidlet/geometry/occupancy_grid.hpp"
+#include "droidlet/lowlevel/explorer.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/sim/renderer.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -47,7 +48,8 @@ class RobotSimulation {
 };
 
 /// A lowlevel::LowLevelMover that drives a RobotWorld.
-class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet, public lowlevel::CameraFacet, public lowlevel::ArmFacet {
+class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet, public lowlevel::CameraFacet, public lowlevel::ArmFacet,
+                      public lowlevel::Explorer {
  public:
   /// Options.
   struct Config {
@@ -97,7 +99,7 @@ class RobotSimMover : public lowlevel::LowLevelMover, public lowlevel::BaseFacet
   Pose2 base_state() const override;
   /// Frontier exploration: spin to look around, drive to the nearest frontier, repeat until no
   /// reachable unknown space is left.
-  lowlevel::MoveHandle explore();
+  lowlevel::MoveHandle explore() override;
 
   // lowlevel::CameraFacet
   /// Pans and tilts towards a point, turning the base when the pan range is not enough.

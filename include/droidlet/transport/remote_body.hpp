@@ -16,6 +16,7 @@
 
 #include "droidlet/core/observation.hpp"
 #include "droidlet/lowlevel/body_link.hpp"
+#include "droidlet/lowlevel/explorer.hpp"
 #include "droidlet/lowlevel/low_level_mover.hpp"
 #include "droidlet/transport/transport.hpp"
 
@@ -40,7 +41,8 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
                         public lowlevel::BaseFacet,
                         public lowlevel::CameraFacet,
                         public lowlevel::ArmFacet,
-                        public lowlevel::BodyLink {
+                        public lowlevel::BodyLink,
+                        public lowlevel::Explorer {
  public:
   /// Options.
   struct Config {
@@ -92,6 +94,9 @@ class RemoteRobotBody : public lowlevel::LowLevelMover,
   lowlevel::MoveHandle turn(double dyaw) override;
   /// The base pose of the last answer.
   Pose2 base_state() const override { return base_; }
+
+  /// lowlevel::Explorer: the server's body explores its map.
+  lowlevel::MoveHandle explore() override;
 
   // lowlevel::CameraFacet
   /// Points the camera at a world point.
