@@ -219,6 +219,7 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
     transport::Subscriber<msg::Image> rgb(p, "/bench/color", g_frame_qos);
     transport::Subscriber<msg::Image> depth(p, "/bench/depth", g_frame_qos);
     msg::Image r, d;
+    bool have_depth = false;  // d holds a depth image not paired yet
     int got = 0;
     const auto end = Clock::now() + std::chrono::duration<double>(frames / hz + 15);
     auto last = Clock::now();
@@ -229,16 +230,23 @@ std::vector<double> dds_frames(int domain, int frames, double hz, int* received)
       }
       last = Clock::now();
       // Its depth image: same frame id (best effort may have lost it, or the colour one before).
+      // A newer depth image is kept for the colour image it belongs to.
       bool paired = false;
       // Reliable: it comes (maybe after resends); best effort: it is lost after a while.
       const auto deadline = g_frame_qos.reliability == transport::Reliability::kReliable ? end : Clock::now() + std::chrono::milliseconds(500);
+      const int want = std::stoi(r.header.frame_id);
       while (!paired && Clock::now() < deadline) {
-        if (!depth.take(d)) {
-          depth.wait(0.05);
-          continue;
+        if (!have_depth) {
+          if (!depth.take(d)) {
+            depth.wait(0.05);
+            continue;
+          }
+          have_depth = true;
         }
-        if (d.header.frame_id == r.header.frame_id) paired = true;
-        else if (std::stoi(d.header.frame_id) > std::stoi(r.header.frame_id)) break;
+        const int id = std::stoi(d.header.frame_id);
+        if (id > want) break;  // this colour image's depth was lost
+        have_depth = false;    // used now, or older than this colour image
+        if (id == want) paired = true;
       }
       if (!paired) continue;
       const double t = now_us();
@@ -434,10 +442,11 @@ int bench_transport(const std::vector<std::string>& args) {
       if (a == "--help" || a == "-h") {
         std::printf(
             "usage: droidlet bench transport [--n ROUND_TRIPS] [--frames N] [--domain D] [--fragment BYTES]\n"
-            "                                [--socket-buffer SIZE] [--agent-steps N] [--sensor-qos] [--json]\n"
+            "                                [--socket-buffer SIZE] [--agent-steps N] [--sensor-qos] [--release-freed-memory] [--json]\n"
             "  DDS between two processes on 127.0.0.1 (multicast off) beside plain sockets: a Twist\n"
             "  round trip vs UDP ping-pong, and 640x480 rgb8 + 32FC1 at 30 Hz vs a UNIX stream socket;\n"
             "  --sensor-qos sends the frames best effort (keep last 5), as ROS camera drivers do.\n"
+            "  --release-freed-memory: participants without retain_freed_memory (the frames' page faults back).\n"
             "  locobot agent steps/s with its body in a child robot-server vs in-process, twice: free-running\n"
             "  (ros2/mover reads the latest odometry and publishes cmd_vel without waiting; the target's\n"
             "  mode) and lock-step (one request/reply per step, as run --body remote).\n");
@@ -447,6 +456,7 @@ int bench_transport(const std::vector<std::string>& args) {
       else if (a == "--frames") frames = number(10, 100000);
       else if (a == "--domain") domain = number(0, 231);
       else if (a == "--sensor-qos") g_frame_qos = transport::Qos::sensor_data();
+      else if (a == "--release-freed-memory") g_config.retain_freed_memory = false;
       else if (a == "--agent-steps") agent_steps = number(10, 1000000);
       else if (a == "--fragment") g_config.fragment_size = static_cast<std::uint32_t>(number(1024, 65000));
       else if (a == "--socket-buffer") {
