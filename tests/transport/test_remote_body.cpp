@@ -221,7 +221,7 @@ TEST_CASE("run --body remote refuses a camera-mode world with a message, and a v
 }
 
 TEST_CASE(
-    "remote body: a robot-server killed with SIGKILL is a lost body; later calls fail at once") {
+    "remote body: a robot-server killed with SIGKILL is a lost body and later calls fail at once") {
   droidlet::transport::test::enter_private_network();
   const char* src = std::getenv("DROIDLET_SOURCE_DIR");
   REQUIRE(src != nullptr);

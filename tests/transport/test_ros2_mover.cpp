@@ -206,7 +206,7 @@ bool step_until(runtime::Agent& agent, const std::function<bool()>& done, double
 }
 }  // namespace
 
-TEST_CASE("kill -9 during a move: the agent stops, pauses and says so; restarted, it reconnects and resumes on \"resume\"") {
+TEST_CASE("kill -9 during a move: the agent stops, pauses and says so, and a restarted robot-server is driven again after resume") {
   test::enter_private_network();
   auto server = std::make_unique<ServerProcess>(36, std::vector<std::string>{"--rate", "50", "--lease", "0.3"});
   Ros2Mover::Config c = config(36, false);
@@ -263,7 +263,7 @@ TEST_CASE("kill -9 during a move: the agent stops, pauses and says so; restarted
   CHECK(step_until(agent, [&] { return mover->base_state().z > z0 + 0.05; }, 5));
 }
 
-TEST_CASE("a second publisher on cmd_vel flooding 10,000 messages/s is dropped with a log line; the agent keeps its loop rate") {
+TEST_CASE("a second publisher on cmd_vel flooding 10,000 messages/s is dropped with a log line while the agent keeps its loop rate") {
   test::enter_private_network();
   const std::string log = (std::filesystem::temp_directory_path() / ("droidlet_flood_" + std::to_string(::getpid()) + ".log")).string();
   ServerProcess server(37, {"--rate", "50", "--lease", "0.3"}, log);
