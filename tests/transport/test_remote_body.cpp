@@ -185,15 +185,18 @@ TEST_CASE(
   CHECK(n >= 6);
 }
 
-TEST_CASE("run --body remote: SCOUT explores with the server's body and gives the in-process report") {
+TEST_CASE(
+    "run --body remote: SCOUT explores with the server's body and gives the in-process report") {
   droidlet::transport::test::enter_private_network();
   const char* src = std::getenv("DROIDLET_SOURCE_DIR");
   REQUIRE(src != nullptr);
   // "find the cup" in a world without one: the body explores its whole map before giving up.
   const fs::path file = fs::path(src) / "tests" / "transport" / "scout_explore.json";
   compare_runs(file, 58);
-  const fs::path err = fs::temp_directory_path() / ("droidlet_remote_scout_" + std::to_string(::getpid()) + ".err");
-  const json report = json::parse(run_cli({"run", file.string(), "--body", "remote", "--domain", "59"}, err).out);
+  const fs::path err =
+      fs::temp_directory_path() / ("droidlet_remote_scout_" + std::to_string(::getpid()) + ".err");
+  const json report =
+      json::parse(run_cli({"run", file.string(), "--body", "remote", "--domain", "59"}, err).out);
   fs::remove(err);
   const auto& last = report.at("chats").back();
   CHECK(last.at("text") == "I looked around but I didn't find the cup.");
