@@ -41,8 +41,10 @@ constexpr const char* kUsage =
     "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
     "                             [--secure DIR] [--body sim]\n"
     "  FILE is a robot world (JSON) or a scenario whose \"world\" is one. Topics: cmd_vel and\n"
-    "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
-    "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n"
+    "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw,\n"
+    "  camera/color/camera_info and droidlet/ground_truth (the world's objects and people) out.\n"
+    "  cmd_vel is followed from one publisher at a time; floods are logged. --lockstep: one step of\n"
+    "  dt per droidlet/step message; without it the world runs in real time at --rate.\n"
     "  --body sim (with --lockstep): serve the scenario agents' simulated body (planned moves, grasp,\n"
     "  point, look) on droidlet/body/request and droidlet/body/reply (what `droidlet run --body remote` uses).\n"
     "  --secure DIR: DDS Security with the `robot` identity of a `droidlet dds-keys DIR` setup.\n";
