@@ -41,8 +41,10 @@ constexpr const char* kUsage =
     "                             [--camera] [--size WxH] [--max-seconds S] [--lease S] [--peer HOST]...\n"
     "                             [--secure DIR] [--body sim]\n"
     "  FILE is a robot world (JSON) or a scenario whose \"world\" is one. Topics: cmd_vel and\n"
-    "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw\n"
-    "  and camera/color/camera_info out. --lockstep: one step of dt per droidlet/step message.\n"
+    "  pan_tilt_command in; odom, tf, joint_states, camera/color/image_raw, camera/depth/image_raw,\n"
+    "  camera/color/camera_info and droidlet/ground_truth (the world's objects and people) out.\n"
+    "  cmd_vel is followed from one publisher at a time; floods are logged. --lockstep: one step of\n"
+    "  dt per droidlet/step message; without it the world runs in real time at --rate.\n"
     "  --body sim (with --lockstep): serve the scenario agents' simulated body (planned moves, grasp,\n"
     "  point, look) on droidlet/body/request and droidlet/body/reply (what `droidlet run --body remote` uses).\n"
     "  --secure DIR: DDS Security with the `robot` identity of a `droidlet dds-keys DIR` setup.\n";
@@ -69,6 +71,10 @@ struct Server {
   transport::Subscriber<msg::JointState> pan_tilt;
   transport::Subscriber<msg::Step> step_in;
   transport::Publisher<msg::StepDone> step_out;
+  // The world's objects and people as ground truth (a simulator's oracle, as Habitat's semantic
+  // sensor is): sent when they change, kept for late joiners; a real robot has no such topic.
+  transport::Publisher<msg::String> ground_truth;
+  std::string last_ground_truth;
   double time = 0;
   msg::Twist velocity;
   double last_cmd_time = -1e9;
@@ -84,10 +90,13 @@ struct Server {
         rgb(participant, "/camera/color/image_raw", transport::Qos::ros_default()),
         depth(participant, "/camera/depth/image_raw", transport::Qos::ros_default()),
         info(participant, "/camera/color/camera_info"),
-        cmd_vel(participant, "/cmd_vel"),
+        // Deep enough to count a flood (10,000/s is ~330 per tick) instead of DDS overwriting it unseen.
+        cmd_vel(participant, "/cmd_vel", transport::Qos{transport::Reliability::kReliable, transport::Durability::kVolatile, 1000, 0}),
         pan_tilt(participant, "/pan_tilt_command"),
         step_in(participant, "/droidlet/step"),
-        step_out(participant, "/droidlet/step_done") {
+        step_out(participant, "/droidlet/step_done"),
+        ground_truth(participant, transport::kGroundTruthTopic,
+                     transport::Qos{transport::Reliability::kReliable, transport::Durability::kTransientLocal, 1, 0}) {
     if (camera) {
       sim::RenderOptions ro;
       ro.width = width;
@@ -136,9 +145,29 @@ struct Server {
     js.name = {"pan", "tilt"};
     js.position = {a.pan, a.tilt};
     if (renderer) publish_camera(h);
+    publish_ground_truth();
     tf.write(t);
     joints.write(js);
     odom.write(o);  // last: an agent that has the odometry of a step has the rest of it
+  }
+
+  void publish_ground_truth() {
+    if (world.perception() != sim::PerceptionMode::kGroundTruth) return;
+    nlohmann::json objects = nlohmann::json::array(), humans = nlohmann::json::array();
+    for (const auto& o : world.objects())
+      objects.push_back({{"id", o.id}, {"name", o.name}, {"at", {o.at.x(), o.at.y(), o.at.z()}},
+                         {"size", {o.size.x(), o.size.y(), o.size.z()}}, {"colour", o.colour},
+                         {"tags", o.tags}, {"graspable", o.graspable}});
+    for (const auto& x : world.humans()) {
+      nlohmann::json hj = {{"name", x.name}, {"eid", x.id}, {"position", {x.at.x(), x.at.y(), x.at.z()}}, {"yaw", x.yaw}};
+      if (x.look_at) hj["look_target"] = {x.look_at->x(), x.look_at->y(), x.look_at->z()};
+      humans.push_back(std::move(hj));
+    }
+    msg::String m;
+    m.data = nlohmann::json{{"objects", std::move(objects)}, {"humans", std::move(humans)}}.dump();
+    if (m.data == last_ground_truth) return;
+    ground_truth.write(m);
+    last_ground_truth = std::move(m.data);
   }
 
   void publish_camera(msg::Header h) {
@@ -280,9 +309,11 @@ struct SimBody {
       h = mover.grasp(point_of(part(r, "target"), "target"));
     } else if (op == "drop") {
       h = mover.drop();
+    } else if (op == "explore") {
+      h = mover.explore();
     } else {
       throw ParseError("op: unknown body request '" + op + "' (hello, step, event, report, stop, move_absolute, move_near, "
-                       "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop)");
+                       "move_relative, turn, look_at, set_pan_tilt, point_at, grasp, drop, explore)");
     }
     if (h) {
       out["handle"] = h->id;
@@ -320,6 +351,51 @@ struct SimBody {
       reply.write(done);
     }
     return true;
+  }
+};
+
+// cmd_vel as a base controller takes it: from one publisher at a time (the first one heard,
+// until it has been quiet for a second; the others are dropped, each reported once) and at most
+// one velocity per tick, the newest; more than kFloodRate messages a second is reported, once per
+// second of flood, and does not slow the loop (the reader's history is bounded).
+struct CmdVelGate {
+  static constexpr double kFloodRate = 500;  // messages/s; base controllers send 10-50
+  static constexpr double kOwnerQuiet = 1.0;  // s
+  std::uint64_t owner = 0;
+  double owner_seen = -1e9;
+  std::set<std::uint64_t> reported;
+  std::uint64_t in_window = 0, dropped = 0, floods = 0;
+  double window_start = 0;
+
+  bool accept(std::uint64_t writer, double now) {
+    ++in_window;
+    if (owner == 0 || (writer != owner && now - owner_seen > kOwnerQuiet)) {
+      if (owner != 0)
+        std::fprintf(stderr, "droidlet robot-server: cmd_vel now follows another publisher (the previous one was quiet for %.0f s)\n",
+                     kOwnerQuiet);
+      owner = writer;
+      reported.erase(writer);
+    }
+    if (writer != owner) {
+      ++dropped;
+      if (reported.insert(writer).second)
+        std::fprintf(stderr, "droidlet robot-server: dropping cmd_vel from a second publisher; following the first one until it is "
+                             "quiet for %.0f s\n", kOwnerQuiet);
+      return false;
+    }
+    owner_seen = now;
+    return true;
+  }
+  void tick(double now) {
+    const double span = now - window_start;
+    if (span < 1.0) return;
+    if (in_window > kFloodRate * span) {
+      ++floods;
+      std::fprintf(stderr, "droidlet robot-server: cmd_vel flood: %llu messages in %.1f s (more than %.0f/s); one velocity per tick "
+                           "is used, the rest dropped\n", static_cast<unsigned long long>(in_window), span, kFloodRate);
+    }
+    in_window = 0;
+    window_start = now;
   }
 };
 
@@ -419,6 +495,7 @@ int cmd_robot_server(const std::vector<std::string>& args) {
     return 0;
   }
   msg::Twist twist;
+  CmdVelGate gate;
   msg::JointState js;
   msg::Step step;
   auto next = std::chrono::steady_clock::now();
@@ -449,10 +526,14 @@ int cmd_robot_server(const std::vector<std::string>& args) {
     } else {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(1.0 / rate));
       std::this_thread::sleep_until(next);
-      while (server.cmd_vel.take(twist)) {
+      std::uint64_t writer = 0;
+      const double wall = elapsed();
+      while (server.cmd_vel.take(twist, writer)) {
+        if (!gate.accept(writer, wall)) continue;
         server.velocity = twist;
         server.last_cmd_time = server.time;
       }
+      gate.tick(wall);
       // A base that hears nothing for half a second stops, as real bases do.
       if (server.time - server.last_cmd_time > 0.5) server.velocity = {};
       while (server.pan_tilt.take(js)) server.apply_pan_tilt(js);
