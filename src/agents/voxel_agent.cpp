@@ -750,11 +750,40 @@ Result<HandlerResult> handle_dig(InterpretContext& ic, const json& a) {
   if (!p) return p.error();
   const VoxelView& v = view_of(ic);
   Eigen::Vector3i c = to_cell(*p);
+  int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
+  const json loc = a.value("location", json::object());
+  if (loc.is_object() && (loc.contains("reference_object") || loc.contains("reference_object_1"))) {
+    // "dig a hole next to the tower": a hole goes into the ground beside what stands there,
+    // never through it; the footprint moves to the nearest one with nothing built on it.
+    auto built_on = [&](int bx, int bz) {
+      for (int dx = 0; dx < *width; ++dx)
+        for (int dz = 0; dz < *length; ++dz)
+          for (int y = v.ground_top() + 1; y <= std::min(v.ground_top() + 64, v.bounds_max().y()); ++y)
+            if (v.solid({bx + dx, y, bz + dz})) return true;
+      return false;
+    };
+    if (built_on(x0, z0)) {
+      std::optional<std::pair<int, int>> best;
+      int best_d = 0;
+      for (int r = 1; r <= 12 && !best; ++r)
+        for (int ox = -r; ox <= r; ++ox)
+          for (int oz = -r; oz <= r; ++oz) {
+            if (std::max(std::abs(ox), std::abs(oz)) != r || built_on(x0 + ox, z0 + oz)) continue;
+            int d = ox * ox + oz * oz;
+            if (!best || d < best_d) best = std::make_pair(ox, oz), best_d = d;
+          }
+      if (!best) return fail(ErrorCode::kNotFound, "I can't find free ground there to dig a hole.");
+      x0 += best->first;
+      z0 += best->second;
+      c.x() += best->first;
+      c.z() += best->second;
+    }
+    c.y() = std::min(c.y(), v.ground_top() + 1);
+  }
   // Dig from the surface at that column downwards.
   while (c.y() > v.bounds_min().y() && !v.solid(c)) --c.y();
   while (c.y() < v.bounds_max().y() && v.solid(c + Eigen::Vector3i(0, 1, 0))) ++c.y();
   BlockList edits;
-  int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
   for (int dy = 0; dy < *depth; ++dy)
     for (int dx = 0; dx < *width; ++dx)
       for (int dz = 0; dz < *length; ++dz) {

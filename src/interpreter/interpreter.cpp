@@ -344,9 +344,12 @@ std::optional<int> repeat_count(const json& lf) {
     rc = &lf["action_sequence"][0]["remove_condition"];
   if (!rc || !rc->is_object()) return std::nullopt;
   const json cond = rc->value("condition", json::object());
-  const json left = cond.value("input_left", json::object()).value("value_extractor", json::object());
+  // droidlet writes the count as {"filters": ...} / {"value": N}; our reader also emits
+  // value_extractor: either spelling is the same condition.
+  const json left = cond.value("input_left", json::object());
   if (left.dump().find("RUN_COUNT") == std::string::npos) return std::nullopt;
-  auto n = parse_number(leaf(cond.value("input_right", json::object()).value("value_extractor", json())));
+  const json right = cond.value("input_right", json::object());
+  auto n = parse_number(leaf(right.contains("value_extractor") ? right["value_extractor"] : right.value("value", json())));
   if (!n || *n < 1) return std::nullopt;
   return static_cast<int>(*n);
 }

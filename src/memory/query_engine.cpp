@@ -216,15 +216,38 @@ std::optional<Eigen::Vector3d> QueryEngine::position_of(NodeId id) {
   return *n->position;
 }
 
-std::optional<Eigen::Vector3d> QueryEngine::reference_point(const LocationRef& l, const std::string& path) {
+std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> QueryEngine::between_ends(const LocationRef& l,
+                                                                                     const std::string& path) {
   if (l.second) {
-    // BETWEEN two references: the midpoint.
     LocationRef first = l;
     first.second.reset();
+    first.relative_direction.clear();
     auto a = reference_point(first, path + ".reference_object_1");
     auto b = reference_point(*l.second, path + ".reference_object_2");
     if (!a || !b) return std::nullopt;
-    return Eigen::Vector3d(0.5 * (*a + *b));
+    return std::make_pair(*a, *b);
+  }
+  // droidlet's "between the two towers": one reference whose query names both ends; the
+  // first two matches with a position are the ends.
+  if (l.kind != LocationRef::Kind::kFilters || !l.filters) return std::nullopt;
+  Query sub = *l.filters;
+  sub.output = Output{};
+  QueryResult r = run(sub, path + ".reference_object.filters");
+  std::vector<Eigen::Vector3d> ends;
+  for (NodeId id : r.ids)
+    if (auto p = position_of(id)) {
+      ends.push_back(*p);
+      if (ends.size() == 2) return std::make_pair(ends[0], ends[1]);
+    }
+  return std::nullopt;
+}
+
+std::optional<Eigen::Vector3d> QueryEngine::reference_point(const LocationRef& l, const std::string& path) {
+  if (l.second || l.relative_direction == "BETWEEN") {
+    // BETWEEN two references: the midpoint.
+    auto ends = between_ends(l, path);
+    if (!ends) return std::nullopt;
+    return Eigen::Vector3d(0.5 * (ends->first + ends->second));
   }
   switch (l.kind) {
     case LocationRef::Kind::kSpeaker: {
@@ -563,12 +586,11 @@ bool QueryEngine::direction_ok(const LocationRef& l, const Eigen::Vector3d& ref,
     Eigen::AlignedBox3d grown(box->min() - Eigen::Vector3d::Constant(0.5), box->max() + Eigen::Vector3d::Constant(0.5));
     return grown.contains(*p) == (d == "INSIDE");
   }
-  if (d == "BETWEEN" && l.second) {
-    LocationRef first = l;
-    first.second.reset();
-    auto a = reference_point(first, path);
-    auto b = reference_point(*l.second, path);
-    if (!a || !b) return false;
+  if (d == "BETWEEN") {
+    auto ends = between_ends(l, path);
+    if (!ends) return false;
+    const Eigen::Vector3d* a = &ends->first;
+    const Eigen::Vector3d* b = &ends->second;
     Eigen::Vector3d ab = *b - *a;
     double len2 = ab.squaredNorm();
     if (len2 < 1e-12) return false;

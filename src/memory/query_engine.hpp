@@ -65,6 +65,8 @@ class QueryEngine {
   double frame_yaw(Frame f);
   std::optional<Eigen::Vector3d> position_of(NodeId id);
   std::optional<Eigen::Vector3d> reference_point(const LocationRef& l, const std::string& path);
+  // The two ends of a BETWEEN location: two references, or one whose query matches both.
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> between_ends(const LocationRef& l, const std::string& path);
   std::optional<Eigen::Vector3d> location_point(const LocationRef& l, const std::string& path);
   bool in_range(NodeId id, KindRange range);
   bool passes(const Query& q, NodeId id, const std::string& path);

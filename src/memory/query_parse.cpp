@@ -130,8 +130,8 @@ LocationRef lower_location(const dsl::Location& loc, const std::string& path) {
   }
   if (loc.relative_direction) out.relative_direction = *loc.relative_direction;
   if (loc.steps) out.steps = number_of(*loc.steps, at(path, "steps"));
-  if (out.relative_direction == "BETWEEN" && !out.second)
-    bad(path, "BETWEEN needs reference_object_1 and reference_object_2");
+  if (out.relative_direction == "BETWEEN" && !out.second && out.kind != LocationRef::Kind::kFilters)
+    bad(path, "BETWEEN needs reference_object_1 and reference_object_2, or a reference_object whose filters match both");
   return out;
 }
 

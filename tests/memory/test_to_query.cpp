@@ -436,7 +436,8 @@ TEST_CASE("to_query: what memory cannot answer is named by JSON path", "[to_quer
   between.selector.emplace().location = b;
   CHECK_THROWS_WITH(
       to_query(between),
-      "filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2");
+      "filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2, or a reference_object "
+      "whose filters match both");
 
   dsl::Filters zero;
   dsl::Comparator c;
