@@ -1132,8 +1132,17 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
       NodeId id = I.memory->add(v);
       for (const char* t : {"_block_object", "VOXEL_OBJECT", "_physical_object", "_destructible", "_not_location"}) I.memory->tag(id, t);
       for (const auto& t : obj.tags) I.memory->tag(id, t);
-      if (!obj.colour.empty())
+      if (!obj.colour.empty()) {
         I.memory->add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(obj.colour), 1.0});
+      } else {
+        // No colour given: the blocks' colours, as droidlet's perception reads them from its
+        // colour tables (red wool → red, gold → yellow), so "the red tower" finds it.
+        std::set<std::string> colours;
+        for (const auto& b : obj.blocks)
+          if (std::string c = geometry::colour_of(b.block); !c.empty()) colours.insert(c);
+        for (const auto& c : colours)
+          I.memory->add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(c), 1.0});
+      }
       I.writer->adopt(*I.memory, id);
     }
     for (const auto& b : I.world->blocks_above_ground())

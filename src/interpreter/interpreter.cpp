@@ -213,6 +213,35 @@ void add_common_handlers(ActionRegistry& reg) {
       if (!p) return p.error();
       if (!hooks.point_at) return fail(ErrorCode::kUnsupported, "I can't point");
       r.tasks.push_back(hooks.point_at(ic, *p));
+    } else if (const json loc = a.value("location", json::object());
+               loc.is_object() && loc.contains("reference_object") &&
+               (a.value("dance_pattern", std::string()) == "MOVE_AROUND" ||
+                lower(loc.value("relative_direction", std::string())) == "around" ||
+                lower(loc.value("relative_direction", std::string())) == "clockwise" ||
+                lower(loc.value("relative_direction", std::string())) == "anticlockwise")) {
+      // droidlet's RefObjMovement: "walk around the tower" circles the object once, a step
+      // clear of its sides, starting from the point of the circle nearest the agent.
+      auto ids = ic.resolve_reference_objects(loc["reference_object"]);
+      if (!ids) return ids.error();
+      auto centre = ic.position_of(ids->front());
+      if (!centre) return centre.error();
+      if (!hooks.move_to) return fail(ErrorCode::kUnsupported, "I can't move");
+      double half = 0;
+      if (auto n = ic.memory().get_node(ids->front()); n && n->bounds)
+        half = 0.5 * std::max(n->bounds->sizes().x(), n->bounds->sizes().z());
+      const double radius = half + 2.0 * hooks.metres_per_unit * (hooks.integer_cells ? 1.0 : 0.5);
+      const bool clockwise = lower(loc.value("relative_direction", std::string())) == "clockwise";
+      Eigen::Vector3d from = ic.agent_position() - *centre;
+      double start = std::atan2(from.x(), from.z());
+      constexpr int kPoints = 8;
+      for (int k = 1; k <= kPoints; ++k) {
+        // yaw grows to the left (anticlockwise seen from above)
+        double ang = start + (clockwise ? -1.0 : 1.0) * 2.0 * kPi * k / kPoints;
+        Eigen::Vector3d p(centre->x() + radius * std::sin(ang), ic.agent_position().y(), centre->z() + radius * std::cos(ang));
+        r.tasks.push_back(hooks.move_to(ic, p, false));
+      }
+      r.target = ids->front();
+      ic.remember_referent(ids->front());
     } else {
       std::string name = "dance";
       if (dt.contains("filters")) {
