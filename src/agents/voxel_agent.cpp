@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <tuple>
 #include <cmath>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -1080,6 +1081,54 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Idle behaviours
+
+void IdleBehaviourConfig::load(ConfigReader& r) {
+  r.get("enabled", enabled).get("after_seconds", after_seconds).get("behaviours", behaviours);
+  if (!(after_seconds >= 0)) throw ConfigError(json_path(r.path(), "after_seconds"), "must be >= 0");
+  for (std::size_t i = 0; i < behaviours.size(); ++i)
+    if (behaviours[i] != "come_to_player" && behaviours[i] != "build_random_shape")
+      throw ConfigError(json_path(json_path(r.path(), "behaviours"), i),
+                        "unknown idle behaviour '" + behaviours[i] + "' (come_to_player, build_random_shape)");
+}
+
+void VoxelAgentConfig::load(ConfigReader& r) {
+  SimAgentConfig::load(r);
+  if (const auto* d = r.raw("idle")) idle = load_config<IdleBehaviourConfig>(*d, json_path(r.path(), "idle"));
+}
+
+namespace {
+// The action an idle behaviour runs, as a logical form's action dict, so it goes through the
+// same handlers (reach, build ledger, undo) as a spoken command; "" speaker when none is known.
+std::pair<json, std::string> idle_action(const std::string& behaviour, AgentContext& ctx, const sim::VoxelWorld& world,
+                                         const Eigen::Vector3d& agent_at, double agent_yaw) {
+  if (behaviour == "come_to_player") {
+    const sim::Player* best = nullptr;
+    double best_d = 0;
+    for (const auto& p : world.players()) {
+      double d = (p.at.cast<double>() - agent_at).norm();
+      if (!best || d < best_d) best = &p, best_d = d;
+    }
+    if (!best) return {json(), ""};
+    return {{{"action_type", "MOVE"}, {"location", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}, best->name};
+  }
+  static const char* kShapes[] = {"cube", "tower", "sphere", "square"};
+  static const char* kColours[] = {"red", "blue", "yellow", "green", "white", "orange"};
+  std::uniform_int_distribution<int> shape(0, 3), colour(0, 5), size(2, 3);
+  std::string name = kShapes[shape(ctx.rng())];
+  json triples = json::array({{{"pred_text", "has_name"}, {"obj_text", name}},
+                              {{"pred_text", "has_colour"}, {"obj_text", kColours[colour(ctx.rng())]}}});
+  if (name != "tower") triples.push_back({{"pred_text", "has_size"}, {"obj_text", std::to_string(size(ctx.rng()))}});
+  Eigen::Vector3d at = agent_at + 4.0 * Eigen::Vector3d(std::sin(agent_yaw), 0, std::cos(agent_yaw));
+  std::string coords = fmt::format("{} {} {}", std::lround(at.x()), std::lround(at.y()), std::lround(at.z()));
+  return {{{"action_type", "BUILD"},
+           {"schematic", {{"filters", {{"triples", triples}}}}},
+           {"location", {{"reference_object", {{"special_reference", {{"coordinates_span", coords}}}}}}}},
+          ""};
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
 // Assembly
 
 struct VoxelAgent::Impl {
@@ -1154,6 +1203,39 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   add_voxel_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
   wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
+  if (config.idle.enabled && !config.idle.behaviours.empty()) {
+    // Checked at the start of each step: after `after_seconds` of idling, one behaviour runs
+    // through its action handler and its tasks are scheduled like a command's.
+    auto idle_since = std::make_shared<double>(-1);
+    Agent* agent = I.agent.get();
+    auto actions = I.actions;
+    auto world = I.world;
+    auto memory = I.memory;
+    IdleBehaviourConfig cfg = config.idle;
+    I.agent->add_world_step("idle", [agent, actions, world, memory, cfg, idle_since] {
+      const double now = agent->now();
+      if (!agent->idle()) {
+        *idle_since = now;
+        return;
+      }
+      if (*idle_since < 0) *idle_since = now;
+      if (now - *idle_since < cfg.after_seconds) return;
+      *idle_since = now;
+      AgentContext& ctx = agent->context();
+      auto self = memory->get_node(memory->self_id());
+      if (!self || !self->position) return;
+      std::uniform_int_distribution<std::size_t> pick(0, cfg.behaviours.size() - 1);
+      auto [action, speaker] = idle_action(cfg.behaviours[pick(ctx.rng())], ctx, *world, *self->position, self->yaw);
+      if (action.is_null()) return;
+      const interpreter::ActionHandler* handler = actions->find(action["action_type"].get<std::string>());
+      if (!handler) return;
+      InterpretContext ic(ctx, *actions, speaker, "");
+      auto r = (*handler)(ic, action);
+      if (!r) return;  // nowhere to build, nobody to visit: try again after the next idle spell
+      if (r->tasks.empty()) return;
+      ctx.tasks().add(ctx, r->tasks.size() == 1 ? r->tasks.front() : std::make_shared<task::Sequence>(r->tasks));
+    });
+  }
 }
 
 VoxelAgent::~VoxelAgent() = default;

@@ -760,10 +760,18 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
   dialogue::DialogueStep s;
   s.finished = true;
   InterpretContext ic(ctx, *registry_, speaker(), chat_);
-  json data = lf_.value("upsert", json::object()).value("memory_data", json::object());
-  std::string type = leaf(data.value("memory_type", json()));
+  // What to write is read once by the typed reader; the target is resolved from its FILTERS.
+  dsl::LogicalForm form;
+  try {
+    form = dsl::parse_logical_form(lf_);
+  } catch (const ParseError& e) {
+    s.say.push_back(std::string("I didn't understand that: ") + e.what());
+    return s;
+  }
+  const dsl::MemoryData data = form.upsert.value_or(dsl::MemoryData{});
+  const std::string type = data.memory_type.value_or("");
   if (type == "REWARD") {
-    std::string value = leaf(data.value("reward_value", json("POSITIVE")));
+    std::string value = data.reward_value.value_or("POSITIVE");
     memory::Node n;
     n.kind = memory::NodeKind::kReward;
     n.data = {{"value", value}, {"speaker", speaker()}};
@@ -772,7 +780,8 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
     return s;
   }
   if (type != "TRIPLE") {
-    s.say.push_back("I don't know how to remember that.");
+    s.say.push_back(type.empty() ? "I don't know how to remember that: upsert.memory_data.memory_type is missing."
+                                 : "I don't know how to remember that.");
     return s;
   }
   json ref = {{"filters", lf_.value("filters", json::object())}};
@@ -788,10 +797,13 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
     return s;
   }
   std::string what;
-  for (const auto& t : data.value("triples", json::array())) {
-    std::string pred = leaf(t.value("pred_text", json("has_tag")));
-    std::string obj = leaf(t.value("obj_text", json()));
+  for (const dsl::Triple& t : data.triples) {
+    const std::string pred = t.pred_text.empty() ? "has_tag" : t.pred_text;
+    const std::string obj = t.obj_text ? t.obj_text->text : "";
     if (obj.empty()) continue;
+    // The speaker's word on a colour replaces what perception guessed from the blocks.
+    if (pred == "has_colour")
+      ic.memory().remove_triples({memory::TripleTerm::of(target), std::string("has_colour"), std::nullopt});
     ic.memory().add_triple({0, memory::TripleTerm::of(target), pred, memory::TripleTerm::of(obj), 1.0});
     if (pred != "has_tag") ic.memory().tag(target, obj);
     what += (what.empty() ? "" : ", ") + obj;

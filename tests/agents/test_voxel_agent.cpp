@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "droidlet/agents/voxel_agent.hpp"
+#include "droidlet/core/config.hpp"
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/voxel_world.hpp"
@@ -50,4 +51,47 @@ TEST_CASE("a 30 s follow next to a still player keeps memory and the task list f
   const Eigen::Vector3i at = a.world().agent().at;
   CHECK((at - Eigen::Vector3i(-6, 63, 8)).cast<double>().norm() <= 1.5);
   CHECK(a.agent().tasks().all().size() == 1);
+}
+
+// Issue 16: droidlet's maybe_run_slow_defaults. Off by default (a scenario's agent never acts on
+// its own); when on, an idle spell of `after_seconds` starts one behaviour through its handler.
+TEST_CASE("idle behaviours run only when configured, after the idle time", "[agents][voxel_agent][idle]") {
+  SECTION("off by default: 10 idle seconds change nothing") {
+    auto world = flat_world();
+    agents::VoxelAgent a(world, {});
+    a.agent().run(100);
+    CHECK(world->blocks_above_ground().empty());
+    CHECK(a.agent().tasks().all().empty());
+  }
+  SECTION("build_random_shape builds in front of the agent once idle") {
+    auto world = flat_world();
+    agents::VoxelAgentConfig c;
+    c.idle.enabled = true;
+    c.idle.after_seconds = 2;
+    c.idle.behaviours = {"build_random_shape"};
+    agents::VoxelAgent a(world, c);
+    a.agent().run(15);  // 1.5 s: not yet
+    CHECK(world->blocks_above_ground().empty());
+    a.agent().run(400);
+    CHECK(world->blocks_above_ground().size() >= 3);
+    bool built = false;
+    for (const auto* t : a.agent().tasks().all()) built = built || t->name() == "build";
+    CHECK(built);
+  }
+  SECTION("come_to_player walks to the nearest player") {
+    auto world = flat_world();
+    agents::VoxelAgentConfig c;
+    c.idle.enabled = true;
+    c.idle.after_seconds = 1;
+    c.idle.behaviours = {"come_to_player"};
+    agents::VoxelAgent a(world, c);
+    a.agent().run(150);
+    Eigen::Vector3d at = a.memory().get_node(a.memory().self_id())->position.value();
+    CHECK((at - Eigen::Vector3d(5, 63, 5)).norm() <= 3.0);
+  }
+  SECTION("an unknown behaviour is refused by path") {
+    json cfg = {{"idle", {{"enabled", true}, {"behaviours", {"come_to_player", "fly_away"}}}}};
+    CHECK_THROWS_WITH(load_config<agents::VoxelAgentConfig>(cfg, ""),
+                      Catch::Contains("idle.behaviours") && Catch::Contains("unknown idle behaviour 'fly_away'"));
+  }
 }

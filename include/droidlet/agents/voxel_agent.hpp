@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "droidlet/agents/sim_agent_config.hpp"
 #include "droidlet/dialogue/dialogue_manager.hpp"
@@ -33,9 +34,25 @@ class LowLevelMover;
 
 namespace droidlet::agents {
 
+/// What the agent does on its own after idling a while (droidlet's maybe_run_slow_defaults).
+/// Off by default, so scenarios and tests stay deterministic; a served agent may turn it on.
+struct IdleBehaviourConfig {
+  bool enabled = false;       ///< run idle behaviours at all
+  double after_seconds = 30;  ///< idle (no task, chat or dialogue) this long before one starts
+  /// Chosen from at random (seeded): "come_to_player" (walk to the nearest player) and
+  /// "build_random_shape" (a small shape of a random colour in front of the agent), droidlet's
+  /// two voxel defaults.
+  std::vector<std::string> behaviours = {"come_to_player", "build_random_shape"};
+  /// Reads `enabled`, `after_seconds`, `behaviours`; an unknown behaviour is a ConfigError.
+  void load(ConfigReader& r);
+};
+
 /// Options of the voxel agent (the shared ones; the name defaults to "voxel").
 struct VoxelAgentConfig : SimAgentConfig {
   VoxelAgentConfig() { name = "voxel"; }
+  IdleBehaviourConfig idle;  ///< idle behaviours (off by default)
+  /// Reads the shared keys and `idle`.
+  void load(ConfigReader& r);
 };
 
 /// A voxel agent living in a shared VoxelWorld.
