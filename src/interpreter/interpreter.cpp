@@ -251,6 +251,21 @@ void add_common_handlers(ActionRegistry& reg) {
       if (!hooks.dance) return fail(ErrorCode::kUnsupported, "I can't dance");
       auto d = hooks.dance(ic, name);
       if (!d) return fail(ErrorCode::kNotFound, "I don't know the dance '" + name + "'");
+      if (a.contains("stop_condition")) {
+        // "dance for 2 seconds" / "dance until ...": droidlet loops the dance until its stop
+        // condition holds, so the dance is repeated rather than ended after one round.
+        const ActionRegistry* reg = &ic.registry();
+        std::string who = ic.speaker(), chat = ic.chat();
+        auto first = std::make_shared<std::shared_ptr<task::Task>>(d);
+        d = std::make_shared<task::Repeat>(
+            d->name(),
+            [reg, who, chat, name, first](AgentContext& c, int i) -> std::shared_ptr<task::Task> {
+              if (i == 0) return *first;
+              InterpretContext inner(c, *reg, who, chat);
+              return reg->hooks.dance ? reg->hooks.dance(inner, name) : nullptr;
+            },
+            -1);
+      }
       r.tasks.push_back(d);
     }
     if (a.contains("stop_condition") && !r.tasks.empty())
