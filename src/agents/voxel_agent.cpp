@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <tuple>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -1159,6 +1160,47 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
     auto simulation = std::make_shared<sim::VoxelSimulation>(I.world);
     I.agent->set_mover(std::make_shared<sim::VoxelSimMover>(simulation));
     I.agent->add_world_step("world", [simulation] { simulation->step(); });
+    // Item stacks on the ground are seen as they are (the simulator's ground truth, as droidlet's
+    // low-level perception reads item stacks within 64 cells): one ItemStack node per stack,
+    // updated when it grows and removed when it is picked up.
+    auto item_nodes = std::make_shared<std::map<std::int64_t, NodeId>>();
+    std::weak_ptr<sim::VoxelWorld> weak_world = I.world;
+    std::weak_ptr<memory::SqliteMemory> weak_memory = I.memory;
+    Agent* agent = I.agent.get();
+    I.agent->add_world_step("items", [weak_world, weak_memory, item_nodes, agent] {
+      auto world = weak_world.lock();
+      auto memory = weak_memory.lock();
+      if (!world || !memory) return;
+      std::set<std::int64_t> seen;
+      for (const auto& st : world->items()) {
+        seen.insert(st.eid);
+        const Eigen::Vector3d at = st.at.cast<double>();
+        auto it = item_nodes->find(st.eid);
+        if (it == item_nodes->end()) {
+          memory::ItemStackNode n;
+          n.eid = st.eid;
+          n.type_name = st.item;
+          n.count = st.count;
+          n.position = at;
+          n.create_time = n.updated_time = agent->now();
+          (*item_nodes)[st.eid] = memory->add(n);
+        } else if (auto cur = memory->get<memory::ItemStackNode>(it->second);
+                   cur && (cur->count != st.count || (cur->position - at).norm() > 1e-9)) {
+          cur->count = st.count;
+          cur->position = at;
+          cur->updated_time = agent->now();
+          memory->update(*cur);
+        }
+      }
+      for (auto it = item_nodes->begin(); it != item_nodes->end();) {
+        if (seen.count(it->first)) {
+          ++it;
+        } else {
+          memory->remove_node(it->second);
+          it = item_nodes->erase(it);
+        }
+      }
+    });
   }
   ComponentArgs perception_args;
   perception_args.type = "voxel/heuristic_perception";
@@ -1249,7 +1291,7 @@ void VoxelAgent::set_parser(dialogue::ParseFn parser) { impl_->dialogue->set_par
 json VoxelAgent::memory_report() const {
   json ros = json::array();
   auto& m = *impl_->memory;
-  for (auto kind : {memory::NodeKind::kVoxelObject, memory::NodeKind::kMob}) {
+  for (auto kind : {memory::NodeKind::kVoxelObject, memory::NodeKind::kMob, memory::NodeKind::kItemStack}) {
     for (NodeId id : m.nodes_of_kind(kind)) {
       auto n = m.get_node(id);
       if (!n) continue;
@@ -1266,7 +1308,9 @@ json VoxelAgent::memory_report() const {
             break;
           }
       ros.push_back({{"memid", std::to_string(id)},
-                     {"node_type", kind == memory::NodeKind::kVoxelObject ? "BlockObject" : "Mob"},
+                     {"node_type", kind == memory::NodeKind::kVoxelObject ? "BlockObject"
+                                    : kind == memory::NodeKind::kMob   ? "Mob"
+                                                                        : "ItemStack"},
                      {"at", {at.x(), at.y(), at.z()}},
                      {"name", name},
                      {"tags", tags}});

@@ -173,6 +173,24 @@ MoveHandle VoxelSimMover::hold(const std::string& item) {
   return issue(c, looks_);
 }
 
+MoveHandle VoxelSimMover::pick_up(const Eigen::Vector3i& cell) {
+  Command c;
+  c.kind = Kind::kPickUp;
+  c.cell = cell;
+  return issue(c, looks_);
+}
+
+MoveHandle VoxelSimMover::drop_item(const std::string& item, int count, const Eigen::Vector3i& cell) {
+  Command c;
+  c.kind = Kind::kDrop;
+  c.cell = cell;
+  c.block = item;
+  c.count = count;
+  return issue(c, looks_);
+}
+
+std::map<std::string, int> VoxelSimMover::inventory() const { return world_->agent().inventory; }
+
 void VoxelSimMover::execute(const Command& c) {
   sim::AgentBody& body = world_->agent();
   switch (c.kind) {
@@ -220,6 +238,32 @@ void VoxelSimMover::execute(const Command& c) {
     case Kind::kHold:
       body.holding = c.block;
       return finish(c, CommandStatus::kSucceeded);
+    case Kind::kPickUp: {
+      if ((c.cell - body.at).cwiseAbs().maxCoeff() > kReach)
+        return finish(c, CommandStatus::kFailed, "pick_up " + text(c.cell) + ": farther than " + std::to_string(kReach) +
+                                                     " cells from the agent at " + text(body.at));
+      auto st = world_->take_item(c.cell);
+      if (!st) return finish(c, CommandStatus::kFailed, "pick_up " + text(c.cell) + ": no item lies there");
+      body.inventory[st->item] += st->count;
+      return finish(c, CommandStatus::kSucceeded);
+    }
+    case Kind::kDrop: {
+      auto it = body.inventory.find(c.block);
+      if (it == body.inventory.end() || it->second <= 0)
+        return finish(c, CommandStatus::kFailed, "drop_item: the agent carries no " + c.block);
+      const int n = c.count <= 0 ? it->second : c.count;
+      if (n > it->second)
+        return finish(c, CommandStatus::kFailed, "drop_item: the agent carries only " + std::to_string(it->second) + " " + c.block);
+      Eigen::Vector3i at = c.cell;
+      while (world_->in_bounds(at) && world_->solid(at)) ++at.y();
+      if (!world_->in_bounds(at)) return finish(c, CommandStatus::kFailed, "drop_item " + text(c.cell) + ": outside the world");
+      if ((at - body.at).cwiseAbs().maxCoeff() > kReach)
+        return finish(c, CommandStatus::kFailed, "drop_item " + text(at) + ": farther than " + std::to_string(kReach) +
+                                                     " cells from the agent at " + text(body.at));
+      world_->add_item(c.block, n, at);
+      if ((it->second -= n) == 0) body.inventory.erase(it);
+      return finish(c, CommandStatus::kSucceeded);
+    }
   }
 }
 

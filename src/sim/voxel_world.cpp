@@ -328,17 +328,45 @@ std::vector<PlacedBlock> VoxelWorld::blocks_above_ground() const {
   return out;
 }
 
+std::int64_t VoxelWorld::add_item(const std::string& item, int count, const Eigen::Vector3i& cell) {
+  auto b = geometry::parse_block(item);
+  if (!b || b->id == geometry::kAirId) throw ConfigError("item", "'" + item + "' is not an item (a block name other than air)");
+  if (count < 1) throw ConfigError("count", "must be at least 1, got " + std::to_string(count));
+  if (!in_bounds(cell)) throw ConfigError("at", point_text(cell) + " is outside the world");
+  for (auto& st : items_)
+    if (st.at == cell && st.item == b->name()) {
+      st.count += count;
+      return st.eid;
+    }
+  items_.push_back({next_eid_++, b->name(), count, cell});
+  return items_.back().eid;
+}
+
+std::optional<ItemStack> VoxelWorld::take_item(const Eigen::Vector3i& cell) {
+  for (auto it = items_.begin(); it != items_.end(); ++it)
+    if (it->at == cell) {
+      ItemStack st = *it;
+      items_.erase(it);
+      return st;
+    }
+  return std::nullopt;
+}
+
 nlohmann::json VoxelWorld::report_json() const {
   using nlohmann::json;
   json players = json::array(), mobs = json::array(), blocks = json::array(), changes_j = json::array();
+  json items = json::array(), inventory = json::object();
+  for (const auto& st : items_) items.push_back({{"item", st.item}, {"count", st.count}, {"at", to_json_point(st.at)}});
+  for (const auto& [name, n] : agent_.inventory) inventory[name] = n;
   for (const auto& p : players_) players.push_back({{"name", p.name}, {"at", to_json_point(p.at)}});
   for (const auto& m : mobs_) mobs.push_back({{"type", m.type}, {"at", to_json_point(m.at)}});
   for (const auto& b : blocks_above_ground()) blocks.push_back({{"at", to_json_point(b.at)}, {"block", b.block}});
   for (const auto& c : changes())
     changes_j.push_back({{"at", to_json_point(c.at)}, {"before", c.before}, {"after", c.after}});
-  return {{"agent", {{"at", to_json_point(agent_.at)}, {"yaw", agent_.yaw}, {"pitch", agent_.pitch}}},
+  return {{"agent", {{"at", to_json_point(agent_.at)}, {"yaw", agent_.yaw}, {"pitch", agent_.pitch}, {"inventory", inventory}}},
           {"players", players},
           {"mobs", mobs},
+          {"items", items},
           {"blocks", blocks},
           {"changes", changes_j}};
 }
@@ -351,6 +379,7 @@ VoxelWorld VoxelWorld::from_json(const nlohmann::json& world, const std::string&
   const nlohmann::json* blocks_j = top.raw("blocks");
   const nlohmann::json* objects_j = top.raw("objects");
   const nlohmann::json* mobs_j = top.raw("mobs");
+  const nlohmann::json* items_j = top.raw("items");
   const nlohmann::json* players_j = top.raw("players");
   const nlohmann::json* agent_j = top.raw("agent");
   top.finish();
@@ -458,6 +487,28 @@ VoxelWorld VoxelWorld::from_json(const nlohmann::json& world, const std::string&
       std::optional<Eigen::Vector3i> look_at;
       if (look) look_at = in.point(*look, json_path(p, "look_at"));
       w.add_player(name, in.point(*at, json_path(p, "at")), look_at);
+    }
+  }
+
+  if (const auto* items = items_j) {
+    const std::string ip = json_path(path, "items");
+    if (!items->is_array()) throw ConfigError(ip, "expected an array of {item, count, at}");
+    for (std::size_t i = 0; i < items->size(); ++i) {
+      const std::string p = json_path(ip, i);
+      ConfigReader r((*items)[i], p);
+      std::string item;
+      int count = 1;
+      r.get("item", item).get("count", count);
+      const nlohmann::json* at = r.raw("at");
+      r.finish();
+      if (!at) throw ConfigError(json_path(p, "at"), "required key is missing");
+      const Eigen::Vector3i cell = in.point(*at, json_path(p, "at"));
+      try {
+        w.add_item(item, count, cell);
+      } catch (const ConfigError& e) {
+        const std::string m = e.what();
+        throw ConfigError(json_path(p, e.path()), m.substr(std::min(m.size(), e.path().size() + 2)));
+      }
     }
   }
 

@@ -52,8 +52,8 @@ class VoxelSimulation {
 /// A lowlevel::LowLevelMover with the lowlevel::VoxelActuator facet over a shared VoxelWorld.
 /// Commands wait for the simulation's next step; observe() only senses. The states of the last
 /// kKeptStates finished commands stay pollable; older handles read as failed ("unknown command
-/// handle"). Spawning is carried out at once (the game's summon command); the world has no
-/// item stacks, so pick_up / drop_item are unsupported (invalid handles).
+/// handle"). Spawning is carried out at once (the game's summon command). pick_up / drop_item
+/// move the world's item stacks into and out of the body's inventory, within kReach cells.
 class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActuator {
  public:
   /// Options (registry config).
@@ -95,6 +95,16 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   lowlevel::MoveHandle look_at(const Eigen::Vector3d& target) override;
   lowlevel::MoveHandle point_at(const Eigen::Vector3i& from, const Eigen::Vector3i& to) override;
   lowlevel::MoveHandle hold(const std::string& item) override;
+  /// Takes the stack at `cell` into the inventory; fails when none lies there or it is farther
+  /// than kReach cells (Chebyshev) from the agent.
+  lowlevel::MoveHandle pick_up(const Eigen::Vector3i& cell) override;
+  /// Puts `count` (≤ 0: all) of `item` from the inventory on the ground at `cell` (the first
+  /// free cell at or above it), within kReach cells; fails when not carried.
+  lowlevel::MoveHandle drop_item(const std::string& item, int count, const Eigen::Vector3i& cell) override;
+  /// The body's inventory.
+  std::map<std::string, int> inventory() const override;
+  /// How far (Chebyshev cells) the body reaches to pick up or drop items.
+  static constexpr int kReach = 2;
   /// The shared world itself (no copy).
   std::shared_ptr<const VoxelView> voxel_view() const override;
   /// Spawns at once; fails outside the world or for an unknown type.
@@ -111,7 +121,7 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
   void on_say(const std::string& text) override;
 
  private:
-  enum class Kind { kStep, kPlace, kRemove, kLook, kLookAt, kPoint, kHold };
+  enum class Kind { kStep, kPlace, kRemove, kLook, kLookAt, kPoint, kHold, kPickUp, kDrop };
   struct Command {
     std::uint64_t id = 0;
     Kind kind = Kind::kStep;
@@ -119,6 +129,7 @@ class VoxelSimMover : public lowlevel::LowLevelMover, public lowlevel::VoxelActu
     Eigen::Vector3d target = Eigen::Vector3d::Zero();
     std::string block;
     double yaw = 0, pitch = 0;
+    int count = 0;
   };
   friend class VoxelSimulation;
   void carry_out();  // the simulation's part for this body: one move, one edit, every look

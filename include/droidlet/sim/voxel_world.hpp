@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_set>
@@ -70,6 +71,15 @@ struct AgentBody {
   double yaw = 0;                ///< body yaw
   double pitch = 0;              ///< head pitch, positive up
   std::string holding;           ///< held item, "" for none
+  std::map<std::string, int> inventory;  ///< carried items: name → count
+};
+
+/// Items lying on the ground (droidlet's item stacks: what a player or the agent dropped).
+struct ItemStack {
+  std::int64_t eid = 0;  ///< id stable for the run
+  std::string item;      ///< a block name ("gold", "red wool")
+  int count = 1;         ///< how many
+  Eigen::Vector3i at = Eigen::Vector3i::Zero();  ///< the cell it lies in
 };
 
 /// A cell that differs from the start.
@@ -138,6 +148,15 @@ class VoxelWorld : public VoxelView {
   std::int64_t spawn_mob(const std::string& type, const Eigen::Vector3i& at,
                          std::vector<Eigen::Vector3i> path = {}, bool loop = false);
 
+  /// Item stacks on the ground, oldest first.
+  const std::vector<ItemStack>& items() const noexcept { return items_; }
+  /// Puts `count` of `item` at `cell` (merged into a stack of the same item there); returns the
+  /// stack's eid. Throws ConfigError for an unknown block name, a count below 1 or a cell
+  /// outside the world.
+  std::int64_t add_item(const std::string& item, int count, const Eigen::Vector3i& cell);
+  /// Takes the whole stack lying at `cell` (the first one), or nullopt when none lies there.
+  std::optional<ItemStack> take_item(const Eigen::Vector3i& cell);
+
   /// Players in scenario order.
   const std::vector<Player>& players() const noexcept { return players_; }
   /// Adds a player; returns its eid.
@@ -205,6 +224,7 @@ class VoxelWorld : public VoxelView {
   std::vector<VoxelChange> log_;
   std::vector<WorldObject> objects_;
   std::vector<Mob> mobs_;
+  std::vector<ItemStack> items_;
   std::vector<Player> players_;
   AgentBody agent_;
   Eigen::Vector3i agent_start_{0, 63, 0};
