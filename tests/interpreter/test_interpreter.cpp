@@ -592,7 +592,8 @@ TEST_CASE("error paths are answered, never thrown", "[interpreter][errors]") {
   f.say("sing a song", cmd({{"action_type", "OTHERACTION"}}));
   REQUIRE(f.last_said() == "I can't do \"sing a song\": it is not one of my actions (I can build, dance, move).");
   f.say("remember this", json{{"dialogue_type", "PUT_MEMORY"}, {"upsert", {{"memory_data", {{"memory_type", "SET"}}}}}});
-  REQUIRE(f.last_said() == "I don't know how to remember that.");
+  // Read by the typed reader: an unknown memory_type is named by its JSON path.
+  REQUIRE(f.last_said() == "I didn't understand that: upsert.memory_data.memory_type: unknown value \"SET\"");
   // No hook for a capability the agent lacks: a clear refusal.
   f.reg->hooks.point_at = nullptr;
   f.look_at({1, 62, 1});

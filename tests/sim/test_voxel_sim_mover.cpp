@@ -204,10 +204,45 @@ TEST_CASE("the voxel facet's view is the shared world; spawning goes through the
   REQUIRE(r.poll(r.mover->spawn_mob("dragon", {4, 63, 4})).message == "spawn_mob: unknown mob type 'dragon'");
   REQUIRE(r.poll(r.mover->spawn_mob("cow", {400, 63, 4})).status == CommandStatus::kFailed);
   REQUIRE(r.world->mobs().size() == 1);
-  // The simulated world has no item stacks: honestly unsupported.
-  REQUIRE_FALSE(r.mover->pick_up({4, 63, 4}).valid());
-  REQUIRE_FALSE(r.mover->drop_item("dirt", 1, {4, 63, 4}).valid());
   REQUIRE(r.mover->inventory().empty());
+}
+
+// Issue 16: item stacks on the ground go into the inventory and back, within reach.
+TEST_CASE("pick_up and drop_item move item stacks, within reach, with reasons", "[lowlevel][voxel_mover][items]") {
+  Rig r;
+  r.world->add_item("gold", 3, {1, 63, 1});
+  r.world->add_item("gold", 2, {1, 63, 1});  // merged into one stack
+  r.world->add_item("red wool", 1, {9, 63, 9});
+  REQUIRE(r.world->items().size() == 2);
+  REQUIRE(r.world->items()[0].count == 5);
+  auto far = r.mover->pick_up({9, 63, 9});
+  auto none = r.mover->pick_up({2, 63, 0});
+  auto got = r.mover->pick_up({1, 63, 1});
+  r.observe();
+  REQUIRE(r.poll(far).status == CommandStatus::kFailed);
+  REQUIRE(r.poll(far).message == "pick_up [9, 63, 9]: farther than 2 cells from the agent at [0, 63, 0]");
+  REQUIRE(r.poll(none).message == "pick_up [2, 63, 0]: no item lies there");
+  REQUIRE(r.poll(got).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->inventory() == std::map<std::string, int>{{"gold", 5}});
+  REQUIRE(r.world->items().size() == 1);
+
+  auto too_many = r.mover->drop_item("gold", 6, {0, 63, 1});
+  auto not_carried = r.mover->drop_item("diamond", 1, {0, 63, 1});
+  auto two = r.mover->drop_item("gold", 2, {0, 62, 1});  // into the ground: lands on it
+  r.observe();
+  REQUIRE(r.poll(too_many).message == "drop_item: the agent carries only 5 gold");
+  REQUIRE(r.poll(not_carried).message == "drop_item: the agent carries no diamond");
+  REQUIRE(r.poll(two).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->inventory() == std::map<std::string, int>{{"gold", 3}});
+  REQUIRE(r.world->items().back().at == V(0, 63, 1));
+  REQUIRE(r.world->items().back().count == 2);
+  auto rest = r.mover->drop_item("gold", 0, {1, 63, 0});  // 0: all of it
+  r.observe();
+  REQUIRE(r.poll(rest).status == CommandStatus::kSucceeded);
+  REQUIRE(r.mover->inventory().empty());
+  const auto rep = r.world->report_json();
+  REQUIRE(rep["items"].size() == 3);
+  REQUIRE(rep["agent"]["inventory"].empty());
 }
 
 TEST_CASE("voxel/sim_mover is registered and builds its world from config", "[lowlevel][voxel_mover]") {

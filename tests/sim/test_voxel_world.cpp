@@ -136,6 +136,12 @@ TEST_CASE("bad world JSON names the path of the problem", "[sim][world]") {
              Catch::StartsWith("world.mobs[0].path[1]: point [1, 300, 1] is outside"));
   CHECK_THAT(error_of(json::parse(R"({"mobs": [{"type": "cow", "at": [1, 63, 1], "loop": "yes"}]})")),
              Catch::StartsWith("world.mobs[0].loop: expected boolean, got string"));
+  CHECK_THAT(error_of(json::parse(R"({"items": [{"item": "gold", "count": 0, "at": [1, 63, 1]}]})")),
+             Catch::StartsWith("world.items[0].count: must be at least 1"));
+  CHECK_THAT(error_of(json::parse(R"({"items": [{"item": "unobtainium", "at": [1, 63, 1]}]})")),
+             Catch::StartsWith("world.items[0].item: 'unobtainium' is not an item"));
+  CHECK_THAT(error_of(json::parse(R"({"items": [{"item": "gold"}]})")), Catch::StartsWith("world.items[0].at: required key is missing"));
+  CHECK_THAT(error_of(json::parse(R"({"items": {"item": "gold"}})")), Catch::StartsWith("world.items: expected an array"));
   CHECK_THAT(error_of(json::parse(R"({"players": [{"at": [1, 63, 1]}]})")), Catch::StartsWith("world.players[0].name: required key is missing"));
   CHECK_THAT(error_of(json::parse(R"({"players": [{"name": "a"}]})")), Catch::StartsWith("world.players[0].at: required key is missing"));
   CHECK_THAT(error_of(json::parse(R"({"players": [{"name": "a", "at": [1, 63, 1]}, {"name": "a", "at": [2, 63, 1]}]})")),
@@ -215,9 +221,10 @@ TEST_CASE("report_json is the report's world object", "[sim][world][report]") {
   w.agent().yaw = 0.5;
   w.spawn_mob("cow", {-3, 63, 0});
   const json expected = json::parse(R"({
-    "agent": {"at": [0, 64, 1], "yaw": 0.5, "pitch": 0.0},
+    "agent": {"at": [0, 64, 1], "yaw": 0.5, "pitch": 0.0, "inventory": {}},
     "players": [{"name": "speaker", "at": [5, 63, 5]}],
     "mobs": [{"type": "sheep", "at": [2, 63, 2]}, {"type": "cow", "at": [-3, 63, 0]}],
+    "items": [],
     "blocks": [{"at": [1, 63, 0], "block": "red wool"}],
     "changes": [{"at": [0, 62, 3], "before": "grass", "after": "air"},
                 {"at": [1, 63, 0], "before": "air", "after": "red wool"},
