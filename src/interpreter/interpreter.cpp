@@ -380,20 +380,26 @@ void link_target(task::Task& t, NodeId target) {
       "linked"));
 }
 
-std::optional<int> repeat_count(const json& lf) {
-  // remove_condition "N times": RUN_COUNT EQUAL N, at the top level or on the single action.
-  const json* rc = nullptr;
-  if (lf.contains("remove_condition")) rc = &lf["remove_condition"];
-  else if (lf.contains("action_sequence") && lf["action_sequence"].size() == 1 && lf["action_sequence"][0].contains("remove_condition"))
-    rc = &lf["action_sequence"][0]["remove_condition"];
-  if (!rc || !rc->is_object()) return std::nullopt;
-  const json cond = rc->value("condition", json::object());
-  // droidlet writes the count as {"filters": ...} / {"value": N}; our reader also emits
-  // value_extractor: either spelling is the same condition.
-  const json left = cond.value("input_left", json::object());
-  if (left.dump().find("RUN_COUNT") == std::string::npos) return std::nullopt;
-  const json right = cond.value("input_right", json::object());
-  auto n = parse_number(leaf(right.contains("value_extractor") ? right["value_extractor"] : right.value("value", json())));
+std::optional<int> repeat_count(const dsl::LogicalForm& form) {
+  // remove_condition "N times": RUN_COUNT EQUAL N, at the top level or on the single action
+  // (the reader moves a lone action's condition to the top; both are looked at). droidlet
+  // writes the sides as {"filters": ...} / {"value": N}; any of the three keys reads the same.
+  const dsl::Condition* rc = nullptr;
+  if (form.remove_condition) rc = &*form.remove_condition;
+  else if (form.action_sequence.size() == 1 && form.action_sequence[0].remove_condition)
+    rc = &*form.action_sequence[0].remove_condition;
+  if (!rc || !rc->comparator || !rc->comparator->input_left || !rc->comparator->input_right) return std::nullopt;
+  auto is_run_count = [](const dsl::Attribute* a) {
+    return a && a->kind == dsl::Attribute::Kind::kName && lower(a->name) == "run_count";
+  };
+  const dsl::ValueExtractor& left = rc->comparator->input_left->value;
+  const bool run_count = is_run_count(left.attribute ? &*left.attribute : nullptr) ||
+                         (left.filters && left.filters->output && left.filters->output->attribute &&
+                          is_run_count(&*left.filters->output->attribute));
+  if (!run_count) return std::nullopt;
+  const dsl::ValueExtractor& right = rc->comparator->input_right->value;
+  if (!right.leaf) return std::nullopt;
+  auto n = parse_number(right.leaf->text);
   if (!n || *n < 1) return std::nullopt;
   return static_cast<int>(*n);
 }
@@ -448,7 +454,13 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
     if (!r.confirm.empty()) confirm = r.confirm;
     if (r.dialogue) s.push.push_back(r.dialogue);
   }
-  if (auto n = repeat_count(lf_); n && *n > 1 && !tasks.empty()) {
+  std::optional<int> times;
+  try {
+    times = repeat_count(dsl::parse_logical_form(lf_));
+  } catch (const ParseError&) {
+    // the form was read when the chat came in; a part the reader refuses is no count
+  }
+  if (auto n = times; n && *n > 1 && !tasks.empty()) {
     // Each iteration interprets the actions afresh, so targets are re-resolved.
     auto reg = registry_;
     std::string who = speaker(), chat = chat_;
