@@ -812,8 +812,15 @@ Result<HandlerResult> handle_fill(InterpretContext& ic, const json& a) {
   // ("that hole", "the hole") means the one where the speaker looks.
   Result<std::vector<NodeId>> objs = fail(ErrorCode::kNotFound, "");
   if (a.contains("reference_object")) objs = ic.resolve_reference_objects(a["reference_object"]);
+  const json sel_loc = a.value("reference_object", json::object()).value("filters", json::object())
+                           .value("selector", json::object()).value("location", json());
   if (objs) {
     auto p = ic.position_of(objs->front());
+    if (!p) return p.error();
+    near = *p;
+  } else if (sel_loc.is_object()) {
+    // "the hole next to the tower": memory has no hole, but the place it is said to be is known.
+    auto p = ic.resolve_location(sel_loc, "SPEAKER_LOOK");
     if (!p) return p.error();
     near = *p;
   } else {
