@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <tuple>
 #include <cmath>
+#include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -750,11 +752,40 @@ Result<HandlerResult> handle_dig(InterpretContext& ic, const json& a) {
   if (!p) return p.error();
   const VoxelView& v = view_of(ic);
   Eigen::Vector3i c = to_cell(*p);
+  int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
+  const json loc = a.value("location", json::object());
+  if (loc.is_object() && (loc.contains("reference_object") || loc.contains("reference_object_1"))) {
+    // "dig a hole next to the tower": a hole goes into the ground beside what stands there,
+    // never through it; the footprint moves to the nearest one with nothing built on it.
+    auto built_on = [&](int bx, int bz) {
+      for (int dx = 0; dx < *width; ++dx)
+        for (int dz = 0; dz < *length; ++dz)
+          for (int y = v.ground_top() + 1; y <= std::min(v.ground_top() + 64, v.bounds_max().y()); ++y)
+            if (v.solid({bx + dx, y, bz + dz})) return true;
+      return false;
+    };
+    if (built_on(x0, z0)) {
+      std::optional<std::pair<int, int>> best;
+      int best_d = 0;
+      for (int r = 1; r <= 12 && !best; ++r)
+        for (int ox = -r; ox <= r; ++ox)
+          for (int oz = -r; oz <= r; ++oz) {
+            if (std::max(std::abs(ox), std::abs(oz)) != r || built_on(x0 + ox, z0 + oz)) continue;
+            int d = ox * ox + oz * oz;
+            if (!best || d < best_d) best = std::make_pair(ox, oz), best_d = d;
+          }
+      if (!best) return fail(ErrorCode::kNotFound, "I can't find free ground there to dig a hole.");
+      x0 += best->first;
+      z0 += best->second;
+      c.x() += best->first;
+      c.z() += best->second;
+    }
+    c.y() = std::min(c.y(), v.ground_top() + 1);
+  }
   // Dig from the surface at that column downwards.
   while (c.y() > v.bounds_min().y() && !v.solid(c)) --c.y();
   while (c.y() < v.bounds_max().y() && v.solid(c + Eigen::Vector3i(0, 1, 0))) ++c.y();
   BlockList edits;
-  int x0 = c.x() - (*width - 1) / 2, z0 = c.z() - (*length - 1) / 2;
   for (int dy = 0; dy < *depth; ++dy)
     for (int dx = 0; dx < *width; ++dx)
       for (int dz = 0; dz < *length; ++dz) {
@@ -781,8 +812,15 @@ Result<HandlerResult> handle_fill(InterpretContext& ic, const json& a) {
   // ("that hole", "the hole") means the one where the speaker looks.
   Result<std::vector<NodeId>> objs = fail(ErrorCode::kNotFound, "");
   if (a.contains("reference_object")) objs = ic.resolve_reference_objects(a["reference_object"]);
+  const json sel_loc = a.value("reference_object", json::object()).value("filters", json::object())
+                           .value("selector", json::object()).value("location", json());
   if (objs) {
     auto p = ic.position_of(objs->front());
+    if (!p) return p.error();
+    near = *p;
+  } else if (sel_loc.is_object()) {
+    // "the hole next to the tower": memory has no hole, but the place it is said to be is known.
+    auto p = ic.resolve_location(sel_loc, "SPEAKER_LOOK");
     if (!p) return p.error();
     near = *p;
   } else {
@@ -1051,6 +1089,54 @@ void add_voxel_handlers(interpreter::ActionRegistry& reg) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Idle behaviours
+
+void IdleBehaviourConfig::load(ConfigReader& r) {
+  r.get("enabled", enabled).get("after_seconds", after_seconds).get("behaviours", behaviours);
+  if (!(after_seconds >= 0)) throw ConfigError(json_path(r.path(), "after_seconds"), "must be >= 0");
+  for (std::size_t i = 0; i < behaviours.size(); ++i)
+    if (behaviours[i] != "come_to_player" && behaviours[i] != "build_random_shape")
+      throw ConfigError(json_path(json_path(r.path(), "behaviours"), i),
+                        "unknown idle behaviour '" + behaviours[i] + "' (come_to_player, build_random_shape)");
+}
+
+void VoxelAgentConfig::load(ConfigReader& r) {
+  SimAgentConfig::load(r);
+  if (const auto* d = r.raw("idle")) idle = load_config<IdleBehaviourConfig>(*d, json_path(r.path(), "idle"));
+}
+
+namespace {
+// The action an idle behaviour runs, as a logical form's action dict, so it goes through the
+// same handlers (reach, build ledger, undo) as a spoken command; "" speaker when none is known.
+std::pair<json, std::string> idle_action(const std::string& behaviour, AgentContext& ctx, const sim::VoxelWorld& world,
+                                         const Eigen::Vector3d& agent_at, double agent_yaw) {
+  if (behaviour == "come_to_player") {
+    const sim::Player* best = nullptr;
+    double best_d = 0;
+    for (const auto& p : world.players()) {
+      double d = (p.at.cast<double>() - agent_at).norm();
+      if (!best || d < best_d) best = &p, best_d = d;
+    }
+    if (!best) return {json(), ""};
+    return {{{"action_type", "MOVE"}, {"location", {{"reference_object", {{"special_reference", "SPEAKER"}}}}}}, best->name};
+  }
+  static const char* kShapes[] = {"cube", "tower", "sphere", "square"};
+  static const char* kColours[] = {"red", "blue", "yellow", "green", "white", "orange"};
+  std::uniform_int_distribution<int> shape(0, 3), colour(0, 5), size(2, 3);
+  std::string name = kShapes[shape(ctx.rng())];
+  json triples = json::array({{{"pred_text", "has_name"}, {"obj_text", name}},
+                              {{"pred_text", "has_colour"}, {"obj_text", kColours[colour(ctx.rng())]}}});
+  if (name != "tower") triples.push_back({{"pred_text", "has_size"}, {"obj_text", std::to_string(size(ctx.rng()))}});
+  Eigen::Vector3d at = agent_at + 4.0 * Eigen::Vector3d(std::sin(agent_yaw), 0, std::cos(agent_yaw));
+  std::string coords = fmt::format("{} {} {}", std::lround(at.x()), std::lround(at.y()), std::lround(at.z()));
+  return {{{"action_type", "BUILD"},
+           {"schematic", {{"filters", {{"triples", triples}}}}},
+           {"location", {{"reference_object", {{"special_reference", {{"coordinates_span", coords}}}}}}}},
+          ""};
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
 // Assembly
 
 struct VoxelAgent::Impl {
@@ -1081,6 +1167,47 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
     auto simulation = std::make_shared<sim::VoxelSimulation>(I.world);
     I.agent->set_mover(std::make_shared<sim::VoxelSimMover>(simulation));
     I.agent->add_world_step("world", [simulation] { simulation->step(); });
+    // Item stacks on the ground are seen as they are (the simulator's ground truth, as droidlet's
+    // low-level perception reads item stacks within 64 cells): one ItemStack node per stack,
+    // updated when it grows and removed when it is picked up.
+    auto item_nodes = std::make_shared<std::map<std::int64_t, NodeId>>();
+    std::weak_ptr<sim::VoxelWorld> weak_world = I.world;
+    std::weak_ptr<memory::SqliteMemory> weak_memory = I.memory;
+    Agent* agent = I.agent.get();
+    I.agent->add_world_step("items", [weak_world, weak_memory, item_nodes, agent] {
+      auto world = weak_world.lock();
+      auto memory = weak_memory.lock();
+      if (!world || !memory) return;
+      std::set<std::int64_t> seen;
+      for (const auto& st : world->items()) {
+        seen.insert(st.eid);
+        const Eigen::Vector3d at = st.at.cast<double>();
+        auto it = item_nodes->find(st.eid);
+        if (it == item_nodes->end()) {
+          memory::ItemStackNode n;
+          n.eid = st.eid;
+          n.type_name = st.item;
+          n.count = st.count;
+          n.position = at;
+          n.create_time = n.updated_time = agent->now();
+          (*item_nodes)[st.eid] = memory->add(n);
+        } else if (auto cur = memory->get<memory::ItemStackNode>(it->second);
+                   cur && (cur->count != st.count || (cur->position - at).norm() > 1e-9)) {
+          cur->count = st.count;
+          cur->position = at;
+          cur->updated_time = agent->now();
+          memory->update(*cur);
+        }
+      }
+      for (auto it = item_nodes->begin(); it != item_nodes->end();) {
+        if (seen.count(it->first)) {
+          ++it;
+        } else {
+          memory->remove_node(it->second);
+          it = item_nodes->erase(it);
+        }
+      }
+    });
   }
   ComponentArgs perception_args;
   perception_args.type = "voxel/heuristic_perception";
@@ -1103,8 +1230,17 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
       NodeId id = I.memory->add(v);
       for (const char* t : {"_block_object", "VOXEL_OBJECT", "_physical_object", "_destructible", "_not_location"}) I.memory->tag(id, t);
       for (const auto& t : obj.tags) I.memory->tag(id, t);
-      if (!obj.colour.empty())
+      if (!obj.colour.empty()) {
         I.memory->add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(obj.colour), 1.0});
+      } else {
+        // No colour given: the blocks' colours, as droidlet's perception reads them from its
+        // colour tables (red wool → red, gold → yellow), so "the red tower" finds it.
+        std::set<std::string> colours;
+        for (const auto& b : obj.blocks)
+          if (std::string c = geometry::colour_of(b.block); !c.empty()) colours.insert(c);
+        for (const auto& c : colours)
+          I.memory->add_triple({0, memory::TripleTerm::of(id), "has_colour", memory::TripleTerm::of(c), 1.0});
+      }
       I.writer->adopt(*I.memory, id);
     }
     for (const auto& b : I.world->blocks_above_ground())
@@ -1116,6 +1252,39 @@ VoxelAgent::VoxelAgent(std::shared_ptr<sim::VoxelWorld> world, VoxelAgentConfig 
   add_voxel_handlers(*I.actions);
   I.dialogue = std::make_shared<dialogue::DialogueManager>(config.dialogue);
   wire_controller(*I.agent, I.dialogue, I.actions, I.memory);
+  if (config.idle.enabled && !config.idle.behaviours.empty()) {
+    // Checked at the start of each step: after `after_seconds` of idling, one behaviour runs
+    // through its action handler and its tasks are scheduled like a command's.
+    auto idle_since = std::make_shared<double>(-1);
+    Agent* agent = I.agent.get();
+    auto actions = I.actions;
+    auto world = I.world;
+    auto memory = I.memory;
+    IdleBehaviourConfig cfg = config.idle;
+    I.agent->add_world_step("idle", [agent, actions, world, memory, cfg, idle_since] {
+      const double now = agent->now();
+      if (!agent->idle()) {
+        *idle_since = now;
+        return;
+      }
+      if (*idle_since < 0) *idle_since = now;
+      if (now - *idle_since < cfg.after_seconds) return;
+      *idle_since = now;
+      AgentContext& ctx = agent->context();
+      auto self = memory->get_node(memory->self_id());
+      if (!self || !self->position) return;
+      std::uniform_int_distribution<std::size_t> pick(0, cfg.behaviours.size() - 1);
+      auto [action, speaker] = idle_action(cfg.behaviours[pick(ctx.rng())], ctx, *world, *self->position, self->yaw);
+      if (action.is_null()) return;
+      const interpreter::ActionHandler* handler = actions->find(action["action_type"].get<std::string>());
+      if (!handler) return;
+      InterpretContext ic(ctx, *actions, speaker, "");
+      auto r = (*handler)(ic, action);
+      if (!r) return;  // nowhere to build, nobody to visit: try again after the next idle spell
+      if (r->tasks.empty()) return;
+      ctx.tasks().add(ctx, r->tasks.size() == 1 ? r->tasks.front() : std::make_shared<task::Sequence>(r->tasks));
+    });
+  }
 }
 
 VoxelAgent::~VoxelAgent() = default;
@@ -1129,7 +1298,7 @@ void VoxelAgent::set_parser(dialogue::ParseFn parser) { impl_->dialogue->set_par
 json VoxelAgent::memory_report() const {
   json ros = json::array();
   auto& m = *impl_->memory;
-  for (auto kind : {memory::NodeKind::kVoxelObject, memory::NodeKind::kMob}) {
+  for (auto kind : {memory::NodeKind::kVoxelObject, memory::NodeKind::kMob, memory::NodeKind::kItemStack}) {
     for (NodeId id : m.nodes_of_kind(kind)) {
       auto n = m.get_node(id);
       if (!n) continue;
@@ -1146,7 +1315,9 @@ json VoxelAgent::memory_report() const {
             break;
           }
       ros.push_back({{"memid", std::to_string(id)},
-                     {"node_type", kind == memory::NodeKind::kVoxelObject ? "BlockObject" : "Mob"},
+                     {"node_type", kind == memory::NodeKind::kVoxelObject ? "BlockObject"
+                                    : kind == memory::NodeKind::kMob   ? "Mob"
+                                                                        : "ItemStack"},
                      {"at", {at.x(), at.y(), at.z()}},
                      {"name", name},
                      {"tags", tags}});

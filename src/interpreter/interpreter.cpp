@@ -213,6 +213,35 @@ void add_common_handlers(ActionRegistry& reg) {
       if (!p) return p.error();
       if (!hooks.point_at) return fail(ErrorCode::kUnsupported, "I can't point");
       r.tasks.push_back(hooks.point_at(ic, *p));
+    } else if (const json loc = a.value("location", json::object());
+               loc.is_object() && loc.contains("reference_object") &&
+               (a.value("dance_pattern", std::string()) == "MOVE_AROUND" ||
+                lower(loc.value("relative_direction", std::string())) == "around" ||
+                lower(loc.value("relative_direction", std::string())) == "clockwise" ||
+                lower(loc.value("relative_direction", std::string())) == "anticlockwise")) {
+      // droidlet's RefObjMovement: "walk around the tower" circles the object once, a step
+      // clear of its sides, starting from the point of the circle nearest the agent.
+      auto ids = ic.resolve_reference_objects(loc["reference_object"]);
+      if (!ids) return ids.error();
+      auto centre = ic.position_of(ids->front());
+      if (!centre) return centre.error();
+      if (!hooks.move_to) return fail(ErrorCode::kUnsupported, "I can't move");
+      double half = 0;
+      if (auto n = ic.memory().get_node(ids->front()); n && n->bounds)
+        half = 0.5 * std::max(n->bounds->sizes().x(), n->bounds->sizes().z());
+      const double radius = half + 2.0 * hooks.metres_per_unit * (hooks.integer_cells ? 1.0 : 0.5);
+      const bool clockwise = lower(loc.value("relative_direction", std::string())) == "clockwise";
+      Eigen::Vector3d from = ic.agent_position() - *centre;
+      double start = std::atan2(from.x(), from.z());
+      constexpr int kPoints = 8;
+      for (int k = 1; k <= kPoints; ++k) {
+        // yaw grows to the left (anticlockwise seen from above)
+        double ang = start + (clockwise ? -1.0 : 1.0) * 2.0 * kPi * k / kPoints;
+        Eigen::Vector3d p(centre->x() + radius * std::sin(ang), ic.agent_position().y(), centre->z() + radius * std::cos(ang));
+        r.tasks.push_back(hooks.move_to(ic, p, false));
+      }
+      r.target = ids->front();
+      ic.remember_referent(ids->front());
     } else {
       std::string name = "dance";
       if (dt.contains("filters")) {
@@ -222,6 +251,21 @@ void add_common_handlers(ActionRegistry& reg) {
       if (!hooks.dance) return fail(ErrorCode::kUnsupported, "I can't dance");
       auto d = hooks.dance(ic, name);
       if (!d) return fail(ErrorCode::kNotFound, "I don't know the dance '" + name + "'");
+      if (a.contains("stop_condition")) {
+        // "dance for 2 seconds" / "dance until ...": droidlet loops the dance until its stop
+        // condition holds, so the dance is repeated rather than ended after one round.
+        const ActionRegistry* reg = &ic.registry();
+        std::string who = ic.speaker(), chat = ic.chat();
+        auto first = std::make_shared<std::shared_ptr<task::Task>>(d);
+        d = std::make_shared<task::Repeat>(
+            d->name(),
+            [reg, who, chat, name, first](AgentContext& c, int i) -> std::shared_ptr<task::Task> {
+              if (i == 0) return *first;
+              InterpretContext inner(c, *reg, who, chat);
+              return reg->hooks.dance ? reg->hooks.dance(inner, name) : nullptr;
+            },
+            -1);
+      }
       r.tasks.push_back(d);
     }
     if (a.contains("stop_condition") && !r.tasks.empty())
@@ -336,17 +380,26 @@ void link_target(task::Task& t, NodeId target) {
       "linked"));
 }
 
-std::optional<int> repeat_count(const json& lf) {
-  // remove_condition "N times": RUN_COUNT EQUAL N, at the top level or on the single action.
-  const json* rc = nullptr;
-  if (lf.contains("remove_condition")) rc = &lf["remove_condition"];
-  else if (lf.contains("action_sequence") && lf["action_sequence"].size() == 1 && lf["action_sequence"][0].contains("remove_condition"))
-    rc = &lf["action_sequence"][0]["remove_condition"];
-  if (!rc || !rc->is_object()) return std::nullopt;
-  const json cond = rc->value("condition", json::object());
-  const json left = cond.value("input_left", json::object()).value("value_extractor", json::object());
-  if (left.dump().find("RUN_COUNT") == std::string::npos) return std::nullopt;
-  auto n = parse_number(leaf(cond.value("input_right", json::object()).value("value_extractor", json())));
+std::optional<int> repeat_count(const dsl::LogicalForm& form) {
+  // remove_condition "N times": RUN_COUNT EQUAL N, at the top level or on the single action
+  // (the reader moves a lone action's condition to the top; both are looked at). droidlet
+  // writes the sides as {"filters": ...} / {"value": N}; any of the three keys reads the same.
+  const dsl::Condition* rc = nullptr;
+  if (form.remove_condition) rc = &*form.remove_condition;
+  else if (form.action_sequence.size() == 1 && form.action_sequence[0].remove_condition)
+    rc = &*form.action_sequence[0].remove_condition;
+  if (!rc || !rc->comparator || !rc->comparator->input_left || !rc->comparator->input_right) return std::nullopt;
+  auto is_run_count = [](const dsl::Attribute* a) {
+    return a && a->kind == dsl::Attribute::Kind::kName && lower(a->name) == "run_count";
+  };
+  const dsl::ValueExtractor& left = rc->comparator->input_left->value;
+  const bool run_count = is_run_count(left.attribute ? &*left.attribute : nullptr) ||
+                         (left.filters && left.filters->output && left.filters->output->attribute &&
+                          is_run_count(&*left.filters->output->attribute));
+  if (!run_count) return std::nullopt;
+  const dsl::ValueExtractor& right = rc->comparator->input_right->value;
+  if (!right.leaf) return std::nullopt;
+  auto n = parse_number(right.leaf->text);
   if (!n || *n < 1) return std::nullopt;
   return static_cast<int>(*n);
 }
@@ -435,7 +488,13 @@ dialogue::DialogueStep Interpreter::on_step(AgentContext& ctx, const std::option
     if (!r.confirm.empty()) confirm = r.confirm;
     if (r.dialogue) s.push.push_back(r.dialogue);
   }
-  if (auto n = repeat_count(lf_); n && *n > 1 && !tasks.empty()) {
+  std::optional<int> times;
+  try {
+    times = repeat_count(dsl::parse_logical_form(lf_));
+  } catch (const ParseError&) {
+    // the form was read when the chat came in; a part the reader refuses is no count
+  }
+  if (auto n = times; n && *n > 1 && !tasks.empty()) {
     // Each iteration interprets the actions afresh, so targets are re-resolved.
     auto reg = registry_;
     std::string who = speaker(), chat = chat_;
@@ -762,10 +821,18 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
   dialogue::DialogueStep s;
   s.finished = true;
   InterpretContext ic(ctx, *registry_, speaker(), chat_);
-  json data = lf_.value("upsert", json::object()).value("memory_data", json::object());
-  std::string type = leaf(data.value("memory_type", json()));
+  // What to write is read once by the typed reader; the target is resolved from its FILTERS.
+  dsl::LogicalForm form;
+  try {
+    form = dsl::parse_logical_form(lf_);
+  } catch (const ParseError& e) {
+    s.say.push_back(std::string("I didn't understand that: ") + e.what());
+    return s;
+  }
+  const dsl::MemoryData data = form.upsert.value_or(dsl::MemoryData{});
+  const std::string type = data.memory_type.value_or("");
   if (type == "REWARD") {
-    std::string value = leaf(data.value("reward_value", json("POSITIVE")));
+    std::string value = data.reward_value.value_or("POSITIVE");
     memory::Node n;
     n.kind = memory::NodeKind::kReward;
     n.data = {{"value", value}, {"speaker", speaker()}};
@@ -774,7 +841,8 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
     return s;
   }
   if (type != "TRIPLE") {
-    s.say.push_back("I don't know how to remember that.");
+    s.say.push_back(type.empty() ? "I don't know how to remember that: upsert.memory_data.memory_type is missing."
+                                 : "I don't know how to remember that.");
     return s;
   }
   json ref = {{"filters", lf_.value("filters", json::object())}};
@@ -790,10 +858,13 @@ dialogue::DialogueStep PutMemoryHandler::on_step(AgentContext& ctx, const std::o
     return s;
   }
   std::string what;
-  for (const auto& t : data.value("triples", json::array())) {
-    std::string pred = leaf(t.value("pred_text", json("has_tag")));
-    std::string obj = leaf(t.value("obj_text", json()));
+  for (const dsl::Triple& t : data.triples) {
+    const std::string pred = t.pred_text.empty() ? "has_tag" : t.pred_text;
+    const std::string obj = t.obj_text ? t.obj_text->text : "";
     if (obj.empty()) continue;
+    // The speaker's word on a colour replaces what perception guessed from the blocks.
+    if (pred == "has_colour")
+      ic.memory().remove_triples({memory::TripleTerm::of(target), std::string("has_colour"), std::nullopt});
     ic.memory().add_triple({0, memory::TripleTerm::of(target), pred, memory::TripleTerm::of(obj), 1.0});
     if (pred != "has_tag") ic.memory().tag(target, obj);
     what += (what.empty() ? "" : ", ") + obj;
