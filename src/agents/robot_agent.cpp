@@ -11,7 +11,10 @@
 #include "droidlet/core/error.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/perception/async_module.hpp"
 #include "droidlet/perception/memory_writer.hpp"
+#include "droidlet/perception/model_pipeline.hpp"
+#include "droidlet/perception/self_perception.hpp"
 #include "droidlet/runtime/agent.hpp"
 #include "droidlet/sim/robot_sim_mover.hpp"
 #include "droidlet/sim/robot_world.hpp"
@@ -27,6 +30,7 @@ struct RobotAgent::Impl {
   std::shared_ptr<memory::SqliteMemory> memory;
   std::shared_ptr<dialogue::DialogueManager> dialogue;
   std::shared_ptr<interpreter::ActionRegistry> actions;
+  std::shared_ptr<perception::AsyncModule> models;  // "models" mode's worker, else null
 };
 
 namespace {
@@ -37,6 +41,25 @@ std::shared_ptr<perception::MemoryWriter> make_writer(bool dedup) {
   writer.dedup = dedup;
   writer.carried_tag = kHeldTag;
   return std::make_shared<perception::MemoryWriter>(writer);
+}
+
+// "models" mode: the pose comes from proprioception on the agent thread, every step; the networks
+// run on a worker (perception/async), their percepts reaching memory at the step that collects
+// them, positions lifted with the camera pose of the frame they were computed from.
+std::shared_ptr<perception::AsyncModule> add_model_perception(Agent& agent, bool lockstep) {
+  ComponentArgs self;
+  self.type = "perception/self";
+  self.name = "self";
+  agent.add_perception(std::make_shared<perception::SelfPerception>(self, perception::SelfPerception::Config{}));
+  ComponentArgs a;
+  a.type = "perception/models";
+  a.name = "models";
+  a.logger = Logger("perception.models");
+  auto models = std::make_unique<perception::ModelPipeline>(a, perception::ModelPipeline::Config{});  // NotFoundError names `zoo fetch`
+  auto async = std::make_shared<perception::AsyncModule>("model_perception", std::move(models), 1, 5);
+  async->set_lockstep(lockstep);
+  agent.add_perception(async);
+  return async;
 }
 }  // namespace
 
@@ -52,7 +75,7 @@ RobotAgent::RobotAgent(std::shared_ptr<sim::RobotWorld> world, RobotAgentConfig 
   if (mode == sim::PerceptionMode::kCamera)
     I.agent->add_perception(std::make_shared<CameraPerception>(I.world));
   else if (mode == sim::PerceptionMode::kModels)
-    I.agent->add_perception(std::make_shared<ModelPerception>());
+    I.models = add_model_perception(*I.agent, config.perception_lockstep);
   else
     I.agent->add_perception(std::make_shared<GroundTruthPerception>());
   // Ground truth keys objects by their instance id; camera and model percepts carry no identity,
@@ -88,6 +111,10 @@ sim::RobotWorld& RobotAgent::world() {
 memory::Memory& RobotAgent::memory() { return *impl_->memory; }
 dialogue::DialogueManager& RobotAgent::dialogue() { return *impl_->dialogue; }
 interpreter::ActionRegistry& RobotAgent::actions() { return *impl_->actions; }
+
+void RobotAgent::settle_perception() {
+  if (impl_->models) impl_->models->settle_next();
+}
 
 json RobotAgent::memory_report() const {
   json ros = json::array();

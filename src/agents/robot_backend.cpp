@@ -32,6 +32,7 @@ class RobotBackendBase : public scenario::Backend {
     c.name = habitat ? "habitat" : "locobot";
     c.seed = s.seed;
     c.dt = s.dt;
+    c.perception_lockstep = true;  // reports must not depend on how fast the detector ran
     return c;
   }
   virtual RobotAgent& robot() const = 0;
@@ -49,6 +50,7 @@ class RobotBackend : public RobotBackendBase {
     return out;
   }
   void apply(const scenario::Event& e, const std::string& speaker) override {
+    agent_->settle_perception();  // the event's step is answered from that step's own frame
     if (e.move_to) world_->move_human(speaker, *e.move_to);
     if (e.look_at) world_->set_human_look(speaker, *e.look_at);
   }

@@ -1,6 +1,7 @@
 // The asynchronous wrapper: one worker thread, one frame in flight, newest result wins.
 #include "droidlet/perception/async_module.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -18,7 +19,7 @@
 namespace droidlet::perception {
 
 void AsyncModule::Config::load(ConfigReader& r) {
-  r.get("every", every).require("inner", inner).get("nice", nice);
+  r.get("every", every).require("inner", inner).get("nice", nice).get("lockstep", lockstep);
   if (nice < 0 || nice > 19) throw ConfigError(json_path(r.path(), "nice"), "must be in [0, 19]");
 }
 
@@ -38,8 +39,10 @@ struct AsyncModule::Impl {
   std::optional<Observation> pending;
   double time = 0;
   std::uint64_t step = 0;
-  bool running = false, stop = false;
+  std::chrono::steady_clock::time_point submitted;  // of the frame pending or computing
+  bool running = false, stop = false, lockstep = false, settle = false;
   std::optional<AsyncResult> done;
+  std::chrono::steady_clock::time_point done_submitted;
   std::uint64_t completed = 0;
   AsyncStats stats;
   std::thread worker;
@@ -57,6 +60,7 @@ struct AsyncModule::Impl {
       running = true;
       double t = time;
       std::uint64_t s = step;
+      const auto since = submitted;
       lock.unlock();
       auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_seconds();
@@ -65,7 +69,8 @@ struct AsyncModule::Impl {
       const double cpu = thread_cpu_seconds() - c0;
       double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       lock.lock();
-      done = AsyncResult{obs.frame_id, std::move(out), secs, cpu};
+      done = AsyncResult{obs.frame_id, std::move(out), secs, cpu, 0};
+      done_submitted = since;
       ++completed;
       ++stats.completed;
       stats.wall_seconds += secs;
@@ -82,6 +87,7 @@ AsyncModule::AsyncModule(const ComponentArgs& args, Config config)
       impl_(std::make_unique<Impl>()) {
   impl_->inner = make_inner_module(config.inner, args, json_path(args.json_path, "inner"));
   impl_->nice = config.nice;
+  impl_->lockstep = config.lockstep;
   impl_->start();
 }
 
@@ -108,6 +114,7 @@ bool AsyncModule::submit(const Observation& observation, double time, std::uint6
   std::lock_guard lock(impl_->mu);
   if (impl_->running || impl_->pending) return false;
   impl_->pending = observation;  // images share their pixels: cheap
+  impl_->submitted = std::chrono::steady_clock::now();
   impl_->time = time;
   impl_->step = step;
   impl_->cv.notify_all();
@@ -118,7 +125,29 @@ std::optional<AsyncResult> AsyncModule::poll() {
   std::lock_guard lock(impl_->mu);
   auto r = std::move(impl_->done);
   impl_->done.reset();
+  if (r) {
+    r->latency_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->done_submitted).count();
+    auto& s = impl_->stats;
+    ++s.delivered;
+    s.latency_seconds += r->latency_seconds;
+    s.max_latency_seconds = std::max(s.max_latency_seconds, r->latency_seconds);
+  }
   return r;
+}
+
+void AsyncModule::set_lockstep(bool on) {
+  std::lock_guard lock(impl_->mu);
+  impl_->lockstep = on;
+}
+
+bool AsyncModule::lockstep() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->lockstep;
+}
+
+void AsyncModule::settle_next() {
+  std::lock_guard lock(impl_->mu);
+  impl_->settle = true;
 }
 
 void AsyncModule::wait_idle() {
@@ -142,13 +171,24 @@ AsyncStats AsyncModule::stats() const {
 }
 
 PerceptionOutput AsyncModule::on_perceive(const PerceptionContext& ctx) {
+  bool settle = false;
+  {
+    std::lock_guard lock(impl_->mu);
+    std::swap(settle, impl_->settle);
+  }
+  if (lockstep() || settle) wait_idle();  // lockstep: the previous step's frame; its result is this step's
+  if (settle) {
+    (void)poll();  // superseded by this step's own frame
+    submit(ctx.observation, ctx.time, ctx.step);
+    wait_idle();
+  }
   PerceptionOutput out;
   if (auto r = poll()) {
     if (!r->output) throw Error(impl_->inner->name() + " (frame " + std::to_string(r->frame_id) + "): " + r->output.error().message);
     out = std::move(r->output.value());
     out.frame_id = r->frame_id;
   }
-  submit(ctx.observation, ctx.time, ctx.step);
+  if (!settle) submit(ctx.observation, ctx.time, ctx.step);
   return out;
 }
 

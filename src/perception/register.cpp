@@ -1,5 +1,6 @@
 // Registration of the perception module's components: one line per family of modules.
 #include "droidlet/perception/memory_writer.hpp"
+#include "droidlet/perception/model_pipeline.hpp"
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/perception/replay_mover.hpp"
 #include "droidlet/perception/voxel_perception.hpp"
@@ -20,6 +21,7 @@ void register_components(ComponentRegistry& registry) {
   r.add<LaserPointerDetector>("perception/laser", "Laser-pointer dot -> attention point", {"heuristic", "fast"});
   r.add<GraspModule>("perception/grasp", "Analytic grasp from RGB-D: plane removal, thickest point, PCA", {"heuristic"});
   r.add<TrackedModule>("perception/tracked", "SORT track ids for the objects of an inner detector", {"heuristic", "fast"});
+  r.add<ModelPipeline>("perception/models", "CenterNet -> 3-D lift -> face identity on RGB-D frames (wrap in perception/async)", {"learned", "slow"});
   r.add<SelfPerception>("perception/self", "The agent's pose and camera state -> the self node", {"fast"});
   r.add<AsyncModule>("perception/async", "Runs an inner (slow) module on a worker thread", {"wrapper"});
 }

@@ -38,6 +38,10 @@ namespace droidlet::agents {
 /// Options of the robot agents (the shared ones; the name defaults to "locobot").
 struct RobotAgentConfig : SimAgentConfig {
   RobotAgentConfig() { name = "locobot"; }
+  /// "models" mode runs its networks on a worker thread. Off (serve): the newest frame wins and
+  /// the loop keeps its rate. On (scenario runs): every frame is computed and its result written
+  /// one step later, so a run's report is the same however loaded the machine is.
+  bool perception_lockstep = false;
 };
 
 /// A robot agent in a shared RobotWorld (floor world, optionally with a mesh scene).
@@ -63,6 +67,10 @@ class RobotAgent {
   dialogue::DialogueManager& dialogue();
   /// The action handlers.
   interpreter::ActionRegistry& actions();
+  /// In "models" mode the next step's perception computes that step's own frame before the
+  /// controller runs (the scenario runner calls it before firing an event, so a question is
+  /// answered from the frame of its step); a no-op in the other modes.
+  void settle_perception();
   /// Reference objects in memory, as the scenario report lists them.
   nlohmann::json memory_report() const;
 

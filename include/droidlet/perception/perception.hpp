@@ -9,6 +9,7 @@
 #include "droidlet/perception/faces.hpp"
 #include "droidlet/perception/grasp.hpp"
 #include "droidlet/perception/laser.hpp"
+#include "droidlet/perception/model_pipeline.hpp"
 #include "droidlet/perception/pose.hpp"
 #include "droidlet/perception/recording.hpp"
 #include "droidlet/perception/self_perception.hpp"
