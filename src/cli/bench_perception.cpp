@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -97,12 +99,46 @@ class CameraMover : public testing::FakeMover {
     Observation o = FakeMover::on_observe(ctx);
     o.frame_id = ++frames_;
     o.rgbd = frame_;
+    observed_[o.frame_id] = Clock::now();
     return o;
+  }
+
+ public:
+  /// When frame `id` was observed (the start of its way to memory).
+  std::optional<Clock::time_point> observed(std::uint64_t id) const {
+    auto it = observed_.find(id);
+    return it == observed_.end() ? std::nullopt : std::optional<Clock::time_point>(it->second);
   }
 
  private:
   RgbdFrame frame_;
   std::uint64_t frames_ = 0;
+  std::map<std::uint64_t, Clock::time_point> observed_;
+};
+
+// The agent's writer (perception/memory_writer with de-duplication) timed: for every output that
+// carries objects, how long after its frame was observed it was in memory.
+class TimedWriter : public perception::OutputWriter {
+ public:
+  explicit TimedWriter(const CameraMover& camera) : camera_(camera), inner_(config()) {}
+  std::vector<double> latencies_ms;  // frame observed -> committed, per delivered detector result
+
+ protected:
+  void on_commit(AgentContext& ctx, const perception::PerceptionOutput& out) override {
+    inner_.commit(ctx, out);
+    if (out.objects.empty() || out.frame_id == 0) return;
+    if (auto t = camera_.observed(out.frame_id))
+      latencies_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - *t).count());
+  }
+
+ private:
+  static perception::MemoryWriter::Config config() {
+    perception::MemoryWriter::Config c;
+    c.dedup = true;
+    return c;
+  }
+  const CameraMover& camera_;
+  perception::MemoryWriter inner_;
 };
 
 struct Row {
@@ -119,6 +155,7 @@ struct PipelineFigures {
   Timing frame_to_memory_baseline;  // the segmentation channel + the same writer
   int views = 0, objects = 0;
   std::size_t nodes = 0;          // memory nodes after the views (target: objects)
+  nlohmann::json node_detail = nlohmann::json::array();  // each node's label and position
   std::size_t baseline_nodes = 0; // nodes without de-duplication: one per detection
   int reid_views = 0, reid_faceres = -1, reid_lbph = -1;  // views after the first named right
 };
@@ -133,21 +170,14 @@ sim::RobotBillboard billboard(const std::string& photo, Eigen::Vector3d at, Eige
   return b;
 }
 
-// Detections of one frame as the robot agents' "models" mode makes them (agents::ModelPerception):
-// boxes lifted by depth, without those cut by the image's left or right edge.
-std::vector<perception::ObjectPercept> lifted(perception::CenterNetDetector& det, const RgbdFrame& f) {
-  auto found = det.detect(f.rgb);
-  perception::add_object_properties(found, f);
-  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
-  std::vector<perception::ObjectPercept> out;
-  for (auto& o : found) {
-    if (!o.bounds || !o.box || o.box->x0 <= 2.0 || o.box->x1 >= f.rgb.width - 3.0) continue;
-    const bool twice = std::any_of(out.begin(), out.end(), [&](const perception::ObjectPercept& k) {
-      return k.label == o.label && (k.bounds->center() - o.bounds->center()).norm() < 0.4;  // two peaks, one object
-    });
-    if (!twice) out.push_back(std::move(o));
-  }
-  return out;
+// Detections of one frame as the robot agents' "models" mode makes them (perception/models).
+std::vector<perception::ObjectPercept> lifted(perception::ModelPipeline& models, const RgbdFrame& f) {
+  Observation obs;
+  obs.frame_id = 1;
+  obs.rgbd = f;
+  auto out = models.perceive(perception::PerceptionContext{obs, nullptr, 0, 0});
+  if (!out) throw Error(out.error().message);
+  return std::move(out.value().objects);
 }
 
 PipelineFigures bench_pipeline(int views) {
@@ -164,7 +194,7 @@ PipelineFigures bench_pipeline(int views) {
     p.skipped = e.what();
     return p;
   }
-  CenterNetDetector det(no_args, CenterNetDetector::Config{});
+  ModelPipeline det(no_args, ModelPipeline::Config{});
   sim::Renderer renderer(sim::RenderOptions{640, 480, 1.2, 2, 20});
   constexpr double kPi = 3.14159265358979323846;
   // Frame -> memory: the dog photo 2 m ahead; a fresh memory and writer per frame, so every
@@ -231,7 +261,14 @@ PipelineFigures bench_pipeline(int views) {
       p.baseline_nodes += out.objects.size();
       writer.commit(agent.context(), out);
     }
-    p.nodes = mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size();
+    for (auto id : mem->nodes_of_kind(memory::NodeKind::kDetectedObject)) {
+      auto n = mem->get_node(id);
+      if (!n || !n->position) continue;
+      ++p.nodes;
+      nlohmann::json size = nullptr;
+      if (n->bounds) size = {n->bounds->sizes().x(), n->bounds->sizes().y(), n->bounds->sizes().z()};
+      p.node_detail.push_back({{"label", n->name}, {"at", {n->position->x(), n->position->y(), n->position->z()}}, {"size", size}});
+    }
   }
   // A person re-identified: Grace Hopper's portrait from 10 places (1.6 ... 2.6 m, up to 0.5 m
   // aside, the robot turned to face it); enrolled from the first view, named in the others.
@@ -377,15 +414,22 @@ int bench_perception(const std::vector<std::string>& args) {
     cv::setNumThreads(1);
   }
 
-  // Agent loop: laser + tracked colour blobs on the agent thread, detector and pose async.
+  // Agent loop with the whole models pipeline: self and laser on the agent thread; CenterNet ->
+  // 3-D lift -> face identity (perception/models) and MoveNet asynchronous; the de-duplicating
+  // memory writer commits on the agent thread, timed from each frame's observation.
   Agent agent;
-  agent.set_mover(std::make_shared<CameraMover>(frame));
+  auto camera = std::make_shared<CameraMover>(frame);
+  agent.set_mover(camera);
+  agent.set_memory(std::make_shared<memory::SqliteMemory>());
+  auto timed_writer = std::make_shared<TimedWriter>(*camera);
+  agent.set_perception_writer(timed_writer);
+  agent.add_perception(std::make_shared<SelfPerception>(no_args, SelfPerception::Config{}));
   agent.add_perception(std::make_shared<LaserPointerDetector>(no_args, LaserPointerDetector::Config{}));
   std::shared_ptr<AsyncModule> async_det, async_pose;
   if (zoo.available("centernet_mobilenetv3")) {
     ComponentArgs a;
-    a.name = "centernet";
-    async_det = std::make_shared<AsyncModule>("async centernet", std::make_unique<CenterNetDetector>(a, CenterNetDetector::Config{}), 1, nice);
+    a.name = "models";
+    async_det = std::make_shared<AsyncModule>("async models", std::make_unique<ModelPipeline>(a, ModelPipeline::Config{}), 1, nice);
     agent.add_perception(async_det);
   }
   if (zoo.available("movenet_lightning")) {
@@ -404,6 +448,7 @@ int bench_perception(const std::vector<std::string>& args) {
   const AsyncStats det0 = async_det ? async_det->stats() : AsyncStats{};
   const AsyncStats pose0 = async_pose ? async_pose->stats() : AsyncStats{};
   const double loop_cpu0 = thread_cpu_ms();
+  timed_writer->latencies_ms.clear();  // the warm-up's result is not the loop's
   std::uint64_t steps = 0;
   auto t0 = Clock::now();
   double elapsed = 0;
@@ -430,6 +475,12 @@ int bench_perception(const std::vector<std::string>& args) {
   };
   const Rate det_r = rate(async_det, det0), pose_r = rate(async_pose, pose0);
   const double det_hz = det_r.hz, pose_hz = pose_r.hz;
+  // Frame -> memory in the loop: median and worst over the detector results committed.
+  double f2m_median = -1, f2m_max = -1;
+  if (auto l = timed_writer->latencies_ms; !l.empty()) {
+    std::sort(l.begin(), l.end());
+    f2m_median = l[l.size() / 2], f2m_max = l.back();
+  }
   if (async_det) async_det->wait_idle();
   if (async_pose) async_pose->wait_idle();
   auto ms_json = [](double v) { return v < 0 ? nlohmann::json() : nlohmann::json(v); };
@@ -452,6 +503,8 @@ int bench_perception(const std::vector<std::string>& args) {
                          {"detector_hz", det_hz}, {"detector_target_hz", 4}, {"detector_wall_ms", ms_json(det_r.wall_ms)}, {"detector_target_ms", 200}, {"detector_cpu_ms", ms_json(det_r.cpu_ms)},
                          {"pose_hz", pose_hz}, {"pose_every", pose_every},
                          {"pose_wall_ms", ms_json(pose_r.wall_ms)}, {"pose_cpu_ms", ms_json(pose_r.cpu_ms)},
+                         {"frame_to_memory_ms_median", ms_json(f2m_median)}, {"frame_to_memory_ms_max", ms_json(f2m_max)},
+                         {"frame_to_memory_target_ms", 300}, {"frame_to_memory_results", timed_writer->latencies_ms.size()},
                          {"worker_nice", nice}, {"loop_opencv_threads", loop_threads},
                          {"async_modules", (async_det ? 1 : 0) + (async_pose ? 1 : 0)}};
     out["pipeline"] = pipe.skipped.empty()
@@ -459,6 +512,7 @@ int bench_perception(const std::vector<std::string>& args) {
                                            {"frame_to_memory_target_ms", 300},
                                            {"baseline_segmentation_frame_to_memory_ms", pipe.frame_to_memory_baseline.wall_ms},
                                            {"views", pipe.views}, {"objects", pipe.objects}, {"memory_nodes", pipe.nodes},
+                                           {"memory_node_detail", pipe.node_detail},
                                            {"baseline_nodes_without_dedup", pipe.baseline_nodes},
                                            {"reid_views", pipe.reid_views}, {"reid_named_faceres", pipe.reid_faceres},
                                            {"reid_named_lbph_baseline", pipe.reid_lbph}}
@@ -474,9 +528,9 @@ int bench_perception(const std::vector<std::string>& args) {
       std::string tgt = r.target > 0 ? fmt::format("target <= {:g} ms{}", r.target, r.t.wall_ms < 0 ? "" : r.t.wall_ms <= r.target ? "  ok" : "  MISSED") : "";
       std::printf("  %-38s %10s ms %10s ms   %-24s %s\n", r.name.c_str(), ms.c_str(), cpu.c_str(), tgt.c_str(), r.note.c_str());
     }
-    std::printf("agent loop, %.1f s, paced at %s: laser on the agent thread, %s asynchronous\n", elapsed,
+    std::printf("agent loop, %.1f s, paced at %s: self + laser + memory writer on the agent thread, %s asynchronous\n", elapsed,
                 loop_hz_cap > 0 ? fmt::format("{:g} Hz", loop_hz_cap).c_str() : "no limit",
-                async_det && async_pose ? "CenterNet + MoveNet" : async_det ? "CenterNet" : async_pose ? "MoveNet" : "no model");
+                async_det && async_pose ? "CenterNet pipeline + MoveNet" : async_det ? "CenterNet pipeline" : async_pose ? "MoveNet" : "no model");
     std::printf("  (pose submitted every %d steps, workers at nice %d, OpenCV threads %d, %u cores online)\n", pose_every, nice,
                 loop_threads, std::thread::hardware_concurrency());
     auto per = [](const Rate& r) {
@@ -487,6 +541,9 @@ int bench_perception(const std::vector<std::string>& args) {
     std::printf("  %-38s %10.1f Hz   target >= 4 Hz%s%s%s\n", "detector results (async)", det_hz, det_hz >= 4 ? "  ok" : "  MISSED",
                 per(det_r).c_str(), det_r.wall_ms < 0 ? "" : det_r.wall_ms <= 200 ? " (target <= 200 ms: ok)" : " (target <= 200 ms: MISSED)");
     std::printf("  %-38s %10.1f Hz%s\n", "pose results (async)", pose_hz, per(pose_r).c_str());
+    if (f2m_median >= 0)
+      std::printf("  %-38s %10.1f ms   target <= 300 ms%s  (worst %.1f ms over %zu results)\n", "frame -> memory (in the loop, median)",
+                  f2m_median, f2m_median <= 300 ? "  ok" : "  MISSED", f2m_max, timed_writer->latencies_ms.size());
     std::printf("pipeline into memory on rendered photo billboards (CenterNet, 1 thread)\n");
     if (!pipe.skipped.empty()) {
       std::printf("  skipped: %s\n", pipe.skipped.c_str());

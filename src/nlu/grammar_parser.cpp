@@ -2478,8 +2478,40 @@ nlohmann::json remap_spans(nlohmann::json v, const std::vector<int>& at) {
   return v;
 }
 
+// ---- Perception questions (issue 19) -------------------------------------------------------
+// Questions about what the agent perceives, in droidlet's DSL: "who is that" is the name question
+// about the referent in view (as "what is that": contains_coreference, output NAME; the
+// interpreter resolves "that" to what the speaker or the agent looks at); "is anyone waving" /
+// "who is pointing" ask memory for people its pose writer tagged with the gesture (has_tag, the
+// gesture's span), counted for yes / no or named for "who". Kept in this one function so the rest
+// of the grammar is untouched; direct_parse calls it first.
+std::optional<json> perception_question(const std::vector<std::string>& t) {
+  const std::size_t n = t.size();
+  static const std::set<std::string> kThat = {"that", "this", "he", "she"};
+  static const std::set<std::string> kPerson = {"person", "guy", "man", "woman", "lady", "human", "one"};
+  // "who is that", "who is this", "who's that person"
+  const bool who_is = n >= 2 && ((t[0] == "who" && t[1] == "is") || t[0] == "who's");
+  const std::size_t after = t[0] == "who's" ? 1 : 2;
+  if (who_is && (n == after + 1 || (n == after + 2 && kPerson.count(t[after + 1]))) && kThat.count(t[after]))
+    return json{{"dialogue_type", "GET_MEMORY"},
+                {"filters", {{"contains_coreference", "yes"}, {"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}}}};
+  // "is anyone waving", "is anybody pointing", "is someone waving", "are people waving"; "who is waving"
+  static const std::set<std::string> kGestures = {"waving", "pointing"};
+  static const std::set<std::string> kAnyone = {"anyone", "anybody", "someone", "somebody", "people"};
+  if (n == 3 && kGestures.count(t[2]) && ((t[0] == "is" && kAnyone.count(t[1])) || (t[0] == "are" && t[1] == "people") ||
+                                          (t[0] == "who" && t[1] == "is"))) {
+    json filters = {{"memory_type", "REFERENCE_OBJECT"},
+                    {"triples", json::array({triple("has_tag", 2, 2)})}};
+    filters["output"] = t[0] == "who" ? json{{"attribute", "NAME"}} : json("COUNT");
+    return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+  }
+  return std::nullopt;
+}
+// ---- end of perception questions -----------------------------------------------------------
+
 nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
   const std::size_t n = tokens.size();
+  if (auto q = perception_question(tokens)) return *q;  // issue 19's block above
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
   // "where are you" / "where am i": the location of the agent / the speaker.
   if ((n == 3 || (n == 4 && tokens[3] == "now")) && tokens[0] == "where" &&

@@ -1,6 +1,7 @@
 // De-duplication: gates on label, colour, height and appearance, nearest on the ground plane.
 #include "droidlet/perception/dedup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,8 @@ namespace droidlet::perception {
 
 void MatchConfig::load(ConfigReader& r) {
   r.get("max_distance", max_distance).get("max_height_difference", max_height_difference);
+  r.get("size_relative_distance", size_relative_distance);
+  if (size_relative_distance < 0) throw ConfigError(json_path(r.path(), "size_relative_distance"), "must be >= 0");
   r.get("min_feature_similarity", min_feature_similarity).get("same_label", same_label).get("same_colour", same_colour);
   if (max_distance <= 0) throw ConfigError(json_path(r.path(), "max_distance"), "must be positive");
   if (max_height_difference <= 0) throw ConfigError(json_path(r.path(), "max_height_difference"), "must be positive");
@@ -20,6 +23,13 @@ void MatchConfig::load(ConfigReader& r) {
 
 double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::hypot(a.x() - b.x(), a.z() - b.z());
+}
+
+double match_radius(const ObjectPercept& d, const ObjectPercept& k, const MatchConfig& c) {
+  double extent = 0;
+  for (const auto* b : {&d.bounds, &k.bounds})
+    if (*b && !(*b)->isEmpty()) extent = std::max({extent, (*b)->sizes().x(), (*b)->sizes().z()});
+  return std::max(c.max_distance, c.size_relative_distance * extent);
 }
 
 namespace {
@@ -36,7 +46,7 @@ bool ObjectMatcher::compatible(const ObjectPercept& d, const KnownObject& k, dou
   if (c.same_label && d.label != k.percept.label) return false;
   if (c.same_colour && !d.colour.empty() && !k.percept.colour.empty() && d.colour != k.percept.colour) return false;
   double dist = horizontal_distance(d.position, k.percept.position);
-  if (dist > c.max_distance) return false;
+  if (dist > match_radius(d, k.percept, c)) return false;
   if (std::abs(d.position.y() - k.percept.position.y()) > c.max_height_difference) return false;
   double sim = cosine(d.feature, k.percept.feature);
   if (sim < c.min_feature_similarity) return false;

@@ -77,8 +77,7 @@ Gestures read_gestures(const Eigen::Matrix<float, 17, 3>& keypoints, const Gestu
   return g;
 }
 
-std::optional<Eigen::Vector3d> pointing_direction(const Eigen::Matrix<float, 17, 3>& keypoints, const Pointing& p,
-                                                  const RgbdFrame& frame) {
+std::optional<PointingRay> pointing_ray(const Eigen::Matrix<float, 17, 3>& keypoints, const Pointing& p, const RgbdFrame& frame) {
   if (frame.depth.empty()) return std::nullopt;
   const int shoulder = p.arm == "left" ? kLeftShoulder : kRightShoulder;
   const int wrist = p.arm == "left" ? kLeftWrist : kRightWrist;
@@ -90,7 +89,7 @@ std::optional<Eigen::Vector3d> pointing_direction(const Eigen::Matrix<float, 17,
   };
   const auto s = lift(shoulder), w = lift(wrist);
   if (!s || !w || (*w - *s).norm() < 1e-3) return std::nullopt;
-  return (*w - *s).normalized();
+  return PointingRay{*w, (*w - *s).normalized()};
 }
 
 }  // namespace droidlet::perception

@@ -15,19 +15,25 @@
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/perception/dedup.hpp"
+#include "droidlet/perception/gestures.hpp"
 
 namespace droidlet::perception {
 
+using memory::Node;
 using memory::NodeId;
 
 void MemoryWriter::Config::load(ConfigReader& r) {
   r.get("dedup", dedup)
       .get("max_distance", max_distance)
-      .get("max_height_difference", max_height_difference);
-  r.get("carried_tag", carried_tag).get("identity_similarity", identity_similarity);
+      .get("max_height_difference", max_height_difference)
+      .get("size_relative_distance", size_relative_distance);
+  r.get("carried_tag", carried_tag).get("identity_similarity", identity_similarity).get("pointing_reach", pointing_reach);
+  if (!(pointing_reach > 0)) throw ConfigError(json_path(r.path(), "pointing_reach"), "must be > 0");
   if (!(identity_similarity > 0 && identity_similarity <= 1))
     throw ConfigError(json_path(r.path(), "identity_similarity"), "must be in (0, 1]");
   if (!(max_distance > 0)) throw ConfigError(json_path(r.path(), "max_distance"), "must be > 0");
+  if (!(size_relative_distance >= 0))
+    throw ConfigError(json_path(r.path(), "size_relative_distance"), "must be >= 0");
   if (!(max_height_difference > 0))
     throw ConfigError(json_path(r.path(), "max_height_difference"), "must be > 0");
 }
@@ -39,6 +45,7 @@ struct MemoryWriter::Impl {
   std::unordered_map<std::int64_t, std::pair<NodeId, Eigen::Vector3d>> objects;
   std::unordered_map<std::string, std::pair<NodeId, Eigen::Vector3d>> humans;
   std::unordered_map<std::string, Eigen::Vector3d> looks;
+  std::unordered_map<NodeId, NodeId> poses;  // person node -> its pose node
   Eigen::Vector3d self = Eigen::Vector3d::Constant(1e300);
   double self_yaw = 1e300;
   std::size_t created = 0;
@@ -47,6 +54,7 @@ struct MemoryWriter::Impl {
     MatchConfig m;
     m.max_distance = c.max_distance;
     m.max_height_difference = c.max_height_difference;
+    m.size_relative_distance = c.size_relative_distance;
     return m;
   }
   explicit Impl(Config c) : config(std::move(c)), matcher(match_config(config)) {}
@@ -96,6 +104,7 @@ struct MemoryWriter::Impl {
       }
     }
     const auto decisions = matcher.match_frame(seen, known);
+    std::vector<NodeId> ids(seen.size(), 0);
     for (std::size_t i = 0; i < seen.size(); ++i) {
       const auto& o = seen[i];
       const auto& dec = decisions[i];
@@ -104,12 +113,14 @@ struct MemoryWriter::Impl {
         k.id = static_cast<std::int64_t>(add_object(m, o, o.track_id));
         k.percept = o;
         inherit_identity(m, k);
+        ids[i] = static_cast<NodeId>(k.id);
         known.push_back(std::move(k));
         continue;
       }
       auto k = std::find_if(known.begin(), known.end(),
                             [&](const KnownObject& x) { return x.id == dec.id; });
       if (k == known.end()) continue;
+      ids[i] = static_cast<NodeId>(k->id);
       // The first view that shows the face gives the object its identity (a person may first be
       // seen from behind, or with the face hidden).
       if (k->percept.feature.empty() && !o.feature.empty()) {
@@ -120,6 +131,7 @@ struct MemoryWriter::Impl {
       const double w = 1.0 / std::min(k->views + 1, 3);
       const Eigen::Vector3d merged = (1 - w) * k->percept.position + w * o.position;
       ++k->views;
+      if (o.bounds) k->percept.bounds = o.bounds;  // the radius follows the object's latest extent
       if ((merged - k->percept.position).squaredNorm() > 1e-10) {
         k->percept.position = merged;
         if (auto n = m.get_node(static_cast<NodeId>(k->id))) {
@@ -131,6 +143,75 @@ struct MemoryWriter::Impl {
         m.attend(static_cast<NodeId>(k->id));  // last seen
       }
     }
+    commit_poses(m, out, seen, ids);
+  }
+
+  // Each pose belongs to the person percept of the same output whose box it was computed on
+  // (largest overlap): its keypoints become that person's pose node, and the gestures they show
+  // become tags on both ("is anyone waving" is then a memory question); a pointing arm's ray
+  // becomes the person's attention ("point").
+  void commit_poses(memory::Memory& m, const PerceptionOutput& out, const std::vector<ObjectPercept>& seen,
+                    const std::vector<NodeId>& ids) {
+    for (std::size_t p = 0; p < out.poses.size(); ++p) {
+      const auto& pose = out.poses[p];
+      if (!pose.box) continue;
+      std::size_t best = seen.size();
+      double best_iou = 0.5;
+      for (std::size_t i = 0; i < seen.size(); ++i) {
+        if (!seen[i].box || !ids[i]) continue;
+        const double v = box_iou(*pose.box, *seen[i].box);
+        if (v > best_iou) best_iou = v, best = i;
+      }
+      if (best == seen.size()) continue;  // its person was not written (e.g. carried): no orphan pose
+      const NodeId person = ids[best];
+      memory::HumanPoseNode node;
+      node.keypoints = pose.keypoints;
+      node.position = seen[best].position;
+      node.track_id = static_cast<std::int64_t>(person);
+      NodeId& pose_id = poses[person];
+      if (pose_id) {
+        if (auto n = m.get_node(pose_id)) {
+          node.id = pose_id;
+          Node updated = node.to_node();
+          updated.create_time = n->create_time;
+          m.update_node(updated);
+        } else {
+          pose_id = 0;
+        }
+      }
+      if (!pose_id) {
+        pose_id = m.add(node);
+        memory::Triple t;
+        t.subject = memory::TripleTerm::of(pose_id);
+        t.predicate = "pose_of";
+        t.object = memory::TripleTerm::of(person);
+        m.add_triple(t);
+      }
+      const Gestures g = read_gestures(pose.keypoints);
+      for (NodeId id : {person, pose_id}) {
+        set_tag(m, id, "waving", g.waving);
+        set_tag(m, id, "pointing", g.pointing.has_value());
+      }
+      if (const auto* ray = out.extra.contains("pointing") ? &out.extra["pointing"] : nullptr;
+          ray && g.pointing && ray->contains(std::to_string(p))) {
+        const auto& r = (*ray)[std::to_string(p)];
+        const Eigen::Vector3d from(r["from"][0].get<double>(), r["from"][1].get<double>(), r["from"][2].get<double>());
+        const Eigen::Vector3d dir(r["direction"][0].get<double>(), r["direction"][1].get<double>(), r["direction"][2].get<double>());
+        m.set_attention(person, from + config.pointing_reach * dir, "point");
+      }
+    }
+  }
+
+  static void set_tag(memory::Memory& m, NodeId id, const std::string& tag, bool on) {
+    if (on && !m.has_tag(id, tag)) m.tag(id, tag);
+    if (!on && m.has_tag(id, tag)) m.untag(id, tag);
+  }
+
+  static double box_iou(const Box2& a, const Box2& b) {
+    const double ix = std::max(0.0, std::min(a.x1, b.x1) - std::max(a.x0, b.x0));
+    const double iy = std::max(0.0, std::min(a.y1, b.y1) - std::max(a.y0, b.y0));
+    const double inter = ix * iy, uni = a.width() * a.height() + b.width() * b.height() - inter;
+    return uni > 0 ? inter / uni : 0;
   }
 
   static double cosine(const std::vector<float>& a, const std::vector<float>& b) {

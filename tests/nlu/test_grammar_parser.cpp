@@ -444,3 +444,21 @@ TEST_CASE("grammar parser: bad input is NOOP, never a crash", "[nlu][grammar]") 
   CHECK(parser->parse("could you") == noop);
   CHECK(parser->parse("robot,") == noop);
 }
+
+// Issue 19's perception questions (their rules are one block of grammar_parser.cpp).
+TEST_CASE("grammar parser: perception questions about who is seen and who gestures", "[nlu][grammar]") {
+  const json who = parsed_key("what is that");
+  CHECK(parsed_key("who is that") == who);
+  CHECK(parsed_key("who is this person") == who);
+  const json waving = parsed_key("is anyone waving");
+  CHECK(waving == nlu::scoring_key(nlu::to_text_form(
+                      json::parse(R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":"COUNT",
+                                      "triples":[{"pred_text":"has_tag","obj_text":[0,[2,2]]}]}})"),
+                      {"is anyone waving"})));
+  CHECK(parsed_key("is somebody waving") == waving);
+  const json who_points = parsed_key("who is pointing");
+  CHECK(who_points.dump().find("pointing") != std::string::npos);
+  CHECK(who_points.dump().find("NAME") != std::string::npos);
+  // Not every "who is" is a perception question.
+  CHECK(parsed_key("who is the tallest") != who);
+}

@@ -6,6 +6,7 @@
 #include "droidlet/memory/memory.hpp"
 #include "droidlet/memory/nodes.hpp"
 #include "droidlet/memory/sqlite_memory.hpp"
+#include "droidlet/perception/gestures.hpp"
 #include "droidlet/perception/memory_writer.hpp"
 #include "droidlet/perception/perception.hpp"
 #include "droidlet/runtime/agent.hpp"
@@ -127,4 +128,71 @@ TEST_CASE(
   }
   CHECK(persons == 3);
   CHECK(marys == 2);  // the first node and the one with her face; not bob
+}
+
+namespace {
+// A person seen at (0, 0, 2), box (100, 50)-(200, 400), with arms hanging or the right hand up.
+PerceptionOutput person_with_pose(bool hand_up, bool pointing_ray = false) {
+  PerceptionOutput out;
+  ObjectPercept p;
+  p.label = "person";
+  p.position = {0, 0, 2};
+  p.box = Box2{100, 50, 200, 400};
+  p.tags = {"person", "human"};
+  out.objects.push_back(p);
+  HumanPosePercept pose;
+  auto set = [&](int i, float x, float y) { pose.keypoints.row(i) << x, y, 0.9f; };
+  set(kLeftShoulder, 170, 110), set(kRightShoulder, 130, 110);
+  set(kLeftHip, 165, 230), set(kRightHip, 135, 230);
+  set(kLeftElbow, 175, 170), set(kLeftWrist, 178, 225);
+  if (hand_up) set(kRightElbow, 120, 80), set(kRightWrist, 118, 40);
+  else set(kRightElbow, 125, 170), set(kRightWrist, 122, 225);
+  pose.box = Box2{102, 52, 198, 398};
+  pose.position = p.position;
+  out.poses.push_back(pose);
+  if (pointing_ray) {
+    out.poses[0].keypoints.row(kLeftElbow) << 215, 112, 0.9f;
+    out.poses[0].keypoints.row(kLeftWrist) << 260, 114, 0.9f;
+    out.extra["pointing"]["0"] = {{"from", {0.4, 1.3, 2.0}}, {"direction", {1.0, 0.0, 0.0}}};
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("memory writer: a person's keypoints become their pose node; a raised hand tags them waving until it drops") {
+  Agent agent;
+  auto mem = std::make_shared<memory::SqliteMemory>();
+  agent.set_memory(mem);
+  MemoryWriter::Config c;
+  c.dedup = true;
+  MemoryWriter w(c);
+  w.commit(agent.context(), person_with_pose(true));
+  const auto people = mem->nodes_with_tag("person");
+  REQUIRE(people.size() == 1);
+  const auto poses = mem->nodes_of_kind(memory::NodeKind::kHumanPose);
+  REQUIRE(poses.size() == 1);
+  CHECK(mem->has_tag(people[0], "waving"));
+  CHECK(mem->has_tag(poses[0], "waving"));
+  CHECK(mem->nodes_with_tag("waving").size() == 2);  // "is anyone waving": the person (and their pose)
+  const auto pose = memory::HumanPoseNode::from_node(*mem->get_node(poses[0]));
+  CHECK(pose.keypoints(kRightWrist, 1) == Approx(40));
+  CHECK(pose.track_id == static_cast<std::int64_t>(people[0]));
+  // The same person, hand down: one pose node still, updated, and no longer waving.
+  w.commit(agent.context(), person_with_pose(false));
+  CHECK(mem->nodes_of_kind(memory::NodeKind::kHumanPose).size() == 1);
+  CHECK_FALSE(mem->has_tag(people[0], "waving"));
+  CHECK(memory::HumanPoseNode::from_node(*mem->get_node(poses[0])).keypoints(kRightWrist, 1) == Approx(225));
+  // An arm held out with a lifted ray: pointing, and the person attends where it points.
+  w.commit(agent.context(), person_with_pose(false, true));
+  CHECK(mem->has_tag(people[0], "pointing"));
+  const auto att = mem->attention_of(people[0]);
+  REQUIRE(att);
+  const auto a = memory::AttentionNode::from_node(*mem->get_node(att));
+  CHECK(a.how == "point");
+  CHECK(a.target.x() == Approx(2.4));
+  // A pose whose box matches no person of its output is not written.
+  auto orphan = person_with_pose(true);
+  orphan.objects.clear();
+  w.commit(agent.context(), orphan);
+  CHECK(mem->nodes_of_kind(memory::NodeKind::kHumanPose).size() == 1);
 }

@@ -16,7 +16,11 @@ namespace droidlet::perception {
 
 /// Thresholds of the matcher (from config).
 struct MatchConfig {
-  double max_distance = 0.35;          ///< metres, horizontal (x, z)
+  double max_distance = 0.35;          ///< metres, horizontal (x, z), for objects up to about this size
+  /// A larger object's views scatter more (each partial view's centroid is somewhere on it, and
+  /// a flat object's depth-lifted centroid slides along it as the viewpoint changes): the
+  /// radius grows to this fraction of the larger horizontal extent of the two bounds.
+  double size_relative_distance = 0.5;
   double max_height_difference = 0.3;  ///< metres, on y
   double min_feature_similarity = 0.7;  ///< cosine, when both sides have features
   bool same_label = true;              ///< labels must agree
@@ -42,6 +46,10 @@ struct MatchDecision {
 
 /// Horizontal (x, z) distance between two positions.
 double horizontal_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// The horizontal match radius for a view `d` of a known object `k`: `max_distance`, grown with
+/// the larger horizontal extent of their bounds (see MatchConfig::size_relative_distance).
+double match_radius(const ObjectPercept& d, const ObjectPercept& k, const MatchConfig& config);
 
 /// Pure matcher.
 class ObjectMatcher {

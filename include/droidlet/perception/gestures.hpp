@@ -44,9 +44,15 @@ struct Gestures {
 /// give no gesture, never a guess.
 Gestures read_gestures(const Eigen::Matrix<float, 17, 3>& keypoints, const GestureConfig& config = {});
 
-/// The world direction of an image pointing: the shoulder and wrist pixels lifted with `frame`'s
-/// depth and camera pose; nullopt when depth did not see both.
-std::optional<Eigen::Vector3d> pointing_direction(const Eigen::Matrix<float, 17, 3>& keypoints, const Pointing& pointing,
-                                                  const RgbdFrame& frame);
+/// A pointing arm in the world: from the wrist, along shoulder -> wrist (unit).
+struct PointingRay {
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();       ///< the wrist
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  ///< unit
+};
+
+/// An image pointing in the world: the shoulder and wrist pixels lifted with `frame`'s depth and
+/// camera pose; nullopt when depth did not see both.
+std::optional<PointingRay> pointing_ray(const Eigen::Matrix<float, 17, 3>& keypoints, const Pointing& pointing,
+                                        const RgbdFrame& frame);
 
 }  // namespace droidlet::perception

@@ -25,6 +25,7 @@ class MemoryWriter : public OutputWriter {
     double max_distance = 0.6;  ///< dedup: horizontal metres between a view and its object (partial
                                 ///< views shift centroids)
     double max_height_difference = 0.5;  ///< dedup: metres on y
+    double size_relative_distance = 0.5;  ///< dedup: the radius grows with the object (MatchConfig)
     /// A percept with this tag is the object the agent carries: it moves the known object of its
     /// label nearest to it and never creates one (proprioception, not sight).
     std::string carried_tag = "_held";
@@ -32,6 +33,9 @@ class MemoryWriter : public OutputWriter {
     /// with a known object's inherits the tags others gave that one ("the person is mary"), so
     /// a person is known again wherever they are seen next.
     double identity_similarity = 0.75;
+    /// dedup: a pose's pointing ray (output.extra["pointing"]) becomes the person's "point"
+    /// attention at this many metres from the wrist.
+    double pointing_reach = 2.0;
     /// Reads the fields above.
     void load(ConfigReader& r);
   };

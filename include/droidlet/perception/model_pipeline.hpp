@@ -5,6 +5,7 @@
 /// Nothing is read from a simulator. It is slow (a network per frame): agents run it inside
 /// perception/async; the writer (perception/memory_writer with dedup) turns views into nodes.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,7 +16,8 @@
 
 namespace droidlet::perception {
 
-/// Detector -> 3-D lift -> per-frame duplicate removal -> face identity, one frame at a time.
+/// Detector -> 3-D lift -> per-frame duplicate removal -> face identity and keypoints, one
+/// frame at a time.
 class ModelPipeline : public PerceptionModule {
  public:
   /// Options.
@@ -27,7 +29,17 @@ class ModelPipeline : public PerceptionModule {
     /// Two peaks of one class whose 3-D centres are this close (metres) are one object
     /// (CenterNet has no NMS).
     double same_object_distance = 0.4;
+    /// Smallest plausible height (metres, of the depth-lifted bounds) per class: a "person" 15 cm
+    /// tall is a confusion or a picture of a far-away person, not someone the agent can go to, and
+    /// would become a node of its own wherever it recurs. Classes not listed have no floor.
+    std::map<std::string, double> min_height = {{"person", 0.3}, {"horse", 0.3}, {"cow", 0.3}, {"elephant", 0.5},
+                                                {"giraffe", 0.5}, {"bear", 0.3}, {"car", 0.3}, {"truck", 0.5},
+                                                {"bus", 0.8}, {"motorcycle", 0.3}, {"bicycle", 0.25}};
     bool faces = true;          ///< identity embeddings when faceres and BlazeFace are fetched
+    /// MoveNet keypoints of each person (on the person's box) when movenet_lightning is fetched:
+    /// output.poses, one per person, box and position the person's; the direction of a pointing
+    /// arm, lifted by depth, in output.extra["pointing"] (pose index -> {"from": wrist, "direction"}).
+    bool poses = true;
     bool self = false;          ///< copy the body's pose into the output (off: perception/self does it on time)
     /// Reads the fields above.
     void load(ConfigReader& r);
@@ -38,6 +50,8 @@ class ModelPipeline : public PerceptionModule {
   ~ModelPipeline() override;
   /// True when people get identity embeddings (the face models were found).
   bool has_faces() const noexcept;
+  /// True when people get keypoints (MoveNet was found).
+  bool has_poses() const noexcept;
 
  protected:
   PerceptionOutput on_perceive(const PerceptionContext& ctx) override;
