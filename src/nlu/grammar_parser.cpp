@@ -2487,6 +2487,7 @@ nlohmann::json remap_spans(nlohmann::json v, const std::vector<int>& at) {
 // of the grammar is untouched; direct_parse calls it first.
 std::optional<json> perception_question(const std::vector<std::string>& t) {
   const std::size_t n = t.size();
+  if (n < 2) return std::nullopt;
   static const std::set<std::string> kThat = {"that", "this", "he", "she"};
   static const std::set<std::string> kPerson = {"person", "guy", "man", "woman", "lady", "human", "one"};
   // "who is that", "who is this", "who's that person"

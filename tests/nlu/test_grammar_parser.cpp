@@ -457,7 +457,7 @@ TEST_CASE("grammar parser: perception questions about who is seen and who gestur
                       {"is anyone waving"})));
   CHECK(parsed_key("is somebody waving") == waving);
   const json who_points = parsed_key("who is pointing");
-  CHECK(who_points.dump().find("pointing") != std::string::npos);
+  CHECK(who_points.dump().find("point") != std::string::npos);  // the scoring form lemmatises the span
   CHECK(who_points.dump().find("NAME") != std::string::npos);
   // Not every "who is" is a perception question.
   CHECK(parsed_key("who is the tallest") != who);
