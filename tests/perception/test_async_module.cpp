@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <future>
+#include <thread>
 
 #include <cmath>
 
@@ -182,4 +184,66 @@ TEST_CASE("substitutions reach the module a wrapper builds inside") {
   CHECK_THROWS_WITH(registry.of<PerceptionModule>().create("perception/async", bare,
                                                            {{"inner", {{"type", "user/tagger"}}}}, "perception[0]"),
                     Catch::Contains("ComponentArgs::registry is not set"));
+}
+
+namespace {
+// Reports the frame it saw as an object label, after a delay that varies frame to frame (so
+// that without lockstep the results would depend on timing).
+class Slow : public PerceptionModule {
+ public:
+  Slow() : PerceptionModule("slow") {}
+
+ protected:
+  PerceptionOutput on_perceive(const PerceptionContext& ctx) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2 + 7 * (ctx.observation.frame_id % 3)));
+    PerceptionOutput out;
+    ObjectPercept o;
+    o.label = std::to_string(ctx.observation.frame_id);
+    out.objects.push_back(o);
+    return out;
+  }
+};
+
+PerceptionOutput perceive_frame(AsyncModule& m, std::uint64_t frame) {
+  Observation o;
+  o.frame_id = frame;
+  auto r = m.perceive(PerceptionContext{o, nullptr, 0, frame});
+  REQUIRE(r.ok());
+  return r.value();
+}
+}  // namespace
+
+TEST_CASE("lockstep: every frame's result arrives exactly one step later; settle_next answers a step from its own frame") {
+  AsyncModule m("async slow", std::make_unique<Slow>(), 1, 0);
+  m.set_lockstep(true);
+  CHECK(m.lockstep());
+  CHECK(perceive_frame(m, 1).objects.empty());  // nothing computed before the first frame
+  for (std::uint64_t f = 2; f <= 8; ++f) {
+    const auto out = perceive_frame(m, f);
+    REQUIRE(out.objects.size() == 1);
+    CHECK(out.frame_id == f - 1);
+    CHECK(out.objects[0].label == std::to_string(f - 1));
+  }
+  // An event is about to fire: this step computes frame 9 itself (frame 8's result is superseded).
+  m.settle_next();
+  auto settled = perceive_frame(m, 9);
+  REQUIRE(settled.objects.size() == 1);
+  CHECK(settled.frame_id == 9);
+  CHECK(perceive_frame(m, 10).objects.empty());  // nothing was in flight after the settled step
+  CHECK(perceive_frame(m, 11).frame_id == 10);
+  const auto s = m.stats();
+  CHECK(s.delivered == 10);  // frames 1..10 (frame 8 computed, then dropped when frame 9 settled)
+  CHECK(s.max_latency_seconds >= 0.002);
+}
+
+TEST_CASE("without lockstep the newest frame wins: frames arriving while the worker computes are not queued") {
+  AsyncModule m("async slow", std::make_unique<Slow>(), 1, 0);
+  std::uint64_t results = 0;
+  for (std::uint64_t f = 1; f <= 40; ++f) {
+    if (!perceive_frame(m, f).objects.empty()) ++results;
+  }
+  m.wait_idle();
+  // 40 steps without waiting: the worker computed fewer frames than it was offered.
+  CHECK(m.completed() < 40);
+  CHECK(results <= m.completed());
 }
