@@ -16,13 +16,13 @@ namespace droidlet::perception {
 void ModelPipeline::Config::load(ConfigReader& r) {
   r.get("every", every).get("threshold", threshold).get("ignore_labels", ignore_labels);
   r.get("same_object_distance", same_object_distance).get("faces", faces).get("poses", poses).get("self", self);
-  if (const auto* m = r.raw("min_height")) {  // {"label": metres, ...}, replacing the defaults
-    const auto path = json_path(r.path(), "min_height");
-    if (!m->is_object()) throw ConfigError(path, "expected object, got " + json_type_name(*m));
-    min_height.clear();
-    for (const auto& [label, h] : m->items()) min_height[label] = ConfigReader::convert<double>(h, json_path(path, label));
-  }
-  if (!(threshold > 0 && threshold < 1)) throw ConfigError(json_path(r.path(), "threshold"), "must be in (0, 1)");
+  // {"label": metres, ...}, replacing the defaults; read as JSON so the defaults are described too.
+  nlohmann::json floors = min_height;
+  r.get("min_height", floors);
+  const auto path = json_path(r.path(), "min_height");
+  if (!floors.is_object()) throw ConfigError(path, "expected object, got " + json_type_name(floors));
+  min_height.clear();
+  for (const auto& [label, h] : floors.items()) min_height[label] = ConfigReader::convert<double>(h, json_path(path, label));
   for (const auto& [label, h] : min_height)
     if (!(h >= 0)) throw ConfigError(json_path(json_path(r.path(), "min_height"), label), "must be >= 0");
   if (!(same_object_distance >= 0)) throw ConfigError(json_path(r.path(), "same_object_distance"), "must be >= 0");

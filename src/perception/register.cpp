@@ -21,7 +21,7 @@ void register_components(ComponentRegistry& registry) {
   r.add<LaserPointerDetector>("perception/laser", "Laser-pointer dot -> attention point", {"heuristic", "fast"});
   r.add<GraspModule>("perception/grasp", "Analytic grasp from RGB-D: plane removal, thickest point, PCA", {"heuristic"});
   r.add<TrackedModule>("perception/tracked", "SORT track ids for the objects of an inner detector", {"heuristic", "fast"});
-  r.add<ModelPipeline>("perception/models", "CenterNet -> 3-D lift -> face identity on RGB-D frames (wrap in perception/async)", {"learned", "slow"});
+  r.add<ModelPipeline>("perception/models", "CenterNet -> 3-D lift -> face identity and MoveNet keypoints on RGB-D frames (wrap in perception/async)", {"learned", "slow"});
   r.add<SelfPerception>("perception/self", "The agent's pose and camera state -> the self node", {"fast"});
   r.add<AsyncModule>("perception/async", "Runs an inner (slow) module on a worker thread", {"wrapper"});
 }
