@@ -164,8 +164,8 @@ const std::vector<Cue>& cues() {
 
 class Parser {
  public:
-  explicit Parser(std::vector<std::string> tokens, detail::Lexicon* lexicon = nullptr)
-      : t_(std::move(tokens)), lex_(lexicon) {}
+  explicit Parser(std::vector<std::string> tokens, detail::Lexicon* lexicon = nullptr, std::set<int> restrictive = {})
+      : t_(std::move(tokens)), lex_(lexicon), restrictive_(std::move(restrictive)) {}
 
   json run() {
     int b = 0, e = static_cast<int>(t_.size());
@@ -242,6 +242,9 @@ class Parser {
   detail::Lexicon* lex_ = nullptr;  // WordNet: verbs outside the tables below (may be absent)
   bool helped_ = false;  // the clause being read began with "help me"
   bool look_mobs_ = false;
+  // token positions where a location phrase began a relative clause ("the tower that is next to
+  // the tree"): it says which object, never where a copy goes
+  std::set<int> restrictive_;
   int clause_b_ = 0;  // where the clause being read starts, politeness included  // a pointed-at mob resolves by the speaker's look (statements, following)
 
   // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
@@ -359,6 +362,20 @@ class Parser {
         {"you", "failed"}, {"not", "that"}, {"that", "was", "completely", "wrong"}, {"that", "is", "completely", "wrong"},
         {"not", "what", "i", "asked", "for"}, {"that", "is", "not", "what", "i", "asked", "for"},
         {"that", "'s", "not", "what", "i", "asked", "for"}};
+    // "that was bad", "that's really terrible": a judgement of what was just done, by the
+    // one-word judgements above and their plain pair good / bad
+    if (in(b, e, {"that", "this"}) && in(b + 1, e, {"is", "was", "'s"})) {
+      int k = b + 2;
+      while (k + 1 < e && kIntensifiers.count(t_[k])) ++k;
+      if (k + 1 == e) {
+        const std::vector<std::string> one = {t_[k]};
+        const bool pos = t_[k] == "good" || std::find(kPos.begin(), kPos.end(), one) != kPos.end();
+        const bool neg = t_[k] == "bad" || std::find(kNeg.begin(), kNeg.end(), one) != kNeg.end();
+        if (pos != neg)
+          return json{{"dialogue_type", "PUT_MEMORY"},
+                      {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", pos ? "POSITIVE" : "NEGATIVE"}}}}}};
+      }
+    }
     for (const auto& p : kPos)
       if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
@@ -579,6 +596,28 @@ class Parser {
         return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
       }
     }
+    // "is there a chair", "are there any red cubes", "do you see a dog": does such a thing
+    // exist. Only things one can see count ("is there a problem" is talk): a WordNet noun must
+    // be a physical object in one of its first senses.
+    {
+      int s = -1;
+      if (seq(b, e, {"is", "there"}) || seq(b, e, {"are", "there"})) s = b + 2;
+      else if (seq(b, e, {"do", "you", "see"}) || seq(b, e, {"can", "you", "see"})) s = b + 3;
+      if (s > 0 && in(s, e, {"a", "an", "any"}) && s + 1 < e && e - s <= 8) {
+        auto f = ref_filters(s + 1, e);
+        if (f && f->contains("triples") && !f->contains("contains_coreference")) {
+          auto [ns, nx] = name_span(*f);
+          // a name of one or two words ("a door marked core unit" is a description)
+          const bool thing = ns >= 0 && nx - ns <= 1 && !kChatWords.count(t_[nx]) &&
+                             !(lex_ && lex_->is_noun(t_[nx]) && !lex_->can_be_object(t_[nx]));
+          if (thing) {
+            json filters = *f;
+            filters["output"] = "MEMORY";
+            return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+          }
+        }
+      }
+    }
     // "is there anything yellow": does something so described exist
     if (seq(b, e, {"is", "there", "anything"}) && b + 3 < e && e - b <= 6) {
       json tr = value_triple(b + 3, e);
@@ -620,6 +659,11 @@ class Parser {
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
     if (at(subj, e, "is")) verb_len = 1;
+    // "that's red", "this's huge": a colour or size said of the pointed-at thing ("that's the
+    // whole point" is talk, so only a bare value word)
+    else if (at(subj, e, "'s") && subj + 2 == e && in(b, e, {"that", "this", "it"}) &&
+             value_triple(subj + 1, e, true)["pred_text"] != "has_tag")
+      verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
     else if (at(subj, e, "looks")) verb_len = 1;
     if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
@@ -656,6 +700,11 @@ class Parser {
         if (t_[v] == "is" && !article && tr["pred_text"] == "has_tag" && e - s > 1) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
+        // a tag is said of a thing one can point at: "the weather is nice" (a WordNet noun that
+        // is no physical object) is talk
+        if (auto [ns, nx] = name_span(*f); tr["pred_text"] == "has_tag" && !article && ns >= 0 && lex_ && lex_->is_noun(t_[nx]) &&
+                                           !lex_->can_be_object(t_[nx]))
+          return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
                     {"filters", *f},
                     {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({tr})}}}}}};
@@ -843,7 +892,12 @@ class Parser {
         {{"jump"}, "DANCE"}, {{"hop"}, "DANCE"}, {{"fly"}, "DANCE"}, {{"spin"}, "DANCE"}, {{"nod"}, "DANCE"},
         {{"shake"}, "DANCE"}, {{"bounce"}, "DANCE"}, {{"wiggle"}, "DANCE"}, {{"wobble"}, "DANCE"}};
     for (const auto& [ws, type] : kVerbs)
-      if (seq(i, e, ws)) return Verb{type, static_cast<int>(ws.size())};
+      if (seq(i, e, ws)) {
+        // a particle that only completes the verb ("put together a bridge"): WordNet's collocation
+        if (ws.size() == 1 && lex_ && in(i + 1, e, {"together", "apart"}))
+          if (auto c = lex_->verb_action(ws[0] + "_" + t_[i + 1]); c && c != "STOP") return Verb{*c, 2, true};
+        return Verb{type, static_cast<int>(ws.size())};
+      }
     if (lexicon && lex_ && i < e) return lexicon_verb(i, e);
     return std::nullopt;
   }
@@ -863,6 +917,17 @@ class Parser {
     if (i + 1 < e && std::isalpha(static_cast<unsigned char>(t_[i + 1][0])))
       if (auto c = lex_->verb_action(w + "_" + t_[i + 1]); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 2, true};
     if (auto c = lex_->verb_action(w); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 1, true};
+    // right before its object a word is the imperative's verb even where English uses it more as
+    // a noun ("level the castle", "tail me", "trail the cat"); a verb of pursuing or looking with
+    // "for" is searching ("hunt for my glasses")
+    static const Words kObjectStarts = {"the", "a", "an", "that", "this", "those", "these", "my", "your", "our",
+                                        "his", "her", "their", "me", "it", "him", "them", "us"};
+    if (in(i + 1, e, kObjectStarts) || at(i + 1, e, "for")) {
+      auto c = lex_->verb_action_before_object(w);
+      if (c && at(i + 1, e, "for") && (*c == "FOLLOW" || *c == "LOOK" || *c == "SCOUT") && i + 2 < e)
+        return Verb{"SCOUT", 2, true};
+      if (c && kTypes.count(*c) && !at(i + 1, e, "for")) return Verb{kTypes.at(*c), 1, true};
+    }
     return std::nullopt;
   }
 
@@ -1328,6 +1393,7 @@ class Parser {
     bool together = false;
     if (type == "BUILD" && in(a, e, {"something", "anything"})) chosen_end = agent_choice(a, e, together);
     int k = split_location(a, e);
+    if (type == "COPY" && restrictive_.count(k)) k = e;  // the copied object's own location
     json out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
     if (type == "COPY") {
       if (!copy_source(a, k, e, dig_times, out)) return std::nullopt;
@@ -2235,10 +2301,11 @@ struct Reduced {
   std::vector<std::string> t;
   std::vector<int> at;  // at[k]: the chat token t[k] stands for
   bool inflected = false;  // the verb after the frame may be inflected ("if you built ...")
+  std::vector<int> restrictive;  // chat tokens where a relative clause's location began
 };
 
 Reduced identity(const std::vector<std::string>& tokens) {
-  Reduced r{tokens, {}};
+  Reduced r{tokens, {}, false, {}};
   for (std::size_t i = 0; i < tokens.size(); ++i) r.at.push_back(static_cast<int>(i));
   return r;
 }
@@ -2287,6 +2354,7 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
     if ((w == "that" || w == "which" || w == "who") && (r.t[i + 1] == "is" || r.t[i + 1] == "are" || r.t[i + 1] == "'s") &&
         std::isalpha(static_cast<unsigned char>(r.t[i - 1][0])) && !kNotNouns.count(r.t[i - 1]) &&
         (cue_starts().count(r.t[i + 2]) || r.t[i + 2] == "nearest" || r.t[i + 2] == "closest")) {
+      r.restrictive.push_back(r.at[i + 2]);
       erase(r, i, 2);
     }
   }
@@ -2294,12 +2362,13 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   static const Words kQuantifiers = {"some", "few", "several", "many", "each", "both", "couple"};
   const Parser probe(r.t, lexicon);
   for (std::size_t i = 0; i + 3 < r.t.size(); ++i) {
-    if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && r.t[i] != "one" && r.t[i] != "a" &&
-        r.t[i + 1] == "of" && r.t[i + 2] == "the") {
+    // ("another one of the X" is a copy; "copy two of the houses" picks which are copied)
+    if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && !(r.t[i] == "one" && i > 0 && r.t[i - 1] == "another") &&
+        r.t[i] != "a" && r.t[i + 1] == "of" && r.t[i + 2] == "the") {
       bool making = false;
       for (std::size_t j = 0; j < i && !making; ++j) {
         const std::string type = probe.verb_type_at(static_cast<int>(j));
-        making = type == "BUILD" || type == "COPY" || type == "SPAWN" || type == "FREEBUILD";
+        making = type == "BUILD" || type == "SPAWN" || type == "FREEBUILD";
       }
       if (!making) {
         erase(r, i + 1, 2);
@@ -2324,6 +2393,20 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   // "wander over to X": "over" before "to" is no direction
   for (std::size_t i = 1; i + 1 < r.t.size(); ++i)
     if (r.t[i] == "over" && (r.t[i + 1] == "to" || r.t[i + 1] == "towards" || r.t[i + 1] == "toward")) erase(r, i, 1);
+  // a reason after "because" never says what to do ("remove the tree because it blocks the
+  // view"); the command is what comes before it
+  for (std::size_t k = 2; k < r.t.size(); ++k)
+    if (r.t[k] == "because") {
+      std::size_t from = r.t[k - 1] == "," ? k - 1 : k;
+      erase(r, from, r.t.size() - from);
+      break;
+    }
+  // "come here right now": "right now" is when, not a direction, unless a verb of turning or
+  // moving stands right before it ("turn right now")
+  if (r.t.size() > 3 && r.t[r.t.size() - 2] == "right" && r.t.back() == "now") {
+    const Parser p(r.t, lexicon);
+    if (p.verb_type_at(static_cast<int>(r.t.size()) - 3).empty()) erase(r, r.t.size() - 2, 2);
+  }
   return r;
 }
 
@@ -2373,7 +2456,9 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       {{"you", "could"}, false},                               {{"you", "may"}, false},
       {{"you", "should"}, false},                              {{"go", "ahead", "and"}, false},
       {{"try", "to"}, false},
-      {{"hey", "there"}, false},                               {{"if", "you", "could"}, false}};
+      {{"hey", "there"}, false},                               {{"if", "you", "could"}, false},
+      {{"be", "so", "kind", "as", "to"}, false},               {{"be", "kind", "enough", "to"}, false},
+      {{"be", "able", "to"}, false},                           {{"be", "willing", "to"}, false}};
   for (bool changed = true; changed && !r.t.empty();) {
     changed = false;
     while (!r.t.empty() && (r.t[0] == "," || r.t[0] == "!" || r.t[0] == ".")) { erase(r, 0, 1); changed = true; }
@@ -2385,6 +2470,16 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
         changed = true;
         break;
       }
+    // "it would be nice / lovely / helpful if you went ...": any one word of judgement
+    if (!changed && r.t.size() > 6 && starts(r, 0, {"it", "would", "be"}) && r.t[4] == "if" && r.t[5] == "you" &&
+        std::isalpha(static_cast<unsigned char>(r.t[3][0]))) {
+      const bool modal = r.t[6] == "could" || r.t[6] == "would";
+      if (r.t.size() > (modal ? 7u : 6u)) {
+        erase(r, 0, modal ? 7 : 6);
+        r.inflected = !modal;
+        changed = true;
+      }
+    }
     // "when you get a chance, ...", "if you can, ...": a leading condition up to its comma
     if (!changed && !r.t.empty() && (r.t[0] == "when" || r.t[0] == "if" || r.t[0] == "once"))
       for (std::size_t k = 1; k + 1 < r.t.size() && k < 10; ++k)
@@ -2478,7 +2573,7 @@ nlohmann::json remap_spans(nlohmann::json v, const std::vector<int>& at) {
   return v;
 }
 
-nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
+nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon, const std::set<int>& restrictive = {}) {
   const std::size_t n = tokens.size();
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
   // "where are you" / "where am i": the location of the agent / the speaker.
@@ -2500,7 +2595,7 @@ nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lex
   };
   if (n >= 4 && tokens[n - 3] == "for" && numeric(tokens[n - 2]) && kUnits.count(tokens[n - 1])) {
     std::vector<std::string> head(tokens.begin(), tokens.end() - 3);
-    json lf = Parser(head, lexicon).run();
+    json lf = Parser(head, lexicon, restrictive).run();
     if (lf.value("dialogue_type", "") == "HUMAN_GIVE_COMMAND" && lf["action_sequence"].size() == 1) {
       json& act = lf["action_sequence"][0];
       const std::string type = act.value("action_type", "");
@@ -2515,16 +2610,25 @@ nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lex
       }
     }
   }
-  return Parser(tokens, lexicon).run();
+  return Parser(tokens, lexicon, restrictive).run();
+}
+
+// The positions of `r` where a relative clause's location begins (see Reduced::restrictive).
+std::set<int> restrictive_positions(const Reduced& r, const std::vector<int>& chat_positions) {
+  std::set<int> out;
+  for (std::size_t k = 0; k < r.at.size(); ++k)
+    if (std::find(chat_positions.begin(), chat_positions.end(), r.at[k]) != chat_positions.end())
+      out.insert(static_cast<int>(k));
+  return out;
 }
 }  // namespace
 
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
   const Reduced inner = rewrite_inner(tokens, lexicon);
-  json lf = direct_parse(inner.t, lexicon);
+  json lf = direct_parse(inner.t, lexicon, restrictive_positions(inner, inner.restrictive));
   if (lf != noop()) return remap_spans(std::move(lf), inner.at);
   for (const Reduced& r : front_end(inner, lexicon)) {
-    json x = direct_parse(r.t, lexicon);
+    json x = direct_parse(r.t, lexicon, restrictive_positions(r, inner.restrictive));
     if (x != noop()) return remap_spans(std::move(x), r.at);
   }
   return remap_spans(std::move(lf), inner.at);

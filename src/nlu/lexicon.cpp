@@ -48,7 +48,8 @@ constexpr Anchor kNounAnchors[] = {
     {"chromatic_color", 1, "colour", kNounDepth}, {"achromatic_color", 1, "colour", kNounDepth},
     {"animal", 1, "animal", kNounDepth},          {"material", 1, "material", kNounDepth},
     {"furniture", 1, "furniture", kNounDepth},    {"room", 1, "room", kNounDepth},
-    {"structure", 1, "structure", kNounDepth}};
+    {"structure", 1, "structure", kNounDepth},    {"physical_entity", 1, "object", kNounDepth},
+    {"process", 6, "process", kNounDepth}};
 constexpr int kVerbSenses = 3;  // a verb's most frequent senses decide its class
 constexpr int kNounSenses = 2;
 
@@ -60,6 +61,7 @@ const char* class_name(NounClass c) {
     case NounClass::kFurniture: return "furniture";
     case NounClass::kRoom: return "room";
     case NounClass::kStructure: return "structure";
+    case NounClass::kObject: return "object";
   }
   return "";
 }
@@ -253,14 +255,23 @@ int Lexicon::tagged_senses(Pos& pos, const std::string& word, bool verb) {
   return best;
 }
 
-std::optional<std::string> Lexicon::verb_action(const std::string& verb) {
+std::optional<std::string> Lexicon::verb_action(const std::string& verb) { return classify_verb(verb, true); }
+
+std::optional<std::string> Lexicon::verb_action_before_object(const std::string& verb) {
+  return classify_verb(verb, false);
+}
+
+std::optional<std::string> Lexicon::classify_verb(const std::string& verb, bool guard) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = verb_cache_.find(verb); it != verb_cache_.end()) return it->second;
+  const std::string key = guard ? verb : verb + "#object";
+  if (auto it = verb_cache_.find(key); it != verb_cache_.end()) return it->second;
   std::optional<std::string> found;
   // A word used more as a noun, adjective or adverb than as a verb ("near", "back", "fine") does not start a command: the verb reading must be at least as attested.
   const int tv = tagged_senses(verb_, verb, true);
+  // Before an object only the noun reading gives way: an adjective there ("clean the pipes") is
+  // still read as one.
   const bool verb_first = verb.find('_') != std::string::npos ||
-                          (tv >= tagged_senses(noun_, verb, false) && tv > tagged_senses(adj_, verb, false) &&
+                          ((!guard || tv >= tagged_senses(noun_, verb, false)) && tv > tagged_senses(adj_, verb, false) &&
                            tv > tagged_senses(adv_, verb, false));
   for (const auto& base : base_forms(verb_, verb, true)) {
     if (!verb_first) break;
@@ -271,7 +282,7 @@ std::optional<std::string> Lexicon::verb_action(const std::string& verb) {
       found = nearest_anchor(verb_, {s[k]}, verb_anchors_, kVerbDepth);
     break;
   }
-  verb_cache_.emplace(verb, found);
+  verb_cache_.emplace(key, found);
   return found;
 }
 
@@ -318,6 +329,41 @@ bool Lexicon::noun_is(const std::string& word, NounClass cls) {
           for (auto h : hypernyms(noun_, off)) next.push_back(h);
         level = std::move(next);
       }
+    }
+    break;
+  }
+  noun_cache_.emplace(key, yes ? std::optional<std::string>("yes") : std::nullopt);
+  return yes;
+}
+
+bool Lexicon::can_be_object(const std::string& word) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::string key = word + "#object-any";
+  if (auto it = noun_cache_.find(key); it != noun_cache_.end()) return it->second.has_value();
+  bool yes = false;
+  constexpr int kDepth = 24;  // "cow" (domestic cattle) is 17 steps below physical entity
+  for (const auto& base : base_forms(noun_, word, false)) {
+    auto s = senses(noun_, base);
+    if (s.empty()) continue;
+    // a sense is a thing when its chains reach physical entity through no process (weather,
+    // light and fire are phenomena, i.e. processes; a pond, slime or a cow are things)
+    for (std::size_t k = 0; k < s.size() && !yes; ++k) {
+      bool entity = false, process = false;
+      std::vector<std::uint32_t> level = {s[k]};
+      std::set<std::uint32_t> seen(level.begin(), level.end());
+      for (int d = 0; d <= kDepth && !level.empty(); ++d) {
+        for (auto off : level)
+          if (auto it = noun_anchors_.find(off); it != noun_anchors_.end()) {
+            entity = entity || it->second.first == std::string("object");
+            process = process || it->second.first == std::string("process");
+          }
+        std::vector<std::uint32_t> next;
+        for (auto off : level)
+          for (auto h : hypernyms(noun_, off))
+            if (seen.insert(h).second) next.push_back(h);
+        level = std::move(next);
+      }
+      yes = entity && !process;
     }
     break;
   }

@@ -15,8 +15,9 @@
 
 namespace droidlet::nlu::detail {
 
-/// A WordNet noun class the parser asks about.
-enum class NounClass { kColour, kAnimal, kMaterial, kFurniture, kRoom, kStructure };
+/// A WordNet noun class the parser asks about (kObject: WordNet's physical entity, an anchor of
+/// can_be_object; the learned parser's features read only the first six).
+enum class NounClass { kColour, kAnimal, kMaterial, kFurniture, kRoom, kStructure, kObject };
 
 class Lexicon {
  public:
@@ -33,6 +34,11 @@ class Lexicon {
   /// STOP, DANCE), or nothing. `verb` may be inflected ("strolled") or a collocation with '_'
   /// ("pull_down"); its first senses are searched up their hypernym chains for a class anchor.
   std::optional<std::string> verb_action(const std::string& verb);
+  /// verb_action for a word that stands where an imperative's verb stands, right before its
+  /// object ("level the castle", "tail me"): there a word used more as a noun is still the verb,
+  /// so the noun-frequency part of verb_action's guard does not apply (the adjective and adverb
+  /// parts do: "clean the pipes" is no command to destroy).
+  std::optional<std::string> verb_action_before_object(const std::string& verb);
   /// Whether WordNet knows `word` as a verb (any form).
   bool is_verb(const std::string& word);
   /// The base form of a verb ("built" → "build", "coming" → "come"); the word when unknown.
@@ -41,6 +47,10 @@ class Lexicon {
   bool is_noun(const std::string& word);
   /// Whether one of the first senses of noun `word` (any form) is a kind of `cls`.
   bool noun_is(const std::string& word, NounClass cls);
+  /// Whether some sense of noun `word` (any form) is a physical thing, a physical entity that is
+  /// no process: what can be seen and pointed at ("cube", "cow", "pond"; not "problem",
+  /// "weather"). Words WordNet does not know as nouns are not.
+  bool can_be_object(const std::string& word);
   /// Every class of noun_is that `word` belongs to, from one walk up its chains (what the
   /// learned parser asks of each word: one walk instead of one per class).
   std::vector<NounClass> noun_classes(const std::string& word);
@@ -71,6 +81,7 @@ class Lexicon {
   std::vector<std::string> base_forms(Pos& pos, const std::string& word, bool verb);
   std::optional<std::uint32_t> sense(Pos& pos, const std::string& lemma, std::size_t n);
   using AnchorMap = std::unordered_map<std::uint32_t, std::pair<std::string, int>>;  // synset → class, depth
+  std::optional<std::string> classify_verb(const std::string& verb, bool guard);
   std::optional<std::string> nearest_anchor(Pos& pos, const std::vector<std::uint32_t>& starts, const AnchorMap& anchors,
                                             int depth);
 

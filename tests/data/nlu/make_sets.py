@@ -292,7 +292,9 @@ def record(utt, lf, level, domain, split):
 def main():
     from sets_frozen import FROZEN
     from sets_dev import DEV
-    for name, rows, split in (("frozen_test.jsonl", FROZEN, "frozen"), ("dev.jsonl", DEV, "dev")):
+    from sets_dev2 import DEV2
+    for name, rows, split in (("frozen_test.jsonl", FROZEN, "frozen"), ("dev.jsonl", DEV, "dev"),
+                              ("dev2.jsonl", DEV2, "dev")):
         seen = set()
         with open(name, "w") as out:
             for utt, lf, level, domain in rows:
