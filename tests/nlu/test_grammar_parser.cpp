@@ -422,6 +422,73 @@ TEST_CASE("grammar parser: the front end reads people's own wording of a command
   }
 }
 
+TEST_CASE("grammar parser: existence questions, judgements and statements people make", "[nlu][grammar][front_end]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const std::string noop = R"({"dialogue_type":"NOOP"})";
+  const Case cases[] = {
+      // does such a thing exist: the matching memories
+      {"is there a ladder", R"({"dialogue_type":"GET_MEMORY","filters":{"output":"MEMORY","triples":[{"obj_text":"ladder","pred_text":"has_name"}]}})"},
+      {"are there any yellow sheep",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":"MEMORY","triples":[{"obj_text":"sheep","pred_text":"has_name"},{"obj_text":"yellow","pred_text":"has_colour"}]}})"},
+      {"can you see any goats", R"({"dialogue_type":"GET_MEMORY","filters":{"output":"MEMORY","triples":[{"obj_text":"goat","pred_text":"has_name"}]}})"},
+      // ... of things one can see: a problem or a chance is none (WordNet: no physical entity)
+      {"is there a problem", noop.c_str()},
+      {"is there a chance", noop.c_str()},
+      // judgements of what was just done
+      {"that was bad", R"({"dialogue_type":"PUT_MEMORY","upsert":{"memory_data":{"memory_type":"REWARD","reward_value":"NEGATIVE"}}})"},
+      {"that's really excellent", R"({"dialogue_type":"PUT_MEMORY","upsert":{"memory_data":{"memory_type":"REWARD","reward_value":"POSITIVE"}}})"},
+      // a colour said of the pointed-at thing; a tag only of a thing ("the storm" is weather)
+      {"that's purple",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"contains_coreference":"yes"},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"purple","pred_text":"has_colour"}]}}})"},
+      {"the kettle is hot",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"obj_text":"kettle","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"hot","pred_text":"has_tag"}]}}})"},
+      {"the storm is scary", noop.c_str()},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+  }
+}
+
+TEST_CASE("grammar parser: verbs right before their object, reasons and frames", "[nlu][grammar][front_end]") {
+  struct Case {
+    const char* text;
+    const char* lf;
+  };
+  const std::string destroy_hut =
+      R"({"action_sequence":[{"action_type":"DESTROY","reference_object":{"filters":{"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})";
+  const Case cases[] = {
+      // a word used more as a noun is still the verb right before its object
+      {"shadow the goat",
+       R"({"action_sequence":[{"action_type":"MOVE","location":{"reference_object":{"filters":{"triples":[{"obj_text":"goat","pred_text":"has_name"}]}}},"stop_condition":{"condition_type":"NEVER"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a reason after "because" names nothing
+      {"destroy the hut because it looks old", destroy_hut.c_str()},
+      // any one word of judgement in "it would be ... if you"
+      {"it would be lovely if you destroyed the hut", destroy_hut.c_str()},
+      {"could you be so kind as to destroy the hut", destroy_hut.c_str()},
+      // "right now" is when
+      {"come over here right now", R"({"action_sequence":[{"action_type":"MOVE","location":{"contains_coreference":"yes"}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a collocation completing a table verb
+      {"put together a cottage",
+       R"({"action_sequence":[{"action_type":"BUILD","schematic":{"filters":{"triples":[{"obj_text":"cottage","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a relative clause says which object is copied, not where the copy goes
+      {"copy the hut that is behind the well",
+       R"({"action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"well","pred_text":"has_name"}]}},"relative_direction":"BACK"}},"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a partitive after copy picks which are copied
+      {"copy two of the huts",
+       R"({"action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"selector":{"return_quantity":{"random":"two"},"same":"DISALLOWED"},"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // an adjective before an object is still an adjective
+      {"clean the floor", R"({"dialogue_type":"NOOP"})"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.text);
+    CHECK(parsed_key(c.text) == nlu::scoring_key(json::parse(c.lf)));
+  }
+}
+
 TEST_CASE("grammar parser: spans read through the front end point at the chat's own words", "[nlu][grammar][front_end]") {
   // "robot , could you bulldoze the shed , it is old": "shed" is chat token 6
   const json lf = nlu::make_grammar_parser()->parse("robot, could you bulldoze the shed, it is old");

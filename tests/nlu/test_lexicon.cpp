@@ -47,6 +47,23 @@ TEST_CASE("lexicon: base forms and noun classes", "[nlu][lexicon]") {
   CHECK_FALSE(lex.is_noun("clifford"));
 }
 
+TEST_CASE("lexicon: a verb before its object, and what can be seen", "[nlu][lexicon]") {
+  Lexicon lex;
+  // "shadow" is used more as a noun: no command on its own, a verb right before its object
+  CHECK_FALSE(lex.verb_action("shadow"));
+  CHECK(lex.verb_action_before_object("shadow").value_or("") == "FOLLOW");
+  // the guard against adjectives holds there too ("level", "clean" are adjectives first)
+  CHECK_FALSE(lex.verb_action_before_object("clean"));
+  CHECK_FALSE(lex.verb_action_before_object("level"));
+  // physical entities that are no process
+  CHECK(lex.can_be_object("cube"));
+  CHECK(lex.can_be_object("cows"));
+  CHECK(lex.can_be_object("pond"));
+  CHECK_FALSE(lex.can_be_object("weather"));
+  CHECK_FALSE(lex.can_be_object("problem"));
+  CHECK_FALSE(lex.can_be_object("xyzzy"));
+}
+
 TEST_CASE("lexicon: a missing dictionary is an error naming the package", "[nlu][lexicon]") {
   try {
     Lexicon lex("/nonexistent-wordnet-dir");
