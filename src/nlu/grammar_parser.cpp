@@ -315,7 +315,8 @@ class Parser {
         {{"stop", "right", "there"}, "STOP"}, {{"stop", "there"}, "STOP"}, {{"stop", "right", "now"}, "STOP"},
         {{"hang", "on"}, "STOP"}, {{"stay", "put"}, "STOP"}, {{"stay", "still"}, "STOP"}, {{"that", "will", "do"}, "STOP"},
         {{"stop", "what", "you", "are", "doing"}, "STOP"}, {{"stop", "what", "you", "'re", "doing"}, "STOP"},
-        {{"pick", "up", "where", "you", "left", "off"}, "RESUME"}, {{"continue", "where", "you", "left", "off"}, "RESUME"},
+        {{"pick", "up", "where", "you", "left", "off"}, "RESUME"}, {{"pick", "up", "where", "you", "stopped"}, "RESUME"},
+        {{"continue", "where", "you", "stopped"}, "RESUME"}, {{"continue", "where", "you", "left", "off"}, "RESUME"},
         {{"carry", "on", "where", "you", "left", "off"}, "RESUME"}, {{"as", "you", "were"}, "RESUME"},
         {{"get", "back", "to", "work"}, "RESUME"}, {{"back", "to", "work"}, "RESUME"}, {{"keep", "at", "it"}, "RESUME"},
         {{"take", "that", "back"}, "UNDO"}, {{"take", "it", "back"}, "UNDO"}, {{"reverse", "that"}, "UNDO"},
@@ -324,6 +325,47 @@ class Parser {
     for (const auto& [ws, type] : kIdioms)
       if (exactly(b, e, ws)) return hgc(json::array({{{"action_type", type}}}));
     return std::nullopt;
+  }
+
+  // The grammar of asking what the agent can do: "what / which [else] [kinds of] [things | tasks
+  // | jobs] can you | are you able to | do you know how to  do | handle | perform | help [me]
+  // with [for me]", "what are you capable of / good at", "what are your skills", "list your
+  // abilities"; [s, e) after an optional "tell me".
+  bool compositional_capability(int s, int e) const {
+    static const Words kKinds = {"sort", "sorts", "kind", "kinds", "type", "types"};
+    static const Words kTasks = {"things", "tasks", "jobs", "stuff", "actions", "activities", "chores", "commands"};
+    static const Words kSkills = {"capabilities", "abilities", "skills", "functions", "talents", "features"};
+    if (in(s, e, {"what", "which"})) {
+      int k = s + 1;
+      if (at(k, e, "else")) ++k;
+      if (in(k, e, kKinds) && at(k + 1, e, "of")) k += 2;
+      if (in(k, e, kTasks)) ++k;
+      if (at(k, e, "else")) ++k;
+      bool asked = true;
+      if (seq(k, e, {"can", "you"}) || seq(k, e, {"could", "you"}) || seq(k, e, {"you", "can"})) k += 2;
+      else if (seq(k, e, {"are", "you", "able", "to"}) || seq(k, e, {"you", "are", "able", "to"})) k += 4;
+      else if (seq(k, e, {"do", "you", "know", "how", "to"})) k += 5;
+      else asked = false;
+      if (asked) {
+        if (in(k, e, {"do", "handle", "perform", "manage"})) {
+          ++k;
+        } else if (at(k, e, "help")) {
+          ++k;
+          if (in(k, e, {"me", "us"})) ++k;
+          if (!at(k, e, "with")) return false;
+          ++k;
+        } else {
+          return false;
+        }
+        if (seq(k, e, {"for", "me"}) || seq(k, e, {"for", "us"})) k += 2;
+        return k == e;
+      }
+      if (seq(s + 1, e, {"are", "you", "capable", "of"}) || seq(s + 1, e, {"are", "you", "good", "at"})) return s + 5 == e;
+      if (seq(s + 1, e, {"are", "your"}) && in(s + 3, e, kSkills)) return s + 4 == e;
+      return false;
+    }
+    if (in(s, e, {"list", "name", "describe"}) && at(s + 1, e, "your") && in(s + 2, e, kSkills)) return s + 3 == e;
+    return false;
   }
 
   // "what can you do" and the ways English asks it.
@@ -336,6 +378,7 @@ class Parser {
         {"what", "can", "you", "help", "with"}, {"what", "can", "you", "help", "me", "with"}};
     int s = b;
     if (seq(s, e, {"tell", "me"})) s += 2;  // "tell me what you can do"
+    if (compositional_capability(s, e)) return true;
     if (exactly(s, e, {"what", "you", "can", "do"}) || exactly(s, e, {"what", "you", "are", "able", "to", "do"})) return true;
     // "what sort of things can you do", "what kinds of stuff are you able to do"
     if (at(s, e, "what") && in(s + 1, e, {"sort", "sorts", "kind", "kinds", "type", "types"}) && at(s + 2, e, "of")) {
@@ -874,7 +917,7 @@ class Parser {
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"cancel"}, "STOP"}, {{"abort"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
         {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
         {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
@@ -1214,6 +1257,20 @@ class Parser {
   }
 
   // STOP, RESUME, UNDO: the action alone, or with the task it names ("stop digging").
+  // What names no task but only the last thing done ("that last step", "your work", "the last
+  // two changes"): a determiner, "last", a count and a word for a piece of work. ("what you
+  // built" names the task: droidlet's target_action_type.)
+  bool generic_task(int a, int e) const {
+    static const Words kWork = {"thing", "things", "step", "steps", "action", "actions", "change", "changes", "move",
+                                "moves", "work", "job", "command", "edit", "edits"};
+    if (a >= e) return false;
+    int k = a;
+    if (in(k, e, {"the", "that", "this", "your", "my", "those", "these"})) ++k;
+    if (in(k, e, {"last", "latest", "previous", "recent"})) ++k;
+    if (k < e && is_count_word(t_[k])) ++k;
+    return k + 1 == e && kWork.count(t_[k]) && k > a;
+  }
+
   std::optional<json> control_body(const std::string& type, int b, int a, int e) {
     if (type == "UNDO") {
       // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
@@ -1232,6 +1289,7 @@ class Parser {
         exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
       return json{{"action_type", type}};
     json out = {{"action_type", type}};
+    if (generic_task(a, e)) return out;
     int s = a;
     if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
       if (s + 1 == e) return out;

@@ -489,6 +489,27 @@ TEST_CASE("grammar parser: verbs right before their object, reasons and frames",
   }
 }
 
+TEST_CASE("grammar parser: capability questions by their grammar, control of the last piece of work", "[nlu][grammar][front_end]") {
+  const std::string can = R"({"action_type":"ANY","dialogue_type":"GET_CAPABILITIES"})";
+  for (const char* text : {"which tasks are you able to handle", "what else could you help us with", "what are you good at",
+                           "describe your talents", "tell me what kinds of chores you can do"}) {
+    INFO(text);
+    CHECK(parsed_key(text) == nlu::scoring_key(json::parse(can)));
+  }
+  // talk about the agent's skills that asks nothing
+  CHECK(parsed_key("which jobs can you recommend") == nlu::scoring_key(json::parse(R"({"dialogue_type":"NOOP"})")));
+  auto plain = [](const char* type) {
+    return nlu::scoring_key(json::parse(std::string(R"({"action_sequence":[{"action_type":")") + type +
+                                        R"("}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"));
+  };
+  CHECK(parsed_key("undo your previous three edits") == plain("UNDO"));
+  CHECK(parsed_key("resume the job") == plain("RESUME"));
+  CHECK(parsed_key("cancel it") == plain("STOP"));
+  CHECK(parsed_key("continue where you stopped") == plain("RESUME"));
+  // a named task stays named
+  CHECK(parsed_key("stop digging").dump().find("target_action_type") != std::string::npos);
+}
+
 TEST_CASE("grammar parser: spans read through the front end point at the chat's own words", "[nlu][grammar][front_end]") {
   // "robot , could you bulldoze the shed , it is old": "shed" is chat token 6
   const json lf = nlu::make_grammar_parser()->parse("robot, could you bulldoze the shed, it is old");
