@@ -450,6 +450,20 @@ class Parser {
         int n = static_cast<int>(tail.size());
         if (x - n > s && seq(x - n, x, tail)) { x -= n; tail_found = true; break; }
       }
+      if (!tail_found) {
+        // "how many chairs are in the kitchen": the ones there
+        for (int k = s + 1; k + 1 < x; ++k)
+          if (in(k, x, {"are", "is"}) && cue_at(k + 1, x)) {
+            auto f = noun_phrase(s, k, Kind::kRef);
+            auto loc = location(k + 1, x, "");
+            if (!f || !loc || f->contains("selector")) return std::nullopt;
+            json filters = *f;
+            filters["selector"]["location"] = *loc;
+            filters["output"] = "COUNT";
+            filters["memory_type"] = "REFERENCE_OBJECT";
+            return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+          }
+      }
       if (!tail_found && x - s > 2) return std::nullopt;
       if (at(s, x, "times")) return std::nullopt;
       auto f = noun_phrase(s, x, Kind::kRef);
@@ -559,8 +573,8 @@ class Parser {
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
-    if (at(b, e, "what") && seq(b + 1, e, {"do", "you", "see"}) && (b + 4 == e || exactly(b + 4, e, {"now"}) ||
-                                                                   exactly(b + 4, e, {"right", "now"}))) {
+    if (at(b, e, "what") && (seq(b + 1, e, {"do", "you", "see"}) || seq(b + 1, e, {"can", "you", "see"})) &&
+        (b + 4 == e || exactly(b + 4, e, {"now"}) || exactly(b + 4, e, {"right", "now"}))) {
       // "what do you see" on its own: the names of what is near the agent (the question issue 19
       // asks an agent that perceives; droidlet's NEAR AGENT selector)
       json near = {{"reference_object", {{"special_reference", "AGENT"}}}, {"relative_direction", "NEAR"}};
@@ -576,6 +590,11 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
+    // "what are those", "what do you call this": the pointed-at things' name
+    if (exactly(b, e, {"what", "are", "those"}) || exactly(b, e, {"what", "are", "these"}) ||
+        (seq(b, e, {"what", "do", "you", "call"}) && b + 5 == e && in(b + 4, e, kDemonstratives)))
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"contains_coreference", "yes"}, {"output", {{"attribute", "NAME"}}}}}};
     const int what_is = think == 1 ? b + 4 : b + 1;
     if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is it where I am pointing"
       auto ref = reference(what_is + 1, e, "");
@@ -605,7 +624,8 @@ class Parser {
       int s = -1;
       int w = b;  // "do you know where ...", "can you tell me where ...": the question asked
       for (const auto& frame : std::vector<std::vector<std::string>>{
-               {"do", "you", "know"}, {"can", "you", "tell", "me"}, {"could", "you", "tell", "me"}, {"tell", "me"}, {"i", "wonder"}})
+               {"do", "you", "know"}, {"can", "you", "tell", "me"}, {"could", "you", "tell", "me"}, {"tell", "me"}, {"i", "wonder"},
+               {"do", "you", "remember"}, {"any", "idea"}, {"do", "you", "have", "any", "idea"}})
         if (seq(w, e, frame) && at(w + static_cast<int>(frame.size()), e, "where")) { w += static_cast<int>(frame.size()); break; }
       if (at(w, e, "where") && e - w >= 3 && in(e - 1, e, {"is", "are"}) && !in(w + 1, e, {"is", "are"})) {
         // "where the remote is", "where my keys are": the embedded question
@@ -625,6 +645,10 @@ class Parser {
       if (s < 0) b = w;
       if (seq(b, e, {"where", "is"}) || seq(b, e, {"where", "are"})) s = b + 2;
       else if (seq(b, e, {"have", "you", "seen"})) s = b + 3;
+      // "where can I find the scissors", "where would I find my keys"
+      else if (at(b, e, "where") && in(b + 1, e, {"can", "could", "would", "do", "will"}) && in(b + 2, e, {"i", "we"}) &&
+               at(b + 3, e, "find"))
+        s = b + 4;
       else if (seq(b, e, {"show", "me", "to"})) s = b + 3;
       if (s > 0 && s < e && e - s <= 6) {
         if (in(s, e, {"my", "your"}) && s + 1 < e) ++s;  // "my keys": the speaker's, named as usual
@@ -709,7 +733,20 @@ class Parser {
       verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
     else if (at(subj, e, "looks")) verb_len = 1;
-    if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
+    // "these are my shoes": the plural says the same of what is pointed at
+    // (of things, as below: "those are reflections" is talk)
+    if (in(b, e, {"these", "those"}) && at(subj, e, "are") && subj + 1 < e && lex_ &&
+        std::isalpha(static_cast<unsigned char>(t_[e - 1][0])) &&
+        (value_triple(e - 1, e, true)["pred_text"] != "has_tag" ||
+         (lex_->noun_is(t_[e - 1], detail::NounClass::kThing) && !lex_->noun_is(t_[e - 1], detail::NounClass::kLocation))))
+      verb_len = 1;
+    // "that's the fridge", "that's my chair": only of a thing (WordNet: a physical object, no
+    // location, in its first senses), since "that's the point" and "that's the spirit" are talk
+    if (!verb_len && at(subj, e, "'s") && in(b, e, {"that", "this"}) && in(subj + 1, e, {"a", "an", "the", "my", "our", "your"}) &&
+        subj + 2 < e && e - subj <= 4 && lex_ && std::isalpha(static_cast<unsigned char>(t_[e - 1][0])) &&
+        lex_->noun_is(t_[e - 1], detail::NounClass::kThing) && !lex_->noun_is(t_[e - 1], detail::NounClass::kLocation))
+      verb_len = 1;
+    if (in(b, e, {"that", "this", "it", "these", "those"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
       // "that is my mug": a possessive names the thing as an article does
       const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the") || in(s, e, {"my", "our", "your"});
@@ -2484,11 +2521,14 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       // "where's the remote" asks about a thing; "where's aunt edna" about someone the agent
       // does not keep in memory: the last word must be a common noun
       // "what's that" asks about the pointed-at thing; "what's new" is talk
+      // ("what's the name of this": "the X of" asks for an attribute; "what's the matter" is talk)
       if (r.t[i - 1] == "where" ? (lexicon && lexicon->is_noun(r.t.back()))
-                                : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])))
+                                : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])) ||
+                                      (i + 3 < r.t.size() && r.t[i + 1] == "the" && r.t[i + 3] == "of"))
         w = "is";
     }
   }
+
   // the frames of a request, and the address, before the command
   struct Frame {
     std::vector<std::string> words;

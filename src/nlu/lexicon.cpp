@@ -49,7 +49,8 @@ constexpr Anchor kNounAnchors[] = {
     {"animal", 1, "animal", kNounDepth},          {"material", 1, "material", kNounDepth},
     {"furniture", 1, "furniture", kNounDepth},    {"room", 1, "room", kNounDepth},
     {"structure", 1, "structure", kNounDepth},    {"physical_entity", 1, "object", kNounDepth},
-    {"process", 6, "process", kNounDepth}};
+    {"process", 6, "process", kNounDepth},         {"object", 1, "thing", kNounDepth},
+    {"location", 1, "location", kNounDepth}};
 constexpr int kVerbSenses = 3;  // a verb's most frequent senses decide its class
 constexpr int kNounSenses = 2;
 
@@ -62,6 +63,8 @@ const char* class_name(NounClass c) {
     case NounClass::kRoom: return "room";
     case NounClass::kStructure: return "structure";
     case NounClass::kObject: return "object";
+    case NounClass::kThing: return "thing";
+    case NounClass::kLocation: return "location";
   }
   return "";
 }

@@ -16,8 +16,9 @@
 namespace droidlet::nlu::detail {
 
 /// A WordNet noun class the parser asks about (kObject: WordNet's physical entity, an anchor of
-/// can_be_object; the learned parser's features read only the first six).
-enum class NounClass { kColour, kAnimal, kMaterial, kFurniture, kRoom, kStructure, kObject };
+/// can_be_object; kThing: its physical object; kLocation: a point or extent in space; the
+/// learned parser's features read only the first six).
+enum class NounClass { kColour, kAnimal, kMaterial, kFurniture, kRoom, kStructure, kObject, kThing, kLocation };
 
 class Lexicon {
  public:

@@ -446,6 +446,22 @@ TEST_CASE("grammar parser: existence questions, judgements and statements people
       {"the kettle is hot",
        R"({"dialogue_type":"PUT_MEMORY","filters":{"triples":[{"obj_text":"kettle","pred_text":"has_name"}]},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"hot","pred_text":"has_tag"}]}}})"},
       {"the storm is scary", noop.c_str()},
+      // "that's" and "these are" with a thing; talk with an abstract noun stays talk
+      {"that's the toaster",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"contains_coreference":"yes"},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"toaster","pred_text":"has_tag"}]}}})"},
+      {"these are my mugs",
+       R"({"dialogue_type":"PUT_MEMORY","filters":{"contains_coreference":"yes"},"upsert":{"memory_data":{"memory_type":"TRIPLE","triples":[{"obj_text":"mug","pred_text":"has_tag"}]}}})"},
+      {"that's the idea", noop.c_str()},
+      {"those are rumours", noop.c_str()},
+      // memory questions in more of their forms
+      {"where could i find the stapler",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"LOCATION"},"triples":[{"obj_text":"stapler","pred_text":"has_name"}]}})"},
+      {"do you remember where the ladder is",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"output":{"attribute":"LOCATION"},"triples":[{"obj_text":"ladder","pred_text":"has_name"}]}})"},
+      {"what do you call this",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"contains_coreference":"yes","memory_type":"REFERENCE_OBJECT","output":{"attribute":"NAME"}}})"},
+      {"how many mugs are on the table",
+       R"({"dialogue_type":"GET_MEMORY","filters":{"memory_type":"REFERENCE_OBJECT","output":"COUNT","selector":{"location":{"reference_object":{"filters":{"triples":[{"obj_text":"table","pred_text":"has_name"}]}},"relative_direction":"UP"}},"triples":[{"obj_text":"mug","pred_text":"has_name"}]}})"},
   };
   for (const auto& c : cases) {
     INFO(c.text);
