@@ -973,9 +973,14 @@ class Parser {
         {{"shake"}, "DANCE"}, {{"bounce"}, "DANCE"}, {{"wiggle"}, "DANCE"}, {{"wobble"}, "DANCE"}};
     for (const auto& [ws, type] : kVerbs)
       if (seq(i, e, ws)) {
-        // a particle that only completes the verb ("put together a bridge"): WordNet's collocation
-        if (ws.size() == 1 && lex_ && in(i + 1, e, {"together", "apart"}))
-          if (auto c = lex_->verb_action(ws[0] + "_" + t_[i + 1]); c && c != "STOP") return Verb{*c, 2, true};
+        // a particle that only completes the verb ("put together a bridge", "dig out a pond"):
+        // WordNet's collocation, of the table's own class for any particle but "together" /
+        // "apart" (never for moving, where "up the stairs" is a direction)
+        if (ws.size() == 1 && lex_ && in(i + 1, e, {"together", "apart", "out", "down", "up", "over", "off"}) &&
+            type != "MOVE" && in(i + 2, e, {"the", "a", "an", "that", "this", "my", "your", "some"}))
+          if (auto c = lex_->verb_action(ws[0] + "_" + t_[i + 1]);
+              c && c != "STOP" && (in(i + 1, e, {"together", "apart"}) || *c == type))
+            return Verb{*c, 2, true};
         return Verb{type, static_cast<int>(ws.size())};
       }
     if (lexicon && lex_ && i < e) return lexicon_verb(i, e);
@@ -2435,7 +2440,7 @@ const std::set<std::string>& cue_starts() {
 // What addresses the agent rather than describing anything.
 const Words kAgentNames = {"robot", "bot", "droid", "assistant", "buddy", "agent", "dude", "pal", "mate"};
 const Words kInterjections = {"hey", "hi", "hello", "ok", "okay", "alright", "so", "well", "um", "uh", "oh", "yo",
-                              "listen", "please", "kindly", "just", "now", "maybe", "perhaps"};
+                              "listen", "please", "kindly", "just", "now", "maybe", "perhaps", "possibly"};
 
 // Rewrites that hold in any sentence: a relative clause that only restates the object ("the
 // cube that is behind the tree" is "the cube behind the tree"), a partitive ("two of the
@@ -2488,6 +2493,26 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   // "wander over to X": "over" before "to" is no direction
   for (std::size_t i = 1; i + 1 < r.t.size(); ++i)
     if (r.t[i] == "over" && (r.t[i + 1] == "to" || r.t[i + 1] == "towards" || r.t[i + 1] == "toward")) erase(r, i, 1);
+  // a particle after the object belongs to the verb ("tear the hut down", "pick the ball up"):
+  // moved next to it when the verb alone is none of the tables' or WordNet's and the verb with
+  // it is, or when WordNet has the collocation ("put the kettle down" stays: "put" alone builds,
+  // and WordNet files "put down" under no action)
+  if (r.t.size() >= 4 && lexicon) {
+    static const Words kParticles = {"down", "over", "up", "out", "off", "away"};
+    static const Words kObjectStarts = {"the", "that", "this", "a", "an", "my", "your", "it", "those", "these"};
+    const std::size_t n = r.t.size();
+    if (kParticles.count(r.t[n - 1]) && kObjectStarts.count(r.t[1])) {
+      Reduced moved = r;
+      moved.t.erase(moved.t.end() - 1);
+      moved.at.erase(moved.at.end() - 1);
+      moved.t.insert(moved.t.begin() + 1, r.t[n - 1]);
+      moved.at.insert(moved.at.begin() + 1, r.at[n - 1]);
+      const Parser before(r.t, lexicon), after(moved.t, lexicon);
+      const std::string was = before.verb_type_at(0), now = after.verb_type_at(0);
+      if (!now.empty() && now != was && (lexicon->verb_action(r.t[0] + "_" + r.t[n - 1]) || was.empty()))
+        r = moved;
+    }
+  }
   // a reason after "because" never says what to do ("remove the tree because it blocks the
   // view"); the command is what comes before it
   for (std::size_t k = 2; k < r.t.size(); ++k)
@@ -2556,7 +2581,9 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       {{"try", "to"}, false},
       {{"hey", "there"}, false},                               {{"if", "you", "could"}, false},
       {{"be", "so", "kind", "as", "to"}, false},               {{"be", "kind", "enough", "to"}, false},
-      {{"be", "able", "to"}, false},                           {{"be", "willing", "to"}, false}};
+      {{"be", "able", "to"}, false},                           {{"be", "willing", "to"}, false},
+      {{"mind"}, true},                                        {{"we", "should"}, false},
+      {{"we", "need", "to"}, false},                           {{"i", "was", "hoping", "you", "could"}, false}};
   for (bool changed = true; changed && !r.t.empty();) {
     changed = false;
     while (!r.t.empty() && (r.t[0] == "," || r.t[0] == "!" || r.t[0] == ".")) { erase(r, 0, 1); changed = true; }

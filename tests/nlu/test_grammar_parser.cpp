@@ -496,6 +496,10 @@ TEST_CASE("grammar parser: verbs right before their object, reasons and frames",
       // a partitive after copy picks which are copied
       {"copy two of the huts",
        R"({"action_sequence":[{"action_type":"BUILD","reference_object":{"filters":{"selector":{"return_quantity":{"random":"two"},"same":"DISALLOWED"},"triples":[{"obj_text":"hut","pred_text":"has_name"}]}}}],"dialogue_type":"HUMAN_GIVE_COMMAND"})"},
+      // a particle after the object belongs to the verb
+      {"tear the hut down", destroy_hut.c_str()},
+      {"would you mind destroying the hut", destroy_hut.c_str()},
+      {"we should destroy the hut", destroy_hut.c_str()},
       // an adjective before an object is still an adjective
       {"clean the floor", R"({"dialogue_type":"NOOP"})"},
   };
