@@ -2462,9 +2462,10 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   static const Words kQuantifiers = {"some", "few", "several", "many", "each", "both", "couple"};
   const Parser probe(r.t, lexicon);
   for (std::size_t i = 0; i + 3 < r.t.size(); ++i) {
-    // ("another one of the X" is a copy; "copy two of the houses" picks which are copied)
+    // ("another one of the X" is a copy; "copy two of the houses" picks which are copied; "one
+    // of the three cubes" is read whole by the counted reference)
     if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && !(r.t[i] == "one" && i > 0 && r.t[i - 1] == "another") &&
-        r.t[i] != "a" && r.t[i + 1] == "of" && r.t[i + 2] == "the") {
+        r.t[i] != "a" && r.t[i + 1] == "of" && r.t[i + 2] == "the" && !(r.t[i] == "one" && is_count_word(r.t[i + 3]))) {
       bool making = false;
       for (std::size_t j = 0; j < i && !making; ++j) {
         const std::string type = probe.verb_type_at(static_cast<int>(j));
