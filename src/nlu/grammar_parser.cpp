@@ -164,8 +164,8 @@ const std::vector<Cue>& cues() {
 
 class Parser {
  public:
-  explicit Parser(std::vector<std::string> tokens, detail::Lexicon* lexicon = nullptr)
-      : t_(std::move(tokens)), lex_(lexicon) {}
+  explicit Parser(std::vector<std::string> tokens, detail::Lexicon* lexicon = nullptr, std::set<int> restrictive = {})
+      : t_(std::move(tokens)), lex_(lexicon), restrictive_(std::move(restrictive)) {}
 
   json run() {
     int b = 0, e = static_cast<int>(t_.size());
@@ -242,6 +242,9 @@ class Parser {
   detail::Lexicon* lex_ = nullptr;  // WordNet: verbs outside the tables below (may be absent)
   bool helped_ = false;  // the clause being read began with "help me"
   bool look_mobs_ = false;
+  // token positions where a location phrase began a relative clause ("the tower that is next to
+  // the tree"): it says which object, never where a copy goes
+  std::set<int> restrictive_;
   int clause_b_ = 0;  // where the clause being read starts, politeness included  // a pointed-at mob resolves by the speaker's look (statements, following)
 
   // The name span of a filters' has_name triple: {start, end}, or {-1, -1}.
@@ -312,7 +315,8 @@ class Parser {
         {{"stop", "right", "there"}, "STOP"}, {{"stop", "there"}, "STOP"}, {{"stop", "right", "now"}, "STOP"},
         {{"hang", "on"}, "STOP"}, {{"stay", "put"}, "STOP"}, {{"stay", "still"}, "STOP"}, {{"that", "will", "do"}, "STOP"},
         {{"stop", "what", "you", "are", "doing"}, "STOP"}, {{"stop", "what", "you", "'re", "doing"}, "STOP"},
-        {{"pick", "up", "where", "you", "left", "off"}, "RESUME"}, {{"continue", "where", "you", "left", "off"}, "RESUME"},
+        {{"pick", "up", "where", "you", "left", "off"}, "RESUME"}, {{"pick", "up", "where", "you", "stopped"}, "RESUME"},
+        {{"continue", "where", "you", "stopped"}, "RESUME"}, {{"continue", "where", "you", "left", "off"}, "RESUME"},
         {{"carry", "on", "where", "you", "left", "off"}, "RESUME"}, {{"as", "you", "were"}, "RESUME"},
         {{"get", "back", "to", "work"}, "RESUME"}, {{"back", "to", "work"}, "RESUME"}, {{"keep", "at", "it"}, "RESUME"},
         {{"take", "that", "back"}, "UNDO"}, {{"take", "it", "back"}, "UNDO"}, {{"reverse", "that"}, "UNDO"},
@@ -321,6 +325,47 @@ class Parser {
     for (const auto& [ws, type] : kIdioms)
       if (exactly(b, e, ws)) return hgc(json::array({{{"action_type", type}}}));
     return std::nullopt;
+  }
+
+  // The grammar of asking what the agent can do: "what / which [else] [kinds of] [things | tasks
+  // | jobs] can you | are you able to | do you know how to  do | handle | perform | help [me]
+  // with [for me]", "what are you capable of / good at", "what are your skills", "list your
+  // abilities"; [s, e) after an optional "tell me".
+  bool compositional_capability(int s, int e) const {
+    static const Words kKinds = {"sort", "sorts", "kind", "kinds", "type", "types"};
+    static const Words kTasks = {"things", "tasks", "jobs", "stuff", "actions", "activities", "chores", "commands"};
+    static const Words kSkills = {"capabilities", "abilities", "skills", "functions", "talents", "features"};
+    if (in(s, e, {"what", "which"})) {
+      int k = s + 1;
+      if (at(k, e, "else")) ++k;
+      if (in(k, e, kKinds) && at(k + 1, e, "of")) k += 2;
+      if (in(k, e, kTasks)) ++k;
+      if (at(k, e, "else")) ++k;
+      bool asked = true;
+      if (seq(k, e, {"can", "you"}) || seq(k, e, {"could", "you"}) || seq(k, e, {"you", "can"})) k += 2;
+      else if (seq(k, e, {"are", "you", "able", "to"}) || seq(k, e, {"you", "are", "able", "to"})) k += 4;
+      else if (seq(k, e, {"do", "you", "know", "how", "to"})) k += 5;
+      else asked = false;
+      if (asked) {
+        if (in(k, e, {"do", "handle", "perform", "manage"})) {
+          ++k;
+        } else if (at(k, e, "help")) {
+          ++k;
+          if (in(k, e, {"me", "us"})) ++k;
+          if (!at(k, e, "with")) return false;
+          ++k;
+        } else {
+          return false;
+        }
+        if (seq(k, e, {"for", "me"}) || seq(k, e, {"for", "us"})) k += 2;
+        return k == e;
+      }
+      if (seq(s + 1, e, {"are", "you", "capable", "of"}) || seq(s + 1, e, {"are", "you", "good", "at"})) return s + 5 == e;
+      if (seq(s + 1, e, {"are", "your"}) && in(s + 3, e, kSkills)) return s + 4 == e;
+      return false;
+    }
+    if (in(s, e, {"list", "name", "describe"}) && at(s + 1, e, "your") && in(s + 2, e, kSkills)) return s + 3 == e;
+    return false;
   }
 
   // "what can you do" and the ways English asks it.
@@ -333,6 +378,7 @@ class Parser {
         {"what", "can", "you", "help", "with"}, {"what", "can", "you", "help", "me", "with"}};
     int s = b;
     if (seq(s, e, {"tell", "me"})) s += 2;  // "tell me what you can do"
+    if (compositional_capability(s, e)) return true;
     if (exactly(s, e, {"what", "you", "can", "do"}) || exactly(s, e, {"what", "you", "are", "able", "to", "do"})) return true;
     // "what sort of things can you do", "what kinds of stuff are you able to do"
     if (at(s, e, "what") && in(s + 1, e, {"sort", "sorts", "kind", "kinds", "type", "types"}) && at(s + 2, e, "of")) {
@@ -359,6 +405,20 @@ class Parser {
         {"you", "failed"}, {"not", "that"}, {"that", "was", "completely", "wrong"}, {"that", "is", "completely", "wrong"},
         {"not", "what", "i", "asked", "for"}, {"that", "is", "not", "what", "i", "asked", "for"},
         {"that", "'s", "not", "what", "i", "asked", "for"}};
+    // "that was bad", "that's really terrible": a judgement of what was just done, by the
+    // one-word judgements above and their plain pair good / bad
+    if (in(b, e, {"that", "this"}) && in(b + 1, e, {"is", "was", "'s"})) {
+      int k = b + 2;
+      while (k + 1 < e && kIntensifiers.count(t_[k])) ++k;
+      if (k + 1 == e) {
+        const std::vector<std::string> one = {t_[k]};
+        const bool pos = t_[k] == "good" || std::find(kPos.begin(), kPos.end(), one) != kPos.end();
+        const bool neg = t_[k] == "bad" || std::find(kNeg.begin(), kNeg.end(), one) != kNeg.end();
+        if (pos != neg)
+          return json{{"dialogue_type", "PUT_MEMORY"},
+                      {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", pos ? "POSITIVE" : "NEGATIVE"}}}}}};
+      }
+    }
     for (const auto& p : kPos)
       if (exactly(b, e, p)) return json{{"dialogue_type", "PUT_MEMORY"},
                                         {"upsert", {{"memory_data", {{"memory_type", "REWARD"}, {"reward_value", "POSITIVE"}}}}}};
@@ -389,6 +449,20 @@ class Parser {
                {"are", "there"}, {"do", "you", "see"}, {"can", "you", "see"}, {"are", "here"}, {"exist"}, {"there", "are"}}) {
         int n = static_cast<int>(tail.size());
         if (x - n > s && seq(x - n, x, tail)) { x -= n; tail_found = true; break; }
+      }
+      if (!tail_found) {
+        // "how many chairs are in the kitchen": the ones there
+        for (int k = s + 1; k + 1 < x; ++k)
+          if (in(k, x, {"are", "is"}) && cue_at(k + 1, x)) {
+            auto f = noun_phrase(s, k, Kind::kRef);
+            auto loc = location(k + 1, x, "");
+            if (!f || !loc || f->contains("selector")) return std::nullopt;
+            json filters = *f;
+            filters["selector"]["location"] = *loc;
+            filters["output"] = "COUNT";
+            filters["memory_type"] = "REFERENCE_OBJECT";
+            return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+          }
       }
       if (!tail_found && x - s > 2) return std::nullopt;
       if (at(s, x, "times")) return std::nullopt;
@@ -499,8 +573,8 @@ class Parser {
                                {"triples", json::array({{{"pred_text", "has_tag"}, {"obj_text", fixed("CURRENTLY_RUNNING")}}})},
                                {"output", {{"attribute", "NAME"}}}}}};
     }
-    if (at(b, e, "what") && seq(b + 1, e, {"do", "you", "see"}) && (b + 4 == e || exactly(b + 4, e, {"now"}) ||
-                                                                   exactly(b + 4, e, {"right", "now"}))) {
+    if (at(b, e, "what") && (seq(b + 1, e, {"do", "you", "see"}) || seq(b + 1, e, {"can", "you", "see"})) &&
+        (b + 4 == e || exactly(b + 4, e, {"now"}) || exactly(b + 4, e, {"right", "now"}))) {
       // "what do you see" on its own: the names of what is near the agent (the question issue 19
       // asks an agent that perceives; droidlet's NEAR AGENT selector)
       json near = {{"reference_object", {{"special_reference", "AGENT"}}}, {"relative_direction", "NEAR"}};
@@ -516,6 +590,11 @@ class Parser {
       return json{{"dialogue_type", "GET_MEMORY"},
                   {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"output", {{"attribute", "NAME"}}}, {"selector", {{"location", *loc}}}}}};
     }
+    // "what are those", "what do you call this": the pointed-at things' name
+    if (exactly(b, e, {"what", "are", "those"}) || exactly(b, e, {"what", "are", "these"}) ||
+        (seq(b, e, {"what", "do", "you", "call"}) && b + 5 == e && in(b + 4, e, kDemonstratives)))
+      return json{{"dialogue_type", "GET_MEMORY"},
+                  {"filters", {{"memory_type", "REFERENCE_OBJECT"}, {"contains_coreference", "yes"}, {"output", {{"attribute", "NAME"}}}}}};
     const int what_is = think == 1 ? b + 4 : b + 1;
     if (at(b, e, "what") && at(what_is, e, "is") && seq(what_is + 1, e, {"where", "i"})) {  // "what is it where I am pointing"
       auto ref = reference(what_is + 1, e, "");
@@ -545,7 +624,8 @@ class Parser {
       int s = -1;
       int w = b;  // "do you know where ...", "can you tell me where ...": the question asked
       for (const auto& frame : std::vector<std::vector<std::string>>{
-               {"do", "you", "know"}, {"can", "you", "tell", "me"}, {"could", "you", "tell", "me"}, {"tell", "me"}, {"i", "wonder"}})
+               {"do", "you", "know"}, {"can", "you", "tell", "me"}, {"could", "you", "tell", "me"}, {"tell", "me"}, {"i", "wonder"},
+               {"do", "you", "remember"}, {"any", "idea"}, {"do", "you", "have", "any", "idea"}})
         if (seq(w, e, frame) && at(w + static_cast<int>(frame.size()), e, "where")) { w += static_cast<int>(frame.size()); break; }
       if (at(w, e, "where") && e - w >= 3 && in(e - 1, e, {"is", "are"}) && !in(w + 1, e, {"is", "are"})) {
         // "where the remote is", "where my keys are": the embedded question
@@ -565,6 +645,10 @@ class Parser {
       if (s < 0) b = w;
       if (seq(b, e, {"where", "is"}) || seq(b, e, {"where", "are"})) s = b + 2;
       else if (seq(b, e, {"have", "you", "seen"})) s = b + 3;
+      // "where can I find the scissors", "where would I find my keys"
+      else if (at(b, e, "where") && in(b + 1, e, {"can", "could", "would", "do", "will"}) && in(b + 2, e, {"i", "we"}) &&
+               at(b + 3, e, "find"))
+        s = b + 4;
       else if (seq(b, e, {"show", "me", "to"})) s = b + 3;
       if (s > 0 && s < e && e - s <= 6) {
         if (in(s, e, {"my", "your"}) && s + 1 < e) ++s;  // "my keys": the speaker's, named as usual
@@ -577,6 +661,28 @@ class Parser {
         json filters = *f;
         filters["output"] = {{"attribute", "LOCATION"}};
         return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+      }
+    }
+    // "is there a chair", "are there any red cubes", "do you see a dog": does such a thing
+    // exist. Only things one can see count ("is there a problem" is talk): a WordNet noun must
+    // be a physical object in one of its first senses.
+    {
+      int s = -1;
+      if (seq(b, e, {"is", "there"}) || seq(b, e, {"are", "there"})) s = b + 2;
+      else if (seq(b, e, {"do", "you", "see"}) || seq(b, e, {"can", "you", "see"})) s = b + 3;
+      if (s > 0 && in(s, e, {"a", "an", "any"}) && s + 1 < e && e - s <= 8) {
+        auto f = ref_filters(s + 1, e);
+        if (f && f->contains("triples") && !f->contains("contains_coreference")) {
+          auto [ns, nx] = name_span(*f);
+          // a name of one or two words ("a door marked core unit" is a description)
+          const bool thing = ns >= 0 && nx - ns <= 1 && !kChatWords.count(t_[nx]) &&
+                             !(lex_ && lex_->is_noun(t_[nx]) && !lex_->can_be_object(t_[nx]));
+          if (thing) {
+            json filters = *f;
+            filters["output"] = "MEMORY";
+            return json{{"dialogue_type", "GET_MEMORY"}, {"filters", filters}};
+          }
+        }
       }
     }
     // "is there anything yellow": does something so described exist
@@ -620,9 +726,27 @@ class Parser {
     if (in(b, e, {"that", "this"}) && in(subj, e, kGeneric)) ++subj;
     int verb_len = 0;
     if (at(subj, e, "is")) verb_len = 1;
+    // "that's red", "this's huge": a colour or size said of the pointed-at thing ("that's the
+    // whole point" is talk, so only a bare value word)
+    else if (at(subj, e, "'s") && subj + 2 == e && in(b, e, {"that", "this", "it"}) &&
+             value_triple(subj + 1, e, true)["pred_text"] != "has_tag")
+      verb_len = 1;
     else if (seq(subj, e, {"looks", "like"})) verb_len = 2;
     else if (at(subj, e, "looks")) verb_len = 1;
-    if (in(b, e, {"that", "this", "it"}) && verb_len && subj + verb_len < e) {
+    // "these are my shoes": the plural says the same of what is pointed at
+    // (of things, as below: "those are reflections" is talk)
+    if (in(b, e, {"these", "those"}) && at(subj, e, "are") && subj + 1 < e && lex_ &&
+        std::isalpha(static_cast<unsigned char>(t_[e - 1][0])) &&
+        (value_triple(e - 1, e, true)["pred_text"] != "has_tag" ||
+         (lex_->noun_is(t_[e - 1], detail::NounClass::kThing) && !lex_->noun_is(t_[e - 1], detail::NounClass::kLocation))))
+      verb_len = 1;
+    // "that's the fridge", "that's my chair": only of a thing (WordNet: a physical object, no
+    // location, in its first senses), since "that's the point" and "that's the spirit" are talk
+    if (!verb_len && at(subj, e, "'s") && in(b, e, {"that", "this"}) && in(subj + 1, e, {"a", "an", "the", "my", "our", "your"}) &&
+        subj + 2 < e && e - subj <= 4 && lex_ && std::isalpha(static_cast<unsigned char>(t_[e - 1][0])) &&
+        lex_->noun_is(t_[e - 1], detail::NounClass::kThing) && !lex_->noun_is(t_[e - 1], detail::NounClass::kLocation))
+      verb_len = 1;
+    if (in(b, e, {"that", "this", "it", "these", "those"}) && verb_len && subj + verb_len < e) {
       int s = subj + verb_len;
       // "that is my mug": a possessive names the thing as an article does
       const bool article = at(s, e, "a") || at(s, e, "an") || at(s, e, "the") || in(s, e, {"my", "our", "your"});
@@ -656,6 +780,11 @@ class Parser {
         if (t_[v] == "is" && !article && tr["pred_text"] == "has_tag" && e - s > 1) return std::nullopt;
         auto f = ref_filters(b, v);
         if (!f) return std::nullopt;
+        // a tag is said of a thing one can point at: "the weather is nice" (a WordNet noun that
+        // is no physical object) is talk
+        if (auto [ns, nx] = name_span(*f); tr["pred_text"] == "has_tag" && !article && ns >= 0 && lex_ && lex_->is_noun(t_[nx]) &&
+                                           !lex_->can_be_object(t_[nx]))
+          return std::nullopt;
         return json{{"dialogue_type", "PUT_MEMORY"},
                     {"filters", *f},
                     {"upsert", {{"memory_data", {{"memory_type", "TRIPLE"}, {"triples", json::array({tr})}}}}}};
@@ -825,7 +954,7 @@ class Parser {
         {{"carry", "on"}, "RESUME"}, {{"keep", "on"}, "RESUME"}, {{"keep"}, "RESUME"}, {{"continue"}, "RESUME"},
         {{"resume"}, "RESUME"}, {{"stop"}, "STOP"}, {{"do", "n't"}, "STOP_ANY"}, {{"stay"}, "STOP_ANY"}, {{"hold", "on"}, "STOP"},
         {{"wait"}, "STOP"}, {{"halt"}, "STOP"}, {{"pause"}, "STOP"}, {{"freeze"}, "STOP"},
-        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
+        {{"quit"}, "STOP"}, {{"cease"}, "STOP"}, {{"cancel"}, "STOP"}, {{"abort"}, "STOP"}, {{"undo"}, "UNDO"}, {{"forget"}, "UNDO"}, {{"reset"}, "UNDO"}, {{"restart"}, "RESUME"}, {{"start", "again"}, "RESUME"},
         {{"go", "back", "to", "doing", "what", "you", "were", "doing"}, "RESUME"},
         {{"go", "back", "to", "what", "you", "were", "doing"}, "RESUME"}, {{"revert"}, "UNDO"}, {{"build"}, "BUILD"}, {{"rebuild"}, "BUILD"},
         {{"make"}, "BUILD"}, {{"construct"}, "BUILD"}, {{"place"}, "BUILD"}, {{"put"}, "BUILD"},
@@ -843,7 +972,17 @@ class Parser {
         {{"jump"}, "DANCE"}, {{"hop"}, "DANCE"}, {{"fly"}, "DANCE"}, {{"spin"}, "DANCE"}, {{"nod"}, "DANCE"},
         {{"shake"}, "DANCE"}, {{"bounce"}, "DANCE"}, {{"wiggle"}, "DANCE"}, {{"wobble"}, "DANCE"}};
     for (const auto& [ws, type] : kVerbs)
-      if (seq(i, e, ws)) return Verb{type, static_cast<int>(ws.size())};
+      if (seq(i, e, ws)) {
+        // a particle that only completes the verb ("put together a bridge", "dig out a pond"):
+        // WordNet's collocation, of the table's own class for any particle but "together" /
+        // "apart" (never for moving, where "up the stairs" is a direction)
+        if (ws.size() == 1 && lex_ && in(i + 1, e, {"together", "apart", "out", "down", "up", "over", "off"}) &&
+            type != "MOVE" && in(i + 2, e, {"the", "a", "an", "that", "this", "my", "your", "some"}))
+          if (auto c = lex_->verb_action(ws[0] + "_" + t_[i + 1]);
+              c && c != "STOP" && (in(i + 1, e, {"together", "apart"}) || *c == type))
+            return Verb{*c, 2, true};
+        return Verb{type, static_cast<int>(ws.size())};
+      }
     if (lexicon && lex_ && i < e) return lexicon_verb(i, e);
     return std::nullopt;
   }
@@ -863,6 +1002,17 @@ class Parser {
     if (i + 1 < e && std::isalpha(static_cast<unsigned char>(t_[i + 1][0])))
       if (auto c = lex_->verb_action(w + "_" + t_[i + 1]); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 2, true};
     if (auto c = lex_->verb_action(w); c && kTypes.count(*c)) return Verb{kTypes.at(*c), 1, true};
+    // right before its object a word is the imperative's verb even where English uses it more as
+    // a noun ("level the castle", "tail me", "trail the cat"); a verb of pursuing or looking with
+    // "for" is searching ("hunt for my glasses")
+    static const Words kObjectStarts = {"the", "a", "an", "that", "this", "those", "these", "my", "your", "our",
+                                        "his", "her", "their", "me", "it", "him", "them", "us"};
+    if (in(i + 1, e, kObjectStarts) || at(i + 1, e, "for")) {
+      auto c = lex_->verb_action_before_object(w);
+      if (c && at(i + 1, e, "for") && (*c == "FOLLOW" || *c == "LOOK" || *c == "SCOUT") && i + 2 < e)
+        return Verb{"SCOUT", 2, true};
+      if (c && kTypes.count(*c) && !at(i + 1, e, "for")) return Verb{kTypes.at(*c), 1, true};
+    }
     return std::nullopt;
   }
 
@@ -1149,6 +1299,20 @@ class Parser {
   }
 
   // STOP, RESUME, UNDO: the action alone, or with the task it names ("stop digging").
+  // What names no task but only the last thing done ("that last step", "your work", "the last
+  // two changes"): a determiner, "last", a count and a word for a piece of work. ("what you
+  // built" names the task: droidlet's target_action_type.)
+  bool generic_task(int a, int e) const {
+    static const Words kWork = {"thing", "things", "step", "steps", "action", "actions", "change", "changes", "move",
+                                "moves", "work", "job", "command", "edit", "edits"};
+    if (a >= e) return false;
+    int k = a;
+    if (in(k, e, {"the", "that", "this", "your", "my", "those", "these"})) ++k;
+    if (in(k, e, {"last", "latest", "previous", "recent"})) ++k;
+    if (k < e && is_count_word(t_[k])) ++k;
+    return k + 1 == e && kWork.count(t_[k]) && k > a;
+  }
+
   std::optional<json> control_body(const std::string& type, int b, int a, int e) {
     if (type == "UNDO") {
       // "undo the last action" is plain undo; droidlet's templates name a tagging to undo by
@@ -1167,6 +1331,7 @@ class Parser {
         exactly(a, e, {"the", "task"}) || exactly(a, e, {"your", "task"}))
       return json{{"action_type", type}};
     json out = {{"action_type", type}};
+    if (generic_task(a, e)) return out;
     int s = a;
     if (at(s, e, "that") || at(s, e, "it") || at(s, e, "everything") || at(s, e, "what")) {
       if (s + 1 == e) return out;
@@ -1328,6 +1493,7 @@ class Parser {
     bool together = false;
     if (type == "BUILD" && in(a, e, {"something", "anything"})) chosen_end = agent_choice(a, e, together);
     int k = split_location(a, e);
+    if (type == "COPY" && restrictive_.count(k)) k = e;  // the copied object's own location
     json out = {{"action_type", type == "DIG" ? "DIG" : "BUILD"}};
     if (type == "COPY") {
       if (!copy_source(a, k, e, dig_times, out)) return std::nullopt;
@@ -2235,10 +2401,11 @@ struct Reduced {
   std::vector<std::string> t;
   std::vector<int> at;  // at[k]: the chat token t[k] stands for
   bool inflected = false;  // the verb after the frame may be inflected ("if you built ...")
+  std::vector<int> restrictive;  // chat tokens where a relative clause's location began
 };
 
 Reduced identity(const std::vector<std::string>& tokens) {
-  Reduced r{tokens, {}};
+  Reduced r{tokens, {}, false, {}};
   for (std::size_t i = 0; i < tokens.size(); ++i) r.at.push_back(static_cast<int>(i));
   return r;
 }
@@ -2273,7 +2440,7 @@ const std::set<std::string>& cue_starts() {
 // What addresses the agent rather than describing anything.
 const Words kAgentNames = {"robot", "bot", "droid", "assistant", "buddy", "agent", "dude", "pal", "mate"};
 const Words kInterjections = {"hey", "hi", "hello", "ok", "okay", "alright", "so", "well", "um", "uh", "oh", "yo",
-                              "listen", "please", "kindly", "just", "now", "maybe", "perhaps"};
+                              "listen", "please", "kindly", "just", "now", "maybe", "perhaps", "possibly"};
 
 // Rewrites that hold in any sentence: a relative clause that only restates the object ("the
 // cube that is behind the tree" is "the cube behind the tree"), a partitive ("two of the
@@ -2287,6 +2454,7 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
     if ((w == "that" || w == "which" || w == "who") && (r.t[i + 1] == "is" || r.t[i + 1] == "are" || r.t[i + 1] == "'s") &&
         std::isalpha(static_cast<unsigned char>(r.t[i - 1][0])) && !kNotNouns.count(r.t[i - 1]) &&
         (cue_starts().count(r.t[i + 2]) || r.t[i + 2] == "nearest" || r.t[i + 2] == "closest")) {
+      r.restrictive.push_back(r.at[i + 2]);
       erase(r, i, 2);
     }
   }
@@ -2294,12 +2462,14 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   static const Words kQuantifiers = {"some", "few", "several", "many", "each", "both", "couple"};
   const Parser probe(r.t, lexicon);
   for (std::size_t i = 0; i + 3 < r.t.size(); ++i) {
-    if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && r.t[i] != "one" && r.t[i] != "a" &&
-        r.t[i + 1] == "of" && r.t[i + 2] == "the") {
+    // ("another one of the X" is a copy; "copy two of the houses" picks which are copied; "one
+    // of the three cubes" is read whole by the counted reference)
+    if ((is_count_word(r.t[i]) || kQuantifiers.count(r.t[i])) && !(r.t[i] == "one" && i > 0 && r.t[i - 1] == "another") &&
+        r.t[i] != "a" && r.t[i + 1] == "of" && r.t[i + 2] == "the" && !(r.t[i] == "one" && is_count_word(r.t[i + 3]))) {
       bool making = false;
       for (std::size_t j = 0; j < i && !making; ++j) {
         const std::string type = probe.verb_type_at(static_cast<int>(j));
-        making = type == "BUILD" || type == "COPY" || type == "SPAWN" || type == "FREEBUILD";
+        making = type == "BUILD" || type == "SPAWN" || type == "FREEBUILD";
       }
       if (!making) {
         erase(r, i + 1, 2);
@@ -2324,6 +2494,40 @@ Reduced rewrite_inner(const std::vector<std::string>& tokens, Lexicon* lexicon) 
   // "wander over to X": "over" before "to" is no direction
   for (std::size_t i = 1; i + 1 < r.t.size(); ++i)
     if (r.t[i] == "over" && (r.t[i + 1] == "to" || r.t[i + 1] == "towards" || r.t[i + 1] == "toward")) erase(r, i, 1);
+  // a particle after the object belongs to the verb ("tear the hut down", "pick the ball up"):
+  // moved next to it when the verb alone is none of the tables' or WordNet's and the verb with
+  // it is, or when WordNet has the collocation ("put the kettle down" stays: "put" alone builds,
+  // and WordNet files "put down" under no action)
+  if (r.t.size() >= 4 && lexicon) {
+    static const Words kParticles = {"down", "over", "up", "out", "off", "away"};
+    static const Words kObjectStarts = {"the", "that", "this", "a", "an", "my", "your", "it", "those", "these"};
+    const std::size_t n = r.t.size();
+    if (kParticles.count(r.t[n - 1]) && kObjectStarts.count(r.t[1])) {
+      Reduced moved = r;
+      moved.t.erase(moved.t.end() - 1);
+      moved.at.erase(moved.at.end() - 1);
+      moved.t.insert(moved.t.begin() + 1, r.t[n - 1]);
+      moved.at.insert(moved.at.begin() + 1, r.at[n - 1]);
+      const Parser before(r.t, lexicon), after(moved.t, lexicon);
+      const std::string was = before.verb_type_at(0), now = after.verb_type_at(0);
+      if (!now.empty() && now != was && (lexicon->verb_action(r.t[0] + "_" + r.t[n - 1]) || was.empty()))
+        r = moved;
+    }
+  }
+  // a reason after "because" never says what to do ("remove the tree because it blocks the
+  // view"); the command is what comes before it
+  for (std::size_t k = 2; k < r.t.size(); ++k)
+    if (r.t[k] == "because") {
+      std::size_t from = r.t[k - 1] == "," ? k - 1 : k;
+      erase(r, from, r.t.size() - from);
+      break;
+    }
+  // "come here right now": "right now" is when, not a direction, unless a verb of turning or
+  // moving stands right before it ("turn right now")
+  if (r.t.size() > 3 && r.t[r.t.size() - 2] == "right" && r.t.back() == "now") {
+    const Parser p(r.t, lexicon);
+    if (p.verb_type_at(static_cast<int>(r.t.size()) - 3).empty()) erase(r, r.t.size() - 2, 2);
+  }
   return r;
 }
 
@@ -2343,11 +2547,14 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       // "where's the remote" asks about a thing; "where's aunt edna" about someone the agent
       // does not keep in memory: the last word must be a common noun
       // "what's that" asks about the pointed-at thing; "what's new" is talk
+      // ("what's the name of this": "the X of" asks for an attribute; "what's the matter" is talk)
       if (r.t[i - 1] == "where" ? (lexicon && lexicon->is_noun(r.t.back()))
-                                : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])))
+                                : (i + 1 < r.t.size() && kDemonstratives.count(r.t[i + 1])) ||
+                                      (i + 3 < r.t.size() && r.t[i + 1] == "the" && r.t[i + 3] == "of"))
         w = "is";
     }
   }
+
   // the frames of a request, and the address, before the command
   struct Frame {
     std::vector<std::string> words;
@@ -2373,7 +2580,11 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
       {{"you", "could"}, false},                               {{"you", "may"}, false},
       {{"you", "should"}, false},                              {{"go", "ahead", "and"}, false},
       {{"try", "to"}, false},
-      {{"hey", "there"}, false},                               {{"if", "you", "could"}, false}};
+      {{"hey", "there"}, false},                               {{"if", "you", "could"}, false},
+      {{"be", "so", "kind", "as", "to"}, false},               {{"be", "kind", "enough", "to"}, false},
+      {{"be", "able", "to"}, false},                           {{"be", "willing", "to"}, false},
+      {{"mind"}, true},                                        {{"we", "should"}, false},
+      {{"we", "need", "to"}, false},                           {{"i", "was", "hoping", "you", "could"}, false}};
   for (bool changed = true; changed && !r.t.empty();) {
     changed = false;
     while (!r.t.empty() && (r.t[0] == "," || r.t[0] == "!" || r.t[0] == ".")) { erase(r, 0, 1); changed = true; }
@@ -2385,6 +2596,16 @@ std::vector<Reduced> front_end(const Reduced& in, Lexicon* lexicon) {
         changed = true;
         break;
       }
+    // "it would be nice / lovely / helpful if you went ...": any one word of judgement
+    if (!changed && r.t.size() > 6 && starts(r, 0, {"it", "would", "be"}) && r.t[4] == "if" && r.t[5] == "you" &&
+        std::isalpha(static_cast<unsigned char>(r.t[3][0]))) {
+      const bool modal = r.t[6] == "could" || r.t[6] == "would";
+      if (r.t.size() > (modal ? 7u : 6u)) {
+        erase(r, 0, modal ? 7 : 6);
+        r.inflected = !modal;
+        changed = true;
+      }
+    }
     // "when you get a chance, ...", "if you can, ...": a leading condition up to its comma
     if (!changed && !r.t.empty() && (r.t[0] == "when" || r.t[0] == "if" || r.t[0] == "once"))
       for (std::size_t k = 1; k + 1 < r.t.size() && k < 10; ++k)
@@ -2510,7 +2731,7 @@ std::optional<json> perception_question(const std::vector<std::string>& t) {
 }
 // ---- end of perception questions -----------------------------------------------------------
 
-nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
+nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lexicon, const std::set<int>& restrictive = {}) {
   const std::size_t n = tokens.size();
   if (auto q = perception_question(tokens)) return *q;  // issue 19's block above
   auto span = [](std::size_t i) { return json::array({0, json::array({i, i})}); };
@@ -2533,7 +2754,7 @@ nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lex
   };
   if (n >= 4 && tokens[n - 3] == "for" && numeric(tokens[n - 2]) && kUnits.count(tokens[n - 1])) {
     std::vector<std::string> head(tokens.begin(), tokens.end() - 3);
-    json lf = Parser(head, lexicon).run();
+    json lf = Parser(head, lexicon, restrictive).run();
     if (lf.value("dialogue_type", "") == "HUMAN_GIVE_COMMAND" && lf["action_sequence"].size() == 1) {
       json& act = lf["action_sequence"][0];
       const std::string type = act.value("action_type", "");
@@ -2548,16 +2769,25 @@ nlohmann::json direct_parse(const std::vector<std::string>& tokens, Lexicon* lex
       }
     }
   }
-  return Parser(tokens, lexicon).run();
+  return Parser(tokens, lexicon, restrictive).run();
+}
+
+// The positions of `r` where a relative clause's location begins (see Reduced::restrictive).
+std::set<int> restrictive_positions(const Reduced& r, const std::vector<int>& chat_positions) {
+  std::set<int> out;
+  for (std::size_t k = 0; k < r.at.size(); ++k)
+    if (std::find(chat_positions.begin(), chat_positions.end(), r.at[k]) != chat_positions.end())
+      out.insert(static_cast<int>(k));
+  return out;
 }
 }  // namespace
 
 nlohmann::json grammar_parse(const std::vector<std::string>& tokens, Lexicon* lexicon) {
   const Reduced inner = rewrite_inner(tokens, lexicon);
-  json lf = direct_parse(inner.t, lexicon);
+  json lf = direct_parse(inner.t, lexicon, restrictive_positions(inner, inner.restrictive));
   if (lf != noop()) return remap_spans(std::move(lf), inner.at);
   for (const Reduced& r : front_end(inner, lexicon)) {
-    json x = direct_parse(r.t, lexicon);
+    json x = direct_parse(r.t, lexicon, restrictive_positions(r, inner.restrictive));
     if (x != noop()) return remap_spans(std::move(x), r.at);
   }
   return remap_spans(std::move(lf), inner.at);
