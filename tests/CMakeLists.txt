@@ -48,7 +48,9 @@ foreach(module ${DROIDLET_TEST_MODULES})
     # Tests on pretrained networks need the zoo: fetched and converted once by the fixture below.
     set(extra_properties FIXTURES_REQUIRED droidlet_zoo)
   endif()
-  catch_discover_tests(droidlet_test_${module} TEST_PREFIX "${module}: "
+  # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing empty
+  # (a ';' in a test name once split it into two entries that ran nothing).
+  catch_discover_tests(droidlet_test_${module} TEST_PREFIX "${module}: " EXTRA_ARGS --warn NoTests
                        PROPERTIES ENVIRONMENT "DROIDLET_SOURCE_DIR=${PROJECT_SOURCE_DIR}" ${extra_properties})
 endforeach()
 

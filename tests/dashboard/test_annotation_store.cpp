@@ -581,7 +581,7 @@ TEST_CASE("a recording's frames become stored frames to annotate and propagate o
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("misparse queue: a chat the agent did not understand is queued; its label teaches the agent at once",
+TEST_CASE("misparse queue: a chat the agent did not understand is queued, its label teaches the agent at once",
           "[dashboard][annotation][misparse]") {
   auto store = std::make_shared<AnnotationStore>();
   Agent agent;

@@ -94,7 +94,7 @@ TEST_CASE("a chat from the browser gets a reply, a logical form, tasks and new b
   CHECK(new_red >= 8);
 }
 
-TEST_CASE("memory changes arrive as rows; the memory API searches and shows a node's details", "[dashboard]") {
+TEST_CASE("memory changes arrive as rows, the memory API searches and shows a node's details", "[dashboard]") {
   Connected c;
   WsClient& ws = c.ws;
   const int port = c.port;
@@ -122,7 +122,7 @@ TEST_CASE("memory changes arrive as rows; the memory API searches and shows a no
   CHECK(q["total"].get<int>() >= 1);
 }
 
-TEST_CASE("teleop moves the voxel body; stop and resume answer", "[dashboard]") {
+TEST_CASE("teleop moves the voxel body, stop and resume answer", "[dashboard]") {
   Connected c;
   WsClient& ws = c.ws;
   ws.send(json{{"type", "teleop"}, {"command", "forward"}});
@@ -140,7 +140,7 @@ TEST_CASE("teleop moves the voxel body; stop and resume answer", "[dashboard]") 
   CHECK_THAT(ws.read_until("error")["error"].get<std::string>(), Catch::Contains("text must be"));
 }
 
-TEST_CASE("a robot app sends camera frames with detections; the PNG is served", "[dashboard]") {
+TEST_CASE("a robot app sends camera frames with detections, the PNG is served", "[dashboard]") {
   DashboardAppOptions o;
   o.agent = "locobot";
   Connected c(o);

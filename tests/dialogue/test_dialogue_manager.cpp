@@ -10,7 +10,7 @@ using namespace droidlet;
 using namespace droidlet::dialogue;
 using namespace dialogue_test;
 
-TEST_CASE("greetings are answered without parsing; NOOP gets a short reply", "[dialogue][manager]") {
+TEST_CASE("greetings are answered without parsing, NOOP gets a short reply", "[dialogue][manager]") {
   Fixture f;
   f.agent.push_chat(chat("ann", "Hello!"));
   f.agent.run(2);
@@ -54,7 +54,7 @@ TEST_CASE("every chat of a step is handled, in order", "[dialogue][manager]") {
   REQUIRE(f.agent.idle());
 }
 
-TEST_CASE("a given logical form bypasses the parser; unknown dialogue types get a reply", "[dialogue][manager]") {
+TEST_CASE("a given logical form bypasses the parser, unknown dialogue types get a reply", "[dialogue][manager]") {
   Fixture f;
   Chat c = chat("ann", "xyzzy");
   c.logical_form = nlohmann::json{{"dialogue_type", "GET_CAPABILITIES"}};
@@ -77,7 +77,7 @@ TEST_CASE("a throwing handler is recorded and answered", "[dialogue][manager]") 
   REQUIRE(f.agent.errors().size() == 1);
 }
 
-TEST_CASE("priorities order the queue; objects that run too long are ended", "[dialogue][queue]") {
+TEST_CASE("priorities order the queue, objects that run too long are ended", "[dialogue][queue]") {
   struct Forever : DialogueObject {
     explicit Forever(int prio) : DialogueObject("forever", "ann", Config{prio, 3}) {}
     DialogueStep on_step(AgentContext&, const std::optional<Chat>&) override { return {}; }
@@ -122,7 +122,7 @@ struct LoopFixture : Fixture {
 };
 }  // namespace
 
-TEST_CASE("an instruction that parses to NOOP is offered back; yes runs the reading", "[dialogue][manager][misparse]") {
+TEST_CASE("an instruction that parses to NOOP is offered back, yes runs the reading", "[dialogue][manager][misparse]") {
   LoopFixture f;
   f.agent.push_chat(chat("ann", "please flatten the wall"));
   f.agent.run(3);
@@ -210,7 +210,7 @@ TEST_CASE("a form the typed reader rejects is a misparse, not an action", "[dial
   REQUIRE_THAT(f.dm->misparses()[0].reason, Catch::Contains("bogus"));
 }
 
-TEST_CASE("teach goes to the teacher; without one it is a clear error", "[dialogue][manager][misparse]") {
+TEST_CASE("teach goes to the teacher, without one it is a clear error", "[dialogue][manager][misparse]") {
   Fixture f;
   REQUIRE_FALSE(f.dm->can_teach());
   REQUIRE_THROWS_WITH(f.dm->teach("x", destroy_wall()), Catch::Contains("no teacher"));

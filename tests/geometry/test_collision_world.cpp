@@ -15,7 +15,7 @@ TEST_CASE("collision_world: a disc touches a box only when it overlaps it") {
   CHECK_FALSE(w.disc_collision(1.5, 1.25, 0.2)); // past the end in z
 }
 
-TEST_CASE("collision_world: disabled and removed bodies do not block; low floor slabs never do") {
+TEST_CASE("collision_world: disabled and removed bodies do not block, low floor slabs never do") {
   CollisionWorld w;
   w.set_box(1, {{-0.5, 0, -0.5}, {0.5, 0.5, 0.5}});
   w.set_box(2, {{-5, -0.1, -5}, {5, 0.0, 5}});  // a floor slab under everything

@@ -53,7 +53,7 @@ TEST_CASE("occupancy_grid: straight paths are shortcut to one segment") {
   CHECK(path->size() == 1);
 }
 
-TEST_CASE("occupancy_grid: a walled-off goal is out of reach; a blocked goal uses the tolerance") {
+TEST_CASE("occupancy_grid: a walled-off goal is out of reach, a blocked goal uses the tolerance") {
   OccupancyGrid g = free_grid();
   g.mark_rect({2, -1}, {4, -0.9}, CellState::kObstacle);
   g.mark_rect({2, 0.9}, {4, 1}, CellState::kObstacle);

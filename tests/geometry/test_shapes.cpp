@@ -168,7 +168,7 @@ TEST_CASE("Schematic: bounding box, translate, placement, recolour, JSON", "[geo
   REQUIRE(Schematic().dims() == V::Zero());
 }
 
-TEST_CASE("size words map to ranges; modifiers push them outwards; picks are seeded", "[geometry][size]") {
+TEST_CASE("size words map to ranges, modifiers push them outwards, picks are seeded", "[geometry][size]") {
   auto tiny = size_range("tiny");
   auto small = size_range("small");
   auto medium = size_range("medium");

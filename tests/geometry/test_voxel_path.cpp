@@ -43,7 +43,7 @@ TEST_CASE("the path goes around a wall, never through it", "[geometry][path]") {
   REQUIRE(p->cost > 6);
 }
 
-TEST_CASE("an enclosed goal is unreachable; bounds are respected", "[geometry][path]") {
+TEST_CASE("an enclosed goal is unreachable, bounds are respected", "[geometry][path]") {
   sim::VoxelWorld w;
   const V goal(8, 63, 8);
   for (int x = 7; x <= 9; ++x)

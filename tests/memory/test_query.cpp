@@ -265,7 +265,7 @@ TEMPLATE_TEST_CASE("selector location: NEAR, AROUND, INSIDE, OUTSIDE, BETWEEN re
                     Catch::Contains("filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2"));
 }
 
-TEMPLATE_TEST_CASE("set_comparison ALL over a list-valued attribute; ANY by default", "", SqliteMemory, InMemoryMemory) {
+TEMPLATE_TEST_CASE("set_comparison ALL over a list-valued attribute, ANY by default", "", SqliteMemory, InMemoryMemory) {
   World<TestType> w;
   auto cmp = [&](const char* op, const char* value, const char* set) {
     json c = {{"input_left", {{"value_extractor", {{"attribute", "TAG"}}}}}, {"comparison_type", op}, {"input_right", {{"value_extractor", value}}}};

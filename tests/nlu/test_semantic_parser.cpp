@@ -238,7 +238,7 @@ TEST_CASE("nlu/default: the learned parser answers where the rule parser reads n
                       Catch::Contains("parser.min_confidence"));
 }
 
-TEST_CASE("scoring: gold written as text compares with predicted spans; fixed values stay exact", "[nlu][scoring]") {
+TEST_CASE("scoring: gold written as text compares with predicted spans, fixed values stay exact", "[nlu][scoring]") {
   const std::string chat = "go left 3 feet to Laurens";
   // The span form a parser writes, and the same form with the words typed in, as some gold does.
   json spans = json::parse(R"({"dialogue_type": "HUMAN_GIVE_COMMAND", "action_sequence": [{"action_type": "MOVE",

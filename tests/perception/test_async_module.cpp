@@ -213,7 +213,7 @@ PerceptionOutput perceive_frame(AsyncModule& m, std::uint64_t frame) {
 }
 }  // namespace
 
-TEST_CASE("lockstep: every frame's result arrives exactly one step later; settle_next answers a step from its own frame") {
+TEST_CASE("lockstep: every frame's result arrives exactly one step later, settle_next answers a step from its own frame") {
   AsyncModule m("async slow", std::make_unique<Slow>(), 1, 0);
   m.set_lockstep(true);
   CHECK(m.lockstep());

@@ -87,7 +87,7 @@ ObjectPercept partial_view(const std::string& label, const Eigen::Vector3d& at, 
 }
 }  // namespace
 
-TEST_CASE("100 views of 5 objects of different sizes become 5 objects; two small ones side by side stay two") {
+TEST_CASE("100 views of 5 objects of different sizes become 5 objects, two small ones side by side stay two") {
   // A sofa 2.2 m wide, a table 1.6 m, a dog, and two chairs 0.9 m apart: partial views of the
   // large ones scatter their centroids by far more than a fixed radius for chair-sized things.
   struct Thing {

@@ -152,7 +152,7 @@ TEST_CASE("instance masks of empty boxes, missing inputs and flat crops are empt
   CHECK(cv::countNonZero(perception::detail::as_mat(edge, "t") & truth(cv::Rect(0, 0, 150, 130))) > 0.7 * cv::countNonZero(truth));
 }
 
-TEST_CASE("the mask method is chosen by config; unknown methods name the path") {
+TEST_CASE("the mask method is chosen by config, unknown methods name the path") {
   CHECK(parse_mask_method("depth", "$.mask") == MaskMethod::kDepth);
   CHECK(parse_mask_method("grabcut", "$.mask") == MaskMethod::kGrabCut);
   CHECK_THROWS_WITH(parse_mask_method("snake", "perception[0].config.mask"),

@@ -32,7 +32,7 @@ TEST_CASE("arms hanging: no wave, no point") {
   CHECK_FALSE(g.pointing);
 }
 
-TEST_CASE("a hand above its shoulder is waving, with the arm named; both hands are 'both'") {
+TEST_CASE("a hand above its shoulder is waving, with the arm named, both hands are 'both'") {
   auto k = standing();
   k.row(kRightElbow) << 220, 130, 0.9f;
   k.row(kRightWrist) << 215, 60, 0.9f;

@@ -25,7 +25,7 @@ ObjectPercept dog_at(double x, double z) {
 }  // namespace
 
 TEST_CASE(
-    "memory writer: 100 noisy views of 5 objects become 5 nodes; a carried one moves, never "
+    "memory writer: 100 noisy views of 5 objects become 5 nodes, a carried one moves, never "
     "multiplies") {
   Agent agent;
   auto mem = std::make_shared<memory::SqliteMemory>();
@@ -50,7 +50,7 @@ TEST_CASE(
   CHECK(mem->nodes_of_kind(memory::NodeKind::kDetectedObject).size() == 5);
 }
 
-TEST_CASE("memory writer: keyed by source id without dedup; people and the agent's pose") {
+TEST_CASE("memory writer: keyed by source id without dedup, people and the agent's pose") {
   Agent agent;
   auto mem = std::make_shared<memory::SqliteMemory>();
   agent.set_memory(mem);
@@ -159,7 +159,7 @@ PerceptionOutput person_with_pose(bool hand_up, bool pointing_ray = false) {
 }
 }  // namespace
 
-TEST_CASE("memory writer: a person's keypoints become their pose node; a raised hand tags them waving until it drops") {
+TEST_CASE("memory writer: a person's keypoints become their pose node, a raised hand tags them waving until it drops") {
   Agent agent;
   auto mem = std::make_shared<memory::SqliteMemory>();
   agent.set_memory(mem);

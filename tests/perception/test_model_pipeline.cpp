@@ -70,7 +70,7 @@ TEST_CASE("models pipeline: darknet's person photo gives a person with MoveNet k
   CHECK_FALSE(out.extra.contains("pointing"));
 }
 
-TEST_CASE("models pipeline: a detection below its class's height floor is not kept; the floors come from config") {
+TEST_CASE("models pipeline: a detection below its class's height floor is not kept, the floors come from config") {
   REQUIRE_PHOTO(path, "dog.jpg");
   REQUIRE_MODEL("centernet_mobilenetv3");
   ComponentArgs a;

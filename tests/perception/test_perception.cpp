@@ -42,7 +42,7 @@ struct Capture : OutputWriter {
 };
 }  // namespace
 
-TEST_CASE("an agent runs an async detector beside a tracker; results carry their frame ids") {
+TEST_CASE("an agent runs an async detector beside a tracker, results carry their frame ids") {
   auto registry = ComponentRegistry::with_builtins();
   register_components(registry);
   auto& r = registry.of<PerceptionModule>();

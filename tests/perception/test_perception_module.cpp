@@ -15,7 +15,7 @@ using namespace droidlet;
 using namespace droidlet::perception;
 using namespace test_support;
 
-TEST_CASE("wrappers and modules build from the registry; bad inner types name their path") {
+TEST_CASE("wrappers and modules build from the registry, bad inner types name their path") {
   auto reg = ComponentRegistry::with_builtins();
   register_components(reg);
   auto& r = reg.of<PerceptionModule>();

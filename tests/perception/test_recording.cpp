@@ -15,7 +15,7 @@ using namespace droidlet;
 using namespace droidlet::perception;
 using namespace test_support;
 
-TEST_CASE("record and replay keep pixels, pose and chats; modules run on the recording") {
+TEST_CASE("record and replay keep pixels, pose and chats, modules run on the recording") {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "droidlet_perception_rec_test";
   fs::remove_all(dir);

@@ -38,7 +38,7 @@ fs::path make_recording(const std::string& name = "droidlet_replay_mover_test") 
 }  // namespace
 
 TEST_CASE(
-    "replay body: an agent built from JSON sees the recording frame by frame; memory through the "
+    "replay body: an agent built from JSON sees the recording frame by frame, memory through the "
     "registered writer") {
   const fs::path dir = make_recording();
   auto reg = ComponentRegistry::with_builtins();

@@ -17,7 +17,7 @@ using namespace droidlet;
 using namespace droidlet::perception;
 using namespace test_support;
 
-TEST_CASE("a missing zoo model names the fetch command; a bad manifest names its path") {
+TEST_CASE("a missing zoo model names the fetch command, a bad manifest names its path") {
   namespace fs = std::filesystem;
   fs::path dir = fs::temp_directory_path() / "droidlet_perception_zoo_test";
   fs::remove_all(dir);
@@ -63,7 +63,7 @@ TEST_CASE("every zoo model states its licence question: what is known and, when 
   fs::remove_all(dir);
 }
 
-TEST_CASE("ChannelScale multiplies each channel plane by its gate; CenterNet's gates use it") {
+TEST_CASE("ChannelScale multiplies each channel plane by its gate, CenterNet's gates use it") {
   perception::detail::register_dnn_layers();
   cv::dnn::LayerParams params;
   params.type = "ChannelScale";

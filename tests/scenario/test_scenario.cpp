@@ -81,7 +81,7 @@ TEST_CASE("events fire when idle and the run ends idle", "[scenario]") {
   REQUIRE(r["time"].get<double>() == Approx(r["steps"].get<double>() * 0.1));
 }
 
-TEST_CASE("after_steps interrupts a running task; max_steps ends an unfinished run", "[scenario]") {
+TEST_CASE("after_steps interrupts a running task, max_steps ends an unfinished run", "[scenario]") {
   auto r = run(R"({"agent": "line", "events": [{"chat": "walk"}, {"chat": "hi", "when": {"after_steps": 2}}]})");
   REQUIRE(r["chats"][2]["text"] == "hi");
   REQUIRE(r["chats"][2]["step"] == 2);

@@ -114,7 +114,7 @@ TEST_CASE("renderer: depth of a box face matches the analytic depth") {
   CHECK(back.depth.at<float>(320, 5) == 0.0f);
 }
 
-TEST_CASE("renderer: objects get their colour and instance id; fast and naive renders agree") {
+TEST_CASE("renderer: objects get their colour and instance id, fast and naive renders agree") {
   RobotWorld w;
   RobotObject cube;
   cube.name = "cube";

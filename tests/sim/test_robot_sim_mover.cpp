@@ -52,7 +52,7 @@ TEST_CASE("robot_sim_mover: moving into a wall fails with the reason and stops a
   CHECK(m.base_state().z == Approx(1.3).margin(0.011));
 }
 
-TEST_CASE("robot_sim_mover: move_absolute plans around an obstacle; unreachable targets fail at once") {
+TEST_CASE("robot_sim_mover: move_absolute plans around an obstacle, unreachable targets fail at once") {
   auto w = world_from(R"({"obstacles": [{"from": [-2, 1.5], "to": [2, 1.8], "height": 1.0}]})");
   RobotSimMover m(w);
   auto h = m.move_absolute({0, 4, 0.5});
@@ -100,7 +100,7 @@ TEST_CASE("robot_sim_mover: grasp fails out of reach or for non-graspable object
   CHECK(w->object("toy")->at.y() == 0);
 }
 
-TEST_CASE("robot_sim_mover: look_at points the camera; stop cancels; observe reports self and humans") {
+TEST_CASE("robot_sim_mover: look_at points the camera, stop cancels, observe reports self and humans") {
   auto w = world_from(R"({"humans": [{"name": "ann", "at": [0, 0, -3], "look_at": [1, 0, 0]}]})");
   RobotSimMover m(w);
   auto l = m.look_at({2, 0.6, 2});

@@ -106,7 +106,7 @@ TEST_CASE("robot_world: moving into a wall stops the base at the wall") {
   CHECK(edge.agent().base.z == Approx(0.8).margin(0.011));
 }
 
-TEST_CASE("robot_world: grasp respects the reach and graspability; the object follows; drop puts it down") {
+TEST_CASE("robot_world: grasp respects the reach and graspability, the object follows, drop puts it down") {
   RobotWorld w;
   RobotObject toy;
   toy.name = "toy";
@@ -232,7 +232,7 @@ std::filesystem::path photo_folder() {
 }
 }  // namespace
 
-TEST_CASE("robot_world: billboards load their photo from the photo folder; bad ones name the JSON path") {
+TEST_CASE("robot_world: billboards load their photo from the photo folder, bad ones name the JSON path") {
   const auto dir = photo_folder();
   ScopedEnv env("DROIDLET_PHOTO_DIR", dir.string());
   const json ok = json::parse(R"({

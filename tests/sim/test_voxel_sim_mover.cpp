@@ -187,7 +187,7 @@ TEST_CASE("observe only senses: the simulation carries out commands and steps th
   REQUIRE(world->steps() == 2);
 }
 
-TEST_CASE("the voxel facet's view is the shared world; spawning goes through the body", "[lowlevel][voxel_mover]") {
+TEST_CASE("the voxel facet's view is the shared world, spawning goes through the body", "[lowlevel][voxel_mover]") {
   Rig r;
   auto view = r.mover->voxel_view();
   REQUIRE(view.get() == static_cast<const VoxelView*>(r.world.get()));

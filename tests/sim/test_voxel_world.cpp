@@ -156,7 +156,7 @@ TEST_CASE("bad world JSON names the path of the problem", "[sim][world]") {
   CHECK_THAT(error_of(json::parse(R"([1, 2])")), Catch::StartsWith("world: expected object"));
 }
 
-TEST_CASE("mobs walk their path one point per step; loop starts over, else they stay", "[sim][world][mobs]") {
+TEST_CASE("mobs walk their path one point per step, loop starts over, else they stay", "[sim][world][mobs]") {
   VoxelWorld w;
   const auto cow = w.spawn_mob("cow", {0, 63, 5}, {{1, 63, 5}, {2, 63, 5}, {3, 63, 5}}, false);
   w.spawn_mob("sheep", {0, 63, -5}, {{1, 63, -5}, {2, 63, -5}}, true);
@@ -242,7 +242,7 @@ TEST_CASE("the agent's chats are recorded with the world step", "[sim][world]") 
   REQUIRE(w.agent_chats()[0].text == "hello");
 }
 
-TEST_CASE("players move and turn; unknown players are errors", "[sim][world]") {
+TEST_CASE("players move and turn, unknown players are errors", "[sim][world]") {
   VoxelWorld w;
   w.add_player("speaker", {5, 63, 5});
   w.move_player("speaker", {1, 63, 1});

@@ -61,7 +61,7 @@ TEST_CASE("the driver calls hooks in lifecycle order", "[task]") {
   REQUIRE(task::is_terminal(t.status()));
 }
 
-TEST_CASE("cancel stops a task; undo works only where supported", "[task]") {
+TEST_CASE("cancel stops a task, undo works only where supported", "[task]") {
   testing::CapturingLogSink quiet(LogLevel::kOff);
   Agent agent;
   auto& ctx = agent.context();

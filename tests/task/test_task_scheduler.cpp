@@ -88,7 +88,7 @@ TEST_CASE("a parent waits while its child runs, and higher priority runs first",
   REQUIRE(high->status() == TaskStatus::kFinished);
 }
 
-TEST_CASE("cancelling a parent cancels its children; listeners see every change", "[task][scheduler]") {
+TEST_CASE("cancelling a parent cancels its children, listeners see every change", "[task][scheduler]") {
   Agent agent;
   std::vector<std::string> seen;
   agent.tasks().add_listener([&](AgentContext&, const task::Task& t) {

@@ -26,7 +26,7 @@ TEST_CASE("the fake body records commands and completes them on the clock", "[te
   REQUIRE(mover->capabilities().voxel);
 }
 
-TEST_CASE("instant commands take effect at once; voxel blocks are tracked", "[testing][fake_mover]") {
+TEST_CASE("instant commands take effect at once, voxel blocks are tracked", "[testing][fake_mover]") {
   testing::FakeMover m;
   m.place_block({1, 63, 2}, "gold");
   m.step_to({0, 63, 1});
