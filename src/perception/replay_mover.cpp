@@ -46,7 +46,7 @@ ReplayMover::ReplayMover(const ComponentArgs& args, Config config)
                       "'" + config.recording + "' holds no frames");
 }
 
-ReplayMover::ReplayMover(Config config) : ReplayMover(ComponentArgs{}, std::move(config)) {}
+ReplayMover::ReplayMover(Config config) : ReplayMover(ComponentArgs(), std::move(config)) {}
 ReplayMover::~ReplayMover() = default;
 std::size_t ReplayMover::frames() const noexcept { return impl_->replayer.size(); }
 std::size_t ReplayMover::position() const noexcept { return impl_->next; }

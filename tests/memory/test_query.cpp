@@ -128,7 +128,10 @@ TEMPLATE_TEST_CASE("memory_type CHAT, PROGRAM, TASKS, ALL", "", SqliteMemory, In
   w.m.add_chat("alice", "build a house", 1);
   NodeId mine = w.m.add_chat(kAgentSpeaker, "ok", 2);
   ProgramNode p;
-  p.logical_form = {{"dialogue_type", "HUMAN_GIVE_COMMAND"}};
+  // A named json, not `= {{...}}`: inside a template (this test case is one) clang before 17
+  // never destroys the parameter of `operator=(basic_json)` built from a braced list, so the
+  // default logical form leaked (LeakSanitizer, llvm-project issue 51037).
+  p.logical_form = json{{"dialogue_type", "HUMAN_GIVE_COMMAND"}};
   NodeId pid = w.m.add(p);
   auto r = w.run({{"memory_type", "CHAT"}, {"author", "SPEAKER"}, {"output", {{"attribute", "CHAT"}}}});
   CHECK(r.values == std::vector<json>{"build a house"});
@@ -165,7 +168,10 @@ TEMPLATE_TEST_CASE("memory_type CHAT, PROGRAM, TASKS, ALL", "", SqliteMemory, In
 
 TEMPLATE_TEST_CASE("selector: random with same, argval with ordinal", "", SqliteMemory, InMemoryMemory) {
   World<TestType> w;
-  json cubes = {tag("cube")};
+  // json::array, not `= {tag(...)}`: a braced list of one json is an array of it for gcc and a
+  // copy of it for clang (CWG 1467), and a copy made every query fail under clang with
+  // "filters.triples: expected a list of triples, got an object".
+  json cubes = json::array({tag("cube")});
   auto one = w.ids({{"triples", cubes}, {"selector", {{"return_quantity", {{"random", "1"}}}, {"same", "DISALLOWED"}}}});
   REQUIRE(one.size() == 1);
   CHECK((one[0] == w.red || one[0] == w.blue));
