@@ -1,6 +1,13 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# The sanitizer builds run the same tests several times slower: every ctest TIMEOUT is multiplied
+# by this (`./droidlet test --sanitize` sets it; tests/fuzz/sanitizer_labels.cmake applies it).
+set(DROIDLET_TEST_TIMEOUT_SCALE 1 CACHE STRING "multiplier of every ctest TIMEOUT (sanitizer builds)")
+if(NOT DROIDLET_TEST_TIMEOUT_SCALE MATCHES "^[1-9][0-9]*$")
+  message(FATAL_ERROR "DROIDLET_TEST_TIMEOUT_SCALE must be a whole number >= 1, got '${DROIDLET_TEST_TIMEOUT_SCALE}'")
+endif()
+
 # One test executable per module: tests/<module>/test_*.cpp.
 file(GLOB DROIDLET_TEST_MODULES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(module ${DROIDLET_TEST_MODULES})
@@ -42,7 +49,9 @@ foreach(module ${DROIDLET_TEST_MODULES})
       add_dependencies(droidlet_test_transport droidlet_fastdds_peer)
       target_compile_definitions(droidlet_test_transport PRIVATE DROIDLET_FASTDDS_PEER="$<TARGET_FILE:droidlet_fastdds_peer>")
     endif()
-    set(extra_properties TIMEOUT 300)  # the --body remote tests run every shared locobot scenario twice
+    # the --body remote tests run every shared locobot scenario twice
+    math(EXPR transport_timeout "300 * ${DROIDLET_TEST_TIMEOUT_SCALE}")
+    set(extra_properties TIMEOUT ${transport_timeout})
   endif()
   if(module STREQUAL "perception")
     # Tests on pretrained networks need the zoo: fetched and converted once by the fixture below.
