@@ -514,7 +514,14 @@ class Gen {
     }
     if (r == 0) {
       s.add(pick_s({"of size", "with size", "size"}));
-      std::string v = chance(50) ? n() : (chance(50) ? n() + " " + n() + " " + n() : n() + " by " + n() + " by " + n());
+      // Three sizes drawn in a fixed order: `n() + " " + n() + ...` left the order of the draws to
+      // the compiler (gcc right to left, clang left to right), so the generated data and every
+      // model trained on it differed between compilers. Last word first keeps gcc's data.
+      auto three = [&](const char* sep) {
+        std::string c = n(), b = n(), a = n();
+        return a + sep + b + sep + c;
+      };
+      std::string v = chance(50) ? n() : (chance(50) ? three(" ") : three(" by "));
       triples.push_back(triple("has_size", s.add(v)));
     } else if (r == 1) {
       s.add(pick_s({"with radius", "of radius", "radius"}));
