@@ -28,10 +28,12 @@ double angle_deg(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 Gestures read_gestures(const Eigen::Matrix<float, 17, 3>& keypoints, const GestureConfig& c) {
   Gestures g;
   const Kp kp{keypoints, c.min_score};
-  if (!kp.seen(kLeftShoulder) || !kp.seen(kRightShoulder)) return g;  // no torso, no frame of reference
-  const Eigen::Vector2d ls = kp.at(kLeftShoulder), rs = kp.at(kRightShoulder), mid = 0.5 * (ls + rs);
-  // The torso's downward axis and its height: hips when seen, else 1.5 shoulder widths straight down
-  // in the image (a person cut at the waist by the frame still has a torso).
+  if (!kp.seen(kLeftShoulder) || !kp.seen(kRightShoulder))
+    return g;  // no torso, no frame of reference
+  const Eigen::Vector2d ls = kp.at(kLeftShoulder), rs = kp.at(kRightShoulder),
+                        mid = 0.5 * (ls + rs);
+  // The torso's downward axis and its height: hips when seen, else 1.5 shoulder widths straight
+  // down in the image (a person cut at the waist by the frame still has a torso).
   double shoulder_width = (ls - rs).norm();
   Eigen::Vector2d down(0, 1);
   double torso = 1.5 * shoulder_width;
@@ -44,7 +46,8 @@ Gestures read_gestures(const Eigen::Matrix<float, 17, 3>& keypoints, const Gestu
     const char* name;
     int shoulder, elbow, wrist;
   };
-  const Arm arms[2] = {{"left", kLeftShoulder, kLeftElbow, kLeftWrist}, {"right", kRightShoulder, kRightElbow, kRightWrist}};
+  const Arm arms[2] = {{"left", kLeftShoulder, kLeftElbow, kLeftWrist},
+                       {"right", kRightShoulder, kRightElbow, kRightWrist}};
   bool raised[2] = {false, false};
   for (int a = 0; a < 2; ++a) {
     const Arm& arm = arms[a];
@@ -77,14 +80,16 @@ Gestures read_gestures(const Eigen::Matrix<float, 17, 3>& keypoints, const Gestu
   return g;
 }
 
-std::optional<PointingRay> pointing_ray(const Eigen::Matrix<float, 17, 3>& keypoints, const Pointing& p, const RgbdFrame& frame) {
+std::optional<PointingRay> pointing_ray(const Eigen::Matrix<float, 17, 3>& keypoints,
+                                        const Pointing& p, const RgbdFrame& frame) {
   if (frame.depth.empty()) return std::nullopt;
   const int shoulder = p.arm == "left" ? kLeftShoulder : kRightShoulder;
   const int wrist = p.arm == "left" ? kLeftWrist : kRightWrist;
   auto lift = [&](int i) -> std::optional<Eigen::Vector3d> {
     const double u = keypoints(i, 0), v = keypoints(i, 1);
     const Box2 around{u - 3, v - 3, u + 3, v + 3};
-    if (auto z = detail::median_depth(frame.depth, around)) return detail::back_project(frame, u, v, *z);
+    if (auto z = detail::median_depth(frame.depth, around))
+      return detail::back_project(frame, u, v, *z);
     return std::nullopt;
   };
   const auto s = lift(shoulder), w = lift(wrist);

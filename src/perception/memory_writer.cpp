@@ -27,8 +27,11 @@ void MemoryWriter::Config::load(ConfigReader& r) {
       .get("max_distance", max_distance)
       .get("max_height_difference", max_height_difference)
       .get("size_relative_distance", size_relative_distance);
-  r.get("carried_tag", carried_tag).get("identity_similarity", identity_similarity).get("pointing_reach", pointing_reach);
-  if (!(pointing_reach > 0)) throw ConfigError(json_path(r.path(), "pointing_reach"), "must be > 0");
+  r.get("carried_tag", carried_tag)
+      .get("identity_similarity", identity_similarity)
+      .get("pointing_reach", pointing_reach);
+  if (!(pointing_reach > 0))
+    throw ConfigError(json_path(r.path(), "pointing_reach"), "must be > 0");
   if (!(identity_similarity > 0 && identity_similarity <= 1))
     throw ConfigError(json_path(r.path(), "identity_similarity"), "must be in (0, 1]");
   if (!(max_distance > 0)) throw ConfigError(json_path(r.path(), "max_distance"), "must be > 0");
@@ -150,8 +153,8 @@ struct MemoryWriter::Impl {
   // (largest overlap): its keypoints become that person's pose node, and the gestures they show
   // become tags on both ("is anyone waving" is then a memory question); a pointing arm's ray
   // becomes the person's attention ("point").
-  void commit_poses(memory::Memory& m, const PerceptionOutput& out, const std::vector<ObjectPercept>& seen,
-                    const std::vector<NodeId>& ids) {
+  void commit_poses(memory::Memory& m, const PerceptionOutput& out,
+                    const std::vector<ObjectPercept>& seen, const std::vector<NodeId>& ids) {
     for (std::size_t p = 0; p < out.poses.size(); ++p) {
       const auto& pose = out.poses[p];
       if (!pose.box) continue;
@@ -162,7 +165,8 @@ struct MemoryWriter::Impl {
         const double v = box_iou(*pose.box, *seen[i].box);
         if (v > best_iou) best_iou = v, best = i;
       }
-      if (best == seen.size()) continue;  // its person was not written (e.g. carried): no orphan pose
+      if (best == seen.size())
+        continue;  // its person was not written (e.g. carried): no orphan pose
       const NodeId person = ids[best];
       memory::HumanPoseNode node;
       node.keypoints = pose.keypoints;
@@ -195,8 +199,10 @@ struct MemoryWriter::Impl {
       if (const auto* ray = out.extra.contains("pointing") ? &out.extra["pointing"] : nullptr;
           ray && g.pointing && ray->contains(std::to_string(p))) {
         const auto& r = (*ray)[std::to_string(p)];
-        const Eigen::Vector3d from(r["from"][0].get<double>(), r["from"][1].get<double>(), r["from"][2].get<double>());
-        const Eigen::Vector3d dir(r["direction"][0].get<double>(), r["direction"][1].get<double>(), r["direction"][2].get<double>());
+        const Eigen::Vector3d from(r["from"][0].get<double>(), r["from"][1].get<double>(),
+                                   r["from"][2].get<double>());
+        const Eigen::Vector3d dir(r["direction"][0].get<double>(), r["direction"][1].get<double>(),
+                                  r["direction"][2].get<double>());
         m.set_attention(person, from + config.pointing_reach * dir, "point");
       }
     }

@@ -15,17 +15,24 @@ namespace droidlet::perception {
 
 void ModelPipeline::Config::load(ConfigReader& r) {
   r.get("every", every).get("threshold", threshold).get("ignore_labels", ignore_labels);
-  r.get("same_object_distance", same_object_distance).get("faces", faces).get("poses", poses).get("self", self);
+  r.get("same_object_distance", same_object_distance)
+      .get("faces", faces)
+      .get("poses", poses)
+      .get("self", self);
   // {"label": metres, ...}, replacing the defaults; read as JSON so the defaults are described too.
   nlohmann::json floors = min_height;
   r.get("min_height", floors);
   const auto path = json_path(r.path(), "min_height");
-  if (!floors.is_object()) throw ConfigError(path, "expected object, got " + json_type_name(floors));
+  if (!floors.is_object())
+    throw ConfigError(path, "expected object, got " + json_type_name(floors));
   min_height.clear();
-  for (const auto& [label, h] : floors.items()) min_height[label] = ConfigReader::convert<double>(h, json_path(path, label));
+  for (const auto& [label, h] : floors.items())
+    min_height[label] = ConfigReader::convert<double>(h, json_path(path, label));
   for (const auto& [label, h] : min_height)
-    if (!(h >= 0)) throw ConfigError(json_path(json_path(r.path(), "min_height"), label), "must be >= 0");
-  if (!(same_object_distance >= 0)) throw ConfigError(json_path(r.path(), "same_object_distance"), "must be >= 0");
+    if (!(h >= 0))
+      throw ConfigError(json_path(json_path(r.path(), "min_height"), label), "must be >= 0");
+  if (!(same_object_distance >= 0))
+    throw ConfigError(json_path(r.path(), "same_object_distance"), "must be >= 0");
 }
 
 namespace {
@@ -34,7 +41,9 @@ bool lifted(const ObjectPercept& o) { return o.bounds.has_value() && o.position.
 
 // A box cut by the image's left or right edge shows part of its object, whose centroid is then
 // off by up to half the object: such a view would become a second node, so it is not used.
-bool cut_by_side(const ObjectPercept& o, int width) { return o.box && (o.box->x0 <= 2.0 || o.box->x1 >= width - 3.0); }
+bool cut_by_side(const ObjectPercept& o, int width) {
+  return o.box && (o.box->x0 <= 2.0 || o.box->x1 >= width - 3.0);
+}
 }  // namespace
 
 struct ModelPipeline::Impl {
@@ -46,7 +55,8 @@ struct ModelPipeline::Impl {
 
   // The identity of a person: the faceres embedding of the strongest face whose centre lies in
   // the upper half of the person's box (so "that is Mary" follows the face, not the place).
-  void add_face_embedding(ObjectPercept& person, const Image& rgb, const std::vector<FacePercept>& frame_faces) {
+  void add_face_embedding(ObjectPercept& person, const Image& rgb,
+                          const std::vector<FacePercept>& frame_faces) {
     const Box2& b = *person.box;
     const FacePercept* best = nullptr;
     for (const auto& f : frame_faces) {
@@ -55,8 +65,8 @@ struct ModelPipeline::Impl {
       if (!best || f.confidence > best->confidence) best = &f;
     }
     if (best) person.feature = faces->embed(crop_face(rgb, best->box));
-    log.debug("person box {:.0f},{:.0f},{:.0f},{:.0f}: {} faces in the frame, {}", b.x0, b.y0, b.x1, b.y1, frame_faces.size(),
-              best ? "identity embedded" : "none on the person");
+    log.debug("person box {:.0f},{:.0f},{:.0f},{:.0f}: {} faces in the frame, {}", b.x0, b.y0, b.x1,
+              b.y1, frame_faces.size(), best ? "identity embedded" : "none on the person");
   }
 
   // MoveNet on a square crop around the person's box (single-pose MoveNet wants one person,
@@ -65,11 +75,13 @@ struct ModelPipeline::Impl {
     const Box2& b = *person.box;
     constexpr double kMargin = 0.1;
     const double side = std::max(b.width(), b.height()) * (1 + 2 * kMargin);
-    const double x0 = std::max(0.0, std::floor(0.5 * (b.x0 + b.x1) - side / 2)), y0 = std::max(0.0, std::floor(0.5 * (b.y0 + b.y1) - side / 2));
+    const double x0 = std::max(0.0, std::floor(0.5 * (b.x0 + b.x1) - side / 2)),
+                 y0 = std::max(0.0, std::floor(0.5 * (b.y0 + b.y1) - side / 2));
     auto est = pose->estimate(crop_face(frame.rgb, b, kMargin));
     if (!est) return;  // nobody MoveNet is sure of: no pose rather than a guess
     HumanPosePercept p = std::move(est.value());
-    for (int k = 0; k < 17; ++k) p.keypoints(k, 0) += static_cast<float>(x0), p.keypoints(k, 1) += static_cast<float>(y0);
+    for (int k = 0; k < 17; ++k)
+      p.keypoints(k, 0) += static_cast<float>(x0), p.keypoints(k, 1) += static_cast<float>(y0);
     p.box = b;
     p.position = person.position;
     if (const auto g = read_gestures(p.keypoints); g.pointing)
@@ -82,7 +94,8 @@ struct ModelPipeline::Impl {
 };
 
 ModelPipeline::ModelPipeline(const ComponentArgs& args, Config config)
-    : PerceptionModule(args.name.empty() ? "models" : args.name, PerceptionModule::Config{config.every}),
+    : PerceptionModule(args.name.empty() ? "models" : args.name,
+                       PerceptionModule::Config{config.every}),
       impl_(std::make_unique<Impl>()) {
   impl_->config = std::move(config);
   ComponentArgs a;
@@ -128,19 +141,26 @@ PerceptionOutput ModelPipeline::on_perceive(const PerceptionContext& ctx) {
   add_object_properties(found, *frame, true, MaskMethod::kDepth);
   // Strongest first: a weaker detection of the same label whose 3-D centre is near a kept one is
   // a second peak of the same object.
-  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.confidence > b.confidence; });
   std::vector<FacePercept> frame_faces;
   bool faces_found = false;
   const auto& ignore = I.config.ignore_labels;
   for (auto& o : found) {
-    if (std::find(ignore.begin(), ignore.end(), o.label) != ignore.end() || !lifted(o) || cut_by_side(o, frame->rgb.width)) continue;
-    if (auto h = I.config.min_height.find(o.label); h != I.config.min_height.end() && o.bounds->sizes().y() < h->second) {
-      I.log.debug("{} {:.2f} m tall: below the class's {:.2f} m, not kept", o.label, o.bounds->sizes().y(), h->second);
+    if (std::find(ignore.begin(), ignore.end(), o.label) != ignore.end() || !lifted(o) ||
+        cut_by_side(o, frame->rgb.width))
+      continue;
+    if (auto h = I.config.min_height.find(o.label);
+        h != I.config.min_height.end() && o.bounds->sizes().y() < h->second) {
+      I.log.debug("{} {:.2f} m tall: below the class's {:.2f} m, not kept", o.label,
+                  o.bounds->sizes().y(), h->second);
       continue;
     }
-    const bool duplicate = std::any_of(out.objects.begin(), out.objects.end(), [&](const ObjectPercept& k) {
-      return k.label == o.label && (k.bounds->center() - o.bounds->center()).norm() < I.config.same_object_distance;
-    });
+    const bool duplicate =
+        std::any_of(out.objects.begin(), out.objects.end(), [&](const ObjectPercept& k) {
+          return k.label == o.label &&
+                 (k.bounds->center() - o.bounds->center()).norm() < I.config.same_object_distance;
+        });
     if (duplicate) continue;
     o.tags.push_back(o.label);
     if (o.label == "person") {

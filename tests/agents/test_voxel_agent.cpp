@@ -55,7 +55,8 @@ TEST_CASE("a 30 s follow next to a still player keeps memory and the task list f
 
 // Issue 16: droidlet's maybe_run_slow_defaults. Off by default (a scenario's agent never acts on
 // its own); when on, an idle spell of `after_seconds` starts one behaviour through its handler.
-TEST_CASE("idle behaviours run only when configured, after the idle time", "[agents][voxel_agent][idle]") {
+TEST_CASE("idle behaviours run only when configured, after the idle time",
+          "[agents][voxel_agent][idle]") {
   SECTION("off by default: 10 idle seconds change nothing") {
     auto world = flat_world();
     agents::VoxelAgent a(world, {});
@@ -91,7 +92,8 @@ TEST_CASE("idle behaviours run only when configured, after the idle time", "[age
   }
   SECTION("an unknown behaviour is refused by path") {
     json cfg = {{"idle", {{"enabled", true}, {"behaviours", {"come_to_player", "fly_away"}}}}};
-    CHECK_THROWS_WITH(load_config<agents::VoxelAgentConfig>(cfg, ""),
-                      Catch::Contains("idle.behaviours") && Catch::Contains("unknown idle behaviour 'fly_away'"));
+    CHECK_THROWS_WITH(
+        load_config<agents::VoxelAgentConfig>(cfg, ""),
+        Catch::Contains("idle.behaviours") && Catch::Contains("unknown idle behaviour 'fly_away'"));
   }
 }

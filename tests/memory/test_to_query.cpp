@@ -434,10 +434,10 @@ TEST_CASE("to_query: what memory cannot answer is named by JSON path", "[to_quer
   b.relative_direction = "BETWEEN";
   b.reference_object = special("AGENT");
   between.selector.emplace().location = b;
-  CHECK_THROWS_WITH(
-      to_query(between),
-      "filters.selector.location: BETWEEN needs reference_object_1 and reference_object_2, or a reference_object "
-      "whose filters match both");
+  CHECK_THROWS_WITH(to_query(between),
+                    "filters.selector.location: BETWEEN needs reference_object_1 and "
+                    "reference_object_2, or a reference_object "
+                    "whose filters match both");
 
   dsl::Filters zero;
   dsl::Comparator c;

@@ -66,7 +66,9 @@ TEST_CASE("a straight arm held out sideways is pointing, towards its side of the
     b.row(kLeftWrist) << 340, 300, 0.9f;
     CHECK_FALSE(read_gestures(b).pointing);
   }
-  SECTION("an arm pointing down along the body does not point") { CHECK_FALSE(read_gestures(standing()).pointing); }
+  SECTION("an arm pointing down along the body does not point") {
+    CHECK_FALSE(read_gestures(standing()).pointing);
+  }
 }
 
 TEST_CASE("unseen joints give no gesture, never a guess") {
@@ -120,7 +122,9 @@ TEST_CASE("gestures on MoveNet's keypoints of darknet's person photo") {
   CHECK_FALSE(g.pointing);
   auto xy = [](const Keypoints& m, int i) { return Eigen::Vector2f(m(i, 0), m(i, 1)); };
   // A moved joint is given a confident score (MoveNet's right elbow here scores just under 0.3).
-  auto set_xy = [](Keypoints& m, int i, const Eigen::Vector2f& v) { m(i, 0) = v.x(), m(i, 1) = v.y(), m(i, 2) = 0.9f; };
+  auto set_xy = [](Keypoints& m, int i, const Eigen::Vector2f& v) {
+    m(i, 0) = v.x(), m(i, 1) = v.y(), m(i, 2) = 0.9f;
+  };
   // Her right wrist lifted to a forearm's length above her right shoulder.
   const Eigen::Vector2f rs = xy(k, kRightShoulder);
   const float forearm = (xy(k, kRightWrist) - xy(k, kRightElbow)).norm();

@@ -145,8 +145,10 @@ PerceptionOutput person_with_pose(bool hand_up, bool pointing_ray = false) {
   set(kLeftShoulder, 170, 110), set(kRightShoulder, 130, 110);
   set(kLeftHip, 165, 230), set(kRightHip, 135, 230);
   set(kLeftElbow, 175, 170), set(kLeftWrist, 178, 225);
-  if (hand_up) set(kRightElbow, 120, 80), set(kRightWrist, 118, 40);
-  else set(kRightElbow, 125, 170), set(kRightWrist, 122, 225);
+  if (hand_up)
+    set(kRightElbow, 120, 80), set(kRightWrist, 118, 40);
+  else
+    set(kRightElbow, 125, 170), set(kRightWrist, 122, 225);
   pose.box = Box2{102, 52, 198, 398};
   pose.position = p.position;
   out.poses.push_back(pose);
@@ -159,7 +161,9 @@ PerceptionOutput person_with_pose(bool hand_up, bool pointing_ray = false) {
 }
 }  // namespace
 
-TEST_CASE("memory writer: a person's keypoints become their pose node, a raised hand tags them waving until it drops") {
+TEST_CASE(
+    "memory writer: a person's keypoints become their pose node, a raised hand tags them waving "
+    "until it drops") {
   Agent agent;
   auto mem = std::make_shared<memory::SqliteMemory>();
   agent.set_memory(mem);
@@ -173,7 +177,8 @@ TEST_CASE("memory writer: a person's keypoints become their pose node, a raised 
   REQUIRE(poses.size() == 1);
   CHECK(mem->has_tag(people[0], "waving"));
   CHECK(mem->has_tag(poses[0], "waving"));
-  CHECK(mem->nodes_with_tag("waving").size() == 2);  // "is anyone waving": the person (and their pose)
+  CHECK(mem->nodes_with_tag("waving").size() ==
+        2);  // "is anyone waving": the person (and their pose)
   const auto pose = memory::HumanPoseNode::from_node(*mem->get_node(poses[0]));
   CHECK(pose.keypoints(kRightWrist, 1) == Approx(40));
   CHECK(pose.track_id == static_cast<std::int64_t>(people[0]));
@@ -181,7 +186,8 @@ TEST_CASE("memory writer: a person's keypoints become their pose node, a raised 
   w.commit(agent.context(), person_with_pose(false));
   CHECK(mem->nodes_of_kind(memory::NodeKind::kHumanPose).size() == 1);
   CHECK_FALSE(mem->has_tag(people[0], "waving"));
-  CHECK(memory::HumanPoseNode::from_node(*mem->get_node(poses[0])).keypoints(kRightWrist, 1) == Approx(225));
+  CHECK(memory::HumanPoseNode::from_node(*mem->get_node(poses[0])).keypoints(kRightWrist, 1) ==
+        Approx(225));
   // An arm held out with a lifted ray: pointing, and the person attends where it points.
   w.commit(agent.context(), person_with_pose(false, true));
   CHECK(mem->has_tag(people[0], "pointing"));

@@ -35,7 +35,9 @@ PerceptionOutput run(ModelPipeline& m, const RgbdFrame& f) {
 }
 }  // namespace
 
-TEST_CASE("models pipeline: darknet's person photo gives a person with MoveNet keypoints on her, and no gesture") {
+TEST_CASE(
+    "models pipeline: darknet's person photo gives a person with MoveNet keypoints on her, and no "
+    "gesture") {
   REQUIRE_PHOTO(path, "person.jpg");
   REQUIRE_MODEL("centernet_mobilenetv3");
   REQUIRE_MODEL("movenet_lightning");
@@ -47,7 +49,8 @@ TEST_CASE("models pipeline: darknet's person photo gives a person with MoveNet k
   CHECK(out.frame_id == 7);
   const ObjectPercept* person = nullptr;
   for (const auto& o : out.objects) {
-    UNSCOPED_INFO(o.label << " box " << o.box->x0 << "," << o.box->y0 << "," << o.box->x1 << "," << o.box->y1);
+    UNSCOPED_INFO(o.label << " box " << o.box->x0 << "," << o.box->y0 << "," << o.box->x1 << ","
+                          << o.box->y1);
     if (o.label == "person") person = &o;
   }
   REQUIRE(person);
@@ -70,7 +73,9 @@ TEST_CASE("models pipeline: darknet's person photo gives a person with MoveNet k
   CHECK_FALSE(out.extra.contains("pointing"));
 }
 
-TEST_CASE("models pipeline: a detection below its class's height floor is not kept, the floors come from config") {
+TEST_CASE(
+    "models pipeline: a detection below its class's height floor is not kept, the floors come from "
+    "config") {
   REQUIRE_PHOTO(path, "dog.jpg");
   REQUIRE_MODEL("centernet_mobilenetv3");
   ComponentArgs a;
@@ -94,10 +99,13 @@ TEST_CASE("models pipeline: a detection below its class's height floor is not ke
   ModelPipeline strict(a, c);
   const auto dropped = run(strict, frame);
   CHECK_FALSE(has(dropped, "dog"));
-  for (const auto& o : seen.objects) UNSCOPED_INFO("default floors: " << o.label << " " << o.bounds->sizes().y());
-  for (const auto& o : dropped.objects) UNSCOPED_INFO("dog floor 1.2 m: " << o.label << " " << o.bounds->sizes().y());
+  for (const auto& o : seen.objects)
+    UNSCOPED_INFO("default floors: " << o.label << " " << o.bounds->sizes().y());
+  for (const auto& o : dropped.objects)
+    UNSCOPED_INFO("dog floor 1.2 m: " << o.label << " " << o.bounds->sizes().y());
   CHECK(dropped.objects.size() == seen.objects.size() - 1);
-  CHECK_THROWS_WITH(load_config<ModelPipeline::Config>(nlohmann::json{{"min_height", {{"person", -1}}}}, "models"),
+  CHECK_THROWS_WITH(load_config<ModelPipeline::Config>(
+                        nlohmann::json{{"min_height", {{"person", -1}}}}, "models"),
                     Catch::Contains("models.min_height.person"));
   CHECK_THROWS_WITH(load_config<ModelPipeline::Config>(nlohmann::json{{"min_height", 3}}, "models"),
                     Catch::Contains("models.min_height"));

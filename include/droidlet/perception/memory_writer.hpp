@@ -24,7 +24,7 @@ class MemoryWriter : public OutputWriter {
     bool dedup = false;
     double max_distance = 0.6;  ///< dedup: horizontal metres between a view and its object (partial
                                 ///< views shift centroids)
-    double max_height_difference = 0.5;  ///< dedup: metres on y
+    double max_height_difference = 0.5;   ///< dedup: metres on y
     double size_relative_distance = 0.5;  ///< dedup: the radius grows with the object (MatchConfig)
     /// A percept with this tag is the object the agent carries: it moves the known object of its
     /// label nearest to it and never creates one (proprioception, not sight).

@@ -22,8 +22,8 @@ class ModelPipeline : public PerceptionModule {
  public:
   /// Options.
   struct Config {
-    int every = 1;              ///< run every N agent steps
-    double threshold = 0.35;    ///< CenterNet class score
+    int every = 1;            ///< run every N agent steps
+    double threshold = 0.35;  ///< CenterNet class score
     /// Classes dropped: a floor world shows tables and beds as its own structure.
     std::vector<std::string> ignore_labels = {"dining table", "bed"};
     /// Two peaks of one class whose 3-D centres are this close (metres) are one object
@@ -32,15 +32,18 @@ class ModelPipeline : public PerceptionModule {
     /// Smallest plausible height (metres, of the depth-lifted bounds) per class: a "person" 15 cm
     /// tall is a confusion or a picture of a far-away person, not someone the agent can go to, and
     /// would become a node of its own wherever it recurs. Classes not listed have no floor.
-    std::map<std::string, double> min_height = {{"person", 0.3}, {"horse", 0.3}, {"cow", 0.3}, {"elephant", 0.5},
-                                                {"giraffe", 0.5}, {"bear", 0.3}, {"car", 0.3}, {"truck", 0.5},
-                                                {"bus", 0.8}, {"motorcycle", 0.3}, {"bicycle", 0.25}};
-    bool faces = true;          ///< identity embeddings when faceres and BlazeFace are fetched
+    std::map<std::string, double> min_height = {
+        {"person", 0.3},  {"horse", 0.3},      {"cow", 0.3},     {"elephant", 0.5},
+        {"giraffe", 0.5}, {"bear", 0.3},       {"car", 0.3},     {"truck", 0.5},
+        {"bus", 0.8},     {"motorcycle", 0.3}, {"bicycle", 0.25}};
+    bool faces = true;  ///< identity embeddings when faceres and BlazeFace are fetched
     /// MoveNet keypoints of each person (on the person's box) when movenet_lightning is fetched:
     /// output.poses, one per person, box and position the person's; the direction of a pointing
-    /// arm, lifted by depth, in output.extra["pointing"] (pose index -> {"from": wrist, "direction"}).
+    /// arm, lifted by depth, in output.extra["pointing"] (pose index -> {"from": wrist,
+    /// "direction"}).
     bool poses = true;
-    bool self = false;          ///< copy the body's pose into the output (off: perception/self does it on time)
+    bool self =
+        false;  ///< copy the body's pose into the output (off: perception/self does it on time)
     /// Reads the fields above.
     void load(ConfigReader& r);
   };
