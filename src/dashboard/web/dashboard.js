@@ -109,6 +109,21 @@ export async function start(token) {
       for (const c of children.flat()) if (c !== null && c !== undefined) e.append(c instanceof Node ? c : String(c));
       return e;
     },
+    /**
+     * A "show one kind" select for a pane's list (tasks, timeline): setKinds(kinds) refreshes its
+     * options only when the set of kinds changed, keeping the choice while that kind still exists.
+     */
+    kindFilter(attrs) {
+      const select = dash.el('select', attrs, dash.el('option', { value: '' }, 'all kinds'));
+      const setKinds = (kinds) => {
+        const have = [...select.options].map((o) => o.value).slice(1);
+        if (kinds.join('\n') === have.join('\n')) return;
+        const keep = select.value;
+        select.replaceChildren(dash.el('option', { value: '' }, 'all kinds'), ...kinds.map((k) => dash.el('option', { value: k }, k)));
+        select.value = kinds.includes(keep) ? keep : '';
+      };
+      return { select, setKinds };
+    },
   };
   window.dashboard = dash;
 

@@ -9,7 +9,7 @@ export default {
     const tbody = dash.el('tbody');
     const dialogue = dash.el('ol', { id: 'dialogue-queue' });
     const note = dash.el('span', { class: 'muted' });
-    const kindSelect = dash.el('select', { id: 'task-kind', title: 'show the tasks of one kind' }, dash.el('option', { value: '' }, 'all kinds'));
+    const { select: kindSelect, setKinds } = dash.kindFilter({ id: 'task-kind', title: 'show the tasks of one kind' });
     const act = (type) => dash.request({ type }).then((r) => { note.textContent = JSON.stringify(r); })
       .catch((e) => { note.textContent = e.message; });
     el.append(
@@ -47,12 +47,7 @@ export default {
     function render() {
       // The kinds seen so far, for the filter.
       const kinds = [...new Set([...tasks.values()].map((t) => t.name))].sort();
-      const have = [...kindSelect.options].map((o) => o.value).slice(1);
-      if (kinds.join('\n') !== have.join('\n')) {
-        const keep = kindSelect.value;
-        kindSelect.replaceChildren(dash.el('option', { value: '' }, 'all kinds'), ...kinds.map((k) => dash.el('option', { value: k }, k)));
-        kindSelect.value = kinds.includes(keep) ? keep : '';
-      }
+      setKinds(kinds);
       const kind = kindSelect.value;
       const out = [];
       if (kind) {

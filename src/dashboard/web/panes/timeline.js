@@ -7,7 +7,7 @@ export default {
   order: 80,
   mount(el, dash) {
     const list = dash.el('div', { class: 'log', id: 'timeline' });
-    const kindSelect = dash.el('select', { id: 'timeline-kind', title: 'show the events of one kind' }, dash.el('option', { value: '' }, 'all kinds'));
+    const { select: kindSelect, setKinds } = dash.kindFilter({ id: 'timeline-kind', title: 'show the events of one kind' });
     el.append(dash.el('div', { class: 'row' }, kindSelect), list);
     const MAX = 400;
     let events = [];           // oldest first, at most MAX
@@ -18,12 +18,7 @@ export default {
       dash.el('span', { class: 'muted' }, `t=${Number(m.time).toFixed(1)} #${m.step} ${m.kind} `), m.summary, extra);
     function render() {
       const kinds = [...new Set(events.map((e) => e.kind))].sort();
-      const have = [...kindSelect.options].map((o) => o.value).slice(1);
-      if (kinds.join('\n') !== have.join('\n')) {
-        const keep = kindSelect.value;
-        kindSelect.replaceChildren(dash.el('option', { value: '' }, 'all kinds'), ...kinds.map((k) => dash.el('option', { value: k }, k)));
-        kindSelect.value = kinds.includes(keep) ? keep : '';
-      }
+      setKinds(kinds);
       const kind = kindSelect.value;
       const shown = events.filter((e) => !kind || e.kind === kind);
       // Children's events, counted per root task; they are drawn only when that root is open.
